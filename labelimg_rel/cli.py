@@ -1,0 +1,166 @@
+"""Command line: ``labelimg-rel`` opens the window; subcommands work on folders without a GUI.
+
+Exit codes: 0 success, 1 the command ran but found or skipped something (documented per
+command), 2 bad arguments or unreadable input (one line on stderr says why).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Callable, Sequence
+
+from .errors import AnnotationFileError
+from .formats.createml_rel import write_createml_rel
+from .formats.voc import write_voc
+from .dataset import load_annotation, natural_key
+from .model import ImageAnnotation
+
+EXIT_OK, EXIT_FOUND, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class CliError(Exception):
+    """A one-line reason to print before exiting with EXIT_BAD_INPUT."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse exits 2 too; keep its one-line style
+        self.print_usage(sys.stderr)
+        raise CliError(message)
+
+
+def _gui_parser() -> argparse.ArgumentParser:
+    p = _Parser(
+        prog="labelimg-rel",
+        description="Annotate boxes and <subject, predicate, object> relations in robot scenes.",
+        epilog="subcommands (labelimg-rel COMMAND --help for each): "
+               + ", ".join(sorted(COMMANDS)),
+    )
+    p.add_argument("image_dir", nargs="?", help="folder of images to open")
+    p.add_argument("class_file", nargs="?", help="predefined classes, one per line")
+    p.add_argument("save_dir_pos", nargs="?", metavar="save_dir", help="where annotations go")
+    p.add_argument("--classes", help="predefined classes file (same as CLASS_FILE)")
+    p.add_argument("--predicates", help="predefined predicates file")
+    p.add_argument("--save-dir", help="annotation folder (default: beside each image)")
+    p.add_argument("--poses", help="robot pose file to sync with the images")
+    p.add_argument("--demo", action="store_true",
+                   help="build the sample dataset in your user data folder and open it")
+    return p
+
+
+def _cmd_demo(argv: Sequence[str]) -> int:
+    p = _Parser(prog="labelimg-rel demo", description="Write the sample robot-feeding dataset.")
+    p.add_argument("out", help="output folder")
+    p.add_argument("-n", type=int, default=12, help="number of frames (default 12)")
+    p.add_argument("--width", type=int, default=1920)
+    p.add_argument("--height", type=int, default=1080)
+    a = p.parse_args(argv)
+    if a.n < 1 or a.width < 64 or a.height < 64:
+        raise CliError("need -n >= 1 and a frame of at least 64x64")
+    from .demo import write_demo
+
+    paths = write_demo(a.out, a.n, a.width, a.height)
+    print(f"wrote {a.n} frames to {paths['images']}, labels to {paths['labels']}, "
+          f"poses to {paths['poses']}")
+    return EXIT_OK
+
+
+def annotation_files(folder: str) -> list[str]:
+    if not os.path.isdir(folder):
+        raise CliError(f"{folder}: is not a folder")
+    names = [e.name for e in os.scandir(folder)
+             if e.is_file() and os.path.splitext(e.name)[1].lower() in (".xml", ".json")]
+    return [os.path.join(folder, n) for n in sorted(names, key=natural_key)]
+
+
+def _cmd_convert(argv: Sequence[str]) -> int:
+    p = _Parser(prog="labelimg-rel convert",
+                description="Convert a folder of annotation files (VOC .xml, reference .json). "
+                            "Exit 0 when all converted, 2 when any input was unreadable.")
+    p.add_argument("src_dir")
+    p.add_argument("--to", required=True, choices=("voc", "createml-rel"))
+    p.add_argument("-o", "--out", required=True, help="output folder")
+    p.add_argument("--images", help="image folder (the reference format needs image sizes)")
+    a = p.parse_args(argv)
+    files = annotation_files(a.src_dir)
+    if not files:
+        raise CliError(f"{a.src_dir}: no .xml or .json annotation files")
+    if os.path.abspath(a.out) == os.path.abspath(a.src_dir):
+        raise CliError("output folder must differ from the source folder")
+    image_dirs = [a.images] if a.images else []
+    ok = bad = boxes = rels = 0
+    flagged: list[str] = []
+    for path in files:
+        try:
+            ann = load_annotation(path, image_dirs)
+            stem = os.path.splitext(os.path.basename(path))[0]
+            _write_converted(ann, a.to, os.path.join(a.out, stem))
+        except AnnotationFileError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            bad += 1
+            continue
+        ok += 1
+        boxes += len(ann.boxes)
+        rels += len(ann.relations)
+        flagged.extend(describe_flags(path, ann))
+    for line in flagged:
+        print(line)
+    print(f"converted {ok} file(s) to {a.to} in {a.out}: {boxes} boxes, {rels} relations, "
+          f"{len(flagged)} flagged, {bad} unreadable")
+    return EXIT_BAD_INPUT if bad else EXIT_OK
+
+
+def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:
+    """Human lines for every relation that needs review (ambiguous or unresolved)."""
+    out = []
+    for rel in ann.relations.values():
+        if rel.flag:
+            s, o = ann.boxes[rel.subject_id], ann.boxes[rel.object_id]
+            out.append(f"flagged {path}: relation #{rel.id} <{s.label} #{s.id}, {rel.predicate}, "
+                       f"{o.label} #{o.id}>: {rel.flag}")
+    for un in ann.unresolved:
+        out.append(f"flagged {path}: unresolved <{un.subject_label}, {un.predicate}, "
+                   f"{un.object_label}>: {un.reason}")
+    return out
+
+
+def _write_converted(ann: ImageAnnotation, fmt: str, out_stem: str) -> None:
+    if fmt == "voc":
+        write_voc(ann, out_stem + ".xml")
+    else:
+        write_createml_rel([ann], out_stem + ".json")
+
+
+COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
+    "demo": _cmd_demo,
+    "convert": _cmd_convert,
+}
+
+
+def _run_gui(argv: Sequence[str]) -> int:
+    a = _gui_parser().parse_args(argv)
+    from .gui.app import run_app
+
+    return run_app(
+        image_dir=a.image_dir,
+        classes_file=a.classes or a.class_file,
+        predicates_file=a.predicates,
+        save_dir=a.save_dir or a.save_dir_pos,
+        poses_file=a.poses,
+        demo=a.demo,
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        if args and args[0] in COMMANDS:
+            return COMMANDS[args[0]](args[1:])
+        return _run_gui(args)
+    except CliError as exc:
+        print(f"labelimg-rel: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except AnnotationFileError as exc:
+        print(f"labelimg-rel: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT

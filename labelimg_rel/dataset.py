@@ -1,0 +1,134 @@
+"""A folder of images with their annotation files: listing, lookup, status, loading.
+
+Our VOC file wins over a reference JSON file for the same image, and the save dir wins over the
+image's own folder, so a reviewed file shadows the original labels without touching them.
+"""
+
+from __future__ import annotations
+
+import enum
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import AnnotationFileError
+from .formats.createml_rel import read_createml_rel_single
+from .formats.voc import read_voc, write_voc
+from .images import image_size, is_image_name
+from .model import ImageAnnotation
+
+_DIGITS = re.compile(r"(\d+)")
+
+
+def natural_key(name: str) -> tuple[tuple[int, int | str], ...]:
+    """Sort key putting ``img2`` before ``img10``; digit runs compare as numbers."""
+    parts = _DIGITS.split(name.lower())
+    return tuple((1, int(p)) if i % 2 else (0, p) for i, p in enumerate(parts))
+
+
+def list_images(folder: str | os.PathLike[str]) -> list[str]:
+    """Image file names (not paths) in ``folder``, naturally sorted; one scandir, no stat calls."""
+    folder = os.fspath(folder)
+    if not os.path.isdir(folder):
+        raise AnnotationFileError(folder, "is not a folder")
+    with os.scandir(folder) as it:
+        names = [e.name for e in it if is_image_name(e.name) and not e.name.startswith(".")]
+    names.sort(key=natural_key)
+    return names
+
+
+class Status(enum.Enum):
+    NONE = "unlabelled"
+    ANNOTATED = "labelled"
+    VERIFIED = "verified"
+    UNREADABLE = "unreadable"
+
+
+@dataclass
+class FileInfo:
+    status: Status
+    boxes: int = 0
+    relations: int = 0
+    flagged: int = 0
+    annotation_path: str | None = None
+    error: str | None = None
+
+
+class Dataset:
+    """Image folder + optional save dir. Paths are resolved here so the GUI and CLI agree."""
+
+    def __init__(self, image_dir: str | os.PathLike[str],
+                 save_dir: str | os.PathLike[str] | None = None) -> None:
+        self.image_dir = os.fspath(image_dir)
+        self.save_dir = os.fspath(save_dir) if save_dir else self.image_dir
+        self.images: list[str] = list_images(self.image_dir)
+
+    def __len__(self) -> int:
+        return len(self.images)
+
+    def image_path(self, name: str) -> str:
+        return os.path.join(self.image_dir, name)
+
+    def save_path(self, name: str) -> str:
+        """Where our VOC file for this image is written."""
+        return os.path.join(self.save_dir, Path(name).stem + ".xml")
+
+    def annotation_path(self, name: str) -> str | None:
+        stem = Path(name).stem
+        dirs = list(dict.fromkeys((self.save_dir, self.image_dir)))
+        for ext in (".xml", ".json"):
+            for folder in dirs:
+                cand = os.path.join(folder, stem + ext)
+                if os.path.exists(cand):
+                    return cand
+        return None
+
+    def load(self, name: str) -> tuple[ImageAnnotation | None, str | None]:
+        """The image's annotation (or None) and the file it came from.
+
+        Raises AnnotationFileError when that file exists but cannot be read, so callers can show
+        the reason and keep the file untouched.
+        """
+        path = self.annotation_path(name)
+        if path is None:
+            return None, None
+        return load_annotation(path, [self.image_dir]), path
+
+    def new_annotation(self, name: str) -> ImageAnnotation:
+        width, height = image_size(self.image_path(name))
+        return ImageAnnotation(filename=name, width=width, height=height,
+                               folder=os.path.basename(os.path.abspath(self.image_dir)),
+                               path=os.path.abspath(self.image_path(name)))
+
+    def save(self, name: str, ann: ImageAnnotation) -> str:
+        path = self.save_path(name)
+        write_voc(ann, path)
+        return path
+
+    def info(self, name: str) -> FileInfo:
+        try:
+            ann, path = self.load(name)
+        except AnnotationFileError as exc:
+            return FileInfo(Status.UNREADABLE, annotation_path=exc.path, error=exc.reason)
+        return file_info(ann, path)
+
+
+def file_info(ann: ImageAnnotation | None, path: str | None) -> FileInfo:
+    if ann is None or (ann.is_empty() and not ann.verified):
+        return FileInfo(Status.NONE, annotation_path=path)
+    flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
+    return FileInfo(Status.VERIFIED if ann.verified else Status.ANNOTATED, len(ann.boxes),
+                    len(ann.relations), flagged, path)
+
+
+def load_annotation(path: str | os.PathLike[str], image_dirs: list[str] | None = None
+                    ) -> ImageAnnotation:
+    """Read any supported per-image file, chosen by its extension."""
+    path = os.fspath(path)
+    ext = os.path.splitext(path)[1].lower()
+    if ext == ".xml":
+        return read_voc(path)
+    if ext == ".json":
+        return read_createml_rel_single(path, image_dirs or [])
+    raise AnnotationFileError(path, f"unknown annotation file type {ext!r}")

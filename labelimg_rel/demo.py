@@ -1,0 +1,127 @@
+"""The bundled sample: a robot-feeding scene drawn with Pillow, with poses and mixed labels.
+
+Layout of ``OUT``::
+
+    images/<stamp_ns>.jpg     frames at 5 Hz, file name = capture time in nanoseconds
+    labels/<stamp_ns>.json    every 3rd frame: reference LabelImg-Rel JSON (as 3DRF-Pos ships)
+    labels/<stamp_ns>.xml     the next frame of each three: our VOC + relations
+    truth/<stamp_ns>.xml      every frame's true boxes and all 12 relations (for measuring)
+    poses.csv                 `rostopic echo -p` PoseStamped of the end effector at 100 Hz
+
+The remaining frames are unlabelled. One VOC frame carries a deliberately wrong predicate so the
+review tools have something to find (`MISLABELLED_FRAME`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import random
+
+from PIL import Image, ImageDraw
+
+from .atomic import atomic_write_text
+from .formats.createml_rel import write_createml_rel
+from .formats.voc import write_voc
+from .model import ImageAnnotation, RobotPosition
+from .spatial import DEFAULT_INVERSES, all_pair_relations
+
+START_NS = 1_650_000_000_000_000_000
+FRAME_PERIOD_NS = 200_000_000
+POSE_PERIOD_NS = 10_000_000
+MISLABELLED_FRAME = 1
+CONTAINERS = (("red container", (200, 40, 40)), ("orange container", (235, 140, 30)),
+              ("yellow container", (230, 210, 40)))
+
+
+def _effector_px(t: float, width: int, height: int) -> tuple[float, float]:
+    """End-effector pixel position along a slow feeding sweep over the containers."""
+    return (width * (0.25 + 0.5 * (0.5 + 0.5 * math.sin(t * 0.6))),
+            height * (0.30 + 0.12 * math.sin(t * 1.1)))
+
+
+def _effector_xyz(px: float, py: float, width: int, height: int) -> tuple[float, float, float]:
+    return (round(0.35 + 0.25 * (1 - py / height), 4), round((width / 2 - px) / width * 0.8, 4),
+            round(0.12 + 0.3 * (1 - py / height), 4))
+
+
+def _draw_frame(rng: random.Random, t: float, width: int, height: int
+                ) -> tuple[Image.Image, list[tuple[str, tuple[int, int, int, int]]]]:
+    img = Image.new("RGB", (width, height), (205, 210, 215))
+    draw = ImageDraw.Draw(img)
+    table_top = int(height * 0.55)
+    draw.rectangle((0, table_top, width, height), fill=(150, 110, 75))
+    boxes = []
+    cw, ch = int(width * 0.12), int(height * 0.14)
+    for k, (label, colour) in enumerate(CONTAINERS):
+        cx = int(width * (0.25 + 0.25 * k)) + rng.randint(-4, 4)
+        cy = table_top + int(height * 0.15) + rng.randint(-3, 3) + (k % 2) * int(height * 0.08)
+        rect = (cx - cw // 2, cy - ch // 2, cx + cw // 2, cy + ch // 2)
+        draw.rounded_rectangle(rect, radius=max(2, cw // 10), fill=colour, outline=(60, 40, 30),
+                               width=max(1, width // 640))
+        boxes.append((label, rect))
+    ex, ey = _effector_px(t, width, height)
+    base = (int(width * 0.95), int(height * 0.05))
+    elbow = (int((base[0] + ex) / 2 + width * 0.05), int(min(base[1], ey) + height * 0.02))
+    arm_w = max(3, width // 60)
+    draw.line([base, elbow, (int(ex), int(ey))], fill=(120, 120, 125), width=arm_w)
+    r = arm_w
+    draw.ellipse((int(ex) - r, int(ey) - r, int(ex) + r, int(ey) + r), fill=(80, 80, 85))
+    xs, ys = (base[0], elbow[0], int(ex)), (base[1], elbow[1], int(ey))
+    boxes.append(("robot manipulator", (max(0, min(xs) - r), max(0, min(ys) - r),
+                                        min(width, max(xs) + r), min(height, max(ys) + r))))
+    return img, boxes
+
+
+def write_demo(out: str, n: int = 12, width: int = 1920, height: int = 1080, seed: int = 7
+               ) -> dict[str, str]:
+    """Write the sample dataset; returns the paths of its parts. Deterministic for a seed."""
+    rng = random.Random(seed)
+    paths = {k: os.path.join(out, k) for k in ("images", "labels", "truth")}
+    for p in paths.values():
+        os.makedirs(p, exist_ok=True)
+    for i in range(n):
+        stamp = START_NS + i * FRAME_PERIOD_NS + rng.randint(0, 4) * 1_000_000
+        name = f"{stamp}.jpg"
+        img, drawn = _draw_frame(rng, stamp / 1e9 - START_NS / 1e9, width, height)
+        img.save(os.path.join(paths["images"], name), quality=88)
+        truth = ImageAnnotation(filename=name, width=width, height=height, folder="images",
+                                path=os.path.join(paths["images"], name))
+        for label, rect in drawn:
+            truth.add_box(label, rect)
+        for s, pred, o in all_pair_relations(list(truth.boxes.values())):
+            truth.add_relation(s, pred, o)
+        ex, ey = _effector_px(stamp / 1e9 - START_NS / 1e9, width, height)
+        truth.robot_position = RobotPosition(*_effector_xyz(ex, ey, width, height),
+                                             frame="base_link")
+        stem = str(stamp)
+        write_voc(truth, os.path.join(paths["truth"], stem + ".xml"))
+        if i % 3 == 0:
+            write_createml_rel([truth], os.path.join(paths["labels"], stem + ".json"))
+        elif i % 3 == 1:
+            labelled = truth.copy()
+            labelled.robot_position = None
+            if i == MISLABELLED_FRAME:
+                rel = next(iter(labelled.relations.values()))
+                labelled.set_predicate(rel.id, DEFAULT_INVERSES[rel.predicate])
+            write_voc(labelled, os.path.join(paths["labels"], stem + ".xml"))
+    paths["poses"] = os.path.join(out, "poses.csv")
+    _write_poses(paths["poses"], n, width, height)
+    return paths
+
+
+def _write_poses(path: str, n: int, width: int, height: int) -> None:
+    fields = ["%time", "field.header.seq", "field.header.stamp", "field.header.frame_id",
+              "field.pose.position.x", "field.pose.position.y", "field.pose.position.z",
+              "field.pose.orientation.x", "field.pose.orientation.y", "field.pose.orientation.z",
+              "field.pose.orientation.w"]
+    rows = [",".join(fields)]
+    end = START_NS + n * FRAME_PERIOD_NS
+    stamp, seq = START_NS - 100_000_000, 0
+    while stamp <= end:
+        ex, ey = _effector_px(stamp / 1e9 - START_NS / 1e9, width, height)
+        x, y, z = _effector_xyz(ex, ey, width, height)
+        rows.append(f"{stamp + 1_500_000},{seq},{stamp},base_link,{x},{y},{z},0.0,0.0,0.0,1.0")
+        stamp += POSE_PERIOD_NS
+        seq += 1
+    atomic_write_text(path, "\n".join(rows) + "\n")

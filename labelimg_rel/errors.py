@@ -1,0 +1,18 @@
+"""The project's error types: one for edits the model refuses, one for files we cannot read."""
+
+from __future__ import annotations
+
+import os
+
+
+class ModelError(ValueError):
+    """An edit that would make an annotation invalid (missing box, self relation, duplicate)."""
+
+
+class AnnotationFileError(Exception):
+    """A file that cannot be read or written; carries the path so every message names it."""
+
+    def __init__(self, path: str | os.PathLike[str], reason: str) -> None:
+        self.path = os.fspath(path)
+        self.reason = reason
+        super().__init__(f"{self.path}: {reason}")

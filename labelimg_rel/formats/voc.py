@@ -1,0 +1,296 @@
+"""Pascal VOC XML with relations: our per-image annotation file.
+
+LabelImg 1.8.6 reads these files unchanged (it looks only at ``object/name``, ``bndbox``,
+``difficult`` and the ``verified`` attribute, and ignores the rest). Elements we do not interpret
+are kept as serialized XML and written back, so a file from another tool survives a re-save.
+
+Relations are written as ``<relation><subject_id>..<object_id>..``, not the ``<subject>/<object>``
+of the first design: VOC scripts that walk ``root.iter('object')`` (darknet's voc_label.py,
+torchvision's VOC parser) would take a relation's ``<object>`` for a box and crash. Both
+spellings are read.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+from lxml import etree
+
+from ..atomic import atomic_write_bytes
+from ..errors import AnnotationFileError, ModelError
+from ..model import Box, ImageAnnotation, RobotPosition, UnresolvedRelation
+
+_KNOWN_TOP = {"folder", "filename", "path", "size", "segmented", "robot_position", "object",
+              "relation", "unresolved_relation"}
+_KNOWN_OBJECT = {"id", "name", "pose", "truncated", "difficult", "bndbox"}
+
+
+def safe_parser() -> etree.XMLParser:
+    """A parser for files from other people: no entity expansion, no DTD loading, no network."""
+    return etree.XMLParser(
+        resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
+        huge_tree=False, remove_comments=False,
+    )
+
+
+def parse_xml_bytes(data: bytes, path: str) -> etree._Element:
+    if not data.strip():
+        raise AnnotationFileError(path, "file is empty")
+    try:
+        tree = etree.fromstring(data, safe_parser()).getroottree()
+    except etree.XMLSyntaxError as exc:
+        raise AnnotationFileError(path, f"not well-formed XML: {exc}") from exc
+    # Entities are never expanded, but a file that declares them is hostile or foreign: refuse
+    # it rather than save back a half-understood document.
+    dtd = tree.docinfo.internalDTD
+    if (dtd is not None and list(dtd.iterentities())) or tree.docinfo.system_url:
+        raise AnnotationFileError(path, "XML declares entities or an external DTD; refused")
+    return tree.getroot()
+
+
+def read_file_bytes(path: str | os.PathLike[str]) -> bytes:
+    path = os.fspath(path)
+    if os.path.isdir(path):
+        raise AnnotationFileError(path, "is a directory, expected a file")
+    try:
+        with open(path, "rb") as fh:
+            return fh.read()
+    except OSError as exc:
+        raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
+
+
+def _text(el: etree._Element | None, default: str = "") -> str:
+    if el is None or el.text is None:
+        return default
+    return el.text.strip()
+
+
+def _number(el: etree._Element, tag: str, path: str, what: str) -> float:
+    raw = _text(el.find(tag))
+    try:
+        value = float(raw)
+    except ValueError:
+        raise AnnotationFileError(path, f"{what}: <{tag}> is not a number: {raw!r}") from None
+    if not math.isfinite(value):
+        raise AnnotationFileError(path, f"{what}: <{tag}> is not finite: {raw!r}")
+    return value
+
+
+def _int(el: etree._Element, tag: str, path: str, what: str) -> int:
+    value = _number(el, tag, path, what)
+    return int(round(value))
+
+
+def _flag(el: etree._Element | None) -> bool:
+    return _text(el, "0").lower() in ("1", "true", "yes")
+
+
+def _read_box(obj: etree._Element, path: str, index: int, width: int, height: int) -> Box:
+    what = f"object {index}"
+    label = _text(obj.find("name"))
+    if not label:
+        raise AnnotationFileError(path, f"{what} has no <name>")
+    bnd = obj.find("bndbox")
+    if bnd is None:
+        raise AnnotationFileError(path, f"{what} ({label!r}) has no <bndbox>")
+    x1, y1, x2, y2 = (_number(bnd, t, path, what) for t in ("xmin", "ymin", "xmax", "ymax"))
+    if x2 <= x1 or y2 <= y1:
+        raise AnnotationFileError(path, f"{what} ({label!r}) is inverted or empty: "
+                                        f"({x1:g},{y1:g})-({x2:g},{y2:g})")
+    if x1 < 0 or y1 < 0 or x2 > width or y2 > height:
+        raise AnnotationFileError(path, f"{what} ({label!r}) lies outside the {width}x{height} "
+                                        f"image: ({x1:g},{y1:g})-({x2:g},{y2:g})")
+    box = Box(0, label, int(round(x1)), int(round(y1)), int(round(x2)), int(round(y2)),
+              difficult=_flag(obj.find("difficult")), truncated=_flag(obj.find("truncated")),
+              pose=_text(obj.find("pose"), "Unspecified") or "Unspecified")
+    box.extra_xml = [_serialize(child) for child in obj if _tag(child) not in _KNOWN_OBJECT]
+    return box
+
+
+def _tag(el: etree._Element) -> str:
+    return el.tag if isinstance(el.tag, str) else ""
+
+
+def _serialize(el: etree._Element) -> str:
+    return etree.tostring(el, encoding="unicode", with_tail=False)
+
+
+def _read_robot(el: etree._Element, path: str) -> RobotPosition:
+    x, y, z = (_number(el, t, path, "robot_position") for t in ("x", "y", "z"))
+    stamp = el.get("stamp_ns")
+    dt = el.get("dt_ms")
+    try:
+        return RobotPosition(x, y, z, frame=el.get("frame"),
+                             stamp_ns=int(stamp) if stamp else None,
+                             dt_ms=float(dt) if dt else None)
+    except ValueError:
+        raise AnnotationFileError(path, "robot_position has a bad stamp_ns or dt_ms") from None
+
+
+def parse_voc(data: bytes, path: str = "<memory>") -> ImageAnnotation:
+    root = parse_xml_bytes(data, path)
+    if root.tag != "annotation":
+        raise AnnotationFileError(path, f"root element is <{root.tag}>, expected <annotation>")
+    size = root.find("size")
+    if size is None:
+        raise AnnotationFileError(path, "missing <size> (image width and height)")
+    width = _int(size, "width", path, "size")
+    height = _int(size, "height", path, "size")
+    if width <= 0 or height <= 0:
+        raise AnnotationFileError(path, f"image size {width}x{height} is not positive")
+    depth_raw = _text(size.find("depth"), "3")
+    ann = ImageAnnotation(
+        filename=_text(root.find("filename")),
+        width=width, height=height,
+        depth=int(depth_raw) if depth_raw.isdigit() else 3,
+        folder=_text(root.find("folder")),
+        path=_text(root.find("path")),
+        verified=root.get("verified", "no").lower() == "yes",
+        segmented=_text(root.find("segmented"), "0") or "0",
+    )
+    robot = root.find("robot_position")
+    if robot is not None:
+        ann.robot_position = _read_robot(robot, path)
+
+    boxes: list[tuple[int | None, Box]] = []
+    for index, obj in enumerate(root.findall("object"), 1):
+        box = _read_box(obj, path, index, width, height)
+        raw_id = _text(obj.find("id"))
+        boxes.append((_parse_id(raw_id, path, f"object {index}") if raw_id else None, box))
+    _assign_box_ids(ann, boxes, path)
+
+    for index, rel_el in enumerate(root.findall("relation"), 1):
+        what = f"relation {index}"
+        subj = _parse_id(_text(_either(rel_el, "subject_id", "subject")), path, what + " subject")
+        obj_id = _parse_id(_text(_either(rel_el, "object_id", "object")), path, what + " object")
+        raw_id = _text(rel_el.find("id"))
+        predicate = _text(rel_el.find("predicate"))
+        flag = _text(rel_el.find("flag")) or None
+        try:
+            ann.add_relation(subj, predicate, obj_id,
+                             relation_id=_parse_id(raw_id, path, what) if raw_id else None,
+                             flag=flag)
+        except ModelError as exc:
+            raise AnnotationFileError(path, f"{what}: {exc}") from None
+    for el in root.findall("unresolved_relation"):
+        ann.unresolved.append(UnresolvedRelation(
+            _text(el.find("subject_label")), _text(el.find("predicate")),
+            _text(el.find("object_label")), _text(el.find("reason"))))
+    ann.extra_xml = [_serialize(child) for child in root if _tag(child) not in _KNOWN_TOP
+                     and _tag(child)]
+    return ann
+
+
+def _either(el: etree._Element, tag: str, old_tag: str) -> etree._Element | None:
+    found = el.find(tag)
+    return found if found is not None else el.find(old_tag)
+
+
+def _parse_id(raw: str, path: str, what: str) -> int:
+    try:
+        value = int(raw)
+    except ValueError:
+        raise AnnotationFileError(path, f"{what}: id {raw!r} is not an integer") from None
+    if value <= 0:
+        raise AnnotationFileError(path, f"{what}: id {value} must be positive")
+    return value
+
+
+def _assign_box_ids(ann: ImageAnnotation, boxes: list[tuple[int | None, Box]], path: str) -> None:
+    """Keep the file's ids; plain LabelImg files have none and get 1..n in document order."""
+    explicit = [bid for bid, _ in boxes if bid is not None]
+    if len(explicit) != len(set(explicit)):
+        dup = sorted({b for b in explicit if explicit.count(b) > 1})
+        raise AnnotationFileError(path, f"duplicate object id(s): {dup}")
+    taken = set(explicit)
+    counter = 0
+    for bid, box in boxes:
+        if bid is None:
+            counter += 1
+            while counter in taken:
+                counter += 1
+            bid = counter
+            taken.add(bid)
+        box.id = bid
+        ann.boxes[bid] = box
+
+
+def read_voc(path: str | os.PathLike[str]) -> ImageAnnotation:
+    path = os.fspath(path)
+    return parse_voc(read_file_bytes(path), path)
+
+
+def _sub(parent: etree._Element, tag: str, text: object) -> etree._Element:
+    el = etree.SubElement(parent, tag)
+    el.text = str(text)
+    return el
+
+
+def _append_raw(parent: etree._Element, xml: str) -> None:
+    try:
+        parent.append(etree.fromstring(xml, safe_parser()))
+    except etree.XMLSyntaxError:
+        return  # kept XML was ours to begin with; a broken fragment cannot be re-emitted
+
+
+def to_voc_bytes(ann: ImageAnnotation) -> bytes:
+    root = etree.Element("annotation")
+    if ann.verified:
+        root.set("verified", "yes")
+    _sub(root, "folder", ann.folder)
+    _sub(root, "filename", ann.filename)
+    _sub(root, "path", ann.path)
+    if not any(x.lstrip().startswith("<source") for x in ann.extra_xml):
+        source = etree.SubElement(root, "source")
+        _sub(source, "database", "Unknown")
+    for xml in ann.extra_xml:
+        _append_raw(root, xml)
+    size = etree.SubElement(root, "size")
+    _sub(size, "width", ann.width)
+    _sub(size, "height", ann.height)
+    _sub(size, "depth", ann.depth)
+    _sub(root, "segmented", ann.segmented)
+    if ann.robot_position is not None:
+        rp = ann.robot_position
+        el = etree.SubElement(root, "robot_position")
+        if rp.frame:
+            el.set("frame", rp.frame)
+        if rp.stamp_ns is not None:
+            el.set("stamp_ns", str(rp.stamp_ns))
+        if rp.dt_ms is not None:
+            el.set("dt_ms", f"{rp.dt_ms:.3f}")
+        for tag, value in (("x", rp.x), ("y", rp.y), ("z", rp.z)):
+            _sub(el, tag, repr(float(value)))
+    for box in ann.boxes.values():
+        obj = etree.SubElement(root, "object")
+        _sub(obj, "id", box.id)
+        _sub(obj, "name", box.label)
+        _sub(obj, "pose", box.pose)
+        _sub(obj, "truncated", int(box.truncated))
+        _sub(obj, "difficult", int(box.difficult))
+        bnd = etree.SubElement(obj, "bndbox")
+        for tag, value in zip(("xmin", "ymin", "xmax", "ymax"), box.rect):
+            _sub(bnd, tag, int(value))
+        for xml in box.extra_xml:
+            _append_raw(obj, xml)
+    for rel in ann.relations.values():
+        el = etree.SubElement(root, "relation")
+        _sub(el, "id", rel.id)
+        _sub(el, "subject_id", rel.subject_id)
+        _sub(el, "predicate", rel.predicate)
+        _sub(el, "object_id", rel.object_id)
+        if rel.flag:
+            _sub(el, "flag", rel.flag)
+    for un in ann.unresolved:
+        el = etree.SubElement(root, "unresolved_relation")
+        _sub(el, "subject_label", un.subject_label)
+        _sub(el, "predicate", un.predicate)
+        _sub(el, "object_label", un.object_label)
+        _sub(el, "reason", un.reason)
+    etree.indent(root, space="\t")
+    return etree.tostring(root, encoding="utf-8", xml_declaration=False, pretty_print=True)
+
+
+def write_voc(ann: ImageAnnotation, path: str | os.PathLike[str]) -> None:
+    atomic_write_bytes(path, to_voc_bytes(ann))

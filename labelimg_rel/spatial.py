@@ -1,0 +1,47 @@
+"""Geometric predicates between boxes, vectorised over all ordered pairs (numpy).
+
+Rule for the default predicate set: the predicate of A relative to B follows the dominant axis of
+the offset between the box centres, in image coordinates (y grows downwards). ``|dx| >= |dy|``
+picks the horizontal axis (so an exact diagonal counts as left/right); A "left of" B when A's
+centre is further left. Boxes with identical centres have no predicate (None).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from .model import Box
+
+LEFT, RIGHT, ABOVE, BELOW = "left of", "right of", "above", "below"
+DEFAULT_INVERSES: dict[str, str] = {LEFT: RIGHT, RIGHT: LEFT, ABOVE: BELOW, BELOW: ABOVE}
+
+
+def centres(boxes: Sequence[Box]) -> np.ndarray:
+    arr = np.array([b.rect for b in boxes], dtype=np.float64).reshape(-1, 4)
+    return np.stack([(arr[:, 0] + arr[:, 2]) / 2, (arr[:, 1] + arr[:, 3]) / 2], axis=1)
+
+
+def predicate_matrix(boxes: Sequence[Box]) -> np.ndarray:
+    """``out[i, j]`` is the predicate of box i relative to box j ('' on the diagonal / ties)."""
+    c = centres(boxes)
+    dx = c[:, None, 0] - c[None, :, 0]
+    dy = c[:, None, 1] - c[None, :, 1]
+    horizontal = np.abs(dx) >= np.abs(dy)
+    out = np.where(horizontal, np.where(dx < 0, LEFT, RIGHT), np.where(dy < 0, ABOVE, BELOW))
+    out = out.astype(object)
+    out[(dx == 0) & (dy == 0)] = ""
+    return out
+
+
+def predicate_between(a: Box, b: Box) -> str | None:
+    return predicate_matrix([a, b])[0, 1] or None
+
+
+def all_pair_relations(boxes: Sequence[Box]) -> list[tuple[int, str, int]]:
+    """(subject id, predicate, object id) for every ordered pair that has a geometric predicate."""
+    mat = predicate_matrix(boxes)
+    n = len(boxes)
+    return [(boxes[i].id, mat[i, j], boxes[j].id)
+            for i in range(n) for j in range(n) if i != j and mat[i, j]]

@@ -1,0 +1,38 @@
+"""Packaging for LabelImg-Rel.
+
+The default class and predicate lists live in the top-level ``data/`` folder (so users find and
+edit them in a checkout) and are installed as the ``labelimg_rel.data`` package, so the running
+tool finds them next to its own code, never relative to the working directory.
+"""
+
+from setuptools import setup
+
+setup(
+    name="labelimg-rel",
+    version="0.1.0",
+    description="Scene-graph annotation (boxes + relations) for robot scenes, with VG export",
+    long_description=open("README.md", encoding="utf-8").read(),
+    long_description_content_type="text/markdown",
+    python_requires=">=3.11",
+    packages=[
+        "labelimg_rel",
+        "labelimg_rel.formats",
+        "labelimg_rel.gui",
+        "labelimg_rel.data",
+        "labelimg_rel.resources",
+    ],
+    package_dir={
+        "labelimg_rel.data": "data",
+        "labelimg_rel.resources": "resources",
+    },
+    package_data={
+        "labelimg_rel.data": ["*.txt"],
+        "labelimg_rel.resources": ["*.png", "*.svg", "*.txt"],
+    },
+    install_requires=["PyQt5>=5.15", "lxml>=4.9", "numpy>=1.24", "Pillow>=9.0"],
+    extras_require={
+        "test": ["pytest>=7", "pytest-qt>=4.2"],
+        "sgg": ["h5py>=3.0"],
+    },
+    entry_points={"console_scripts": ["labelimg-rel=labelimg_rel.cli:main"]},
+)
