@@ -28,12 +28,13 @@ def natural_key(name: str) -> tuple[tuple[int, int | str], ...]:
 
 
 def list_images(folder: str | os.PathLike[str]) -> list[str]:
-    """Image file names (not paths) in ``folder``, naturally sorted; one scandir, no stat calls."""
+    """Image file names (not paths) in ``folder``, naturally sorted; one scandir (d_type, no stat)."""
     folder = os.fspath(folder)
     if not os.path.isdir(folder):
         raise AnnotationFileError(folder, "is not a folder")
     with os.scandir(folder) as it:
-        names = [e.name for e in it if is_image_name(e.name) and not e.name.startswith(".")]
+        names = [e.name for e in it
+                 if is_image_name(e.name) and not e.name.startswith(".") and e.is_file()]
     names.sort(key=natural_key)
     return names
 

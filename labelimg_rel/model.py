@@ -183,7 +183,7 @@ class ImageAnnotation:
                 return rel
         return None
 
-    def _check_relation(
+    def check_relation(
         self, subject_id: int, predicate: str, object_id: int, ignore_id: int | None = None
     ) -> None:
         for bid in (subject_id, object_id):
@@ -207,7 +207,7 @@ class ImageAnnotation:
         relation_id: int | None = None,
         flag: str | None = None,
     ) -> Relation:
-        self._check_relation(subject_id, predicate, object_id)
+        self.check_relation(subject_id, predicate, object_id)
         if relation_id is None:
             relation_id = self.next_relation_id()
         if relation_id in self.relations:
@@ -218,7 +218,7 @@ class ImageAnnotation:
 
     def insert_relation(self, rel: Relation) -> None:
         """Put back a relation object (undo of a delete) with its original id."""
-        self._check_relation(rel.subject_id, rel.predicate, rel.object_id)
+        self.check_relation(rel.subject_id, rel.predicate, rel.object_id)
         if rel.id in self.relations:
             raise ModelError(f"relation id {rel.id} already exists")
         self.relations[rel.id] = rel
@@ -234,17 +234,22 @@ class ImageAnnotation:
 
     def set_predicate(self, relation_id: int, predicate: str) -> Relation:
         rel = self.relation(relation_id)
-        self._check_relation(rel.subject_id, predicate, rel.object_id, ignore_id=rel.id)
+        self.check_relation(rel.subject_id, predicate, rel.object_id, ignore_id=rel.id)
         rel.predicate = predicate
         return rel
 
     def reverse_relation(self, relation_id: int) -> Relation:
         rel = self.relation(relation_id)
-        self._check_relation(rel.object_id, rel.predicate, rel.subject_id, ignore_id=rel.id)
+        self.check_relation(rel.object_id, rel.predicate, rel.subject_id, ignore_id=rel.id)
         rel.subject_id, rel.object_id = rel.object_id, rel.subject_id
         return rel
 
     # ---- misc ------------------------------------------------------------------------------
+    def sort_by_id(self) -> None:
+        """Restore id order after an undo re-inserted items, so saved files stay in order."""
+        self.boxes = dict(sorted(self.boxes.items()))
+        self.relations = dict(sorted(self.relations.items()))
+
     def copy(self) -> ImageAnnotation:
         return copy.deepcopy(self)
 

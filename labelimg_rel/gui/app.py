@@ -1,0 +1,62 @@
+"""Start the application: QApplication, preferences, the demo dataset, the main window."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from PyQt5.QtCore import QStandardPaths
+from PyQt5.QtWidgets import QApplication
+
+from ..errors import AnnotationFileError
+from ..paths import load_label_set
+from .main_window import MainWindow
+from .settings import APPLICATION, ORGANIZATION
+
+
+def demo_dir() -> str:
+    base = QStandardPaths.writableLocation(QStandardPaths.AppDataLocation)
+    return os.path.join(base or os.path.expanduser("~/.labelimg-rel"), "demo")
+
+
+def ensure_demo() -> dict[str, str]:
+    """Build the demo dataset once in the user data folder; reuse it afterwards."""
+    from ..demo import write_demo
+
+    out = demo_dir()
+    paths = {k: os.path.join(out, k) for k in ("images", "labels", "truth")}
+    paths["poses"] = os.path.join(out, "poses.csv")
+    if not os.path.isfile(paths["poses"]):
+        paths = write_demo(out)
+    return paths
+
+
+def create_window(image_dir: str | None = None, classes_file: str | None = None,
+                  predicates_file: str | None = None, save_dir: str | None = None,
+                  demo: bool = False) -> MainWindow:
+    labels = load_label_set(classes_file, predicates_file)
+    window = MainWindow(labels)
+    if demo:
+        paths = ensure_demo()
+        image_dir, save_dir = paths["images"], save_dir or paths["labels"]
+    elif image_dir is None and os.path.isdir(window.prefs.text("last_dir")):
+        image_dir = window.prefs.text("last_dir")
+        save_dir = save_dir or window.prefs.text("save_dir") or None
+    if image_dir:
+        window.open_dir(image_dir, save_dir)
+    return window
+
+
+def run_app(image_dir: str | None = None, classes_file: str | None = None,
+            predicates_file: str | None = None, save_dir: str | None = None,
+            poses_file: str | None = None, demo: bool = False) -> int:
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    app.setOrganizationName(ORGANIZATION)
+    app.setApplicationName(APPLICATION)
+    try:
+        window = create_window(image_dir, classes_file, predicates_file, save_dir, demo)
+    except (OSError, AnnotationFileError) as exc:
+        print(f"labelimg-rel: {exc}", file=sys.stderr)
+        return 2
+    window.show()
+    return app.exec_()

@@ -1,0 +1,171 @@
+"""The files dock: a model/view list of the folder's images with status, filter and progress.
+
+Statuses are filled in batches from a timer so a big folder opens at once and the window stays
+responsive while every annotation file is read.
+"""
+
+from __future__ import annotations
+
+from PyQt5.QtCore import QAbstractListModel, QModelIndex, QSortFilterProxyModel, Qt, QTimer, \
+    pyqtSignal
+from PyQt5.QtGui import QColor
+from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
+
+from ..dataset import Dataset, FileInfo, Status
+
+STATUS_COLOURS = {Status.NONE: QColor(150, 150, 150), Status.ANNOTATED: QColor(40, 110, 220),
+                  Status.VERIFIED: QColor(30, 160, 60), Status.UNREADABLE: QColor(210, 40, 40)}
+SCAN_BATCH = 200
+
+
+class FileListModel(QAbstractListModel):
+    progress_changed = pyqtSignal()
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.dataset: Dataset | None = None
+        self.names: list[str] = []
+        self.infos: dict[str, FileInfo] = {}
+        self.unmatched: set[str] = set()
+        self._row: dict[str, int] = {}
+        self._scan_next = 0
+        self._timer = QTimer(self)
+        self._timer.setInterval(0)
+        self._timer.timeout.connect(self._scan_batch)
+
+    def set_dataset(self, dataset: Dataset | None) -> None:
+        self.beginResetModel()
+        self.dataset = dataset
+        self.names = list(dataset.images) if dataset else []
+        self._row = {n: i for i, n in enumerate(self.names)}
+        self.infos = {}
+        self.unmatched = set()
+        self._scan_next = 0
+        self.endResetModel()
+        if dataset is not None:
+            self._timer.start()
+        self.progress_changed.emit()
+
+    def scan_complete(self) -> bool:
+        return self._scan_next >= len(self.names)
+
+    def _scan_batch(self) -> None:
+        assert self.dataset is not None
+        start = self._scan_next
+        end = min(start + SCAN_BATCH, len(self.names))
+        for name in self.names[start:end]:
+            if name not in self.infos:
+                self.infos[name] = self.dataset.info(name)
+        self._scan_next = end
+        if end > start:
+            self.dataChanged.emit(self.index(start), self.index(end - 1))
+        if self.scan_complete():
+            self._timer.stop()
+        self.progress_changed.emit()
+
+    def finish_scan(self) -> None:
+        """Block until every status is known (used by the CLI-free tests and benchmarks)."""
+        while not self.scan_complete():
+            self._scan_batch()
+
+    def set_info(self, name: str, info: FileInfo) -> None:
+        self.infos[name] = info
+        row = self._row.get(name)
+        if row is not None:
+            self.dataChanged.emit(self.index(row), self.index(row))
+        self.progress_changed.emit()
+
+    def row_of(self, name: str) -> int:
+        return self._row.get(name, -1)
+
+    def rowCount(self, parent: QModelIndex = QModelIndex()) -> int:  # noqa: N802, B008
+        return 0 if parent.isValid() else len(self.names)
+
+    def data(self, index: QModelIndex, role: int = Qt.DisplayRole):  # noqa: ANN201
+        if not index.isValid():
+            return None
+        name = self.names[index.row()]
+        info = self.infos.get(name)
+        if role == Qt.DisplayRole:
+            if info is None:
+                return name
+            extra = f" {info.boxes}b/{info.relations}r" if info.boxes else ""
+            flag = f", {info.flagged} flagged" if info.flagged else ""
+            pose = "  [no pose]" if name in self.unmatched else ""
+            return f"{name}  — {info.status.value}{extra}{flag}{pose}"
+        if role == Qt.ForegroundRole and info is not None:
+            return STATUS_COLOURS[info.status]
+        if role == Qt.ToolTipRole and info is not None and info.error:
+            return info.error
+        if role == Qt.UserRole:
+            return name
+        return None
+
+    def counts(self) -> dict[Status, int]:
+        out = {s: 0 for s in Status}
+        for info in self.infos.values():
+            out[info.status] += 1
+        return out
+
+    def progress_text(self) -> str:
+        c = self.counts()
+        labelled = c[Status.ANNOTATED] + c[Status.VERIFIED]
+        text = f"{labelled} / {len(self.names)} labelled, {c[Status.VERIFIED]} verified"
+        if c[Status.UNREADABLE]:
+            text += f", {c[Status.UNREADABLE]} unreadable"
+        if not self.scan_complete():
+            text += f" (reading {len(self.infos)} / {len(self.names)}…)"
+        return text
+
+
+class FilesPanel(QWidget):
+    activated = pyqtSignal(str)
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.model = FileListModel()
+        self.proxy = QSortFilterProxyModel(self)
+        self.proxy.setSourceModel(self.model)
+        self.proxy.setFilterCaseSensitivity(Qt.CaseInsensitive)
+        self.filter = QLineEdit()
+        self.filter.setPlaceholderText("Filter file names")
+        self.filter.setClearButtonEnabled(True)
+        self.filter.textChanged.connect(self.proxy.setFilterFixedString)
+        self.view = QListView()
+        self.view.setModel(self.proxy)
+        self.view.setUniformItemSizes(True)
+        self.view.activated.connect(self._activated)
+        self.view.clicked.connect(self._activated)
+        self.progress = QLabel()
+        layout = QVBoxLayout(self)
+        layout.addWidget(self.filter)
+        layout.addWidget(self.view, 1)
+        layout.addWidget(self.progress)
+        self.model.progress_changed.connect(lambda: self.progress.setText(self.model.progress_text()))
+
+    def _activated(self, index: QModelIndex) -> None:
+        self.activated.emit(self.proxy.data(index, Qt.UserRole))
+
+    def visible_names(self) -> list[str]:
+        return [self.proxy.data(self.proxy.index(r, 0), Qt.UserRole)
+                for r in range(self.proxy.rowCount())]
+
+    def neighbour(self, name: str, step: int) -> str | None:
+        """The next/previous visible file after ``name`` (filter respected)."""
+        row = self.model.row_of(name)
+        if row < 0:
+            return None
+        proxy_row = self.proxy.mapFromSource(self.model.index(row)).row()
+        if proxy_row < 0:
+            return None
+        target = proxy_row + step
+        if 0 <= target < self.proxy.rowCount():
+            return self.proxy.data(self.proxy.index(target, 0), Qt.UserRole)
+        return None
+
+    def show_current(self, name: str) -> None:
+        row = self.model.row_of(name)
+        if row >= 0:
+            idx = self.proxy.mapFromSource(self.model.index(row))
+            self.view.setCurrentIndex(idx)
+            self.view.scrollTo(idx)

@@ -1,0 +1,389 @@
+"""The main window: wires the document, canvas, docks and actions; owns opening and saving.
+
+The window holds no annotation data of its own: the document has the model, the dataset knows the
+files, the file list model knows the statuses. What lives here is the flow between them.
+"""
+
+from __future__ import annotations
+
+import os
+
+from PyQt5.QtCore import Qt
+from PyQt5.QtGui import QCloseEvent, QColor, QImageReader, QKeySequence, QPixmap
+from PyQt5.QtWidgets import QAction, QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, \
+    QUndoView
+
+from ..dataset import Dataset, FileInfo, Status, file_info
+from ..errors import AnnotationFileError
+from ..model import ImageAnnotation, LabelSet
+from .document import AnnotationDocument
+from .editing import EditController
+from .files_panel import FilesPanel
+from .objects_panel import ObjectsPanel
+from .relations_panel import RelationsPanel
+from .scene import AnnotationScene
+from .settings import Preferences
+from .view import CanvasView
+
+APP_TITLE = "LabelImg-Rel"
+
+
+class MainWindow(QMainWindow):
+    def __init__(self, labels: LabelSet, prefs: Preferences | None = None) -> None:
+        super().__init__()
+        self.labels = labels
+        self.prefs = prefs or Preferences()
+        self.dataset: Dataset | None = None
+        self.current: str | None = None
+        self.doc = AnnotationDocument(self)
+        self.scene = AnnotationScene(self.doc, labels.classes)
+        self.view = CanvasView(self.scene)
+        self.setCentralWidget(self.view)
+        self.editor = EditController(self.doc, self.scene, labels, self)
+        self.relations_panel = RelationsPanel(self.doc, labels.predicates)
+        self.objects_panel = ObjectsPanel(self.doc)
+        self.files_panel = FilesPanel()
+        self.undo_view = QUndoView(self.doc.undo_stack)
+        self._dock("Predicates", self.relations_panel, Qt.RightDockWidgetArea)
+        self._dock("Files", self.files_panel, Qt.RightDockWidgetArea)
+        self._dock("Objects", self.objects_panel, Qt.LeftDockWidgetArea)
+        self.history_dock = self._dock("History", self.undo_view, Qt.LeftDockWidgetArea)
+        self.zoom_label = QLabel()
+        self.statusBar().addPermanentWidget(self.zoom_label)
+        self._build_actions()
+        self._connect()
+        self.resize(1400, 900)
+        geometry = self.prefs.geometry()
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        state = self.prefs.window_state()
+        if state is not None:
+            self.restoreState(state)
+        self._update_title()
+
+    # ---- construction ---------------------------------------------------------------------
+    def _dock(self, title: str, widget, area: Qt.DockWidgetArea) -> QDockWidget:  # noqa: ANN001
+        dock = QDockWidget(title, self)
+        dock.setObjectName(title.lower() + "_dock")
+        dock.setWidget(widget)
+        self.addDockWidget(area, dock)
+        return dock
+
+    def _action(self, text: str, slot, shortcut: str | list[str] | None = None,  # noqa: ANN001
+                checkable: bool = False) -> QAction:
+        act = QAction(text, self)
+        if shortcut:
+            keys = [shortcut] if isinstance(shortcut, str) else shortcut
+            act.setShortcuts([QKeySequence(k) for k in keys])
+        act.setCheckable(checkable)
+        act.triggered.connect(slot)
+        self.addAction(act)
+        return act
+
+    def _build_actions(self) -> None:
+        stack = self.doc.undo_stack
+        self.undo_action = stack.createUndoAction(self, "&Undo")
+        self.undo_action.setShortcut(QKeySequence("Ctrl+Z"))
+        self.redo_action = stack.createRedoAction(self, "&Redo")
+        self.redo_action.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+        a = self._action
+        self.open_action = a("&Open Dir…", self.choose_dir, "Ctrl+U")
+        self.save_dir_action = a("Change &Save Dir…", self.choose_save_dir)
+        self.save_action = a("&Save", self.save, "Ctrl+S")
+        self.next_action = a("&Next Image", lambda: self.step(1), "D")
+        self.prev_action = a("&Previous Image", lambda: self.step(-1), "A")
+        self.verify_action = a("&Verify Image", self.editor.toggle_verified, "Space")
+        self.autosave_action = a("&Autosave on image change", self._set_autosave,
+                                 checkable=True)
+        self.autosave_action.setChecked(self.prefs.autosave)
+        self.quit_action = a("&Quit", self.close, "Ctrl+Q")
+        self.draw_action = a("Create &Box", self.start_drawing, "W")
+        self.delete_action = a("&Delete", self.editor.delete_selected, "Delete")
+        self.duplicate_action = a("D&uplicate Box", self.editor.duplicate_selected, "Ctrl+D")
+        self.relabel_action = a("Edit &Label", self._relabel_selected, "Ctrl+E")
+        self.relate_action = a("Create &Predicate", lambda: self.editor.relate_picked(), "R")
+        self.reverse_action = a("Re&verse Relation", self._reverse_selected, "Ctrl+R")
+        self.overwrite_action = a("Allow &Overwriting Unreadable File", self._allow_overwrite)
+        self.zoom_in_action = a("Zoom &In", lambda: self.view.zoom_by(1.25),
+                                ["Ctrl++", "Ctrl+="])
+        self.zoom_out_action = a("Zoom &Out", lambda: self.view.zoom_by(0.8), "Ctrl+-")
+        self.fit_action = a("&Fit Window", self.view.fit_window, "Ctrl+F")
+        self.fit_width_action = a("Fit &Width", self.view.fit_width, "Ctrl+Shift+F")
+        menus = {
+            "&File": [self.open_action, self.save_dir_action, self.save_action, None,
+                      self.next_action, self.prev_action, self.verify_action, None,
+                      self.autosave_action, None, self.quit_action],
+            "&Edit": [self.undo_action, self.redo_action, None, self.draw_action,
+                      self.relabel_action, self.duplicate_action, self.delete_action, None,
+                      self.relate_action, self.reverse_action, None, self.overwrite_action],
+            "&View": [self.zoom_in_action, self.zoom_out_action, self.fit_action,
+                      self.fit_width_action],
+        }
+        for title, actions in menus.items():
+            menu = self.menuBar().addMenu(title)
+            for act in actions:
+                menu.addSeparator() if act is None else menu.addAction(act)
+        edit_menu = self.menuBar().actions()[1].menu()
+        edit_menu.addAction(self.history_dock.toggleViewAction())
+        self.view_menu = self.menuBar().actions()[2].menu()
+        toolbar = self.addToolBar("Tools")
+        toolbar.setObjectName("tools_toolbar")
+        for act in (self.open_action, self.prev_action, self.next_action, self.save_action,
+                    self.draw_action, self.relate_action, self.verify_action, self.fit_action):
+            toolbar.addAction(act)
+
+    def _connect(self) -> None:
+        self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
+        self.doc.undo_stack.indexChanged.connect(lambda _i: self._after_edit())
+        self.doc.reset.connect(self._after_edit)
+        self.doc.verified_changed.connect(lambda _v: self._update_overlay())
+        self.doc.read_only_changed.connect(lambda _v: self._update_overlay())
+        self.editor.message.connect(lambda text: self.statusBar().showMessage(text, 5000))
+        self.editor.labels_changed.connect(
+            lambda: self.relations_panel.set_predicates(self.labels.predicates))
+        self.scene.box_drawn.connect(self._box_drawn)
+        self.scene.relation_requested.connect(self.editor.create_relation)
+        self.scene.box_double_clicked.connect(self.editor.relabel)
+        self.scene.picks_changed.connect(self._update_pair)
+        self.scene.selectionChanged.connect(self._scene_selection_changed)
+        self.view.number_pressed.connect(self.editor.relate_picked_number)
+        self.view.nudge.connect(self.editor.nudge_selected)
+        self.view.escape_pressed.connect(self._escape)
+        self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
+        rp = self.relations_panel
+        rp.predicate_clicked.connect(self.editor.relate_picked)
+        rp.create_clicked.connect(lambda: self.editor.relate_picked())
+        rp.reverse_clicked.connect(lambda: self.editor.reverse(rp.selected_ids()))
+        rp.delete_clicked.connect(lambda: self.editor.delete_relations(rp.selected_ids()))
+        rp.model.predicate_edited.connect(self.editor.set_predicate)
+        rp.relations_selected.connect(self._panel_selection_changed)
+        self.objects_panel.visibility_changed.connect(self.scene.set_box_visible)
+        self.objects_panel.box_clicked.connect(lambda bid: self.scene.select_only([bid]))
+        self.files_panel.activated.connect(self.open_image)
+
+    # ---- opening --------------------------------------------------------------------------
+    def open_dir(self, image_dir: str, save_dir: str | None = None) -> bool:
+        if not self.maybe_save():
+            return False
+        try:
+            dataset = Dataset(image_dir, save_dir)
+        except AnnotationFileError as exc:
+            self.report_error("Cannot open folder", str(exc))
+            return False
+        self.dataset = dataset
+        self.current = None
+        self.prefs.set_text("last_dir", os.path.abspath(image_dir))
+        if save_dir:
+            self.prefs.set_text("save_dir", os.path.abspath(save_dir))
+        self.files_panel.model.set_dataset(dataset)
+        if dataset.images:
+            self.open_image(dataset.images[0])
+        else:
+            self.statusBar().showMessage(f"No images in {image_dir}")
+        return True
+
+    def open_image(self, name: str, direction: int = 1) -> bool:
+        """Show ``name``; an image that fails to decode is marked and the next one is tried."""
+        if self.dataset is None or name == self.current or not self.maybe_save():
+            return False
+        tried = set()
+        while name is not None and name not in tried:
+            tried.add(name)
+            if self._show(name):
+                return True
+            name = self.files_panel.neighbour(name, direction)
+        return False
+
+    def _show(self, name: str) -> bool:
+        assert self.dataset is not None
+        reader = QImageReader(self.dataset.image_path(name))
+        reader.setAutoTransform(True)
+        image = reader.read()
+        if image.isNull():
+            reason = reader.errorString()
+            self.files_panel.model.set_info(
+                name, FileInfo(Status.UNREADABLE, error=f"image does not decode: {reason}"))
+            self.statusBar().showMessage(f"Skipped {name}: image does not decode ({reason})")
+            return False
+        read_only = None
+        try:
+            ann, source = self.dataset.load(name)
+        except AnnotationFileError as exc:
+            ann, source, read_only = None, exc.path, exc.reason
+            self.report_error("Unreadable annotation file",
+                              f"{exc}\n\nThe image opens unlabelled and read-only; the file is "
+                              "left untouched. Use Edit → Allow Overwriting Unreadable File to "
+                              "label it anew.")
+        if ann is None:
+            ann = ImageAnnotation(filename=name, width=image.width(), height=image.height(),
+                                  folder=os.path.basename(os.path.abspath(self.dataset.image_dir)),
+                                  path=os.path.abspath(self.dataset.image_path(name)))
+        self.labels.absorb(ann)
+        self.relations_panel.set_predicates(self.labels.predicates)
+        self.current = name
+        self.scene.set_pixmap(QPixmap.fromImage(image))
+        self.doc.load(ann, name, source, read_only)
+        self.files_panel.show_current(name)
+        self.view.fit_window()
+        flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
+        if flagged:
+            self.statusBar().showMessage(f"{flagged} relation(s) flagged for review", 8000)
+        return True
+
+    def step(self, delta: int) -> None:
+        if self.current is None:
+            return
+        target = self.files_panel.neighbour(self.current, delta)
+        if target is not None:
+            self.open_image(target, delta)
+
+    def choose_dir(self) -> None:
+        folder = QFileDialog.getExistingDirectory(self, "Open image folder",
+                                                  self.prefs.text("last_dir"))
+        if folder:
+            self.open_dir(folder, self.dataset.save_dir if self.dataset and
+                          self.dataset.save_dir != self.dataset.image_dir else None)
+
+    def choose_save_dir(self) -> None:
+        folder = QFileDialog.getExistingDirectory(self, "Save annotations to",
+                                                  self.prefs.text("save_dir"))
+        if folder and self.dataset is not None:
+            self.open_dir(self.dataset.image_dir, folder)
+
+    # ---- saving ---------------------------------------------------------------------------
+    def save(self) -> bool:
+        if self.dataset is None or self.doc.ann is None or self.current is None:
+            return False
+        if self.doc.read_only:
+            self.report_error("Not saved", f"{self.doc.source_path}: {self.doc.read_only_reason}"
+                              "\n\nThe file is left untouched.")
+            return False
+        try:
+            path = self.dataset.save(self.current, self.doc.ann)
+        except AnnotationFileError as exc:
+            self.report_error("Save failed", f"{exc}\n\nYour edits are still open.")
+            return False
+        self.doc.source_path = path
+        self.doc.mark_saved()
+        self.files_panel.model.set_info(self.current, file_info(self.doc.ann, path))
+        self.statusBar().showMessage(f"Saved {path}", 3000)
+        return True
+
+    def maybe_save(self, ask: bool = False) -> bool:
+        """Before leaving the image: autosave, or ask when autosave is off. False = stay."""
+        if not self.doc.is_dirty() or self.doc.read_only:
+            return True
+        if self.autosave_action.isChecked() and not ask:
+            return self.save()
+        answer = QMessageBox.question(
+            self, "Unsaved changes", f"Save the changes to {self.current}?",
+            QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel, QMessageBox.Save)
+        if answer == QMessageBox.Save:
+            return self.save()
+        return answer == QMessageBox.Discard
+
+    def _set_autosave(self, on: bool) -> None:
+        self.prefs.autosave = on
+
+    def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802
+        if not self.maybe_save(ask=not self.autosave_action.isChecked()):
+            event.ignore()
+            return
+        self.prefs.save_window(self.saveGeometry(), self.saveState())
+        self.prefs.sync()
+        event.accept()
+
+    # ---- reactions ------------------------------------------------------------------------
+    def report_error(self, title: str, text: str) -> QMessageBox:
+        """Errors are dialogs, never crashes; non-blocking so work and tests carry on."""
+        box = QMessageBox(QMessageBox.Warning, title, text, QMessageBox.Ok, self)
+        box.setAttribute(Qt.WA_DeleteOnClose)
+        box.open()
+        self.last_error = text
+        self.statusBar().showMessage(f"{title}: {text.splitlines()[0]}", 10000)
+        return box
+
+    def start_drawing(self) -> None:
+        if self.doc.read_only or self.doc.ann is None:
+            self.statusBar().showMessage("This image is read-only", 4000)
+            return
+        self.scene.drawing = True
+        self.view.viewport().setCursor(Qt.CrossCursor)
+        self.statusBar().showMessage("Drag a box on the image (Esc cancels)")
+
+    def _box_drawn(self, rect: tuple) -> None:
+        self.scene.drawing = False
+        self.view.viewport().unsetCursor()
+        self.editor.create_box(rect)
+
+    def _escape(self) -> None:
+        self.scene.drawing = False
+        self.view.viewport().unsetCursor()
+        self.scene.clear_picks()
+
+    def _relabel_selected(self) -> None:
+        boxes = self.scene.selected_box_ids()
+        if boxes:
+            self.editor.relabel(boxes[0])
+
+    def _reverse_selected(self) -> None:
+        self.editor.reverse(self.scene.selected_relation_ids()
+                            or self.relations_panel.selected_ids())
+
+    def _allow_overwrite(self) -> None:
+        if self.doc.read_only:
+            self.doc.allow_overwrite()
+            self.statusBar().showMessage("Editing allowed: saving will replace the unreadable "
+                                         "file", 6000)
+
+    def _after_edit(self) -> None:
+        self.relations_panel.refresh()
+        self._update_overlay()
+        self._update_title()
+
+    def _update_title(self) -> None:
+        name = self.current or "no image"
+        self.setWindowTitle(f"{APP_TITLE} — {name}[*]")
+        self.setWindowModified(self.doc.is_dirty())
+
+    def _update_overlay(self) -> None:
+        ann = self.doc.ann
+        if ann is None:
+            self.view.set_overlay([])
+            return
+        lines = [f"{self.current}  {ann.width}x{ann.height}"]
+        colour = QColor(0, 0, 0, 170)
+        if ann.verified:
+            lines.append("✔ verified")
+            colour = QColor(20, 120, 40, 200)
+        if self.doc.read_only:
+            lines.append(f"read-only: {self.doc.read_only_reason}")
+            colour = QColor(160, 30, 30, 210)
+        self.view.set_overlay(lines, colour)
+
+    def _update_pair(self) -> None:
+        ann, pair = self.doc.ann, self.scene.pair()
+        if ann is None or not self.scene.picks:
+            self.relations_panel.set_pair_text("Click a subject box, then an object box.", False)
+            return
+        s = ann.boxes[self.scene.picks[0]]
+        if pair is None:
+            self.relations_panel.set_pair_text(f"Subject: {s.label} #{s.id} — now click the "
+                                               "object box", False)
+            return
+        o = ann.boxes[pair[1]]
+        self.relations_panel.set_pair_text(f"{s.label} #{s.id}  →  {o.label} #{o.id}\n"
+                                           "Pick a predicate (button or 1-9).", True)
+
+    def _scene_selection_changed(self) -> None:
+        boxes = self.scene.selected_box_ids()
+        self.relations_panel.set_focus_boxes(set(boxes))
+        self.relations_panel.select_ids(self.scene.selected_relation_ids(), emit=False)
+        self.objects_panel.select(boxes)
+
+    def _panel_selection_changed(self, relation_ids: list[int]) -> None:
+        self.scene.select_only(relation_ids=relation_ids)
+        ann = self.doc.ann
+        if ann is not None and len(relation_ids) == 1 and relation_ids[0] in ann.relations:
+            rel = ann.relations[relation_ids[0]]
+            self.scene.set_picks([rel.subject_id, rel.object_id])

@@ -1,0 +1,202 @@
+"""The predicate panel: predicate buttons, the relation table, reverse/delete and a filter.
+
+The table is a model/view over the document's relations; editing a predicate cell does not write
+the model but asks the window for a command, so the edit is undoable like every other.
+"""
+
+from __future__ import annotations
+
+from PyQt5.QtCore import QAbstractTableModel, QModelIndex, Qt, pyqtSignal
+from PyQt5.QtGui import QColor
+from PyQt5.QtWidgets import QAbstractItemView, QComboBox, QGridLayout, QHBoxLayout, QHeaderView, \
+    QLabel, QPushButton, QStyledItemDelegate, QTableView, QVBoxLayout, QWidget
+
+from .document import AnnotationDocument
+
+FILTER_ALL, FILTER_SELECTED, FILTER_NONE = "All relations", "Selected box only", "None"
+COLUMNS = ("#", "Subject", "Predicate", "Object")
+
+
+class RelationTableModel(QAbstractTableModel):
+    predicate_edited = pyqtSignal(int, str)
+
+    def __init__(self, doc: AnnotationDocument) -> None:
+        super().__init__()
+        self.doc = doc
+        self.ids: list[int] = []
+        self.mode = FILTER_ALL
+        self.focus_boxes: set[int] = set()
+
+    def refresh(self) -> None:
+        self.beginResetModel()
+        ann = self.doc.ann
+        rels = list(ann.relations.values()) if ann else []
+        if self.mode == FILTER_NONE:
+            rels = []
+        elif self.mode == FILTER_SELECTED:
+            rels = [r for r in rels if {r.subject_id, r.object_id} & self.focus_boxes]
+        self.ids = [r.id for r in rels]
+        self.endResetModel()
+
+    def rowCount(self, parent: QModelIndex = QModelIndex()) -> int:  # noqa: N802, B008
+        return 0 if parent.isValid() else len(self.ids)
+
+    def columnCount(self, parent: QModelIndex = QModelIndex()) -> int:  # noqa: N802, B008
+        return len(COLUMNS)
+
+    def headerData(self, section: int, orientation: Qt.Orientation, role: int = Qt.DisplayRole):  # noqa: N802, ANN201
+        if role == Qt.DisplayRole and orientation == Qt.Horizontal:
+            return COLUMNS[section]
+        return None
+
+    def data(self, index: QModelIndex, role: int = Qt.DisplayRole):  # noqa: ANN201
+        ann = self.doc.ann
+        if ann is None or not index.isValid():
+            return None
+        rel = ann.relations.get(self.ids[index.row()])
+        if rel is None:
+            return None
+        col = index.column()
+        if role in (Qt.DisplayRole, Qt.EditRole):
+            if col == 0:
+                return ("⚠ " if rel.flag else "") + str(rel.id)
+            if col == 2:
+                return rel.predicate
+            box = ann.boxes[rel.subject_id if col == 1 else rel.object_id]
+            return f"{box.label} #{box.id}"
+        if role == Qt.ToolTipRole and rel.flag:
+            return rel.flag
+        if role == Qt.BackgroundRole and rel.flag:
+            return QColor(255, 225, 170)
+        return None
+
+    def flags(self, index: QModelIndex) -> Qt.ItemFlags:
+        base = super().flags(index)
+        return base | Qt.ItemIsEditable if index.column() == 2 else base
+
+    def setData(self, index: QModelIndex, value: object, role: int = Qt.EditRole) -> bool:  # noqa: N802
+        if role != Qt.EditRole or index.column() != 2 or not str(value).strip():
+            return False
+        self.predicate_edited.emit(self.ids[index.row()], str(value).strip())
+        return True
+
+
+class PredicateDelegate(QStyledItemDelegate):
+    def __init__(self, predicates: list[str], parent: QWidget) -> None:
+        super().__init__(parent)
+        self.predicates = predicates
+
+    def createEditor(self, parent: QWidget, option, index: QModelIndex) -> QWidget:  # noqa: N802, ANN001
+        combo = QComboBox(parent)
+        combo.setEditable(True)
+        combo.addItems(self.predicates)
+        return combo
+
+    def setEditorData(self, editor: QComboBox, index: QModelIndex) -> None:  # noqa: N802
+        editor.setCurrentText(index.data(Qt.EditRole))
+
+    def setModelData(self, editor: QComboBox, model, index: QModelIndex) -> None:  # noqa: N802, ANN001
+        model.setData(index, editor.currentText(), Qt.EditRole)
+
+
+class RelationsPanel(QWidget):
+    predicate_clicked = pyqtSignal(str)
+    create_clicked = pyqtSignal()
+    reverse_clicked = pyqtSignal()
+    delete_clicked = pyqtSignal()
+    relations_selected = pyqtSignal(list)
+
+    def __init__(self, doc: AnnotationDocument, predicates: list[str]) -> None:
+        super().__init__()
+        self.predicates = predicates
+        self.pair_label = QLabel("Click a subject box, then an object box.")
+        self.pair_label.setWordWrap(True)
+        self.button_grid = QGridLayout()
+        self.predicate_buttons: list[QPushButton] = []
+        self.create_button = QPushButton("Create predicate (R)")
+        self.create_button.clicked.connect(self.create_clicked)
+        self.model = RelationTableModel(doc)
+        self.table = QTableView()
+        self.table.setModel(self.model)
+        self.table.setSelectionBehavior(QAbstractItemView.SelectRows)
+        self.table.setEditTriggers(QAbstractItemView.DoubleClicked | QAbstractItemView.EditKeyPressed)
+        self.table.setItemDelegateForColumn(2, PredicateDelegate(predicates, self.table))
+        self.table.verticalHeader().hide()
+        header = self.table.horizontalHeader()
+        for col, mode in enumerate((QHeaderView.ResizeToContents, QHeaderView.Stretch,
+                                    QHeaderView.ResizeToContents, QHeaderView.Stretch)):
+            header.setSectionResizeMode(col, mode)
+        self.table.selectionModel().selectionChanged.connect(self._emit_selection)
+        self.filter = QComboBox()
+        self.filter.addItems([FILTER_ALL, FILTER_SELECTED, FILTER_NONE])
+        self.filter.currentTextChanged.connect(self._set_filter)
+        reverse = QPushButton("Reverse")
+        reverse.clicked.connect(self.reverse_clicked)
+        delete = QPushButton("Delete")
+        delete.clicked.connect(self.delete_clicked)
+        self.count_label = QLabel()
+        row = QHBoxLayout()
+        row.addWidget(reverse)
+        row.addWidget(delete)
+        row.addStretch(1)
+        row.addWidget(self.filter)
+        layout = QVBoxLayout(self)
+        layout.addWidget(self.pair_label)
+        layout.addLayout(self.button_grid)
+        layout.addWidget(self.create_button)
+        layout.addWidget(self.table, 1)
+        layout.addLayout(row)
+        layout.addWidget(self.count_label)
+        self.set_predicates(predicates)
+
+    def set_predicates(self, predicates: list[str]) -> None:
+        for b in self.predicate_buttons:
+            b.setParent(None)
+        self.predicate_buttons = []
+        for i, pred in enumerate(predicates):
+            b = QPushButton(f"{i + 1}  {pred}" if i < 9 else pred)
+            b.setToolTip(f"Relate the picked subject and object with '{pred}'")
+            b.clicked.connect(lambda _checked=False, p=pred: self.predicate_clicked.emit(p))
+            self.button_grid.addWidget(b, i // 2, i % 2)
+            self.predicate_buttons.append(b)
+
+    def set_pair_text(self, text: str, ready: bool) -> None:
+        self.pair_label.setText(text)
+        for b in [*self.predicate_buttons, self.create_button]:
+            b.setEnabled(ready)
+
+    def _set_filter(self, mode: str) -> None:
+        self.model.mode = mode
+        self.refresh()
+
+    def set_focus_boxes(self, box_ids: set[int]) -> None:
+        self.model.focus_boxes = box_ids
+        if self.model.mode == FILTER_SELECTED:
+            self.refresh()
+
+    def refresh(self) -> None:
+        selected = self.selected_ids()
+        self.model.refresh()
+        self.select_ids(selected, emit=False)
+        ann = self.model.doc.ann
+        n = len(ann.relations) if ann else 0
+        self.count_label.setText(f"{n} relation(s), {len(self.model.ids)} shown")
+
+    def selected_ids(self) -> list[int]:
+        rows = sorted({i.row() for i in self.table.selectionModel().selectedRows()})
+        return [self.model.ids[r] for r in rows if r < len(self.model.ids)]
+
+    def select_ids(self, ids: list[int], emit: bool = True) -> None:
+        sm = self.table.selectionModel()
+        sm.blockSignals(not emit)
+        self.table.clearSelection()
+        for rid in ids:
+            if rid in self.model.ids:
+                row = self.model.ids.index(rid)
+                sm.select(self.model.index(row, 0), sm.Select | sm.Rows)
+                self.table.scrollTo(self.model.index(row, 0))
+        sm.blockSignals(False)
+        self.table.viewport().update()
+
+    def _emit_selection(self) -> None:
+        self.relations_selected.emit(self.selected_ids())

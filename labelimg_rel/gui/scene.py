@@ -1,0 +1,297 @@
+"""The canvas scene: shows the document's boxes and arrows and turns gestures into commands.
+
+Gestures: in draw mode a left drag makes a box (the window asks for its label); a left click
+on a box picks it as subject, the next click on another box as object; a right drag from one box
+to another asks for a predicate. Arrows are rebuilt only for the boxes that moved.
+"""
+
+from __future__ import annotations
+
+from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, pyqtSignal
+from PyQt5.QtGui import QColor, QPen, QPixmap
+from PyQt5.QtWidgets import QGraphicsLineItem, QGraphicsPixmapItem, QGraphicsRectItem, \
+    QGraphicsScene, QGraphicsSceneMouseEvent
+
+from .commands import SetBoxRect
+from .document import AnnotationDocument
+from .items import BoxItem, RelationItem, label_colour
+
+MIN_BOX_PX = 3
+
+
+class AnnotationScene(QGraphicsScene):
+    box_drawn = pyqtSignal(tuple)  # (x1, y1, x2, y2) in image pixels
+    relation_requested = pyqtSignal(int, int)  # subject id, object id (right-drag)
+    picks_changed = pyqtSignal()
+    box_double_clicked = pyqtSignal(int)
+
+    def __init__(self, doc: AnnotationDocument, known_labels: list[str]) -> None:
+        super().__init__()
+        self.doc = doc
+        self.known_labels = known_labels
+        self.pixmap_item = QGraphicsPixmapItem()
+        self.pixmap_item.setZValue(-1)
+        self.pixmap_item.setTransformationMode(Qt.SmoothTransformation)
+        self.addItem(self.pixmap_item)
+        self.boxes: dict[int, BoxItem] = {}
+        self.arrows: dict[int, RelationItem] = {}
+        self.picks: list[int] = []
+        self.drawing = False
+        self.hidden_boxes: set[int] = set()
+        self._draw_origin: QPointF | None = None
+        self._draw_item: QGraphicsRectItem | None = None
+        self._drag_from: int | None = None
+        self._drag_line: QGraphicsLineItem | None = None
+        doc.reset.connect(self.rebuild)
+        doc.box_changed.connect(self._on_box_changed)
+        doc.box_removed.connect(self._on_box_removed)
+        doc.relation_changed.connect(self._on_relation_changed)
+        doc.relation_removed.connect(self._on_relation_removed)
+
+    # ---- image and full rebuild -----------------------------------------------------------
+    def set_pixmap(self, pixmap: QPixmap) -> None:
+        self.pixmap_item.setPixmap(pixmap)
+        self.setSceneRect(QRectF(pixmap.rect()))
+
+    def image_rect(self) -> QRectF:
+        ann = self.doc.ann
+        return QRectF(0, 0, ann.width, ann.height) if ann else QRectF()
+
+    def rebuild(self) -> None:
+        for item in [*self.boxes.values(), *self.arrows.values()]:
+            self.removeItem(item)
+        self.boxes.clear()
+        self.arrows.clear()
+        self.picks.clear()
+        self.hidden_boxes.clear()
+        ann = self.doc.ann
+        if ann is None:
+            return
+        diag = (ann.width ** 2 + ann.height ** 2) ** 0.5
+        self._gap, self._head = max(6.0, diag * 0.01), max(8.0, diag * 0.012)
+        for bid in ann.boxes:
+            self._on_box_changed(bid, update_arrows=False)
+        for rid in ann.relations:
+            self._ensure_arrow(rid)
+        self._relayout_all()
+        self.picks_changed.emit()
+
+    # ---- document -> items ----------------------------------------------------------------
+    def _on_box_changed(self, box_id: int, update_arrows: bool = True) -> None:
+        ann = self.doc.ann
+        box = ann.boxes[box_id]
+        item = self.boxes.get(box_id)
+        colour = label_colour(box.label, self.known_labels)
+        if item is None:
+            item = BoxItem(box_id, colour)
+            item.bounds = self.image_rect()
+            item.on_moved = self._relayout_box
+            item.on_edited = self._box_edited
+            item.setVisible(box_id not in self.hidden_boxes)
+            self.addItem(item)
+            self.boxes[box_id] = item
+        else:
+            item.set_colour(colour)
+        item.set_model_rect(box.rect)
+        item.set_text(box.label)
+        if update_arrows:
+            self._relayout_box(box_id)
+
+    def _on_box_removed(self, box_id: int) -> None:
+        item = self.boxes.pop(box_id, None)
+        if item is not None:
+            self.removeItem(item)
+        if box_id in self.picks:
+            self.picks.remove(box_id)
+            self.picks_changed.emit()
+
+    def _ensure_arrow(self, relation_id: int) -> RelationItem:
+        item = self.arrows.get(relation_id)
+        if item is None:
+            item = RelationItem(relation_id)
+            item.gap, item.head = self._gap, self._head
+            self.addItem(item)
+            self.arrows[relation_id] = item
+        rel = self.doc.ann.relations[relation_id]
+        item.pair = (rel.subject_id, rel.object_id)
+        item.set_text(rel.predicate, bool(rel.flag))
+        item.setToolTip(rel.flag or f"#{rel.id} {rel.predicate}")
+        return item
+
+    def _on_relation_changed(self, relation_id: int) -> None:
+        rel = self.doc.ann.relations[relation_id]
+        self._ensure_arrow(relation_id)
+        self._relayout_pair(rel.subject_id, rel.object_id)
+
+    def _on_relation_removed(self, relation_id: int) -> None:
+        item = self.arrows.pop(relation_id, None)
+        if item is not None:
+            self.removeItem(item)
+            self._relayout_pair(*item.pair)
+
+    # ---- arrow layout ---------------------------------------------------------------------
+    def _relayout_all(self) -> None:
+        pairs = {frozenset((r.subject_id, r.object_id)) for r in self.doc.ann.relations.values()}
+        for pair in pairs:
+            a, b = tuple(pair)
+            self._relayout_pair(a, b)
+
+    def _relayout_box(self, box_id: int) -> None:
+        ann = self.doc.ann
+        others = {r.object_id if r.subject_id == box_id else r.subject_id
+                  for r in ann.relations_of(box_id)}
+        for other in others:
+            self._relayout_pair(box_id, other)
+
+    def _relayout_pair(self, a: int, b: int) -> None:
+        ann = self.doc.ann
+        lanes: dict[tuple[int, int], int] = {}
+        for rel in ann.relations.values():
+            if {rel.subject_id, rel.object_id} != {a, b}:
+                continue
+            item = self.arrows.get(rel.id)
+            sa, sb = self.boxes.get(rel.subject_id), self.boxes.get(rel.object_id)
+            if item is None or sa is None or sb is None:
+                continue
+            d = (rel.subject_id, rel.object_id)
+            item.lane = lanes.get(d, 0)
+            lanes[d] = item.lane + 1
+            item.update_geometry(sa.scene_rect_now(), sb.scene_rect_now())
+            item.setVisible(sa.isVisible() and sb.isVisible())
+
+    def set_box_visible(self, box_id: int, visible: bool) -> None:
+        (self.hidden_boxes.discard if visible else self.hidden_boxes.add)(box_id)
+        if box_id in self.boxes:
+            self.boxes[box_id].setVisible(visible)
+            self._relayout_box(box_id)
+
+    # ---- picks (subject, object) ----------------------------------------------------------
+    def pick(self, box_id: int) -> None:
+        if self.picks and self.picks[-1] == box_id:
+            return
+        self.picks = [*self.picks, box_id][-2:]
+        self._show_roles()
+
+    def set_picks(self, box_ids: list[int]) -> None:
+        self.picks = list(box_ids)[-2:]
+        self._show_roles()
+
+    def clear_picks(self) -> None:
+        if self.picks:
+            self.picks = []
+            self._show_roles()
+
+    def pair(self) -> tuple[int, int] | None:
+        return (self.picks[0], self.picks[1]) if len(self.picks) == 2 else None
+
+    def _show_roles(self) -> None:
+        ann = self.doc.ann
+        for bid, item in self.boxes.items():
+            role = ""
+            if bid in self.picks:
+                role = "S" if self.picks.index(bid) == 0 else "O"
+            if role != item.role:
+                item.role = role
+                item.set_text(ann.boxes[bid].label)
+                item.update()
+        self.picks_changed.emit()
+
+    def _box_edited(self, box_id: int, rect: tuple[int, int, int, int], text: str) -> None:
+        if not self.doc.push(SetBoxRect(self.doc, box_id, rect, text)):
+            self._on_box_changed(box_id)  # read-only: snap back
+
+    # ---- mouse ----------------------------------------------------------------------------
+    def _box_at(self, pos: QPointF) -> BoxItem | None:
+        for item in self.items(pos):
+            if isinstance(item, BoxItem):
+                return item
+        return None
+
+    def _clamp(self, p: QPointF) -> QPointF:
+        r = self.image_rect()
+        return QPointF(min(max(p.x(), r.left()), r.right()), min(max(p.y(), r.top()), r.bottom()))
+
+    def mousePressEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
+        if self.doc.ann is None:
+            return
+        if self.drawing and event.button() == Qt.LeftButton:
+            self._draw_origin = self._clamp(event.scenePos())
+            self._draw_item = QGraphicsRectItem(QRectF(self._draw_origin, self._draw_origin))
+            pen = QPen(QColor(0, 200, 0), 2, Qt.DashLine)
+            pen.setCosmetic(True)
+            self._draw_item.setPen(pen)
+            self.addItem(self._draw_item)
+            event.accept()
+            return
+        box = self._box_at(event.scenePos())
+        if event.button() == Qt.RightButton and box is not None:
+            self._drag_from = box.box_id
+            c = box.scene_rect_now().center()
+            self._drag_line = QGraphicsLineItem(QLineF(c, c))
+            pen = QPen(QColor(0, 120, 255), 2, Qt.DashLine)
+            pen.setCosmetic(True)
+            self._drag_line.setPen(pen)
+            self.addItem(self._drag_line)
+            event.accept()
+            return
+        if event.button() == Qt.LeftButton:
+            if box is not None:
+                self.pick(box.box_id)
+            elif not any(isinstance(i, RelationItem) for i in self.items(event.scenePos())):
+                self.clear_picks()
+        super().mousePressEvent(event)
+
+    def mouseMoveEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
+        if self._draw_item is not None and self._draw_origin is not None:
+            self._draw_item.setRect(QRectF(self._draw_origin,
+                                           self._clamp(event.scenePos())).normalized())
+            return
+        if self._drag_line is not None:
+            line = self._drag_line.line()
+            self._drag_line.setLine(QLineF(line.p1(), event.scenePos()))
+            return
+        super().mouseMoveEvent(event)
+
+    def mouseReleaseEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
+        if self._draw_item is not None:
+            r = self._draw_item.rect()
+            self.removeItem(self._draw_item)
+            self._draw_item = self._draw_origin = None
+            if r.width() >= MIN_BOX_PX and r.height() >= MIN_BOX_PX:
+                self.box_drawn.emit((r.left(), r.top(), r.right(), r.bottom()))
+            return
+        if self._drag_line is not None:
+            self.removeItem(self._drag_line)
+            self._drag_line = None
+            src, self._drag_from = self._drag_from, None
+            target = self._box_at(event.scenePos())
+            if src is not None and target is not None and target.box_id != src:
+                self.relation_requested.emit(src, target.box_id)
+            return
+        super().mouseReleaseEvent(event)
+
+    def mouseDoubleClickEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
+        box = self._box_at(event.scenePos())
+        if box is not None and not self.drawing:
+            self.box_double_clicked.emit(box.box_id)
+            return
+        super().mouseDoubleClickEvent(event)
+
+    # ---- selection helpers ----------------------------------------------------------------
+    def selected_box_ids(self) -> list[int]:
+        return [i.box_id for i in self.selectedItems() if isinstance(i, BoxItem)]
+
+    def selected_relation_ids(self) -> list[int]:
+        return [i.relation_id for i in self.selectedItems() if isinstance(i, RelationItem)]
+
+    def select_only(self, box_ids: list[int] = (), relation_ids: list[int] = ()) -> None:
+        self.blockSignals(True)
+        self.clearSelection()
+        for bid in box_ids:
+            if bid in self.boxes:
+                self.boxes[bid].setSelected(True)
+        for rid in relation_ids:
+            if rid in self.arrows:
+                self.arrows[rid].setSelected(True)
+        self.blockSignals(False)
+        self.selectionChanged.emit()
