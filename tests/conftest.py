@@ -28,3 +28,47 @@ def two_cups() -> ImageAnnotation:
     ann.add_relation(1, "left of", 2)
     ann.add_relation(3, "below", 2)
     return ann
+
+
+@pytest.fixture
+def isolated_settings(tmp_path, monkeypatch):
+    """QSettings go to a private folder so tests never read or write the user's preferences."""
+    from PyQt5.QtCore import QSettings
+
+    folder = tmp_path / "settings"
+    QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, str(folder))
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "xdg-data"))
+    return folder
+
+
+@pytest.fixture
+def demo_data(tmp_path):
+    """A small demo dataset on disk (6 frames at 480x270)."""
+    from labelimg_rel.demo import write_demo
+
+    return write_demo(str(tmp_path / "demo"), n=6, width=480, height=270)
+
+
+@pytest.fixture
+def make_window(qtbot, isolated_settings):
+    """Build a real main window on a folder; the window is shown offscreen."""
+    from labelimg_rel.gui.main_window import MainWindow
+    from labelimg_rel.paths import load_label_set
+
+    def build(image_dir=None, save_dir=None, autosave=True):
+        window = MainWindow(load_label_set())
+        window.autosave_action.setChecked(autosave)
+        qtbot.addWidget(window)
+        window.resize(1200, 800)
+        window.show()
+        window.activateWindow()
+        from PyQt5.QtWidgets import QApplication
+
+        qtbot.waitUntil(lambda: QApplication.activeWindow() is window)
+        if image_dir is not None:
+            window.open_dir(str(image_dir), str(save_dir) if save_dir else None)
+            window.files_panel.model.finish_scan()
+            window.view.fit_window()
+        return window
+
+    return build

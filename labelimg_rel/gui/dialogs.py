@@ -101,4 +101,6 @@ class ChoiceDialog(QDialog):
 def ask_choice(parent: QWidget | None, title: str, items: list[str], current: str | None = None,
                hint: str = "") -> str | None:
     dlg = ChoiceDialog(parent, title, items, current, hint)
-    return dlg.result_text if dlg.exec_() == QDialog.Accepted else None
+    accepted = dlg.exec_() == QDialog.Accepted
+    dlg.deleteLater()
+    return dlg.result_text if accepted else None

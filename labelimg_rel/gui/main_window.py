@@ -44,7 +44,7 @@ class MainWindow(QMainWindow):
         self.objects_panel = ObjectsPanel(self.doc)
         self.files_panel = FilesPanel()
         self.undo_view = QUndoView(self.doc.undo_stack)
-        self._dock("Predicates", self.relations_panel, Qt.RightDockWidgetArea)
+        predicates_dock = self._dock("Predicates", self.relations_panel, Qt.RightDockWidgetArea)
         self._dock("Files", self.files_panel, Qt.RightDockWidgetArea)
         self._dock("Objects", self.objects_panel, Qt.LeftDockWidgetArea)
         self.history_dock = self._dock("History", self.undo_view, Qt.LeftDockWidgetArea)
@@ -53,6 +53,7 @@ class MainWindow(QMainWindow):
         self._build_actions()
         self._connect()
         self.resize(1400, 900)
+        self.resizeDocks([predicates_dock], [460], Qt.Horizontal)
         geometry = self.prefs.geometry()
         if geometry is not None:
             self.restoreGeometry(geometry)
@@ -291,6 +292,9 @@ class MainWindow(QMainWindow):
             return
         self.prefs.save_window(self.saveGeometry(), self.saveState())
         self.prefs.sync()
+        # Children are torn down after the window; their last signals must not reach it.
+        for obj in (self.doc, self.doc.undo_stack, self.scene):
+            obj.blockSignals(True)
         event.accept()
 
     # ---- reactions ------------------------------------------------------------------------
