@@ -55,9 +55,10 @@ def make_window(qtbot, isolated_settings):
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
-    def build(image_dir=None, save_dir=None, autosave=True):
+    def build(image_dir=None, save_dir=None, autosave=None):
         window = MainWindow(load_label_set())
-        window.autosave_action.setChecked(autosave)
+        if autosave is not None:
+            window.autosave_action.setChecked(autosave)
         qtbot.addWidget(window)
         window.resize(1200, 800)
         window.show()

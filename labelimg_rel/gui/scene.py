@@ -207,6 +207,15 @@ class AnnotationScene(QGraphicsScene):
                 return item
         return None
 
+    def _top_item(self, pos: QPointF) -> BoxItem | RelationItem | None:
+        """The item a left click acts on: an arrow drawn over a box wins, as it is on top."""
+        for item in self.items(pos):
+            while item is not None and not isinstance(item, (BoxItem, RelationItem)):
+                item = item.parentItem()
+            if item is not None:
+                return item
+        return None
+
     def _clamp(self, p: QPointF) -> QPointF:
         r = self.image_rect()
         return QPointF(min(max(p.x(), r.left()), r.right()), min(max(p.y(), r.top()), r.bottom()))
@@ -235,9 +244,10 @@ class AnnotationScene(QGraphicsScene):
             event.accept()
             return
         if event.button() == Qt.LeftButton:
-            if box is not None:
-                self.pick(box.box_id)
-            elif not any(isinstance(i, RelationItem) for i in self.items(event.scenePos())):
+            top = self._top_item(event.scenePos())
+            if isinstance(top, BoxItem):
+                self.pick(top.box_id)
+            elif top is None:
                 self.clear_picks()
         super().mousePressEvent(event)
 
