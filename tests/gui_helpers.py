@@ -21,7 +21,9 @@ def click(window, x: float, y: float, button=Qt.LeftButton, modifiers=Qt.NoModif
 
 
 def click_box(window, box_id: int, **kw) -> None:
-    click(window, *box_centre(window, box_id), **kw)
+    """Click inside the box, in its upper quarter: clear of arrows running through the centre."""
+    box = window.doc.ann.boxes[box_id]
+    click(window, box.center[0], box.ymin + box.height * 0.22, **kw)
 
 
 def drag(window, start: tuple[float, float], end: tuple[float, float], button=Qt.LeftButton,
