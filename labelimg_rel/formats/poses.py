@@ -1,0 +1,316 @@
+"""Robot pose files: every layout users have, recognised from the header, never asked for.
+
+Layouts: ``rostopic echo -p`` CSV (PoseStamped, TransformStamped, Odometry, Kortex base feedback),
+bagpy CSV, rosbags / ROS 2 CSV (``sec``/``nanosec``), TUM trajectories, EuRoC ground truth and plain
+``timestamp,x,y,z``. Stamps become int64 nanoseconds parsed from the text (a float64 cannot hold
+19 digits). The unit comes from the column name first and the magnitude second. The header stamp
+is preferred over the bag record time; ``stamp="record"`` picks the other.
+
+The file is streamed line by line into compact arrays, so a multi-GB export does not need its
+size in memory; bad rows are skipped and counted with their first line numbers.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+import re
+from array import array
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import AnnotationFileError
+
+NS = {"ns": 1, "us": 1_000, "ms": 1_000_000, "s": 1_000_000_000}
+FIRST_BAD_LINES = 5
+
+# Position column name endings (normalised names), most specific first, with the layout they mark.
+_POSITION_PATTERNS: list[tuple[str, str]] = [
+    ("pose.pose.position.{a}", "odometry"),
+    ("transform.translation.{a}", "transform"),
+    ("pose.position.{a}", "pose"),
+    ("base.tool_pose_{a}", "kortex"),
+    ("p_rs_r_{a}", "euroc"),
+    ("position.{a}", "position"),
+    ("t{a}", "tum"),
+    ("{a}", "plain"),
+]
+
+
+@dataclass
+class LoadReport:
+    rows: int = 0
+    skipped: int = 0
+    first_skipped_lines: list[int] = field(default_factory=list)
+    duplicates: int = 0
+    unsorted: int = 0
+
+    def skip(self, line_no: int) -> None:
+        self.skipped += 1
+        if len(self.first_skipped_lines) < FIRST_BAD_LINES:
+            self.first_skipped_lines.append(line_no)
+
+    def summary(self) -> str:
+        parts = [f"{self.rows} poses"]
+        if self.skipped:
+            parts.append(f"{self.skipped} bad rows skipped (first at lines "
+                         f"{', '.join(map(str, self.first_skipped_lines))})")
+        if self.duplicates:
+            parts.append(f"{self.duplicates} duplicate stamps dropped")
+        if self.unsorted:
+            parts.append(f"{self.unsorted} rows out of order (sorted)")
+        return ", ".join(parts)
+
+
+@dataclass
+class PoseTrack:
+    stamps_ns: np.ndarray  # int64, sorted, unique
+    xyz: np.ndarray  # float64 (N, 3)
+    layout: str
+    stamp_source: str  # which column(s) gave the stamps
+    source: str
+    frame_id: str | None = None
+    report: LoadReport = field(default_factory=LoadReport)
+
+    def __len__(self) -> int:
+        return len(self.stamps_ns)
+
+
+def normalise(name: str) -> str:
+    name = name.strip().lower().lstrip("%#").strip()
+    return name[len("field."):] if name.startswith("field.") else name
+
+
+def _unit_from_name(raw: str) -> str | None:
+    n = raw.strip().lower()
+    m = re.search(r"\[(ns|us|µs|ms|s)\]", n)
+    if m:
+        return {"µs": "us"}.get(m.group(1), m.group(1))
+    if n.endswith(("nsecs", "nanosec", "_ns")) or n == "%time":
+        return "ns"  # rostopic's %time is nanoseconds (bagpy's Time is seconds: by magnitude)
+    if n.endswith(("secs", ".sec", "_s")):
+        return "s"
+    return None
+
+
+def _unit_from_magnitude(text: str) -> str:
+    """Epoch stamps: 10 integer digits are seconds, 13 ms, 16 us, 19 ns."""
+    digits = len(text.split(".")[0].lstrip("-+"))
+    return "s" if digits <= 11 else ("ms" if digits <= 14 else ("us" if digits <= 17 else "ns"))
+
+
+def parse_stamp(text: str, unit: str) -> int:
+    """Exact integer nanoseconds from a decimal string in ``unit`` (no float rounding)."""
+    text = text.strip()
+    if not text or "e" in text.lower():
+        value = float(text)  # scientific notation: rare, and only for small stamps
+        if not math.isfinite(value):
+            raise ValueError(text)
+        return int(round(value * NS[unit]))
+    sign = -1 if text.startswith("-") else 1
+    whole, _, frac = text.lstrip("+-").partition(".")
+    if (whole and not whole.isdigit()) or (frac and not frac.isdigit()):
+        raise ValueError(text)
+    scale = NS[unit]
+    digits = len(str(scale)) - 1
+    frac_ns = int((frac + "0" * digits)[:digits]) if digits else 0
+    return sign * (int(whole or "0") * scale + frac_ns)
+
+
+@dataclass
+class _Plan:
+    layout: str
+    xyz_cols: tuple[int, int, int]
+    stamp_cols: tuple[int, ...]  # one column, or (secs, nsecs)
+    stamp_units: tuple[str | None, ...]
+    stamp_source: str
+    frame_col: int | None = None
+
+
+def _find_position(names: list[str]) -> tuple[tuple[int, int, int], str] | None:
+    for pattern, layout in _POSITION_PATTERNS:
+        cols = []
+        for a in "xyz":
+            suffix = pattern.format(a=a)
+            hit = next((i for i, n in enumerate(names)
+                        if re.sub(r"\s*\[.*\]$", "", n) == suffix
+                        or re.sub(r"\s*\[.*\]$", "", n).endswith("." + suffix)), None)
+            cols.append(hit)
+        if None not in cols:
+            return (cols[0], cols[1], cols[2]), layout
+    return None
+
+
+def _plan(raw_names: list[str], prefer: str) -> _Plan:
+    names = [normalise(n) for n in raw_names]
+    found = _find_position(names)
+    if found is None:
+        raise ValueError("no position columns (x, y, z) among: " + ", ".join(raw_names))
+    xyz, layout = found
+    idx = {n: i for i, n in enumerate(names)}
+    header: list[tuple[tuple[int, ...], str]] = []
+    for secs, nsecs in (("header.stamp.secs", "header.stamp.nsecs"),
+                        ("header.stamp.sec", "header.stamp.nanosec")):
+        if secs in idx and nsecs in idx:
+            header.append(((idx[secs], idx[nsecs]), f"{secs} + {nsecs}"))
+    if "header.stamp" in idx:
+        header.append(((idx["header.stamp"],), "header.stamp"))
+    record = [((idx[n],), n) for n in ("time", "timestamp", "timestamp [ns]", "t", "stamp",
+                                        "rosbag_time", "bag_time") if n in idx]
+    record += [((i,), n) for i, n in enumerate(names) if n.startswith("timestamp") and
+               ((i,), n) not in record]
+    choices = header + record if prefer == "header" else record + header
+    if not choices:
+        raise ValueError("no timestamp column among: " + ", ".join(raw_names))
+    cols, source = choices[0]
+    units = tuple(_unit_from_name(raw_names[c]) for c in cols)
+    if len(cols) == 2:
+        units = ("s", "ns")
+    if layout == "pose" and any(n.startswith("time") for n in names) and "header.stamp.secs" in idx:
+        layout = "bagpy"
+    elif layout == "pose" and "header.stamp.nanosec" in idx:
+        layout = "ros2"
+    elif raw_names and raw_names[0].strip().startswith("%") and layout in (
+            "pose", "transform", "odometry", "kortex"):
+        layout = f"rostopic-{layout}"
+    if layout == "euroc" or names[0].startswith("timestamp [ns]"):
+        layout = "euroc"
+    frame = idx.get("header.frame_id")
+    return _Plan(layout, xyz, cols, units, source, frame)
+
+
+def _is_header(cells: list[str]) -> bool:
+    for c in cells:
+        try:
+            float(c)
+        except ValueError:
+            return True
+    return False
+
+
+def _sniff(first: str) -> tuple[str | None, bool]:
+    """(delimiter or None for whitespace, whether the line is a header)."""
+    body = first.lstrip("#%").strip()
+    delim = "," if "," in body else ("\t" if "\t" in body else None)
+    cells = [c.strip() for c in (body.split(delim) if delim else body.split())]
+    return delim, first.lstrip().startswith(("#", "%")) or _is_header(cells)
+
+
+def load_poses(path: str | os.PathLike[str], stamp: str = "header") -> PoseTrack:
+    path = os.fspath(path)
+    if os.path.isdir(path):
+        raise AnnotationFileError(path, "is a directory, expected a pose file")
+    try:
+        fh = open(path, "rb")
+    except OSError as exc:
+        raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
+    with fh:
+        head = fh.read(4096)
+        if b"\x00" in head:
+            raise AnnotationFileError(path, "binary file, not a text pose export (for a "
+                                            "rosbag, export the topic with `rostopic echo -b "
+                                            "BAG -p TOPIC > poses.csv`)")
+        fh.seek(0)
+        text = io.TextIOWrapper(fh, encoding="utf-8", errors="replace", newline="")
+        try:
+            return _load_stream(text, path, stamp)
+        except ValueError as exc:
+            raise AnnotationFileError(path, str(exc)) from None
+
+
+def _load_stream(text: io.TextIOWrapper, path: str, prefer: str) -> PoseTrack:
+    line_no, first = 0, ""
+    comments: list[str] = []
+    for raw in text:
+        line_no += 1
+        if raw.strip():
+            first = raw.strip()
+            if first.startswith("#") and not _looks_like_columns(first):
+                comments.append(first)  # a TUM/EuRoC comment line that names no columns
+                continue
+            break
+    if not first:
+        raise ValueError("file is empty")
+    delim, has_header = _sniff(first)
+    if has_header:
+        header_text = first.lstrip("#").strip() if first.startswith("#") else first
+        names = next(csv.reader([header_text], delimiter=delim)) if delim else header_text.split()
+        if first.startswith("%"):
+            names[0] = "%" + names[0].lstrip("%")
+        data_lines = text
+        start = line_no + 1
+    else:
+        width = len(first.split(delim) if delim else first.split())
+        names = (["timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"][:width] if width >= 4
+                 else [])
+        if comments and "tx" in comments[-1]:
+            names = comments[-1].lstrip("#").split()
+        if len(names) < 4:
+            raise ValueError(f"cannot tell the columns of a {width}-column file without a header")
+        data_lines = _chain([first + "\n"], text)
+        start = line_no
+    plan = _plan([n.strip() for n in names], prefer)
+    return _read_rows(data_lines, delim, plan, path, start)
+
+
+def _looks_like_columns(line: str) -> bool:
+    body = line.lstrip("#").strip().lower()
+    return "," in body or body.startswith(("timestamp", "time", "t "))
+
+
+def _chain(first: list[str], rest: io.TextIOWrapper):  # noqa: ANN202 - a line iterator
+    yield from first
+    yield from rest
+
+
+def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int) -> PoseTrack:  # noqa: ANN001
+    stamps, xs, ys, zs = array("q"), array("d"), array("d"), array("d")
+    report = LoadReport()
+    need = max(*plan.xyz_cols, *plan.stamp_cols) + 1
+    reader = csv.reader(lines, delimiter=delim, skipinitialspace=True) if delim else \
+        (ln.split() for ln in lines)
+    units = list(plan.stamp_units)
+    frame_id = None
+    for offset, cells in enumerate(reader):
+        line_no = start + offset
+        if not cells or (len(cells) == 1 and not cells[0].strip()):
+            continue
+        if cells[0].lstrip().startswith("#"):
+            continue
+        if len(cells) < need:
+            report.skip(line_no)
+            continue
+        try:
+            if units[0] is None:
+                units[0] = _unit_from_magnitude(cells[plan.stamp_cols[0]].strip())
+            ns = sum(parse_stamp(cells[c], u or "s") for c, u in zip(plan.stamp_cols, units))
+            x, y, z = (float(cells[c]) for c in plan.xyz_cols)
+        except ValueError:
+            report.skip(line_no)
+            continue
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+            report.skip(line_no)
+            continue
+        if frame_id is None and plan.frame_col is not None and plan.frame_col < len(cells):
+            frame_id = cells[plan.frame_col].strip() or None
+        stamps.append(ns)
+        xs.append(x)
+        ys.append(y)
+        zs.append(z)
+    if not stamps:
+        raise ValueError(f"no usable pose rows ({report.summary()})")
+    st = np.frombuffer(stamps, dtype=np.int64)
+    xyz = np.stack([np.frombuffer(a, dtype=np.float64) for a in (xs, ys, zs)], axis=1)
+    report.unsorted = int(np.count_nonzero(np.diff(st) < 0))
+    order = np.argsort(st, kind="stable")
+    st, xyz = st[order], xyz[order]
+    keep = np.concatenate(([True], np.diff(st) != 0))
+    report.duplicates = int(np.count_nonzero(~keep))
+    st, xyz = st[keep], xyz[keep]
+    report.rows = len(st)
+    unit_note = "+".join(u or "?" for u in units)
+    return PoseTrack(st.copy(), xyz.copy(), plan.layout, f"{plan.stamp_source} [{unit_note}]",
+                     path, frame_id, report)

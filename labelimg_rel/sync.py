@@ -1,0 +1,59 @@
+"""Match each image to the robot pose nearest in time (numpy.searchsorted, all images at once).
+
+An image whose nearest pose is further than the tolerance is *unmatched* and says so: it is never
+snapped to a far pose. With ``interpolate`` the position is the linear blend of the two poses
+around the image time (when both exist and lie within the tolerance).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .formats.poses import PoseTrack
+from .model import RobotPosition
+
+DEFAULT_TOLERANCE_MS = 20.0
+
+
+@dataclass
+class SyncResult:
+    image_stamps: np.ndarray  # int64 ns, after the clock offset
+    matched: np.ndarray  # bool
+    pose_stamps: np.ndarray  # int64 ns of the nearest pose (valid where matched)
+    dt_ns: np.ndarray  # int64 pose - image (valid where matched)
+    xyz: np.ndarray  # float64 (N, 3), NaN where unmatched
+
+    def position(self, i: int, frame: str | None = None) -> RobotPosition | None:
+        if not self.matched[i]:
+            return None
+        x, y, z = (float(v) for v in self.xyz[i])
+        return RobotPosition(x, y, z, frame=frame, stamp_ns=int(self.pose_stamps[i]),
+                             dt_ms=float(self.dt_ns[i]) / 1e6)
+
+
+def sync(image_stamps: np.ndarray, track: PoseTrack, tolerance_ms: float = DEFAULT_TOLERANCE_MS,
+         offset_ms: float = 0.0, interpolate: bool = False) -> SyncResult:
+    t = np.asarray(image_stamps, dtype=np.int64) + np.int64(round(offset_ms * 1e6))
+    s = track.stamps_ns
+    n = len(s)
+    right = np.clip(np.searchsorted(s, t), 0, n - 1)
+    left = np.clip(right - 1, 0, n - 1)
+    d_right = np.abs(s[right] - t)
+    d_left = np.abs(s[left] - t)
+    nearest = np.where(d_left <= d_right, left, right)
+    dt = s[nearest] - t
+    tol = np.int64(round(tolerance_ms * 1e6))
+    matched = np.abs(dt) <= tol
+    xyz = track.xyz[nearest].copy()
+    if interpolate:
+        inside = (s[left] <= t) & (t <= s[right]) & (right > left) & \
+                 (d_left <= tol) & (d_right <= tol)
+        span = (s[right] - s[left]).astype(np.float64)
+        w = np.where(inside, (t - s[left]) / np.where(span > 0, span, 1.0), 0.0)
+        blend = track.xyz[left] * (1 - w)[:, None] + track.xyz[right] * w[:, None]
+        xyz = np.where(inside[:, None], blend, xyz)
+        matched = matched | inside
+    xyz[~matched] = np.nan
+    return SyncResult(t, matched, s[nearest], dt, xyz)
