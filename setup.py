@@ -17,6 +17,7 @@ setup(
     packages=[
         "labelimg_rel",
         "labelimg_rel.formats",
+        "labelimg_rel.cli",
         "labelimg_rel.gui",
         "labelimg_rel.data",
         "labelimg_rel.resources",

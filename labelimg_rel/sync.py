@@ -57,3 +57,28 @@ def sync(image_stamps: np.ndarray, track: PoseTrack, tolerance_ms: float = DEFAU
         matched = matched | inside
     xyz[~matched] = np.nan
     return SyncResult(t, matched, s[nearest], dt, xyz)
+
+
+def stamps_for_images(names: list[str], stamp_list: dict[str, int] | None = None
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """(stamps, known) for image names: from the list when given, else from the names."""
+    from .formats.image_stamps import stamp_from_name
+
+    stamps = np.zeros(len(names), dtype=np.int64)
+    known = np.zeros(len(names), dtype=bool)
+    for i, name in enumerate(names):
+        value = stamp_list.get(name) if stamp_list is not None else stamp_from_name(name)
+        if value is not None:
+            stamps[i], known[i] = value, True
+    return stamps, known
+
+
+def sync_images(names: list[str], track: PoseTrack, stamp_list: dict[str, int] | None = None,
+                tolerance_ms: float = DEFAULT_TOLERANCE_MS, offset_ms: float = 0.0,
+                interpolate: bool = False) -> tuple[SyncResult, np.ndarray]:
+    """Sync named images; images without a known stamp come back unmatched."""
+    stamps, known = stamps_for_images(names, stamp_list)
+    res = sync(stamps, track, tolerance_ms, offset_ms, interpolate)
+    res.matched &= known
+    res.xyz[~res.matched] = np.nan
+    return res, known

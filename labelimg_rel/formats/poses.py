@@ -120,6 +120,19 @@ def parse_stamp(text: str, unit: str) -> int:
     return sign * (int(whole or "0") * scale + frac_ns)
 
 
+def _converter(unit: str):  # noqa: ANN202 - str -> int
+    """Integer nanosecond text takes the fast int() path; everything else parse_stamp."""
+    if unit != "ns":
+        return lambda text: parse_stamp(text, unit)
+
+    def ns(text: str) -> int:
+        try:
+            return int(text)
+        except ValueError:
+            return parse_stamp(text, "ns")
+    return ns
+
+
 @dataclass
 class _Plan:
     layout: str
@@ -273,6 +286,8 @@ def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int) -> 
     reader = csv.reader(lines, delimiter=delim, skipinitialspace=True) if delim else \
         (ln.split() for ln in lines)
     units = list(plan.stamp_units)
+    convert = None
+    sc, (xc, yc, zc) = plan.stamp_cols, plan.xyz_cols
     frame_id = None
     for offset, cells in enumerate(reader):
         line_no = start + offset
@@ -284,10 +299,14 @@ def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int) -> 
             report.skip(line_no)
             continue
         try:
-            if units[0] is None:
-                units[0] = _unit_from_magnitude(cells[plan.stamp_cols[0]].strip())
-            ns = sum(parse_stamp(cells[c], u or "s") for c, u in zip(plan.stamp_cols, units))
-            x, y, z = (float(cells[c]) for c in plan.xyz_cols)
+            if convert is None:
+                if units[0] is None:
+                    units[0] = _unit_from_magnitude(cells[plan.stamp_cols[0]].strip())
+                convert = [_converter(u or "s") for u in units]
+            ns = convert[0](cells[sc[0]])
+            if len(sc) == 2:
+                ns += convert[1](cells[sc[1]])
+            x, y, z = float(cells[xc]), float(cells[yc]), float(cells[zc])
         except ValueError:
             report.skip(line_no)
             continue

@@ -33,17 +33,20 @@ def ensure_demo() -> dict[str, str]:
 
 def create_window(image_dir: str | None = None, classes_file: str | None = None,
                   predicates_file: str | None = None, save_dir: str | None = None,
-                  demo: bool = False) -> MainWindow:
+                  demo: bool = False, poses_file: str | None = None) -> MainWindow:
     labels = load_label_set(classes_file, predicates_file)
     window = MainWindow(labels)
     if demo:
         paths = ensure_demo()
         image_dir, save_dir = paths["images"], save_dir or paths["labels"]
+        poses_file = poses_file or paths["poses"]
     elif image_dir is None and os.path.isdir(window.prefs.text("last_dir")):
         image_dir = window.prefs.text("last_dir")
         save_dir = save_dir or window.prefs.text("save_dir") or None
     if image_dir:
         window.open_dir(image_dir, save_dir)
+    if poses_file:
+        window.load_poses(poses_file)
     return window
 
 
@@ -54,7 +57,8 @@ def run_app(image_dir: str | None = None, classes_file: str | None = None,
     app.setOrganizationName(ORGANIZATION)
     app.setApplicationName(APPLICATION)
     try:
-        window = create_window(image_dir, classes_file, predicates_file, save_dir, demo)
+        window = create_window(image_dir, classes_file, predicates_file, save_dir, demo,
+                               poses_file)
     except (OSError, AnnotationFileError) as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
         return 2

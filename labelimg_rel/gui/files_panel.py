@@ -75,6 +75,11 @@ class FileListModel(QAbstractListModel):
             self.dataChanged.emit(self.index(row), self.index(row))
         self.progress_changed.emit()
 
+    def set_unmatched(self, names: set[str]) -> None:
+        self.unmatched = set(names)
+        if self.names:
+            self.dataChanged.emit(self.index(0), self.index(len(self.names) - 1))
+
     def row_of(self, name: str) -> int:
         return self._row.get(name, -1)
 

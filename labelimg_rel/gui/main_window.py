@@ -20,6 +20,7 @@ from .document import AnnotationDocument
 from .editing import EditController
 from .files_panel import FilesPanel
 from .objects_panel import ObjectsPanel
+from .pose_panel import PosePanel
 from .relations_panel import RelationsPanel
 from .scene import AnnotationScene
 from .settings import Preferences
@@ -44,10 +45,12 @@ class MainWindow(QMainWindow):
         self.objects_panel = ObjectsPanel(self.doc)
         self.files_panel = FilesPanel()
         self.undo_view = QUndoView(self.doc.undo_stack)
+        self.pose_panel = PosePanel()
         predicates_dock = self._dock("Predicates", self.relations_panel, Qt.RightDockWidgetArea)
         self._dock("Files", self.files_panel, Qt.RightDockWidgetArea)
         objects_dock = self._dock("Objects", self.objects_panel, Qt.LeftDockWidgetArea)
         self.history_dock = self._dock("History", self.undo_view, Qt.LeftDockWidgetArea)
+        self.pose_dock = self._dock("Robot Pose", self.pose_panel, Qt.LeftDockWidgetArea)
         self.tabifyDockWidget(objects_dock, self.history_dock)
         objects_dock.raise_()
         self.zoom_label = QLabel()
@@ -92,6 +95,7 @@ class MainWindow(QMainWindow):
         a = self._action
         self.open_action = a("&Open Dir…", self.choose_dir, "Ctrl+U")
         self.save_dir_action = a("Change &Save Dir…", self.choose_save_dir)
+        self.poses_action = a("Load Robot &Poses…", self.choose_poses)
         self.save_action = a("&Save", self.save, "Ctrl+S")
         self.next_action = a("&Next Image", lambda: self.step(1), "D")
         self.prev_action = a("&Previous Image", lambda: self.step(-1), "A")
@@ -113,7 +117,8 @@ class MainWindow(QMainWindow):
         self.fit_action = a("&Fit Window", self.view.fit_window, "Ctrl+F")
         self.fit_width_action = a("Fit &Width", self.view.fit_width, "Ctrl+Shift+F")
         menus = {
-            "&File": [self.open_action, self.save_dir_action, self.save_action, None,
+            "&File": [self.open_action, self.save_dir_action, self.poses_action,
+                      self.save_action, None,
                       self.next_action, self.prev_action, self.verify_action, None,
                       self.autosave_action, None, self.quit_action],
             "&Edit": [self.undo_action, self.redo_action, None, self.draw_action,
@@ -163,6 +168,7 @@ class MainWindow(QMainWindow):
         self.objects_panel.visibility_changed.connect(self.scene.set_box_visible)
         self.objects_panel.box_clicked.connect(lambda bid: self.scene.select_only([bid]))
         self.files_panel.activated.connect(self.open_image)
+        self.pose_panel.synced.connect(self._poses_synced)
 
     # ---- opening --------------------------------------------------------------------------
     def open_dir(self, image_dir: str, save_dir: str | None = None) -> bool:
@@ -179,6 +185,7 @@ class MainWindow(QMainWindow):
         if save_dir:
             self.prefs.set_text("save_dir", os.path.abspath(save_dir))
         self.files_panel.model.set_dataset(dataset)
+        self.pose_panel.set_images(dataset.images)
         if dataset.images:
             self.open_image(dataset.images[0])
         else:
@@ -247,6 +254,28 @@ class MainWindow(QMainWindow):
             self.open_dir(folder, self.dataset.save_dir if self.dataset and
                           self.dataset.save_dir != self.dataset.image_dir else None)
 
+    def load_poses(self, path: str) -> bool:
+        try:
+            track = self.pose_panel.load(path, self.dataset.images if self.dataset else [])
+        except AnnotationFileError as exc:
+            self.report_error("Cannot load robot poses", str(exc))
+            return False
+        self.prefs.set_text("last_poses", os.path.abspath(path))
+        self.statusBar().showMessage(f"Loaded {len(track)} poses ({track.layout})", 5000)
+        self.pose_dock.raise_()
+        return True
+
+    def choose_poses(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Load robot poses",
+                                              self.prefs.text("last_poses"),
+                                              "Pose files (*.csv *.txt *.tum);;All files (*)")
+        if path:
+            self.load_poses(path)
+
+    def _poses_synced(self) -> None:
+        self.files_panel.model.set_unmatched(self.pose_panel.unmatched_names())
+        self._update_overlay()
+
     def choose_save_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Save annotations to",
                                                   self.prefs.text("save_dir"))
@@ -261,6 +290,9 @@ class MainWindow(QMainWindow):
             self.report_error("Not saved", f"{self.doc.source_path}: {self.doc.read_only_reason}"
                               "\n\nThe file is left untouched.")
             return False
+        pose = self.pose_panel.position_for(self.current)
+        if pose is not None:  # derived from the loaded pose file, so not an undo step
+            self.doc.ann.robot_position = pose
         try:
             path = self.dataset.save(self.current, self.doc.ann)
         except AnnotationFileError as exc:
@@ -359,6 +391,12 @@ class MainWindow(QMainWindow):
             return
         lines = [f"{self.current}  {ann.width}x{ann.height}"]
         colour = QColor(0, 0, 0, 170)
+        pose = self.pose_panel.show_image(self.current)
+        if pose is not None:
+            lines.append(f"robot  x {pose.x:.3f}  y {pose.y:.3f}  z {pose.z:.3f}  "
+                         f"(Δt {pose.dt_ms:+.1f} ms)")
+        elif self.pose_panel.track is not None:
+            lines.append("robot  no pose within tolerance")
         if ann.verified:
             lines.append("✔ verified")
             colour = QColor(20, 120, 40, 200)

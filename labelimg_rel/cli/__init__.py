@@ -11,27 +11,18 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 
-from .errors import AnnotationFileError
-from .formats.createml_rel import write_createml_rel
-from .formats.voc import write_voc
-from .dataset import load_annotation, natural_key
-from .model import ImageAnnotation
+from ..dataset import load_annotation, natural_key
+from ..errors import AnnotationFileError
+from ..formats.createml_rel import write_createml_rel
+from ..formats.voc import write_voc
+from ..model import ImageAnnotation
+from .common import EXIT_BAD_INPUT, EXIT_OK, CliError, Parser
+from .poses import cmd_poses
 
-EXIT_OK, EXIT_FOUND, EXIT_BAD_INPUT = 0, 1, 2
-
-
-class CliError(Exception):
-    """A one-line reason to print before exiting with EXIT_BAD_INPUT."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # argparse exits 2 too; keep its one-line style
-        self.print_usage(sys.stderr)
-        raise CliError(message)
 
 
 def _gui_parser() -> argparse.ArgumentParser:
-    p = _Parser(
+    p = Parser(
         prog="labelimg-rel",
         description="Annotate boxes and <subject, predicate, object> relations in robot scenes.",
         epilog="subcommands (labelimg-rel COMMAND --help for each): "
@@ -50,7 +41,7 @@ def _gui_parser() -> argparse.ArgumentParser:
 
 
 def _cmd_demo(argv: Sequence[str]) -> int:
-    p = _Parser(prog="labelimg-rel demo", description="Write the sample robot-feeding dataset.")
+    p = Parser(prog="labelimg-rel demo", description="Write the sample robot-feeding dataset.")
     p.add_argument("out", help="output folder")
     p.add_argument("-n", type=int, default=12, help="number of frames (default 12)")
     p.add_argument("--width", type=int, default=1920)
@@ -58,7 +49,7 @@ def _cmd_demo(argv: Sequence[str]) -> int:
     a = p.parse_args(argv)
     if a.n < 1 or a.width < 64 or a.height < 64:
         raise CliError("need -n >= 1 and a frame of at least 64x64")
-    from .demo import write_demo
+    from ..demo import write_demo
 
     paths = write_demo(a.out, a.n, a.width, a.height)
     print(f"wrote {a.n} frames to {paths['images']}, labels to {paths['labels']}, "
@@ -75,7 +66,7 @@ def annotation_files(folder: str) -> list[str]:
 
 
 def _cmd_convert(argv: Sequence[str]) -> int:
-    p = _Parser(prog="labelimg-rel convert",
+    p = Parser(prog="labelimg-rel convert",
                 description="Convert a folder of annotation files (VOC .xml, reference .json). "
                             "Exit 0 when all converted, 2 when any input was unreadable.")
     p.add_argument("src_dir")
@@ -135,12 +126,13 @@ def _write_converted(ann: ImageAnnotation, fmt: str, out_stem: str) -> None:
 COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "demo": _cmd_demo,
     "convert": _cmd_convert,
+    "poses": cmd_poses,
 }
 
 
 def _run_gui(argv: Sequence[str]) -> int:
     a = _gui_parser().parse_args(argv)
-    from .gui.app import run_app
+    from ..gui.app import run_app
 
     return run_app(
         image_dir=a.image_dir,

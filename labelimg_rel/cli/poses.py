@@ -1,0 +1,65 @@
+"""``labelimg-rel poses check``: which layout a pose file has and how well it matches the images.
+
+Exit 0 when every image matched, 1 when some did not, 2 on unreadable input.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..dataset import list_images
+from ..formats.image_stamps import load_image_stamps
+from ..formats.poses import load_poses
+from ..sync import DEFAULT_TOLERANCE_MS, sync_images
+from .common import EXIT_FOUND, EXIT_OK, Parser
+
+
+def cmd_poses(argv: Sequence[str]) -> int:
+    p = Parser(prog="labelimg-rel poses", description="Robot pose files.")
+    sub = p.add_subparsers(dest="action", required=True, parser_class=Parser)
+    c = sub.add_parser("check", help="detect the layout and sync the poses to the images")
+    c.add_argument("image_dir")
+    c.add_argument("pose_file")
+    c.add_argument("--image-stamps", help="EuRoC data.csv, TUM rgb.txt or image,stamp CSV")
+    c.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS)
+    c.add_argument("--offset-ms", type=float, default=0.0, help="added to every image time")
+    c.add_argument("--interpolate", action="store_true")
+    c.add_argument("--record-time", action="store_true",
+                   help="use the bag record time instead of the header stamp")
+    c.add_argument("--json", action="store_true")
+    a = p.parse_args(argv)
+    names = list_images(a.image_dir)
+    track = load_poses(a.pose_file, stamp="record" if a.record_time else "header")
+    stamps = load_image_stamps(a.image_stamps) if a.image_stamps else None
+    res, known = sync_images(names, track, stamps, a.tolerance_ms, a.offset_ms, a.interpolate)
+    matched = int(res.matched.sum())
+    if a.json:
+        images = []
+        for i, name in enumerate(names):
+            ok = bool(res.matched[i])
+            images.append({
+                "image": name,
+                "stamp_ns": int(res.image_stamps[i]) if known[i] else None,
+                "pose_stamp_ns": int(res.pose_stamps[i]) if ok else None,
+                "dt_ms": round(float(res.dt_ns[i]) / 1e6, 3) if ok else None,
+                "position": [float(v) for v in res.xyz[i]] if ok else None,
+            })
+        print(json.dumps({"layout": track.layout, "matched": matched,
+                          "unmatched": len(names) - matched, "images": images}, indent=1))
+    else:
+        print(f"{a.pose_file}: layout {track.layout}, stamps from {track.stamp_source}; "
+              f"{track.report.summary()}")
+        print(f"{len(names)} images: {matched} matched, {len(names) - matched} unmatched "
+              f"(tolerance {a.tolerance_ms:g} ms, offset {a.offset_ms:g} ms)")
+        if (~known).any():
+            print(f"{int((~known).sum())} image(s) have no timestamp in their name or list")
+        if matched:
+            gaps = np.abs(res.dt_ns[res.matched]) / 1e6
+            print(f"time gap |dt| ms: median {np.median(gaps):.2f}, p95 "
+                  f"{np.percentile(gaps, 95):.2f}, max {gaps.max():.2f}")
+        for i in np.flatnonzero(~res.matched)[:10]:
+            print(f"unmatched: {names[i]}")
+    return EXIT_OK if matched == len(names) else EXIT_FOUND

@@ -1,0 +1,14 @@
+"""The benchmark scripts run end to end at a tiny size (their figures are not checked here)."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+BENCH = Path(__file__).resolve().parent.parent / "benchmarks"
+
+
+def test_pose_benchmark_runs(tmp_path):
+    out = subprocess.run([sys.executable, str(BENCH / "bench_poses.py"), "--rows", "2000",
+                          "--images", "300", "--dir", str(tmp_path)],
+                         capture_output=True, text=True, check=True).stdout
+    assert '"rows": 2000' in out and '"matched": ' in out
