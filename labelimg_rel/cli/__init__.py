@@ -18,6 +18,7 @@ from ..formats.voc import write_voc
 from ..model import ImageAnnotation
 from .common import EXIT_BAD_INPUT, EXIT_OK, CliError, Parser
 from .poses import cmd_poses
+from .vg import cmd_export, cmd_import
 
 
 
@@ -127,6 +128,8 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "demo": _cmd_demo,
     "convert": _cmd_convert,
     "poses": cmd_poses,
+    "export": cmd_export,
+    "import": cmd_import,
 }
 
 

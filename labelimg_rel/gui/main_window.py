@@ -18,6 +18,7 @@ from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
 from .document import AnnotationDocument
 from .editing import EditController
+from .export_dialog import ExportDialog, run_export
 from .files_panel import FilesPanel
 from .objects_panel import ObjectsPanel
 from .pose_panel import PosePanel
@@ -96,6 +97,7 @@ class MainWindow(QMainWindow):
         self.open_action = a("&Open Dir…", self.choose_dir, "Ctrl+U")
         self.save_dir_action = a("Change &Save Dir…", self.choose_save_dir)
         self.poses_action = a("Load Robot &Poses…", self.choose_poses)
+        self.export_action = a("&Export Visual Genome…", self.export_dialog)
         self.save_action = a("&Save", self.save, "Ctrl+S")
         self.next_action = a("&Next Image", lambda: self.step(1), "D")
         self.prev_action = a("&Previous Image", lambda: self.step(-1), "A")
@@ -118,7 +120,7 @@ class MainWindow(QMainWindow):
         self.fit_width_action = a("Fit &Width", self.view.fit_width, "Ctrl+Shift+F")
         menus = {
             "&File": [self.open_action, self.save_dir_action, self.poses_action,
-                      self.save_action, None,
+                      self.save_action, self.export_action, None,
                       self.next_action, self.prev_action, self.verify_action, None,
                       self.autosave_action, None, self.quit_action],
             "&Edit": [self.undo_action, self.redo_action, None, self.draw_action,
@@ -271,6 +273,35 @@ class MainWindow(QMainWindow):
                                               "Pose files (*.csv *.txt *.tum);;All files (*)")
         if path:
             self.load_poses(path)
+
+    def export_dialog(self) -> None:
+        if self.dataset is None or not self.maybe_save():
+            return
+        dlg = ExportDialog(self, self.prefs.text("export_dir") or
+                           os.path.join(os.path.dirname(self.dataset.image_dir), "vg_export"))
+        if dlg.exec_() == ExportDialog.Accepted and dlg.out.text().strip():
+            self.export_to(dlg.out.text().strip(), dlg.options(self.pose_panel.track))
+
+    def export_to(self, out_dir: str, opts) -> None:  # noqa: ANN001 - ExportOptions
+        assert self.dataset is not None
+        try:
+            summary = run_export(self, self.dataset, out_dir, self.labels, opts)
+        except AnnotationFileError as exc:
+            self.report_error("Export failed", f"{exc}\n\nNo partial export was left behind.")
+            return
+        if summary is None:
+            self.statusBar().showMessage("Export cancelled; nothing was written", 6000)
+            return
+        self.prefs.set_text("export_dir", out_dir)
+        text = (f"Exported {summary.images} images, {summary.boxes} objects, "
+                f"{summary.relations} relationships to {summary.out_dir}")
+        if summary.skipped:
+            self.report_error("Export finished with skipped images",
+                              text + f"\n\nSkipped {len(summary.skipped)}:\n"
+                              + "\n".join(summary.skipped[:20]))
+        else:
+            self.statusBar().showMessage(text, 8000)
+        self.last_export = summary
 
     def _poses_synced(self) -> None:
         self.files_panel.model.set_unmatched(self.pose_panel.unmatched_names())

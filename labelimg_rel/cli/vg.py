@@ -1,0 +1,79 @@
+"""``labelimg-rel export vg`` and ``labelimg-rel import vg``.
+
+Exit codes: 0 everything was exported / imported; 1 it finished but skipped something (an
+unreadable annotation, an image without size, a relationship to a missing object: each listed);
+2 bad arguments or nothing usable (empty folder, unreadable VG files).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Sequence
+
+from ..dataset import Dataset
+from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
+from ..formats.poses import load_poses
+from ..formats.vg import read_vg
+from ..formats.voc import write_voc
+from ..paths import load_label_set
+from .common import EXIT_FOUND, EXIT_OK, CliError, Parser
+
+
+def cmd_export(argv: Sequence[str]) -> int:
+    p = Parser(prog="labelimg-rel export", description="Export annotations. " + __doc__)
+    sub = p.add_subparsers(dest="format", required=True, parser_class=Parser)
+    v = sub.add_parser("vg", help="Visual Genome JSON (+ Scene-Graph-Benchmark h5 with --sgg)")
+    v.add_argument("image_dir")
+    v.add_argument("-o", "--out", required=True)
+    v.add_argument("--save-dir", help="annotation folder (default: beside the images)")
+    v.add_argument("--only-verified", action="store_true")
+    v.add_argument("--include-unlabelled", action="store_true")
+    v.add_argument("--sgg", action="store_true", help=f"also write {H5_NAME} and {DICTS_NAME}")
+    v.add_argument("--test-fraction", type=float, default=0.0)
+    v.add_argument("--seed", type=int, default=0)
+    v.add_argument("--poses", help="pose file: fills robot_position where a file has none")
+    v.add_argument("--classes", help="class order file (default: the predefined classes)")
+    v.add_argument("--predicates", help="predicate order file")
+    a = p.parse_args(argv)
+    if not 0.0 <= a.test_fraction <= 1.0:
+        raise CliError("--test-fraction must be between 0 and 1")
+    dataset = Dataset(a.image_dir, a.save_dir)
+    if not dataset.images:
+        raise CliError(f"{a.image_dir}: no images")
+    opts = ExportOptions(a.only_verified, a.include_unlabelled, a.sgg, a.test_fraction, a.seed,
+                         load_poses(a.poses) if a.poses else None)
+    summary = export_vg(dataset, a.out, load_label_set(a.classes, a.predicates), opts)
+    for line in summary.skipped:
+        print(f"skipped: {line}")
+    print(f"exported {summary.images} image(s), {summary.boxes} objects, {summary.relations} "
+          f"relationships to {summary.out_dir}")
+    if summary.excluded_unlabelled or summary.excluded_unverified:
+        print(f"left out by choice: {summary.excluded_unlabelled} unlabelled, "
+              f"{summary.excluded_unverified} not verified")
+    print(f"skipped with problems: {len(summary.skipped)}")
+    print("label_to_idx: " + json.dumps(summary.label_to_idx))
+    print("predicate_to_idx: " + json.dumps(summary.predicate_to_idx))
+    return EXIT_FOUND if summary.skipped else EXIT_OK
+
+
+def cmd_import(argv: Sequence[str]) -> int:
+    p = Parser(prog="labelimg-rel import", description="Import annotations. " + __doc__)
+    sub = p.add_subparsers(dest="format", required=True, parser_class=Parser)
+    v = sub.add_parser("vg", help="a VG folder into per-image VOC + relations files")
+    v.add_argument("vg_dir")
+    v.add_argument("-o", "--out", required=True, help="annotation folder to write")
+    a = p.parse_args(argv)
+    anns, report = read_vg(a.vg_dir)
+    if not anns and not report.problems:
+        raise CliError(f"{a.vg_dir}: no images in the VG files")
+    for ann in anns:
+        write_voc(ann, os.path.join(a.out, os.path.splitext(ann.filename)[0] + ".xml"))
+    for line in report.skipped_images:
+        print(f"skipped: {line}")
+    for line in report.dangling:
+        print(f"dangling: {line}")
+    print(f"imported {report.images} image(s), {report.boxes} boxes, {report.relations} "
+          f"relations into {a.out}; {len(report.skipped_images)} images skipped, "
+          f"{len(report.dangling)} relationships to missing objects dropped")
+    return EXIT_FOUND if report.problems else EXIT_OK

@@ -1,0 +1,144 @@
+"""Export a dataset folder to Visual Genome JSON (and optionally Scene-Graph-Benchmark files).
+
+The export is written into a temporary folder beside OUT_DIR and renamed into place only when
+complete, so a failed or cancelled export leaves no partial folder (and an older export whole).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from .dataset import Dataset
+from .errors import AnnotationFileError
+from .formats import sgg_h5
+from .formats.poses import PoseTrack
+from .formats.vg import VGImage, build_vg
+from .model import LabelSet
+from .sync import DEFAULT_TOLERANCE_MS, sync_images
+
+H5_NAME, DICTS_NAME = "VG-SGG-with-attri.h5", "VG-SGG-dicts-with-attri.json"
+
+
+class ExportCancelled(Exception):
+    """The user cancelled; nothing was written."""
+
+
+@dataclass
+class ExportOptions:
+    only_verified: bool = False
+    include_unlabelled: bool = False
+    sgg: bool = False
+    test_fraction: float = 0.0
+    seed: int = 0
+    poses: PoseTrack | None = None
+    tolerance_ms: float = DEFAULT_TOLERANCE_MS
+
+
+@dataclass
+class ExportSummary:
+    out_dir: str
+    images: int = 0
+    boxes: int = 0
+    relations: int = 0
+    skipped: list[str] = field(default_factory=list)  # problems: unreadable, no size, ...
+    excluded_unverified: int = 0
+    excluded_unlabelled: int = 0
+    label_to_idx: dict[str, int] = field(default_factory=dict)
+    predicate_to_idx: dict[str, int] = field(default_factory=dict)
+
+
+Progress = Callable[[int, int], bool]  # (done, total) -> keep going?
+
+
+def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: ExportSummary,
+             progress: Progress | None) -> list[VGImage]:
+    positions = None
+    if opts.poses is not None:
+        positions, _ = sync_images(dataset.images, opts.poses, tolerance_ms=opts.tolerance_ms)
+    images: list[VGImage] = []
+    total = len(dataset.images)
+    for i, name in enumerate(dataset.images):
+        if progress is not None and i % 50 == 0 and not progress(i, total):
+            raise ExportCancelled()
+        try:
+            ann, _path = dataset.load(name)
+            if ann is None:
+                if not opts.include_unlabelled:
+                    summary.excluded_unlabelled += 1
+                    continue
+                ann = dataset.new_annotation(name)
+        except AnnotationFileError as exc:
+            summary.skipped.append(str(exc))
+            continue
+        if opts.only_verified and not ann.verified:
+            summary.excluded_unverified += 1
+            continue
+        if ann.robot_position is None and positions is not None:
+            ann.robot_position = positions.position(i, opts.poses.frame_id)
+        url = os.path.relpath(os.path.abspath(dataset.image_path(name)), os.path.abspath(out_dir))
+        images.append(VGImage(len(images) + 1, name, url.replace(os.sep, "/"), ann))
+    if progress is not None and not progress(total, total):
+        raise ExportCancelled()
+    return images
+
+
+def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
+              opts: ExportOptions | None = None, progress: Progress | None = None
+              ) -> ExportSummary:
+    opts = opts or ExportOptions()
+    out_dir = os.path.abspath(out_dir)
+    summary = ExportSummary(out_dir)
+    images = _collect(dataset, out_dir, opts, summary, progress)
+    vg = build_vg(images)
+    seen_labels = [o["names"][0] for g in vg["scene_graphs.json"] for o in g["objects"]]
+    seen_preds = [r["predicate"] for g in vg["scene_graphs.json"] for r in g["relationships"]]
+    summary.label_to_idx = sgg_h5.index_map(labels.classes, seen_labels)
+    summary.predicate_to_idx = sgg_h5.index_map(labels.predicates, seen_preds)
+    summary.images = len(images)
+    summary.boxes, summary.relations = len(seen_labels), len(seen_preds)
+    parent = os.path.dirname(out_dir)
+    os.makedirs(parent, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}.partial-", dir=parent)
+    try:
+        for name, data in vg.items():
+            _write_json(os.path.join(tmp, name), data)
+        if opts.sgg:
+            split = sgg_h5.make_split(len(images), opts.test_fraction, opts.seed)
+            arrays = sgg_h5.sgg_arrays(vg, summary.label_to_idx, summary.predicate_to_idx, split)
+            sgg_h5.write_h5(os.path.join(tmp, H5_NAME), arrays)
+            _write_json(os.path.join(tmp, DICTS_NAME),
+                        sgg_h5.sgg_dicts(vg, summary.label_to_idx, summary.predicate_to_idx))
+        if progress is not None and not progress(len(dataset.images), len(dataset.images)):
+            raise ExportCancelled()
+        _swap_into_place(tmp, out_dir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return summary
+
+
+def _write_json(path: str, data: object) -> None:
+    with open(path, "w", encoding="utf-8") as fh:
+        json.dump(data, fh, separators=(",", ":"))
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def _swap_into_place(tmp: str, out_dir: str) -> None:
+    """Replace out_dir by tmp; an existing export is moved aside first and removed after."""
+    old = None
+    if os.path.exists(out_dir):
+        if not os.path.isdir(out_dir):
+            raise AnnotationFileError(out_dir, "exists and is not a folder")
+        old = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}.old-",
+                               dir=os.path.dirname(out_dir))
+        os.rmdir(old)
+        os.rename(out_dir, old)
+    os.rename(tmp, out_dir)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
