@@ -124,7 +124,7 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
 
 def _write_json(path: str, data: object) -> None:
     with open(path, "w", encoding="utf-8") as fh:
-        json.dump(data, fh, separators=(",", ":"))
+        fh.write(json.dumps(data, separators=(",", ":")))  # dumps uses the C encoder, dump not
         fh.flush()
         os.fsync(fh.fileno())
 

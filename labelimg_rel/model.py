@@ -179,7 +179,8 @@ class ImageAnnotation:
     # ---- relations -------------------------------------------------------------------------
     def find_relation(self, subject_id: int, predicate: str, object_id: int) -> Relation | None:
         for rel in self.relations.values():
-            if rel.key == (subject_id, predicate, object_id):
+            if (rel.subject_id == subject_id and rel.object_id == object_id
+                    and rel.predicate == predicate):
                 return rel
         return None
 

@@ -12,3 +12,10 @@ def test_pose_benchmark_runs(tmp_path):
                           "--images", "300", "--dir", str(tmp_path)],
                          capture_output=True, text=True, check=True).stdout
     assert '"rows": 2000' in out and '"matched": ' in out
+
+
+def test_export_benchmark_runs(tmp_path):
+    out = subprocess.run([sys.executable, str(BENCH / "bench_export.py"), "--images", "20",
+                          "--dir", str(tmp_path)], capture_output=True, text=True,
+                         check=True).stdout
+    assert '"images": 20' in out and "vg_to_parse_ratio" in out

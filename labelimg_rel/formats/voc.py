@@ -66,8 +66,18 @@ def _text(el: etree._Element | None, default: str = "") -> str:
     return el.text.strip()
 
 
-def _number(el: etree._Element, tag: str, path: str, what: str) -> float:
-    raw = _text(el.find(tag))
+def _kids(el: etree._Element) -> dict[str, etree._Element]:
+    """First child per tag, in one pass: much cheaper than a find() per field."""
+    out: dict[str, etree._Element] = {}
+    for child in el:
+        tag = child.tag
+        if isinstance(tag, str) and tag not in out:
+            out[tag] = child
+    return out
+
+
+def _number(kids: dict[str, etree._Element], tag: str, path: str, what: str) -> float:
+    raw = _text(kids.get(tag))
     try:
         value = float(raw)
     except ValueError:
@@ -77,9 +87,8 @@ def _number(el: etree._Element, tag: str, path: str, what: str) -> float:
     return value
 
 
-def _int(el: etree._Element, tag: str, path: str, what: str) -> int:
-    value = _number(el, tag, path, what)
-    return int(round(value))
+def _int(kids: dict[str, etree._Element], tag: str, path: str, what: str) -> int:
+    return int(round(_number(kids, tag, path, what)))
 
 
 def _flag(el: etree._Element | None) -> bool:
@@ -88,13 +97,15 @@ def _flag(el: etree._Element | None) -> bool:
 
 def _read_box(obj: etree._Element, path: str, index: int, width: int, height: int) -> Box:
     what = f"object {index}"
-    label = _text(obj.find("name"))
+    kids = _kids(obj)
+    label = _text(kids.get("name"))
     if not label:
         raise AnnotationFileError(path, f"{what} has no <name>")
-    bnd = obj.find("bndbox")
+    bnd = kids.get("bndbox")
     if bnd is None:
         raise AnnotationFileError(path, f"{what} ({label!r}) has no <bndbox>")
-    x1, y1, x2, y2 = (_number(bnd, t, path, what) for t in ("xmin", "ymin", "xmax", "ymax"))
+    coords = _kids(bnd)
+    x1, y1, x2, y2 = (_number(coords, t, path, what) for t in ("xmin", "ymin", "xmax", "ymax"))
     if x2 <= x1 or y2 <= y1:
         raise AnnotationFileError(path, f"{what} ({label!r}) is inverted or empty: "
                                         f"({x1:g},{y1:g})-({x2:g},{y2:g})")
@@ -102,9 +113,10 @@ def _read_box(obj: etree._Element, path: str, index: int, width: int, height: in
         raise AnnotationFileError(path, f"{what} ({label!r}) lies outside the {width}x{height} "
                                         f"image: ({x1:g},{y1:g})-({x2:g},{y2:g})")
     box = Box(0, label, int(round(x1)), int(round(y1)), int(round(x2)), int(round(y2)),
-              difficult=_flag(obj.find("difficult")), truncated=_flag(obj.find("truncated")),
-              pose=_text(obj.find("pose"), "Unspecified") or "Unspecified")
-    box.extra_xml = [_serialize(child) for child in obj if _tag(child) not in _KNOWN_OBJECT]
+              difficult=_flag(kids.get("difficult")), truncated=_flag(kids.get("truncated")),
+              pose=_text(kids.get("pose"), "Unspecified") or "Unspecified")
+    if len(kids) > len(_KNOWN_OBJECT.intersection(kids)) or len(obj) > len(kids):
+        box.extra_xml = [_serialize(c) for c in obj if _tag(c) not in _KNOWN_OBJECT]
     return box
 
 
@@ -117,7 +129,8 @@ def _serialize(el: etree._Element) -> str:
 
 
 def _read_robot(el: etree._Element, path: str) -> RobotPosition:
-    x, y, z = (_number(el, t, path, "robot_position") for t in ("x", "y", "z"))
+    kids = _kids(el)
+    x, y, z = (_number(kids, t, path, "robot_position") for t in ("x", "y", "z"))
     stamp = el.get("stamp_ns")
     dt = el.get("dt_ms")
     try:
@@ -132,59 +145,59 @@ def parse_voc(data: bytes, path: str = "<memory>") -> ImageAnnotation:
     root = parse_xml_bytes(data, path)
     if root.tag != "annotation":
         raise AnnotationFileError(path, f"root element is <{root.tag}>, expected <annotation>")
-    size = root.find("size")
-    if size is None:
+    top = _kids(root)
+    size_el = top.get("size")
+    if size_el is None:
         raise AnnotationFileError(path, "missing <size> (image width and height)")
+    size = _kids(size_el)
     width = _int(size, "width", path, "size")
     height = _int(size, "height", path, "size")
     if width <= 0 or height <= 0:
         raise AnnotationFileError(path, f"image size {width}x{height} is not positive")
-    depth_raw = _text(size.find("depth"), "3")
+    depth_raw = _text(size.get("depth"), "3")
     ann = ImageAnnotation(
-        filename=_text(root.find("filename")),
+        filename=_text(top.get("filename")),
         width=width, height=height,
         depth=int(depth_raw) if depth_raw.isdigit() else 3,
-        folder=_text(root.find("folder")),
-        path=_text(root.find("path")),
+        folder=_text(top.get("folder")),
+        path=_text(top.get("path")),
         verified=root.get("verified", "no").lower() == "yes",
-        segmented=_text(root.find("segmented"), "0") or "0",
+        segmented=_text(top.get("segmented"), "0") or "0",
     )
-    robot = root.find("robot_position")
-    if robot is not None:
-        ann.robot_position = _read_robot(robot, path)
-
+    if "robot_position" in top:
+        ann.robot_position = _read_robot(top["robot_position"], path)
     boxes: list[tuple[int | None, Box]] = []
-    for index, obj in enumerate(root.findall("object"), 1):
-        box = _read_box(obj, path, index, width, height)
-        raw_id = _text(obj.find("id"))
-        boxes.append((_parse_id(raw_id, path, f"object {index}") if raw_id else None, box))
+    relations: list[etree._Element] = []
+    for child in root:
+        tag = child.tag
+        if tag == "object":
+            index = len(boxes) + 1
+            box = _read_box(child, path, index, width, height)
+            raw_id = _text(child.find("id"))
+            boxes.append((_parse_id(raw_id, path, f"object {index}") if raw_id else None, box))
+        elif tag == "relation":
+            relations.append(child)
+        elif tag == "unresolved_relation":
+            k = _kids(child)
+            ann.unresolved.append(UnresolvedRelation(
+                _text(k.get("subject_label")), _text(k.get("predicate")),
+                _text(k.get("object_label")), _text(k.get("reason"))))
+        elif isinstance(tag, str) and tag not in _KNOWN_TOP:
+            ann.extra_xml.append(_serialize(child))
     _assign_box_ids(ann, boxes, path)
-
-    for index, rel_el in enumerate(root.findall("relation"), 1):
+    for index, rel_el in enumerate(relations, 1):
         what = f"relation {index}"
-        subj = _parse_id(_text(_either(rel_el, "subject_id", "subject")), path, what + " subject")
-        obj_id = _parse_id(_text(_either(rel_el, "object_id", "object")), path, what + " object")
-        raw_id = _text(rel_el.find("id"))
-        predicate = _text(rel_el.find("predicate"))
-        flag = _text(rel_el.find("flag")) or None
+        k = _kids(rel_el)
+        subj = _parse_id(_text(k.get("subject_id", k.get("subject"))), path, what + " subject")
+        obj_id = _parse_id(_text(k.get("object_id", k.get("object"))), path, what + " object")
+        raw_id = _text(k.get("id"))
         try:
-            ann.add_relation(subj, predicate, obj_id,
+            ann.add_relation(subj, _text(k.get("predicate")), obj_id,
                              relation_id=_parse_id(raw_id, path, what) if raw_id else None,
-                             flag=flag)
+                             flag=_text(k.get("flag")) or None)
         except ModelError as exc:
             raise AnnotationFileError(path, f"{what}: {exc}") from None
-    for el in root.findall("unresolved_relation"):
-        ann.unresolved.append(UnresolvedRelation(
-            _text(el.find("subject_label")), _text(el.find("predicate")),
-            _text(el.find("object_label")), _text(el.find("reason"))))
-    ann.extra_xml = [_serialize(child) for child in root if _tag(child) not in _KNOWN_TOP
-                     and _tag(child)]
     return ann
-
-
-def _either(el: etree._Element, tag: str, old_tag: str) -> etree._Element | None:
-    found = el.find(tag)
-    return found if found is not None else el.find(old_tag)
 
 
 def _parse_id(raw: str, path: str, what: str) -> int:
