@@ -85,7 +85,8 @@ class Dataset:
                     return cand
         return None
 
-    def load(self, name: str) -> tuple[ImageAnnotation | None, str | None]:
+    def load(self, name: str, problems: list[tuple[str, str]] | None = None
+             ) -> tuple[ImageAnnotation | None, str | None]:
         """The image's annotation (or None) and the file it came from.
 
         Raises AnnotationFileError when that file exists but cannot be read, so callers can show
@@ -94,7 +95,7 @@ class Dataset:
         path = self.annotation_path(name)
         if path is None:
             return None, None
-        return load_annotation(path, [self.image_dir]), path
+        return load_annotation(path, [self.image_dir], problems), path
 
     def new_annotation(self, name: str) -> ImageAnnotation:
         width, height = image_size(self.image_path(name))
@@ -123,13 +124,13 @@ def file_info(ann: ImageAnnotation | None, path: str | None) -> FileInfo:
                     len(ann.relations), flagged, path)
 
 
-def load_annotation(path: str | os.PathLike[str], image_dirs: list[str] | None = None
-                    ) -> ImageAnnotation:
-    """Read any supported per-image file, chosen by its extension."""
+def load_annotation(path: str | os.PathLike[str], image_dirs: list[str] | None = None,
+                    problems: list[tuple[str, str]] | None = None) -> ImageAnnotation:
+    """Read any supported per-image file, chosen by its extension (``problems``: lenient VOC)."""
     path = os.fspath(path)
     ext = os.path.splitext(path)[1].lower()
     if ext == ".xml":
-        return read_voc(path)
+        return read_voc(path, problems)
     if ext == ".json":
         return read_createml_rel_single(path, image_dirs or [])
     raise AnnotationFileError(path, f"unknown annotation file type {ext!r}")

@@ -3,13 +3,16 @@
 Layout of ``OUT``::
 
     images/<stamp_ns>.jpg     frames at 5 Hz, file name = capture time in nanoseconds
-    labels/<stamp_ns>.json    every 3rd frame: reference LabelImg-Rel JSON (as 3DRF-Pos ships)
-    labels/<stamp_ns>.xml     the next frame of each three: our VOC + relations
+    labels/<stamp_ns>.json    frames 0, 4, 8, ...: reference LabelImg-Rel JSON (as 3DRF-Pos ships)
+    labels/<stamp_ns>.xml     frames 1, 5, ...: our VOC + relations; frames 2, 6, ...: boxes only
     truth/<stamp_ns>.xml      every frame's true boxes and all 12 relations (for measuring)
     poses.csv                 `rostopic echo -p` PoseStamped of the end effector at 100 Hz
 
-The remaining frames are unlabelled. One VOC frame carries a deliberately wrong predicate so the
-review tools have something to find (`MISLABELLED_FRAME`).
+Frames 3, 7, ... are unlabelled. One VOC frame carries a deliberately wrong predicate so the
+review tools have something to find (`MISLABELLED_FRAME`). The true relations of the robot use
+its end effector, not the centre of its box (the arm's box is large): the SRI-Graph point that
+the robot's own position decides such relations, and the reason box geometry alone is not
+always right.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ from .atomic import atomic_write_text
 from .formats.createml_rel import write_createml_rel
 from .formats.voc import write_voc
 from .model import ImageAnnotation, RobotPosition
-from .spatial import DEFAULT_INVERSES, all_pair_relations
+from .spatial import DEFAULT_INVERSES, centres, point_predicate_matrix
 
 START_NS = 1_650_000_000_000_000_000
 FRAME_PERIOD_NS = 200_000_000
@@ -89,18 +92,26 @@ def write_demo(out: str, n: int = 12, width: int = 1920, height: int = 1080, see
                                 path=os.path.join(paths["images"], name))
         for label, rect in drawn:
             truth.add_box(label, rect)
-        for s, pred, o in all_pair_relations(list(truth.boxes.values())):
-            truth.add_relation(s, pred, o)
         ex, ey = _effector_px(stamp / 1e9 - START_NS / 1e9, width, height)
+        points = centres(list(truth.boxes.values()))
+        points[-1] = (ex, ey)  # the robot, drawn last
+        mat = point_predicate_matrix(points)
+        ids = list(truth.boxes)
+        for a, s in enumerate(ids):
+            for b, o in enumerate(ids):
+                if a != b and mat[a, b]:
+                    truth.add_relation(s, mat[a, b], o)
         truth.robot_position = RobotPosition(*_effector_xyz(ex, ey, width, height),
                                              frame="base_link")
         stem = str(stamp)
         write_voc(truth, os.path.join(paths["truth"], stem + ".xml"))
-        if i % 3 == 0:
+        if i % 4 == 0:
             write_createml_rel([truth], os.path.join(paths["labels"], stem + ".json"))
-        elif i % 3 == 1:
+        elif i % 4 in (1, 2):
             labelled = truth.copy()
             labelled.robot_position = None
+            if i % 4 == 2:
+                labelled.relations.clear()
             if i == MISLABELLED_FRAME:
                 rel = next(iter(labelled.relations.values()))
                 labelled.set_predicate(rel.id, DEFAULT_INVERSES[rel.predicate])

@@ -6,7 +6,15 @@ import os
 
 
 class ModelError(ValueError):
-    """An edit that would make an annotation invalid (missing box, self relation, duplicate)."""
+    """An edit that would make an annotation invalid (missing box, self relation, duplicate).
+
+    ``kind`` names the rule ("missing_box", "self_relation", "duplicate", "invalid") so review
+    tools can sort problems without parsing messages.
+    """
+
+    def __init__(self, message: str, kind: str = "invalid") -> None:
+        super().__init__(message)
+        self.kind = kind
 
 
 class AnnotationFileError(Exception):

@@ -189,16 +189,16 @@ class ImageAnnotation:
     ) -> None:
         for bid in (subject_id, object_id):
             if bid not in self.boxes:
-                raise ModelError(f"relation refers to missing box id {bid}")
+                raise ModelError(f"relation refers to missing box id {bid}", "missing_box")
         if subject_id == object_id:
-            raise ModelError(f"box {subject_id} cannot be related to itself")
+            raise ModelError(f"box {subject_id} cannot be related to itself", "self_relation")
         if not predicate.strip():
             raise ModelError("predicate is empty")
         dup = self.find_relation(subject_id, predicate, object_id)
         if dup is not None and dup.id != ignore_id:
             raise ModelError(
-                f"relation #{dup.id} already says {subject_id} {predicate!r} {object_id}"
-            )
+                f"relation #{dup.id} already says {subject_id} {predicate!r} {object_id}",
+                "duplicate")
 
     def add_relation(
         self,
@@ -272,12 +272,35 @@ def read_label_file(path: str) -> list[str]:
     return out
 
 
+def read_inverse_file(path: str) -> dict[str, str]:
+    """``a | b`` lines -> {a: b, b: a}. See data/predicate_inverses.txt for the syntax."""
+    out: dict[str, str] = {}
+    with open(path, encoding="utf-8") as fh:
+        for line_no, line in enumerate(fh, 1):
+            text = line.split("#", 1)[0].strip()
+            if not text:
+                continue
+            parts = [p.strip() for p in text.split("|")]
+            if len(parts) != 2 or not all(parts):
+                raise ValueError(f"{path}:{line_no}: expected 'predicate | inverse', got {text!r}")
+            out[parts[0]], out[parts[1]] = parts[1], parts[0]
+    return out
+
+
 @dataclass
 class LabelSet:
     """The known classes and predicates; unknown ones met in files are appended, never dropped."""
 
     classes: list[str] = field(default_factory=list)
     predicates: list[str] = field(default_factory=list)
+    inverses: dict[str, str] = field(default_factory=dict)
+    # Label lists as given by the user's files, before anything met in annotations was added.
+    predefined_classes: list[str] = field(default_factory=list)
+    predefined_predicates: list[str] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.predefined_classes = self.predefined_classes or list(self.classes)
+        self.predefined_predicates = self.predefined_predicates or list(self.predicates)
 
     def add_class(self, label: str) -> bool:
         if label in self.classes:

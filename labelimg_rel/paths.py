@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .model import LabelSet, read_label_file
+from .model import LabelSet, read_inverse_file, read_label_file
 
 _PKG = Path(__file__).resolve().parent
 
@@ -33,8 +33,17 @@ def default_predicates_file() -> Path:
     return data_dir() / "predefined_predicates.txt"
 
 
-def load_label_set(classes_file: str | None = None, predicates_file: str | None = None) -> LabelSet:
+def default_inverses_file() -> Path:
+    return data_dir() / "predicate_inverses.txt"
+
+
+def load_label_set(classes_file: str | None = None, predicates_file: str | None = None,
+                   inverses_file: str | None = None) -> LabelSet:
+    """The label lists; inverse pairs from ``inverses_file`` or, for the default predicates, the
+    packaged pairs (a custom predicate set without an inverses file has none)."""
+    inv_path = inverses_file or (default_inverses_file() if predicates_file is None else None)
     return LabelSet(
         classes=read_label_file(str(classes_file or default_classes_file())),
         predicates=read_label_file(str(predicates_file or default_predicates_file())),
+        inverses=read_inverse_file(str(inv_path)) if inv_path else {},
     )

@@ -4,6 +4,11 @@ Rule for the default predicate set: the predicate of A relative to B follows the
 the offset between the box centres, in image coordinates (y grows downwards). ``|dx| >= |dy|``
 picks the horizontal axis (so an exact diagonal counts as left/right); A "left of" B when A's
 centre is further left. Boxes with identical centres have no predicate (None).
+
+Overlapping boxes are not special-cased: a box inside another still gets the predicate of its
+centre offset, which is what annotators of the feeding scenes chose (a spoon over a container is
+"above" it). Only the four default predicates have a geometric meaning; other predicate sets get
+no suggestions and no geometry check.
 """
 
 from __future__ import annotations
@@ -12,10 +17,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .model import Box
+from .model import Box, ImageAnnotation
 
 LEFT, RIGHT, ABOVE, BELOW = "left of", "right of", "above", "below"
 DEFAULT_INVERSES: dict[str, str] = {LEFT: RIGHT, RIGHT: LEFT, ABOVE: BELOW, BELOW: ABOVE}
+GEOMETRIC = frozenset(DEFAULT_INVERSES)
 
 
 def centres(boxes: Sequence[Box]) -> np.ndarray:
@@ -25,7 +31,11 @@ def centres(boxes: Sequence[Box]) -> np.ndarray:
 
 def predicate_matrix(boxes: Sequence[Box]) -> np.ndarray:
     """``out[i, j]`` is the predicate of box i relative to box j ('' on the diagonal / ties)."""
-    c = centres(boxes)
+    return point_predicate_matrix(centres(boxes))
+
+
+def point_predicate_matrix(c: np.ndarray) -> np.ndarray:
+    """The same rule for arbitrary reference points (N, 2), e.g. a robot's end effector."""
     dx = c[:, None, 0] - c[None, :, 0]
     dy = c[:, None, 1] - c[None, :, 1]
     horizontal = np.abs(dx) >= np.abs(dy)
@@ -45,3 +55,10 @@ def all_pair_relations(boxes: Sequence[Box]) -> list[tuple[int, str, int]]:
     n = len(boxes)
     return [(boxes[i].id, mat[i, j], boxes[j].id)
             for i in range(n) for j in range(n) if i != j and mat[i, j]]
+
+
+def suggest_missing(ann: ImageAnnotation) -> list[tuple[int, str, int]]:
+    """A geometric predicate for every ordered pair of boxes that has no relation yet."""
+    related = {(r.subject_id, r.object_id) for r in ann.relations.values()}
+    return [t for t in all_pair_relations(list(ann.boxes.values()))
+            if (t[0], t[2]) not in related]

@@ -23,7 +23,7 @@ def test_demo_then_convert_round_trip(tmp_path, capsys):
     assert len(os.listdir(demo / "images")) == 6
     assert main(["convert", str(demo / "labels"), "--to", "voc", "-o", str(tmp_path / "v"),
                  "--images", str(demo / "images")]) == 0
-    assert "converted 4 file(s)" in capsys.readouterr().out
+    assert "converted 5 file(s)" in capsys.readouterr().out
     assert main(["convert", str(tmp_path / "v"), "--to", "createml-rel", "-o",
                  str(tmp_path / "j")]) == 0
     for name in labels:

@@ -17,7 +17,7 @@ def test_demo_folder_opens_with_reference_and_voc_relations(make_window, demo_da
     first = window.current
     assert window.doc.source_path.endswith(".json")  # frame 0 is reference JSON
     assert len(window.doc.ann.relations) == 12 and len(window.scene.arrows) == 12
-    assert window.files_panel.progress.text() == "4 / 6 labelled, 0 verified"
+    assert window.files_panel.progress.text() == "5 / 6 labelled, 0 verified"
     key(window, Qt.Key_D)
     assert window.current != first and window.doc.source_path.endswith(".xml")
     assert len(window.scene.arrows) == 12
@@ -48,11 +48,11 @@ def test_verify_autosave_on_next_and_reopen_identical(make_window, demo_data):
 
 def test_unlabelled_frame_gets_a_file_only_when_edited(make_window, demo_data):
     window = make_window(demo_data["images"], demo_data["labels"])
-    window.open_image(window.dataset.images[2])  # unlabelled in the demo
+    window.open_image(window.dataset.images[3])  # unlabelled in the demo
     assert window.doc.ann.boxes == {}
     key(window, Qt.Key_D)
-    assert not os.path.exists(window.dataset.save_path(window.dataset.images[2]))
-    window.open_image(window.dataset.images[2])
+    assert not os.path.exists(window.dataset.save_path(window.dataset.images[3]))
+    window.open_image(window.dataset.images[3])
     answer_next_dialog("yel")
     key(window, Qt.Key_W)
     drag(window, (20, 20), (80, 80))

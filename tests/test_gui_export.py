@@ -27,7 +27,7 @@ def test_export_from_the_menu_writes_vg_with_robot_positions(make_window, demo_d
     QTimer.singleShot(0, fill)
     window.export_action.trigger()
     data = json.loads((out / "image_data.json").read_text())
-    assert len(data) == 4 and all(d["robot_position"] for d in data)
+    assert len(data) == 5 and all(d["robot_position"] for d in data)
     assert (out / "VG-SGG-with-attri.h5").exists()
     assert window.last_export.relations == 48
 

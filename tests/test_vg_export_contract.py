@@ -59,11 +59,11 @@ def test_ids_unique_across_export_and_image_order_identical(exported):
     _, _, files = exported
     orders = [[e["image_id"] for e in files[n]] for n in
               ("image_data.json", "objects.json", "relationships.json", "scene_graphs.json")]
-    assert all(o == orders[0] for o in orders) and len(orders[0]) == 4
+    assert all(o == orders[0] for o in orders) and len(orders[0]) == 5
     obj_ids = [o["object_id"] for e in files["objects.json"] for o in e["objects"]]
     rel_ids = [r["relationship_id"] for e in files["relationships.json"]
                for r in e["relationships"]]
-    assert len(obj_ids) == len(set(obj_ids)) == 16
+    assert len(obj_ids) == len(set(obj_ids)) == 20
     assert len(rel_ids) == len(set(rel_ids)) == 48
     for graph, rels in zip(files["scene_graphs.json"], files["relationships.json"], strict=True):
         ids = {o["object_id"] for o in graph["objects"]}

@@ -18,6 +18,7 @@ from ..formats.voc import write_voc
 from ..model import ImageAnnotation
 from .common import EXIT_BAD_INPUT, EXIT_OK, CliError, Parser
 from .poses import cmd_poses
+from .review import cmd_check, cmd_suggest
 from .vg import cmd_export, cmd_import
 
 
@@ -130,6 +131,8 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "poses": cmd_poses,
     "export": cmd_export,
     "import": cmd_import,
+    "check": cmd_check,
+    "suggest": cmd_suggest,
 }
 
 

@@ -95,7 +95,11 @@ def _flag(el: etree._Element | None) -> bool:
     return _text(el, "0").lower() in ("1", "true", "yes")
 
 
-def _read_box(obj: etree._Element, path: str, index: int, width: int, height: int) -> Box:
+Problems = list[tuple[str, str]]  # (kind, message), filled by lenient parsing
+
+
+def _read_box(obj: etree._Element, path: str, index: int, width: int, height: int,
+              problems: Problems | None = None) -> Box:
     what = f"object {index}"
     kids = _kids(obj)
     label = _text(kids.get("name"))
@@ -110,8 +114,13 @@ def _read_box(obj: etree._Element, path: str, index: int, width: int, height: in
         raise AnnotationFileError(path, f"{what} ({label!r}) is inverted or empty: "
                                         f"({x1:g},{y1:g})-({x2:g},{y2:g})")
     if x1 < 0 or y1 < 0 or x2 > width or y2 > height:
-        raise AnnotationFileError(path, f"{what} ({label!r}) lies outside the {width}x{height} "
-                                        f"image: ({x1:g},{y1:g})-({x2:g},{y2:g})")
+        message = (f"{what} ({label!r}) lies outside the {width}x{height} image: "
+                   f"({x1:g},{y1:g})-({x2:g},{y2:g})")
+        if problems is None:
+            raise AnnotationFileError(path, message)
+        problems.append(("box_outside", message))
+        x1, y1 = max(0.0, x1), max(0.0, y1)
+        x2, y2 = min(float(width), x2), min(float(height), y2)
     box = Box(0, label, int(round(x1)), int(round(y1)), int(round(x2)), int(round(y2)),
               difficult=_flag(kids.get("difficult")), truncated=_flag(kids.get("truncated")),
               pose=_text(kids.get("pose"), "Unspecified") or "Unspecified")
@@ -141,7 +150,11 @@ def _read_robot(el: etree._Element, path: str) -> RobotPosition:
         raise AnnotationFileError(path, "robot_position has a bad stamp_ns or dt_ms") from None
 
 
-def parse_voc(data: bytes, path: str = "<memory>") -> ImageAnnotation:
+def parse_voc(data: bytes, path: str = "<memory>", problems: Problems | None = None
+              ) -> ImageAnnotation:
+    """Parse our VOC file. Strict by default; with a ``problems`` list, box and relation faults
+    (outside the image, dangling, self, duplicate) are recorded there and the rest still loads,
+    which is what the review tools need."""
     root = parse_xml_bytes(data, path)
     if root.tag != "annotation":
         raise AnnotationFileError(path, f"root element is <{root.tag}>, expected <annotation>")
@@ -172,7 +185,7 @@ def parse_voc(data: bytes, path: str = "<memory>") -> ImageAnnotation:
         tag = child.tag
         if tag == "object":
             index = len(boxes) + 1
-            box = _read_box(child, path, index, width, height)
+            box = _read_box(child, path, index, width, height, problems)
             raw_id = _text(child.find("id"))
             boxes.append((_parse_id(raw_id, path, f"object {index}") if raw_id else None, box))
         elif tag == "relation":
@@ -196,7 +209,9 @@ def parse_voc(data: bytes, path: str = "<memory>") -> ImageAnnotation:
                              relation_id=_parse_id(raw_id, path, what) if raw_id else None,
                              flag=_text(k.get("flag")) or None)
         except ModelError as exc:
-            raise AnnotationFileError(path, f"{what}: {exc}") from None
+            if problems is None:
+                raise AnnotationFileError(path, f"{what}: {exc}") from None
+            problems.append((exc.kind, f"{what} (id {raw_id or '?'}): {exc}"))
     return ann
 
 
@@ -229,9 +244,9 @@ def _assign_box_ids(ann: ImageAnnotation, boxes: list[tuple[int | None, Box]], p
         ann.boxes[bid] = box
 
 
-def read_voc(path: str | os.PathLike[str]) -> ImageAnnotation:
+def read_voc(path: str | os.PathLike[str], problems: Problems | None = None) -> ImageAnnotation:
     path = os.fspath(path)
-    return parse_voc(read_file_bytes(path), path)
+    return parse_voc(read_file_bytes(path), path, problems)
 
 
 def _sub(parent: etree._Element, tag: str, text: object) -> etree._Element:

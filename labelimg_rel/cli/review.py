@@ -1,0 +1,94 @@
+"""``labelimg-rel check`` (exit 1 when any issue is found) and ``labelimg-rel suggest``."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+
+from ..dataset import Dataset
+from ..errors import AnnotationFileError
+from ..paths import load_label_set
+from ..review import Issue, review
+from ..spatial import suggest_missing
+from .common import EXIT_FOUND, EXIT_OK, Parser
+
+
+def _dataset_parser(prog: str, description: str) -> Parser:
+    p = Parser(prog=prog, description=description)
+    p.add_argument("image_dir")
+    p.add_argument("--save-dir", help="annotation folder (default: beside the images)")
+    p.add_argument("--classes", help="predefined classes file")
+    p.add_argument("--predicates", help="predefined predicates file")
+    p.add_argument("--inverses", help="inverse predicate pairs file ('a | b' per line)")
+    return p
+
+
+def check_dataset(dataset: Dataset, labels, geometry: bool = False  # noqa: ANN001 - LabelSet
+                  ) -> list[tuple[str, str | None, list[Issue]]]:
+    """(image, annotation path, issues) for every image that has an annotation file."""
+    out = []
+    for name in dataset.images:
+        problems: list[tuple[str, str]] = []
+        try:
+            ann, path = dataset.load(name, problems)
+        except AnnotationFileError as exc:
+            out.append((name, exc.path, [Issue("unreadable", exc.reason)]))
+            continue
+        if ann is not None:
+            out.append((name, path, review(ann, labels, problems, geometry)))
+    return out
+
+
+def cmd_check(argv: Sequence[str]) -> int:
+    p = _dataset_parser("labelimg-rel check", "List every consistency issue; exit 1 if any.")
+    p.add_argument("--geometry", action="store_true",
+                   help="also flag predicates that disagree with the box layout")
+    p.add_argument("--json", action="store_true")
+    a = p.parse_args(argv)
+    labels = load_label_set(a.classes, a.predicates, a.inverses)
+    results = check_dataset(Dataset(a.image_dir, a.save_dir), labels, a.geometry)
+    total = sum(len(issues) for _, _, issues in results)
+    if a.json:
+        print(json.dumps({"issues": total, "files": [
+            {"image": name, "annotation": path, "issues": [i.to_json() for i in issues]}
+            for name, path, issues in results if issues]}, indent=1))
+    else:
+        for name, path, issues in results:
+            for issue in issues:
+                rels = f" [relation {', '.join(map(str, issue.relation_ids))}]" \
+                    if issue.relation_ids else ""
+                print(f"{path or name}: {issue.kind}: {issue.message}{rels}")
+        files = sum(1 for _, _, issues in results if issues)
+        print(f"{total} issue(s) in {files} of {len(results)} annotated file(s)")
+    return EXIT_FOUND if total else EXIT_OK
+
+
+def cmd_suggest(argv: Sequence[str]) -> int:
+    p = _dataset_parser("labelimg-rel suggest",
+                        "Fill ordered box pairs that have no relation with the geometric "
+                        "predicate. Existing relations are never changed.")
+    p.add_argument("--write", action="store_true", help="write the files (default: dry run)")
+    a = p.parse_args(argv)
+    dataset = Dataset(a.image_dir, a.save_dir)
+    added = files = unreadable = 0
+    for name in dataset.images:
+        try:
+            ann, _path = dataset.load(name)
+        except AnnotationFileError as exc:
+            print(f"skipped: {exc}")
+            unreadable += 1
+            continue
+        if ann is None or not ann.boxes:
+            continue
+        missing = suggest_missing(ann)
+        if not missing:
+            continue
+        for s, pred, o in missing:
+            ann.add_relation(s, pred, o)
+        added += len(missing)
+        files += 1
+        if a.write:
+            dataset.save(name, ann)
+    verb = "added" if a.write else "would add"
+    print(f"{verb} {added} relation(s) to {files} file(s); {unreadable} unreadable skipped")
+    return EXIT_FOUND if unreadable else EXIT_OK

@@ -1,0 +1,104 @@
+"""Consistency review: every way an image's labels can be wrong that a machine can see.
+
+Kinds: ``contradiction`` (A left of B and A right of B), ``inverse_conflict`` (A left of B and
+B left of A: the relation disagrees with its inverse), ``self_relation``, ``duplicate``,
+``missing_box`` (a relation naming a box that does not exist), ``unknown_label``,
+``unknown_predicate``, ``box_outside``, ``ambiguous`` and ``unresolved`` (label-based relations
+from reference files), ``geometry`` (optional: the predicate disagrees with the boxes' layout) and
+``unreadable`` (the file itself). Pure Python, shared by the GUI dock and ``labelimg-rel check``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .model import ImageAnnotation, LabelSet
+from .spatial import GEOMETRIC, predicate_matrix
+
+
+@dataclass
+class Issue:
+    kind: str
+    message: str
+    relation_ids: list[int] = field(default_factory=list)
+    box_ids: list[int] = field(default_factory=list)
+
+    def to_json(self) -> dict[str, object]:
+        return {"kind": self.kind, "message": self.message, "relation_ids": self.relation_ids,
+                "box_ids": self.box_ids}
+
+
+def _axis(predicate: str, inverses: dict[str, str]) -> frozenset[str] | None:
+    inv = inverses.get(predicate)
+    return frozenset((predicate, inv)) if inv is not None else None
+
+
+def review(ann: ImageAnnotation, labels: LabelSet, problems: list[tuple[str, str]] = (),
+           geometry: bool = False) -> list[Issue]:
+    """Issues of one image. ``problems`` are the faults lenient parsing recorded for its file."""
+    issues = [Issue(kind, message) for kind, message in problems]
+    inv = labels.inverses
+    boxes = ann.boxes
+
+    def name(bid: int) -> str:
+        return f"{boxes[bid].label} #{bid}"
+
+    rels = list(ann.relations.values())
+    by_pair: dict[tuple[int, int], list] = {}
+    for rel in rels:
+        by_pair.setdefault((rel.subject_id, rel.object_id), []).append(rel)
+    for (s, o), group in by_pair.items():
+        for i, a in enumerate(group):
+            for b in group[i + 1:]:
+                if inv.get(a.predicate) == b.predicate and a.predicate != b.predicate:
+                    issues.append(Issue("contradiction",
+                                        f"{name(s)} is both '{a.predicate}' and '{b.predicate}' "
+                                        f"{name(o)}", [a.id, b.id], [s, o]))
+        if s < o:  # each unordered pair once
+            for a in group:
+                axis = _axis(a.predicate, inv)
+                for b in by_pair.get((o, s), []):
+                    if axis and b.predicate in axis and b.predicate != inv[a.predicate]:
+                        issues.append(Issue(
+                            "inverse_conflict",
+                            f"{name(s)} '{a.predicate}' {name(o)} but {name(o)} '{b.predicate}' "
+                            f"{name(s)} (expected '{inv[a.predicate]}')", [a.id, b.id], [s, o]))
+    known_classes = set(labels.predefined_classes)
+    known_preds = set(labels.predefined_predicates)
+    for box in boxes.values():
+        if known_classes and box.label not in known_classes:
+            issues.append(Issue("unknown_label", f"{name(box.id)}: label '{box.label}' is not "
+                                "in the predefined classes", box_ids=[box.id]))
+        if box.xmin < 0 or box.ymin < 0 or box.xmax > ann.width or box.ymax > ann.height:
+            issues.append(Issue("box_outside", f"{name(box.id)} lies outside the image",
+                                box_ids=[box.id]))
+    for rel in rels:
+        if known_preds and rel.predicate not in known_preds:
+            issues.append(Issue("unknown_predicate", f"relation #{rel.id}: predicate "
+                                f"'{rel.predicate}' is not predefined", [rel.id]))
+        if rel.flag:
+            issues.append(Issue("ambiguous", f"relation #{rel.id}: {rel.flag}", [rel.id],
+                                [rel.subject_id, rel.object_id]))
+    for un in ann.unresolved:
+        issues.append(Issue("unresolved", f"<{un.subject_label}, {un.predicate}, "
+                                          f"{un.object_label}>: {un.reason}"))
+    if geometry and rels:
+        issues.extend(_geometry(ann))
+    return issues
+
+
+def _geometry(ann: ImageAnnotation) -> list[Issue]:
+    """Only the default spatial predicates have a geometric meaning to compare with."""
+    ids = list(ann.boxes)
+    index = {bid: i for i, bid in enumerate(ids)}
+    mat = predicate_matrix([ann.boxes[b] for b in ids])
+    out = []
+    for rel in ann.relations.values():
+        if rel.predicate not in GEOMETRIC:
+            continue
+        expected = mat[index[rel.subject_id], index[rel.object_id]]
+        if expected and expected != rel.predicate:
+            out.append(Issue("geometry", f"relation #{rel.id} says '{rel.predicate}' but the "
+                             f"boxes look '{expected}'", [rel.id],
+                             [rel.subject_id, rel.object_id]))
+    return out
