@@ -16,7 +16,8 @@ from .errors import AnnotationFileError
 from .formats.createml_rel import read_createml_rel_single
 from .formats.voc import read_voc, write_voc
 from .images import image_size, is_image_name
-from .model import ImageAnnotation
+from .model import ImageAnnotation, LabelSet
+from .review import review
 
 _DIGITS = re.compile(r"(\d+)")
 
@@ -54,6 +55,7 @@ class FileInfo:
     flagged: int = 0
     annotation_path: str | None = None
     error: str | None = None
+    issues: int = 0
 
 
 class Dataset:
@@ -108,20 +110,23 @@ class Dataset:
         write_voc(ann, path)
         return path
 
-    def info(self, name: str) -> FileInfo:
+    def info(self, name: str, labels: LabelSet | None = None) -> FileInfo:
         try:
             ann, path = self.load(name)
         except AnnotationFileError as exc:
             return FileInfo(Status.UNREADABLE, annotation_path=exc.path, error=exc.reason)
-        return file_info(ann, path)
+        return file_info(ann, path, labels)
 
 
-def file_info(ann: ImageAnnotation | None, path: str | None) -> FileInfo:
+def file_info(ann: ImageAnnotation | None, path: str | None,
+              labels: LabelSet | None = None) -> FileInfo:
+    """Status and counts; with ``labels`` also the number of review issues."""
     if ann is None or (ann.is_empty() and not ann.verified):
         return FileInfo(Status.NONE, annotation_path=path)
     flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
     return FileInfo(Status.VERIFIED if ann.verified else Status.ANNOTATED, len(ann.boxes),
-                    len(ann.relations), flagged, path)
+                    len(ann.relations), flagged, path,
+                    issues=len(review(ann, labels)) if labels is not None else 0)
 
 
 def load_annotation(path: str | os.PathLike[str], image_dirs: list[str] | None = None,

@@ -145,7 +145,7 @@ def test_ambiguous_reference_relations_are_flagged_on_the_canvas(make_window, tm
     assert arrow.flagged and arrow.tag.text().startswith("⚠")
     assert "ambiguous" in arrow.toolTip()
     assert window.files_panel.model.infos["a.png"].flagged == 1
-    assert "flagged" in window.files_panel.model.data(window.files_panel.model.index(0))
+    assert "⚠ 1 issue" in window.files_panel.model.data(window.files_panel.model.index(0))
 
 
 def test_file_list_filter_and_navigation(make_window, demo_data):

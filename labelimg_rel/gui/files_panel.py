@@ -12,6 +12,7 @@ from PyQt5.QtGui import QColor
 from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
 
 from ..dataset import Dataset, FileInfo, Status
+from ..model import LabelSet
 
 STATUS_COLOURS = {Status.NONE: QColor(150, 150, 150), Status.ANNOTATED: QColor(40, 110, 220),
                   Status.VERIFIED: QColor(30, 160, 60), Status.UNREADABLE: QColor(210, 40, 40)}
@@ -21,8 +22,9 @@ SCAN_BATCH = 200
 class FileListModel(QAbstractListModel):
     progress_changed = pyqtSignal()
 
-    def __init__(self) -> None:
+    def __init__(self, labels: LabelSet | None = None) -> None:
         super().__init__()
+        self.labels = labels
         self.dataset: Dataset | None = None
         self.names: list[str] = []
         self.infos: dict[str, FileInfo] = {}
@@ -55,7 +57,7 @@ class FileListModel(QAbstractListModel):
         end = min(start + SCAN_BATCH, len(self.names))
         for name in self.names[start:end]:
             if name not in self.infos:
-                self.infos[name] = self.dataset.info(name)
+                self.infos[name] = self.dataset.info(name, self.labels)
         self._scan_next = end
         if end > start:
             self.dataChanged.emit(self.index(start), self.index(end - 1))
@@ -95,7 +97,8 @@ class FileListModel(QAbstractListModel):
             if info is None:
                 return name
             extra = f" {info.boxes}b/{info.relations}r" if info.boxes else ""
-            flag = f", {info.flagged} flagged" if info.flagged else ""
+            flag = (f"  ⚠ {info.issues} issue{'s' if info.issues > 1 else ''}" if info.issues
+                    else (f", {info.flagged} flagged" if info.flagged else ""))
             pose = "  [no pose]" if name in self.unmatched else ""
             return f"{name}  — {info.status.value}{extra}{flag}{pose}"
         if role == Qt.ForegroundRole and info is not None:
@@ -126,9 +129,9 @@ class FileListModel(QAbstractListModel):
 class FilesPanel(QWidget):
     activated = pyqtSignal(str)
 
-    def __init__(self) -> None:
+    def __init__(self, labels: LabelSet | None = None) -> None:
         super().__init__()
-        self.model = FileListModel()
+        self.model = FileListModel(labels)
         self.proxy = QSortFilterProxyModel(self)
         self.proxy.setSourceModel(self.model)
         self.proxy.setFilterCaseSensitivity(Qt.CaseInsensitive)
@@ -166,6 +169,19 @@ class FilesPanel(QWidget):
         target = proxy_row + step
         if 0 <= target < self.proxy.rowCount():
             return self.proxy.data(self.proxy.index(target, 0), Qt.UserRole)
+        return None
+
+    def next_with_issues(self, name: str) -> str | None:
+        """The next visible file after ``name`` (wrapping) whose review found issues."""
+        names = self.visible_names()
+        if name not in names:
+            return None
+        start = names.index(name)
+        for step in range(1, len(names)):
+            cand = names[(start + step) % len(names)]
+            info = self.model.infos.get(cand)
+            if info is not None and (info.issues or info.status == Status.UNREADABLE):
+                return cand
         return None
 
     def show_current(self, name: str) -> None:

@@ -44,7 +44,7 @@ class MainWindow(QMainWindow):
         self.editor = EditController(self.doc, self.scene, labels, self)
         self.relations_panel = RelationsPanel(self.doc, labels.predicates)
         self.objects_panel = ObjectsPanel(self.doc)
-        self.files_panel = FilesPanel()
+        self.files_panel = FilesPanel(labels)
         self.undo_view = QUndoView(self.doc.undo_stack)
         self.pose_panel = PosePanel()
         predicates_dock = self._dock("Predicates", self.relations_panel, Qt.RightDockWidgetArea)
@@ -331,7 +331,8 @@ class MainWindow(QMainWindow):
             return False
         self.doc.source_path = path
         self.doc.mark_saved()
-        self.files_panel.model.set_info(self.current, file_info(self.doc.ann, path))
+        self.files_panel.model.set_info(self.current,
+                                        file_info(self.doc.ann, path, self.labels))
         self.statusBar().showMessage(f"Saved {path}", 3000)
         return True
 
