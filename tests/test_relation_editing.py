@@ -11,13 +11,18 @@ from tests.gui_helpers import answer_next_dialog, box_centre, click, click_box, 
 
 
 def _window_with_boxes(make_window, tmp_path, labels=("red container", "orange container",
-                                                      "robot manipulator")):
+                                                      "robot manipulator"), inverse=False):
+    """Three boxes in a row. Inverse completion is off unless asked for: these tests follow
+    one relation through each path (test_relation_assist.py covers the inverses)."""
     make_image(tmp_path / "img" / "a.png", (600, 400))
     ann = ImageAnnotation(filename="a.png", width=600, height=400)
     for i, label in enumerate(labels):
         ann.add_box(label, (40 + 180 * i, 150, 140 + 180 * i, 250))
     write_voc(ann, tmp_path / "img" / "a.xml")
-    return make_window(tmp_path / "img")
+    window = make_window(tmp_path / "img")
+    if window.inverse_action.isChecked() != inverse:
+        window.inverse_action.trigger()
+    return window
 
 
 def keys_of(window):
@@ -77,7 +82,7 @@ def test_same_label_boxes_keep_distinct_relations_through_save_and_reload(make_w
     key(window, Qt.Key_S, Qt.ControlModifier)
     back = read_voc(tmp_path / "img" / "a.xml")
     assert sorted(r.key for r in back.relations.values()) == keys_of(window)
-    reopened = make_window(tmp_path / "img")
+    reopened = make_window(tmp_path / "img")  # inverse setting is remembered: still off
     assert keys_of(reopened) == keys_of(window)
     assert len(reopened.scene.arrows) == 2
 

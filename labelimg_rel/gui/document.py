@@ -60,3 +60,15 @@ class AnnotationDocument(QObject):
             return False
         self.undo_stack.push(command)
         return True
+
+    def push_all(self, text: str, commands: list[QUndoCommand]) -> bool:
+        """Several commands as one undo step (one command is pushed as itself)."""
+        if len(commands) == 1:
+            return self.push(commands[0])
+        if self.ann is None or self.read_only or not commands:
+            return False
+        self.undo_stack.beginMacro(text)
+        for command in commands:
+            self.undo_stack.push(command)
+        self.undo_stack.endMacro()
+        return True

@@ -13,6 +13,7 @@ from PyQt5.QtWidgets import QWidget
 
 from ..errors import ModelError
 from ..model import LabelSet
+from ..spatial import suggest_missing
 from . import commands as cmd
 from .dialogs import ask_choice
 from .document import AnnotationDocument
@@ -32,10 +33,27 @@ class EditController(QObject):
         self.parent_widget = parent_widget
         self.last_label: str | None = labels.classes[0] if labels.classes else None
         self.last_predicate: str | None = None
+        self.inverse_completion = True
+        self.confirm: Callable[[str], bool] = self._ask_yes_no
         # Replaceable so tests and scripted use can answer without a modal dialog.
         self.ask: Callable[[str, list[str], str | None, str], str | None] = \
             lambda title, items, current, hint: ask_choice(parent_widget, title, items, current,
                                                            hint)
+
+    def _ask_yes_no(self, question: str) -> bool:
+        from PyQt5.QtWidgets import QMessageBox
+
+        answer = QMessageBox.question(self.parent_widget, "Inverse relation", question,
+                                      QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes)
+        return answer == QMessageBox.Yes
+
+    def _inverse_of(self, relation_id: int) -> int | None:
+        """The relation B -> A that is the inverse of A -> B, if there is one."""
+        ann = self.doc.ann
+        rel = ann.relation(relation_id)
+        inv = self.labels.inverses.get(rel.predicate)
+        found = ann.find_relation(rel.object_id, inv, rel.subject_id) if inv else None
+        return found.id if found is not None else None
 
     def _push(self, command: cmd.QUndoCommand) -> bool:
         if self.doc.read_only:
@@ -78,7 +96,7 @@ class EditController(QObject):
                 and not {self.doc.ann.relations[r].subject_id,
                          self.doc.ann.relations[r].object_id} & set(boxes)]
         if rels:
-            self._push(cmd.DeleteRelations(self.doc, rels))
+            self.delete_relations(rels)
         if boxes:
             self._push(cmd.DeleteBoxes(self.doc, boxes))
 
@@ -114,6 +132,8 @@ class EditController(QObject):
     # ---- relations ------------------------------------------------------------------------
     def create_relation(self, subject_id: int, object_id: int, predicate: str | None = None
                         ) -> int | None:
+        """Create A -> B (asking for the predicate if none given) and, with inverse completion
+        on, B -> A with the inverse predicate, as one undo step."""
         ann = self.doc.ann
         if ann is None:
             return None
@@ -128,16 +148,57 @@ class EditController(QObject):
         except ModelError as exc:
             self.message.emit(f"Not created: {exc}")
             return None
-        command = cmd.AddRelation(self.doc, subject_id, predicate, object_id)
-        if not self._push(command):
+        commands = [cmd.AddRelation(self.doc, subject_id, predicate, object_id)]
+        inverse = self.labels.inverses.get(predicate) if self.inverse_completion else None
+        if inverse and ann.find_relation(object_id, inverse, subject_id) is None:
+            commands.append(cmd.AddRelation(self.doc, object_id, inverse, subject_id))
+        text = commands[0].text() + (" and its inverse" if len(commands) > 1 else "")
+        if self.doc.read_only or not self.doc.push_all(text, commands):
+            self.message.emit(f"Read-only: {self.doc.read_only_reason}")
             return None
         self.last_predicate = predicate
         if self.labels.add_predicate(predicate):
             self.labels_changed.emit()
         self.scene.clear_picks()
-        self.message.emit(f"Created #{command.relation_id}: {ann.boxes[subject_id].label} "
-                          f"{predicate} {ann.boxes[object_id].label}")
-        return command.relation_id
+        self.message.emit(f"Created #{commands[0].relation_id}: {ann.boxes[subject_id].label} "
+                          f"{predicate} {ann.boxes[object_id].label}"
+                          + (f" (+ inverse #{commands[1].relation_id})" if len(commands) > 1
+                             else ""))
+        return commands[0].relation_id
+
+    # ---- suggestions ----------------------------------------------------------------------
+    def suggest(self) -> int:
+        ann = self.doc.ann
+        if ann is None or self.doc.read_only:
+            return 0
+        triples = suggest_missing(ann)
+        self.scene.show_pending(triples)
+        self.message.emit(f"{len(triples)} suggestion(s): Enter accepts all, click one to accept,"
+                          " Shift+click to change, Esc discards" if triples
+                          else "Every pair of boxes already has a relation")
+        return len(triples)
+
+    def accept_pending(self, subject_id: int, object_id: int, change: bool = False) -> None:
+        entry = self.scene.pending.get((subject_id, object_id))
+        if entry is None:
+            return
+        predicate = entry[1]
+        if change:
+            s, o = self.doc.ann.boxes[subject_id], self.doc.ann.boxes[object_id]
+            predicate = self.ask("Predicate", self.labels.predicates, predicate,
+                                 f"{s.label} #{s.id}  →  {o.label} #{o.id}")
+            if not predicate:
+                return
+        self.doc.push(cmd.AddRelation(self.doc, subject_id, predicate, object_id))
+
+    def accept_all_pending(self) -> int:
+        pending = [(s, p, o) for (s, o), (_item, p) in self.scene.pending.items()]
+        if not pending:
+            return 0
+        commands = [cmd.AddRelation(self.doc, s, p, o) for s, p, o in pending]
+        self.doc.push_all(f"Accept {len(commands)} suggested relations", commands)
+        self.message.emit(f"Accepted {len(commands)} suggested relations")
+        return len(commands)
 
     def relate_picked(self, predicate: str | None = None) -> int | None:
         pair = self.scene.pair()
@@ -162,7 +223,17 @@ class EditController(QObject):
             return
         if self.labels.add_predicate(predicate):
             self.labels_changed.emit()
-        self._push(cmd.SetPredicate(self.doc, relation_id, predicate))
+        commands = [cmd.SetPredicate(self.doc, relation_id, predicate)]
+        inverse_id, new_inverse = self._inverse_of(relation_id), self.labels.inverses.get(predicate)
+        if inverse_id is not None and new_inverse is not None:
+            inv_rel = ann.relation(inverse_id)
+            if ann.find_relation(inv_rel.subject_id, new_inverse, inv_rel.object_id) is None and \
+                    self.confirm(f"Also change the inverse relation #{inverse_id} "
+                                 f"('{inv_rel.predicate}') to '{new_inverse}'?"):
+                commands.append(cmd.SetPredicate(self.doc, inverse_id, new_inverse))
+        if not self.doc.read_only:
+            self.doc.push_all(commands[0].text() + (" and its inverse" if len(commands) > 1
+                                                    else ""), commands)
 
     def reverse(self, relation_ids: list[int]) -> None:
         ann = self.doc.ann
@@ -176,8 +247,15 @@ class EditController(QObject):
             self._push(cmd.ReverseRelation(self.doc, rid))
 
     def delete_relations(self, relation_ids: list[int]) -> None:
-        if relation_ids:
-            self._push(cmd.DeleteRelations(self.doc, relation_ids))
+        if not relation_ids or self.doc.ann is None:
+            return
+        ids = list(relation_ids)
+        inverses = [i for i in dict.fromkeys(self._inverse_of(r) for r in ids)
+                    if i is not None and i not in ids]
+        if inverses and self.confirm(f"Also delete the inverse relation(s) "
+                                     f"{', '.join('#' + str(i) for i in inverses)}?"):
+            ids += inverses
+        self._push(cmd.DeleteRelations(self.doc, ids))
 
     # ---- image ----------------------------------------------------------------------------
     def toggle_verified(self) -> None:

@@ -281,7 +281,7 @@ class RelationItem(QGraphicsObject):
         path.addPolygon(QPolygonF([p2, left, right, p2]))
         self._path = path
         stroker = QPainterPathStroker()
-        stroker.setWidth(max(self.gap, 6.0))
+        stroker.setWidth(self.gap * 0.9)  # narrower than a lane: neighbours never overlap
         self._shape = stroker.createStroke(path)
         # Put the text nearer the subject so the labels of A->B and B->A do not overlap.
         self.tag.setPos(self._line.pointAt(0.38))

@@ -16,10 +16,12 @@ from PyQt5.QtWidgets import QAction, QDockWidget, QFileDialog, QLabel, QMainWind
 from ..dataset import Dataset, FileInfo, Status, file_info
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
+from ..review import review
 from .document import AnnotationDocument
 from .editing import EditController
 from .export_dialog import ExportDialog, run_export
 from .files_panel import FilesPanel
+from .issues_panel import IssuesPanel
 from .objects_panel import ObjectsPanel
 from .pose_panel import PosePanel
 from .relations_panel import RelationsPanel
@@ -47,11 +49,13 @@ class MainWindow(QMainWindow):
         self.files_panel = FilesPanel(labels)
         self.undo_view = QUndoView(self.doc.undo_stack)
         self.pose_panel = PosePanel()
+        self.issues_panel = IssuesPanel()
         predicates_dock = self._dock("Predicates", self.relations_panel, Qt.RightDockWidgetArea)
         self._dock("Files", self.files_panel, Qt.RightDockWidgetArea)
         objects_dock = self._dock("Objects", self.objects_panel, Qt.LeftDockWidgetArea)
         self.history_dock = self._dock("History", self.undo_view, Qt.LeftDockWidgetArea)
         self.pose_dock = self._dock("Robot Pose", self.pose_panel, Qt.LeftDockWidgetArea)
+        self.issues_dock = self._dock("Issues", self.issues_panel, Qt.LeftDockWidgetArea)
         self.tabifyDockWidget(objects_dock, self.history_dock)
         objects_dock.raise_()
         self.zoom_label = QLabel()
@@ -113,6 +117,14 @@ class MainWindow(QMainWindow):
         self.relate_action = a("Create &Predicate", lambda: self.editor.relate_picked(), "R")
         self.reverse_action = a("Re&verse Relation", self._reverse_selected, "Ctrl+R")
         self.overwrite_action = a("Allow &Overwriting Unreadable File", self._allow_overwrite)
+        self.suggest_action = a("&Suggest Relations", self.editor.suggest, "G")
+        self.next_issue_action = a("Next Image with &Issues", self.next_with_issues, "N")
+        self.inverse_action = a("Create &Inverse Relations", self._set_inverse, checkable=True)
+        self.inverse_action.setChecked(self.prefs.flag("inverse_completion", True))
+        self.editor.inverse_completion = self.inverse_action.isChecked()
+        self.geometry_action = a("Check Predicates Against &Geometry", self._after_edit,
+                                 checkable=True)
+        self.geometry_action.setChecked(self.prefs.flag("geometry_check", False))
         self.zoom_in_action = a("Zoom &In", lambda: self.view.zoom_by(1.25),
                                 ["Ctrl++", "Ctrl+="])
         self.zoom_out_action = a("Zoom &Out", lambda: self.view.zoom_by(0.8), "Ctrl+-")
@@ -125,7 +137,9 @@ class MainWindow(QMainWindow):
                       self.autosave_action, None, self.quit_action],
             "&Edit": [self.undo_action, self.redo_action, None, self.draw_action,
                       self.relabel_action, self.duplicate_action, self.delete_action, None,
-                      self.relate_action, self.reverse_action, None, self.overwrite_action],
+                      self.relate_action, self.reverse_action, self.suggest_action,
+                      self.inverse_action, None, self.next_issue_action, self.geometry_action,
+                      None, self.overwrite_action],
             "&View": [self.zoom_in_action, self.zoom_out_action, self.fit_action,
                       self.fit_width_action],
         }
@@ -139,7 +153,8 @@ class MainWindow(QMainWindow):
         toolbar = self.addToolBar("Tools")
         toolbar.setObjectName("tools_toolbar")
         for act in (self.open_action, self.prev_action, self.next_action, self.save_action,
-                    self.draw_action, self.relate_action, self.verify_action, self.fit_action):
+                    self.draw_action, self.relate_action, self.suggest_action,
+                    self.verify_action, self.next_issue_action, self.fit_action):
             toolbar.addAction(act)
 
     def _connect(self) -> None:
@@ -159,6 +174,9 @@ class MainWindow(QMainWindow):
         self.view.number_pressed.connect(self.editor.relate_picked_number)
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
+        self.view.enter_pressed.connect(self.editor.accept_all_pending)
+        self.scene.pending_clicked.connect(self.editor.accept_pending)
+        self.issues_panel.issue_selected.connect(self._issue_selected)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
         rp = self.relations_panel
         rp.predicate_clicked.connect(self.editor.relate_picked)
@@ -390,6 +408,25 @@ class MainWindow(QMainWindow):
         self.scene.drawing = False
         self.view.viewport().unsetCursor()
         self.scene.clear_picks()
+        self.scene.clear_pending()
+
+    def _set_inverse(self, on: bool) -> None:
+        self.editor.inverse_completion = on
+        self.prefs.set_flag("inverse_completion", on)
+
+    def next_with_issues(self) -> None:
+        if self.current is None:
+            return
+        target = self.files_panel.next_with_issues(self.current)
+        if target is None:
+            self.statusBar().showMessage("No other image has issues", 4000)
+        else:
+            self.open_image(target)
+
+    def _issue_selected(self, relation_ids: list[int], box_ids: list[int]) -> None:
+        self.scene.select_only(box_ids=[] if relation_ids else box_ids,
+                               relation_ids=relation_ids)
+        self.relations_panel.select_ids(relation_ids, emit=False)
 
     def _relabel_selected(self) -> None:
         boxes = self.scene.selected_box_ids()
@@ -408,6 +445,10 @@ class MainWindow(QMainWindow):
 
     def _after_edit(self) -> None:
         self.relations_panel.refresh()
+        if self.doc.ann is not None:
+            self.prefs.set_flag("geometry_check", self.geometry_action.isChecked())
+            self.issues_panel.set_issues(review(self.doc.ann, self.labels,
+                                                geometry=self.geometry_action.isChecked()))
         self._update_overlay()
         self._update_title()
 

@@ -24,6 +24,7 @@ class AnnotationScene(QGraphicsScene):
     relation_requested = pyqtSignal(int, int)  # subject id, object id (right-drag)
     picks_changed = pyqtSignal()
     box_double_clicked = pyqtSignal(int)
+    pending_clicked = pyqtSignal(int, int, bool)  # subject, object, change (not just accept)
 
     def __init__(self, doc: AnnotationDocument, known_labels: list[str]) -> None:
         super().__init__()
@@ -36,6 +37,8 @@ class AnnotationScene(QGraphicsScene):
         self.boxes: dict[int, BoxItem] = {}
         self.arrows: dict[int, RelationItem] = {}
         self.picks: list[int] = []
+        # Suggested relations not yet accepted: (subject, object) -> (arrow, predicate).
+        self.pending: dict[tuple[int, int], tuple[RelationItem, str]] = {}
         self.drawing = False
         self.hidden_boxes: set[int] = set()
         self._draw_origin: QPointF | None = None
@@ -58,6 +61,7 @@ class AnnotationScene(QGraphicsScene):
         return QRectF(0, 0, ann.width, ann.height) if ann else QRectF()
 
     def rebuild(self) -> None:
+        self.clear_pending()
         for item in [*self.boxes.values(), *self.arrows.values()]:
             self.removeItem(item)
         self.boxes.clear()
@@ -78,6 +82,7 @@ class AnnotationScene(QGraphicsScene):
 
     # ---- document -> items ----------------------------------------------------------------
     def _on_box_changed(self, box_id: int, update_arrows: bool = True) -> None:
+        self._drop_pending_of(box_id)
         ann = self.doc.ann
         box = ann.boxes[box_id]
         item = self.boxes.get(box_id)
@@ -98,6 +103,7 @@ class AnnotationScene(QGraphicsScene):
             self._relayout_box(box_id)
 
     def _on_box_removed(self, box_id: int) -> None:
+        self._drop_pending_of(box_id)
         item = self.boxes.pop(box_id, None)
         if item is not None:
             self.removeItem(item)
@@ -120,6 +126,7 @@ class AnnotationScene(QGraphicsScene):
 
     def _on_relation_changed(self, relation_id: int) -> None:
         rel = self.doc.ann.relations[relation_id]
+        self._remove_pending((rel.subject_id, rel.object_id))
         self._ensure_arrow(relation_id)
         self._relayout_pair(rel.subject_id, rel.object_id)
 
@@ -158,12 +165,50 @@ class AnnotationScene(QGraphicsScene):
             lanes[d] = item.lane + 1
             item.update_geometry(sa.scene_rect_now(), sb.scene_rect_now())
             item.setVisible(sa.isVisible() and sb.isVisible())
+        for d in ((a, b), (b, a)):
+            if d in self.pending and d[0] in self.boxes and d[1] in self.boxes:
+                item = self.pending[d][0]
+                item.lane = lanes.get(d, 0)
+                item.update_geometry(self.boxes[d[0]].scene_rect_now(),
+                                     self.boxes[d[1]].scene_rect_now())
 
     def set_box_visible(self, box_id: int, visible: bool) -> None:
         (self.hidden_boxes.discard if visible else self.hidden_boxes.add)(box_id)
         if box_id in self.boxes:
             self.boxes[box_id].setVisible(visible)
             self._relayout_box(box_id)
+
+    # ---- pending suggestions --------------------------------------------------------------
+    def show_pending(self, triples: list[tuple[int, str, int]]) -> None:
+        self.clear_pending()
+        for k, (s, predicate, o) in enumerate(triples):
+            item = RelationItem(-(k + 1))
+            item.gap, item.head = self._gap, self._head
+            item.pending = True
+            item.colour = QColor(0, 150, 60)
+            item.pair = (s, o)
+            item.set_text(predicate + " ?", False)
+            item.tag.colour = QColor(0, 130, 50, 220)
+            item.setToolTip("Suggested: click to accept, Shift+click or double-click to change")
+            self.addItem(item)
+            self.pending[(s, o)] = (item, predicate)
+        for s, o in {frozenset(p) for p in self.pending}:
+            self._relayout_pair(s, o)
+
+    def clear_pending(self) -> None:
+        for item, _ in self.pending.values():
+            self.removeItem(item)
+        self.pending.clear()
+
+    def _remove_pending(self, pair: tuple[int, int]) -> None:
+        entry = self.pending.pop(pair, None)
+        if entry is not None:
+            self.removeItem(entry[0])
+
+    def _drop_pending_of(self, box_id: int) -> None:
+        """Suggestions were made for the old geometry; a box edit makes them stale."""
+        for pair in [p for p in self.pending if box_id in p]:
+            self._remove_pending(pair)
 
     # ---- picks (subject, object) ----------------------------------------------------------
     def pick(self, box_id: int) -> None:
@@ -245,6 +290,11 @@ class AnnotationScene(QGraphicsScene):
             return
         if event.button() == Qt.LeftButton:
             top = self._top_item(event.scenePos())
+            if isinstance(top, RelationItem) and top.pending:
+                s, o = top.pair
+                self.pending_clicked.emit(s, o, bool(event.modifiers() & Qt.ShiftModifier))
+                event.accept()
+                return
             if isinstance(top, BoxItem):
                 self.pick(top.box_id)
             elif top is None:
@@ -281,6 +331,10 @@ class AnnotationScene(QGraphicsScene):
         super().mouseReleaseEvent(event)
 
     def mouseDoubleClickEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
+        top = self._top_item(event.scenePos())
+        if isinstance(top, RelationItem) and top.pending:
+            self.pending_clicked.emit(*top.pair, True)
+            return
         box = self._box_at(event.scenePos())
         if box is not None and not self.drawing:
             self.box_double_clicked.emit(box.box_id)

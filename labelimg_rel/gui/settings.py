@@ -23,6 +23,12 @@ class Preferences:
     def autosave(self, value: bool) -> None:
         self.qs.setValue("autosave", bool(value))
 
+    def flag(self, key: str, default: bool) -> bool:
+        return self._bool(key, default)
+
+    def set_flag(self, key: str, value: bool) -> None:
+        self.qs.setValue(key, bool(value))
+
     def text(self, key: str) -> str:
         return str(self.qs.value(key, "") or "")
 

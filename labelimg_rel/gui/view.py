@@ -15,6 +15,7 @@ class CanvasView(QGraphicsView):
     number_pressed = pyqtSignal(int)  # 1-9 on the canvas
     nudge = pyqtSignal(int, int)  # dx, dy in image pixels
     escape_pressed = pyqtSignal()
+    enter_pressed = pyqtSignal()
     zoom_changed = pyqtSignal(float)
 
     def __init__(self, scene: AnnotationScene) -> None:
@@ -102,6 +103,9 @@ class CanvasView(QGraphicsView):
             return
         if key == Qt.Key_Escape:
             self.escape_pressed.emit()
+            return
+        if key in (Qt.Key_Return, Qt.Key_Enter):
+            self.enter_pressed.emit()
             return
         super().keyPressEvent(event)
 
