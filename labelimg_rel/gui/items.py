@@ -248,6 +248,7 @@ class RelationItem(QGraphicsObject):
         self.colour = QColor(20, 20, 20)
         self.pending = False
         self.flagged = False
+        self.in_issue = False  # named by a review issue: drawn in the warning colour
         self._path = QPainterPath()
         self._shape = QPainterPath()
         self._line = QLineF()
@@ -298,7 +299,7 @@ class RelationItem(QGraphicsObject):
     def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
               widget: QWidget | None = None) -> None:
         colour = QColor(0, 120, 255) if self.isSelected() else self.colour
-        if self.flagged and not self.isSelected():
+        if (self.flagged or self.in_issue) and not self.isSelected():
             colour = QColor(220, 120, 0)
         pen = QPen(colour, 4 if self.isSelected() else 2)
         pen.setCosmetic(True)

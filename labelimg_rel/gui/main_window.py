@@ -447,8 +447,9 @@ class MainWindow(QMainWindow):
         self.relations_panel.refresh()
         if self.doc.ann is not None:
             self.prefs.set_flag("geometry_check", self.geometry_action.isChecked())
-            self.issues_panel.set_issues(review(self.doc.ann, self.labels,
-                                                geometry=self.geometry_action.isChecked()))
+            issues = review(self.doc.ann, self.labels, geometry=self.geometry_action.isChecked())
+            self.issues_panel.set_issues(issues)
+            self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
         self._update_overlay()
         self._update_title()
 

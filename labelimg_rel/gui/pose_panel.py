@@ -68,8 +68,10 @@ class PosePanel(QWidget):
         self.result, _known = sync_images(self.names, self.track, None, self.tolerance.value(),
                                           self.offset.value(), self.interpolate.isChecked())
         matched = int(self.result.matched.sum())
-        self.values["source"].setText(f"{os.path.basename(self.track.source)} "
-                                      f"({self.track.layout}, {self.track.report.summary()})")
+        self.values["source"].setText(os.path.basename(self.track.source))
+        self.values["source"].setToolTip(f"{self.track.source}\nlayout {self.track.layout}, "
+                                         f"stamps from {self.track.stamp_source}\n"
+                                         f"{self.track.report.summary()}")
         self.values["summary"].setText(f"{matched} / {len(self.names)} images")
         self.synced.emit()
 

@@ -172,6 +172,12 @@ class AnnotationScene(QGraphicsScene):
                 item.update_geometry(self.boxes[d[0]].scene_rect_now(),
                                      self.boxes[d[1]].scene_rect_now())
 
+    def mark_issues(self, relation_ids: set[int]) -> None:
+        for rid, item in self.arrows.items():
+            if item.in_issue != (rid in relation_ids):
+                item.in_issue = rid in relation_ids
+                item.update()
+
     def set_box_visible(self, box_id: int, visible: bool) -> None:
         (self.hidden_boxes.discard if visible else self.hidden_boxes.add)(box_id)
         if box_id in self.boxes:
