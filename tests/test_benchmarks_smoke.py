@@ -19,3 +19,10 @@ def test_export_benchmark_runs(tmp_path):
                           "--dir", str(tmp_path)], capture_output=True, text=True,
                          check=True).stdout
     assert '"images": 20' in out and "vg_to_parse_ratio" in out
+
+
+def test_suggest_benchmark_runs(tmp_path):
+    out = subprocess.run([sys.executable, str(BENCH / "bench_suggest.py"), "--frames", "4",
+                          "--dir", str(tmp_path)], capture_output=True, text=True,
+                         check=True).stdout
+    assert '"relations": 48' in out
