@@ -24,6 +24,7 @@ def main(out: str) -> None:
     window.show()
     window.open_dir(paths["images"], paths["labels"])
     window.files_panel.model.finish_scan()
+    window.loader.settle()
     app.processEvents()
     window.view.fit_window()
     window.relations_panel.table.selectRow(5)

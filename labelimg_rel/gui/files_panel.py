@@ -1,13 +1,14 @@
 """The files dock: a model/view list of the folder's images with status, filter and progress.
 
-Statuses are filled in batches from a timer so a big folder opens at once and the window stays
-responsive while every annotation file is read.
+Statuses are read by a worker thread, batch by batch, so a big folder opens at once and the
+window stays responsive while every annotation file is parsed. A status the window sets itself
+(after a save) is never overwritten by an older reading from the worker.
 """
 
 from __future__ import annotations
 
-from PyQt5.QtCore import QAbstractListModel, QModelIndex, QSortFilterProxyModel, Qt, QTimer, \
-    pyqtSignal
+from PyQt5.QtCore import QAbstractListModel, QCoreApplication, QModelIndex, QObject, \
+    QSortFilterProxyModel, Qt, QThread, pyqtSignal
 from PyQt5.QtGui import QColor
 from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
 
@@ -16,11 +17,28 @@ from ..model import LabelSet
 
 STATUS_COLOURS = {Status.NONE: QColor(150, 150, 150), Status.ANNOTATED: QColor(40, 110, 220),
                   Status.VERIFIED: QColor(30, 160, 60), Status.UNREADABLE: QColor(210, 40, 40)}
-SCAN_BATCH = 200
+SCAN_BATCH = 250
+
+
+class _StatusWorker(QObject):
+    batch = pyqtSignal(int, list)  # first row, FileInfo list
+
+    def __init__(self, dataset: Dataset, names: list[str], labels: LabelSet | None) -> None:
+        super().__init__()
+        self.dataset, self.names, self.labels = dataset, names, labels
+        self.stopped = False
+
+    def run(self) -> None:
+        for start in range(0, len(self.names), SCAN_BATCH):
+            if self.stopped:
+                return
+            chunk = self.names[start:start + SCAN_BATCH]
+            self.batch.emit(start, [self.dataset.info(n, self.labels) for n in chunk])
 
 
 class FileListModel(QAbstractListModel):
     progress_changed = pyqtSignal()
+    scan_finished = pyqtSignal()
 
     def __init__(self, labels: LabelSet | None = None) -> None:
         super().__init__()
@@ -30,48 +48,61 @@ class FileListModel(QAbstractListModel):
         self.infos: dict[str, FileInfo] = {}
         self.unmatched: set[str] = set()
         self._row: dict[str, int] = {}
-        self._scan_next = 0
-        self._timer = QTimer(self)
-        self._timer.setInterval(0)
-        self._timer.timeout.connect(self._scan_batch)
+        self._scanned = 0
+        self._fresh: set[str] = set()
+        self._thread: QThread | None = None
+        self._worker: _StatusWorker | None = None
 
     def set_dataset(self, dataset: Dataset | None) -> None:
+        self.stop_scan()
         self.beginResetModel()
         self.dataset = dataset
         self.names = list(dataset.images) if dataset else []
         self._row = {n: i for i, n in enumerate(self.names)}
         self.infos = {}
         self.unmatched = set()
-        self._scan_next = 0
+        self._scanned = 0
+        self._fresh = set()
         self.endResetModel()
-        if dataset is not None:
-            self._timer.start()
+        if dataset is not None and self.names:
+            self._thread = QThread()
+            self._worker = _StatusWorker(dataset, self.names, self.labels)
+            self._worker.moveToThread(self._thread)
+            self._worker.batch.connect(self._batch)
+            self._thread.started.connect(self._worker.run)
+            self._thread.start()
         self.progress_changed.emit()
+
+    def stop_scan(self) -> None:
+        if self._thread is not None:
+            self._worker.stopped = True
+            self._worker.batch.disconnect(self._batch)
+            self._thread.quit()
+            self._thread.wait()
+            self._thread = self._worker = None
 
     def scan_complete(self) -> bool:
-        return self._scan_next >= len(self.names)
+        return self._scanned >= len(self.names)
 
-    def _scan_batch(self) -> None:
-        assert self.dataset is not None
-        start = self._scan_next
-        end = min(start + SCAN_BATCH, len(self.names))
-        for name in self.names[start:end]:
-            if name not in self.infos:
-                self.infos[name] = self.dataset.info(name, self.labels)
-        self._scan_next = end
-        if end > start:
-            self.dataChanged.emit(self.index(start), self.index(end - 1))
-        if self.scan_complete():
-            self._timer.stop()
+    def _batch(self, start: int, infos: list[FileInfo]) -> None:
+        for name, info in zip(self.names[start:start + len(infos)], infos, strict=True):
+            if name not in self._fresh:
+                self.infos[name] = info
+        self._scanned += len(infos)
+        self.dataChanged.emit(self.index(start), self.index(start + len(infos) - 1))
         self.progress_changed.emit()
+        if self.scan_complete():
+            self.scan_finished.emit()
 
     def finish_scan(self) -> None:
-        """Block until every status is known (used by the CLI-free tests and benchmarks)."""
+        """Wait until every status is known (tests and benchmarks)."""
         while not self.scan_complete():
-            self._scan_batch()
+            QCoreApplication.processEvents()
+            QThread.msleep(1)
 
     def set_info(self, name: str, info: FileInfo) -> None:
         self.infos[name] = info
+        self._fresh.add(name)
         row = self._row.get(name)
         if row is not None:
             self.dataChanged.emit(self.index(row), self.index(row))

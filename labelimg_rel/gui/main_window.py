@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import os
 
-from PyQt5.QtCore import Qt
-from PyQt5.QtGui import QCloseEvent, QColor, QImageReader, QKeySequence, QPixmap
+from PyQt5.QtCore import Qt, pyqtSignal
+from PyQt5.QtGui import QCloseEvent, QColor, QKeySequence, QPixmap
 from PyQt5.QtWidgets import QAction, QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, \
     QUndoView
 
@@ -19,6 +19,7 @@ from ..model import ImageAnnotation, LabelSet
 from ..review import review
 from .document import AnnotationDocument
 from .editing import EditController
+from .image_loader import ImageLoader, header_size
 from .export_dialog import ExportDialog, run_export
 from .files_panel import FilesPanel
 from .issues_panel import IssuesPanel
@@ -33,8 +34,11 @@ APP_TITLE = "LabelImg-Rel"
 
 
 class MainWindow(QMainWindow):
+    image_shown = pyqtSignal(str)  # the pixels of the current image are on screen
+
     def __init__(self, labels: LabelSet, prefs: Preferences | None = None) -> None:
         super().__init__()
+        self.loader = ImageLoader(self)
         self.labels = labels
         self.prefs = prefs or Preferences()
         self.dataset: Dataset | None = None
@@ -188,6 +192,8 @@ class MainWindow(QMainWindow):
         self.objects_panel.visibility_changed.connect(self.scene.set_box_visible)
         self.objects_panel.box_clicked.connect(lambda bid: self.scene.select_only([bid]))
         self.files_panel.activated.connect(self.open_image)
+        self.loader.loaded.connect(self._image_loaded)
+        self.loader.failed.connect(self._mark_undecodable)
         self.pose_panel.synced.connect(self._poses_synced)
 
     # ---- opening --------------------------------------------------------------------------
@@ -201,6 +207,7 @@ class MainWindow(QMainWindow):
             return False
         self.dataset = dataset
         self.current = None
+        self.loader.clear()
         self.prefs.set_text("last_dir", os.path.abspath(image_dir))
         if save_dir:
             self.prefs.set_text("save_dir", os.path.abspath(save_dir))
@@ -225,15 +232,13 @@ class MainWindow(QMainWindow):
         return False
 
     def _show(self, name: str) -> bool:
+        """Open ``name`` at once from its header; the pixels follow from the loader."""
         assert self.dataset is not None
-        reader = QImageReader(self.dataset.image_path(name))
-        reader.setAutoTransform(True)
-        image = reader.read()
-        if image.isNull():
-            reason = reader.errorString()
-            self.files_panel.model.set_info(
-                name, FileInfo(Status.UNREADABLE, error=f"image does not decode: {reason}"))
-            self.statusBar().showMessage(f"Skipped {name}: image does not decode ({reason})")
+        path = self.dataset.image_path(name)
+        image = self.loader.cached(name)
+        size = image.size() if image is not None else header_size(path)
+        if not size.isValid():
+            self._mark_undecodable(name, "unreadable image header")
             return False
         read_only = None
         try:
@@ -245,20 +250,43 @@ class MainWindow(QMainWindow):
                               "left untouched. Use Edit → Allow Overwriting Unreadable File to "
                               "label it anew.")
         if ann is None:
-            ann = ImageAnnotation(filename=name, width=image.width(), height=image.height(),
+            ann = ImageAnnotation(filename=name, width=size.width(), height=size.height(),
                                   folder=os.path.basename(os.path.abspath(self.dataset.image_dir)),
-                                  path=os.path.abspath(self.dataset.image_path(name)))
+                                  path=os.path.abspath(path))
+        n_predicates = len(self.labels.predicates)
         self.labels.absorb(ann)
-        self.relations_panel.set_predicates(self.labels.predicates)
+        if len(self.labels.predicates) != n_predicates:
+            self.relations_panel.set_predicates(self.labels.predicates)
         self.current = name
-        self.scene.set_pixmap(QPixmap.fromImage(image))
+        self.scene.set_image_size(size.width(), size.height())
+        if image is not None:
+            self._image_loaded(name, image)
+        else:
+            self.loader.request(name, path)
         self.doc.load(ann, name, source, read_only)
         self.files_panel.show_current(name)
         self.view.fit_window()
+        self._prefetch(name)
         flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
         if flagged:
             self.statusBar().showMessage(f"{flagged} relation(s) flagged for review", 8000)
         return True
+
+    def _prefetch(self, name: str) -> None:
+        for step in (1, -1):
+            other = self.files_panel.neighbour(name, step)
+            if other is not None:
+                self.loader.request(other, self.dataset.image_path(other))
+
+    def _image_loaded(self, name: str, image) -> None:  # noqa: ANN001 - QImage
+        if name == self.current:
+            self.scene.set_pixmap(QPixmap.fromImage(image))
+            self.image_shown.emit(name)
+
+    def _mark_undecodable(self, name: str, reason: str) -> None:
+        self.files_panel.model.set_info(
+            name, FileInfo(Status.UNREADABLE, error=f"image does not decode: {reason}"))
+        self.statusBar().showMessage(f"{name}: image does not decode ({reason})", 8000)
 
     def step(self, delta: int) -> None:
         if self.current is None:
@@ -377,7 +405,9 @@ class MainWindow(QMainWindow):
         self.prefs.save_window(self.saveGeometry(), self.saveState())
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.
-        for obj in (self.doc, self.doc.undo_stack, self.scene):
+        self.files_panel.model.stop_scan()
+        self.loader.wait()
+        for obj in (self.doc, self.doc.undo_stack, self.scene, self.loader):
             obj.blockSignals(True)
         event.accept()
 

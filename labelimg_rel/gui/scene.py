@@ -36,6 +36,9 @@ class AnnotationScene(QGraphicsScene):
         self.addItem(self.pixmap_item)
         self.boxes: dict[int, BoxItem] = {}
         self.arrows: dict[int, RelationItem] = {}
+        # Arrow indices, so moving one box re-lays out only its own arrows (O(its relations)).
+        self._by_pair: dict[frozenset[int], set[int]] = {}
+        self._by_box: dict[int, set[frozenset[int]]] = {}
         self.picks: list[int] = []
         # Suggested relations not yet accepted: (subject, object) -> (arrow, predicate).
         self.pending: dict[tuple[int, int], tuple[RelationItem, str]] = {}
@@ -52,6 +55,11 @@ class AnnotationScene(QGraphicsScene):
         doc.relation_removed.connect(self._on_relation_removed)
 
     # ---- image and full rebuild -----------------------------------------------------------
+    def set_image_size(self, width: int, height: int) -> None:
+        """Size the canvas before the pixels arrive, so boxes and arrows show at once."""
+        self.pixmap_item.setPixmap(QPixmap())
+        self.setSceneRect(QRectF(0, 0, width, height))
+
     def set_pixmap(self, pixmap: QPixmap) -> None:
         self.pixmap_item.setPixmap(pixmap)
         self.setSceneRect(QRectF(pixmap.rect()))
@@ -66,6 +74,8 @@ class AnnotationScene(QGraphicsScene):
             self.removeItem(item)
         self.boxes.clear()
         self.arrows.clear()
+        self._by_pair.clear()
+        self._by_box.clear()
         self.picks.clear()
         self.hidden_boxes.clear()
         ann = self.doc.ann
@@ -119,7 +129,12 @@ class AnnotationScene(QGraphicsScene):
             self.addItem(item)
             self.arrows[relation_id] = item
         rel = self.doc.ann.relations[relation_id]
+        self._unindex(item)
         item.pair = (rel.subject_id, rel.object_id)
+        key = frozenset(item.pair)
+        self._by_pair.setdefault(key, set()).add(relation_id)
+        for bid in item.pair:
+            self._by_box.setdefault(bid, set()).add(key)
         item.set_text(rel.predicate, bool(rel.flag))
         item.setToolTip(rel.flag or f"#{rel.id} {rel.predicate}")
         return item
@@ -130,31 +145,39 @@ class AnnotationScene(QGraphicsScene):
         self._ensure_arrow(relation_id)
         self._relayout_pair(rel.subject_id, rel.object_id)
 
+    def _unindex(self, item: RelationItem) -> None:
+        key = frozenset(item.pair)
+        ids = self._by_pair.get(key)
+        if ids is None or item.relation_id not in ids:
+            return
+        ids.discard(item.relation_id)
+        if not ids:
+            del self._by_pair[key]
+            for bid in item.pair:
+                self._by_box.get(bid, set()).discard(key)
+
     def _on_relation_removed(self, relation_id: int) -> None:
         item = self.arrows.pop(relation_id, None)
         if item is not None:
+            self._unindex(item)
             self.removeItem(item)
             self._relayout_pair(*item.pair)
 
     # ---- arrow layout ---------------------------------------------------------------------
     def _relayout_all(self) -> None:
-        pairs = {frozenset((r.subject_id, r.object_id)) for r in self.doc.ann.relations.values()}
-        for pair in pairs:
-            a, b = tuple(pair)
-            self._relayout_pair(a, b)
+        for pair in list(self._by_pair):
+            self._relayout_pair(*pair)
 
     def _relayout_box(self, box_id: int) -> None:
-        ann = self.doc.ann
-        others = {r.object_id if r.subject_id == box_id else r.subject_id
-                  for r in ann.relations_of(box_id)}
-        for other in others:
-            self._relayout_pair(box_id, other)
+        for pair in list(self._by_box.get(box_id, ())):
+            self._relayout_pair(*pair)
 
     def _relayout_pair(self, a: int, b: int) -> None:
         ann = self.doc.ann
         lanes: dict[tuple[int, int], int] = {}
-        for rel in ann.relations.values():
-            if {rel.subject_id, rel.object_id} != {a, b}:
+        for rid in sorted(self._by_pair.get(frozenset((a, b)), ())):
+            rel = ann.relations.get(rid)
+            if rel is None:
                 continue
             item = self.arrows.get(rel.id)
             sa, sb = self.boxes.get(rel.subject_id), self.boxes.get(rel.object_id)

@@ -1,0 +1,41 @@
+"""Images decode off the UI thread; neighbours are prefetched into a bounded cache."""
+
+from PyQt5.QtCore import Qt
+from PyQt5.QtGui import QImage
+
+from labelimg_rel.dataset import Status
+from labelimg_rel.gui.image_loader import ImageLoader
+from tests.conftest import make_image
+from tests.gui_helpers import key
+
+
+def test_pixels_arrive_and_neighbours_are_prefetched(make_window, demo_data, qtbot):
+    window = make_window(demo_data["images"], demo_data["labels"])
+    names = window.dataset.images
+    qtbot.waitUntil(lambda: not window.scene.pixmap_item.pixmap().isNull())
+    assert window.scene.pixmap_item.pixmap().width() == 480
+    qtbot.waitUntil(lambda: window.loader.cached(names[1]) is not None)  # next one prefetched
+    with qtbot.waitSignal(window.image_shown, timeout=5000) as blocker:
+        key(window, Qt.Key_D)
+    assert blocker.args == [names[1]]
+
+
+def test_cache_stays_within_its_byte_budget(tmp_path, qtbot):
+    one = QImage(100, 100, QImage.Format_RGB32).sizeInBytes()
+    loader = ImageLoader(budget_bytes=3 * one)
+    for i in range(6):
+        make_image(tmp_path / f"{i}.png", (100, 100))
+        with qtbot.waitSignal(loader.loaded, timeout=5000):
+            loader.request(f"{i}.png", str(tmp_path / f"{i}.png"))
+    assert list(loader.cache) == ["3.png", "4.png", "5.png"]
+    assert loader.cache_bytes() <= 3 * one
+
+
+def test_a_file_that_fails_to_decode_is_marked_unreadable(make_window, tmp_path, qtbot):
+    folder = tmp_path / "img"
+    make_image(folder / "a.png")
+    good = (folder / "a.png").read_bytes()
+    (folder / "b.png").write_bytes(good[:60])  # a valid header, then nothing
+    window = make_window(folder)
+    window.open_image("b.png")
+    qtbot.waitUntil(lambda: window.files_panel.model.infos["b.png"].status == Status.UNREADABLE)
