@@ -14,7 +14,7 @@ from pathlib import Path
 
 from .errors import AnnotationFileError
 from .formats.createml_rel import read_createml_rel_single
-from .formats.voc import read_voc, write_voc
+from .formats.voc import parse_xml_bytes, read_file_bytes, read_voc, write_voc
 from .images import image_size, is_image_name
 from .model import ImageAnnotation, LabelSet
 from .review import review
@@ -66,6 +66,7 @@ class Dataset:
         self.image_dir = os.fspath(image_dir)
         self.save_dir = os.fspath(save_dir) if save_dir else self.image_dir
         self.images: list[str] = list_images(self.image_dir)
+        self._listing: dict[str, set[str]] = {}  # folder -> file names, one scandir each
 
     def __len__(self) -> int:
         return len(self.images)
@@ -77,14 +78,28 @@ class Dataset:
         """Where our VOC file for this image is written."""
         return os.path.join(self.save_dir, Path(name).stem + ".xml")
 
+    def _names_in(self, folder: str) -> set[str]:
+        names = self._listing.get(folder)
+        if names is None:
+            try:
+                with os.scandir(folder) as it:
+                    names = {e.name for e in it}
+            except OSError:
+                names = set()
+            self._listing[folder] = names
+        return names
+
+    def refresh(self) -> None:
+        """Forget the cached folder listings (files changed behind our back)."""
+        self._listing.clear()
+
     def annotation_path(self, name: str) -> str | None:
         stem = Path(name).stem
         dirs = list(dict.fromkeys((self.save_dir, self.image_dir)))
         for ext in (".xml", ".json"):
             for folder in dirs:
-                cand = os.path.join(folder, stem + ext)
-                if os.path.exists(cand):
-                    return cand
+                if stem + ext in self._names_in(folder):
+                    return os.path.join(folder, stem + ext)
         return None
 
     def load(self, name: str, problems: list[tuple[str, str]] | None = None
@@ -108,7 +123,30 @@ class Dataset:
     def save(self, name: str, ann: ImageAnnotation) -> str:
         path = self.save_path(name)
         write_voc(ann, path)
+        self._names_in(self.save_dir).add(os.path.basename(path))
         return path
+
+    def quick_info(self, name: str) -> FileInfo:
+        """Status and counts from a bare parse (no model, no review): the fast first pass of
+        the file list. ``info`` is the full reading and may still find a file unreadable."""
+        path = self.annotation_path(name)
+        if path is None:
+            return FileInfo(Status.NONE)
+        if not path.endswith(".xml"):
+            return self.info(name)
+        try:
+            root = parse_xml_bytes(read_file_bytes(path), path)
+        except AnnotationFileError as exc:
+            return FileInfo(Status.UNREADABLE, annotation_path=path, error=exc.reason)
+        if root.tag != "annotation" or root.find("size") is None:
+            return FileInfo(Status.UNREADABLE, annotation_path=path,
+                            error="not a VOC annotation with a <size>")
+        boxes, rels = len(root.findall("object")), len(root.findall("relation"))
+        verified = root.get("verified", "no").lower() == "yes"
+        if not boxes and not rels and not verified:
+            return FileInfo(Status.NONE, annotation_path=path)
+        return FileInfo(Status.VERIFIED if verified else Status.ANNOTATED, boxes, rels,
+                        annotation_path=path)
 
     def info(self, name: str, labels: LabelSet | None = None) -> FileInfo:
         try:

@@ -52,3 +52,16 @@ def test_new_annotation_reads_the_size_from_the_image(tmp_path):
     make_image(tmp_path / "a.png", (123, 45))
     ann = Dataset(tmp_path).new_annotation("a.png")
     assert (ann.width, ann.height, ann.filename) == (123, 45, "a.png")
+
+
+def test_quick_status_then_full_reading(tmp_path, two_cups):
+    make_image(tmp_path / "a.jpg")
+    write_voc(two_cups, tmp_path / "a.xml")
+    text = (tmp_path / "a.xml").read_text().replace("<object_id>2</object_id>",
+                                                    "<object_id>9</object_id>", 1)
+    (tmp_path / "a.xml").write_text(text)  # relation 1 now names a missing box
+    ds = Dataset(tmp_path)
+    quick = ds.quick_info("a.jpg")
+    assert quick.status == Status.ANNOTATED and (quick.boxes, quick.relations) == (3, 2)
+    full = ds.info("a.jpg")
+    assert full.status == Status.UNREADABLE and "missing box id 9" in full.error

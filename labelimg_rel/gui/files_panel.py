@@ -21,7 +21,10 @@ SCAN_BATCH = 250
 
 
 class _StatusWorker(QObject):
-    batch = pyqtSignal(int, list)  # first row, FileInfo list
+    """Two passes: a bare parse gives every status fast, then the full reading adds the
+    review's issue counts (and catches files only the full reader finds unreadable)."""
+
+    batch = pyqtSignal(int, list, bool)  # first row, FileInfo list, full reading?
 
     def __init__(self, dataset: Dataset, names: list[str], labels: LabelSet | None) -> None:
         super().__init__()
@@ -29,11 +32,14 @@ class _StatusWorker(QObject):
         self.stopped = False
 
     def run(self) -> None:
-        for start in range(0, len(self.names), SCAN_BATCH):
-            if self.stopped:
-                return
-            chunk = self.names[start:start + SCAN_BATCH]
-            self.batch.emit(start, [self.dataset.info(n, self.labels) for n in chunk])
+        for full in (False, True):
+            read = (lambda n: self.dataset.info(n, self.labels)) if full else \
+                self.dataset.quick_info
+            for start in range(0, len(self.names), SCAN_BATCH):
+                if self.stopped:
+                    return
+                chunk = self.names[start:start + SCAN_BATCH]
+                self.batch.emit(start, [read(n) for n in chunk], full)
 
 
 class FileListModel(QAbstractListModel):
@@ -49,6 +55,7 @@ class FileListModel(QAbstractListModel):
         self.unmatched: set[str] = set()
         self._row: dict[str, int] = {}
         self._scanned = 0
+        self._reviewed = 0
         self._fresh: set[str] = set()
         self._thread: QThread | None = None
         self._worker: _StatusWorker | None = None
@@ -61,7 +68,7 @@ class FileListModel(QAbstractListModel):
         self._row = {n: i for i, n in enumerate(self.names)}
         self.infos = {}
         self.unmatched = set()
-        self._scanned = 0
+        self._scanned = self._reviewed = 0
         self._fresh = set()
         self.endResetModel()
         if dataset is not None and self.names:
@@ -82,21 +89,29 @@ class FileListModel(QAbstractListModel):
             self._thread = self._worker = None
 
     def scan_complete(self) -> bool:
+        """Every file's status is known."""
         return self._scanned >= len(self.names)
 
-    def _batch(self, start: int, infos: list[FileInfo]) -> None:
+    def review_complete(self) -> bool:
+        """Every file was also fully read and reviewed (issue counts known)."""
+        return self._reviewed >= len(self.names)
+
+    def _batch(self, start: int, infos: list[FileInfo], full: bool) -> None:
         for name, info in zip(self.names[start:start + len(infos)], infos, strict=True):
             if name not in self._fresh:
                 self.infos[name] = info
-        self._scanned += len(infos)
+        if full:
+            self._reviewed += len(infos)
+        else:
+            self._scanned += len(infos)
         self.dataChanged.emit(self.index(start), self.index(start + len(infos) - 1))
         self.progress_changed.emit()
-        if self.scan_complete():
+        if not full and self.scan_complete():
             self.scan_finished.emit()
 
     def finish_scan(self) -> None:
-        """Wait until every status is known (tests and benchmarks)."""
-        while not self.scan_complete():
+        """Wait until every file is fully read and reviewed (tests and benchmarks)."""
+        while not self.review_complete():
             QCoreApplication.processEvents()
             QThread.msleep(1)
 
