@@ -1,4 +1,4 @@
-"""Canvas items: boxes, relation arrows and the screen-sized label tags they carry.
+"""Canvas items: boxes and the screen-sized label tags they carry (arrows: arrows.py).
 
 Items display the model; they never change it. Gestures (move, resize) end in a command that the
 scene pushes, and the model's answer comes back through the document's signals.
@@ -6,13 +6,11 @@ scene pushes, and the model's answer comes back through the document's signals.
 
 from __future__ import annotations
 
-import math
 import zlib
 
-from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt
-from PyQt5.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPainterPath, \
-    QPainterPathStroker, QPen, QPolygonF
-from PyQt5.QtWidgets import QGraphicsItem, QGraphicsObject, QGraphicsRectItem, \
+from PyQt5.QtCore import QPointF, QRectF, Qt
+from PyQt5.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QStaticText
+from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, \
     QStyleOptionGraphicsItem, QWidget
 
 HANDLE_PX = 7.0  # half-size of a resize handle, in screen pixels
@@ -28,50 +26,90 @@ def label_colour(label: str, known: list[str]) -> QColor:
     return QColor.fromHsvF(hue, 0.85, 0.95)
 
 
+class Plate:
+    """Text on a filled plate, measured and laid out once, drawn at a fixed screen size."""
+
+    _font: QFont | None = None
+
+    def __init__(self, text: str = "", colour: QColor | None = None,
+                 centred: bool = False) -> None:
+        if Plate._font is None:
+            Plate._font = QFont()
+            Plate._font.setPixelSize(12)
+        self.colour = colour or QColor(40, 40, 40)
+        self.centred = centred
+        self._text: str | None = None
+        self._static = QStaticText()
+        self.rect = QRectF()
+        self.pos = QPointF()  # where it is anchored, in scene coordinates (arrow labels)
+        self.set_text(text)
+
+    def set_text(self, text: str) -> bool:
+        if text == self._text:
+            return False
+        self._text = text
+        self._static = QStaticText(text)
+        self._static.prepare(font=Plate._font)
+        fm = QFontMetricsF(Plate._font)
+        w, h = fm.horizontalAdvance(text) + 8, fm.height() + 2
+        self.rect = QRectF(-w / 2, -h / 2, w, h) if self.centred else QRectF(0, -h, w, h)
+        return True
+
+    def text(self) -> str:
+        return self._text or ""
+
+    def scenePos(self) -> QPointF:  # noqa: N802 - same name as on graphics items
+        return self.pos
+
+    def paint(self, painter: QPainter) -> None:
+        """Draw at the painter's origin, in device pixels."""
+        painter.setPen(Qt.NoPen)
+        painter.setBrush(self.colour)
+        painter.drawRect(self.rect)
+        painter.setPen(Qt.white if self.colour.lightnessF() < 0.6 else Qt.black)
+        painter.setFont(Plate._font)
+        size = self._static.size()
+        painter.drawStaticText(QPointF(self.rect.center().x() - size.width() / 2,
+                                       self.rect.center().y() - size.height() / 2), self._static)
+
+
 class LabelTag(QGraphicsItem):
-    """Text on a filled plate that keeps its screen size at every zoom (cached metrics)."""
+    """A Plate as a child item of a box: keeps its screen size at every zoom."""
 
     def __init__(self, parent: QGraphicsItem, text: str = "", colour: QColor | None = None) -> None:
         super().__init__(parent)
         self.setFlag(QGraphicsItem.ItemIgnoresTransformations)
         self.setAcceptedMouseButtons(Qt.NoButton)
         self.setZValue(Z_TAG)
-        self._font = QFont()
-        self._font.setPixelSize(12)
-        self._text = ""
-        self._rect = QRectF()
-        self.colour = colour or QColor(40, 40, 40)
-        self.anchor_centre = False
-        self.set_text(text)
+        # Repaints blit a cached pixmap instead of calling back into Python.
+        self.setCacheMode(QGraphicsItem.DeviceCoordinateCache)
+        self.plate = Plate(text, colour)
+
+    @property
+    def colour(self) -> QColor:
+        return self.plate.colour
+
+    @colour.setter
+    def colour(self, value: QColor) -> None:
+        self.plate.colour = value
+        self.update()
 
     def set_text(self, text: str) -> None:
-        if text == self._text:
-            return
-        self.prepareGeometryChange()
-        self._text = text
-        fm = QFontMetricsF(self._font)
-        w, h = fm.horizontalAdvance(text) + 8, fm.height() + 2
-        self._rect = QRectF(-w / 2, -h / 2, w, h) if self.anchor_centre else QRectF(0, -h, w, h)
-
-    def set_centred(self, centred: bool) -> None:
-        self.anchor_centre = centred
-        text, self._text = self._text, ""
-        self.set_text(text)
+        old = QRectF(self.plate.rect)
+        if self.plate.set_text(text):
+            if self.plate.rect != old:
+                self.prepareGeometryChange()
+            self.update()
 
     def text(self) -> str:
-        return self._text
+        return self.plate.text()
 
     def boundingRect(self) -> QRectF:  # noqa: N802 - Qt's name
-        return self._rect
+        return self.plate.rect
 
     def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
               widget: QWidget | None = None) -> None:
-        painter.setPen(Qt.NoPen)
-        painter.setBrush(self.colour)
-        painter.drawRect(self._rect)
-        painter.setPen(Qt.white if self.colour.lightnessF() < 0.6 else Qt.black)
-        painter.setFont(self._font)
-        painter.drawText(self._rect, Qt.AlignCenter, self._text)
+        self.plate.paint(painter)
 
 
 class BoxItem(QGraphicsRectItem):
@@ -83,8 +121,10 @@ class BoxItem(QGraphicsRectItem):
         self.setFlags(QGraphicsItem.ItemIsSelectable | QGraphicsItem.ItemIsMovable
                       | QGraphicsItem.ItemSendsGeometryChanges)
         self.setZValue(Z_BOX)
+        self.setCacheMode(QGraphicsItem.DeviceCoordinateCache)
         self.setAcceptHoverEvents(True)
         self.bounds = QRectF()  # the image rect, set by the scene
+        self.view_scale = 1.0
         self.tag = LabelTag(self)
         self.role = ""  # "S" / "O" while picked as subject / object of the next relation
         self.flagged = False
@@ -120,7 +160,6 @@ class BoxItem(QGraphicsRectItem):
     def set_text(self, label: str) -> None:
         prefix = {"S": "subject: ", "O": "object: "}.get(self.role, "")
         self.tag.set_text(f"{prefix}{label} #{self.box_id}")
-        self.tag.setPos(0, 0)
 
     # -- painting ---------------------------------------------------------------------------
     def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
@@ -141,21 +180,26 @@ class BoxItem(QGraphicsRectItem):
                 painter.drawRect(QRectF(c.x() - s, c.y() - s, 2 * s, 2 * s))
 
     def _screen_scale(self) -> float:
-        views = self.scene().views() if self.scene() else []
-        return views[0].transform().m11() if views else 1.0
+        return self.view_scale
+
+    def set_view_scale(self, scale: float) -> None:
+        """The view's zoom, pushed by the scene: handles keep their size on screen."""
+        if scale > 0 and scale != self.view_scale:
+            self.prepareGeometryChange()
+            self.view_scale = scale
 
     def _corners(self) -> list[QPointF]:
         r = self.rect()
         return [r.topLeft(), r.topRight(), r.bottomRight(), r.bottomLeft()]
 
     def boundingRect(self) -> QRectF:  # noqa: N802 - room for the handles
-        m = HANDLE_PX / max(self._screen_scale(), 1e-6) + 2
+        m = HANDLE_PX / self.view_scale + 2
         return self.rect().adjusted(-m, -m, m, m)
 
     def corner_at(self, local: QPointF) -> int | None:
         if not self.isSelected():
             return None
-        s = HANDLE_PX / max(self._screen_scale(), 1e-6)
+        s = HANDLE_PX / self.view_scale
         for i, c in enumerate(self._corners()):
             if abs(c.x() - local.x()) <= s and abs(c.y() - local.y()) <= s:
                 return i
@@ -225,86 +269,3 @@ def border_point(rect: QRectF, inside: QPointF, towards: QPointF) -> QPointF:
         ts += [(rect.top() - inside.y()) / dy, (rect.bottom() - inside.y()) / dy]
     t = min((t for t in ts if t > 0), default=0.0)
     return QPointF(inside.x() + dx * t, inside.y() + dy * t)
-
-
-class RelationItem(QGraphicsObject):
-    """A directed arrow subject -> object, border to border, with the predicate written on it.
-
-    ``lane`` offsets the arrow to the right of its direction, so A->B and B->A (and several
-    predicates between one pair) run side by side instead of on top of each other.
-    """
-
-    def __init__(self, relation_id: int) -> None:
-        super().__init__()
-        self.relation_id = relation_id
-        self.setFlag(QGraphicsItem.ItemIsSelectable)
-        self.setZValue(Z_ARROW)
-        self.tag = LabelTag(self)
-        self.tag.set_centred(True)
-        self.lane = 0
-        self.pair = (0, 0)  # (subject id, object id) as last drawn
-        self.gap = 10.0
-        self.head = 14.0
-        self.colour = QColor(20, 20, 20)
-        self.pending = False
-        self.flagged = False
-        self.in_issue = False  # named by a review issue: drawn in the warning colour
-        self._path = QPainterPath()
-        self._shape = QPainterPath()
-        self._line = QLineF()
-
-    def set_text(self, text: str, flagged: bool) -> None:
-        self.flagged = flagged
-        self.tag.set_text(("⚠ " if flagged else "") + text)
-        self.tag.colour = QColor(200, 120, 0) if flagged else QColor(30, 30, 30, 220)
-        self.update()
-
-    def update_geometry(self, a: QRectF, b: QRectF) -> None:
-        ca, cb = a.center(), b.center()
-        line = QLineF(ca, cb)
-        if line.length() < 1e-6:
-            line = QLineF(ca, ca + QPointF(1, 0))
-        n = line.normalVector().unitVector()
-        off = QPointF(n.dx(), n.dy()) * (self.gap * (self.lane + 0.5))
-        start, end = ca + off, cb + off
-        p1 = border_point(a, start, end) if a.contains(start) else start
-        p2 = border_point(b, end, start) if b.contains(end) else end
-        if QLineF(p1, p2).length() < self.head or QLineF(start, p2).length() < QLineF(start, p1).length():
-            p1, p2 = start, end  # overlapping boxes: centre to centre
-        self.prepareGeometryChange()
-        self._line = QLineF(p1, p2)
-        path = QPainterPath(p1)
-        path.lineTo(p2)
-        angle = math.atan2(p2.y() - p1.y(), p2.x() - p1.x())
-        h = self.head
-        left = QPointF(p2.x() - h * math.cos(angle - 0.4), p2.y() - h * math.sin(angle - 0.4))
-        right = QPointF(p2.x() - h * math.cos(angle + 0.4), p2.y() - h * math.sin(angle + 0.4))
-        path.addPolygon(QPolygonF([p2, left, right, p2]))
-        self._path = path
-        stroker = QPainterPathStroker()
-        stroker.setWidth(self.gap * 0.9)  # narrower than a lane: neighbours never overlap
-        self._shape = stroker.createStroke(path)
-        # Put the text nearer the subject so the labels of A->B and B->A do not overlap.
-        self.tag.setPos(self._line.pointAt(0.38))
-
-    def line(self) -> QLineF:
-        return self._line
-
-    def boundingRect(self) -> QRectF:  # noqa: N802
-        return self._shape.boundingRect()
-
-    def shape(self) -> QPainterPath:
-        return self._shape
-
-    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
-              widget: QWidget | None = None) -> None:
-        colour = QColor(0, 120, 255) if self.isSelected() else self.colour
-        if (self.flagged or self.in_issue) and not self.isSelected():
-            colour = QColor(220, 120, 0)
-        pen = QPen(colour, 4 if self.isSelected() else 2)
-        pen.setCosmetic(True)
-        if self.pending:
-            pen.setStyle(Qt.DashLine)
-        painter.setPen(pen)
-        painter.setBrush(colour)
-        painter.drawPath(self._path)

@@ -14,7 +14,8 @@ from PyQt5.QtWidgets import QGraphicsLineItem, QGraphicsPixmapItem, QGraphicsRec
 
 from .commands import SetBoxRect
 from .document import AnnotationDocument
-from .items import BoxItem, RelationItem, label_colour
+from .arrows import ArrowLayer, RelationItem
+from .items import BoxItem, label_colour
 
 MIN_BOX_PX = 3
 
@@ -34,7 +35,10 @@ class AnnotationScene(QGraphicsScene):
         self.pixmap_item.setZValue(-1)
         self.pixmap_item.setTransformationMode(Qt.SmoothTransformation)
         self.addItem(self.pixmap_item)
+        self.arrow_layer = ArrowLayer(self._all_arrows)
+        self.addItem(self.arrow_layer)
         self.boxes: dict[int, BoxItem] = {}
+        self.view_scale = 1.0
         self.arrows: dict[int, RelationItem] = {}
         # Arrow indices, so moving one box re-lays out only its own arrows (O(its relations)).
         self._by_pair: dict[frozenset[int], set[int]] = {}
@@ -55,14 +59,26 @@ class AnnotationScene(QGraphicsScene):
         doc.relation_removed.connect(self._on_relation_removed)
 
     # ---- image and full rebuild -----------------------------------------------------------
+    def set_view_scale(self, scale: float) -> None:
+        self.view_scale = self.arrow_layer.view_scale = scale
+        for item in self.boxes.values():
+            item.set_view_scale(scale)
+        for arrow in self._all_arrows():
+            arrow.zoom_changed()
+
+    def _all_arrows(self) -> list[RelationItem]:
+        return [*self.arrows.values(), *(item for item, _ in self.pending.values())]
+
     def set_image_size(self, width: int, height: int) -> None:
         """Size the canvas before the pixels arrive, so boxes and arrows show at once."""
         self.pixmap_item.setPixmap(QPixmap())
         self.setSceneRect(QRectF(0, 0, width, height))
+        self.arrow_layer.set_bounds(self.sceneRect())
 
     def set_pixmap(self, pixmap: QPixmap) -> None:
         self.pixmap_item.setPixmap(pixmap)
         self.setSceneRect(QRectF(pixmap.rect()))
+        self.arrow_layer.set_bounds(self.sceneRect())
 
     def image_rect(self) -> QRectF:
         ann = self.doc.ann
@@ -100,6 +116,7 @@ class AnnotationScene(QGraphicsScene):
         if item is None:
             item = BoxItem(box_id, colour)
             item.bounds = self.image_rect()
+            item.set_view_scale(self.view_scale)
             item.on_moved = self._relayout_box
             item.on_edited = self._box_edited
             item.setVisible(box_id not in self.hidden_boxes)
@@ -124,7 +141,7 @@ class AnnotationScene(QGraphicsScene):
     def _ensure_arrow(self, relation_id: int) -> RelationItem:
         item = self.arrows.get(relation_id)
         if item is None:
-            item = RelationItem(relation_id)
+            item = RelationItem(relation_id, self.arrow_layer)
             item.gap, item.head = self._gap, self._head
             self.addItem(item)
             self.arrows[relation_id] = item
@@ -161,6 +178,7 @@ class AnnotationScene(QGraphicsScene):
         if item is not None:
             self._unindex(item)
             self.removeItem(item)
+            self.arrow_layer.invalidate()
             self._relayout_pair(*item.pair)
 
     # ---- arrow layout ---------------------------------------------------------------------
@@ -197,9 +215,7 @@ class AnnotationScene(QGraphicsScene):
 
     def mark_issues(self, relation_ids: set[int]) -> None:
         for rid, item in self.arrows.items():
-            if item.in_issue != (rid in relation_ids):
-                item.in_issue = rid in relation_ids
-                item.update()
+            item.set_in_issue(rid in relation_ids)
 
     def set_box_visible(self, box_id: int, visible: bool) -> None:
         (self.hidden_boxes.discard if visible else self.hidden_boxes.add)(box_id)
@@ -211,10 +227,9 @@ class AnnotationScene(QGraphicsScene):
     def show_pending(self, triples: list[tuple[int, str, int]]) -> None:
         self.clear_pending()
         for k, (s, predicate, o) in enumerate(triples):
-            item = RelationItem(-(k + 1))
+            item = RelationItem(-(k + 1), self.arrow_layer)
             item.gap, item.head = self._gap, self._head
             item.pending = True
-            item.colour = QColor(0, 150, 60)
             item.pair = (s, o)
             item.set_text(predicate + " ?", False)
             item.tag.colour = QColor(0, 130, 50, 220)
@@ -228,11 +243,13 @@ class AnnotationScene(QGraphicsScene):
         for item, _ in self.pending.values():
             self.removeItem(item)
         self.pending.clear()
+        self.arrow_layer.invalidate()
 
     def _remove_pending(self, pair: tuple[int, int]) -> None:
         entry = self.pending.pop(pair, None)
         if entry is not None:
             self.removeItem(entry[0])
+            self.arrow_layer.invalidate()
 
     def _drop_pending_of(self, box_id: int) -> None:
         """Suggestions were made for the old geometry; a box edit makes them stale."""
@@ -282,13 +299,18 @@ class AnnotationScene(QGraphicsScene):
         return None
 
     def _top_item(self, pos: QPointF) -> BoxItem | RelationItem | None:
-        """The item a left click acts on: an arrow drawn over a box wins, as it is on top."""
+        """The item a left click acts on: an arrow's label first, then whatever is on top (an
+        arrow drawn over a box wins)."""
+        hits = []
         for item in self.items(pos):
             while item is not None and not isinstance(item, (BoxItem, RelationItem)):
                 item = item.parentItem()
             if item is not None:
-                return item
-        return None
+                hits.append(item)
+        labelled = [i for i in hits if isinstance(i, RelationItem) and i.label_rect().contains(pos)]
+        if labelled:  # overlapping labels: the one whose centre is nearest
+            return min(labelled, key=lambda i: QLineF(i.label_rect().center(), pos).length())
+        return hits[0] if hits else None
 
     def _clamp(self, p: QPointF) -> QPointF:
         r = self.image_rect()

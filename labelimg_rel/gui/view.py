@@ -36,16 +36,20 @@ class CanvasView(QGraphicsView):
     def zoom(self) -> float:
         return self.transform().m11()
 
+    def _zoomed(self) -> None:
+        self.scene().set_view_scale(self.zoom())
+        self.zoom_changed.emit(self.zoom())
+
     def zoom_by(self, factor: float) -> None:
         new = min(max(self.zoom() * factor, 0.02), 40.0)
         self.scale(new / self.zoom(), new / self.zoom())
-        self.zoom_changed.emit(self.zoom())
+        self._zoomed()
 
     def fit_window(self) -> None:
         rect = self.scene().sceneRect()
         if not rect.isEmpty():
             self.fitInView(rect, Qt.KeepAspectRatio)
-            self.zoom_changed.emit(self.zoom())
+            self._zoomed()
 
     def fit_width(self) -> None:
         rect = self.scene().sceneRect()
