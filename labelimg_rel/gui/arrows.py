@@ -143,11 +143,6 @@ class RelationItem(QGraphicsObject):
               widget: QWidget | None = None) -> None:
         """Never called (ItemHasNoContents): ArrowLayer paints."""
 
-    def itemChange(self, change: QGraphicsItem.GraphicsItemChange, value):  # noqa: N802, ANN001, ANN201
-        if change in (QGraphicsItem.ItemSelectedHasChanged, QGraphicsItem.ItemVisibleHasChanged):
-            self.changed()
-        return super().itemChange(change, value)
-
     def hoverEnterEvent(self, event) -> None:  # noqa: N802, ANN001
         self.hovered = True
         self.changed()

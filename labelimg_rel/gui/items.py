@@ -30,6 +30,7 @@ class Plate:
     """Text on a filled plate, measured and laid out once, drawn at a fixed screen size."""
 
     _font: QFont | None = None
+    _layouts: dict[str, tuple[QStaticText, float, float]] = {}  # text -> laid out, width, height
 
     def __init__(self, text: str = "", colour: QColor | None = None,
                  centred: bool = False) -> None:
@@ -42,16 +43,22 @@ class Plate:
         self._static = QStaticText()
         self.rect = QRectF()
         self.pos = QPointF()  # where it is anchored, in scene coordinates (arrow labels)
-        self.set_text(text)
+        if text:
+            self.set_text(text)
 
     def set_text(self, text: str) -> bool:
         if text == self._text:
             return False
         self._text = text
-        self._static = QStaticText(text)
-        self._static.prepare(font=Plate._font)
-        fm = QFontMetricsF(Plate._font)
-        w, h = fm.horizontalAdvance(text) + 8, fm.height() + 2
+        layout = Plate._layouts.get(text)
+        if layout is None:  # thousands of arrows share a handful of predicates
+            static = QStaticText(text)
+            static.prepare(font=Plate._font)
+            fm = QFontMetricsF(Plate._font)
+            layout = (static, fm.horizontalAdvance(text) + 8, fm.height() + 2)
+            if len(Plate._layouts) < 10_000:
+                Plate._layouts[text] = layout
+        self._static, w, h = layout
         self.rect = QRectF(-w / 2, -h / 2, w, h) if self.centred else QRectF(0, -h, w, h)
         return True
 

@@ -37,6 +37,8 @@ class AnnotationScene(QGraphicsScene):
         self.addItem(self.pixmap_item)
         self.arrow_layer = ArrowLayer(self._all_arrows)
         self.addItem(self.arrow_layer)
+        # Selection restyles arrows; visibility changes go through set_box_visible/relayout.
+        self.selectionChanged.connect(self.arrow_layer.invalidate)
         self.boxes: dict[int, BoxItem] = {}
         self.view_scale = 1.0
         self.arrows: dict[int, RelationItem] = {}
@@ -153,7 +155,8 @@ class AnnotationScene(QGraphicsScene):
         for bid in item.pair:
             self._by_box.setdefault(bid, set()).add(key)
         item.set_text(rel.predicate, bool(rel.flag))
-        item.setToolTip(rel.flag or f"#{rel.id} {rel.predicate}")
+        if rel.flag or item.toolTip():
+            item.setToolTip(rel.flag or "")
         return item
 
     def _on_relation_changed(self, relation_id: int) -> None:
