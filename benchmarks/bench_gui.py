@@ -120,7 +120,7 @@ def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float
     status_s = time.perf_counter() - t0
     window.loader.settle()
     cold, warm = [], []
-    for i in range(SWITCHES):
+    for _ in range(SWITCHES):
         window.loader.clear()
         window.loader.settle()
         shown.clear()
@@ -128,7 +128,7 @@ def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float
         window.step(1)
         wait(lambda: bool(shown))
         cold.append((time.perf_counter() - t) * 1e3)
-    for i in range(SWITCHES):
+    for _ in range(SWITCHES):
         window.loader.settle()  # the neighbours are prefetched by now
         shown.clear()
         t = time.perf_counter()
@@ -136,7 +136,7 @@ def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float
         wait(lambda: bool(shown))
         warm.append((time.perf_counter() - t) * 1e3)
     saves = []
-    for i in range(SWITCHES):
+    for _ in range(SWITCHES):
         window.editor.toggle_verified()
         t = time.perf_counter()
         window.save()
@@ -144,7 +144,7 @@ def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float
     window.doc.load(heavy_annotation(), "heavy.jpg", None)
     app.processEvents()
     paints = []
-    for i in range(10):
+    for _ in range(10):
         t = time.perf_counter()
         window.view.viewport().grab()
         paints.append((time.perf_counter() - t) * 1e3)

@@ -19,7 +19,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
         raise AnnotationFileError(path, "is a directory, expected a file")
     try:
         os.makedirs(folder, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path) + ".", suffix=".tmp")
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(path)}.",
+                                   suffix=".tmp")
     except OSError as exc:
         raise AnnotationFileError(path, f"cannot write: {exc.strerror or exc}") from exc
     try:

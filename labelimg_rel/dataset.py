@@ -29,7 +29,7 @@ def natural_key(name: str) -> tuple[tuple[int, int | str], ...]:
 
 
 def list_images(folder: str | os.PathLike[str]) -> list[str]:
-    """Image file names (not paths) in ``folder``, naturally sorted; one scandir (d_type, no stat)."""
+    """Image file names (not paths) in ``folder``, naturally sorted; one scandir, no stat."""
     folder = os.fspath(folder)
     if not os.path.isdir(folder):
         raise AnnotationFileError(folder, "is not a folder")

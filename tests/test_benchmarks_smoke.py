@@ -26,3 +26,10 @@ def test_suggest_benchmark_runs(tmp_path):
                           "--dir", str(tmp_path)], capture_output=True, text=True,
                          check=True).stdout
     assert '"relations": 48' in out
+
+
+def test_gui_benchmark_runs(tmp_path):
+    out = subprocess.run([sys.executable, str(BENCH / "bench_gui.py"), "--images", "12",
+                          "--dir", str(tmp_path), "--no-labelimg"], capture_output=True,
+                         text=True, check=True, timeout=300).stdout
+    assert '"images": 12' in out and "paint_ms" in out

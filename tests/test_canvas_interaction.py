@@ -81,7 +81,8 @@ def test_relabel_by_double_click(make_window, tmp_path):
     answer_next_dialog("yellow")
     from PyQt5.QtTest import QTest
     from tests.gui_helpers import to_view
-    QTest.mouseDClick(window.view.viewport(), Qt.LeftButton, Qt.NoModifier, to_view(window, 100, 100))
+    QTest.mouseDClick(window.view.viewport(), Qt.LeftButton, Qt.NoModifier,
+                      to_view(window, 100, 100))
     assert window.doc.ann.boxes[1].label == "yellow container"
 
 

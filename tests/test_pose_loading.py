@@ -121,7 +121,8 @@ def test_bad_rows_are_skipped_counted_and_sorted(tmp_path):
 def test_leading_index_column_and_headerless_tum(tmp_path):
     path = tmp_path / "p.csv"
     path.write_text(",Time,pose.position.x,pose.position.y,pose.position.z\n"
-                    + "".join(f"{i},{secs(t)},{x},{y},{z}\n" for i, (t, x, y, z) in enumerate(ROWS)))
+                    + "".join(f"{i},{secs(t)},{x},{y},{z}\n"
+                              for i, (t, x, y, z) in enumerate(ROWS)))
     assert len(load_poses(path)) == 5
     tum = tmp_path / "traj.txt"
     tum.write_text("".join(f"{secs(t)} {x} {y} {z} 0 0 0 1\n" for t, x, y, z in ROWS))

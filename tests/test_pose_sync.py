@@ -63,7 +63,8 @@ def test_image_stamps_from_names_and_lists(tmp_path):
     euroc.write_text("#timestamp [ns],filename\n1403636579763555584,1403636579763555584.png\n")
     assert load_image_stamps(euroc) == {"1403636579763555584.png": 1403636579763555584}
     tum = tmp_path / "rgb.txt"
-    tum.write_text("# color images\n# timestamp filename\n1305031102.175304 rgb/1305031102.175304.png\n")
+    tum.write_text("# color images\n# timestamp filename\n"
+                   "1305031102.175304 rgb/1305031102.175304.png\n")
     assert load_image_stamps(tum) == {"1305031102.175304.png": 1305031102175304000}
     pairs = tmp_path / "stamps.csv"
     pairs.write_text("image,stamp\nframe7.png,1650000000.25\n")

@@ -1,4 +1,4 @@
-"""Relations: the three ways to create one, arrows that follow boxes, edit, reverse, delete, undo."""
+"""Relations: three ways to create one, arrows that follow boxes, edit, reverse, delete, undo."""
 
 from PyQt5.QtCore import Qt
 from PyQt5.QtTest import QTest

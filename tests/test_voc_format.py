@@ -49,7 +49,8 @@ def test_labelimg_reader_sees_our_boxes(tmp_path, two_cups):
         label = obj.find("name").text
         xmin = int(float(bnd.find("xmin").text))
         ymax = int(float(bnd.find("ymax").text))
-        difficult = bool(int(obj.find("difficult").text)) if obj.find("difficult") is not None else False
+        flag = obj.find("difficult")
+        difficult = bool(int(flag.text)) if flag is not None else False
         shapes.append((label, xmin, ymax, difficult))
     assert shapes == [("cup", 10, 100, False), ("cup", 300, 100, False),
                       ("robot manipulator", 150, 400, False)]
@@ -77,7 +78,8 @@ def test_unknown_labels_and_predicates_are_kept(two_cups):
 
 
 def test_scripts_walking_every_object_element_see_only_boxes(two_cups):
-    """darknet's voc_label.py and similar use root.iter('object'); relations must not confuse them."""
+    """darknet's voc_label.py and the like walk root.iter('object'): relations must not confuse
+    them."""
     root = etree.fromstring(to_voc_bytes(two_cups))
     assert [o.find("name").text for o in root.iter("object")] == ["cup", "cup", "robot manipulator"]
 

@@ -1,4 +1,7 @@
-"""Take the README screenshot from the real window on the demo data: python tools/screenshot.py OUT.png"""
+"""The README screenshot, taken from the real window on the demo data.
+
+python tools/screenshot.py resources/screenshot.png
+"""
 
 from __future__ import annotations
 

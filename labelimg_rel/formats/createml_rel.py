@@ -61,7 +61,8 @@ def parse_createml_rel(
     except json.JSONDecodeError as exc:
         raise AnnotationFileError(path, f"not valid JSON: {exc}") from None
     if not isinstance(doc, list):
-        raise AnnotationFileError(path, f"expected a JSON list of images, found {type(doc).__name__}")
+        raise AnnotationFileError(path, "expected a JSON list of images, found "
+                                        f"{type(doc).__name__}")
     return [_parse_entry(entry, path, i, size_of) for i, entry in enumerate(doc, 1)]
 
 

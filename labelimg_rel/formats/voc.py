@@ -298,7 +298,7 @@ def to_voc_bytes(ann: ImageAnnotation) -> bytes:
         _sub(obj, "truncated", int(box.truncated))
         _sub(obj, "difficult", int(box.difficult))
         bnd = etree.SubElement(obj, "bndbox")
-        for tag, value in zip(("xmin", "ymin", "xmax", "ymax"), box.rect):
+        for tag, value in zip(("xmin", "ymin", "xmax", "ymax"), box.rect, strict=True):
             _sub(bnd, tag, int(value))
         for xml in box.extra_xml:
             _append_raw(obj, xml)

@@ -7,8 +7,8 @@ with one ``drawLines`` and one ``fillPath``. The caches are rebuilt only when an
 
 Dense graphs (more than LABEL_LIMIT visible arrows): only the labels of selected, suggested or
 hovered arrows are written (the rest would be an unreadable pile; the relation table lists them
-all, and flagged arrows keep their warning colour), and arrows are drawn without antialiasing and with open chevron heads, all in
-one drawLines call per style, which is about 8x faster.
+all, and flagged arrows keep their warning colour), and arrows are drawn without antialiasing
+and with open chevron heads, in one drawLines call per style, which is about 8x faster.
 """
 
 from __future__ import annotations

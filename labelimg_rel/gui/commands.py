@@ -112,7 +112,7 @@ class DeleteBoxes(_DocCommand):
             for rel in rels:
                 self.ann.insert_relation(rel)
         self.ann.sort_by_id()
-        for box, rels in self.removed:
+        for box, _rels in self.removed:
             self.doc.box_changed.emit(box.id)
         for _, rels in self.removed:
             for rel in rels:

@@ -57,6 +57,7 @@ class FileListModel(QAbstractListModel):
         self._scanned = 0
         self._reviewed = 0
         self._fresh: set[str] = set()
+        self._counts: dict[Status, int] = {s: 0 for s in Status}
         self._thread: QThread | None = None
         self._worker: _StatusWorker | None = None
 
@@ -70,6 +71,7 @@ class FileListModel(QAbstractListModel):
         self.unmatched = set()
         self._scanned = self._reviewed = 0
         self._fresh = set()
+        self._counts = {s: 0 for s in Status}
         self.endResetModel()
         if dataset is not None and self.names:
             self._thread = QThread()
@@ -99,7 +101,7 @@ class FileListModel(QAbstractListModel):
     def _batch(self, start: int, infos: list[FileInfo], full: bool) -> None:
         for name, info in zip(self.names[start:start + len(infos)], infos, strict=True):
             if name not in self._fresh:
-                self.infos[name] = info
+                self._put(name, info)
         if full:
             self._reviewed += len(infos)
         else:
@@ -116,7 +118,7 @@ class FileListModel(QAbstractListModel):
             QThread.msleep(1)
 
     def set_info(self, name: str, info: FileInfo) -> None:
-        self.infos[name] = info
+        self._put(name, info)
         self._fresh.add(name)
         row = self._row.get(name)
         if row is not None:
@@ -155,11 +157,16 @@ class FileListModel(QAbstractListModel):
             return name
         return None
 
+    def _put(self, name: str, info: FileInfo) -> None:
+        """Store a status and keep the per-status counts current (no O(files) recount)."""
+        old = self.infos.get(name)
+        if old is not None:
+            self._counts[old.status] -= 1
+        self.infos[name] = info
+        self._counts[info.status] += 1
+
     def counts(self) -> dict[Status, int]:
-        out = {s: 0 for s in Status}
-        for info in self.infos.values():
-            out[info.status] += 1
-        return out
+        return dict(self._counts)
 
     def progress_text(self) -> str:
         c = self.counts()
@@ -195,7 +202,8 @@ class FilesPanel(QWidget):
         layout.addWidget(self.filter)
         layout.addWidget(self.view, 1)
         layout.addWidget(self.progress)
-        self.model.progress_changed.connect(lambda: self.progress.setText(self.model.progress_text()))
+        self.model.progress_changed.connect(
+            lambda: self.progress.setText(self.model.progress_text()))
 
     def _activated(self, index: QModelIndex) -> None:
         self.activated.emit(self.proxy.data(index, Qt.UserRole))
