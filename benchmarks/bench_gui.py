@@ -102,6 +102,15 @@ def heavy_annotation() -> ImageAnnotation:
     return ann
 
 
+def advance(window) -> None:  # noqa: ANN001
+    """Like D, but wraps around at the end so small datasets work too."""
+    names = window.dataset.images
+    if window.current == names[-1]:
+        window.open_image(names[0])
+    else:
+        window.step(1)
+
+
 def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float]:
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
@@ -125,14 +134,14 @@ def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float
         window.loader.settle()
         shown.clear()
         t = time.perf_counter()
-        window.step(1)
+        advance(window)
         wait(lambda: bool(shown))
         cold.append((time.perf_counter() - t) * 1e3)
     for _ in range(SWITCHES):
         window.loader.settle()  # the neighbours are prefetched by now
         shown.clear()
         t = time.perf_counter()
-        window.step(1)
+        advance(window)
         wait(lambda: bool(shown))
         warm.append((time.perf_counter() - t) * 1e3)
     saves = []
