@@ -14,7 +14,8 @@ from pathlib import Path
 
 from .errors import AnnotationFileError
 from .formats.createml_rel import read_createml_rel_single
-from .formats.voc import parse_xml_bytes, read_file_bytes, read_voc, write_voc
+from .formats.common import read_file_bytes
+from .formats.voc import parse_xml_bytes, read_voc, write_voc
 from .images import image_size, is_image_name
 from .model import ImageAnnotation, LabelSet
 from .review import review

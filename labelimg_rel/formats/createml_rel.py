@@ -9,7 +9,6 @@ relation that still cannot be placed is kept as unresolved, never dropped.
 from __future__ import annotations
 
 import json
-import math
 import os
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -18,21 +17,9 @@ from ..atomic import atomic_write_text
 from ..errors import AnnotationFileError
 from ..images import image_size
 from ..model import ImageAnnotation, UnresolvedRelation
-from .voc import read_file_bytes
+from .common import finite_number, read_file_bytes
 
 SizeLookup = Callable[[str], tuple[int, int]]
-
-
-def _num(value: Any, path: str, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise AnnotationFileError(path, f"{what} is not a number: {value!r}")
-    try:
-        out = float(value)
-    except ValueError:
-        raise AnnotationFileError(path, f"{what} is not a number: {value!r}") from None
-    if not math.isfinite(out):
-        raise AnnotationFileError(path, f"{what} is not finite: {value!r}")
-    return out
 
 
 def _size_finder(path: str, image_dirs: Sequence[str]) -> SizeLookup:
@@ -83,7 +70,8 @@ def _parse_entry(entry: Any, path: str, index: int, size_of: SizeLookup) -> Imag
         if not label:
             raise AnnotationFileError(path, f"{what} has no label")
         c = item["coordinates"]
-        cx, cy, w, h = (_num(c.get(k), path, f"{what} {k}") for k in ("x", "y", "width", "height"))
+        cx, cy, w, h = (finite_number(c.get(k), path, f"{what} {k}")
+                        for k in ("x", "y", "width", "height"))
         if w <= 0 or h <= 0:
             raise AnnotationFileError(path, f"{what} ({label!r}) has no area: {w:g}x{h:g}")
         rect = (cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)

@@ -12,13 +12,13 @@ spellings are read.
 
 from __future__ import annotations
 
-import math
 import os
 
 from lxml import etree
 
 from ..atomic import atomic_write_bytes
 from ..errors import AnnotationFileError, ModelError
+from .common import finite_number, read_file_bytes
 from ..model import Box, ImageAnnotation, RobotPosition, UnresolvedRelation
 
 _KNOWN_TOP = {"folder", "filename", "path", "size", "segmented", "robot_position", "object",
@@ -49,17 +49,6 @@ def parse_xml_bytes(data: bytes, path: str) -> etree._Element:
     return tree.getroot()
 
 
-def read_file_bytes(path: str | os.PathLike[str]) -> bytes:
-    path = os.fspath(path)
-    if os.path.isdir(path):
-        raise AnnotationFileError(path, "is a directory, expected a file")
-    try:
-        with open(path, "rb") as fh:
-            return fh.read()
-    except OSError as exc:
-        raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
-
-
 def _text(el: etree._Element | None, default: str = "") -> str:
     if el is None or el.text is None:
         return default
@@ -77,14 +66,7 @@ def _kids(el: etree._Element) -> dict[str, etree._Element]:
 
 
 def _number(kids: dict[str, etree._Element], tag: str, path: str, what: str) -> float:
-    raw = _text(kids.get(tag))
-    try:
-        value = float(raw)
-    except ValueError:
-        raise AnnotationFileError(path, f"{what}: <{tag}> is not a number: {raw!r}") from None
-    if not math.isfinite(value):
-        raise AnnotationFileError(path, f"{what}: <{tag}> is not finite: {raw!r}")
-    return value
+    return finite_number(_text(kids.get(tag)), path, f"{what}: <{tag}>")
 
 
 def _int(kids: dict[str, etree._Element], tag: str, path: str, what: str) -> int:

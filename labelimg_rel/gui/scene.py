@@ -20,6 +20,13 @@ from .items import BoxItem, label_colour
 MIN_BOX_PX = 3
 
 
+def _dashed_pen(colour: QColor) -> QPen:
+    """The rubber band of a gesture in progress: 2 screen pixels at every zoom."""
+    pen = QPen(colour, 2, Qt.DashLine)
+    pen.setCosmetic(True)
+    return pen
+
+
 class AnnotationScene(QGraphicsScene):
     box_drawn = pyqtSignal(tuple)  # (x1, y1, x2, y2) in image pixels
     relation_requested = pyqtSignal(int, int)  # subject id, object id (right-drag)
@@ -325,9 +332,7 @@ class AnnotationScene(QGraphicsScene):
         if self.drawing and event.button() == Qt.LeftButton:
             self._draw_origin = self._clamp(event.scenePos())
             self._draw_item = QGraphicsRectItem(QRectF(self._draw_origin, self._draw_origin))
-            pen = QPen(QColor(0, 200, 0), 2, Qt.DashLine)
-            pen.setCosmetic(True)
-            self._draw_item.setPen(pen)
+            self._draw_item.setPen(_dashed_pen(QColor(0, 200, 0)))
             self.addItem(self._draw_item)
             event.accept()
             return
@@ -336,9 +341,7 @@ class AnnotationScene(QGraphicsScene):
             self._drag_from = box.box_id
             c = box.scene_rect_now().center()
             self._drag_line = QGraphicsLineItem(QLineF(c, c))
-            pen = QPen(QColor(0, 120, 255), 2, Qt.DashLine)
-            pen.setCosmetic(True)
-            self._drag_line.setPen(pen)
+            self._drag_line.setPen(_dashed_pen(QColor(0, 120, 255)))
             self.addItem(self._drag_line)
             event.accept()
             return
