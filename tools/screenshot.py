@@ -26,6 +26,7 @@ def main(out: str) -> None:
     window.resize(1500, 900)
     window.show()
     window.open_dir(paths["images"], paths["labels"])
+    window.load_poses(paths["poses"])
     window.files_panel.model.finish_scan()
     window.loader.settle()
     app.processEvents()
