@@ -15,6 +15,8 @@ files are opened in it in this run and the ratios are printed too.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import os
 import random
@@ -198,10 +200,11 @@ def measure_labelimg(app: QApplication, images: str, labels: str) -> dict[str, f
         switches.append((time.perf_counter() - t) * 1e3)
     saves = []
     target = os.path.join(home, "out.xml")
-    for _ in range(SWITCHES):
-        t = time.perf_counter()
-        win._save_file(target)
-        saves.append((time.perf_counter() - t) * 1e3)
+    with contextlib.redirect_stdout(io.StringIO()):  # LabelImg prints every save
+        for _ in range(SWITCHES):
+            t = time.perf_counter()
+            win._save_file(target)
+            saves.append((time.perf_counter() - t) * 1e3)
     win.dirty = False
     win.close()
     return {"open_dir_s": round(open_s, 3), "next_image_ms": round(statistics.median(switches), 1),

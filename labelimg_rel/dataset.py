@@ -157,6 +157,22 @@ class Dataset:
         return file_info(ann, path, labels)
 
 
+_CHILD_DATASET: tuple[Dataset, LabelSet | None] | None = None
+
+
+def init_review_process(image_dir: str, save_dir: str, labels: LabelSet | None) -> None:
+    """Worker-process initializer: build the dataset once, not once per batch."""
+    global _CHILD_DATASET
+    _CHILD_DATASET = (Dataset(image_dir, save_dir), labels)
+
+
+def review_batch(names: list[str]) -> list[FileInfo]:
+    """Full readings of ``names`` in a worker process set up by init_review_process."""
+    assert _CHILD_DATASET is not None
+    dataset, labels = _CHILD_DATASET
+    return [dataset.info(n, labels) for n in names]
+
+
 def file_info(ann: ImageAnnotation | None, path: str | None,
               labels: LabelSet | None = None) -> FileInfo:
     """Status and counts; with ``labels`` also the number of review issues."""

@@ -118,3 +118,24 @@ def test_issues_dock_and_next_image_with_issues(make_window, demo_data):
     assert window.issues_panel.issues == []
     key(window, Qt.Key_S, Qt.ControlModifier)
     assert window.files_panel.model.infos[window.current].issues == 0
+
+
+def test_manual_labelling_of_a_frame_takes_18_actions_with_inverse_completion(make_window,
+                                                                              demo_data):
+    """Click subject, click object, press the predicate's number: 3 actions for each of the 6
+    unordered pairs; inverse completion supplies the other 6 relations."""
+    window = boxes_only_frame(make_window, demo_data)
+    truth = read_voc(f"{demo_data['truth']}/{window.current[:-4]}.xml")
+    predicates = window.labels.predicates
+    actions = 0
+    ids = list(truth.boxes)
+    for i, a in enumerate(ids):
+        for b in ids[i + 1:]:
+            rel = next(r for r in truth.relations.values() if (r.subject_id, r.object_id) == (a, b))
+            click_box(window, a)
+            click_box(window, b)
+            key(window, Qt.Key_1 + predicates.index(rel.predicate))
+            actions += 3
+    assert actions == 18
+    assert {r.key for r in window.doc.ann.relations.values()} == \
+        {r.key for r in truth.relations.values()}

@@ -7,22 +7,31 @@ window stays responsive while every annotation file is parsed. A status the wind
 
 from __future__ import annotations
 
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import TimeoutError as FutureTimeout
+from concurrent.futures.process import BrokenProcessPool
+
 from PyQt5.QtCore import QAbstractListModel, QCoreApplication, QModelIndex, QObject, \
     QSortFilterProxyModel, Qt, QThread, pyqtSignal
 from PyQt5.QtGui import QColor
 from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
 
-from ..dataset import Dataset, FileInfo, Status
+from ..dataset import Dataset, FileInfo, Status, init_review_process, review_batch
 from ..model import LabelSet
 
 STATUS_COLOURS = {Status.NONE: QColor(150, 150, 150), Status.ANNOTATED: QColor(40, 110, 220),
                   Status.VERIFIED: QColor(30, 160, 60), Status.UNREADABLE: QColor(210, 40, 40)}
 SCAN_BATCH = 250
+PROCESS_THRESHOLD = 2000  # smaller folders are reviewed in the thread (no process start-up)
 
 
 class _StatusWorker(QObject):
     """Two passes: a bare parse gives every status fast, then the full reading adds the
-    review's issue counts (and catches files only the full reader finds unreadable)."""
+    review's issue counts (and catches files only the full reader finds unreadable).
+
+    The long second pass runs in a separate process, so it does not hold the GIL the window
+    needs for drawing, switching and saving; if no process can be started it runs here."""
 
     batch = pyqtSignal(int, list, bool)  # first row, FileInfo list, full reading?
 
@@ -31,15 +40,42 @@ class _StatusWorker(QObject):
         self.dataset, self.names, self.labels = dataset, names, labels
         self.stopped = False
 
+    def _chunks(self) -> list[tuple[int, list[str]]]:
+        return [(s, self.names[s:s + SCAN_BATCH]) for s in range(0, len(self.names), SCAN_BATCH)]
+
     def run(self) -> None:
-        for full in (False, True):
-            read = (lambda n: self.dataset.info(n, self.labels)) if full else \
-                self.dataset.quick_info
-            for start in range(0, len(self.names), SCAN_BATCH):
+        for start, chunk in self._chunks():
+            if self.stopped:
+                return
+            self.batch.emit(start, [self.dataset.quick_info(n) for n in chunk], False)
+        if len(self.names) > PROCESS_THRESHOLD and self._review_in_process():
+            return
+        for start, chunk in self._chunks():
+            if self.stopped:
+                return
+            self.batch.emit(start, [self.dataset.info(n, self.labels) for n in chunk], True)
+
+    def _review_in_process(self) -> bool:
+        try:
+            pool = ProcessPoolExecutor(
+                max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                initializer=init_review_process,
+                initargs=(self.dataset.image_dir, self.dataset.save_dir, self.labels))
+            jobs = [(start, pool.submit(review_batch, chunk)) for start, chunk in self._chunks()]
+            for start, job in jobs:
+                while not self.stopped:
+                    try:
+                        infos = job.result(timeout=0.2)
+                        break
+                    except FutureTimeout:
+                        continue
                 if self.stopped:
-                    return
-                chunk = self.names[start:start + SCAN_BATCH]
-                self.batch.emit(start, [read(n) for n in chunk], full)
+                    break
+                self.batch.emit(start, infos, True)
+            pool.shutdown(wait=False, cancel_futures=True)
+            return True
+        except (OSError, BrokenProcessPool):
+            return False  # no process could be started: review here instead
 
 
 class FileListModel(QAbstractListModel):
