@@ -142,3 +142,10 @@ def test_unusable_files_give_a_clear_error(tmp_path, content, reason):
         load_poses(path)
     if reason == "no position columns":
         assert "time, a, b, c" in str(info.value)  # lists the columns it saw
+
+
+def test_an_oversized_file_is_refused_with_a_reason_not_loaded_whole(tmp_path):
+    path = tmp_path / "p.csv"
+    path.write_text(layouts()["plain"])
+    with pytest.raises(AnnotationFileError, match="more than 3 pose rows; split the file"):
+        load_poses(path, max_rows=3)

@@ -165,3 +165,16 @@ def test_filter_shows_only_the_selected_box_relations(make_window, tmp_path):
     assert panel.model.ids == [2]
     panel.filter.setCurrentText("None")
     assert panel.model.ids == []
+
+
+def test_objects_dock_hides_a_box_and_its_arrows(make_window, tmp_path):
+    window = _window_with_boxes(make_window, tmp_path)
+    click_box(window, 1)
+    click_box(window, 2)
+    key(window, Qt.Key_1)
+    item = window.objects_panel.list.item(1)  # box #2
+    item.setCheckState(Qt.Unchecked)
+    assert not window.scene.boxes[2].isVisible()
+    assert not window.scene.arrows[1].isVisible()
+    item.setCheckState(Qt.Checked)
+    assert window.scene.boxes[2].isVisible() and window.scene.arrows[1].isVisible()

@@ -25,6 +25,8 @@ import numpy as np
 from ..errors import AnnotationFileError
 
 NS = {"ns": 1, "us": 1_000, "ms": 1_000_000, "s": 1_000_000_000}
+# 32 bytes a row in memory: 50 M rows (a 4 GB rostopic export, ~14 h at 1 kHz) is 1.6 GB.
+MAX_ROWS = 50_000_000
 FIRST_BAD_LINES = 5
 
 # Position column name endings (normalised names), most specific first, with the layout they mark.
@@ -212,7 +214,8 @@ def _sniff(first: str) -> tuple[str | None, bool]:
     return delim, first.lstrip().startswith(("#", "%")) or _is_header(cells)
 
 
-def load_poses(path: str | os.PathLike[str], stamp: str = "header") -> PoseTrack:
+def load_poses(path: str | os.PathLike[str], stamp: str = "header",
+               max_rows: int = MAX_ROWS) -> PoseTrack:
     path = os.fspath(path)
     if os.path.isdir(path):
         raise AnnotationFileError(path, "is a directory, expected a pose file")
@@ -229,12 +232,12 @@ def load_poses(path: str | os.PathLike[str], stamp: str = "header") -> PoseTrack
         fh.seek(0)
         text = io.TextIOWrapper(fh, encoding="utf-8", errors="replace", newline="")
         try:
-            return _load_stream(text, path, stamp)
+            return _load_stream(text, path, stamp, max_rows)
         except ValueError as exc:
             raise AnnotationFileError(path, str(exc)) from None
 
 
-def _load_stream(text: io.TextIOWrapper, path: str, prefer: str) -> PoseTrack:
+def _load_stream(text: io.TextIOWrapper, path: str, prefer: str, max_rows: int) -> PoseTrack:
     line_no, first = 0, ""
     comments: list[str] = []
     for raw in text:
@@ -266,7 +269,7 @@ def _load_stream(text: io.TextIOWrapper, path: str, prefer: str) -> PoseTrack:
         data_lines = _chain([first + "\n"], text)
         start = line_no
     plan = _plan([n.strip() for n in names], prefer)
-    return _read_rows(data_lines, delim, plan, path, start)
+    return _read_rows(data_lines, delim, plan, path, start, max_rows)
 
 
 def _looks_like_columns(line: str) -> bool:
@@ -279,7 +282,8 @@ def _chain(first: list[str], rest: io.TextIOWrapper):  # noqa: ANN202 - a line i
     yield from rest
 
 
-def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int) -> PoseTrack:  # noqa: ANN001
+def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int,  # noqa: ANN001
+               max_rows: int) -> PoseTrack:
     stamps, xs, ys, zs = array("q"), array("d"), array("d"), array("d")
     report = LoadReport()
     need = max(*plan.xyz_cols, *plan.stamp_cols) + 1
@@ -315,6 +319,9 @@ def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int) -> 
             continue
         if frame_id is None and plan.frame_col is not None and plan.frame_col < len(cells):
             frame_id = cells[plan.frame_col].strip() or None
+        if len(stamps) >= max_rows:
+            raise ValueError(f"more than {max_rows:,} pose rows; split the file or thin it "
+                             "(e.g. keep every 10th row) before loading")
         stamps.append(ns)
         xs.append(x)
         ys.append(y)
