@@ -1,6 +1,7 @@
 """Boxes on the canvas, driven with real mouse and key events."""
 
 from PyQt5.QtCore import Qt
+from PyQt5.QtWidgets import QApplication
 
 from labelimg_rel.formats.voc import read_voc
 from tests.conftest import make_image
@@ -103,3 +104,16 @@ def test_saved_boxes_match_the_canvas(make_window, tmp_path):
     assert saved.boxes == window.doc.ann.boxes
     assert not window.isWindowModified()
     click(window, 10, 10)
+
+
+def test_hand_zoom_is_kept_across_images_and_fit_is_reapplied(make_window, demo_data):
+    window = make_window(demo_data["images"], demo_data["labels"])
+    fitted = window.view.zoom()
+    key(window, Qt.Key_Equal, Qt.ControlModifier)
+    zoomed = window.view.zoom()
+    key(window, Qt.Key_D)
+    assert window.view.zoom() == zoomed  # a hand-set zoom survives image changes
+    key(window, Qt.Key_F, Qt.ControlModifier)
+    window.resize(900, 700)
+    QApplication.processEvents()
+    assert window.view.zoom() < fitted  # fit mode follows the window size

@@ -265,7 +265,7 @@ class MainWindow(QMainWindow):
             self.loader.request(name, path)
         self.doc.load(ann, name, source, read_only)
         self.files_panel.show_current(name)
-        self.view.fit_window()
+        self.view.refit()
         self._prefetch(name)
         flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
         if flagged:

@@ -29,6 +29,7 @@ class CanvasView(QGraphicsView):
         self.overlay_lines: list[str] = []
         self.overlay_colour = QColor(0, 0, 0, 170)
         self._pan_from: QPointF | None = None
+        self.fit_mode: str | None = "window"  # kept on resize until the user zooms by hand
         self._font = QFont()
         self._font.setPixelSize(13)
 
@@ -41,6 +42,7 @@ class CanvasView(QGraphicsView):
         self.zoom_changed.emit(self.zoom())
 
     def zoom_by(self, factor: float) -> None:
+        self.fit_mode = None
         new = min(max(self.zoom() * factor, 0.02), 40.0)
         self.scale(new / self.zoom(), new / self.zoom())
         self._zoomed()
@@ -49,6 +51,7 @@ class CanvasView(QGraphicsView):
         rect = self.scene().sceneRect()
         if not rect.isEmpty():
             self.fitInView(rect, Qt.KeepAspectRatio)
+            self.fit_mode = "window"
             self._zoomed()
 
     def fit_width(self) -> None:
@@ -56,7 +59,19 @@ class CanvasView(QGraphicsView):
         if rect.width() > 0:
             target = (self.viewport().width() - 2) / rect.width()
             self.zoom_by(target / self.zoom())
+            self.fit_mode = "width"
             self.centerOn(rect.center().x(), rect.top())
+
+    def refit(self) -> None:
+        """Re-apply the fit the user chose (a hand-set zoom is kept as it is)."""
+        if self.fit_mode == "window":
+            self.fit_window()
+        elif self.fit_mode == "width":
+            self.fit_width()
+
+    def resizeEvent(self, event) -> None:  # noqa: N802, ANN001
+        super().resizeEvent(event)
+        self.refit()
 
     def wheelEvent(self, event: QWheelEvent) -> None:  # noqa: N802
         if event.modifiers() & Qt.ControlModifier:
