@@ -9,8 +9,8 @@ from __future__ import annotations
 import os
 
 from PyQt5.QtCore import Qt, pyqtSignal
-from PyQt5.QtGui import QCloseEvent, QColor, QKeySequence, QPixmap
-from PyQt5.QtWidgets import QAction, QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, \
+from PyQt5.QtGui import QCloseEvent, QColor, QPixmap
+from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, \
     QUndoView
 
 from ..dataset import Dataset, FileInfo, Status, file_info
@@ -18,6 +18,7 @@ from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
 from ..review import review
 from .document import AnnotationDocument
+from .actions import build_actions
 from .editing import EditController
 from .image_loader import ImageLoader, header_size
 from .export_dialog import ExportDialog, run_export
@@ -64,7 +65,7 @@ class MainWindow(QMainWindow):
         objects_dock.raise_()
         self.zoom_label = QLabel()
         self.statusBar().addPermanentWidget(self.zoom_label)
-        self._build_actions()
+        build_actions(self)
         self._connect()
         self.resize(1400, 900)
         self.resizeDocks([objects_dock, predicates_dock], [190, 480], Qt.Horizontal)
@@ -83,83 +84,6 @@ class MainWindow(QMainWindow):
         dock.setWidget(widget)
         self.addDockWidget(area, dock)
         return dock
-
-    def _action(self, text: str, slot, shortcut: str | list[str] | None = None,  # noqa: ANN001
-                checkable: bool = False) -> QAction:
-        act = QAction(text, self)
-        if shortcut:
-            keys = [shortcut] if isinstance(shortcut, str) else shortcut
-            act.setShortcuts([QKeySequence(k) for k in keys])
-        act.setCheckable(checkable)
-        act.triggered.connect(slot)
-        self.addAction(act)
-        return act
-
-    def _build_actions(self) -> None:
-        stack = self.doc.undo_stack
-        self.undo_action = stack.createUndoAction(self, "&Undo")
-        self.undo_action.setShortcut(QKeySequence("Ctrl+Z"))
-        self.redo_action = stack.createRedoAction(self, "&Redo")
-        self.redo_action.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
-        a = self._action
-        self.open_action = a("&Open Dir…", self.choose_dir, "Ctrl+U")
-        self.save_dir_action = a("Change &Save Dir…", self.choose_save_dir)
-        self.poses_action = a("Load Robot &Poses…", self.choose_poses)
-        self.export_action = a("&Export Visual Genome…", self.export_dialog)
-        self.save_action = a("&Save", self.save, "Ctrl+S")
-        self.next_action = a("&Next Image", lambda: self.step(1), "D")
-        self.prev_action = a("&Previous Image", lambda: self.step(-1), "A")
-        self.verify_action = a("&Verify Image", self.editor.toggle_verified, "Space")
-        self.autosave_action = a("&Autosave on image change", self._set_autosave,
-                                 checkable=True)
-        self.autosave_action.setChecked(self.prefs.autosave)
-        self.quit_action = a("&Quit", self.close, "Ctrl+Q")
-        self.draw_action = a("Create &Box", self.start_drawing, "W")
-        self.delete_action = a("&Delete", self.editor.delete_selected, "Delete")
-        self.duplicate_action = a("D&uplicate Box", self.editor.duplicate_selected, "Ctrl+D")
-        self.relabel_action = a("Edit &Label", self._relabel_selected, "Ctrl+E")
-        self.relate_action = a("Create &Predicate", lambda: self.editor.relate_picked(), "R")
-        self.reverse_action = a("Re&verse Relation", self._reverse_selected, "Ctrl+R")
-        self.overwrite_action = a("Allow &Overwriting Unreadable File", self._allow_overwrite)
-        self.suggest_action = a("&Suggest Relations", self.editor.suggest, "G")
-        self.next_issue_action = a("Next Image with &Issues", self.next_with_issues, "N")
-        self.inverse_action = a("Create &Inverse Relations", self._set_inverse, checkable=True)
-        self.inverse_action.setChecked(self.prefs.flag("inverse_completion", True))
-        self.editor.inverse_completion = self.inverse_action.isChecked()
-        self.geometry_action = a("Check Predicates Against &Geometry", self._after_edit,
-                                 checkable=True)
-        self.geometry_action.setChecked(self.prefs.flag("geometry_check", False))
-        self.zoom_in_action = a("Zoom &In", lambda: self.view.zoom_by(1.25),
-                                ["Ctrl++", "Ctrl+="])
-        self.zoom_out_action = a("Zoom &Out", lambda: self.view.zoom_by(0.8), "Ctrl+-")
-        self.fit_action = a("&Fit Window", self.view.fit_window, "Ctrl+F")
-        self.fit_width_action = a("Fit &Width", self.view.fit_width, "Ctrl+Shift+F")
-        menus = {
-            "&File": [self.open_action, self.save_dir_action, self.poses_action,
-                      self.save_action, self.export_action, None,
-                      self.next_action, self.prev_action, self.verify_action, None,
-                      self.autosave_action, None, self.quit_action],
-            "&Edit": [self.undo_action, self.redo_action, None, self.draw_action,
-                      self.relabel_action, self.duplicate_action, self.delete_action, None,
-                      self.relate_action, self.reverse_action, self.suggest_action,
-                      self.inverse_action, None, self.next_issue_action, self.geometry_action,
-                      None, self.overwrite_action],
-            "&View": [self.zoom_in_action, self.zoom_out_action, self.fit_action,
-                      self.fit_width_action],
-        }
-        for title, actions in menus.items():
-            menu = self.menuBar().addMenu(title)
-            for act in actions:
-                menu.addSeparator() if act is None else menu.addAction(act)
-        edit_menu = self.menuBar().actions()[1].menu()
-        edit_menu.addAction(self.history_dock.toggleViewAction())
-        self.view_menu = self.menuBar().actions()[2].menu()
-        toolbar = self.addToolBar("Tools")
-        toolbar.setObjectName("tools_toolbar")
-        for act in (self.open_action, self.prev_action, self.next_action, self.save_action,
-                    self.draw_action, self.relate_action, self.suggest_action,
-                    self.verify_action, self.next_issue_action, self.fit_action):
-            toolbar.addAction(act)
 
     def _connect(self) -> None:
         self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
