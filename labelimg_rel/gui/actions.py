@@ -59,7 +59,7 @@ def build_actions(w: MainWindow) -> None:
     w.inverse_action = a("Create &Inverse Relations", w._set_inverse, checkable=True)
     w.inverse_action.setChecked(w.prefs.flag("inverse_completion", True))
     w.editor.inverse_completion = w.inverse_action.isChecked()
-    w.geometry_action = a("Check Predicates Against &Geometry", w._after_edit,
+    w.geometry_action = a("Check Predicates Against &Geometry", w._set_geometry,
                              checkable=True)
     w.geometry_action.setChecked(w.prefs.flag("geometry_check", False))
     w.zoom_in_action = a("Zoom &In", lambda: w.view.zoom_by(1.25),

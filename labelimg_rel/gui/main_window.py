@@ -364,6 +364,10 @@ class MainWindow(QMainWindow):
         self.scene.clear_picks()
         self.scene.clear_pending()
 
+    def _set_geometry(self, on: bool) -> None:
+        self.prefs.set_flag("geometry_check", on)
+        self._after_edit()
+
     def _set_inverse(self, on: bool) -> None:
         self.editor.inverse_completion = on
         self.prefs.set_flag("inverse_completion", on)
@@ -400,7 +404,6 @@ class MainWindow(QMainWindow):
     def _after_edit(self) -> None:
         self.relations_panel.refresh()
         if self.doc.ann is not None:
-            self.prefs.set_flag("geometry_check", self.geometry_action.isChecked())
             issues = review(self.doc.ann, self.labels, geometry=self.geometry_action.isChecked())
             self.issues_panel.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
