@@ -160,17 +160,30 @@ class Dataset:
 _CHILD_DATASET: tuple[Dataset, LabelSet | None] | None = None
 
 
-def init_review_process(image_dir: str, save_dir: str, labels: LabelSet | None) -> None:
+def init_worker_process(image_dir: str, save_dir: str, labels: LabelSet | None) -> None:
     """Worker-process initializer: build the dataset once, not once per batch."""
     global _CHILD_DATASET
     _CHILD_DATASET = (Dataset(image_dir, save_dir), labels)
 
 
 def review_batch(names: list[str]) -> list[FileInfo]:
-    """Full readings of ``names`` in a worker process set up by init_review_process."""
+    """Full readings of ``names`` in a worker process set up by init_worker_process."""
     assert _CHILD_DATASET is not None
     dataset, labels = _CHILD_DATASET
     return [dataset.info(n, labels) for n in names]
+
+
+def load_batch(names: list[str]) -> list[tuple[ImageAnnotation | None, str | None]]:
+    """(annotation or None, error or None) per name, in a worker set up by init_worker_process."""
+    assert _CHILD_DATASET is not None
+    dataset = _CHILD_DATASET[0]
+    out: list[tuple[ImageAnnotation | None, str | None]] = []
+    for name in names:
+        try:
+            out.append((dataset.load(name)[0], None))
+        except AnnotationFileError as exc:
+            out.append((None, str(exc)))
+    return out
 
 
 def file_info(ann: ImageAnnotation | None, path: str | None,

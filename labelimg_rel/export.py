@@ -7,13 +7,16 @@ complete, so a failed or cancelled export leaves no partial folder (and an older
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
 import shutil
 import tempfile
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from .dataset import Dataset
+from .dataset import Dataset, init_worker_process, load_batch
 from .errors import AnnotationFileError
 from .formats import sgg_h5
 from .formats.poses import PoseTrack
@@ -22,6 +25,8 @@ from .model import LabelSet
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 
 H5_NAME, DICTS_NAME = "VG-SGG-with-attri.h5", "VG-SGG-dicts-with-attri.json"
+PARALLEL_MIN = 2000  # below this, starting worker processes costs more than it saves
+PARALLEL_CHUNK = 250
 
 
 class ExportCancelled(Exception):
@@ -55,6 +60,42 @@ class ExportSummary:
 Progress = Callable[[int, int], bool]  # (done, total) -> keep going?
 
 
+def _load_sequential(dataset: Dataset, names: list[str]):  # noqa: ANN202 - generator
+    for name in names:
+        try:
+            yield dataset.load(name)[0], None
+        except AnnotationFileError as exc:
+            yield None, str(exc)
+
+
+def _load_parallel(dataset: Dataset, names: list[str]):  # noqa: ANN202 - generator
+    """The same results in the same order, read by worker processes (one per core)."""
+    chunks = [names[s:s + PARALLEL_CHUNK] for s in range(0, len(names), PARALLEL_CHUNK)]
+    pool = ProcessPoolExecutor(max_workers=min(4, os.cpu_count() or 1),
+                               mp_context=multiprocessing.get_context("spawn"),
+                               initializer=init_worker_process,
+                               initargs=(dataset.image_dir, dataset.save_dir, None))
+    try:
+        for results in pool.map(load_batch, chunks):
+            yield from results
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _loaded(dataset: Dataset):  # noqa: ANN202 - generator of (annotation, error)
+    names = dataset.images
+    done = 0
+    if len(names) >= PARALLEL_MIN and (os.cpu_count() or 1) > 1:
+        try:
+            for result in _load_parallel(dataset, names):
+                done += 1
+                yield result
+            return
+        except (OSError, BrokenProcessPool):
+            pass  # no worker process: read the rest here
+    yield from _load_sequential(dataset, names[done:])
+
+
 def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: ExportSummary,
              progress: Progress | None) -> list[VGImage]:
     positions = None
@@ -62,26 +103,32 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
         positions, _ = sync_images(dataset.images, opts.poses, tolerance_ms=opts.tolerance_ms)
     images: list[VGImage] = []
     total = len(dataset.images)
-    for i, name in enumerate(dataset.images):
-        if progress is not None and i % 50 == 0 and not progress(i, total):
-            raise ExportCancelled()
-        try:
-            ann, _path = dataset.load(name)
-            if ann is None:
-                if not opts.include_unlabelled:
-                    summary.excluded_unlabelled += 1
-                    continue
-                ann = dataset.new_annotation(name)
-        except AnnotationFileError as exc:
-            summary.skipped.append(str(exc))
-            continue
-        if opts.only_verified and not ann.verified:
-            summary.excluded_unverified += 1
-            continue
-        if ann.robot_position is None and positions is not None:
-            ann.robot_position = positions.position(i, opts.poses.frame_id)
-        url = os.path.relpath(os.path.abspath(dataset.image_path(name)), os.path.abspath(out_dir))
-        images.append(VGImage(len(images) + 1, name, url.replace(os.sep, "/"), ann))
+    loaded = _loaded(dataset)
+    try:
+        for i, (name, (ann, error)) in enumerate(zip(dataset.images, loaded, strict=True)):
+            if progress is not None and i % 50 == 0 and not progress(i, total):
+                raise ExportCancelled()
+            try:
+                if error is not None:
+                    raise AnnotationFileError(name, error)
+                if ann is None:
+                    if not opts.include_unlabelled:
+                        summary.excluded_unlabelled += 1
+                        continue
+                    ann = dataset.new_annotation(name)
+            except AnnotationFileError as exc:
+                summary.skipped.append(error or str(exc))
+                continue
+            if opts.only_verified and not ann.verified:
+                summary.excluded_unverified += 1
+                continue
+            if ann.robot_position is None and positions is not None:
+                ann.robot_position = positions.position(i, opts.poses.frame_id)
+            url = os.path.relpath(os.path.abspath(dataset.image_path(name)),
+                                  os.path.abspath(out_dir))
+            images.append(VGImage(len(images) + 1, name, url.replace(os.sep, "/"), ann))
+    finally:
+        loaded.close()  # stops the worker processes on cancel or error
     if progress is not None and not progress(total, total):
         raise ExportCancelled()
     return images

@@ -137,3 +137,15 @@ def test_cancelled_or_failed_export_leaves_no_partial_folder(demo_data, tmp_path
         export_vg(ds, str(out), load_label_set(), progress=lambda done, total: done < total)
     assert (out / "objects.json").read_bytes() == before  # the previous export stays whole
     assert sorted(os.listdir(tmp_path)) == ["demo", "vg"]
+
+
+def test_parallel_reading_gives_the_same_export(demo_data, tmp_path, monkeypatch):
+    from labelimg_rel import export
+
+    ds = Dataset(demo_data["images"], demo_data["labels"])
+    export_vg(ds, str(tmp_path / "seq"), load_label_set())
+    monkeypatch.setattr(export, "PARALLEL_MIN", 1)
+    monkeypatch.setattr(export, "PARALLEL_CHUNK", 2)
+    export_vg(ds, str(tmp_path / "par"), load_label_set())
+    for name in os.listdir(tmp_path / "seq"):
+        assert (tmp_path / "par" / name).read_bytes() == (tmp_path / "seq" / name).read_bytes()

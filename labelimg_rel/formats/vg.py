@@ -56,14 +56,16 @@ def build_vg(images: Iterable[VGImage]) -> dict[str, list[Any]]:
             "coco_id": None, "flickr_id": None, "file_name": img.file_name,
             "robot_position": _robot(ann.robot_position)})
         objs: dict[int, dict[str, Any]] = {}
+        ends: dict[int, dict[str, Any]] = {}  # one end dict per object, shared by its relations
         for box in ann.boxes.values():
             objs[box.id] = _vg_object(box, next_obj)
+            ends[box.id] = _end(objs[box.id])
             next_obj += 1
         rels, graph_rels = [], []
         for rel in ann.relations.values():
             s, o = objs[rel.subject_id], objs[rel.object_id]
             rels.append({"relationship_id": next_rel, "predicate": rel.predicate, "synsets": [],
-                         "subject": _end(s), "object": _end(o)})
+                         "subject": ends[rel.subject_id], "object": ends[rel.object_id]})
             graph_rels.append({"relationship_id": next_rel, "predicate": rel.predicate,
                                "synsets": [], "subject_id": s["object_id"],
                                "object_id": o["object_id"]})

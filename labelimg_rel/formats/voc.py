@@ -90,8 +90,9 @@ def _read_box(obj: etree._Element, path: str, index: int, width: int, height: in
     bnd = kids.get("bndbox")
     if bnd is None:
         raise AnnotationFileError(path, f"{what} ({label!r}) has no <bndbox>")
-    coords = _kids(bnd)
-    x1, y1, x2, y2 = (_number(coords, t, path, what) for t in ("xmin", "ymin", "xmax", "ymax"))
+    coords = {c.tag: c.text for c in reversed(bnd)}
+    x1, y1, x2, y2 = (finite_number((coords.get(t) or "").strip(), path, f"{what}: <{t}>")
+                      for t in ("xmin", "ymin", "xmax", "ymax"))
     if x2 <= x1 or y2 <= y1:
         raise AnnotationFileError(path, f"{what} ({label!r}) is inverted or empty: "
                                         f"({x1:g},{y1:g})-({x2:g},{y2:g})")
@@ -182,14 +183,16 @@ def parse_voc(data: bytes, path: str = "<memory>", problems: Problems | None = N
     _assign_box_ids(ann, boxes, path)
     for index, rel_el in enumerate(relations, 1):
         what = f"relation {index}"
-        k = _kids(rel_el)
-        subj = _parse_id(_text(k.get("subject_id", k.get("subject"))), path, what + " subject")
-        obj_id = _parse_id(_text(k.get("object_id", k.get("object"))), path, what + " object")
-        raw_id = _text(k.get("id"))
+        # Child texts in one pass (reversed, so the first of a repeated tag wins): relations
+        # are the bulk of a scene-graph file, so this loop is kept lean.
+        k = {c.tag: c.text for c in reversed(rel_el)}
+        subj = _parse_id(k.get("subject_id") or k.get("subject") or "", path, what + " subject")
+        obj_id = _parse_id(k.get("object_id") or k.get("object") or "", path, what + " object")
+        raw_id = (k.get("id") or "").strip()
         try:
-            ann.add_relation(subj, _text(k.get("predicate")), obj_id,
+            ann.add_relation(subj, (k.get("predicate") or "").strip(), obj_id,
                              relation_id=_parse_id(raw_id, path, what) if raw_id else None,
-                             flag=_text(k.get("flag")) or None)
+                             flag=(k.get("flag") or "").strip() or None)
         except ModelError as exc:
             if problems is None:
                 raise AnnotationFileError(path, f"{what}: {exc}") from None
@@ -199,7 +202,7 @@ def parse_voc(data: bytes, path: str = "<memory>", problems: Problems | None = N
 
 def _parse_id(raw: str, path: str, what: str) -> int:
     try:
-        value = int(raw)
+        value = int(raw)  # int() ignores surrounding whitespace
     except ValueError:
         raise AnnotationFileError(path, f"{what}: id {raw!r} is not an integer") from None
     if value <= 0:

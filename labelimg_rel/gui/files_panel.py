@@ -17,7 +17,7 @@ from PyQt5.QtCore import QAbstractListModel, QCoreApplication, QModelIndex, QObj
 from PyQt5.QtGui import QColor
 from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
 
-from ..dataset import Dataset, FileInfo, Status, init_review_process, review_batch
+from ..dataset import Dataset, FileInfo, Status, init_worker_process, review_batch
 from ..model import LabelSet
 
 STATUS_COLOURS = {Status.NONE: QColor(150, 150, 150), Status.ANNOTATED: QColor(40, 110, 220),
@@ -59,7 +59,7 @@ class _StatusWorker(QObject):
         try:
             pool = ProcessPoolExecutor(
                 max_workers=1, mp_context=multiprocessing.get_context("spawn"),
-                initializer=init_review_process,
+                initializer=init_worker_process,
                 initargs=(self.dataset.image_dir, self.dataset.save_dir, self.labels))
             jobs = [(start, pool.submit(review_batch, chunk)) for start, chunk in self._chunks()]
             for start, job in jobs:
