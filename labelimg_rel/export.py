@@ -97,12 +97,16 @@ def _loaded(dataset: Dataset):  # noqa: ANN202 - generator of (annotation, error
 
 
 def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: ExportSummary,
-             progress: Progress | None) -> list[VGImage]:
+             progress: Progress | None):  # noqa: ANN202 - generator of VGImage
+    """The images to export, yielded as they are read, so building the VG lists overlaps the
+    reading in the worker processes."""
     positions = None
     if opts.poses is not None:
         positions, _ = sync_images(dataset.images, opts.poses, tolerance_ms=opts.tolerance_ms)
-    images: list[VGImage] = []
     total = len(dataset.images)
+    exported = 0
+    # Relative paths from one relpath of the folder (relpath per image is costly).
+    image_url = os.path.relpath(os.path.abspath(dataset.image_dir), out_dir).replace(os.sep, "/")
     loaded = _loaded(dataset)
     try:
         for i, (name, (ann, error)) in enumerate(zip(dataset.images, loaded, strict=True)):
@@ -124,14 +128,13 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
                 continue
             if ann.robot_position is None and positions is not None:
                 ann.robot_position = positions.position(i, opts.poses.frame_id)
-            url = os.path.relpath(os.path.abspath(dataset.image_path(name)),
-                                  os.path.abspath(out_dir))
-            images.append(VGImage(len(images) + 1, name, url.replace(os.sep, "/"), ann))
+            exported += 1
+            yield VGImage(exported, name, name if image_url == "." else f"{image_url}/{name}",
+                          ann)
     finally:
         loaded.close()  # stops the worker processes on cancel or error
     if progress is not None and not progress(total, total):
         raise ExportCancelled()
-    return images
 
 
 def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
@@ -140,13 +143,12 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
     opts = opts or ExportOptions()
     out_dir = os.path.abspath(out_dir)
     summary = ExportSummary(out_dir)
-    images = _collect(dataset, out_dir, opts, summary, progress)
-    vg = build_vg(images)
+    vg = build_vg(_collect(dataset, out_dir, opts, summary, progress))
     seen_labels = [o["names"][0] for g in vg["scene_graphs.json"] for o in g["objects"]]
     seen_preds = [r["predicate"] for g in vg["scene_graphs.json"] for r in g["relationships"]]
     summary.label_to_idx = sgg_h5.index_map(labels.classes, seen_labels)
     summary.predicate_to_idx = sgg_h5.index_map(labels.predicates, seen_preds)
-    summary.images = len(images)
+    summary.images = len(vg["image_data.json"])
     summary.boxes, summary.relations = len(seen_labels), len(seen_preds)
     parent = os.path.dirname(out_dir)
     os.makedirs(parent, exist_ok=True)
@@ -155,7 +157,7 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
         for name, data in vg.items():
             _write_json(os.path.join(tmp, name), data)
         if opts.sgg:
-            split = sgg_h5.make_split(len(images), opts.test_fraction, opts.seed)
+            split = sgg_h5.make_split(summary.images, opts.test_fraction, opts.seed)
             arrays = sgg_h5.sgg_arrays(vg, summary.label_to_idx, summary.predicate_to_idx, split)
             sgg_h5.write_h5(os.path.join(tmp, H5_NAME), arrays)
             _write_json(os.path.join(tmp, DICTS_NAME),

@@ -149,3 +149,12 @@ def test_parallel_reading_gives_the_same_export(demo_data, tmp_path, monkeypatch
     export_vg(ds, str(tmp_path / "par"), load_label_set())
     for name in os.listdir(tmp_path / "seq"):
         assert (tmp_path / "par" / name).read_bytes() == (tmp_path / "seq" / name).read_bytes()
+
+
+def test_urls_are_image_paths_relative_to_the_export(demo_data, tmp_path):
+    ds = Dataset(demo_data["images"], demo_data["labels"])
+    out = tmp_path / "vg"
+    export_vg(ds, str(out), load_label_set())
+    for entry in json.loads((out / "image_data.json").read_text()):
+        assert (out / entry["url"]).resolve() == \
+            (tmp_path / "demo" / "images" / entry["file_name"]).resolve()
