@@ -10,7 +10,6 @@ import enum
 import os
 import re
 from dataclasses import dataclass
-from pathlib import Path
 
 from .errors import AnnotationFileError
 from .formats.createml_rel import read_createml_rel_single
@@ -77,7 +76,7 @@ class Dataset:
 
     def save_path(self, name: str) -> str:
         """Where our VOC file for this image is written."""
-        return os.path.join(self.save_dir, Path(name).stem + ".xml")
+        return os.path.join(self.save_dir, os.path.splitext(name)[0] + ".xml")
 
     def _names_in(self, folder: str) -> set[str]:
         names = self._listing.get(folder)
@@ -95,7 +94,7 @@ class Dataset:
         self._listing.clear()
 
     def annotation_path(self, name: str) -> str | None:
-        stem = Path(name).stem
+        stem = os.path.splitext(name)[0]
         dirs = list(dict.fromkeys((self.save_dir, self.image_dir)))
         for ext in (".xml", ".json"):
             for folder in dirs:
@@ -139,10 +138,11 @@ class Dataset:
             root = parse_xml_bytes(read_file_bytes(path), path)
         except AnnotationFileError as exc:
             return FileInfo(Status.UNREADABLE, annotation_path=path, error=exc.reason)
-        if root.tag != "annotation" or root.find("size") is None:
+        tags = [child.tag for child in root]  # one pass; findall() goes through ElementPath
+        if root.tag != "annotation" or "size" not in tags:
             return FileInfo(Status.UNREADABLE, annotation_path=path,
                             error="not a VOC annotation with a <size>")
-        boxes, rels = len(root.findall("object")), len(root.findall("relation"))
+        boxes, rels = tags.count("object"), tags.count("relation")
         verified = root.get("verified", "no").lower() == "yes"
         if not boxes and not rels and not verified:
             return FileInfo(Status.NONE, annotation_path=path)
