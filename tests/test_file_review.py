@@ -160,3 +160,15 @@ def test_file_list_filter_and_navigation(make_window, demo_data):
     key(window, Qt.Key_A)
     click_box(window, 1)
     assert window.scene.picks == [1]
+
+
+def test_switching_folders_mid_scan_keeps_only_the_new_statuses(make_window, demo_data, tmp_path):
+    other = tmp_path / "other"
+    make_image(other / "x.png")
+    window = make_window()
+    window.open_dir(demo_data["images"], demo_data["labels"])  # scan starts in the background
+    window.open_dir(str(other))
+    window.files_panel.model.finish_scan()
+    model = window.files_panel.model
+    assert set(model.infos) == {"x.png"}
+    assert model.counts()[Status.NONE] == 1 and sum(model.counts().values()) == 1

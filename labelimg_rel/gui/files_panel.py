@@ -33,11 +33,13 @@ class _StatusWorker(QObject):
     The long second pass runs in a separate process, so it does not hold the GIL the window
     needs for drawing, switching and saving; if no process can be started it runs here."""
 
-    batch = pyqtSignal(int, list, bool)  # first row, FileInfo list, full reading?
+    batch = pyqtSignal(int, int, list, bool)  # scan number, first row, FileInfo list, full?
 
-    def __init__(self, dataset: Dataset, names: list[str], labels: LabelSet | None) -> None:
+    def __init__(self, dataset: Dataset, names: list[str], labels: LabelSet | None,
+                 generation: int) -> None:
         super().__init__()
         self.dataset, self.names, self.labels = dataset, names, labels
+        self.generation = generation
         self.stopped = False
 
     def _chunks(self) -> list[tuple[int, list[str]]]:
@@ -47,13 +49,15 @@ class _StatusWorker(QObject):
         for start, chunk in self._chunks():
             if self.stopped:
                 return
-            self.batch.emit(start, [self.dataset.quick_info(n) for n in chunk], False)
+            infos = [self.dataset.quick_info(n) for n in chunk]
+            self.batch.emit(self.generation, start, infos, False)
         if len(self.names) > PROCESS_THRESHOLD and self._review_in_process():
             return
         for start, chunk in self._chunks():
             if self.stopped:
                 return
-            self.batch.emit(start, [self.dataset.info(n, self.labels) for n in chunk], True)
+            infos = [self.dataset.info(n, self.labels) for n in chunk]
+            self.batch.emit(self.generation, start, infos, True)
 
     def _review_in_process(self) -> bool:
         try:
@@ -71,7 +75,7 @@ class _StatusWorker(QObject):
                         continue
                 if self.stopped:
                     break
-                self.batch.emit(start, infos, True)
+                self.batch.emit(self.generation, start, infos, True)
             pool.shutdown(wait=False, cancel_futures=True)
             return True
         except (OSError, BrokenProcessPool):
@@ -96,6 +100,7 @@ class FileListModel(QAbstractListModel):
         self._counts: dict[Status, int] = {s: 0 for s in Status}
         self._thread: QThread | None = None
         self._worker: _StatusWorker | None = None
+        self._generation = 0
 
     def set_dataset(self, dataset: Dataset | None) -> None:
         self.stop_scan()
@@ -111,7 +116,8 @@ class FileListModel(QAbstractListModel):
         self.endResetModel()
         if dataset is not None and self.names:
             self._thread = QThread()
-            self._worker = _StatusWorker(dataset, self.names, self.labels)
+            self._generation += 1
+            self._worker = _StatusWorker(dataset, self.names, self.labels, self._generation)
             self._worker.moveToThread(self._thread)
             self._worker.batch.connect(self._batch)
             self._thread.started.connect(self._worker.run)
@@ -134,7 +140,9 @@ class FileListModel(QAbstractListModel):
         """Every file was also fully read and reviewed (issue counts known)."""
         return self._reviewed >= len(self.names)
 
-    def _batch(self, start: int, infos: list[FileInfo], full: bool) -> None:
+    def _batch(self, generation: int, start: int, infos: list[FileInfo], full: bool) -> None:
+        if generation != self._generation:
+            return  # a late batch from the folder that was open before
         for name, info in zip(self.names[start:start + len(infos)], infos, strict=True):
             if name not in self._fresh:
                 self._put(name, info)
