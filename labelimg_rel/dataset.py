@@ -89,10 +89,6 @@ class Dataset:
             self._listing[folder] = names
         return names
 
-    def refresh(self) -> None:
-        """Forget the cached folder listings (files changed behind our back)."""
-        self._listing.clear()
-
     def annotation_path(self, name: str) -> str | None:
         stem = os.path.splitext(name)[0]
         dirs = list(dict.fromkeys((self.save_dir, self.image_dir)))

@@ -254,9 +254,6 @@ class ImageAnnotation:
     def copy(self) -> ImageAnnotation:
         return copy.deepcopy(self)
 
-    def labels(self) -> list[str]:
-        return [b.label for b in self.boxes.values()]
-
     def is_empty(self) -> bool:
         return not self.boxes and not self.relations and not self.unresolved
 

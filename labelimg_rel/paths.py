@@ -21,10 +21,6 @@ def data_dir() -> Path:
     return _first_existing(_PKG / "data", _PKG.parent / "data")
 
 
-def resources_dir() -> Path:
-    return _first_existing(_PKG / "resources", _PKG.parent / "resources")
-
-
 def default_classes_file() -> Path:
     return data_dir() / "predefined_classes.txt"
 

@@ -25,6 +25,14 @@ def _window_with_boxes(make_window, tmp_path, labels=("red container", "orange c
     return window
 
 
+def relate(window, *triples) -> None:
+    """Click subject, click object, press the predicate's number key, for each triple."""
+    for s, o, n in triples:
+        click_box(window, s)
+        click_box(window, o)
+        key(window, n)
+
+
 def keys_of(window):
     return sorted(r.key for r in window.doc.ann.relations.values())
 
@@ -74,10 +82,7 @@ def test_predicate_button_with_two_boxes_picked(make_window, tmp_path):
 def test_same_label_boxes_keep_distinct_relations_through_save_and_reload(make_window, tmp_path):
     window = _window_with_boxes(make_window, tmp_path,
                                 ("red container", "red container", "robot manipulator"))
-    for s, o, n in ((3, 1, Qt.Key_2), (3, 2, Qt.Key_1)):
-        click_box(window, s)
-        click_box(window, o)
-        key(window, n)
+    relate(window, (3, 1, Qt.Key_2), (3, 2, Qt.Key_1))
     assert keys_of(window) == [(3, "left of", 2), (3, "right of", 1)]
     key(window, Qt.Key_S, Qt.ControlModifier)
     back = read_voc(tmp_path / "img" / "a.xml")
@@ -89,10 +94,7 @@ def test_same_label_boxes_keep_distinct_relations_through_save_and_reload(make_w
 
 def test_arrows_follow_a_moved_box_and_both_directions_show(make_window, tmp_path):
     window = _window_with_boxes(make_window, tmp_path)
-    for s, o, n in ((1, 2, Qt.Key_1), (2, 1, Qt.Key_2)):
-        click_box(window, s)
-        click_box(window, o)
-        key(window, n)
+    relate(window, (1, 2, Qt.Key_1), (2, 1, Qt.Key_2))
     a12, a21 = (window.scene.arrows[r] for r in (1, 2))
     assert a12.line().p1() != a21.line().p2()  # side by side, not on top of each other
     before = a12.line()
@@ -110,10 +112,7 @@ def test_arrows_follow_a_moved_box_and_both_directions_show(make_window, tmp_pat
 
 def test_deleting_a_box_removes_its_relations_and_undo_restores_both(make_window, tmp_path):
     window = _window_with_boxes(make_window, tmp_path)
-    for s, o, n in ((1, 2, Qt.Key_1), (3, 2, Qt.Key_2), (1, 3, Qt.Key_1)):
-        click_box(window, s)
-        click_box(window, o)
-        key(window, n)
+    relate(window, (1, 2, Qt.Key_1), (3, 2, Qt.Key_2), (1, 3, Qt.Key_1))
     click(window, 5, 5)
     click(window, 270, 160)  # inside box 2, clear of the arrow 1 -> 3 across its middle
     key(window, Qt.Key_Delete)
@@ -155,10 +154,7 @@ def test_change_reverse_and_delete_in_the_panel_are_undoable(make_window, tmp_pa
 
 def test_filter_shows_only_the_selected_box_relations(make_window, tmp_path):
     window = _window_with_boxes(make_window, tmp_path)
-    for s, o, n in ((1, 2, Qt.Key_1), (3, 2, Qt.Key_2)):
-        click_box(window, s)
-        click_box(window, o)
-        key(window, n)
+    relate(window, (1, 2, Qt.Key_1), (3, 2, Qt.Key_2))
     panel = window.relations_panel
     panel.filter.setCurrentText("Selected box only")
     click_box(window, 3)

@@ -86,7 +86,6 @@ def build_actions(w: MainWindow) -> None:
             menu.addSeparator() if act is None else menu.addAction(act)
     edit_menu = w.menuBar().actions()[1].menu()
     edit_menu.addAction(w.history_dock.toggleViewAction())
-    w.view_menu = w.menuBar().actions()[2].menu()
     toolbar = w.addToolBar("Tools")
     toolbar.setObjectName("tools_toolbar")
     for act in (w.open_action, w.prev_action, w.next_action, w.save_action,

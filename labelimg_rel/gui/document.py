@@ -21,6 +21,7 @@ class AnnotationDocument(QObject):
     relation_removed = pyqtSignal(int)
     verified_changed = pyqtSignal(bool)
     read_only_changed = pyqtSignal(bool)
+    edited = pyqtSignal()  # the undo stack moved (push, undo, redo); not emitted by load()
 
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -29,6 +30,12 @@ class AnnotationDocument(QObject):
         self.source_path: str | None = None
         self.read_only_reason: str | None = None
         self.undo_stack = QUndoStack(self)
+        self._loading = False
+        self.undo_stack.indexChanged.connect(self._index_changed)
+
+    def _index_changed(self, _index: int) -> None:
+        if not self._loading:  # load() announces itself once, through reset
+            self.edited.emit()
 
     @property
     def read_only(self) -> bool:
@@ -39,7 +46,11 @@ class AnnotationDocument(QObject):
         self.ann = ann
         self.name = name
         self.source_path = source_path
-        self.undo_stack.clear()
+        self._loading = True
+        try:
+            self.undo_stack.clear()
+        finally:
+            self._loading = False
         self.read_only_reason = read_only_reason
         self.reset.emit()
         self.read_only_changed.emit(self.read_only)

@@ -90,11 +90,13 @@ class EditController(QObject):
             self._push(cmd.RelabelBox(self.doc, box_id, label))
 
     def delete_selected(self) -> None:
+        ann = self.doc.ann
+        if ann is None:
+            return
         boxes = self.scene.selected_box_ids()
+        # Relations of deleted boxes go with their boxes (one undo step), not on their own.
         rels = [r for r in self.scene.selected_relation_ids()
-                if self.doc.ann and r in self.doc.ann.relations
-                and not {self.doc.ann.relations[r].subject_id,
-                         self.doc.ann.relations[r].object_id} & set(boxes)]
+                if {ann.relations[r].subject_id, ann.relations[r].object_id}.isdisjoint(boxes)]
         if rels:
             self.delete_relations(rels)
         if boxes:

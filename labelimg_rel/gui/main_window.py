@@ -87,7 +87,7 @@ class MainWindow(QMainWindow):
 
     def _connect(self) -> None:
         self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
-        self.doc.undo_stack.indexChanged.connect(lambda _i: self._after_edit())
+        self.doc.edited.connect(self._after_edit)
         self.doc.reset.connect(self._after_edit)
         self.doc.verified_changed.connect(lambda _v: self._update_overlay())
         self.doc.read_only_changed.connect(lambda _v: self._update_overlay())

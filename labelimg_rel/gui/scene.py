@@ -403,7 +403,8 @@ class AnnotationScene(QGraphicsScene):
         return [i.box_id for i in self.selectedItems() if isinstance(i, BoxItem)]
 
     def selected_relation_ids(self) -> list[int]:
-        return [i.relation_id for i in self.selectedItems() if isinstance(i, RelationItem)]
+        return [i.relation_id for i in self.selectedItems()
+                if isinstance(i, RelationItem) and not i.pending]
 
     def select_only(self, box_ids: list[int] = (), relation_ids: list[int] = ()) -> None:
         self.blockSignals(True)
