@@ -7,11 +7,12 @@ image's own folder, so a reviewed file shadows the original labels without touch
 from __future__ import annotations
 
 import enum
+import hashlib
 import os
 import re
 from dataclasses import dataclass
 
-from .errors import AnnotationFileError
+from .errors import AnnotationFileError, ConflictError
 from .formats.createml_rel import read_createml_rel_single
 from .formats.common import read_file_bytes
 from .formats.voc import parse_xml_bytes, read_voc, write_voc
@@ -58,8 +59,38 @@ class FileInfo:
     issues: int = 0
 
 
+@dataclass(frozen=True)
+class FileStamp:
+    """What a file was when we read it, so a save can tell whether someone else changed it."""
+
+    mtime_ns: int
+    size: int
+    sha256: str
+
+    @classmethod
+    def of(cls, path: str) -> FileStamp | None:
+        """The file's stamp, or None when there is no file."""
+        try:
+            st = os.stat(path)
+            with open(path, "rb") as fh:
+                digest = hashlib.sha256(fh.read()).hexdigest()
+        except FileNotFoundError:
+            return None
+        except OSError as exc:
+            raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
+        return cls(st.st_mtime_ns, st.st_size, digest)
+
+    def same_content(self, other: FileStamp | None) -> bool:
+        return other is not None and (self.size, self.sha256) == (other.size, other.sha256)
+
+
 class Dataset:
-    """Image folder + optional save dir. Paths are resolved here so the GUI and CLI agree."""
+    """Image folder + optional save dir. Paths are resolved here so the GUI and CLI agree.
+
+    ``load`` remembers what the image's save target was (``stamps``); ``save`` refuses with a
+    ConflictError when the target changed since, so two annotators on one folder never silently
+    overwrite each other.
+    """
 
     def __init__(self, image_dir: str | os.PathLike[str],
                  save_dir: str | os.PathLike[str] | None = None) -> None:
@@ -67,6 +98,7 @@ class Dataset:
         self.save_dir = os.fspath(save_dir) if save_dir else self.image_dir
         self.images: list[str] = list_images(self.image_dir)
         self._listing: dict[str, set[str]] = {}  # folder -> file names, one scandir each
+        self.stamps: dict[str, FileStamp | None] = {}  # image name -> save target when loaded
 
     def __len__(self) -> int:
         return len(self.images)
@@ -98,17 +130,30 @@ class Dataset:
                     return os.path.join(folder, stem + ext)
         return None
 
-    def load(self, name: str, problems: list[tuple[str, str]] | None = None
-             ) -> tuple[ImageAnnotation | None, str | None]:
-        """The image's annotation (or None) and the file it came from.
+    def load(self, name: str, problems: list[tuple[str, str]] | None = None,
+             remember: bool = True) -> tuple[ImageAnnotation | None, str | None]:
+        """The image's annotation (or None) and the file it came from; ``remember`` keeps the
+        save target's stamp for ``save`` (readers that never save pass False).
 
         Raises AnnotationFileError when that file exists but cannot be read, so callers can show
         the reason and keep the file untouched.
         """
+        if remember:
+            self.stamps[name] = FileStamp.of(self.save_path(name))
         path = self.annotation_path(name)
         if path is None:
             return None, None
         return load_annotation(path, [self.image_dir], problems), path
+
+    def changed_on_disk(self, name: str) -> bool:
+        """True when the save target differs from what ``load`` saw (content, not just mtime)."""
+        path = self.save_path(name)
+        if name not in self.stamps:
+            return os.path.exists(path)
+        before, now = self.stamps[name], FileStamp.of(path)
+        if before is None or now is None:
+            return before is not now
+        return before != now and not before.same_content(now)
 
     def new_annotation(self, name: str) -> ImageAnnotation:
         width, height = image_size(self.image_path(name))
@@ -116,9 +161,15 @@ class Dataset:
                                folder=os.path.basename(os.path.abspath(self.image_dir)),
                                path=os.path.abspath(self.image_path(name)))
 
-    def save(self, name: str, ann: ImageAnnotation) -> str:
+    def save(self, name: str, ann: ImageAnnotation, force: bool = False) -> str:
+        """Write the image's VOC file; ConflictError when it changed since ``load`` unless
+        ``force`` (the user chose to keep their version)."""
         path = self.save_path(name)
+        if not force and self.changed_on_disk(name):
+            raise ConflictError(path, "changed on disk since it was opened (another program or "
+                                      "annotator saved it); not overwritten")
         write_voc(ann, path)
+        self.stamps[name] = FileStamp.of(path)
         self._names_in(self.save_dir).add(os.path.basename(path))
         return path
 
@@ -147,7 +198,7 @@ class Dataset:
 
     def info(self, name: str, labels: LabelSet | None = None) -> FileInfo:
         try:
-            ann, path = self.load(name)
+            ann, path = self.load(name, remember=False)
         except AnnotationFileError as exc:
             return FileInfo(Status.UNREADABLE, annotation_path=exc.path, error=exc.reason)
         return file_info(ann, path, labels)
@@ -176,7 +227,7 @@ def load_batch(names: list[str]) -> list[tuple[ImageAnnotation | None, str | Non
     out: list[tuple[ImageAnnotation | None, str | None]] = []
     for name in names:
         try:
-            out.append((dataset.load(name)[0], None))
+            out.append((dataset.load(name, remember=False)[0], None))
         except AnnotationFileError as exc:
             out.append((None, str(exc)))
     return out

@@ -24,3 +24,11 @@ class AnnotationFileError(Exception):
         self.path = os.fspath(path)
         self.reason = reason
         super().__init__(f"{self.path}: {reason}")
+
+
+class RefusedError(AnnotationFileError):
+    """A write we will not do (it would replace or delete what the user did not ask us to)."""
+
+
+class ConflictError(AnnotationFileError):
+    """The file changed on disk since it was opened: saving would lose someone else's edits."""

@@ -29,6 +29,20 @@ PARALLEL_MIN = 2000  # below this, starting worker processes costs more than it 
 PARALLEL_CHUNK = 250
 
 
+MANIFEST_NAME = "labelimg-rel-export.json"
+
+
+def check_output_dir(out_dir: str, inputs: list[str], overwrite: bool = False) -> str:
+    """What writing an export to ``out_dir`` would do: "new" (missing or empty folder),
+    "previous" (a folder holding only a previous export, replaced whole) or "merge" (only with
+    ``overwrite``: our files are written into a foreign folder, nothing else in it touched).
+
+    Raises RefusedError with a one-line reason for a folder that is, holds or lies inside an
+    input (image dir, save dir, pose file) or holds files that are not a previous export.
+    """
+    raise NotImplementedError
+
+
 class ExportCancelled(Exception):
     """The user cancelled; nothing was written."""
 
@@ -63,7 +77,7 @@ Progress = Callable[[int, int], bool]  # (done, total) -> keep going?
 def _load_sequential(dataset: Dataset, names: list[str]):  # noqa: ANN202 - generator
     for name in names:
         try:
-            yield dataset.load(name)[0], None
+            yield dataset.load(name, remember=False)[0], None
         except AnnotationFileError as exc:
             yield None, str(exc)
 
