@@ -1,30 +1,115 @@
 """Atomic file writes: a crash or kill mid-save leaves the previous file whole.
 
 The data goes to a temporary file in the destination folder (same filesystem, so the rename is
-atomic), is fsynced, and only then replaces the target with ``os.replace``.
+atomic), is fsynced, and only then replaces the target with ``os.replace``. The new file gets
+the old one's mode and owner (or ``0o666 & ~umask`` when it is new, as ``open`` would give), so
+teammates and training jobs can still read what we saved. A target with no write bit is refused:
+someone made it read-only on purpose, and root would otherwise replace it silently.
 """
 
 from __future__ import annotations
 
 import os
+import re
+import stat
 import tempfile
+import time
 
-from .errors import AnnotationFileError
+from .errors import AnnotationFileError, RefusedError
+
+TMP_SUFFIX = ".tmp"
+STALE_TMP_S = 60.0  # an own temp file older than this is a leftover of a killed write
+# ".<target name>.<8 random chars from mkstemp>.tmp": our own naming, nothing else matches.
+_OWN_TMP = re.compile(r"^\..+\.[A-Za-z0-9_]{8}\.tmp$")
+_swept: set[str] = set()  # folders already cleaned of stale temp files by this process
+
+
+def current_umask() -> int:
+    """The process umask, read without changing it where /proc allows (no race with threads)."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def new_file_mode() -> int:
+    return 0o666 & ~current_umask()
+
+
+def new_dir_mode() -> int:
+    return 0o777 & ~current_umask()
+
+
+def refuse_read_only(path: str) -> os.stat_result | None:
+    """The target's stat, or None when it does not exist; RefusedError when it has no write bit."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        raise AnnotationFileError(path, f"cannot write: {exc.strerror or exc}") from exc
+    if stat.S_ISDIR(st.st_mode):
+        raise AnnotationFileError(path, "is a directory, expected a file")
+    if not st.st_mode & 0o222:
+        raise RefusedError(path, f"is read-only (mode {stat.S_IMODE(st.st_mode):04o}); "
+                                 "not replaced")
+    return st
+
+
+def sweep_stale_temp_files(folder: str, max_age_s: float = STALE_TMP_S) -> list[str]:
+    """Remove temp files of our own naming left by a killed write; returns what was removed."""
+    removed = []
+    now = time.time()
+    try:
+        with os.scandir(folder) as it:
+            entries = [e for e in it if e.name.startswith(".") and e.name.endswith(TMP_SUFFIX)
+                       and _OWN_TMP.match(e.name)]
+    except OSError:
+        return removed
+    for entry in entries:
+        try:
+            if entry.is_file(follow_symlinks=False) and \
+                    now - entry.stat(follow_symlinks=False).st_mtime > max_age_s:
+                os.unlink(entry.path)
+                removed.append(entry.path)
+        except OSError:
+            continue
+    return removed
+
+
+def _apply_identity(fd: int, old: os.stat_result | None) -> None:
+    if old is None:
+        os.fchmod(fd, new_file_mode())
+        return
+    os.fchmod(fd, stat.S_IMODE(old.st_mode))
+    try:
+        os.fchown(fd, old.st_uid, old.st_gid)
+    except OSError:
+        pass  # not ours to give away (non-root): the mode is kept, the owner becomes us
 
 
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
-    if os.path.isdir(path):
-        raise AnnotationFileError(path, "is a directory, expected a file")
+    old = refuse_read_only(path)
     try:
         os.makedirs(folder, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(path)}.",
-                                   suffix=".tmp")
+                                   suffix=TMP_SUFFIX)
     except OSError as exc:
         raise AnnotationFileError(path, f"cannot write: {exc.strerror or exc}") from exc
+    if folder not in _swept:
+        _swept.add(folder)
+        sweep_stale_temp_files(folder)
     try:
         with os.fdopen(fd, "wb") as fh:
+            _apply_identity(fh.fileno(), old)
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
@@ -42,6 +127,14 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
 
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def make_dirs(folder: str) -> None:
+    """``os.makedirs`` with the umask's mode (it already is) and our error type."""
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as exc:
+        raise AnnotationFileError(folder, f"cannot create folder: {exc.strerror or exc}") from exc
 
 
 def _fsync_dir(folder: str) -> None:

@@ -23,7 +23,8 @@ import random
 
 from PIL import Image, ImageDraw
 
-from .atomic import atomic_write_text
+from .atomic import atomic_write_text, make_dirs
+from .errors import RefusedError
 from .formats.createml_rel import write_createml_rel
 from .formats.voc import write_voc
 from .model import ImageAnnotation, RobotPosition
@@ -78,11 +79,21 @@ def _draw_frame(rng: random.Random, t: float, width: int, height: int
 
 def write_demo(out: str, n: int = 12, width: int = 1920, height: int = 1080, seed: int = 7
                ) -> dict[str, str]:
-    """Write the sample dataset; returns the paths of its parts. Deterministic for a seed."""
+    """Write the sample dataset; returns the paths of its parts. Deterministic for a seed.
+
+    ``out`` must be missing or empty (RefusedError otherwise): the demo's labels would replace
+    a user's files of the same names.
+    """
+    if os.path.lexists(out):
+        if not os.path.isdir(out):
+            raise RefusedError(out, "exists and is not a folder")
+        if os.listdir(out):
+            raise RefusedError(out, "is not empty; the demo is written only into a new or "
+                                    "empty folder")
     rng = random.Random(seed)
     paths = {k: os.path.join(out, k) for k in ("images", "labels", "truth")}
     for p in paths.values():
-        os.makedirs(p, exist_ok=True)
+        make_dirs(p)
     for i in range(n):
         stamp = START_NS + i * FRAME_PERIOD_NS + rng.randint(0, 4) * 1_000_000
         name = f"{stamp}.jpg"
@@ -111,7 +122,8 @@ def write_demo(out: str, n: int = 12, width: int = 1920, height: int = 1080, see
             labelled = truth.copy()
             labelled.robot_position = None
             if i % 4 == 2:
-                labelled.relations.clear()
+                for rid in list(labelled.relations):
+                    labelled.remove_relation(rid)
             if i == MISLABELLED_FRAME:
                 rel = next(iter(labelled.relations.values()))
                 labelled.set_predicate(rel.id, DEFAULT_INVERSES[rel.predicate])

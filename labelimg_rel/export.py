@@ -10,14 +10,16 @@ import json
 import multiprocessing
 import os
 import shutil
+import stat
 import tempfile
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from .atomic import make_dirs, new_dir_mode, new_file_mode, refuse_read_only
 from .dataset import Dataset, init_worker_process, load_batch
-from .errors import AnnotationFileError
+from .errors import AnnotationFileError, RefusedError
 from .formats import sgg_h5
 from .formats.poses import PoseTrack
 from .formats.vg import VGImage, build_vg
@@ -32,6 +34,25 @@ PARALLEL_CHUNK = 250
 MANIFEST_NAME = "labelimg-rel-export.json"
 
 
+def _contains(folder: str, path: str) -> bool:
+    """True when ``path`` is ``folder`` or lies below it (both real paths)."""
+    return path == folder or path.startswith(folder.rstrip(os.sep) + os.sep)
+
+
+def read_manifest(out_dir: str) -> list[str] | None:
+    """The file names a previous export listed in its manifest, or None when it has none."""
+    try:
+        with open(os.path.join(out_dir, MANIFEST_NAME), encoding="utf-8") as fh:
+            data = json.load(fh)
+    except (OSError, ValueError):
+        return None
+    files = data.get("files") if isinstance(data, dict) else None
+    if data.get("tool") != "labelimg-rel" or not isinstance(files, list) \
+            or not all(isinstance(f, str) and os.path.basename(f) == f for f in files):
+        return None
+    return files
+
+
 def check_output_dir(out_dir: str, inputs: list[str], overwrite: bool = False) -> str:
     """What writing an export to ``out_dir`` would do: "new" (missing or empty folder),
     "previous" (a folder holding only a previous export, replaced whole) or "merge" (only with
@@ -40,7 +61,36 @@ def check_output_dir(out_dir: str, inputs: list[str], overwrite: bool = False) -
     Raises RefusedError with a one-line reason for a folder that is, holds or lies inside an
     input (image dir, save dir, pose file) or holds files that are not a previous export.
     """
-    raise NotImplementedError
+    real = os.path.realpath(out_dir)
+    for item in inputs:
+        inp = os.path.realpath(item)
+        if _contains(real, inp) or (os.path.isdir(inp) and _contains(inp, real)):
+            if not overwrite:
+                where = "is" if real == inp else ("holds" if _contains(real, inp)
+                                                  else "lies inside")
+                raise RefusedError(out_dir, f"{where} the input {item}; choose a separate "
+                                            "export folder (or --overwrite to add the export "
+                                            "files there, deleting nothing)")
+            return "merge"
+    if not os.path.lexists(out_dir):
+        return "new"
+    if not os.path.isdir(out_dir):
+        raise RefusedError(out_dir, "exists and is not a folder")
+    try:
+        present = set(os.listdir(out_dir))
+    except OSError as exc:
+        raise AnnotationFileError(out_dir, f"cannot read: {exc.strerror or exc}") from exc
+    if not present:
+        return "new"
+    listed = read_manifest(out_dir)
+    if listed is not None and present <= set(listed) | {MANIFEST_NAME}:
+        return "previous"
+    if overwrite:
+        return "merge"
+    what = "holds files that a previous export did not write" if listed is not None \
+        else "is not empty and holds no previous export"
+    raise RefusedError(out_dir, f"{what}; choose an empty folder (or --overwrite to add the "
+                                "export files there, deleting nothing)")
 
 
 class ExportCancelled(Exception):
@@ -151,11 +201,23 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
         raise ExportCancelled()
 
 
+def export_inputs(dataset: Dataset, opts: ExportOptions) -> list[str]:
+    """The paths an export reads and so must never write into."""
+    inputs = [dataset.image_dir, dataset.save_dir]
+    source = getattr(opts.poses, "source", None) if opts.poses is not None else None
+    if source:
+        inputs.append(source)
+    return inputs
+
+
 def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
-              opts: ExportOptions | None = None, progress: Progress | None = None
-              ) -> ExportSummary:
+              opts: ExportOptions | None = None, progress: Progress | None = None,
+              overwrite: bool = False) -> ExportSummary:
+    """Write the export; refuses (RefusedError) an output folder that ``check_output_dir``
+    refuses, before reading anything."""
     opts = opts or ExportOptions()
     out_dir = os.path.abspath(out_dir)
+    mode = check_output_dir(out_dir, export_inputs(dataset, opts), overwrite)
     summary = ExportSummary(out_dir)
     vg = build_vg(_collect(dataset, out_dir, opts, summary, progress))
     seen_labels = [o["names"][0] for g in vg["scene_graphs.json"] for o in g["objects"]]
@@ -165,24 +227,44 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
     summary.images = len(vg["image_data.json"])
     summary.boxes, summary.relations = len(seen_labels), len(seen_preds)
     parent = os.path.dirname(out_dir)
-    os.makedirs(parent, exist_ok=True)
-    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}.partial-", dir=parent)
+    make_dirs(parent)
     try:
+        tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}.partial-", dir=parent)
+    except OSError as exc:
+        raise AnnotationFileError(out_dir, f"cannot write: {exc.strerror or exc}") from exc
+    try:
+        os.chmod(tmp, new_dir_mode())  # mkdtemp makes it 0700: teammates could not read it
+        written = list(vg)
         for name, data in vg.items():
             _write_json(os.path.join(tmp, name), data)
         if opts.sgg:
             split = sgg_h5.make_split(summary.images, opts.test_fraction, opts.seed)
             arrays = sgg_h5.sgg_arrays(vg, summary.label_to_idx, summary.predicate_to_idx, split)
             sgg_h5.write_h5(os.path.join(tmp, H5_NAME), arrays)
+            os.chmod(os.path.join(tmp, H5_NAME), new_file_mode())
             _write_json(os.path.join(tmp, DICTS_NAME),
                         sgg_h5.sgg_dicts(vg, summary.label_to_idx, summary.predicate_to_idx))
+            written += [H5_NAME, DICTS_NAME]
+        _write_json(os.path.join(tmp, MANIFEST_NAME), _manifest(dataset, written))
         if progress is not None and not progress(len(dataset.images), len(dataset.images)):
             raise ExportCancelled()
-        _swap_into_place(tmp, out_dir)
+        if mode == "merge":
+            _merge_into(tmp, out_dir, written + [MANIFEST_NAME])
+        else:
+            _swap_into_place(tmp, out_dir)
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise AnnotationFileError(out_dir, f"export failed: {exc.strerror or exc}") from exc
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return summary
+
+
+def _manifest(dataset: Dataset, files: list[str]) -> dict[str, object]:
+    return {"tool": "labelimg-rel", "files": sorted(files),
+            "image_dir": os.path.abspath(dataset.image_dir),
+            "save_dir": os.path.abspath(dataset.save_dir)}
 
 
 def _write_json(path: str, data: object) -> None:
@@ -193,15 +275,35 @@ def _write_json(path: str, data: object) -> None:
 
 
 def _swap_into_place(tmp: str, out_dir: str) -> None:
-    """Replace out_dir by tmp; an existing export is moved aside first and removed after."""
+    """Replace out_dir (missing, empty or a previous export) by tmp. The old folder is moved
+    aside first and emptied file by file afterwards: only the names its manifest listed are
+    removed, so a file that appeared meanwhile survives (in the renamed-aside folder)."""
     old = None
     if os.path.exists(out_dir):
-        if not os.path.isdir(out_dir):
-            raise AnnotationFileError(out_dir, "exists and is not a folder")
+        os.chmod(tmp, stat.S_IMODE(os.stat(out_dir).st_mode))  # keep the folder's mode
         old = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}.old-",
                                dir=os.path.dirname(out_dir))
         os.rmdir(old)
         os.rename(out_dir, old)
     os.rename(tmp, out_dir)
     if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
+        for name in (read_manifest(old) or []) + [MANIFEST_NAME]:
+            try:
+                os.unlink(os.path.join(old, name))
+            except OSError:
+                pass
+        try:
+            os.rmdir(old)
+        except OSError:
+            pass  # something we did not write is in it: leave it for the user
+
+
+def _merge_into(tmp: str, out_dir: str, names: list[str]) -> None:
+    """--overwrite into a foreign folder: each export file replaces its namesake atomically;
+    every other file stays as it was."""
+    make_dirs(out_dir)
+    for name in names:
+        refuse_read_only(os.path.join(out_dir, name))
+    for name in names:
+        os.replace(os.path.join(tmp, name), os.path.join(out_dir, name))
+    os.rmdir(tmp)

@@ -1,9 +1,12 @@
-"""Where packaged data lives: next to the code, whether installed or run from a checkout."""
+"""Where packaged data lives (next to the code, installed or run from a checkout), and the
+label files the user names: a missing or unreadable one is the project's error, never a
+traceback."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from .errors import AnnotationFileError
 from .model import LabelSet, read_inverse_file, read_label_file
 
 _PKG = Path(__file__).resolve().parent
@@ -33,13 +36,30 @@ def default_inverses_file() -> Path:
     return data_dir() / "predicate_inverses.txt"
 
 
+def _read(reader, path: str, what: str):  # noqa: ANN001, ANN202 - one of the two readers
+    if Path(path).is_dir():
+        raise AnnotationFileError(path, f"{what} is a folder, expected a file")
+    try:
+        return reader(path)
+    except FileNotFoundError:
+        raise AnnotationFileError(path, f"{what}: no such file") from None
+    except OSError as exc:
+        raise AnnotationFileError(path, f"{what}: cannot read: {exc.strerror or exc}") from exc
+    except UnicodeDecodeError:
+        raise AnnotationFileError(path, f"{what} is not UTF-8 text") from None
+    except ValueError as exc:  # read_inverse_file names the line
+        raise AnnotationFileError(path, f"{what}: {str(exc).split(': ', 1)[-1]}") from exc
+
+
 def load_label_set(classes_file: str | None = None, predicates_file: str | None = None,
                    inverses_file: str | None = None) -> LabelSet:
     """The label lists; inverse pairs from ``inverses_file`` or, for the default predicates, the
     packaged pairs (a custom predicate set without an inverses file has none)."""
     inv_path = inverses_file or (default_inverses_file() if predicates_file is None else None)
     return LabelSet(
-        classes=read_label_file(str(classes_file or default_classes_file())),
-        predicates=read_label_file(str(predicates_file or default_predicates_file())),
-        inverses=read_inverse_file(str(inv_path)) if inv_path else {},
+        classes=_read(read_label_file, str(classes_file or default_classes_file()),
+                      "class file"),
+        predicates=_read(read_label_file, str(predicates_file or default_predicates_file()),
+                         "predicate file"),
+        inverses=_read(read_inverse_file, str(inv_path), "inverse file") if inv_path else {},
     )

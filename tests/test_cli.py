@@ -48,6 +48,6 @@ def test_convert_reports_unreadable_input_and_exits_2(tmp_path, capsys):
 
 def test_bad_arguments_exit_2_with_one_line(tmp_path, capsys):
     assert main(["convert", str(tmp_path / "missing"), "--to", "voc", "-o", "x"]) == 2
-    assert "is not a folder" in capsys.readouterr().err
+    assert "no such folder" in capsys.readouterr().err
     assert main(["convert", str(tmp_path), "--to", "yaml", "-o", "x"]) == 2
     assert "invalid choice" in capsys.readouterr().err

@@ -28,8 +28,10 @@ def exported(demo_data, tmp_path, capsys):
 def test_files_and_exact_keys(exported):
     code, printed, files = exported
     assert code == 0
-    assert set(files) == {"image_data.json", "objects.json", "relationships.json",
-                          "scene_graphs.json", "synsets.json"}
+    vg_files = {"image_data.json", "objects.json", "relationships.json", "scene_graphs.json",
+                "synsets.json"}
+    assert set(files) == vg_files | {"labelimg-rel-export.json"}
+    assert set(files["labelimg-rel-export.json"]["files"]) == vg_files  # the manifest
     assert files["synsets.json"] == []
     for img in files["image_data.json"]:
         assert set(img) == {"image_id", "url", "width", "height", "coco_id", "flickr_id",

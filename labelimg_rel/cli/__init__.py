@@ -16,7 +16,16 @@ from ..errors import AnnotationFileError
 from ..formats.createml_rel import write_createml_rel
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation
-from .common import EXIT_BAD_INPUT, EXIT_OK, CliError, Parser
+from .common import (
+    EXIT_BAD_INPUT,
+    EXIT_FOUND,
+    EXIT_OK,
+    CliError,
+    Parser,
+    existing_dir,
+    existing_file,
+    refuse_existing,
+)
 from .poses import cmd_poses
 from .review import cmd_check, cmd_suggest
 from .vg import cmd_export, cmd_import
@@ -49,8 +58,8 @@ def _cmd_demo(argv: Sequence[str]) -> int:
     p.add_argument("--width", type=int, default=1920)
     p.add_argument("--height", type=int, default=1080)
     a = p.parse_args(argv)
-    if a.n < 1 or a.width < 64 or a.height < 64:
-        raise CliError("need -n >= 1 and a frame of at least 64x64")
+    if not (1 <= a.n <= 100_000 and 64 <= a.width <= 8192 and 64 <= a.height <= 8192):
+        raise CliError("need 1 <= -n <= 100000 and a frame from 64x64 to 8192x8192")
     from ..demo import write_demo
 
     paths = write_demo(a.out, a.n, a.width, a.height)
@@ -60,35 +69,60 @@ def _cmd_demo(argv: Sequence[str]) -> int:
 
 
 def annotation_files(folder: str) -> list[str]:
-    if not os.path.isdir(folder):
-        raise CliError(f"{folder}: is not a folder")
-    names = [e.name for e in os.scandir(folder)
-             if e.is_file() and os.path.splitext(e.name)[1].lower() in (".xml", ".json")]
+    existing_dir(folder, "source folder")
+    with os.scandir(folder) as it:
+        names = [e.name for e in it if not e.name.startswith(".")
+                 and os.path.splitext(e.name)[1].lower() in (".xml", ".json") and _is_file(e)]
     return [os.path.join(folder, n) for n in sorted(names, key=natural_key)]
+
+
+def _is_file(entry: os.DirEntry[str]) -> bool:
+    try:
+        return entry.is_file()
+    except OSError:  # a symlink loop or a vanished file
+        return False
 
 
 def _cmd_convert(argv: Sequence[str]) -> int:
     p = Parser(prog="labelimg-rel convert",
                 description="Convert a folder of annotation files (VOC .xml, reference .json). "
-                            "Exit 0 when all converted, 2 when any input was unreadable.")
+                            "Exit 0 when all converted, 1 when some were skipped (each "
+                            "listed), 2 when none could be read or the output would replace "
+                            "existing files without --overwrite.")
     p.add_argument("src_dir")
     p.add_argument("--to", required=True, choices=("voc", "createml-rel"))
     p.add_argument("-o", "--out", required=True, help="output folder")
     p.add_argument("--images", help="image folder (the reference format needs image sizes)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace files that already exist in the output folder")
     a = p.parse_args(argv)
     files = annotation_files(a.src_dir)
     if not files:
         raise CliError(f"{a.src_dir}: no .xml or .json annotation files")
-    if os.path.abspath(a.out) == os.path.abspath(a.src_dir):
+    if os.path.realpath(a.out) == os.path.realpath(a.src_dir):
         raise CliError("output folder must differ from the source folder")
-    image_dirs = [a.images] if a.images else []
+    if os.path.exists(a.out) and not os.path.isdir(a.out):
+        raise CliError(f"{a.out}: is a file, expected a folder")
+    image_dirs = [existing_dir(a.images, "--images")] if a.images else []
+    ext = ".xml" if a.to == "voc" else ".json"
+    targets: dict[str, str] = {}  # source -> output file; a.xml and a.json would collide
+    collisions = []
+    for path in files:
+        target = os.path.join(a.out, os.path.splitext(os.path.basename(path))[0] + ext)
+        if target in targets.values():
+            collisions.append(path)
+        else:
+            targets[path] = target
+    refuse_existing(list(targets.values()), a.overwrite)
     ok = bad = boxes = rels = 0
     flagged: list[str] = []
-    for path in files:
+    for path in collisions:
+        print(f"error: {path}: another source file has the same name; skipped", file=sys.stderr)
+        bad += 1
+    for path, target in targets.items():
         try:
             ann = load_annotation(path, image_dirs)
-            stem = os.path.splitext(os.path.basename(path))[0]
-            _write_converted(ann, a.to, os.path.join(a.out, stem))
+            _write_converted(ann, a.to, target)
         except AnnotationFileError as exc:
             print(f"error: {exc}", file=sys.stderr)
             bad += 1
@@ -101,7 +135,9 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         print(line)
     print(f"converted {ok} file(s) to {a.to} in {a.out}: {boxes} boxes, {rels} relations, "
           f"{len(flagged)} flagged, {bad} unreadable")
-    return EXIT_BAD_INPUT if bad else EXIT_OK
+    if bad and not ok:
+        return EXIT_BAD_INPUT
+    return EXIT_FOUND if bad else EXIT_OK
 
 
 def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:
@@ -118,11 +154,11 @@ def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:
     return out
 
 
-def _write_converted(ann: ImageAnnotation, fmt: str, out_stem: str) -> None:
+def _write_converted(ann: ImageAnnotation, fmt: str, target: str) -> None:
     if fmt == "voc":
-        write_voc(ann, out_stem + ".xml")
+        write_voc(ann, target)
     else:
-        write_createml_rel([ann], out_stem + ".json")
+        write_createml_rel([ann], target)
 
 
 COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
@@ -138,6 +174,13 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
 
 def _run_gui(argv: Sequence[str]) -> int:
     a = _gui_parser().parse_args(argv)
+    if a.image_dir is not None:
+        existing_dir(a.image_dir, "image folder")
+    if a.save_dir or a.save_dir_pos:
+        existing_dir(a.save_dir or a.save_dir_pos, "save dir")
+    existing_file(a.classes or a.class_file, "class file")
+    existing_file(a.predicates, "--predicates")
+    existing_file(a.poses, "--poses")
     from ..gui.app import run_app
 
     return run_app(
@@ -161,4 +204,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except AnnotationFileError as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as exc:  # what the core did not already name: still one line, no traceback
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"labelimg-rel: {where}{exc.strerror or exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

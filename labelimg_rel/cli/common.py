@@ -1,9 +1,14 @@
-"""Shared pieces of the subcommands: exit codes, the one-line error, the parser."""
+"""Shared pieces of the subcommands: exit codes, the one-line error, the parser, and the checks
+every command makes on the paths it is given before it reads or writes anything."""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+
+from ..dataset import Dataset
+from ..images import IMAGE_EXTENSIONS
 
 EXIT_OK, EXIT_FOUND, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -16,3 +21,54 @@ class Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # argparse would exit 2 itself; keep one line
         self.print_usage(sys.stderr)
         raise CliError(message)
+
+
+def existing_dir(path: str, what: str) -> str:
+    """``path`` when it is a folder; a typo must not give an empty "successful" run."""
+    if not os.path.exists(path):
+        raise CliError(f"{what} {path}: no such folder")
+    if not os.path.isdir(path):
+        raise CliError(f"{what} {path}: is a file, expected a folder")
+    return path
+
+
+def existing_file(path: str | None, what: str) -> str | None:
+    if path is None:
+        return None
+    if not os.path.exists(path):
+        raise CliError(f"{what} {path}: no such file")
+    if os.path.isdir(path):
+        raise CliError(f"{what} {path}: is a folder, expected a file")
+    return path
+
+
+def open_dataset(image_dir: str, save_dir: str | None) -> Dataset:
+    """The dataset, refusing a missing image folder or save dir and a folder with no images."""
+    existing_dir(image_dir, "image folder")
+    if save_dir is not None:
+        existing_dir(save_dir, "--save-dir")
+    dataset = Dataset(image_dir, save_dir)
+    if not dataset.images:
+        raise CliError(f"{image_dir}: no images in this folder (looked for "
+                       f"{', '.join(sorted(IMAGE_EXTENSIONS))})")
+    return dataset
+
+
+def output_name(name: str) -> str | None:
+    """A file name reduced to its base name so a write stays inside its output folder; None for
+    a name that still escapes or is not a plain name (``..``, empty, NUL, a hidden dot name)."""
+    base = name.replace("\\", "/").rsplit("/", 1)[-1].strip()
+    if not base or base in (".", "..") or base.startswith(".") or "\0" in base:
+        return None
+    return base
+
+
+def refuse_existing(paths: list[str], overwrite: bool, what: str = "annotation file") -> None:
+    """Refuse, before writing anything, to replace existing files unless ``--overwrite``."""
+    if overwrite:
+        return
+    existing = [p for p in paths if os.path.lexists(p)]
+    if existing:
+        more = f" and {len(existing) - 1} more" if len(existing) > 1 else ""
+        raise CliError(f"{existing[0]}{more}: {what}(s) already exist; not replaced "
+                       "(use --overwrite to replace them)")

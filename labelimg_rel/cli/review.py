@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 from collections.abc import Sequence
 
 from ..dataset import Dataset
 from ..errors import AnnotationFileError
+from ..model import LabelSet
 from ..paths import load_label_set
 from ..review import Issue, review
 from ..spatial import suggest_missing
-from .common import EXIT_FOUND, EXIT_OK, Parser
+from .common import EXIT_FOUND, EXIT_OK, Parser, existing_file, open_dataset
 
 
 def _dataset_parser(prog: str, description: str) -> Parser:
@@ -23,14 +25,20 @@ def _dataset_parser(prog: str, description: str) -> Parser:
     return p
 
 
-def check_dataset(dataset: Dataset, labels, geometry: bool = False  # noqa: ANN001 - LabelSet
+def dataset_labels(a: argparse.Namespace) -> LabelSet:
+    return load_label_set(existing_file(a.classes, "--classes"),
+                          existing_file(a.predicates, "--predicates"),
+                          existing_file(a.inverses, "--inverses"))
+
+
+def check_dataset(dataset: Dataset, labels: LabelSet, geometry: bool = False
                   ) -> list[tuple[str, str | None, list[Issue]]]:
     """(image, annotation path, issues) for every image that has an annotation file."""
     out = []
     for name in dataset.images:
         problems: list[tuple[str, str]] = []
         try:
-            ann, path = dataset.load(name, problems)
+            ann, path = dataset.load(name, problems, remember=False)
         except AnnotationFileError as exc:
             out.append((name, exc.path, [Issue("unreadable", exc.reason)]))
             continue
@@ -45,8 +53,8 @@ def cmd_check(argv: Sequence[str]) -> int:
                    help="also flag predicates that disagree with the box layout")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    labels = load_label_set(a.classes, a.predicates, a.inverses)
-    results = check_dataset(Dataset(a.image_dir, a.save_dir), labels, a.geometry)
+    labels = dataset_labels(a)
+    results = check_dataset(open_dataset(a.image_dir, a.save_dir), labels, a.geometry)
     total = sum(len(issues) for _, _, issues in results)
     if a.json:
         print(json.dumps({"issues": total, "files": [
@@ -69,8 +77,9 @@ def cmd_suggest(argv: Sequence[str]) -> int:
                         "predicate. Existing relations are never changed.")
     p.add_argument("--write", action="store_true", help="write the files (default: dry run)")
     a = p.parse_args(argv)
-    dataset = Dataset(a.image_dir, a.save_dir)
-    added = files = unreadable = 0
+    dataset_labels(a)  # a missing or bad label file is refused even though G needs none yet
+    dataset = open_dataset(a.image_dir, a.save_dir)
+    added = files = unreadable = unwritten = 0
     for name in dataset.images:
         try:
             ann, _path = dataset.load(name)
@@ -85,10 +94,16 @@ def cmd_suggest(argv: Sequence[str]) -> int:
             continue
         for s, pred, o in missing:
             ann.add_relation(s, pred, o)
+        if a.write:
+            try:
+                dataset.save(name, ann)
+            except AnnotationFileError as exc:  # read-only, changed meanwhile, disk full
+                print(f"not written: {exc}")
+                unwritten += 1
+                continue
         added += len(missing)
         files += 1
-        if a.write:
-            dataset.save(name, ann)
     verb = "added" if a.write else "would add"
-    print(f"{verb} {added} relation(s) to {files} file(s); {unreadable} unreadable skipped")
-    return EXIT_FOUND if unreadable else EXIT_OK
+    print(f"{verb} {added} relation(s) to {files} file(s); {unreadable} unreadable skipped"
+          + (f"; {unwritten} file(s) not written" if a.write else ""))
+    return EXIT_FOUND if unreadable or unwritten else EXIT_OK

@@ -2,7 +2,9 @@
 
 Exit codes: 0 everything was exported / imported; 1 it finished but skipped something (an
 unreadable annotation, an image without size, a relationship to a missing object: each listed);
-2 bad arguments or nothing usable (empty folder, unreadable VG files).
+2 bad arguments, nothing usable (empty folder, unreadable VG files) or an output the command
+refuses to write (an input folder, a non-empty folder that holds no previous export, existing
+annotation files without --overwrite).
 """
 
 from __future__ import annotations
@@ -11,13 +13,14 @@ import json
 import os
 from collections.abc import Sequence
 
-from ..dataset import Dataset
 from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
 from ..formats.poses import load_poses
 from ..formats.vg import read_vg
 from ..formats.voc import write_voc
+from ..model import ImageAnnotation
 from ..paths import load_label_set
-from .common import EXIT_FOUND, EXIT_OK, CliError, Parser
+from .common import EXIT_FOUND, EXIT_OK, CliError, Parser, existing_dir, existing_file, \
+    open_dataset, output_name, refuse_existing
 
 
 def cmd_export(argv: Sequence[str]) -> int:
@@ -35,15 +38,19 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("--poses", help="pose file: fills robot_position where a file has none")
     v.add_argument("--classes", help="class order file (default: the predefined classes)")
     v.add_argument("--predicates", help="predicate order file")
+    v.add_argument("--overwrite", action="store_true",
+                   help="write the export files into a folder that holds other files (only "
+                        "the export's own files are replaced; nothing is deleted)")
     a = p.parse_args(argv)
-    if not 0.0 <= a.test_fraction <= 1.0:
+    if not 0.0 <= a.test_fraction <= 1.0:  # also refuses nan
         raise CliError("--test-fraction must be between 0 and 1")
-    dataset = Dataset(a.image_dir, a.save_dir)
-    if not dataset.images:
-        raise CliError(f"{a.image_dir}: no images")
+    dataset = open_dataset(a.image_dir, a.save_dir)
+    labels = load_label_set(existing_file(a.classes, "--classes"),
+                            existing_file(a.predicates, "--predicates"))
+    poses = load_poses(existing_file(a.poses, "--poses")) if a.poses else None
     opts = ExportOptions(a.only_verified, a.include_unlabelled, a.sgg, a.test_fraction, a.seed,
-                         load_poses(a.poses) if a.poses else None)
-    summary = export_vg(dataset, a.out, load_label_set(a.classes, a.predicates), opts)
+                         poses)
+    summary = export_vg(dataset, a.out, labels, opts, overwrite=a.overwrite)
     for line in summary.skipped:
         print(f"skipped: {line}")
     print(f"exported {summary.images} image(s), {summary.boxes} objects, {summary.relations} "
@@ -63,12 +70,32 @@ def cmd_import(argv: Sequence[str]) -> int:
     v = sub.add_parser("vg", help="a VG folder into per-image VOC + relations files")
     v.add_argument("vg_dir")
     v.add_argument("-o", "--out", required=True, help="annotation folder to write")
+    v.add_argument("--overwrite", action="store_true",
+                   help="replace annotation files that already exist in the output folder")
     a = p.parse_args(argv)
-    anns, report = read_vg(a.vg_dir)
+    anns, report = read_vg(existing_dir(a.vg_dir, "VG folder"))
     if not anns and not report.problems:
         raise CliError(f"{a.vg_dir}: no images in the VG files")
+    if os.path.exists(a.out) and not os.path.isdir(a.out):
+        raise CliError(f"{a.out}: is a file, expected a folder")
+    targets: dict[str, ImageAnnotation] = {}
     for ann in anns:
-        write_voc(ann, os.path.join(a.out, os.path.splitext(ann.filename)[0] + ".xml"))
+        base = output_name(ann.filename)
+        target = os.path.join(a.out, os.path.splitext(base)[0] + ".xml") if base else None
+        if target is None:
+            report.skipped_images.append(f"{ann.filename!r}: file name is not a plain name "
+                                         "inside the output folder")
+        elif target in targets:
+            report.skipped_images.append(f"{ann.filename!r}: a second image named {base}")
+        else:
+            ann.filename = base
+            targets[target] = ann
+    refuse_existing(list(targets), a.overwrite)
+    report.images = len(targets)
+    report.boxes = sum(len(ann.boxes) for ann in targets.values())
+    report.relations = sum(len(ann.relations) for ann in targets.values())
+    for target, ann in targets.items():
+        write_voc(ann, target)
     for line in report.skipped_images:
         print(f"skipped: {line}")
     for line in report.dangling:
