@@ -107,7 +107,7 @@ def _cmd_convert(argv: Sequence[str]) -> int:
     ext = ".xml" if a.to == "voc" else ".json"
     targets: dict[str, str] = {}  # source -> output file; a.xml and a.json would collide
     collisions = []
-    for path in files:
+    for path in sorted(files, key=lambda f: not f.lower().endswith(".xml")):  # VOC wins
         target = os.path.join(a.out, os.path.splitext(os.path.basename(path))[0] + ext)
         if target in targets.values():
             collisions.append(path)
