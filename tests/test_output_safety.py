@@ -108,7 +108,8 @@ def _vg_folder(tmp_path, names):
     vg.mkdir()
     ids = list(range(1, len(names) + 1))
     (vg / "image_data.json").write_text(json.dumps(
-        [{"image_id": i, "width": 100, "height": 80, "file_name": n} for i, n in zip(ids, names)]))
+        [{"image_id": i, "width": 100, "height": 80, "file_name": n}
+         for i, n in zip(ids, names, strict=True)]))
     (vg / "scene_graphs.json").write_text(json.dumps(
         [{"image_id": i, "objects": [{"object_id": 10 * i, "x": 1, "y": 2, "w": 30, "h": 20,
                                       "names": ["cup"]}], "relationships": []} for i in ids]))
