@@ -12,17 +12,18 @@ import os
 import shutil
 import stat
 import tempfile
+import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from .atomic import make_dirs, new_dir_mode, new_file_mode, refuse_read_only
+from .atomic import STALE_TMP_S, make_dirs, new_dir_mode, new_file_mode, refuse_read_only
 from .dataset import Dataset, init_worker_process, load_batch
 from .errors import AnnotationFileError, RefusedError
 from .formats import sgg_h5
 from .formats.poses import PoseTrack
-from .formats.vg import VGImage, build_vg
+from .formats.vg import VG_FILES, VGImage, build_vg
 from .model import LabelSet
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 
@@ -228,6 +229,7 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
     summary.boxes, summary.relations = len(seen_labels), len(seen_preds)
     parent = os.path.dirname(out_dir)
     make_dirs(parent)
+    _sweep_stale_folders(parent, os.path.basename(out_dir))
     try:
         tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}.partial-", dir=parent)
     except OSError as exc:
@@ -259,6 +261,29 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return summary
+
+
+def _sweep_stale_folders(parent: str, base: str) -> None:
+    """Remove ``.OUT.partial-*`` / ``.OUT.old-*`` folders that a killed export left, when they
+    are older than a minute and hold nothing but export files."""
+    ours = set(VG_FILES) | {H5_NAME, DICTS_NAME, MANIFEST_NAME}
+    try:
+        with os.scandir(parent) as it:
+            stale = [e.path for e in it if e.name.startswith((f".{base}.partial-",
+                                                              f".{base}.old-"))
+                     and e.is_dir(follow_symlinks=False)
+                     and time.time() - e.stat(follow_symlinks=False).st_mtime > STALE_TMP_S]
+    except OSError:
+        return
+    for folder in stale:
+        try:
+            names = os.listdir(folder)
+            if set(names) <= ours:
+                for name in names:
+                    os.unlink(os.path.join(folder, name))
+                os.rmdir(folder)
+        except OSError:
+            continue
 
 
 def _manifest(dataset: Dataset, files: list[str]) -> dict[str, object]:

@@ -86,3 +86,20 @@ def test_stale_temp_files_are_swept_when_the_folder_is_next_written(tmp_path, tw
     os.utime(foreign, (hour_ago, hour_ago))
     write_voc(two_cups, tmp_path / "c.xml")
     assert sorted(os.listdir(tmp_path)) == [".b.xml.abcdefgh.tmp", ".cache.tmp", "c.xml"]
+
+
+def test_folders_of_a_killed_export_are_swept_only_when_they_hold_export_files(tmp_path,
+                                                                               demo_data):
+    partial = tmp_path / ".vg.partial-abc123"
+    partial.mkdir()
+    (partial / "objects.json").write_text("[")
+    kept = tmp_path / ".vg.old-zzz"
+    kept.mkdir()
+    (kept / "thesis.tex").write_text("not ours")
+    hour_ago = time.time() - 3600
+    for p in (partial, kept):
+        os.utime(p, (hour_ago, hour_ago))
+    assert main(["export", "vg", demo_data["images"], "--save-dir", demo_data["labels"],
+                 "-o", str(tmp_path / "vg")]) == 0
+    assert not partial.exists()
+    assert (kept / "thesis.tex").read_text() == "not ours"
