@@ -21,6 +21,8 @@ from dataclasses import dataclass, field
 from .atomic import STALE_TMP_S, make_dirs, new_dir_mode, new_file_mode, refuse_read_only
 from .dataset import Dataset, init_worker_process, load_batch
 from .errors import AnnotationFileError, RefusedError
+from . import export_sgb
+from .export_sgb import next_image_id
 from .formats import sgg_h5
 from .formats.poses import PoseTrack
 from .formats.vg import VG_FILES, VGImage, build_vg
@@ -107,6 +109,7 @@ class ExportOptions:
     seed: int = 0
     poses: PoseTrack | None = None
     tolerance_ms: float = DEFAULT_TOLERANCE_MS
+    sgg_jpeg: bool = False  # convert non-JPEG frames for SGB's images/ (else placed as they are)
 
 
 @dataclass
@@ -120,6 +123,7 @@ class ExportSummary:
     excluded_unlabelled: int = 0
     label_to_idx: dict[str, int] = field(default_factory=dict)
     predicate_to_idx: dict[str, int] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)  # what the user should know, not problems
 
 
 Progress = Callable[[int, int], bool]  # (done, total) -> keep going?
@@ -169,7 +173,7 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
     if opts.poses is not None:
         positions, _ = sync_images(dataset.images, opts.poses, tolerance_ms=opts.tolerance_ms)
     total = len(dataset.images)
-    exported = 0
+    exported = image_id = 0
     # Relative paths from one relpath of the folder (relpath per image is costly).
     image_url = os.path.relpath(os.path.abspath(dataset.image_dir), out_dir).replace(os.sep, "/")
     loaded = _loaded(dataset)
@@ -194,7 +198,8 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
             if ann.robot_position is None and positions is not None:
                 ann.robot_position = positions.position(i, opts.poses.frame_id)
             exported += 1
-            yield VGImage(exported, name, name if image_url == "." else f"{image_url}/{name}",
+            image_id = next_image_id(image_id)
+            yield VGImage(image_id, name, name if image_url == "." else f"{image_url}/{name}",
                           ann)
     finally:
         loaded.close()  # stops the worker processes on cancel or error
@@ -246,7 +251,17 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
             os.chmod(os.path.join(tmp, H5_NAME), new_file_mode())
             _write_json(os.path.join(tmp, DICTS_NAME),
                         sgg_h5.sgg_dicts(vg, summary.label_to_idx, summary.predicate_to_idx))
-            written += [H5_NAME, DICTS_NAME]
+            counts, warnings = export_sgb.write_images(
+                os.path.join(tmp, export_sgb.IMAGES_DIR),
+                [(d["image_id"], dataset.image_path(d["file_name"]))
+                 for d in vg["image_data.json"]], opts.sgg_jpeg)
+            n_test = int((split == sgg_h5.SPLIT_TEST).sum())
+            with open(os.path.join(tmp, export_sgb.NOTE_NAME), "w", encoding="utf-8") as fh:
+                fh.write(export_sgb.note_text(out_dir, summary.images - n_test, n_test))
+            written += [H5_NAME, DICTS_NAME, export_sgb.IMAGES_DIR, export_sgb.NOTE_NAME]
+            summary.notes.append(f"{export_sgb.IMAGES_DIR}/: {export_sgb.describe(counts)}; see "
+                                 f"{export_sgb.NOTE_NAME} for the SGB settings")
+            summary.notes.extend(warnings)
         _write_json(os.path.join(tmp, MANIFEST_NAME), _manifest(dataset, written))
         if progress is not None and not progress(len(dataset.images), len(dataset.images)):
             raise ExportCancelled()
@@ -266,7 +281,8 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
 def _sweep_stale_folders(parent: str, base: str) -> None:
     """Remove ``.OUT.partial-*`` / ``.OUT.old-*`` folders that a killed export left, when they
     are older than a minute and hold nothing but export files."""
-    ours = set(VG_FILES) | {H5_NAME, DICTS_NAME, MANIFEST_NAME}
+    ours = set(VG_FILES) | {H5_NAME, DICTS_NAME, MANIFEST_NAME, export_sgb.NOTE_NAME,
+                            export_sgb.IMAGES_DIR}
     try:
         with os.scandir(parent) as it:
             stale = [e.path for e in it if e.name.startswith((f".{base}.partial-",
@@ -280,7 +296,7 @@ def _sweep_stale_folders(parent: str, base: str) -> None:
             names = os.listdir(folder)
             if set(names) <= ours:
                 for name in names:
-                    os.unlink(os.path.join(folder, name))
+                    _remove_own(os.path.join(folder, name))
                 os.rmdir(folder)
         except OSError:
             continue
@@ -313,22 +329,38 @@ def _swap_into_place(tmp: str, out_dir: str) -> None:
     os.rename(tmp, out_dir)
     if old is not None:
         for name in (read_manifest(old) or []) + [MANIFEST_NAME]:
-            try:
-                os.unlink(os.path.join(old, name))
-            except OSError:
-                pass
+            _remove_own(os.path.join(old, name))
         try:
             os.rmdir(old)
         except OSError:
             pass  # something we did not write is in it: leave it for the user
 
 
+def _remove_own(path: str) -> None:
+    """Remove an export file, or the images/ folder's links named ``<image_id>.<ext>``."""
+    try:
+        if os.path.isdir(path) and not os.path.islink(path):
+            for name in os.listdir(path):
+                if name.split(".", 1)[0].isdigit():
+                    os.unlink(os.path.join(path, name))
+            os.rmdir(path)
+        else:
+            os.unlink(path)
+    except OSError:
+        pass
+
+
 def _merge_into(tmp: str, out_dir: str, names: list[str]) -> None:
     """--overwrite into a foreign folder: each export file replaces its namesake atomically;
     every other file stays as it was."""
     make_dirs(out_dir)
+    if export_sgb.IMAGES_DIR in names and os.path.lexists(os.path.join(out_dir,
+                                                                      export_sgb.IMAGES_DIR)):
+        raise RefusedError(out_dir, f"already holds an {export_sgb.IMAGES_DIR}/ folder; export "
+                                    "to an empty folder")
     for name in names:
-        refuse_read_only(os.path.join(out_dir, name))
+        if name != export_sgb.IMAGES_DIR:
+            refuse_read_only(os.path.join(out_dir, name))
     for name in names:
         os.replace(os.path.join(tmp, name), os.path.join(out_dir, name))
     os.rmdir(tmp)

@@ -33,6 +33,8 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("--only-verified", action="store_true")
     v.add_argument("--include-unlabelled", action="store_true")
     v.add_argument("--sgg", action="store_true", help=f"also write {H5_NAME} and {DICTS_NAME}")
+    v.add_argument("--sgg-jpeg", action="store_true",
+                   help="with --sgg: convert non-JPEG frames to JPEG for SGB's images/ folder")
     v.add_argument("--test-fraction", type=float, default=0.0)
     v.add_argument("--seed", type=int, default=0)
     v.add_argument("--poses", help="pose file: fills robot_position where a file has none")
@@ -49,10 +51,12 @@ def cmd_export(argv: Sequence[str]) -> int:
                             existing_file(a.predicates, "--predicates"))
     poses = load_poses(existing_file(a.poses, "--poses")) if a.poses else None
     opts = ExportOptions(a.only_verified, a.include_unlabelled, a.sgg, a.test_fraction, a.seed,
-                         poses)
+                         poses, sgg_jpeg=a.sgg_jpeg)
     summary = export_vg(dataset, a.out, labels, opts, overwrite=a.overwrite)
     for line in summary.skipped:
         print(f"skipped: {line}")
+    for line in summary.notes:
+        print(f"note: {line}")
     print(f"exported {summary.images} image(s), {summary.boxes} objects, {summary.relations} "
           f"relationships to {summary.out_dir}")
     if summary.excluded_unlabelled or summary.excluded_unverified:
