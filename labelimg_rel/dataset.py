@@ -34,11 +34,22 @@ def list_images(folder: str | os.PathLike[str]) -> list[str]:
     folder = os.fspath(folder)
     if not os.path.isdir(folder):
         raise AnnotationFileError(folder, "is not a folder")
-    with os.scandir(folder) as it:
-        names = [e.name for e in it
-                 if is_image_name(e.name) and not e.name.startswith(".") and e.is_file()]
+    try:
+        with os.scandir(folder) as it:
+            names = [e.name for e in it
+                     if is_image_name(e.name) and not e.name.startswith(".") and _is_file(e)]
+    except OSError as exc:
+        raise AnnotationFileError(folder, f"cannot list: {exc.strerror or exc}") from exc
     names.sort(key=natural_key)
     return names
+
+
+def _is_file(entry: os.DirEntry[str]) -> bool:
+    """A regular file (through links); a symlink loop or unreadable entry is no image."""
+    try:
+        return entry.is_file()
+    except OSError:  # ELOOP from a symlink loop, EACCES, ...
+        return False
 
 
 class Status(enum.Enum):
@@ -109,6 +120,11 @@ class Dataset:
     def save_path(self, name: str) -> str:
         """Where our VOC file for this image is written."""
         return os.path.join(self.save_dir, os.path.splitext(name)[0] + ".xml")
+
+    def refresh(self) -> None:
+        """Forget the cached folder listings, so files that other programs or annotators
+        created since are found (before reloading an image from disk)."""
+        self._listing.clear()
 
     def _names_in(self, folder: str) -> set[str]:
         names = self._listing.get(folder)

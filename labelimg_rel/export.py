@@ -72,8 +72,7 @@ def check_output_dir(out_dir: str, inputs: list[str], overwrite: bool = False) -
                 where = "is" if real == inp else ("holds" if _contains(real, inp)
                                                   else "lies inside")
                 raise RefusedError(out_dir, f"{where} the input {item}; choose a separate "
-                                            "export folder (or --overwrite to add the export "
-                                            "files there, deleting nothing)")
+                                            "export folder")
             return "merge"
     if not os.path.lexists(out_dir):
         return "new"
@@ -92,8 +91,7 @@ def check_output_dir(out_dir: str, inputs: list[str], overwrite: bool = False) -
         return "merge"
     what = "holds files that a previous export did not write" if listed is not None \
         else "is not empty and holds no previous export"
-    raise RefusedError(out_dir, f"{what}; choose an empty folder (or --overwrite to add the "
-                                "export files there, deleting nothing)")
+    raise RefusedError(out_dir, f"{what}; choose an empty folder")
 
 
 class ExportCancelled(Exception):

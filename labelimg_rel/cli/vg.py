@@ -13,6 +13,7 @@ import json
 import os
 from collections.abc import Sequence
 
+from ..errors import RefusedError
 from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
 from ..formats.poses import load_poses
 from ..formats.vg import read_vg
@@ -52,7 +53,13 @@ def cmd_export(argv: Sequence[str]) -> int:
     poses = load_poses(existing_file(a.poses, "--poses")) if a.poses else None
     opts = ExportOptions(a.only_verified, a.include_unlabelled, a.sgg, a.test_fraction, a.seed,
                          poses, sgg_jpeg=a.sgg_jpeg)
-    summary = export_vg(dataset, a.out, labels, opts, overwrite=a.overwrite)
+    try:
+        summary = export_vg(dataset, a.out, labels, opts, overwrite=a.overwrite)
+    except RefusedError as exc:
+        if a.overwrite:
+            raise
+        raise CliError(f"{exc} (or --overwrite to add the export files there, deleting "
+                       "nothing)") from exc
     for line in summary.skipped:
         print(f"skipped: {line}")
     for line in summary.notes:

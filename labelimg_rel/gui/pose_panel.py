@@ -56,6 +56,15 @@ class PosePanel(QWidget):
         self.set_images(names)
         return self.track
 
+    def unload(self) -> None:
+        """Forget the pose file (it belongs to another folder): nothing is matched any more."""
+        self.track = None
+        self.result = None
+        for label in self.values.values():
+            label.setText("–")
+            label.setToolTip("")
+        self.synced.emit()
+
     def set_images(self, names: list[str]) -> None:
         self.names = list(names)
         self._row = {n: i for i, n in enumerate(self.names)}
