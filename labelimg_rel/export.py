@@ -119,6 +119,7 @@ class ExportSummary:
     skipped: list[str] = field(default_factory=list)  # problems: unreadable, no size, ...
     excluded_unverified: int = 0
     excluded_unlabelled: int = 0
+    unverified_reference: int = 0  # of excluded_unverified: reference JSON files (no flag there)
     label_to_idx: dict[str, int] = field(default_factory=dict)
     predicate_to_idx: dict[str, int] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)  # what the user should know, not problems
@@ -192,6 +193,9 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
                 continue
             if opts.only_verified and not ann.verified:
                 summary.excluded_unverified += 1
+                path = dataset.annotation_path(name)
+                if path is not None and path.lower().endswith(".json"):
+                    summary.unverified_reference += 1
                 continue
             if ann.robot_position is None and positions is not None:
                 ann.robot_position = positions.position(i, opts.poses.frame_id)

@@ -213,3 +213,10 @@ def test_missing_paths_are_errors(demo_data, tmp_path, capsys, command, problem)
     assert any(s in line for s in ("no such", "no images", "expected a folder")), line
     assert tree_hash(demo_data["labels"]) == before
     assert not (tmp_path / "vg").exists()
+
+
+def test_only_verified_on_reference_files_says_what_it_did(demo_data, tmp_path, capsys):
+    assert export(demo_data, tmp_path / "vg", "--only-verified") == 0
+    out = capsys.readouterr().out
+    assert "reference JSON files, which carry no verified flag" in out
+    assert "exported 0 image(s)" in out

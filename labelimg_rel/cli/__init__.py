@@ -28,6 +28,7 @@ from .common import (
 )
 from .poses import cmd_poses
 from .review import cmd_check, cmd_suggest
+from .stats import cmd_stats
 from .vg import cmd_export, cmd_import
 
 
@@ -169,6 +170,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "import": cmd_import,
     "check": cmd_check,
     "suggest": cmd_suggest,
+    "stats": cmd_stats,
 }
 
 

@@ -15,7 +15,7 @@ from ..spatial import suggest_missing
 from .common import EXIT_FOUND, EXIT_OK, Parser, existing_file, open_dataset
 
 
-def _dataset_parser(prog: str, description: str) -> Parser:
+def dataset_parser(prog: str, description: str) -> Parser:
     p = Parser(prog=prog, description=description)
     p.add_argument("image_dir")
     p.add_argument("--save-dir", help="annotation folder (default: beside the images)")
@@ -48,7 +48,7 @@ def check_dataset(dataset: Dataset, labels: LabelSet, geometry: bool = False
 
 
 def cmd_check(argv: Sequence[str]) -> int:
-    p = _dataset_parser("labelimg-rel check", "List every consistency issue; exit 1 if any.")
+    p = dataset_parser("labelimg-rel check", "List every consistency issue; exit 1 if any.")
     p.add_argument("--geometry", action="store_true",
                    help="also flag predicates that disagree with the box layout")
     p.add_argument("--json", action="store_true")
@@ -72,7 +72,7 @@ def cmd_check(argv: Sequence[str]) -> int:
 
 
 def cmd_suggest(argv: Sequence[str]) -> int:
-    p = _dataset_parser("labelimg-rel suggest",
+    p = dataset_parser("labelimg-rel suggest",
                         "Fill ordered box pairs that have no relation with the geometric "
                         "predicate. Existing relations are never changed.")
     p.add_argument("--write", action="store_true", help="write the files (default: dry run)")

@@ -69,6 +69,11 @@ def cmd_export(argv: Sequence[str]) -> int:
     if summary.excluded_unlabelled or summary.excluded_unverified:
         print(f"left out by choice: {summary.excluded_unlabelled} unlabelled, "
               f"{summary.excluded_unverified} not verified")
+    if summary.unverified_reference:
+        print(f"note: {summary.images} of {summary.images + summary.excluded_unverified} "
+              f"labelled images are verified; {summary.unverified_reference} are reference JSON "
+              "files, which carry no verified flag (open them in the window and press Space to "
+              "verify, or export without --only-verified)")
     print(f"skipped with problems: {len(summary.skipped)}")
     print("label_to_idx: " + json.dumps(summary.label_to_idx))
     print("predicate_to_idx: " + json.dumps(summary.predicate_to_idx))
