@@ -27,6 +27,7 @@ from .common import (
     refuse_existing,
 )
 from .poses import cmd_poses
+from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
 from .stats import cmd_stats
 from .vg import cmd_export, cmd_import
@@ -171,6 +172,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "check": cmd_check,
     "suggest": cmd_suggest,
     "stats": cmd_stats,
+    "propagate": cmd_propagate,
 }
 
 
