@@ -56,6 +56,8 @@ def refuse_read_only(path: str) -> os.stat_result | None:
         raise AnnotationFileError(path, f"cannot write: {exc.strerror or exc}") from exc
     if stat.S_ISDIR(st.st_mode):
         raise AnnotationFileError(path, "is a directory, expected a file")
+    if not stat.S_ISREG(st.st_mode):
+        raise RefusedError(path, "is not a regular file (a device, FIFO or socket); not replaced")
     if not st.st_mode & 0o222:
         raise RefusedError(path, f"is read-only (mode {stat.S_IMODE(st.st_mode):04o}); "
                                  "not replaced")

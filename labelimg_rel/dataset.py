@@ -10,6 +10,7 @@ import enum
 import hashlib
 import os
 import re
+import stat
 from dataclasses import dataclass
 
 from .errors import AnnotationFileError, ConflictError
@@ -83,6 +84,8 @@ class FileStamp:
         """The file's stamp, or None when there is no file."""
         try:
             st = os.stat(path)
+            if not stat.S_ISREG(st.st_mode):  # a FIFO would block the open forever
+                raise AnnotationFileError(path, "is not a regular file")
             with open(path, "rb") as fh:
                 digest = hashlib.sha256(fh.read()).hexdigest()
         except FileNotFoundError:
