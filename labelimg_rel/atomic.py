@@ -98,6 +98,8 @@ def _apply_identity(fd: int, old: os.stat_result | None) -> None:
 
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
     path = os.fspath(path)
+    if os.path.islink(path):  # write through the link, as editors do; the link stays a link
+        path = os.path.realpath(path)
     folder = os.path.dirname(os.path.abspath(path))
     old = refuse_read_only(path)
     try:

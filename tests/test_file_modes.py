@@ -10,7 +10,7 @@ import pytest
 from labelimg_rel import atomic
 from labelimg_rel.cli import main
 from labelimg_rel.errors import RefusedError
-from labelimg_rel.formats.voc import write_voc
+from labelimg_rel.formats.voc import read_voc, write_voc
 
 
 @pytest.fixture
@@ -103,3 +103,14 @@ def test_folders_of_a_killed_export_are_swept_only_when_they_hold_export_files(t
                  "-o", str(tmp_path / "vg")]) == 0
     assert not partial.exists()
     assert (kept / "thesis.tex").read_text() == "not ours"
+
+
+def test_a_symlinked_annotation_is_written_through_and_stays_a_link(tmp_path, two_cups):
+    real = tmp_path / "store" / "a.xml"
+    write_voc(two_cups, real)
+    link = tmp_path / "labels" / "a.xml"
+    link.parent.mkdir()
+    link.symlink_to(real)
+    two_cups.remove_box(1)
+    write_voc(two_cups, link)
+    assert link.is_symlink() and len(read_voc(real).boxes) == 2
