@@ -8,13 +8,15 @@ from __future__ import annotations
 
 import enum
 import hashlib
+import json
 import os
 import re
 import stat
 from dataclasses import dataclass
 
-from .errors import AnnotationFileError, ConflictError
-from .formats.createml_rel import read_createml_rel_single
+from .atomic import atomic_write_text
+from .errors import AnnotationFileError, ConflictError, RefusedError
+from .formats.createml_rel import read_createml_rel_single, to_createml_rel
 from .formats.common import read_file_bytes
 from .formats.voc import parse_xml_bytes, read_voc, write_voc
 from .images import image_size, is_image_name
@@ -22,6 +24,7 @@ from .model import ImageAnnotation, LabelSet
 from .review import review
 
 _DIGITS = re.compile(r"(\d+)")
+SAVE_FORMATS = ("voc", "reference")
 
 
 def natural_key(name: str) -> tuple[tuple[int, int | str], ...]:
@@ -107,9 +110,14 @@ class Dataset:
     """
 
     def __init__(self, image_dir: str | os.PathLike[str],
-                 save_dir: str | os.PathLike[str] | None = None) -> None:
+                 save_dir: str | os.PathLike[str] | None = None,
+                 save_format: str = "voc") -> None:
+        if save_format not in SAVE_FORMATS:
+            raise ValueError(f"save format must be one of {SAVE_FORMATS}")
         self.image_dir = os.fspath(image_dir)
         self.save_dir = os.fspath(save_dir) if save_dir else self.image_dir
+        self.save_format = save_format
+        self._warned: set[str] = set()  # images whose reference-format losses were reported
         self.images: list[str] = list_images(self.image_dir)
         self._listing: dict[str, set[str]] = {}  # folder -> file names, one scandir each
         self.stamps: dict[str, FileStamp | None] = {}  # image name -> save target when loaded
@@ -121,8 +129,9 @@ class Dataset:
         return os.path.join(self.image_dir, name)
 
     def save_path(self, name: str) -> str:
-        """Where our VOC file for this image is written."""
-        return os.path.join(self.save_dir, os.path.splitext(name)[0] + ".xml")
+        """Where this image's annotation is written (VOC ``.xml`` or reference ``.json``)."""
+        ext = ".json" if self.save_format == "reference" else ".xml"
+        return os.path.join(self.save_dir, os.path.splitext(name)[0] + ext)
 
     def refresh(self) -> None:
         """Forget the cached folder listings, so files that other programs or annotators
@@ -143,7 +152,8 @@ class Dataset:
     def annotation_path(self, name: str) -> str | None:
         stem = os.path.splitext(name)[0]
         dirs = list(dict.fromkeys((self.save_dir, self.image_dir)))
-        for ext in (".xml", ".json"):
+        # The file this folder saves in wins, so a save is what the next load shows.
+        for ext in (".json", ".xml") if self.save_format == "reference" else (".xml", ".json"):
             for folder in dirs:
                 if stem + ext in self._names_in(folder):
                     return os.path.join(folder, stem + ext)
@@ -187,10 +197,32 @@ class Dataset:
         if not force and self.changed_on_disk(name):
             raise ConflictError(path, "changed on disk since it was opened (another program or "
                                       "annotator saved it); not overwritten")
-        write_voc(ann, path)
+        if self.save_format == "reference":
+            self._refuse_hiding_xml(name)
+            write_reference_entry(path, ann)
+        else:
+            write_voc(ann, path)
         self.stamps[name] = FileStamp.of(path)
         self._names_in(self.save_dir).add(os.path.basename(path))
         return path
+
+    def _refuse_hiding_xml(self, name: str) -> None:
+        stem = os.path.splitext(name)[0] + ".xml"
+        for folder in dict.fromkeys((self.save_dir, self.image_dir)):
+            xml = os.path.join(folder, stem)
+            if os.path.lexists(xml):
+                raise RefusedError(xml, "exists and would hide the reference JSON (the reference "
+                                        "tool reads the XML first); rename or remove it, or save "
+                                        "as VOC")
+
+    def new_warnings(self, name: str, ann: ImageAnnotation) -> list[str]:
+        """What saving ``ann`` in the reference format loses, said once per image."""
+        if self.save_format != "reference" or name in self._warned:
+            return []
+        losses = reference_losses(ann)
+        if losses:
+            self._warned.add(name)
+        return losses
 
     def quick_info(self, name: str) -> FileInfo:
         """Status and counts from a bare parse (no model, no review): the fast first pass of
@@ -261,6 +293,52 @@ def file_info(ann: ImageAnnotation | None, path: str | None,
     return FileInfo(Status.VERIFIED if ann.verified else Status.ANNOTATED, len(ann.boxes),
                     len(ann.relations), flagged, path,
                     issues=len(review(ann, labels)) if labels is not None else 0)
+
+
+def write_reference_entry(path: str, ann: ImageAnnotation) -> None:
+    """Replace this image's entry in a reference JSON file and keep every other entry: the
+    reference tool appends images to an existing file, so one file may hold several."""
+    entries: list[object] = []
+    if os.path.isfile(path):
+        try:
+            raw = json.loads(read_file_bytes(path))
+        except (ValueError, RecursionError, AnnotationFileError):
+            raw = None  # unreadable: only reached when the user chose to overwrite it
+        if isinstance(raw, list):
+            entries = raw
+    new = to_createml_rel([ann])[0]
+    for i, entry in enumerate(entries):
+        if isinstance(entry, dict) and isinstance(entry.get("image"), str) and \
+                os.path.basename(entry["image"]) == ann.filename:
+            entries[i] = new
+            break
+    else:
+        entries.append(new)
+    atomic_write_text(path, json.dumps(entries, indent=2) + "\n")
+
+
+def reference_losses(ann: ImageAnnotation) -> list[str]:
+    """What the reference JSON cannot hold of ``ann`` (it names boxes by label, stores no flags,
+    ids, robot position or foreign elements)."""
+    out = []
+    counts: dict[str, int] = {}
+    for box in ann.boxes.values():
+        counts[box.label] = counts.get(box.label, 0) + 1
+    related = {ann.boxes[i].label for r in ann.relations.values()
+               for i in (r.subject_id, r.object_id)}
+    for label, n in counts.items():
+        if n > 1 and label in related:
+            out.append(f"{n} boxes are labelled {label!r}: the reference format names relation "
+                       "ends by label, so the reference tool puts them all on the last one")
+    if ann.verified:
+        out.append("the verified flag is not stored")
+    if ann.robot_position is not None:
+        out.append("the robot position is not stored")
+    if any(b.difficult or b.truncated for b in ann.boxes.values()):
+        out.append("difficult/truncated flags are not stored")
+    if ann.extra_xml or any(b.extra_xml for b in ann.boxes.values()):
+        out.append("elements from other tools are not stored")
+    return out
 
 
 def load_annotation(path: str | os.PathLike[str], image_dirs: list[str] | None = None,

@@ -42,12 +42,12 @@ def existing_file(path: str | None, what: str) -> str | None:
     return path
 
 
-def open_dataset(image_dir: str, save_dir: str | None) -> Dataset:
+def open_dataset(image_dir: str, save_dir: str | None, save_format: str = "voc") -> Dataset:
     """The dataset, refusing a missing image folder or save dir and a folder with no images."""
     existing_dir(image_dir, "image folder")
     if save_dir is not None:
         existing_dir(save_dir, "--save-dir")
-    dataset = Dataset(image_dir, save_dir)
+    dataset = Dataset(image_dir, save_dir, save_format)
     if not dataset.images:
         raise CliError(f"{image_dir}: no images in this folder (looked for "
                        f"{', '.join(sorted(IMAGE_EXTENSIONS))})")

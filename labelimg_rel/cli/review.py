@@ -6,7 +6,7 @@ import argparse
 import json
 from collections.abc import Sequence
 
-from ..dataset import Dataset
+from ..dataset import SAVE_FORMATS, Dataset
 from ..errors import AnnotationFileError
 from ..model import LabelSet
 from ..paths import load_label_set
@@ -76,9 +76,11 @@ def cmd_suggest(argv: Sequence[str]) -> int:
                         "Fill ordered box pairs that have no relation with the geometric "
                         "predicate. Existing relations are never changed.")
     p.add_argument("--write", action="store_true", help="write the files (default: dry run)")
+    p.add_argument("--format", choices=SAVE_FORMATS, default="voc",
+                   help="save as VOC + relations (default) or in the reference tool's JSON")
     a = p.parse_args(argv)
     dataset_labels(a)  # a missing or bad label file is refused even though G needs none yet
-    dataset = open_dataset(a.image_dir, a.save_dir)
+    dataset = open_dataset(a.image_dir, a.save_dir, a.format)
     added = files = unreadable = unwritten = 0
     for name in dataset.images:
         try:
@@ -101,6 +103,8 @@ def cmd_suggest(argv: Sequence[str]) -> int:
                 print(f"not written: {exc}")
                 unwritten += 1
                 continue
+            for warning in dataset.new_warnings(name, ann):
+                print(f"note: {dataset.save_path(name)}: {warning}")
         added += len(missing)
         files += 1
     verb = "added" if a.write else "would add"
