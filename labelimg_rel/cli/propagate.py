@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..dataset import Dataset
+from ..dataset import SAVE_FORMATS, Dataset
 from ..formats.poses import load_poses
 from ..propagate import EffectorPixel, propagate
 from ..sync import DEFAULT_TOLERANCE_MS, sync_images
@@ -53,6 +53,8 @@ def cmd_propagate(argv: Sequence[str]) -> int:
     p.add_argument("--robot-label", default="robot manipulator")
     p.add_argument("--relations", choices=("suggest", "copy"), default="suggest",
                    help="suggest from the layout (default) or copy the source frame's")
+    p.add_argument("--format", choices=SAVE_FORMATS, default="voc",
+                   help="save as VOC + relations (default) or in the reference tool's JSON")
     p.add_argument("--dry-run", action="store_true", help="report, write nothing")
     a = p.parse_args(argv)
     if (a.poses is None) != (a.camera is None):
@@ -60,7 +62,7 @@ def cmd_propagate(argv: Sequence[str]) -> int:
                        "end effector)")
     if not (0 < a.tolerance_ms < float("inf")) or not np.isfinite(a.offset_ms):
         raise CliError("--tolerance-ms must be a positive number and --offset-ms finite")
-    dataset = open_dataset(a.image_dir, a.save_dir)
+    dataset = open_dataset(a.image_dir, a.save_dir, a.format)
     if a.until is not None and a.until not in dataset.images:
         raise CliError(f"--until {a.until}: no such image in {a.image_dir}")
     pixel = None
