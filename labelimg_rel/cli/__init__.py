@@ -27,6 +27,7 @@ from .common import (
     refuse_existing,
 )
 from .poses import cmd_poses
+from .bags import cmd_extract
 from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
 from .stats import cmd_stats
@@ -173,6 +174,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "suggest": cmd_suggest,
     "stats": cmd_stats,
     "propagate": cmd_propagate,
+    "extract": cmd_extract,
 }
 
 
