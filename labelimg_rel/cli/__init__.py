@@ -28,6 +28,7 @@ from .common import (
 )
 from .poses import cmd_poses
 from .bags import cmd_extract
+from .calibrate import cmd_calibrate
 from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
 from .stats import cmd_stats
@@ -175,6 +176,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "stats": cmd_stats,
     "propagate": cmd_propagate,
     "extract": cmd_extract,
+    "calibrate": cmd_calibrate,
 }
 
 
