@@ -8,7 +8,8 @@ import pytest
 from PIL import Image
 
 from labelimg_rel import cli
-from labelimg_rel.camera import Camera, load_camera
+from labelimg_rel.camera import Camera
+from labelimg_rel.formats.camera_file import load_camera
 from labelimg_rel.cli.calibrate import cmd_calibrate
 
 CENTRE = np.array([0.5, 0.0, 0.3])

@@ -13,10 +13,8 @@ from labelimg_rel.camera import (
     decompose,
     estimate_offset,
     fit_dlt,
-    load_camera,
-    parse_yaml,
-    save_camera,
 )
+from labelimg_rel.formats.camera_file import load_camera, parse_yaml, save_camera
 from labelimg_rel.errors import AnnotationFileError, RefusedError
 from labelimg_rel.formats.poses import LoadReport, PoseTrack
 

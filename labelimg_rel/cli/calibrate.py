@@ -20,7 +20,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..camera import CalibrationError, CalibrationResult, estimate_offset, fit_dlt, save_camera
+from ..camera import CalibrationError, CalibrationResult, estimate_offset, fit_dlt
+from ..formats.camera_file import save_camera
 from ..dataset import list_images
 from ..errors import AnnotationFileError
 from ..formats.image_stamps import load_image_stamps

@@ -18,7 +18,7 @@ def effector_pixels(dataset: Dataset, pose_file: str, camera_file: str,
                     tolerance_ms: float = DEFAULT_TOLERANCE_MS, offset_ms: float = 0.0,
                     interpolate: bool = False) -> EffectorPixel:
     """Image name -> the end effector's pixel (pose synced to the image, then projected)."""
-    from ..camera import load_camera
+    from ..formats.camera_file import load_camera
 
     camera = load_camera(camera_file)
     track = load_poses(pose_file)
