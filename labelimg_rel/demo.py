@@ -7,6 +7,7 @@ Layout of ``OUT``::
     labels/<stamp_ns>.xml     frames 1, 5, ...: our VOC + relations; frames 2, 6, ...: boxes only
     truth/<stamp_ns>.xml      every frame's true boxes and all 12 relations (for measuring)
     poses.csv                 `rostopic echo -p` PoseStamped of the end effector at 100 Hz
+    camera.json               the camera that maps those positions to the drawn pixels
 
 Frames 3, 7, ... are unlabelled. One VOC frame carries a deliberately wrong predicate so the
 review tools have something to find (`MISLABELLED_FRAME`). The true relations of the robot use
@@ -21,10 +22,13 @@ import math
 import os
 import random
 
+import numpy as np
 from PIL import Image, ImageDraw
 
 from .atomic import atomic_write_text, make_dirs
+from .camera import Camera
 from .errors import RefusedError
+from .formats.camera_file import save_camera
 from .formats.createml_rel import write_createml_rel
 from .formats.voc import write_voc
 from .model import ImageAnnotation, RobotPosition
@@ -38,18 +42,30 @@ CONTAINERS = (("red container", (200, 40, 40)), ("orange container", (235, 140, 
               ("yellow container", (230, 210, 40)))
 
 
-def _effector_px(t: float, width: int, height: int) -> tuple[float, float]:
-    """End-effector pixel position along a slow feeding sweep over the containers."""
-    return (width * (0.25 + 0.5 * (0.5 + 0.5 * math.sin(t * 0.6))),
-            height * (0.30 + 0.12 * math.sin(t * 1.1)))
+def demo_camera(width: int, height: int) -> Camera:
+    """The demo's camera: in front of the table, above it, looking down at the containers."""
+    centre, target = np.array([0.5, -1.5, 0.9]), np.array([0.5, 0.0, 0.15])
+    z = (target - centre) / np.linalg.norm(target - centre)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    R = np.stack([x, np.cross(z, x), z])
+    K = np.array([[width, 0.0, width / 2], [0.0, width, height / 2], [0.0, 0.0, 1.0]])
+    return Camera.from_krt(K, R, -R @ centre, image_size=(width, height), source="demo")
 
 
-def _effector_xyz(px: float, py: float, width: int, height: int) -> tuple[float, float, float]:
-    return (round(0.35 + 0.25 * (1 - py / height), 4), round((width / 2 - px) / width * 0.8, 4),
-            round(0.12 + 0.3 * (1 - py / height), 4))
+def _effector_xyz(t: float) -> tuple[float, float, float]:
+    """End effector in the robot base frame (m) along a slow 3D feeding sweep."""
+    return (round(0.5 + 0.32 * math.sin(t * 0.6), 4),
+            round(0.05 + 0.08 * math.sin(t * 0.9 + 1.0), 4),
+            round(0.35 + 0.07 * math.sin(t * 1.1), 4))
 
 
-def _draw_frame(rng: random.Random, t: float, width: int, height: int
+def _effector_px(camera: Camera, t: float) -> tuple[float, float]:
+    u, v = camera.project(np.array([_effector_xyz(t)]))[0]
+    return float(u), float(v)
+
+
+def _draw_frame(rng: random.Random, t: float, width: int, height: int, camera: Camera
                 ) -> tuple[Image.Image, list[tuple[str, tuple[int, int, int, int]]]]:
     img = Image.new("RGB", (width, height), (205, 210, 215))
     draw = ImageDraw.Draw(img)
@@ -64,7 +80,7 @@ def _draw_frame(rng: random.Random, t: float, width: int, height: int
         draw.rounded_rectangle(rect, radius=max(2, cw // 10), fill=colour, outline=(60, 40, 30),
                                width=max(1, width // 640))
         boxes.append((label, rect))
-    ex, ey = _effector_px(t, width, height)
+    ex, ey = _effector_px(camera, t)
     base = (int(width * 0.95), int(height * 0.05))
     elbow = (int((base[0] + ex) / 2 + width * 0.05), int(min(base[1], ey) + height * 0.02))
     arm_w = max(3, width // 60)
@@ -91,19 +107,21 @@ def write_demo(out: str, n: int = 12, width: int = 1920, height: int = 1080, see
             raise RefusedError(out, "is not empty; the demo is written only into a new or "
                                     "empty folder")
     rng = random.Random(seed)
+    camera = demo_camera(width, height)
     paths = {k: os.path.join(out, k) for k in ("images", "labels", "truth")}
     for p in paths.values():
         make_dirs(p)
     for i in range(n):
         stamp = START_NS + i * FRAME_PERIOD_NS + rng.randint(0, 4) * 1_000_000
         name = f"{stamp}.jpg"
-        img, drawn = _draw_frame(rng, stamp / 1e9 - START_NS / 1e9, width, height)
+        img, drawn = _draw_frame(rng, stamp / 1e9 - START_NS / 1e9, width, height, camera)
         img.save(os.path.join(paths["images"], name), quality=88)
         truth = ImageAnnotation(filename=name, width=width, height=height, folder="images",
                                 path=os.path.join(paths["images"], name))
         for label, rect in drawn:
             truth.add_box(label, rect)
-        ex, ey = _effector_px(stamp / 1e9 - START_NS / 1e9, width, height)
+        t = stamp / 1e9 - START_NS / 1e9
+        ex, ey = _effector_px(camera, t)
         points = centres(list(truth.boxes.values()))
         points[-1] = (ex, ey)  # the robot, drawn last
         mat = point_predicate_matrix(points)
@@ -112,8 +130,7 @@ def write_demo(out: str, n: int = 12, width: int = 1920, height: int = 1080, see
             for b, o in enumerate(ids):
                 if a != b and mat[a, b]:
                     truth.add_relation(s, mat[a, b], o)
-        truth.robot_position = RobotPosition(*_effector_xyz(ex, ey, width, height),
-                                             frame="base_link")
+        truth.robot_position = RobotPosition(*_effector_xyz(t), frame="base_link")
         stem = str(stamp)
         write_voc(truth, os.path.join(paths["truth"], stem + ".xml"))
         if i % 4 == 0:
@@ -129,11 +146,13 @@ def write_demo(out: str, n: int = 12, width: int = 1920, height: int = 1080, see
                 labelled.set_predicate(rel.id, DEFAULT_INVERSES[rel.predicate])
             write_voc(labelled, os.path.join(paths["labels"], stem + ".xml"))
     paths["poses"] = os.path.join(out, "poses.csv")
-    _write_poses(paths["poses"], n, width, height)
+    _write_poses(paths["poses"], n)
+    paths["camera"] = os.path.join(out, "camera.json")
+    save_camera(camera, paths["camera"])
     return paths
 
 
-def _write_poses(path: str, n: int, width: int, height: int) -> None:
+def _write_poses(path: str, n: int) -> None:
     fields = ["%time", "field.header.seq", "field.header.stamp", "field.header.frame_id",
               "field.pose.position.x", "field.pose.position.y", "field.pose.position.z",
               "field.pose.orientation.x", "field.pose.orientation.y", "field.pose.orientation.z",
@@ -142,8 +161,7 @@ def _write_poses(path: str, n: int, width: int, height: int) -> None:
     end = START_NS + n * FRAME_PERIOD_NS
     stamp, seq = START_NS - 100_000_000, 0
     while stamp <= end:
-        ex, ey = _effector_px(stamp / 1e9 - START_NS / 1e9, width, height)
-        x, y, z = _effector_xyz(ex, ey, width, height)
+        x, y, z = _effector_xyz(stamp / 1e9 - START_NS / 1e9)
         rows.append(f"{stamp + 1_500_000},{seq},{stamp},base_link,{x},{y},{z},0.0,0.0,0.0,1.0")
         stamp += POSE_PERIOD_NS
         seq += 1

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import html
 import re
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,7 +21,7 @@ from PIL import Image
 from .dataset import Dataset
 from .errors import AnnotationFileError
 from .model import ImageAnnotation
-from .spatial import point_predicate_matrix
+from .effector import EffectorPixel, suggest_with_effector
 
 NOTE_TAG = "propagated_from"
 MIN_NCC = 0.6  # below this the match is poor: the box stays and is flagged
@@ -30,7 +29,6 @@ WORK_SIDE = 480  # long side of the grey image the matching runs on
 SEARCH_FRACTION = 0.05  # search radius as a fraction of the long side
 _NOTE = re.compile(rf"<{NOTE_TAG}\b[^>]*>(.*?)</{NOTE_TAG}>", re.S)
 
-EffectorPixel = Callable[[str], "tuple[float, float] | None"]  # image name -> (u, v) or None
 
 
 @dataclass
@@ -140,24 +138,6 @@ def _shift_box(ann: ImageAnnotation, bid: int, dx: float, dy: float) -> None:
     ann.set_box_rect(bid, (box.xmin + dx, box.ymin + dy, box.xmax + dx, box.ymax + dy))
 
 
-def suggest_relations(ann: ImageAnnotation, robot_id: int | None,
-                      effector: tuple[float, float] | None) -> None:
-    """Fill every unrelated ordered pair with its geometric predicate, the robot placed at its
-    end effector when known (the SRI-Graph point: its box centre is not where it acts)."""
-    boxes = list(ann.boxes.values())
-    if len(boxes) < 2:
-        return
-    points = np.array([b.center for b in boxes], dtype=np.float64)
-    if robot_id is not None and effector is not None:
-        points[[b.id for b in boxes].index(robot_id)] = effector
-    mat = point_predicate_matrix(points)
-    related = ann.related_pairs()
-    for i, s in enumerate(boxes):
-        for j, o in enumerate(boxes):
-            if i != j and mat[i, j] and (s.id, o.id) not in related:
-                ann.add_relation(s.id, mat[i, j], o.id)
-
-
 def carry(source: ImageAnnotation, source_name: str, target: ImageAnnotation,
           target_name: str, robot_label: str, effector_px: EffectorPixel | None = None,
           shifts: dict[int, tuple[float, float] | None] | None = None,
@@ -180,7 +160,8 @@ def carry(source: ImageAnnotation, source_name: str, target: ImageAnnotation,
     if relations == "copy":
         for rel in source.relations.values():
             target.add_relation(rel.subject_id, rel.predicate, rel.object_id)
-    suggest_relations(target, robot, here)
+    for s, pred, o in suggest_with_effector(target, robot_label, here):
+        target.add_relation(s, pred, o)
     flagged = f' flagged_boxes="{",".join(map(str, out.flagged))}"' if out.flagged else ""
     target.extra_xml.append(f"<{NOTE_TAG}{flagged}>{html.escape(source_name)}</{NOTE_TAG}>")
     target.verified = False

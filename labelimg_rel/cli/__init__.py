@@ -68,7 +68,7 @@ def _cmd_demo(argv: Sequence[str]) -> int:
 
     paths = write_demo(a.out, a.n, a.width, a.height)
     print(f"wrote {a.n} frames to {paths['images']}, labels to {paths['labels']}, "
-          f"poses to {paths['poses']}")
+          f"poses to {paths['poses']}, camera to {paths['camera']}")
     return EXIT_OK
 
 

@@ -4,15 +4,19 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from collections.abc import Sequence
 
 from ..dataset import SAVE_FORMATS, Dataset
+from ..effector import DEFAULT_ROBOT_LABEL, EffectorPixel, effector_pixels, suggest_with_effector
 from ..errors import AnnotationFileError
+from ..formats.camera_file import load_camera
+from ..formats.poses import load_poses
 from ..model import LabelSet
 from ..paths import load_label_set
 from ..review import Issue, review
-from ..spatial import suggest_missing
-from .common import EXIT_FOUND, EXIT_OK, Parser, existing_file, open_dataset
+from ..sync import DEFAULT_TOLERANCE_MS
+from .common import EXIT_FOUND, EXIT_OK, CliError, Parser, existing_file, open_dataset
 
 
 def dataset_parser(prog: str, description: str) -> Parser:
@@ -23,6 +27,29 @@ def dataset_parser(prog: str, description: str) -> Parser:
     p.add_argument("--predicates", help="predefined predicates file")
     p.add_argument("--inverses", help="inverse predicate pairs file ('a | b' per line)")
     return p
+
+
+def add_effector_options(p: argparse.ArgumentParser) -> None:
+    """--poses/--camera (the robot at its projected end effector) and the pose sync options."""
+    p.add_argument("--poses", help="pose file (with --camera: robot relations follow the pose)")
+    p.add_argument("--camera", help="camera.json or camera_info + transform")
+    p.add_argument("--robot-label", default=DEFAULT_ROBOT_LABEL)
+    p.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS)
+    p.add_argument("--offset-ms", type=float, default=0.0)
+    p.add_argument("--interpolate", action="store_true")
+
+
+def effector_from_args(a: argparse.Namespace, names: list[str]) -> EffectorPixel | None:
+    if a.poses is None and a.camera is None:
+        return None
+    if a.poses is None or a.camera is None:
+        raise CliError("--poses and --camera go together (the robot is placed at its "
+                       "projected end effector)")
+    if not (0 < a.tolerance_ms < math.inf) or not math.isfinite(a.offset_ms):
+        raise CliError("--tolerance-ms must be a positive number and --offset-ms finite")
+    camera = load_camera(existing_file(a.camera, "--camera"))
+    track = load_poses(existing_file(a.poses, "--poses"))
+    return effector_pixels(names, track, camera, a.tolerance_ms, a.offset_ms, a.interpolate)
 
 
 def dataset_labels(a: argparse.Namespace) -> LabelSet:
@@ -78,9 +105,11 @@ def cmd_suggest(argv: Sequence[str]) -> int:
     p.add_argument("--write", action="store_true", help="write the files (default: dry run)")
     p.add_argument("--format", choices=SAVE_FORMATS, default="voc",
                    help="save as VOC + relations (default) or in the reference tool's JSON")
+    add_effector_options(p)
     a = p.parse_args(argv)
     dataset_labels(a)  # a missing or bad label file is refused even though G needs none yet
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
+    pixel = effector_from_args(a, dataset.images)
     added = files = unreadable = unwritten = 0
     for name in dataset.images:
         try:
@@ -91,7 +120,8 @@ def cmd_suggest(argv: Sequence[str]) -> int:
             continue
         if ann is None or not ann.boxes:
             continue
-        missing = suggest_missing(ann)
+        missing = suggest_with_effector(ann, a.robot_label,
+                                        pixel(name) if pixel is not None else None)
         if not missing:
             continue
         for s, pred, o in missing:
