@@ -30,7 +30,7 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 from PyQt5.QtCore import QCoreApplication, QSettings  # noqa: E402
 from PyQt5.QtWidgets import QApplication  # noqa: E402
 
-from labelimg_rel.demo import _draw_frame  # noqa: E402
+from labelimg_rel.demo import _draw_frame, demo_camera  # noqa: E402
 from labelimg_rel.formats.voc import to_voc_bytes  # noqa: E402
 from labelimg_rel.model import ImageAnnotation  # noqa: E402
 from labelimg_rel.spatial import all_pair_relations  # noqa: E402
@@ -49,7 +49,7 @@ def generate(root: str, n: int) -> tuple[str, str]:
     rng = random.Random(1)
     frames = []
     for k in range(6):
-        img, drawn = _draw_frame(rng, k * 0.7, W, H)
+        img, drawn = _draw_frame(rng, k * 0.7, W, H, demo_camera(W, H))
         path = os.path.join(root, f"frame{k}.jpg")
         img.save(path, quality=90)
         frames.append((path, drawn))

@@ -51,12 +51,20 @@ def demo_data(tmp_path):
 
 @pytest.fixture
 def make_window(qtbot, isolated_settings):
-    """Build a real main window on a folder; the window is shown offscreen."""
+    """Build a real main window on a folder; the window is shown offscreen.
+
+    Teardown closes every window with any question it asks answered Cancel (a failed test must
+    not leave a modal dialog blocking the run, nor have teardown write through one), then shuts
+    its image loader down (workers awaited with the GIL released) before Qt destroys it:
+    destroying a busy thread pool can deadlock."""
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
+    windows = []
+
     def build(image_dir=None, save_dir=None, autosave=None):
         window = MainWindow(load_label_set())
+        windows.append(window)
         if autosave is not None:
             window.autosave_action.setChecked(autosave)
         qtbot.addWidget(window)
@@ -72,4 +80,27 @@ def make_window(qtbot, isolated_settings):
             window.view.fit_window()
         return window
 
-    return build
+    yield build
+    from PyQt5 import sip
+    from PyQt5.QtCore import QTimer
+    from PyQt5.QtWidgets import QApplication
+
+    def cancel_dialog() -> None:
+        dialog = QApplication.activeModalWidget()
+        if dialog is not None:
+            dialog.reject()
+
+    guard = QTimer()
+    guard.timeout.connect(cancel_dialog)
+    guard.start(50)
+    try:
+        for window in windows:
+            if sip.isdeleted(window):
+                continue
+            window.close()
+            if window.isVisible():  # the question was cancelled: drop the edits, close
+                window.doc.mark_saved()
+                window.close()
+            window.loader.shutdown()
+    finally:
+        guard.stop()

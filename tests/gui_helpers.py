@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
-from PyQt5.QtCore import QEvent, QPoint, QPointF, Qt, QTimer
+import time
+from pathlib import Path
+
+from PyQt5.QtCore import QEvent, QMetaObject, QPoint, QPointF, Qt, QTimer
 from PyQt5.QtGui import QMouseEvent
 from PyQt5.QtTest import QTest
-from PyQt5.QtWidgets import QApplication
+from PyQt5.QtWidgets import QAbstractButton, QApplication, QFileDialog, QLineEdit, QMessageBox
 
 
 def to_view(window, x: float, y: float) -> QPoint:
@@ -68,3 +71,62 @@ def answer_next_dialog(text: str | None = None, keys: tuple = (Qt.Key_Return,)) 
 
     QTimer.singleShot(0, act)
     return seen
+
+
+class Answers:
+    """Answers the next modal message boxes and file dialogs in order, as a user would: a
+    button's object name (our dialogs), a QMessageBox.StandardButton, a Path typed into a file
+    dialog, or a function to call while the next dialog is open. ``seen`` gets (title, text and
+    informative text) of each dialog answered; a dialog of the wrong kind is rejected and noted.
+    """
+
+    def __init__(self, *answers, timeout_s: float = 20.0) -> None:
+        self.pending = list(answers)
+        self.seen: list[tuple[str, str]] = []
+        self._last = None
+        self._deadline = time.monotonic() + timeout_s
+        QTimer.singleShot(0, self._act)
+
+    @property
+    def done(self) -> bool:
+        return not self.pending
+
+    def _act(self) -> None:
+        if not self.pending or time.monotonic() > self._deadline:
+            return
+        dlg = QApplication.activeModalWidget()
+        if not isinstance(dlg, (QMessageBox, QFileDialog)) or dlg is self._last \
+                or not dlg.isVisible():  # other dialogs are driven by the test itself
+            QTimer.singleShot(10, self._act)
+            return
+        while self.pending and callable(self.pending[0]):
+            self.pending.pop(0)()  # something the user does while the dialog is open
+        if not self.pending:
+            return
+        self._last, answer = dlg, self.pending.pop(0)
+        if isinstance(dlg, QFileDialog) and isinstance(answer, Path):
+            self.seen.append((dlg.windowTitle(), str(answer)))
+            dlg.findChild(QLineEdit, "fileNameEdit").setText(str(answer))  # typed in full
+            QMetaObject.invokeMethod(dlg, "accept")  # protected in C++-made (static) dialogs
+        elif isinstance(dlg, QMessageBox) and not isinstance(answer, Path):
+            self.seen.append((dlg.windowTitle(), f"{dlg.text()}\n{dlg.informativeText()}"))
+            button = dlg.findChild(QAbstractButton, answer) if isinstance(answer, str) \
+                else dlg.button(answer)
+            if button is None:
+                self.seen.append(("UNEXPECTED no button", repr(answer)))
+                self.pending.clear()
+                dlg.reject()
+                return
+            button.click()
+        else:
+            self.seen.append(("UNEXPECTED " + dlg.windowTitle(), repr(answer)))
+            self.pending.clear()
+            dlg.reject()
+            return
+        QTimer.singleShot(10, self._act)
+
+
+def draw_box(window, label: str, start=(40, 40), end=(160, 140)) -> None:
+    answer_next_dialog(label)
+    key(window, Qt.Key_W)
+    drag(window, start, end)

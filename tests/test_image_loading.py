@@ -1,5 +1,6 @@
 """Images decode off the UI thread; neighbours are prefetched into a bounded cache."""
 
+import pytest
 from PyQt5.QtCore import Qt
 from PyQt5.QtGui import QImage
 
@@ -20,15 +21,52 @@ def test_pixels_arrive_and_neighbours_are_prefetched(make_window, demo_data, qtb
     assert blocker.args == [names[1]]
 
 
-def test_cache_stays_within_its_byte_budget(tmp_path, qtbot):
+@pytest.fixture
+def loader():
+    """A bare loader, shut down before it is destroyed (a busy pool's destructor deadlocks)."""
+    made = []
+
+    def build(**kwargs) -> ImageLoader:
+        made.append(ImageLoader(**kwargs))
+        return made[-1]
+
+    yield build
+    for each in made:
+        assert each.shutdown()
+
+
+def test_cache_stays_within_its_byte_budget(tmp_path, qtbot, loader):
     one = QImage(100, 100, QImage.Format_RGB32).sizeInBytes()
-    loader = ImageLoader(budget_bytes=3 * one)
+    loader = loader(budget_bytes=3 * one)
     for i in range(6):
         make_image(tmp_path / f"{i}.png", (100, 100))
         with qtbot.waitSignal(loader.loaded, timeout=5000):
             loader.request(f"{i}.png", str(tmp_path / f"{i}.png"))
     assert list(loader.cache) == ["3.png", "4.png", "5.png"]
     assert loader.cache_bytes() <= 3 * one
+
+
+def test_shutdown_drops_the_queue_and_ignores_late_results(tmp_path, qtbot, loader):
+    loader = loader()
+    got = []
+    loader.loaded.connect(lambda name, _image: got.append(name))
+    loader.failed.connect(lambda name, _error: got.append(name))
+    for i in range(40):
+        make_image(tmp_path / f"{i}.png", (300, 200))
+        loader.request(f"{i}.png", str(tmp_path / f"{i}.png"))
+    assert loader.shutdown(5000)  # waits for the running decodes, drops the queued ones
+    assert loader.pool.activeThreadCount() == 0
+    qtbot.wait(50)  # results posted before the end are delivered now, and ignored
+    assert got == [] and loader.cache == {} and loader.in_flight == set()
+    loader.request("0.png", str(tmp_path / "0.png"))  # refused after shutdown
+    assert loader.pool.activeThreadCount() == 0 and loader.in_flight == set()
+    assert loader.shutdown()  # idempotent
+
+
+def test_closing_the_window_shuts_the_loader_down(make_window, demo_data):
+    window = make_window(demo_data["images"], demo_data["labels"])
+    window.close()
+    assert window.loader.closed and window.loader.pool.activeThreadCount() == 0
 
 
 def test_a_file_that_fails_to_decode_is_marked_unreadable(make_window, tmp_path, qtbot):

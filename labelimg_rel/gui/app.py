@@ -34,6 +34,9 @@ def ensure_demo() -> dict[str, str]:
 def create_window(image_dir: str | None = None, classes_file: str | None = None,
                   predicates_file: str | None = None, save_dir: str | None = None,
                   demo: bool = False, poses_file: str | None = None) -> MainWindow:
+    """The window on ``image_dir`` (default: the folder open at the last exit). A folder opened
+    without ``save_dir``/``poses_file`` gets the ones last used with THAT folder (its record in
+    the settings), never another folder's."""
     labels = load_label_set(classes_file, predicates_file)
     window = MainWindow(labels)
     if demo:
@@ -42,10 +45,9 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
         poses_file = poses_file or paths["poses"]
     elif image_dir is None and os.path.isdir(window.prefs.text("last_dir")):
         image_dir = window.prefs.text("last_dir")
-        save_dir = save_dir or window.prefs.text("save_dir") or None
     if image_dir:
-        window.open_dir(image_dir, save_dir)
-    if poses_file:
+        window.open_dir(image_dir, save_dir, poses_file)
+    elif poses_file:
         window.load_poses(poses_file)
     return window
 

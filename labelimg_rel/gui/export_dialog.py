@@ -1,23 +1,54 @@
-"""File → Export Visual Genome…: options, then the export under a cancellable progress dialog."""
+"""File → Export Visual Genome…: options, then the export under a cancellable progress dialog.
+
+The output folder is checked before the dialog closes: a folder that is or holds an input, or
+holds files that are not a previous export, is refused with the reason (an export into a folder
+holding someone's results.txt once deleted it); replacing a previous export is asked first.
+"""
 
 from __future__ import annotations
 
 import importlib.util
+import os
 
 from PyQt5.QtCore import Qt
 from PyQt5.QtWidgets import QApplication, QCheckBox, QDialog, QDialogButtonBox, QDoubleSpinBox, \
-    QFileDialog, QFormLayout, QHBoxLayout, QLineEdit, QProgressDialog, QPushButton, QWidget
+    QFileDialog, QFormLayout, QHBoxLayout, QLineEdit, QMessageBox, QProgressDialog, QPushButton, \
+    QWidget
 
 from ..dataset import Dataset
 from ..errors import AnnotationFileError
-from ..export import ExportCancelled, ExportOptions, ExportSummary, export_vg
+from ..export import ExportCancelled, ExportOptions, ExportSummary, check_output_dir, export_vg
 from ..formats.poses import PoseTrack
 from ..model import LabelSet
 
 
+def confirm_output_dir(parent: QWidget | None, out_dir: str, inputs: list[str]) -> bool:
+    """May the export write ``out_dir``? Refusals are shown with their reason, replacing a
+    previous export is asked; False means: pick another folder."""
+    try:
+        kind = check_output_dir(out_dir, inputs)
+    except AnnotationFileError as exc:
+        QMessageBox.warning(parent, "Cannot export there",
+                            f"The output folder {exc.reason.split(';')[0]}.\n\n"
+                            f"{os.path.abspath(out_dir)}\n\n"
+                            "Nothing was written. Pick a new or empty folder, or a previous "
+                            "export to replace.")
+        return False
+    if kind != "previous":
+        return True
+    answer = QMessageBox.question(
+        parent, "Replace previous export",
+        f"Replace the previous export in {os.path.abspath(out_dir)}?\n\n"
+        "It is replaced whole once the new export is complete.",
+        QMessageBox.Yes | QMessageBox.No, QMessageBox.No)
+    return answer == QMessageBox.Yes
+
+
 class ExportDialog(QDialog):
-    def __init__(self, parent: QWidget | None, out_dir: str) -> None:
+    def __init__(self, parent: QWidget | None, out_dir: str,
+                 inputs: list[str] | None = None) -> None:
         super().__init__(parent)
+        self.inputs = list(inputs or [])
         self.setWindowTitle("Export Visual Genome")
         self.out = QLineEdit(out_dir)
         browse = QPushButton("Browse…")
@@ -42,6 +73,17 @@ class ExportDialog(QDialog):
         form.addRow(self.sgg)
         form.addRow("Test fraction (h5 split)", self.test_fraction)
         form.addRow(buttons)
+
+    def out_dir(self) -> str:
+        return self.out.text().strip()
+
+    def accept(self) -> None:
+        """Close only for a folder the export may write (else say why and stay open)."""
+        if not self.out_dir():
+            QMessageBox.warning(self, "No output folder", "The export needs an output folder.")
+            return
+        if confirm_output_dir(self, self.out_dir(), self.inputs):
+            super().accept()
 
     def _browse(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Export to", self.out.text())

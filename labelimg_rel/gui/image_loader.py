@@ -3,6 +3,11 @@
 QImageReader runs in a QThreadPool worker; the finished QImage comes back to the GUI thread
 through a queued signal (QPixmap must be made there). The cache holds decoded images up to a
 byte budget, so prefetching the neighbours makes A/D instant without growing memory unbounded.
+
+Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
+workers without releasing the GIL, so destroying a busy pool deadlocks. ``shutdown`` therefore
+drops the queue and waits with the GIL released before anyone may destroy the loader; results
+that still arrive afterwards are ignored.
 """
 
 from __future__ import annotations
@@ -52,6 +57,7 @@ class ImageLoader(QObject):
         self.pool.setMaxThreadCount(2)
         self._relay = _Relay(self)
         self._relay.done.connect(self._done)
+        self.closed = False
 
     def cached(self, name: str) -> QImage | None:
         image = self.cache.get(name)
@@ -60,7 +66,7 @@ class ImageLoader(QObject):
         return image
 
     def request(self, name: str, path: str) -> None:
-        if name in self.cache or name in self.in_flight:
+        if self.closed or name in self.cache or name in self.in_flight:
             return
         self.in_flight.add(name)
         self.pool.start(_Decode(name, path, self._relay))
@@ -72,6 +78,17 @@ class ImageLoader(QObject):
         """Wait for the workers (their results are still queued for the GUI thread)."""
         return self.pool.waitForDone(msecs)
 
+    def shutdown(self, msecs: int = 30_000) -> bool:
+        """Stop for good before the loader is destroyed: no new requests, the queue dropped,
+        running workers awaited with the GIL released (so they can finish emitting). Later
+        results are ignored. Idempotent; False if a worker was still running after ``msecs``."""
+        self.closed = True
+        self.pool.clear()
+        done = self.pool.waitForDone(msecs)
+        self.in_flight.clear()
+        self.cache.clear()
+        return done
+
     def settle(self, msecs: int = 10_000) -> None:
         """Wait for the workers and deliver their results (tests, tools, benchmarks)."""
         self.wait(msecs)
@@ -81,6 +98,8 @@ class ImageLoader(QObject):
         return sum(img.sizeInBytes() for img in self.cache.values())
 
     def _done(self, name: str, image: QImage, error: str) -> None:
+        if self.closed:
+            return
         self.in_flight.discard(name)
         if image.isNull():
             self.failed.emit(name, error or "unknown decoding error")

@@ -13,7 +13,7 @@ from PyQt5.QtGui import QCloseEvent, QColor, QPixmap
 from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, \
     QUndoView
 
-from ..dataset import Dataset, FileInfo, Status, file_info
+from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
 from ..review import review
@@ -27,7 +27,9 @@ from .issues_panel import IssuesPanel
 from .objects_panel import ObjectsPanel
 from .pose_panel import PosePanel
 from .relations_panel import RelationsPanel
+from .save_flow import SaveFlow
 from .scene import AnnotationScene
+from .session import Session
 from .settings import Preferences
 from .view import CanvasView
 
@@ -63,7 +65,10 @@ class MainWindow(QMainWindow):
         self.issues_dock = self._dock("Issues", self.issues_panel, Qt.LeftDockWidgetArea)
         self.tabifyDockWidget(objects_dock, self.history_dock)
         objects_dock.raise_()
+        self.saver = SaveFlow(self)
+        self.session = Session(self)
         self.zoom_label = QLabel()
+        self.statusBar().addPermanentWidget(self.session.label)
         self.statusBar().addPermanentWidget(self.zoom_label)
         build_actions(self)
         self._connect()
@@ -121,9 +126,13 @@ class MainWindow(QMainWindow):
         self.pose_panel.synced.connect(self._poses_synced)
 
     # ---- opening --------------------------------------------------------------------------
-    def open_dir(self, image_dir: str, save_dir: str | None = None) -> bool:
+    def open_dir(self, image_dir: str, save_dir: str | None = None,
+                 poses: str | None = None) -> bool:
+        """Open a folder with ``save_dir`` (default: the one last used for THIS folder, else
+        beside the images) and ``poses`` (default: this folder's last pose file)."""
         if not self.maybe_save():
             return False
+        save_dir, note = self.session.save_dir_for(image_dir, save_dir)
         try:
             dataset = Dataset(image_dir, save_dir)
         except AnnotationFileError as exc:
@@ -132,15 +141,13 @@ class MainWindow(QMainWindow):
         self.dataset = dataset
         self.current = None
         self.loader.clear()
-        self.prefs.set_text("last_dir", os.path.abspath(image_dir))
-        if save_dir:
-            self.prefs.set_text("save_dir", os.path.abspath(save_dir))
         self.files_panel.model.set_dataset(dataset)
+        note = self.session.opened(dataset, poses) or note
         self.pose_panel.set_images(dataset.images)
         if dataset.images:
             self.open_image(dataset.images[0])
-        else:
-            self.statusBar().showMessage(f"No images in {image_dir}")
+        if note or not dataset.images:
+            self.statusBar().showMessage(note or f"No images in {image_dir}", 10000)
         return True
 
     def open_image(self, name: str, direction: int = 1) -> bool:
@@ -196,6 +203,14 @@ class MainWindow(QMainWindow):
             self.statusBar().showMessage(f"{flagged} relation(s) flagged for review", 8000)
         return True
 
+    def reload_current(self) -> None:
+        """Show the open image's annotation as it is on disk now (local edits dropped)."""
+        name, self.current = self.current, None
+        if self.dataset is not None:
+            self.dataset.refresh()  # the folder listing is cached; their file may be new
+        if name is not None:
+            self._show(name)
+
     def _prefetch(self, name: str) -> None:
         for step in (1, -1):
             other = self.files_panel.neighbour(name, step)
@@ -223,8 +238,7 @@ class MainWindow(QMainWindow):
         folder = QFileDialog.getExistingDirectory(self, "Open image folder",
                                                   self.prefs.text("last_dir"))
         if folder:
-            self.open_dir(folder, self.dataset.save_dir if self.dataset and
-                          self.dataset.save_dir != self.dataset.image_dir else None)
+            self.open_dir(folder)  # its own save dir and poses, never the previous folder's
 
     def load_poses(self, path: str) -> bool:
         try:
@@ -232,14 +246,14 @@ class MainWindow(QMainWindow):
         except AnnotationFileError as exc:
             self.report_error("Cannot load robot poses", str(exc))
             return False
-        self.prefs.set_text("last_poses", os.path.abspath(path))
+        self.session.poses_loaded(path)
         self.statusBar().showMessage(f"Loaded {len(track)} poses ({track.layout})", 5000)
         self.pose_dock.raise_()
         return True
 
     def choose_poses(self) -> None:
-        path, _ = QFileDialog.getOpenFileName(self, "Load robot poses",
-                                              self.prefs.text("last_poses"),
+        path, _ = QFileDialog.getOpenFileName(self, "Load robot poses", self.session.poses_path
+                                              or (self.dataset.image_dir if self.dataset else ""),
                                               "Pose files (*.csv *.txt *.tum);;All files (*)")
         if path:
             self.load_poses(path)
@@ -247,10 +261,9 @@ class MainWindow(QMainWindow):
     def export_dialog(self) -> None:
         if self.dataset is None or not self.maybe_save():
             return
-        dlg = ExportDialog(self, self.prefs.text("export_dir") or
-                           os.path.join(os.path.dirname(self.dataset.image_dir), "vg_export"))
-        if dlg.exec_() == ExportDialog.Accepted and dlg.out.text().strip():
-            self.export_to(dlg.out.text().strip(), dlg.options(self.pose_panel.track))
+        dlg = ExportDialog(self, self.session.export_dir(), self.session.inputs())
+        if dlg.exec_() == ExportDialog.Accepted:  # the dialog checked the folder (or refused)
+            self.export_to(dlg.out_dir(), dlg.options(self.pose_panel.track))
 
     def export_to(self, out_dir: str, opts) -> None:  # noqa: ANN001 - ExportOptions
         assert self.dataset is not None
@@ -262,7 +275,7 @@ class MainWindow(QMainWindow):
         if summary is None:
             self.statusBar().showMessage("Export cancelled; nothing was written", 6000)
             return
-        self.prefs.set_text("export_dir", out_dir)
+        self.prefs.remember_folder(self.dataset.image_dir, export_dir=os.path.abspath(out_dir))
         text = (f"Exported {summary.images} images, {summary.boxes} objects, "
                 f"{summary.relations} relationships to {summary.out_dir}")
         if summary.skipped:
@@ -278,46 +291,19 @@ class MainWindow(QMainWindow):
         self._update_overlay()
 
     def choose_save_dir(self) -> None:
-        folder = QFileDialog.getExistingDirectory(self, "Save annotations to",
-                                                  self.prefs.text("save_dir"))
+        folder = QFileDialog.getExistingDirectory(
+            self, "Save annotations to", self.dataset.save_dir if self.dataset else "")
         if folder and self.dataset is not None:
             self.open_dir(self.dataset.image_dir, folder)
 
     # ---- saving ---------------------------------------------------------------------------
     def save(self) -> bool:
-        if self.dataset is None or self.doc.ann is None or self.current is None:
-            return False
-        if self.doc.read_only:
-            self.report_error("Not saved", f"{self.doc.source_path}: {self.doc.read_only_reason}"
-                              "\n\nThe file is left untouched.")
-            return False
-        pose = self.pose_panel.position_for(self.current)
-        if pose is not None:  # derived from the loaded pose file, so not an undo step
-            self.doc.ann.robot_position = pose
-        try:
-            path = self.dataset.save(self.current, self.doc.ann)
-        except AnnotationFileError as exc:
-            self.report_error("Save failed", f"{exc}\n\nYour edits are still open.")
-            return False
-        self.doc.source_path = path
-        self.doc.mark_saved()
-        self.files_panel.model.set_info(self.current,
-                                        file_info(self.doc.ann, path, self.labels))
-        self.statusBar().showMessage(f"Saved {path}", 3000)
-        return True
+        """Ctrl+S: a conflict asks whose version wins; other failures are shown (edits stay)."""
+        return self.saver.save()
 
     def maybe_save(self, ask: bool = False) -> bool:
         """Before leaving the image: autosave, or ask when autosave is off. False = stay."""
-        if not self.doc.is_dirty() or self.doc.read_only:
-            return True
-        if self.autosave_action.isChecked() and not ask:
-            return self.save()
-        answer = QMessageBox.question(
-            self, "Unsaved changes", f"Save the changes to {self.current}?",
-            QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel, QMessageBox.Save)
-        if answer == QMessageBox.Save:
-            return self.save()
-        return answer == QMessageBox.Discard
+        return self.saver.before_leaving(ask)
 
     def _set_autosave(self, on: bool) -> None:
         self.prefs.autosave = on
@@ -330,7 +316,7 @@ class MainWindow(QMainWindow):
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.
         self.files_panel.model.stop_scan()
-        self.loader.wait()
+        self.loader.shutdown()
         for obj in (self.doc, self.doc.undo_stack, self.scene, self.loader):
             obj.blockSignals(True)
         event.accept()

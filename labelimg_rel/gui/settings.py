@@ -1,10 +1,38 @@
-"""Preferences in QSettings (INI format, user scope): tests point QSettings.setPath elsewhere."""
+"""Preferences in QSettings (INI format, user scope): tests point QSettings.setPath elsewhere.
+
+What belongs to a dataset (its save dir, pose file, export folder) is kept per image folder, in a
+group keyed by a hash of the folder's absolute path, never as loose last-used values: a loose
+"last save dir" once paired one folder's images with another folder's annotations.
+"""
 
 from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass
 
 from PyQt5.QtCore import QByteArray, QSettings
 
 ORGANIZATION, APPLICATION = "LabelImg-Rel", "labelimg-rel"
+
+
+@dataclass
+class FolderRecord:
+    """What was last used with one image folder ("" = nothing remembered)."""
+
+    image_dir: str
+    save_dir: str = ""
+    poses: str = ""
+    export_dir: str = ""
+
+
+FOLDER_KEYS = ("save_dir", "poses", "export_dir")
+
+
+def folder_group(image_dir: str) -> str:
+    """The settings group of an image folder: a hash of its absolute path (INI-key safe)."""
+    path = os.path.normcase(os.path.abspath(image_dir))
+    return "folders/" + hashlib.sha1(path.encode("utf-8")).hexdigest()[:20]
 
 
 class Preferences:
@@ -34,6 +62,21 @@ class Preferences:
 
     def set_text(self, key: str, value: str) -> None:
         self.qs.setValue(key, value)
+
+    def folder(self, image_dir: str) -> FolderRecord:
+        """The record of ``image_dir`` (empty when the folder was never opened)."""
+        group = folder_group(image_dir)
+        values = {k: str(self.qs.value(f"{group}/{k}", "") or "") for k in FOLDER_KEYS}
+        return FolderRecord(os.path.abspath(image_dir), **values)
+
+    def remember_folder(self, image_dir: str, **values: str) -> None:
+        """Update some of ``save_dir``, ``poses``, ``export_dir`` for ``image_dir``."""
+        group = folder_group(image_dir)
+        self.qs.setValue(f"{group}/image_dir", os.path.abspath(image_dir))
+        for key, value in values.items():
+            if key not in FOLDER_KEYS:
+                raise KeyError(key)
+            self.qs.setValue(f"{group}/{key}", value)
 
     def geometry(self) -> QByteArray | None:
         value = self.qs.value("window/geometry")
