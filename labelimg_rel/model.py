@@ -3,6 +3,9 @@
 The model is the single source of truth. Relations reference box *ids* (never labels), and every
 mutating method keeps the annotation valid, so the GUI, the CLI and the format readers can all rely
 on it: a relation never points at a missing box, never at its own subject, and never repeats.
+
+Relations are indexed by (subject, object) and by box, so lookups stay O(1) on a fully related
+300-box frame (89,700 relations); without it filling such a frame took minutes.
 """
 
 from __future__ import annotations
@@ -12,6 +15,9 @@ import math
 from dataclasses import dataclass, field
 
 from .errors import ModelError
+
+# Ids travel through Qt signals and widgets as C ints: larger ones would abort the window.
+MAX_ID = 2**31 - 1
 
 
 @dataclass
@@ -115,13 +121,80 @@ class ImageAnnotation:
     segmented: str = "0"
     # Serialized XML of top-level elements we do not interpret, written back on save.
     extra_xml: list[str] = field(default_factory=list)
+    # Relation index: (subject, object) -> {predicate: relation id}, box id -> relation ids.
+    # Rebuilt when ``relations`` was replaced or resized behind the model's back.
+    _pairs: dict[tuple[int, int], dict[str, int]] = field(
+        default_factory=dict, init=False, repr=False, compare=False)
+    _touching: dict[int, set[int]] = field(
+        default_factory=dict, init=False, repr=False, compare=False)
+    _indexed: dict[int, Relation] | None = field(
+        default=None, init=False, repr=False, compare=False)
+    _indexed_len: int = field(default=-1, init=False, repr=False, compare=False)
+    _max_relation_id: int | None = field(default=None, init=False, repr=False, compare=False)
+    _free_hint: int = field(default=1, init=False, repr=False, compare=False)  # no free id below
+
+    # ---- relation index --------------------------------------------------------------------
+    def _index(self) -> None:
+        """Make the index match ``relations`` (a no-op unless it was changed directly)."""
+        if self._indexed is self.relations and self._indexed_len == len(self.relations):
+            return
+        self._pairs, self._touching = {}, {}
+        for rel in self.relations.values():
+            self._index_add(rel)
+        self._indexed, self._indexed_len = self.relations, len(self.relations)
+        self._max_relation_id, self._free_hint = None, 1
+
+    def _index_add(self, rel: Relation) -> None:
+        self._pairs.setdefault((rel.subject_id, rel.object_id), {}).setdefault(
+            rel.predicate, rel.id)
+        for bid in (rel.subject_id, rel.object_id):
+            self._touching.setdefault(bid, set()).add(rel.id)
+
+    def _index_drop(self, rel: Relation) -> None:
+        key = (rel.subject_id, rel.object_id)
+        preds = self._pairs.get(key)
+        if preds is not None and preds.get(rel.predicate) == rel.id:
+            del preds[rel.predicate]
+            if not preds:
+                del self._pairs[key]
+        for bid in (rel.subject_id, rel.object_id):
+            ids = self._touching.get(bid)
+            if ids is not None:
+                ids.discard(rel.id)
+                if not ids:
+                    del self._touching[bid]
+
+    def _index_synced(self) -> None:
+        self._indexed, self._indexed_len = self.relations, len(self.relations)
+
+    def related_pairs(self) -> set[tuple[int, int]]:
+        """Every ordered (subject id, object id) that has at least one relation."""
+        self._index()
+        return set(self._pairs)
 
     # ---- ids -------------------------------------------------------------------------------
     def next_box_id(self) -> int:
         return max(self.boxes, default=0) + 1
 
     def next_relation_id(self) -> int:
-        return max(self.relations, default=0) + 1
+        """One past the highest id (O(1) while relations are only added); when that would pass
+        MAX_ID, the lowest free id."""
+        self._index()
+        if self._max_relation_id is None:
+            self._max_relation_id = max(self.relations, default=0)
+        if self._max_relation_id < MAX_ID:
+            return self._max_relation_id + 1
+        free = self._free_hint  # amortised O(1): the hint only moves up while ids are added
+        while free in self.relations:
+            free += 1
+        if free > MAX_ID:
+            raise ModelError("no relation id left")
+        self._free_hint = free
+        return free
+
+    def _note_relation_id(self, relation_id: int) -> None:
+        if self._max_relation_id is not None and relation_id > self._max_relation_id:
+            self._max_relation_id = relation_id
 
     # ---- boxes -----------------------------------------------------------------------------
     def add_box(
@@ -135,8 +208,8 @@ class ImageAnnotation:
             box_id = self.next_box_id()
         if box_id in self.boxes:
             raise ModelError(f"box id {box_id} already exists")
-        if box_id <= 0:
-            raise ModelError(f"box id {box_id} must be a positive integer")
+        if not 0 < box_id <= MAX_ID:
+            raise ModelError(f"box id {box_id} must be between 1 and {MAX_ID}")
         x1, y1, x2, y2 = normalize_rect(rect, self.width, self.height)
         box = Box(box_id, label, x1, y1, x2, y2, difficult=difficult)
         self.boxes[box_id] = box
@@ -144,7 +217,7 @@ class ImageAnnotation:
 
     def insert_box(self, box: Box) -> None:
         """Put back a box object (undo of a delete) with its original id."""
-        if box.id in self.boxes:
+        if box.id in self.boxes or not 0 < box.id <= MAX_ID:
             raise ModelError(f"box id {box.id} already exists")
         self.boxes[box.id] = box
 
@@ -165,24 +238,24 @@ class ImageAnnotation:
             raise ModelError(f"no box with id {box_id}") from None
 
     def relations_of(self, box_id: int) -> list[Relation]:
-        return [r for r in self.relations.values() if box_id in (r.subject_id, r.object_id)]
+        """The relations touching a box, in id order."""
+        self._index()
+        return [self.relations[r] for r in sorted(self._touching.get(box_id, ()))]
 
     def remove_box(self, box_id: int) -> tuple[Box, list[Relation]]:
         """Remove a box and every relation touching it; returns both so undo can restore them."""
         box = self.box(box_id)
         gone = self.relations_of(box_id)
         for rel in gone:
-            del self.relations[rel.id]
+            self.remove_relation(rel.id)
         del self.boxes[box_id]
         return box, gone
 
     # ---- relations -------------------------------------------------------------------------
     def find_relation(self, subject_id: int, predicate: str, object_id: int) -> Relation | None:
-        for rel in self.relations.values():
-            if (rel.subject_id == subject_id and rel.object_id == object_id
-                    and rel.predicate == predicate):
-                return rel
-        return None
+        self._index()
+        rid = self._pairs.get((subject_id, object_id), {}).get(predicate)
+        return None if rid is None else self.relations[rid]
 
     def check_relation(
         self, subject_id: int, predicate: str, object_id: int, ignore_id: int | None = None
@@ -211,18 +284,23 @@ class ImageAnnotation:
         self.check_relation(subject_id, predicate, object_id)
         if relation_id is None:
             relation_id = self.next_relation_id()
-        if relation_id in self.relations:
-            raise ModelError(f"relation id {relation_id} already exists")
         rel = Relation(relation_id, subject_id, predicate, object_id, flag)
-        self.relations[relation_id] = rel
+        self.insert_relation(rel, checked=True)
         return rel
 
-    def insert_relation(self, rel: Relation) -> None:
+    def insert_relation(self, rel: Relation, checked: bool = False) -> None:
         """Put back a relation object (undo of a delete) with its original id."""
-        self.check_relation(rel.subject_id, rel.predicate, rel.object_id)
+        if not checked:
+            self.check_relation(rel.subject_id, rel.predicate, rel.object_id)
         if rel.id in self.relations:
             raise ModelError(f"relation id {rel.id} already exists")
+        if not 0 < rel.id <= MAX_ID:
+            raise ModelError(f"relation id {rel.id} must be between 1 and {MAX_ID}")
+        self._index()
         self.relations[rel.id] = rel
+        self._index_add(rel)
+        self._index_synced()
+        self._note_relation_id(rel.id)
 
     def relation(self, relation_id: int) -> Relation:
         try:
@@ -231,25 +309,39 @@ class ImageAnnotation:
             raise ModelError(f"no relation with id {relation_id}") from None
 
     def remove_relation(self, relation_id: int) -> Relation:
-        return self.relations.pop(self.relation(relation_id).id)
+        rel = self.relation(relation_id)
+        self._index()
+        del self.relations[rel.id]
+        self._index_drop(rel)
+        self._index_synced()
+        if rel.id == self._max_relation_id:
+            self._max_relation_id = None  # recomputed when the next new id is asked for
+        self._free_hint = min(self._free_hint, rel.id)
+        return rel
 
     def set_predicate(self, relation_id: int, predicate: str) -> Relation:
         rel = self.relation(relation_id)
         self.check_relation(rel.subject_id, predicate, rel.object_id, ignore_id=rel.id)
+        self._index_drop(rel)
         rel.predicate = predicate
+        self._index_add(rel)
         return rel
 
     def reverse_relation(self, relation_id: int) -> Relation:
         rel = self.relation(relation_id)
         self.check_relation(rel.object_id, rel.predicate, rel.subject_id, ignore_id=rel.id)
+        self._index_drop(rel)
         rel.subject_id, rel.object_id = rel.object_id, rel.subject_id
+        self._index_add(rel)
         return rel
 
     # ---- misc ------------------------------------------------------------------------------
     def sort_by_id(self) -> None:
         """Restore id order after an undo re-inserted items, so saved files stay in order."""
         self.boxes = dict(sorted(self.boxes.items()))
+        self._index()
         self.relations = dict(sorted(self.relations.items()))
+        self._index_synced()  # same relations, new order: the index still holds
 
     def copy(self) -> ImageAnnotation:
         return copy.deepcopy(self)

@@ -49,16 +49,30 @@ def predicate_between(a: Box, b: Box) -> str | None:
     return predicate_matrix([a, b])[0, 1] or None
 
 
+def _pairs(boxes: Sequence[Box], skip: set[tuple[int, int]] | frozenset = frozenset()
+           ) -> list[tuple[int, str, int]]:
+    """Vectorised: 300 boxes are 89,700 ordered pairs, too many for a Python double loop."""
+    if len(boxes) < 2:
+        return []
+    mat = predicate_matrix(boxes)
+    ids = [b.id for b in boxes]
+    keep = mat != ""
+    if skip:
+        pos = {bid: i for i, bid in enumerate(ids)}
+        rows = [(pos[s], pos[o]) for s, o in skip if s in pos and o in pos]
+        if rows:
+            r, c = zip(*rows, strict=True)
+            keep[list(r), list(c)] = False
+    ii, jj = np.nonzero(keep)
+    preds = mat[ii, jj].tolist()
+    return [(ids[i], p, ids[j]) for i, p, j in zip(ii.tolist(), preds, jj.tolist(), strict=True)]
+
+
 def all_pair_relations(boxes: Sequence[Box]) -> list[tuple[int, str, int]]:
     """(subject id, predicate, object id) for every ordered pair that has a geometric predicate."""
-    mat = predicate_matrix(boxes)
-    n = len(boxes)
-    return [(boxes[i].id, mat[i, j], boxes[j].id)
-            for i in range(n) for j in range(n) if i != j and mat[i, j]]
+    return _pairs(boxes)
 
 
 def suggest_missing(ann: ImageAnnotation) -> list[tuple[int, str, int]]:
     """A geometric predicate for every ordered pair of boxes that has no relation yet."""
-    related = {(r.subject_id, r.object_id) for r in ann.relations.values()}
-    return [t for t in all_pair_relations(list(ann.boxes.values()))
-            if (t[0], t[2]) not in related]
+    return _pairs(list(ann.boxes.values()), ann.related_pairs())

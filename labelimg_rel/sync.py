@@ -7,6 +7,7 @@ around the image time (when both exist and lie within the tolerance).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,30 +34,56 @@ class SyncResult:
                              dt_ms=float(self.dt_ns[i]) / 1e6)
 
 
+_LIMIT = float(2**62)  # |stamp| and |gap| stay below this, so int64 arithmetic cannot wrap
+
+
+def _ns(ms: float, what: str) -> int:
+    if not math.isfinite(ms) or abs(ms) * 1e6 > _LIMIT:
+        raise ValueError(f"{what} {ms:g} ms is out of range")
+    return int(round(ms * 1e6))
+
+
+def _gap(stamps: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """|stamps - t| in int64 where it cannot overflow (else int64 max), and where it can't."""
+    safe = np.abs(stamps.astype(np.float64) - t.astype(np.float64)) < _LIMIT
+    gap = np.abs(stamps - np.where(safe, t, stamps))
+    return np.where(safe, gap, np.iinfo(np.int64).max), safe
+
+
 def sync(image_stamps: np.ndarray, track: PoseTrack, tolerance_ms: float = DEFAULT_TOLERANCE_MS,
          offset_ms: float = 0.0, interpolate: bool = False) -> SyncResult:
-    t = np.asarray(image_stamps, dtype=np.int64) + np.int64(round(offset_ms * 1e6))
+    """ValueError for a non-finite or absurd tolerance or offset. Stamps so extreme that a gap
+    would overflow int64 (only corrupt ones are) come back unmatched, never wrapped."""
+    raw = np.asarray(image_stamps, dtype=np.int64)
+    offset = _ns(offset_ms, "clock offset")
+    tol = np.int64(max(0, _ns(tolerance_ms, "tolerance")))
+    # Where adding the offset or taking a gap could wrap around, compute on a safe stand-in
+    # and leave the image unmatched.
+    ok = np.abs(raw.astype(np.float64) + offset) < _LIMIT
+    t = np.where(ok, raw, 0) + np.int64(offset) * ok
     s = track.stamps_ns
     n = len(s)
     right = np.clip(np.searchsorted(s, t), 0, n - 1)
     left = np.clip(right - 1, 0, n - 1)
-    d_right = np.abs(s[right] - t)
-    d_left = np.abs(s[left] - t)
+    # A neighbour further away than int64 can subtract (corrupt stamps only) counts as
+    # infinitely far; the differences are taken exactly where they are safe.
+    d_left, safe_l = _gap(s[left], t)
+    d_right, safe_r = _gap(s[right], t)
     nearest = np.where(d_left <= d_right, left, right)
-    dt = s[nearest] - t
-    tol = np.int64(round(tolerance_ms * 1e6))
-    matched = np.abs(dt) <= tol
+    ok &= np.where(d_left <= d_right, safe_l, safe_r)
+    dt = s[nearest] - np.where(ok, t, s[nearest])
+    matched = (np.abs(dt) <= tol) & ok
     xyz = track.xyz[nearest].copy()
     if interpolate:
         inside = (s[left] <= t) & (t <= s[right]) & (right > left) & \
-                 (d_left <= tol) & (d_right <= tol)
+                 (d_left <= tol) & (d_right <= tol) & ok
         span = (s[right] - s[left]).astype(np.float64)
         w = np.where(inside, (t - s[left]) / np.where(span > 0, span, 1.0), 0.0)
         blend = track.xyz[left] * (1 - w)[:, None] + track.xyz[right] * w[:, None]
         xyz = np.where(inside[:, None], blend, xyz)
         matched = matched | inside
     xyz[~matched] = np.nan
-    return SyncResult(t, matched, s[nearest], dt, xyz)
+    return SyncResult(np.where(ok, t, raw), matched, s[nearest], dt, xyz)
 
 
 def stamps_for_images(names: list[str], stamp_list: dict[str, int] | None = None

@@ -33,3 +33,9 @@ def test_gui_benchmark_runs(tmp_path):
                           "--dir", str(tmp_path), "--no-labelimg"], capture_output=True,
                          text=True, check=True, timeout=300).stdout
     assert '"images": 12' in out and "paint_ms" in out
+
+
+def test_relations_benchmark_runs():
+    out = subprocess.run([sys.executable, str(BENCH / "bench_relations.py"), "--boxes", "12"],
+                         capture_output=True, text=True, check=True).stdout
+    assert '"relations": 132' in out and "review_s" in out

@@ -59,3 +59,41 @@ def test_label_set_keeps_unknown_labels_in_first_seen_order(two_cups):
     labels.absorb(two_cups)
     assert labels.classes == ["robot manipulator", "cup"]
     assert labels.predicates == ["left of", "below"]
+
+
+def test_relation_index_follows_every_edit(two_cups):
+    """find_relation / related_pairs are indexed; each mutator must keep the index true."""
+    ann = two_cups
+    assert ann.find_relation(1, "left of", 2).id == 1
+    ann.set_predicate(1, "right of")
+    assert ann.find_relation(1, "left of", 2) is None
+    assert ann.find_relation(1, "right of", 2).id == 1
+    ann.reverse_relation(1)
+    assert ann.find_relation(2, "right of", 1).id == 1 and (1, 2) not in ann.related_pairs()
+    rel = ann.remove_relation(1)
+    assert ann.find_relation(2, "right of", 1) is None
+    ann.insert_relation(rel)
+    ann.sort_by_id()
+    assert ann.find_relation(2, "right of", 1) is rel
+    box, gone = ann.remove_box(2)
+    assert ann.related_pairs() == set() and {r.id for r in gone} == {1, 2}
+    ann.insert_box(box)
+    for r in gone:
+        ann.insert_relation(r)
+    assert ann.related_pairs() == {(2, 1), (3, 2)}
+    ann.relations.pop(2)  # changed behind the model's back: the index notices
+    assert ann.find_relation(3, "below", 2) is None
+    copy = ann.copy()
+    copy.add_relation(1, "left of", 2)
+    assert ann.find_relation(1, "left of", 2) is None
+
+
+def test_relation_ids_stay_within_32_bits(two_cups):
+    from labelimg_rel.model import MAX_ID
+
+    two_cups.add_relation(2, "left of", 1, relation_id=MAX_ID)
+    assert [two_cups.add_relation(1, p, 2).id for p in ("above", "below")] == [3, 4]
+    with pytest.raises(ModelError, match="between 1 and"):
+        two_cups.add_relation(1, "on", 2, relation_id=MAX_ID + 1)
+    with pytest.raises(ModelError, match="between 1 and"):
+        two_cups.add_box("cup", (0, 0, 5, 5), box_id=2**31)

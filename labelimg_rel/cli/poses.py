@@ -6,6 +6,7 @@ Exit 0 when every image matched, 1 when some did not, 2 on unreadable input.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -14,7 +15,21 @@ from ..dataset import list_images
 from ..formats.image_stamps import load_image_stamps
 from ..formats.poses import load_poses
 from ..sync import DEFAULT_TOLERANCE_MS, sync_images
-from .common import EXIT_FOUND, EXIT_OK, Parser
+from .common import EXIT_FOUND, EXIT_OK, CliError, Parser
+
+# A day of tolerance already matches anything; a century of clock offset is a typo. Bounds keep
+# every nanosecond figure inside int64.
+MAX_TOLERANCE_MS = 86_400_000.0
+MAX_OFFSET_MS = 100 * 365.25 * 86_400_000.0
+
+
+def _check_times(tolerance_ms: float, offset_ms: float) -> None:
+    if not (math.isfinite(tolerance_ms) and 0 <= tolerance_ms <= MAX_TOLERANCE_MS):
+        raise CliError(f"--tolerance-ms must be a number from 0 to {MAX_TOLERANCE_MS:.0f} "
+                       f"(one day), got {tolerance_ms:g}")
+    if not (math.isfinite(offset_ms) and abs(offset_ms) <= MAX_OFFSET_MS):
+        raise CliError(f"--offset-ms must be a number within +-{MAX_OFFSET_MS:.4g} "
+                       f"(a century), got {offset_ms:g}")
 
 
 def cmd_poses(argv: Sequence[str]) -> int:
@@ -31,6 +46,7 @@ def cmd_poses(argv: Sequence[str]) -> int:
                    help="use the bag record time instead of the header stamp")
     c.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
+    _check_times(a.tolerance_ms, a.offset_ms)
     names = list_images(a.image_dir)
     track = load_poses(a.pose_file, stamp="record" if a.record_time else "header")
     stamps = load_image_stamps(a.image_stamps) if a.image_stamps else None

@@ -17,7 +17,8 @@ from ..atomic import atomic_write_text
 from ..errors import AnnotationFileError
 from ..images import image_size
 from ..model import ImageAnnotation, UnresolvedRelation
-from .common import finite_number, read_file_bytes
+from .common import MAX_ID, bad_text, check_text, coordinate, load_json_bytes, \
+    read_file_bytes, short
 
 SizeLookup = Callable[[str], tuple[int, int]]
 
@@ -41,12 +42,7 @@ def parse_createml_rel(
 ) -> list[ImageAnnotation]:
     if not data.strip():
         raise AnnotationFileError(path, "file is empty")
-    try:
-        doc = json.loads(data.decode("utf-8"))
-    except UnicodeDecodeError as exc:
-        raise AnnotationFileError(path, f"not UTF-8 text: {exc}") from None
-    except json.JSONDecodeError as exc:
-        raise AnnotationFileError(path, f"not valid JSON: {exc}") from None
+    doc = load_json_bytes(data, path)
     if not isinstance(doc, list):
         raise AnnotationFileError(path, "expected a JSON list of images, found "
                                         f"{type(doc).__name__}")
@@ -57,6 +53,7 @@ def _parse_entry(entry: Any, path: str, index: int, size_of: SizeLookup) -> Imag
     where = f"entry {index}"
     if not isinstance(entry, dict) or not isinstance(entry.get("image"), str):
         raise AnnotationFileError(path, f"{where} is not an object with an \"image\" name")
+    check_text(entry["image"], path, f"{where} image name")
     width, height = size_of(entry["image"])
     ann = ImageAnnotation(filename=os.path.basename(entry["image"]), width=width, height=height)
     boxes = entry.get("annotations", [])
@@ -66,11 +63,12 @@ def _parse_entry(entry: Any, path: str, index: int, size_of: SizeLookup) -> Imag
         what = f"{where} annotation {j}"
         if not isinstance(item, dict) or not isinstance(item.get("coordinates"), dict):
             raise AnnotationFileError(path, f"{what} has no \"coordinates\" object")
-        label = str(item.get("label", "")).strip()
-        if not label:
-            raise AnnotationFileError(path, f"{what} has no label")
+        label = item.get("label", "")
+        if not isinstance(label, str) or not label.strip():
+            raise AnnotationFileError(path, f"{what} has no label (a text)")
+        label = check_text(label.strip(), path, f"{what} label")
         c = item["coordinates"]
-        cx, cy, w, h = (finite_number(c.get(k), path, f"{what} {k}")
+        cx, cy, w, h = (coordinate(c.get(k), path, f"{what} {k}")
                         for k in ("x", "y", "width", "height"))
         if w <= 0 or h <= 0:
             raise AnnotationFileError(path, f"{what} ({label!r}) has no area: {w:g}x{h:g}")
@@ -84,16 +82,25 @@ def _parse_entry(entry: Any, path: str, index: int, size_of: SizeLookup) -> Imag
     if not isinstance(preds, list):
         raise AnnotationFileError(path, f"{where}: \"predicates\" is not a list")
     for j, item in enumerate(preds, 1):
+        what = f"{where} predicate {j}"
         if not isinstance(item, dict):
-            raise AnnotationFileError(path, f"{where} predicate {j} is not an object")
+            raise AnnotationFileError(path, f"{what} is not an object")
+        for key in ("subject_label", "object_label", "predicate"):
+            value = item.get(key, "")
+            if not isinstance(value, str):
+                raise AnnotationFileError(path, f"{what}: \"{key}\" is not a text: "
+                                                f"{short(value)}")
+            why = bad_text(value)
+            if why is not None:
+                raise AnnotationFileError(path, f"{what}: \"{key}\" {why}")
         _resolve_relation(ann, item)
     return ann
 
 
 def _resolve_relation(ann: ImageAnnotation, item: dict[str, Any]) -> None:
-    subj_label = str(item.get("subject_label", "")).strip()
-    obj_label = str(item.get("object_label", "")).strip()
-    predicate = str(item.get("predicate", "")).strip()
+    subj_label = item.get("subject_label", "").strip()
+    obj_label = item.get("object_label", "").strip()
+    predicate = item.get("predicate", "").strip()
     by_label = {
         lab: [b.id for b in ann.boxes.values() if b.label == lab] for lab in (subj_label, obj_label)
     }
@@ -125,11 +132,14 @@ def _resolve_relation(ann: ImageAnnotation, item: dict[str, Any]) -> None:
 
 
 def _relation_id(raw: Any, ann: ImageAnnotation) -> int | None:
+    """The file's ID when usable; otherwise (text, out of 1..MAX_ID, taken) a new one."""
+    if isinstance(raw, bool) or not isinstance(raw, (int, str)) or len(str(raw)) > 12:
+        return None
     try:
-        rid = int(str(raw))
+        rid = int(raw)
     except ValueError:
         return None
-    return rid if rid > 0 and rid not in ann.relations else None
+    return rid if 0 < rid <= MAX_ID and rid not in ann.relations else None
 
 
 def read_createml_rel(

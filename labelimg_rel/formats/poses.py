@@ -17,12 +17,14 @@ import io
 import math
 import os
 import re
+import stat
 from array import array
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import AnnotationFileError
+from .common import INT64_MAX, INT64_MIN
 
 NS = {"ns": 1, "us": 1_000, "ms": 1_000_000, "s": 1_000_000_000}
 # 32 bytes a row in memory: 50 M rows (a 4 GB rostopic export, ~14 h at 1 kHz) is 1.6 GB.
@@ -104,22 +106,33 @@ def _unit_from_magnitude(text: str) -> str:
     return "s" if digits <= 11 else ("ms" if digits <= 14 else ("us" if digits <= 17 else "ns"))
 
 
+def in_int64(ns: int) -> int:
+    """``ns`` unchanged, or ValueError (a bad row) when numpy's int64 cannot hold it."""
+    if not INT64_MIN <= ns <= INT64_MAX:
+        raise ValueError("stamp out of the int64 range")
+    return ns
+
+
 def parse_stamp(text: str, unit: str) -> int:
-    """Exact integer nanoseconds from a decimal string in ``unit`` (no float rounding)."""
+    """Exact integer nanoseconds from a decimal string in ``unit`` (no float rounding).
+
+    ValueError for anything that is not a stamp, including one beyond the int64 range."""
     text = text.strip()
     if not text or "e" in text.lower():
-        value = float(text)  # scientific notation: rare, and only for small stamps
-        if not math.isfinite(value):
-            raise ValueError(text)
-        return int(round(value * NS[unit]))
+        value = float(text) * NS[unit]  # scientific notation: rare, and only for small stamps
+        if not math.isfinite(value) or abs(value) > 2.0**63:
+            raise ValueError(text[:40])
+        return in_int64(int(round(value)))
     sign = -1 if text.startswith("-") else 1
     whole, _, frac = text.lstrip("+-").partition(".")
-    if (whole and not whole.isdigit()) or (frac and not frac.isdigit()):
-        raise ValueError(text)
+    # isdigit() accepts '²' and other digits int() refuses; 20 digits is already past int64.
+    if (whole and not (whole.isascii() and whole.isdigit())) or len(whole) > 20 \
+            or (frac and not (frac.isascii() and frac.isdigit())):
+        raise ValueError(text[:40])
     scale = NS[unit]
     digits = len(str(scale)) - 1
     frac_ns = int((frac + "0" * digits)[:digits]) if digits else 0
-    return sign * (int(whole or "0") * scale + frac_ns)
+    return in_int64(sign * (int(whole or "0") * scale + frac_ns))
 
 
 def _converter(unit: str):  # noqa: ANN202 - str -> int
@@ -129,9 +142,10 @@ def _converter(unit: str):  # noqa: ANN202 - str -> int
 
     def ns(text: str) -> int:
         try:
-            return int(text)
+            value = int(text)
         except ValueError:
             return parse_stamp(text, "ns")
+        return in_int64(value)
     return ns
 
 
@@ -220,6 +234,8 @@ def load_poses(path: str | os.PathLike[str], stamp: str = "header",
     if os.path.isdir(path):
         raise AnnotationFileError(path, "is a directory, expected a pose file")
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):  # a FIFO would block, a device not end
+            raise AnnotationFileError(path, "is not a regular file")
         fh = open(path, "rb")
     except OSError as exc:
         raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
@@ -230,11 +246,17 @@ def load_poses(path: str | os.PathLike[str], stamp: str = "header",
                                             "rosbag, export the topic with `rostopic echo -b "
                                             "BAG -p TOPIC > poses.csv`)")
         fh.seek(0)
-        text = io.TextIOWrapper(fh, encoding="utf-8", errors="replace", newline="")
+        text = io.TextIOWrapper(fh, encoding="utf-8-sig", errors="replace", newline="")
         try:
             return _load_stream(text, path, stamp, max_rows)
-        except ValueError as exc:
-            raise AnnotationFileError(path, str(exc)) from None
+        except (ValueError, csv.Error) as exc:
+            raise AnnotationFileError(path, _one_line(str(exc))) from None
+
+
+def _one_line(text: str, limit: int = 300) -> str:
+    """A reason quoting file content stays one printable line of sane length."""
+    text = "".join(ch if ch.isprintable() else "?" for ch in text)
+    return text if len(text) <= limit else text[:limit] + "..."
 
 
 def _load_stream(text: io.TextIOWrapper, path: str, prefer: str, max_rows: int) -> PoseTrack:
@@ -282,12 +304,26 @@ def _chain(first: list[str], rest: io.TextIOWrapper):  # noqa: ANN202 - a line i
     yield from rest
 
 
+_BAD_ROW: list[str] = []  # a row the csv module refused (e.g. a field over its 128 KiB limit)
+
+
+def _rows(reader):  # noqa: ANN001, ANN202 - csv reader -> rows
+    """csv rows, with a row csv cannot split given as _BAD_ROW (skipped and counted)."""
+    while True:
+        try:
+            yield next(reader)
+        except StopIteration:
+            return
+        except csv.Error:
+            yield _BAD_ROW
+
+
 def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int,  # noqa: ANN001
                max_rows: int) -> PoseTrack:
     stamps, xs, ys, zs = array("q"), array("d"), array("d"), array("d")
     report = LoadReport()
     need = max(*plan.xyz_cols, *plan.stamp_cols) + 1
-    reader = csv.reader(lines, delimiter=delim, skipinitialspace=True) if delim else \
+    reader = _rows(csv.reader(lines, delimiter=delim, skipinitialspace=True)) if delim else \
         (ln.split() for ln in lines)
     units = list(plan.stamp_units)
     convert = None
@@ -295,6 +331,9 @@ def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int,  # 
     frame_id = None
     for offset, cells in enumerate(reader):
         line_no = start + offset
+        if cells is _BAD_ROW:
+            report.skip(line_no)
+            continue
         if not cells or (len(cells) == 1 and not cells[0].strip()):
             continue
         if cells[0].lstrip().startswith("#"):
@@ -309,7 +348,7 @@ def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int,  # 
                 convert = [_converter(u or "s") for u in units]
             ns = convert[0](cells[sc[0]])
             if len(sc) == 2:
-                ns += convert[1](cells[sc[1]])
+                ns = in_int64(ns + convert[1](cells[sc[1]]))
             x, y, z = float(cells[xc]), float(cells[yc]), float(cells[zc])
         except ValueError:
             report.skip(line_no)

@@ -8,7 +8,6 @@ keys); relationship ends use the v1.2 ``name`` spelling.
 
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -16,6 +15,7 @@ from typing import Any
 
 from ..errors import AnnotationFileError, ModelError
 from ..model import Box, ImageAnnotation, RobotPosition
+from .common import MAX_SIDE, bad_text, coordinate, load_json_bytes, read_file_bytes, short
 
 VG_FILES = ("image_data.json", "objects.json", "relationships.json", "scene_graphs.json",
             "synsets.json")
@@ -93,15 +93,21 @@ class ImportReport:
         return len(self.skipped_images) + len(self.dangling)
 
 
-def _load_json(folder: str, name: str) -> Any:
+def _load_json(folder: str, name: str, kind: type = list) -> Any:
+    """A VG file, which must hold a JSON ``kind`` (a list for every file we read)."""
     path = os.path.join(folder, name)
-    try:
-        with open(path, encoding="utf-8") as fh:
-            return json.load(fh)
-    except OSError as exc:
-        raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise AnnotationFileError(path, f"not valid JSON: {exc}") from exc
+    doc = load_json_bytes(read_file_bytes(path), path)
+    if not isinstance(doc, kind):
+        raise AnnotationFileError(path, f"expected a JSON {kind.__name__}, found "
+                                        f"{type(doc).__name__}")
+    return doc
+
+
+def _key(value: Any) -> int | str | None:
+    """An image or object id usable as a dict key (VG uses integers; text is tolerated)."""
+    if isinstance(value, bool) or not isinstance(value, (int, str)):
+        return None
+    return value
 
 
 def _obj_id(obj: dict[str, Any]) -> Any:
@@ -111,73 +117,153 @@ def _obj_id(obj: dict[str, Any]) -> Any:
 def _obj_name(obj: dict[str, Any]) -> str:
     names = obj.get("names")
     if isinstance(names, list) and names:
-        return str(names[0])
-    return str(obj.get("name", "")).strip()
+        return names[0] if isinstance(names[0], str) else ""
+    name = obj.get("name", "")
+    return name.strip() if isinstance(name, str) else ""
+
+
+class _Skip(Exception):
+    """This image cannot be imported; the message says why."""
+
+
+def _entries(folder: str) -> list[tuple[Any, Any, Any]]:
+    """(image id, objects, relationships) per image, from either VG layout."""
+    if os.path.exists(os.path.join(folder, "scene_graphs.json")):
+        return [(g.get("image_id"), g.get("objects", []), g.get("relationships", []))
+                if isinstance(g, dict) else (None, g, None)
+                for g in _load_json(folder, "scene_graphs.json")]
+    if os.path.exists(os.path.join(folder, "objects.json")):
+        objects: dict[Any, Any] = {}
+        entries: list[tuple[Any, Any, Any]] = []
+        for o in _load_json(folder, "objects.json"):
+            iid = _key(o.get("image_id")) if isinstance(o, dict) else None
+            if iid is None:
+                entries.append((None, o, None))  # reported as skipped below
+            else:
+                objects[iid] = o.get("objects", [])
+        rels: dict[Any, Any] = {}
+        if os.path.exists(os.path.join(folder, "relationships.json")):
+            for r in _load_json(folder, "relationships.json"):
+                iid = _key(r.get("image_id")) if isinstance(r, dict) else None
+                if iid is not None:
+                    rels[iid] = r.get("relationships", [])
+        return entries + [(iid, objs, rels.get(iid, [])) for iid, objs in objects.items()]
+    raise AnnotationFileError(folder, "no scene_graphs.json or objects.json here")
 
 
 def read_vg(folder: str) -> tuple[list[ImageAnnotation], ImportReport]:
-    """Per-image annotations from a VG folder: scene_graphs.json, or objects + relationships."""
-    meta = {d["image_id"]: d for d in _load_json(folder, "image_data.json")
-            if isinstance(d, dict) and "image_id" in d} \
-        if os.path.exists(os.path.join(folder, "image_data.json")) else {}
-    if os.path.exists(os.path.join(folder, "scene_graphs.json")):
-        graphs = _load_json(folder, "scene_graphs.json")
-        entries = [(g.get("image_id"), g.get("objects", []), g.get("relationships", []))
-                   for g in graphs]
-    elif os.path.exists(os.path.join(folder, "objects.json")):
-        objects = {o.get("image_id"): o.get("objects", []) for o in
-                   _load_json(folder, "objects.json")}
-        rels = {r.get("image_id"): r.get("relationships", []) for r in
-                _load_json(folder, "relationships.json")} \
-            if os.path.exists(os.path.join(folder, "relationships.json")) else {}
-        entries = [(iid, objs, rels.get(iid, [])) for iid, objs in objects.items()]
-    else:
-        raise AnnotationFileError(folder, "no scene_graphs.json or objects.json here")
+    """Per-image annotations from a VG folder: scene_graphs.json, or objects + relationships.
+
+    A whole file that is not the expected JSON is an AnnotationFileError; an image whose entry
+    is malformed (wrong types, bad names, numbers out of range) is skipped with a reason.
+    """
+    if not os.path.isdir(folder):
+        raise AnnotationFileError(folder, "is not a folder")
+    meta: dict[Any, dict[str, Any]] = {}
+    if os.path.exists(os.path.join(folder, "image_data.json")):
+        for d in _load_json(folder, "image_data.json"):
+            if isinstance(d, dict) and _key(d.get("image_id")) is not None:
+                meta.setdefault(d["image_id"], d)
     report = ImportReport()
-    anns = []
-    for image_id, objs, rels in entries:
-        ann = _read_image(image_id, meta.get(image_id, {}), objs, rels, report)
-        if ann is not None:
-            anns.append(ann)
+    anns: list[ImageAnnotation] = []
+    for image_id, objs, rels in _entries(folder):
+        key = _key(image_id)
+        try:
+            if key is None:
+                raise _Skip(f"image {short(image_id)}: not an entry with an integer image_id")
+            ann = _read_image(key, meta.get(key, {}), objs, rels, report)
+        except _Skip as exc:
+            report.skipped_images.append(str(exc))
+            continue
+        report.images += 1
+        report.boxes += len(ann.boxes)
+        report.relations += len(ann.relations)
+        anns.append(ann)
     return anns, report
 
 
-def _read_image(image_id: Any, info: dict[str, Any], objs: list[Any], rels: list[Any],
-                report: ImportReport) -> ImageAnnotation | None:
+def _file_name(image_id: Any, info: dict[str, Any]) -> str:
+    """The image's name as the file gives it (the caller makes it safe to write under)."""
+    raw = info.get("file_name") or os.path.basename(str(info.get("url") or "")) or \
+        f"{image_id}.jpg"
+    if not isinstance(raw, str):
+        raise _Skip(f"image {image_id}: file_name {short(raw)} is not a text")
+    why = bad_text(raw)
+    if why is not None:
+        raise _Skip(f"image {image_id}: file_name {why}")
+    return raw
+
+
+def _read_image(image_id: Any, info: dict[str, Any], objs: Any, rels: Any,
+                report: ImportReport) -> ImageAnnotation:
+    name = _file_name(image_id, info)
+    where = f"image {image_id} ({name})"
     width, height = info.get("width"), info.get("height")
-    name = info.get("file_name") or os.path.basename(str(info.get("url", ""))) or f"{image_id}.jpg"
-    if not isinstance(width, int) or not isinstance(height, int) or width <= 0 or height <= 0:
-        report.skipped_images.append(f"image {image_id} ({name}): no width/height in "
-                                     "image_data.json")
-        return None
+    if any(isinstance(v, bool) or not isinstance(v, int) or not 0 < v <= MAX_SIDE
+           for v in (width, height)):
+        raise _Skip(f"{where}: no usable width/height in image_data.json "
+                    f"({short(width)} x {short(height)})")
+    if not isinstance(objs, list) or not isinstance(rels or [], list):
+        raise _Skip(f"{where}: \"objects\" and \"relationships\" must be lists")
     ann = ImageAnnotation(filename=name, width=width, height=height)
-    rp = info.get("robot_position")
-    if isinstance(rp, dict) and all(isinstance(rp.get(k), (int, float)) for k in "xyz"):
-        ann.robot_position = RobotPosition(rp["x"], rp["y"], rp["z"], stamp_ns=rp.get("stamp_ns"))
+    ann.robot_position = _robot_position(info.get("robot_position"))
     local: dict[Any, int] = {}
     for obj in objs:
+        if not isinstance(obj, dict):
+            raise _Skip(f"{where}: object {short(obj)} is not a JSON object")
+        oid, label = _key(_obj_id(obj)), _obj_name(obj) or "object"
+        why = bad_text(label)
+        if oid is None or why is not None:
+            raise _Skip(f"{where}: object {short(_obj_id(obj))}: "
+                        + (f"name {why}" if why else "no integer object_id"))
         try:
-            box = ann.add_box(_obj_name(obj) or "object",
-                              (obj["x"], obj["y"], obj["x"] + obj["w"], obj["y"] + obj["h"]))
-        except (KeyError, TypeError, ModelError) as exc:
-            report.skipped_images.append(f"image {image_id} ({name}): bad object "
-                                         f"{_obj_id(obj)}: {exc}")
-            return None
-        local[_obj_id(obj)] = box.id
-    for rel in rels:
-        subj = rel.get("subject_id", _obj_id(rel.get("subject", {}) or {}))
-        obj = rel.get("object_id", _obj_id(rel.get("object", {}) or {}))
-        rid = rel.get("relationship_id", rel.get("id"))
-        if subj not in local or obj not in local:
-            missing = [str(x) for x in (subj, obj) if x not in local]
-            report.dangling.append(f"image {image_id} ({name}) relationship {rid}: object id "
-                                   f"{', '.join(missing)} not in the image")
-            continue
-        try:
-            ann.add_relation(local[subj], str(rel.get("predicate", "")).strip(), local[obj])
-        except ModelError as exc:
-            report.dangling.append(f"image {image_id} ({name}) relationship {rid}: {exc}")
-    report.images += 1
-    report.boxes += len(ann.boxes)
-    report.relations += len(ann.relations)
+            x, y, w, h = (coordinate(obj.get(k), name, k) for k in "xywh")
+            box = ann.add_box(label, (x, y, x + w, y + h))
+        except (AnnotationFileError, ModelError) as exc:
+            reason = exc.reason if isinstance(exc, AnnotationFileError) else str(exc)
+            raise _Skip(f"{where}: bad object {short(oid)}: {reason}") from None
+        local[oid] = box.id
+    for rel in rels or []:
+        _read_relationship(ann, rel, local, where, report)
     return ann
+
+
+def _robot_position(rp: Any) -> RobotPosition | None:
+    if not isinstance(rp, dict) or not all(
+            isinstance(rp.get(k), (int, float)) and not isinstance(rp.get(k), bool)
+            and abs(rp[k]) < 1e300 and rp[k] == rp[k] for k in "xyz"):
+        return None
+    stamp = rp.get("stamp_ns")
+    stamp_ok = isinstance(stamp, int) and not isinstance(stamp, bool) and -(2**63) <= stamp < 2**63
+    return RobotPosition(float(rp["x"]), float(rp["y"]), float(rp["z"]),
+                         stamp_ns=stamp if stamp_ok else None)
+
+
+def _read_relationship(ann: ImageAnnotation, rel: Any, local: dict[Any, int], where: str,
+                       report: ImportReport) -> None:
+    if not isinstance(rel, dict):
+        report.dangling.append(f"{where}: relationship {short(rel)} is not a JSON object")
+        return
+    rid = rel.get("relationship_id", rel.get("id"))
+
+    def end(kind: str) -> Any:
+        ref = rel.get(f"{kind}_id")
+        if ref is None and isinstance(rel.get(kind), dict):
+            ref = _obj_id(rel[kind])
+        return _key(ref)
+
+    subj, obj = end("subject"), end("object")
+    if subj not in local or obj not in local:
+        missing = [short(x) for x in (subj, obj) if x not in local]
+        report.dangling.append(f"{where} relationship {short(rid)}: object id "
+                               f"{', '.join(missing)} not in the image")
+        return
+    predicate = rel.get("predicate", "")
+    why = bad_text(predicate) if isinstance(predicate, str) else "is not a text"
+    if why is not None:
+        report.dangling.append(f"{where} relationship {short(rid)}: predicate {why}")
+        return
+    try:
+        ann.add_relation(local[subj], predicate.strip(), local[obj])
+    except ModelError as exc:
+        report.dangling.append(f"{where} relationship {short(rid)}: {exc}")

@@ -18,7 +18,8 @@ from lxml import etree
 
 from ..atomic import atomic_write_bytes
 from ..errors import AnnotationFileError, ModelError
-from .common import finite_number, read_file_bytes
+from .common import coordinate, finite_number, image_side, int64, parse_id, \
+    read_file_bytes, short
 from ..model import Box, ImageAnnotation, RobotPosition, UnresolvedRelation
 
 _KNOWN_TOP = {"folder", "filename", "path", "size", "segmented", "robot_position", "object",
@@ -69,8 +70,8 @@ def _number(kids: dict[str, etree._Element], tag: str, path: str, what: str) -> 
     return finite_number(_text(kids.get(tag)), path, f"{what}: <{tag}>")
 
 
-def _int(kids: dict[str, etree._Element], tag: str, path: str, what: str) -> int:
-    return int(round(_number(kids, tag, path, what)))
+def _side(kids: dict[str, etree._Element], tag: str, path: str) -> int:
+    return image_side(_text(kids.get(tag)), path, f"size: <{tag}>")
 
 
 def _flag(el: etree._Element | None) -> bool:
@@ -91,7 +92,7 @@ def _read_box(obj: etree._Element, path: str, index: int, width: int, height: in
     if bnd is None:
         raise AnnotationFileError(path, f"{what} ({label!r}) has no <bndbox>")
     coords = {c.tag: c.text for c in reversed(bnd)}
-    x1, y1, x2, y2 = (finite_number((coords.get(t) or "").strip(), path, f"{what}: <{t}>")
+    x1, y1, x2, y2 = (coordinate((coords.get(t) or "").strip(), path, f"{what}: <{t}>")
                       for t in ("xmin", "ymin", "xmax", "ymax"))
     if x2 <= x1 or y2 <= y1:
         raise AnnotationFileError(path, f"{what} ({label!r}) is inverted or empty: "
@@ -123,14 +124,13 @@ def _serialize(el: etree._Element) -> str:
 def _read_robot(el: etree._Element, path: str) -> RobotPosition:
     kids = _kids(el)
     x, y, z = (_number(kids, t, path, "robot_position") for t in ("x", "y", "z"))
-    stamp = el.get("stamp_ns")
-    dt = el.get("dt_ms")
-    try:
-        return RobotPosition(x, y, z, frame=el.get("frame"),
-                             stamp_ns=int(stamp) if stamp else None,
-                             dt_ms=float(dt) if dt else None)
-    except ValueError:
-        raise AnnotationFileError(path, "robot_position has a bad stamp_ns or dt_ms") from None
+    stamp, dt = el.get("stamp_ns"), el.get("dt_ms")
+    stamp_ns = int64(stamp) if stamp else None
+    if stamp and stamp_ns is None:
+        raise AnnotationFileError(path, f"robot_position stamp_ns {short(stamp)} is not an "
+                                        "integer in the int64 range")
+    return RobotPosition(x, y, z, frame=el.get("frame"), stamp_ns=stamp_ns,
+                         dt_ms=finite_number(dt, path, "robot_position dt_ms") if dt else None)
 
 
 def parse_voc(data: bytes, path: str = "<memory>", problems: Problems | None = None
@@ -146,15 +146,17 @@ def parse_voc(data: bytes, path: str = "<memory>", problems: Problems | None = N
     if size_el is None:
         raise AnnotationFileError(path, "missing <size> (image width and height)")
     size = _kids(size_el)
-    width = _int(size, "width", path, "size")
-    height = _int(size, "height", path, "size")
-    if width <= 0 or height <= 0:
-        raise AnnotationFileError(path, f"image size {width}x{height} is not positive")
-    depth_raw = _text(size.get("depth"), "3")
+    width, height = _side(size, "width", path), _side(size, "height", path)
+    depth_raw = _text(size.get("depth"), "3") or "3"
+    # isdigit() is True for '²', which int() refuses; more than 16 channels is no image.
+    if not (depth_raw.isascii() and depth_raw.isdigit() and int(depth_raw) <= 16):
+        raise AnnotationFileError(path, f"size: <depth> {short(depth_raw)} is not a channel "
+                                        "count (0 to 16)")
+    depth = int(depth_raw)
     ann = ImageAnnotation(
         filename=_text(top.get("filename")),
         width=width, height=height,
-        depth=int(depth_raw) if depth_raw.isdigit() else 3,
+        depth=depth,
         folder=_text(top.get("folder")),
         path=_text(top.get("path")),
         verified=root.get("verified", "no").lower() == "yes",
@@ -200,14 +202,7 @@ def parse_voc(data: bytes, path: str = "<memory>", problems: Problems | None = N
     return ann
 
 
-def _parse_id(raw: str, path: str, what: str) -> int:
-    try:
-        value = int(raw)  # int() ignores surrounding whitespace
-    except ValueError:
-        raise AnnotationFileError(path, f"{what}: id {raw!r} is not an integer") from None
-    if value <= 0:
-        raise AnnotationFileError(path, f"{what}: id {value} must be positive")
-    return value
+_parse_id = parse_id
 
 
 def _assign_box_ids(ann: ImageAnnotation, boxes: list[tuple[int | None, Box]], path: str) -> None:
@@ -306,4 +301,10 @@ def to_voc_bytes(ann: ImageAnnotation) -> bytes:
 
 
 def write_voc(ann: ImageAnnotation, path: str | os.PathLike[str]) -> None:
-    atomic_write_bytes(path, to_voc_bytes(ann))
+    """Refuses (AnnotationFileError) text that XML 1.0 cannot hold rather than half-writing."""
+    path = os.fspath(path)
+    try:
+        data = to_voc_bytes(ann)
+    except ValueError as exc:  # lxml: "All strings must be XML compatible"
+        raise AnnotationFileError(path, f"cannot be written: {exc}") from None
+    atomic_write_bytes(path, data)

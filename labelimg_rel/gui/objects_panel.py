@@ -9,8 +9,9 @@ from .document import AnnotationDocument
 
 
 class ObjectsPanel(QWidget):
-    visibility_changed = pyqtSignal(int, bool)
-    box_clicked = pyqtSignal(int)
+    # Box ids as Python objects: a pyqtSignal(int) aborts the process on a value >= 2**31.
+    visibility_changed = pyqtSignal(object, bool)
+    box_clicked = pyqtSignal(object)
 
     def __init__(self, doc: AnnotationDocument) -> None:
         super().__init__()

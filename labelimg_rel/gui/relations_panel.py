@@ -18,7 +18,7 @@ COLUMNS = ("#", "Subject", "Predicate", "Object")
 
 
 class RelationTableModel(QAbstractTableModel):
-    predicate_edited = pyqtSignal(int, str)
+    predicate_edited = pyqtSignal(object, str)  # relation id (object: ids may pass 2**31)
 
     def __init__(self, doc: AnnotationDocument) -> None:
         super().__init__()

@@ -28,11 +28,12 @@ def _dashed_pen(colour: QColor) -> QPen:
 
 
 class AnnotationScene(QGraphicsScene):
+    # Ids travel as Python objects: a pyqtSignal(int) aborts the process on a value >= 2**31.
     box_drawn = pyqtSignal(tuple)  # (x1, y1, x2, y2) in image pixels
-    relation_requested = pyqtSignal(int, int)  # subject id, object id (right-drag)
+    relation_requested = pyqtSignal(object, object)  # subject id, object id (right-drag)
     picks_changed = pyqtSignal()
-    box_double_clicked = pyqtSignal(int)
-    pending_clicked = pyqtSignal(int, int, bool)  # subject, object, change (not just accept)
+    box_double_clicked = pyqtSignal(object)
+    pending_clicked = pyqtSignal(object, object, bool)  # subject, object, change (not accept)
 
     def __init__(self, doc: AnnotationDocument, known_labels: list[str]) -> None:
         super().__init__()

@@ -1,0 +1,512 @@
+"""A seeded corpus of malformed inputs for the fuzz test (tests/test_fuzz.py).
+
+Every family of the fuzz issue is here: numbers beyond int64/float range, deeply nested and
+huge-digit JSON, control characters and lone surrogates, odd digits (``²``), decompression-bomb
+image headers, symlink loops and FIFOs, wrong JSON types in every VG file, over-long CSV fields,
+32-bit-overflowing ids, crowded frames, plus truncation, wrong roots, garbage, BOMs and NULs.
+The same seed always gives the same bytes, so a failure can be replayed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+import random
+import stat
+import struct
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from PIL import Image
+
+SEED = 20240611
+BIG = 10**30  # beyond int64 and far beyond any pixel size
+HUGE_DIGITS = "1" + "0" * 5000  # beyond Python's int-from-text digit limit
+INT31 = 2**31 - 1
+CTRL, SURROGATE = "cup\x01\x07", "cup\ud800"
+LONG_FIELD = "7" * (130 * 1024)  # over csv's 128 KiB field limit
+
+
+def png_bytes(size: tuple[int, int] = (64, 48), colour: tuple[int, int, int] = (90, 120, 150)
+              ) -> bytes:
+    buf = io.BytesIO()
+    Image.new("RGB", size, colour).save(buf, "PNG")
+    return buf.getvalue()
+
+
+def _chunk(kind: bytes, data: bytes) -> bytes:
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(
+        ">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+
+def bomb_png(width: int = 100_000, height: int = 100_000) -> bytes:
+    """A PNG whose header claims 10^10 pixels: decoding it would need 30 GB."""
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + _chunk(b"IHDR", ihdr)
+            + _chunk(b"IDAT", zlib.compress(b"\x00" * 64)) + _chunk(b"IEND", b""))
+
+
+def bomb_jpeg() -> bytes:
+    """A JPEG header claiming 65500 x 65500 pixels (4.3 G pixels)."""
+    sof = struct.pack(">BHHB", 8, 65500, 65500, 1) + b"\x01\x11\x00"
+    return (b"\xff\xd8" + b"\xff\xc0" + struct.pack(">H", len(sof) + 2) + sof
+            + b"\xff\xda\x00\x08\x01\x01\x00\x00\x3f\x00" + b"\x00" * 32 + b"\xff\xd9")
+
+
+def voc(boxes: list[tuple] | None = None, rels: list[tuple] | None = None,
+        size: tuple[object, object, object] = (64, 48, 3), extra: str = "",
+        root: str = "annotation", attrs: str = "") -> str:
+    """A VOC + relations file; boxes are (id, name, xmin, ymin, xmax, ymax), relations
+    (id, subject, predicate, object); any field may be a malformed string."""
+    boxes = [(1, "cup", 2, 2, 20, 20), (2, "bowl", 30, 10, 60, 40)] if boxes is None else boxes
+    rels = [(1, 1, "left of", 2)] if rels is None else rels
+    w, h, d = size
+    parts = [f"<{root}{attrs}><filename>x.png</filename>",
+             f"<size><width>{w}</width><height>{h}</height><depth>{d}</depth></size>", extra]
+    for bid, name, x1, y1, x2, y2 in boxes:
+        id_el = "" if bid is None else f"<id>{bid}</id>"
+        parts.append(f"<object>{id_el}<name>{name}</name><bndbox><xmin>{x1}</xmin>"
+                     f"<ymin>{y1}</ymin><xmax>{x2}</xmax><ymax>{y2}</ymax></bndbox></object>")
+    for rid, s, p, o in rels:
+        parts.append(f"<relation><id>{rid}</id><subject_id>{s}</subject_id>"
+                     f"<predicate>{p}</predicate><object_id>{o}</object_id></relation>")
+    parts.append(f"</{root}>")
+    return "".join(parts)
+
+
+def ref_json(annotations: object = None, predicates: object = None, image: object = "x.png"
+             ) -> object:
+    """One reference-format document (a list with one entry)."""
+    if annotations is None:
+        annotations = [{"label": "cup", "coordinates": {"x": 12, "y": 12, "width": 10,
+                                                        "height": 10}},
+                       {"label": "bowl", "coordinates": {"x": 45, "y": 25, "width": 20,
+                                                         "height": 20}}]
+    if predicates is None:
+        predicates = [{"ID": "1", "subject_label": "cup", "object_label": "bowl",
+                       "predicate": "left of"}]
+    return [{"image": image, "annotations": annotations, "predicates": predicates}]
+
+
+def crowded_voc(n: int, rid: int | None = None, seed: int = 0) -> str:
+    rng = random.Random(seed)
+    boxes = []
+    for k in range(n):
+        x, y = rng.randrange(0, 600), rng.randrange(0, 440)
+        w, h = rng.randrange(5, 40), rng.randrange(5, 40)
+        boxes.append((k + 1, f"obj{k % 5}", x, y, x + w, y + h))
+    rels = [(rid, 1, "left of", 2)] if rid is not None else []
+    return voc(boxes, rels, size=(640, 480, 3))
+
+
+def _truncations(rng: random.Random, text: bytes, n: int) -> list[bytes]:
+    return [text[:rng.randrange(1, len(text) - 1)] for _ in range(n)]
+
+
+def _garbage(rng: random.Random, n: int) -> bytes:
+    return bytes(rng.randrange(256) for _ in range(n))
+
+
+_SPICE = [b"\x00", b"\xff", b"<", b">", b"&", b'"', b"-1", b"1e400", str(BIG).encode(),
+          b"\xef\xbb\xbf", b"\xed\xa0\x80", b"\x01", b"\xc2\xb2", b"]", b"}", b"{", b"[", b","]
+
+
+def mutate(rng: random.Random, data: bytes, n: int) -> list[bytes]:
+    """Classic byte-level mutants: flips, deletions, duplicated slices and spliced tokens."""
+    out = []
+    for _ in range(n):
+        buf = bytearray(data)
+        for _step in range(rng.randrange(1, 4)):
+            i = rng.randrange(len(buf))
+            op = rng.randrange(4)
+            if op == 0:
+                buf[i] = rng.randrange(256)
+            elif op == 1:
+                del buf[i:i + rng.randrange(1, 12)]
+            elif op == 2:
+                j = min(len(buf), i + rng.randrange(1, 30))
+                buf[i:i] = buf[i:j]
+            else:
+                buf[i:i] = rng.choice(_SPICE)
+        out.append(bytes(buf))
+    return out
+
+
+def voc_family(rng: random.Random) -> dict[str, bytes]:
+    """Annotation XML files, by case name."""
+    good = voc().encode()
+    out: dict[str, bytes] = {"voc_ok": good, "voc_empty": b"", "voc_blank": b"  \n\t ",
+                             "voc_bom": b"\xef\xbb\xbf" + good,
+                             "voc_nul": good[:40] + b"\x00" + good[40:],
+                             "voc_utf16": voc().encode("utf-16"),
+                             "voc_garbage": _garbage(rng, 300),
+                             "voc_root": voc(root="annotations").encode(),
+                             "voc_html": b"<html><body>not a label</body></html>",
+                             "voc_json": b'{"annotation": 1}'}
+    for k, cut in enumerate(_truncations(rng, good, 4)):
+        out[f"voc_trunc{k}"] = cut
+    sizes = {"wbig": (BIG, 48, 3), "wabs": (1_000_000, 48, 3), "wneg": (-64, 48, 3),
+             "wzero": (0, 48, 3), "wnan": ("nan", 48, 3), "winf": ("inf", 48, 3),
+             "w1e400": ("1e400", 48, 3), "wtext": ("wide", 48, 3), "wdigits": (HUGE_DIGITS, 48, 3),
+             "hbig": (64, 99_999_999, 3), "dsup": (64, 48, "²"), "dbig": (64, 48, BIG),
+             "dneg": (64, 48, -3), "wfloat": ("64.7", "48.2", 3), "wsup": ("6²", 48, 3)}
+    for name, size in sizes.items():
+        out[f"voc_{name}"] = voc(size=size).encode()
+    out["voc_nosize"] = b"<annotation><object><name>a</name></object></annotation>"
+    coords = {"xbig": (BIG, 2, BIG + 5, 20), "x1e400": (2, 2, "1e400", 20),
+              "xdigits": (2, 2, HUGE_DIGITS, 20), "xnan": ("nan", 2, 20, 20),
+              "xneg": (-50, -50, 20, 20), "xout": (2, 2, 5000, 20), "xinv": (20, 20, 2, 2),
+              "xtext": ("left", 2, 20, 20), "xempty": ("", 2, 20, 20), "xsup": ("²", 2, 20, 20),
+              "xfloat": ("2.5", "2.5", "20.4", "20.6"), "xfar": (-BIG, 2, 20, 20)}
+    for name, (x1, y1, x2, y2) in coords.items():
+        out[f"voc_{name}"] = voc([(1, "cup", x1, y1, x2, y2), (2, "bowl", 30, 10, 60, 40)]).encode()
+    ids = {"rid31": INT31, "rid32": 2**31, "rid63": 2**63, "ridbig": BIG, "rid0": 0, "ridneg": -4,
+           "ridtext": "one", "riddigits": HUGE_DIGITS, "ridsup": "²"}
+    for name, rid in ids.items():
+        out[f"voc_{name}"] = voc(rels=[(rid, 1, "left of", 2)]).encode()
+    for name, bid in {"bid31": INT31, "bid32": 2**31, "bidbig": BIG, "bid0": 0}.items():
+        out[f"voc_{name}"] = voc([(bid, "cup", 2, 2, 20, 20), (2, "bowl", 30, 10, 60, 40)],
+                                 [(1, bid, "left of", 2)]).encode()
+    out["voc_dupbox"] = voc([(1, "cup", 2, 2, 20, 20), (1, "bowl", 30, 10, 60, 40)]).encode()
+    out["voc_duprel"] = voc(rels=[(1, 1, "left of", 2), (1, 2, "right of", 1)]).encode()
+    out["voc_samerel"] = voc(rels=[(1, 1, "left of", 2), (2, 1, "left of", 2)]).encode()
+    out["voc_dangling"] = voc(rels=[(1, 1, "left of", 9)]).encode()
+    out["voc_self"] = voc(rels=[(1, 1, "left of", 1)]).encode()
+    out["voc_unknownpred"] = voc(rels=[(1, 1, "frobnicates", 2)]).encode()
+    out["voc_emptypred"] = voc(rels=[(1, 1, "", 2)]).encode()
+    out["voc_contra"] = voc(rels=[(1, 1, "left of", 2), (2, 1, "right of", 2),
+                                  (3, 2, "left of", 1)]).encode()
+    out["voc_noname"] = voc([(1, "", 2, 2, 20, 20)], []).encode()
+    out["voc_ctrlref"] = voc([(1, "cup&#1;", 2, 2, 20, 20)], []).encode()
+    out["voc_surref"] = voc([(1, "cup&#xD800;", 2, 2, 20, 20)], []).encode()
+    out["voc_ctrlraw"] = voc([(1, "cup\x01", 2, 2, 20, 20)], []).encode()
+    out["voc_longlabel"] = voc([(1, "c" * 200_000, 2, 2, 20, 20)], []).encode()
+    out["voc_hugeattr"] = voc(attrs=' verified="' + "yes" * 100_000 + '"').encode()
+    robots = {"stampbig": f'stamp_ns="{BIG}"', "stampdigits": f'stamp_ns="{HUGE_DIGITS}"',
+              "stampneg": 'stamp_ns="-5"', "dtinf": 'dt_ms="1e400"', "dtnan": 'dt_ms="nan"',
+              "stamptext": 'stamp_ns="soon"'}
+    for name, attr in robots.items():
+        out[f"voc_{name}"] = voc(extra=f"<robot_position {attr}><x>0.1</x><y>0.2</y>"
+                                       "<z>0.3</z></robot_position>").encode()
+    out["voc_robotbig"] = voc(extra="<robot_position><x>1e400</x><y>0</y><z>0</z>"
+                                    "</robot_position>").encode()
+    out["voc_entity"] = (b'<?xml version="1.0"?><!DOCTYPE a [<!ENTITY x "xxxxxxxxxx">'
+                         b'<!ENTITY y "&x;&x;&x;&x;&x;">]>' + voc([(1, "&y;", 2, 2, 20, 20)],
+                                                                  []).encode())
+    out["voc_deep"] = voc(extra="<a>" * 3000 + "</a>" * 3000).encode()
+    out["voc_unknown"] = voc(extra="<mystery k='v'><deeper/></mystery>").encode()
+    for k, data in enumerate(mutate(rng, good, 40)):
+        out[f"voc_mut{k}"] = data
+    return out
+
+
+def json_family(rng: random.Random) -> dict[str, bytes]:
+    """Reference-format JSON files, by case name."""
+    def dump(doc: object) -> bytes:
+        return json.dumps(doc).encode()
+
+    box = {"label": "cup", "coordinates": {"x": 12, "y": 12, "width": 10, "height": 10}}
+    good = dump(ref_json())
+    out: dict[str, bytes] = {"json_ok": good, "json_empty": b"", "json_bom": b"\xef\xbb\xbf" + good,
+                             "json_nul": b"\x00" + good, "json_garbage": _garbage(rng, 200),
+                             "json_latin1": '[{"image": "x.png", "é": 1}]'.encode("latin-1"),
+                             "json_deep": b"[" * 100_000 + b"]" * 100_000,
+                             "json_deepdict": b'{"a":' * 50_000 + b"1" + b"}" * 50_000,
+                             "json_digits": f'[{{"image": "x.png", "n": {HUGE_DIGITS}}}]'.encode(),
+                             "json_nan": b'[{"image": "x.png", "annotations": [{"label": "a", '
+                                         b'"coordinates": {"x": NaN, "y": 1, "width": 2, '
+                                         b'"height": 2}}]}]'}
+    for k, cut in enumerate(_truncations(rng, good, 3)):
+        out[f"json_trunc{k}"] = cut
+    for name, doc in {"dict": {"image": "x.png"}, "str": "x.png", "null": None, "num": 5,
+                      "listnum": [1, 2], "listnull": [None], "imgnum": [{"image": 5}],
+                      "imgbig": ref_json(image="9" * 5000), "imglist": ref_json(image=["x"])
+                      }.items():
+        out[f"json_{name}"] = dump(doc)
+    wrong_boxes = {
+        "annstr": "cup", "annnull": None, "boxnum": [5], "coordlist": [{"label": "a",
+                                                                       "coordinates": [1, 2]}],
+        "coordstr": [{"label": "a", "coordinates": {"x": "12", "y": "a", "width": 1,
+                                                   "height": 1}}],
+        "labeldict": [{"label": {"a": 1}, "coordinates": box["coordinates"]}],
+        "labelnull": [{"label": None, "coordinates": box["coordinates"]}],
+        "ctrl": [{"label": CTRL, "coordinates": box["coordinates"]}],
+        "surrogate": [{"label": SURROGATE, "coordinates": box["coordinates"]}],
+        "bool": [{"label": "a", "coordinates": {"x": True, "y": 1, "width": 1, "height": 1}}],
+    }
+    for name, anns in wrong_boxes.items():
+        out[f"json_{name}"] = dump(ref_json(anns, []))
+    numbers = {"bigint": (BIG, 10, 10, 10), "bigw": (12, 12, BIG, 10),
+               "hugeint": (10**400, 1, 1, 1),
+               "float": (1e300, 12, 10, 10), "neg": (12, 12, -10, 10), "zero": (12, 12, 0, 0),
+               "outside": (5000, 12, 10, 10)}
+    for name, (x, y, w, h) in numbers.items():
+        out[f"json_{name}"] = dump(ref_json([{"label": "cup", "coordinates": {
+            "x": x, "y": y, "width": w, "height": h}}], []))
+    preds = {"predstr": "left of", "prednull": [None],
+             "predctrl": [{"ID": "1", "subject_label": "cup", "object_label": "bowl",
+                           "predicate": "left\x00of"}],
+             "predsur": [{"ID": "1", "subject_label": "cup", "object_label": "bowl",
+                          "predicate": "left \udfff"}],
+             "predid31": [{"ID": str(INT31), "subject_label": "cup", "object_label": "bowl",
+                           "predicate": "left of"}],
+             "predidbig": [{"ID": BIG, "subject_label": "cup", "object_label": "bowl",
+                            "predicate": "left of"}],
+             "predidfloat": [{"ID": 1e300, "subject_label": "cup", "object_label": "bowl",
+                              "predicate": "left of"}],
+             "predunknown": [{"ID": "1", "subject_label": "spoon", "object_label": "bowl",
+                              "predicate": "left of"}],
+             "predlist": [{"ID": [1], "subject_label": ["cup"], "object_label": "bowl",
+                           "predicate": ["left of"]}]}
+    for name, p in preds.items():
+        out[f"json_{name}"] = dump(ref_json(None, p))
+    for k, data in enumerate(mutate(rng, good, 30)):
+        out[f"json_mut{k}"] = data
+    return out
+
+
+def vg_family(rng: random.Random) -> dict[str, dict[str, bytes]]:
+    """VG folders, by case name: file name -> bytes."""
+    def dump(doc: object) -> bytes:
+        return json.dumps(doc).encode()
+
+    info = [{"image_id": 1, "width": 64, "height": 48, "file_name": "a.png", "url": "a.png"}]
+    obj = {"object_id": 1, "x": 2, "y": 2, "w": 10, "h": 10, "names": ["cup"], "synsets": []}
+    obj2 = {**obj, "object_id": 2, "x": 30, "names": ["bowl"]}
+    rel = {"relationship_id": 1, "predicate": "left of", "subject_id": 1, "object_id": 2}
+    graphs = [{"image_id": 1, "objects": [obj, obj2], "relationships": [rel]}]
+    ok = {"image_data.json": dump(info), "scene_graphs.json": dump(graphs)}
+    cases: dict[str, dict[str, bytes]] = {"vg_ok": ok, "vg_none": {},
+                                          "vg_sg_empty": {**ok, "scene_graphs.json": b""}}
+    wrong = {"dict": {"a": 1}, "null": None, "listnum": [1, "a", None, [1]]}
+    for fname in ("image_data.json", "scene_graphs.json"):
+        key = fname.split(".")[0].split("_")[0]
+        for name, doc in wrong.items():
+            cases[f"vg_{key}_{name}"] = {**ok, fname: dump(doc)}
+        cases[f"vg_{key}_deep"] = {**ok, fname: b"[" * 100_000 + b"]" * 100_000}
+        cases[f"vg_{key}_digits"] = {**ok, fname: f"[{HUGE_DIGITS}]".encode()}
+        cases[f"vg_{key}_garbage"] = {**ok, fname: _garbage(rng, 100)}
+    # Per-image faults: one folder, many images, each wrong in its own way.
+    bad_info, bad_graphs = [], []
+    image_faults = [
+        {"width": "64"}, {"width": BIG}, {"width": 10**400}, {"width": -1}, {"width": None},
+        {"width": 64.5}, {"width": True}, {"file_name": 7}, {"file_name": "../escape.png"},
+        {"file_name": "/abs/path.png"}, {"file_name": CTRL + ".png"}, {"file_name": ".."},
+        {"file_name": SURROGATE + ".png"}, {"image_id": [1]}, {"image_id": {"a": 1}},
+        {"robot_position": {"x": 10**400, "y": 0, "z": 0}},
+        {"robot_position": {"x": 1, "y": 2, "z": 3, "stamp_ns": "soon"}},
+        {"robot_position": {"x": 1, "y": 2, "z": 3, "stamp_ns": BIG}},
+        {"robot_position": [1, 2, 3]}, {"file_name": "dup.png"}, {"file_name": "dup.png"}]
+    object_faults = [
+        "x", None, [obj], [5], [None], [{**obj, "x": "2"}], [{**obj, "x": 10**400}],
+        [{**obj, "w": BIG}], [{**obj, "names": [CTRL]}], [{**obj, "names": [SURROGATE]}],
+        [{**obj, "names": {"a": 1}}], [{**obj, "object_id": [1]}], [{**obj, "x": float("nan")}],
+        [obj, {**obj2, "object_id": 1}], [{**obj, "names": []}]]
+    rel_faults = ["x", None, [5], [None], [{**rel, "subject_id": [1]}],
+                  [{**rel, "subject_id": {"a": 1}}], [{**rel, "predicate": CTRL}],
+                  [{**rel, "predicate": SURROGATE}], [{**rel, "predicate": None}],
+                  [{**rel, "subject": "x", "subject_id": None}],
+                  [{"relationship_id": 1, "predicate": "on", "subject": [1], "object": 5}],
+                  [{**rel, "object_id": 99}], [{**rel, "relationship_id": BIG}], [rel, rel]]
+    k = 1
+    for fault in image_faults:
+        bad_info.append({**info[0], "image_id": k, "file_name": f"i{k}.png", **fault})
+        bad_graphs.append({"image_id": fault.get("image_id", k), "objects": [obj, obj2],
+                           "relationships": [rel]})
+        k += 1
+    for fault in object_faults:
+        bad_info.append({**info[0], "image_id": k, "file_name": f"o{k}.png"})
+        bad_graphs.append({"image_id": k, "objects": fault, "relationships": []})
+        k += 1
+    for fault in rel_faults:
+        bad_info.append({**info[0], "image_id": k, "file_name": f"r{k}.png"})
+        bad_graphs.append({"image_id": k, "objects": [obj, obj2], "relationships": fault})
+        k += 1
+    bad_graphs += [5, None, "x", [1], {"objects": []}]
+    cases["vg_sg_perimage"] = {"image_data.json": dump(bad_info),
+                               "scene_graphs.json": dump(bad_graphs)}
+    # The objects.json + relationships.json layout.
+    objs = [{"image_id": 1, "objects": [obj, obj2]}]
+    rels = [{"image_id": 1, "relationships": [{**rel, "subject": obj, "object": obj2}]}]
+    for name, (o_doc, r_doc) in {
+            "ok": (objs, rels), "dict": ({"a": 1}, rels), "listnum": ([1, None, "x"], rels),
+            "relsdict": (objs, {"a": 1}), "relslist": (objs, [1, None, [2]]),
+            "unhashable": ([{"image_id": [1], "objects": []}], rels),
+            "relsunhashable": (objs, [{"image_id": {"a": 1}, "relationships": []}]),
+            "objsnone": ([{"image_id": 1, "objects": None}], rels),
+            "relsnone": (objs, [{"image_id": 1, "relationships": None}])}.items():
+        cases[f"vg_objects_{name}"] = {"image_data.json": dump(info),
+                                       "objects.json": dump(o_doc),
+                                       "relationships.json": dump(r_doc)}
+    cases["vg_objects_relsdeep"] = {"image_data.json": dump(info), "objects.json": dump(objs),
+                                    "relationships.json": b"[" * 100_000}
+    return cases
+
+
+POSE_HEADER = "%time,field.header.stamp,field.pose.position.x,field.pose.position.y," \
+              "field.pose.position.z\n"
+T0 = 1_650_000_000_000_000_000
+
+
+def pose_family(rng: random.Random) -> dict[str, bytes]:
+    """Pose files, by case name."""
+    good_rows = "".join(f"{T0 + k * 10_000_000},{T0 + k * 10_000_000},0.5,0.1,0.3\n"
+                        for k in range(50))
+    good = POSE_HEADER + good_rows
+    bad_rows = [f"{BIG},{BIG},1,2,3", f"{HUGE_DIGITS},1,1,2,3", "1e400,1e400,1,2,3",
+                f"{T0},{T0},1e400,2,3", f"{T0},{T0},nan,2,3", f"{T0},{T0},x,y,z",
+                f"{T0},{T0},1", "", "9223372036854775808,9223372036854775808,1,2,3",
+                "-9223372036854775809,-9223372036854775809,1,2,3",
+                f'"{LONG_FIELD}",1,1,2,3', f"{T0},{T0},1,2,3,\x00"]
+    out = {"pose_ok": good.encode(), "pose_empty": b"", "pose_header": POSE_HEADER.encode(),
+           "pose_garbage": _garbage(rng, 400), "pose_bom": b"\xef\xbb\xbf" + good.encode(),
+           "pose_utf16": good.encode("utf-16"),
+           "pose_badrows": (POSE_HEADER + good_rows + "\n".join(bad_rows) + "\n").encode(),
+           "pose_allbad": (POSE_HEADER + "\n".join(bad_rows) + "\n").encode(),
+           "pose_longheader": (f"time,{LONG_FIELD},x,y,z\n1,2,3,4,5\n").encode(),
+           "pose_longfield": (POSE_HEADER + f'{T0},"{LONG_FIELD}",1,2,3\n' + good_rows).encode(),
+           "pose_unterminated": (POSE_HEADER + f'{T0},"{T0},1,2,3\n' + good_rows).encode(),
+           "pose_tum_big": ("# t tx ty tz qx qy qz qw\n" + "\n".join(
+               f"{v} 1 2 3 0 0 0 1" for v in ("1e300", "-1e300", "1e19", "9" * 40,
+                                              "1650000000.5")) + "\n").encode(),
+           "pose_secs_nsecs": ("time,header.stamp.secs,header.stamp.nsecs,pose.position.x,"
+                               "pose.position.y,pose.position.z\n"
+                               f"1,9223372036,999999999,1,2,3\n1,{BIG},5,1,2,3\n"
+                               "1,1650000000,5,1,2,3\n").encode(),
+           "pose_nocols": b"a,b,c\n1,2,3\n", "pose_onecol": b"12345\n",
+           "pose_ctrl": (POSE_HEADER.replace("x,", "x\x01,") + good_rows).encode(),
+           "pose_frameid": ("%time,field.header.stamp,field.header.frame_id,field.pose.position.x,"
+                            "field.pose.position.y,field.pose.position.z\n"
+                            f"{T0},{T0},base\x01\ud800link,1,2,3\n").encode("utf-8",
+                                                                           "surrogatepass")}
+    for k, cut in enumerate(_truncations(rng, good.encode(), 2)):
+        out[f"pose_trunc{k}"] = cut
+    for k, data in enumerate(mutate(rng, good.encode()[:600], 3)):
+        out[f"pose_mut{k}"] = data
+    return out
+
+
+def stamp_family(rng: random.Random) -> dict[str, bytes]:
+    """Image timestamp lists (``--image-stamps``), by case name."""
+    return {"stamps_ok": b"image,stamp\nimg_a.png,1650000000.0\n",
+            "stamps_big": f"img_a.png,{'9' * 30}\n".encode(),
+            "stamps_digits": f"img_a.png,{HUGE_DIGITS}\n".encode(),
+            "stamps_long": f'img_a.png,"{LONG_FIELD}"\n'.encode(),
+            "stamps_bad": b"img_a.png,soon\nimg_b.png,later\n",
+            "stamps_empty": b"", "stamps_garbage": _garbage(rng, 200),
+            "stamps_euroc": f"#timestamp [ns],filename\n{BIG},img_a.png\n".encode()}
+
+
+@dataclass
+class Corpus:
+    root: Path
+    images: Path  # images with every malformed annotation beside them
+    bad_images: Path  # broken and hostile image files, some with reference JSON beside them
+    sources: Path  # annotation files only, for convert
+    fifos: Path  # FIFOs named as images and annotation files
+    vg_dirs: dict[str, Path] = field(default_factory=dict)
+    pose_files: dict[str, Path] = field(default_factory=dict)
+    stamp_files: dict[str, Path] = field(default_factory=dict)
+    inputs: int = 0
+
+
+def _write(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(data)
+
+
+def _links(folder: Path, image: bytes) -> int:
+    """Symlink loops (stat gives ELOOP), a dangling link and a folder named like an image."""
+    made = 0
+    if hasattr(os, "symlink"):
+        os.symlink("loop_a.png", folder / "loop_b.png")
+        os.symlink("loop_b.png", folder / "loop_a.png")
+        os.symlink("self.xml", folder / "self.xml")
+        _write(folder / "self.png", image)
+        os.symlink("nowhere.png", folder / "dangling.png")
+        made += 4
+    (folder / "dir.png").mkdir()
+    (folder / "dir.xml").mkdir()
+    _write(folder / "dir.png" / "inner.png", image)
+    return made + 2
+
+
+def _fifos(folder: Path, image: bytes) -> int:
+    """FIFOs where files are expected: opening one for reading blocks forever."""
+    _write(folder / "plain.png", image)
+    if not hasattr(os, "mkfifo"):
+        return 0
+    os.mkfifo(folder / "fifo.xml")
+    _write(folder / "fifo.png", image)
+    os.mkfifo(folder / "pipe.png")
+    os.mkfifo(folder / "pipe2.json")
+    _write(folder / "pipe2.png", image)
+    return 3
+
+
+def build(root: Path, seed: int = SEED) -> Corpus:
+    rng = random.Random(seed)
+    corpus = Corpus(root, root / "images", root / "bad_images", root / "sources", root / "fifos")
+    image = png_bytes()
+    annotations = {**voc_family(rng), **json_family(rng)}
+    for name, data in annotations.items():
+        ext = ".xml" if name.startswith("voc_") else ".json"
+        _write(corpus.images / f"{name}.png", image)
+        _write(corpus.images / f"{name}{ext}", data)
+        _write(corpus.sources / f"{name}{ext}", data)
+    _write(corpus.sources / "x.png", image)  # the image the reference files name
+    corpus.inputs += len(annotations)
+    corpus.inputs += _links(corpus.images, image) + _fifos(corpus.fifos, image)
+    bad = {"empty.png": b"", "garbage.png": _garbage(rng, 500), "trunc.png": image[:60],
+           "bomb.png": bomb_png(), "bomb.jpg": bomb_jpeg(), "wide.png": bomb_png(2**31 - 1, 1),
+           "text.jpg": b"just text", "9999999999999999999.png": image,
+           "9999999999.999999999.png": image, "9999999999999.png": image,
+           "9999999999999999.png": image, "9999999999_999999999.png": image,
+           "1650000000000000000.png": image}
+    for name, data in bad.items():
+        _write(corpus.bad_images / name, data)
+        stem = os.path.splitext(name)[0]
+        _write(corpus.bad_images / f"{stem}.json", json.dumps(ref_json(image=name)).encode())
+    corpus.inputs += len(bad)
+    for name, files in vg_family(rng).items():
+        folder = root / "vg" / name
+        folder.mkdir(parents=True)
+        for fname, data in files.items():
+            _write(folder / fname, data)
+        corpus.vg_dirs[name] = folder
+        corpus.inputs += max(1, len(files))
+    for name, data in pose_family(rng).items():
+        corpus.pose_files[name] = root / "poses" / f"{name}.csv"
+        _write(corpus.pose_files[name], data)
+    if hasattr(os, "mkfifo"):
+        corpus.pose_files["pose_fifo"] = root / "poses" / "fifo.csv"
+        os.mkfifo(corpus.pose_files["pose_fifo"])
+    for name, data in stamp_family(rng).items():
+        corpus.stamp_files[name] = root / "stamps" / f"{name}.csv"
+        _write(corpus.stamp_files[name], data)
+    corpus.inputs += len(corpus.pose_files) + len(corpus.stamp_files)
+    return corpus
+
+
+def tree_digest(root: Path, exclude: tuple[Path, ...] = ()) -> dict[str, str]:
+    """Path -> content hash for everything under root, without following links or opening
+    FIFOs (a loop or a pipe must not hang the check itself)."""
+    out: dict[str, str] = {}
+    skip = {os.path.abspath(p) for p in exclude}
+    for folder, dirs, files in os.walk(root):
+        dirs[:] = [d for d in dirs if os.path.abspath(os.path.join(folder, d)) not in skip]
+        for name in files + [d for d in dirs if os.path.islink(os.path.join(folder, d))]:
+            path = os.path.join(folder, name)
+            st = os.lstat(path)
+            rel = os.path.relpath(path, root)
+            if stat.S_ISLNK(st.st_mode):
+                out[rel] = "link:" + os.readlink(path)
+            elif stat.S_ISREG(st.st_mode):
+                with open(path, "rb") as fh:
+                    out[rel] = hashlib.sha256(fh.read()).hexdigest()
+            else:
+                out[rel] = f"special:{stat.S_IFMT(st.st_mode)}"
+    return out
