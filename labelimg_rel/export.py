@@ -25,6 +25,7 @@ from . import export_sgb
 from .export_sgb import next_image_id
 from .formats import sgg_h5
 from .formats.poses import PoseTrack
+from .pose_session import PoseSession
 from .formats.vg import VG_FILES, VGImage, build_vg
 from .model import LabelSet
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
@@ -107,7 +108,17 @@ class ExportOptions:
     seed: int = 0
     poses: PoseTrack | None = None
     tolerance_ms: float = DEFAULT_TOLERANCE_MS
+    offset_ms: float = 0.0
+    interpolate: bool = False
     sgg_jpeg: bool = False  # convert non-JPEG frames for SGB's images/ (else placed as they are)
+
+
+def pose_options(session: PoseSession | None) -> dict[str, object]:
+    """ExportOptions fields from a pose session: the sync the user sees is the one exported."""
+    if session is None or session.track is None:
+        return {}
+    return {"poses": session.track, "tolerance_ms": session.tolerance_ms,
+            "offset_ms": session.offset_ms, "interpolate": session.interpolate}
 
 
 @dataclass
@@ -170,7 +181,8 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
     reading in the worker processes."""
     positions = None
     if opts.poses is not None:
-        positions, _ = sync_images(dataset.images, opts.poses, tolerance_ms=opts.tolerance_ms)
+        positions, _ = sync_images(dataset.images, opts.poses, None, opts.tolerance_ms,
+                                   opts.offset_ms, opts.interpolate)
     total = len(dataset.images)
     exported = image_id = 0
     # Relative paths from one relpath of the folder (relpath per image is costly).

@@ -17,9 +17,16 @@ from PyQt5.QtWidgets import QApplication, QCheckBox, QDialog, QDialogButtonBox, 
 
 from ..dataset import Dataset
 from ..errors import AnnotationFileError
-from ..export import ExportCancelled, ExportOptions, ExportSummary, check_output_dir, export_vg
-from ..formats.poses import PoseTrack
+from ..export import (
+    ExportCancelled,
+    ExportOptions,
+    ExportSummary,
+    check_output_dir,
+    export_vg,
+    pose_options,
+)
 from ..model import LabelSet
+from ..pose_session import PoseSession
 
 
 def confirm_output_dir(parent: QWidget | None, out_dir: str, inputs: list[str]) -> bool:
@@ -90,11 +97,12 @@ class ExportDialog(QDialog):
         if folder:
             self.out.setText(folder)
 
-    def options(self, poses: PoseTrack | None) -> ExportOptions:
+    def options(self, poses: PoseSession | None) -> ExportOptions:
+        """The export options, with the pose dock's track and sync settings as they are."""
         return ExportOptions(only_verified=self.only_verified.isChecked(),
                              include_unlabelled=self.include_unlabelled.isChecked(),
                              sgg=self.sgg.isChecked(), test_fraction=self.test_fraction.value(),
-                             poses=poses)
+                             **pose_options(poses))
 
 
 def run_export(parent: QWidget, dataset: Dataset, out_dir: str, labels: LabelSet,

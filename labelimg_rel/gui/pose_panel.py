@@ -1,31 +1,29 @@
 """The pose dock: the robot end-effector position synced to the current image, and sync settings.
 
-The pose track and its sync live here (a view of derived data, not annotation edits); the window
-asks ``position_for`` when it saves, so the matched position is written with the annotation.
+The dock is a view and an editor of ``session`` (a Qt-free PoseSession): its spin boxes change the
+session's tolerance, offset and interpolation, and the window saves and exports from the same
+session, so what the dock shows is what gets written.
 """
 
 from __future__ import annotations
 
 import os
 
-import numpy as np
 from PyQt5.QtCore import pyqtSignal
 from PyQt5.QtWidgets import QCheckBox, QDoubleSpinBox, QFormLayout, QLabel, QWidget
 
 from ..formats.poses import PoseTrack, load_poses
 from ..model import RobotPosition
-from ..sync import DEFAULT_TOLERANCE_MS, SyncResult, sync_images
+from ..pose_session import PoseSession
+from ..sync import DEFAULT_TOLERANCE_MS, SyncResult
 
 
 class PosePanel(QWidget):
     synced = pyqtSignal()  # the match of every image may have changed
 
-    def __init__(self) -> None:
+    def __init__(self, session: PoseSession | None = None) -> None:
         super().__init__()
-        self.track: PoseTrack | None = None
-        self.result: SyncResult | None = None
-        self.names: list[str] = []
-        self._row: dict[str, int] = {}
+        self.session = session or PoseSession()
         self.values = {k: QLabel("–") for k in ("x", "y", "z", "stamp", "dt", "source",
                                                    "summary")}
         self.values["source"].setWordWrap(True)
@@ -46,54 +44,66 @@ class PosePanel(QWidget):
         form.addRow("Tolerance", self.tolerance)
         form.addRow("Clock offset", self.offset)
         form.addRow(self.interpolate)
-        self.tolerance.valueChanged.connect(self.resync)
-        self.offset.valueChanged.connect(self.resync)
-        self.interpolate.toggled.connect(self.resync)
+        self.tolerance.valueChanged.connect(self._settings_changed)
+        self.offset.valueChanged.connect(self._settings_changed)
+        self.interpolate.toggled.connect(self._settings_changed)
+
+    # The window and older callers read these; the session holds them.
+    @property
+    def track(self) -> PoseTrack | None:
+        return self.session.track
+
+    @property
+    def result(self) -> SyncResult | None:
+        return self.session.result
 
     def load(self, path: str, names: list[str]) -> PoseTrack:
         """Raises AnnotationFileError for files that cannot be used."""
-        self.track = load_poses(path)
-        self.set_images(names)
-        return self.track
+        track = load_poses(path)
+        self.session.names = list(names)
+        self.session.set_images(names)  # the stamps of the images, then one sync with the track
+        self.session.set_track(track)
+        self._show_summary()
+        return track
 
     def unload(self) -> None:
         """Forget the pose file (it belongs to another folder): nothing is matched any more."""
-        self.track = None
-        self.result = None
+        self.session.set_track(None)
         for label in self.values.values():
             label.setText("–")
             label.setToolTip("")
         self.synced.emit()
 
     def set_images(self, names: list[str]) -> None:
-        self.names = list(names)
-        self._row = {n: i for i, n in enumerate(self.names)}
+        self.session.set_images(names)
+        self._show_summary()
+
+    def _settings_changed(self) -> None:
+        self.session.tolerance_ms = self.tolerance.value()
+        self.session.offset_ms = self.offset.value()
+        self.session.interpolate = self.interpolate.isChecked()
         self.resync()
 
     def resync(self) -> None:
-        if self.track is None or not self.names:
-            self.result = None
+        self.session.resync()
+        self._show_summary()
+
+    def _show_summary(self) -> None:
+        track = self.session.track
+        if track is None or self.session.result is None:
             return
-        self.result, _known = sync_images(self.names, self.track, None, self.tolerance.value(),
-                                          self.offset.value(), self.interpolate.isChecked())
-        matched = int(self.result.matched.sum())
-        self.values["source"].setText(os.path.basename(self.track.source))
-        self.values["source"].setToolTip(f"{self.track.source}\nlayout {self.track.layout}, "
-                                         f"stamps from {self.track.stamp_source}\n"
-                                         f"{self.track.report.summary()}")
-        self.values["summary"].setText(f"{matched} / {len(self.names)} images")
+        self.values["source"].setText(os.path.basename(track.source))
+        self.values["source"].setToolTip(f"{track.source}\nlayout {track.layout}, stamps from "
+                                         f"{track.stamp_source}\n{track.report.summary()}")
+        self.values["summary"].setText(f"{self.session.matched_count()} / "
+                                       f"{len(self.session.names)} images")
         self.synced.emit()
 
     def unmatched_names(self) -> set[str]:
-        if self.result is None:
-            return set()
-        return {self.names[i] for i in np.flatnonzero(~self.result.matched)}
+        return self.session.unmatched_names()
 
     def position_for(self, name: str) -> RobotPosition | None:
-        i = self._row.get(name)
-        if self.result is None or i is None or self.track is None:
-            return None
-        return self.result.position(i, self.track.frame_id)
+        return self.session.position_for(name)
 
     def show_image(self, name: str | None) -> RobotPosition | None:
         pos = self.position_for(name) if name else None
