@@ -25,7 +25,7 @@ from ..formats.camera_file import save_camera
 from ..dataset import list_images
 from ..errors import AnnotationFileError
 from ..formats.image_stamps import load_image_stamps
-from ..formats.poses import PoseTrack, load_poses
+from ..formats.poses import PoseTrack
 from ..images import image_size
 from ..sync import DEFAULT_TOLERANCE_MS, stamps_for_images, sync
 from .common import (
@@ -34,8 +34,10 @@ from .common import (
     EXIT_OK,
     CliError,
     Parser,
+    add_pose_source_options,
     existing_dir,
     existing_file,
+    load_pose_arg,
     refuse_existing,
 )
 
@@ -82,7 +84,8 @@ def _parser() -> Parser:
                description="Fit a camera (robot base coordinates -> pixels) from clicks on the "
                            "end effector; writes camera.json.")
     p.add_argument("image_dir")
-    p.add_argument("pose_file")
+    p.add_argument("pose_file", help="pose file or ROS bag")
+    add_pose_source_options(p)
     p.add_argument("--points", required=True, help="CSV with a header image,u,v")
     p.add_argument("-o", "--output", required=True, help="camera file to write (camera.json)")
     p.add_argument("--overwrite", action="store_true", help="replace an existing output file")
@@ -117,7 +120,6 @@ def cmd_calibrate(argv: Sequence[str]) -> int:
 def _run(argv: Sequence[str]) -> int:
     a = _parser().parse_args(argv)
     existing_dir(a.image_dir, "image folder")
-    existing_file(a.pose_file, "pose file")
     existing_file(a.points, "--points")
     existing_file(a.image_stamps, "--image-stamps")
     refuse_existing([a.output], a.overwrite, "camera file")
@@ -150,7 +152,7 @@ def _run(argv: Sequence[str]) -> int:
             skipped.append(f"line {no}: {name}: pixel ({u:g}, {v:g}) outside the {w}x{h} image")
             continue
         present.append((name, u, v, no))
-    track = load_poses(a.pose_file, stamp="record" if a.record_time else "header")
+    track = load_pose_arg(a.pose_file, a, "pose file", a.record_time)
     stamp_list = load_image_stamps(a.image_stamps) if a.image_stamps else None
     stamps, known = stamps_for_images([c[0] for c in present], stamp_list)
     for c in (c for c, k in zip(present, known, strict=True) if not k):

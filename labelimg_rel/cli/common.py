@@ -8,6 +8,7 @@ import os
 import sys
 
 from ..dataset import Dataset
+from ..formats.poses import PoseTrack
 from ..images import IMAGE_EXTENSIONS
 
 EXIT_OK, EXIT_FOUND, EXIT_BAD_INPUT = 0, 1, 2
@@ -40,6 +41,25 @@ def existing_file(path: str | None, what: str) -> str | None:
     if os.path.isdir(path):
         raise CliError(f"{what} {path}: is a folder, expected a file")
     return path
+
+
+def add_pose_source_options(p: argparse.ArgumentParser) -> None:
+    """--topic/--frame/--relative-to: which bag topic (and tf child frame) gives the poses."""
+    p.add_argument("--topic", help="ROS bag: the pose topic (see `labelimg-rel poses topics`)")
+    p.add_argument("--frame", help="ROS bag tf / TransformStamped: the child frame to follow")
+    p.add_argument("--relative-to", help="ROS bag tf: the reference frame (default: tf root)")
+
+
+def load_pose_arg(path: str, a: argparse.Namespace, what: str = "--poses",
+                  record_time: bool = False) -> PoseTrack:
+    """The track of a pose file or bag named on the command line (one-line errors)."""
+    if not os.path.exists(path):
+        raise CliError(f"{what} {path}: no such file or bag")
+    from ..formats.pose_sources import load_pose_source
+
+    return load_pose_source(path, "record" if record_time else "header",
+                            getattr(a, "topic", None), getattr(a, "frame", None),
+                            getattr(a, "relative_to", None))
 
 
 def open_dataset(image_dir: str, save_dir: str | None, save_format: str = "voc") -> Dataset:

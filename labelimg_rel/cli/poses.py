@@ -1,4 +1,5 @@
-"""``labelimg-rel poses check``: which layout a pose file has and how well it matches the images.
+"""``labelimg-rel poses check``: which layout a pose file (or bag topic) has and how well it
+matches the images; ``poses topics`` lists a bag's topics.
 
 Exit 0 when every image matched, 1 when some did not, 2 on unreadable input.
 """
@@ -11,11 +12,18 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..dataset import list_images
 from ..formats.image_stamps import load_image_stamps
-from ..formats.poses import load_poses
 from ..sync import DEFAULT_TOLERANCE_MS, sync_images
-from .common import EXIT_FOUND, EXIT_OK, CliError, Parser
+from .bags import cmd_poses_topics
+from .common import (
+    EXIT_FOUND,
+    EXIT_OK,
+    CliError,
+    Parser,
+    add_pose_source_options,
+    load_pose_arg,
+    open_dataset,
+)
 
 # A day of tolerance already matches anything; a century of clock offset is a typo. Bounds keep
 # every nanosecond figure inside int64.
@@ -33,11 +41,16 @@ def _check_times(tolerance_ms: float, offset_ms: float) -> None:
 
 
 def cmd_poses(argv: Sequence[str]) -> int:
-    p = Parser(prog="labelimg-rel poses", description="Robot pose files.")
+    if argv and argv[0] == "topics":
+        return cmd_poses_topics(argv[1:])
+    p = Parser(prog="labelimg-rel poses", description="Robot pose files and ROS bags.")
     sub = p.add_subparsers(dest="action", required=True, parser_class=Parser)
+    sub.add_parser("topics", help="the topics of a ROS bag, and which carry a pose",
+                   add_help=False)
     c = sub.add_parser("check", help="detect the layout and sync the poses to the images")
     c.add_argument("image_dir")
-    c.add_argument("pose_file")
+    c.add_argument("pose_file", help="pose file or ROS bag")
+    add_pose_source_options(c)
     c.add_argument("--image-stamps", help="EuRoC data.csv, TUM rgb.txt or image,stamp CSV")
     c.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS)
     c.add_argument("--offset-ms", type=float, default=0.0, help="added to every image time")
@@ -47,8 +60,8 @@ def cmd_poses(argv: Sequence[str]) -> int:
     c.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
     _check_times(a.tolerance_ms, a.offset_ms)
-    names = list_images(a.image_dir)
-    track = load_poses(a.pose_file, stamp="record" if a.record_time else "header")
+    names = open_dataset(a.image_dir, None).images
+    track = load_pose_arg(a.pose_file, a, "pose file", a.record_time)
     stamps = load_image_stamps(a.image_stamps) if a.image_stamps else None
     res, known = sync_images(names, track, stamps, a.tolerance_ms, a.offset_ms, a.interpolate)
     matched = int(res.matched.sum())

@@ -11,12 +11,20 @@ from ..dataset import SAVE_FORMATS, Dataset
 from ..effector import DEFAULT_ROBOT_LABEL, EffectorPixel, effector_pixels, suggest_with_effector
 from ..errors import AnnotationFileError
 from ..formats.camera_file import load_camera
-from ..formats.poses import load_poses
 from ..model import LabelSet
 from ..paths import load_label_set
 from ..review import Issue, review
 from ..sync import DEFAULT_TOLERANCE_MS
-from .common import EXIT_FOUND, EXIT_OK, CliError, Parser, existing_file, open_dataset
+from .common import (
+    EXIT_FOUND,
+    EXIT_OK,
+    CliError,
+    Parser,
+    add_pose_source_options,
+    existing_file,
+    load_pose_arg,
+    open_dataset,
+)
 
 
 def dataset_parser(prog: str, description: str) -> Parser:
@@ -31,7 +39,9 @@ def dataset_parser(prog: str, description: str) -> Parser:
 
 def add_effector_options(p: argparse.ArgumentParser) -> None:
     """--poses/--camera (the robot at its projected end effector) and the pose sync options."""
-    p.add_argument("--poses", help="pose file (with --camera: robot relations follow the pose)")
+    p.add_argument("--poses", help="pose file or ROS bag (with --camera: robot relations "
+                                   "follow the pose)")
+    add_pose_source_options(p)
     p.add_argument("--camera", help="camera.json or camera_info + transform")
     p.add_argument("--robot-label", default=DEFAULT_ROBOT_LABEL)
     p.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS)
@@ -48,7 +58,7 @@ def effector_from_args(a: argparse.Namespace, names: list[str]) -> EffectorPixel
     if not (0 < a.tolerance_ms < math.inf) or not math.isfinite(a.offset_ms):
         raise CliError("--tolerance-ms must be a positive number and --offset-ms finite")
     camera = load_camera(existing_file(a.camera, "--camera"))
-    track = load_poses(existing_file(a.poses, "--poses"))
+    track = load_pose_arg(a.poses, a)
     return effector_pixels(names, track, camera, a.tolerance_ms, a.offset_ms, a.interpolate)
 
 

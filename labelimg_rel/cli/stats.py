@@ -5,9 +5,9 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 
-from ..formats.poses import load_poses
 from ..stats import DatasetStats, dataset_stats
-from .common import EXIT_FOUND, EXIT_OK, existing_file, open_dataset, refuse_existing
+from .common import EXIT_FOUND, EXIT_OK, add_pose_source_options, load_pose_arg, open_dataset, \
+    refuse_existing
 from .review import dataset_labels, dataset_parser
 
 
@@ -38,7 +38,8 @@ def _text(st: DatasetStats) -> list[str]:
 
 def cmd_stats(argv: Sequence[str]) -> int:
     p = dataset_parser("labelimg-rel stats", "Counts of images, boxes, relations and predicates.")
-    p.add_argument("--poses", help="pose file: count the images with a matched pose")
+    p.add_argument("--poses", help="pose file or ROS bag: count the images with a matched pose")
+    add_pose_source_options(p)
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="OUT.png", help="write the counts as bar charts")
     p.add_argument("--overwrite", action="store_true", help="replace an existing --plot file")
@@ -47,7 +48,7 @@ def cmd_stats(argv: Sequence[str]) -> int:
     dataset = open_dataset(a.image_dir, a.save_dir)
     if a.plot:
         refuse_existing([a.plot], a.overwrite, "plot file")
-    poses = load_poses(existing_file(a.poses, "--poses")) if a.poses else None
+    poses = load_pose_arg(a.poses, a) if a.poses else None
     st = dataset_stats(dataset, labels, poses)
     if a.json:
         print(json.dumps(st.to_json(), indent=1))

@@ -15,13 +15,23 @@ from collections.abc import Sequence
 
 from ..errors import RefusedError
 from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
-from ..formats.poses import load_poses
 from ..formats.vg import read_vg
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation
 from ..paths import load_label_set
-from .common import EXIT_FOUND, EXIT_OK, CliError, Parser, existing_dir, existing_file, \
-    open_dataset, output_name, refuse_existing
+from .common import (
+    EXIT_FOUND,
+    EXIT_OK,
+    CliError,
+    Parser,
+    add_pose_source_options,
+    existing_dir,
+    existing_file,
+    load_pose_arg,
+    open_dataset,
+    output_name,
+    refuse_existing,
+)
 
 
 def cmd_export(argv: Sequence[str]) -> int:
@@ -38,7 +48,9 @@ def cmd_export(argv: Sequence[str]) -> int:
                    help="with --sgg: convert non-JPEG frames to JPEG for SGB's images/ folder")
     v.add_argument("--test-fraction", type=float, default=0.0)
     v.add_argument("--seed", type=int, default=0)
-    v.add_argument("--poses", help="pose file: fills robot_position where a file has none")
+    v.add_argument("--poses", help="pose file or ROS bag: fills robot_position where an "
+                                   "annotation has none")
+    add_pose_source_options(v)
     v.add_argument("--classes", help="class order file (default: the predefined classes)")
     v.add_argument("--predicates", help="predicate order file")
     v.add_argument("--overwrite", action="store_true",
@@ -50,7 +62,7 @@ def cmd_export(argv: Sequence[str]) -> int:
     dataset = open_dataset(a.image_dir, a.save_dir)
     labels = load_label_set(existing_file(a.classes, "--classes"),
                             existing_file(a.predicates, "--predicates"))
-    poses = load_poses(existing_file(a.poses, "--poses")) if a.poses else None
+    poses = load_pose_arg(a.poses, a) if a.poses else None
     opts = ExportOptions(a.only_verified, a.include_unlabelled, a.sgg, a.test_fraction, a.seed,
                          poses, sgg_jpeg=a.sgg_jpeg)
     try:
