@@ -13,6 +13,7 @@ size in memory; bad rows are skipped and counted with their first line numbers.
 from __future__ import annotations
 
 import csv
+import datetime as _dt
 import io
 import math
 import os
@@ -27,6 +28,7 @@ from ..errors import AnnotationFileError
 from .common import INT64_MAX, INT64_MIN
 
 NS = {"ns": 1, "us": 1_000, "ms": 1_000_000, "s": 1_000_000_000}
+UNNAMED_INDEX = ("", "unnamed: 0", "index")
 # 32 bytes a row in memory: 50 M rows (a 4 GB rostopic export, ~14 h at 1 kHz) is 1.6 GB.
 MAX_ROWS = 50_000_000
 FIRST_BAD_LINES = 5
@@ -135,8 +137,34 @@ def parse_stamp(text: str, unit: str) -> int:
     return in_int64(sign * (int(whole or "0") * scale + frac_ns))
 
 
+_ISO = re.compile(r"^(\d{4}-\d{2}-\d{2})[ T](\d{2}):(\d{2}):(\d{2})(?:\.(\d{1,9})\d*)?"
+                  r"(Z|[+-]\d{2}:?\d{2})?$")
+
+
+def parse_iso_ns(text: str) -> int:
+    """Exact nanoseconds since the epoch from an ISO date-time (pandas writes datetime indexes
+    so, e.g. rosbags-dataframe's record time); no zone means UTC. ValueError otherwise."""
+    m = _ISO.match(text.strip())
+    if m is None:
+        raise ValueError(text[:40])
+    day = _dt.date.fromisoformat(m.group(1))
+    secs = (day - _EPOCH).days * 86_400 + int(m.group(2)) * 3600 + int(m.group(3)) * 60 \
+        + int(m.group(4))
+    zone = m.group(6)
+    if zone and zone != "Z":
+        sign = -1 if zone[0] == "-" else 1
+        hh, mm = int(zone[1:3]), int(zone[-2:])
+        secs -= sign * (hh * 3600 + mm * 60)
+    return in_int64(secs * 1_000_000_000 + int(((m.group(5) or "") + "000000000")[:9]))
+
+
+_EPOCH = _dt.date(1970, 1, 1)
+
+
 def _converter(unit: str):  # noqa: ANN202 - str -> int
     """Integer nanosecond text takes the fast int() path; everything else parse_stamp."""
+    if unit == "iso":
+        return parse_iso_ns
     if unit != "ns":
         return lambda text: parse_stamp(text, unit)
 
@@ -191,6 +219,12 @@ def _plan(raw_names: list[str], prefer: str) -> _Plan:
                                         "rosbag_time", "bag_time") if n in idx]
     record += [((i,), n) for i, n in enumerate(names) if n.startswith("timestamp") and
                ((i,), n) not in record]
+    if names and names[0] in UNNAMED_INDEX and 0 not in xyz:
+        # pandas' to_csv writes its index as an unnamed first column: rosbags-dataframe's is
+        # the record time (ISO date-times), others float seconds.
+        record.append(((0,), "unnamed first column (record time)"))
+    if prefer == "record" and header and not record:
+        raise ValueError("--record-time: this file has header stamps but no record time column")
     choices = header + record if prefer == "header" else record + header
     if not choices:
         raise ValueError("no timestamp column among: " + ", ".join(raw_names))
@@ -223,7 +257,9 @@ def _is_header(cells: list[str]) -> bool:
 def _sniff(first: str) -> tuple[str | None, bool]:
     """(delimiter or None for whitespace, whether the line is a header)."""
     body = first.lstrip("#%").strip()
-    delim = "," if "," in body else ("\t" if "\t" in body else None)
+    counts = {d: body.count(d) for d in (",", ";", "\t")}
+    best = max(counts, key=lambda d: counts[d])
+    delim = best if counts[best] else None  # Excel in many locales writes ';'; TUM uses spaces
     cells = [c.strip() for c in (body.split(delim) if delim else body.split())]
     return delim, first.lstrip().startswith(("#", "%")) or _is_header(cells)
 
@@ -344,7 +380,9 @@ def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int,  # 
         try:
             if convert is None:
                 if units[0] is None:
-                    units[0] = _unit_from_magnitude(cells[plan.stamp_cols[0]].strip())
+                    first_stamp = cells[plan.stamp_cols[0]].strip()
+                    units[0] = "iso" if _ISO.match(first_stamp) else \
+                        _unit_from_magnitude(first_stamp)
                 convert = [_converter(u or "s") for u in units]
             ns = convert[0](cells[sc[0]])
             if len(sc) == 2:
