@@ -4,6 +4,7 @@ so every command, the window and the export take either with the same options.""
 from __future__ import annotations
 
 import os
+import stat
 from collections.abc import Callable
 
 from ..errors import AnnotationFileError
@@ -21,6 +22,8 @@ def is_bag(path: str | os.PathLike[str]) -> bool:
     if path.lower().endswith(BAG_SUFFIXES):
         return True
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            return False  # a FIFO would block the peek; the pose reader refuses it
         with open(path, "rb") as fh:
             return fh.read(len(ROS1_MAGIC)) == ROS1_MAGIC
     except OSError:
