@@ -42,15 +42,17 @@ def drag(window, start: tuple[float, float], end: tuple[float, float], button=Qt
     QTest.mouseRelease(vp, button, Qt.NoModifier, p1)
 
 
-def key(window, k, modifiers=Qt.NoModifier) -> None:
-    """A key on the canvas (window shortcuts and canvas keys both see it)."""
+def key(window, k, modifiers=Qt.NoModifier, widget=None) -> None:
+    """A key on the canvas, or on ``widget`` (window shortcuts see it too, as for a real key
+    press)."""
     for _ in range(400):  # a closed dialog hands activation back late
         if QApplication.activeWindow() is window:
             break
         window.activateWindow()
         QTest.qWait(5)
-    window.view.setFocus()
-    QTest.keyClick(window.view, k, modifiers)
+    target = widget if widget is not None else window.view
+    target.setFocus()
+    QTest.keyClick(target, k, modifiers)
 
 
 def answer_next_dialog(text: str | None = None, keys: tuple = (Qt.Key_Return,)) -> list:
@@ -130,3 +132,20 @@ def draw_box(window, label: str, start=(40, 40), end=(160, 140)) -> None:
     answer_next_dialog(label)
     key(window, Qt.Key_W)
     drag(window, start, end)
+
+
+def export_from_menu(window, out, sgg: bool = False) -> None:
+    """File → Export Visual Genome… with the dialog filled in as a user would (folder, h5)."""
+    from labelimg_rel.gui.export_dialog import ExportDialog
+
+    def fill() -> None:
+        dlg = QApplication.activeModalWidget()
+        if not isinstance(dlg, ExportDialog):
+            QTimer.singleShot(10, fill)
+            return
+        dlg.out.setText(str(out))
+        dlg.sgg.setChecked(sgg)
+        dlg.accept()
+
+    QTimer.singleShot(0, fill)
+    window.export_action.trigger()

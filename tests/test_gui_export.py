@@ -4,28 +4,17 @@ import json
 import os
 
 from PyQt5.QtCore import QTimer
-from PyQt5.QtWidgets import QApplication, QProgressDialog
+from PyQt5.QtWidgets import QProgressDialog
 
 from labelimg_rel.export import ExportOptions
-from labelimg_rel.gui.export_dialog import ExportDialog
+from tests.gui_helpers import export_from_menu
 
 
 def test_export_from_the_menu_writes_vg_with_robot_positions(make_window, demo_data, tmp_path):
     window = make_window(demo_data["images"], demo_data["labels"])
     window.load_poses(demo_data["poses"])
     out = tmp_path / "vg"
-
-    def fill() -> None:
-        dlg = QApplication.activeModalWidget()
-        if not isinstance(dlg, ExportDialog):
-            QTimer.singleShot(10, fill)
-            return
-        dlg.out.setText(str(out))
-        dlg.sgg.setChecked(True)
-        dlg.accept()
-
-    QTimer.singleShot(0, fill)
-    window.export_action.trigger()
+    export_from_menu(window, out, sgg=True)
     data = json.loads((out / "image_data.json").read_text())
     assert len(data) == 5 and all(d["robot_position"] for d in data)
     assert (out / "VG-SGG-with-attri.h5").exists()

@@ -4,23 +4,11 @@ interpolation travel with the export (they once stayed in the widget)."""
 import json
 
 import pytest
-from PyQt5.QtCore import QTimer
-from PyQt5.QtWidgets import QApplication
-
-from labelimg_rel.gui.export_dialog import ExportDialog
+from tests.gui_helpers import export_from_menu
 
 
-def export_from_menu(window, out) -> list[dict]:
-    def fill() -> None:
-        dlg = QApplication.activeModalWidget()
-        if not isinstance(dlg, ExportDialog):
-            QTimer.singleShot(10, fill)
-            return
-        dlg.out.setText(str(out))
-        dlg.accept()
-
-    QTimer.singleShot(0, fill)
-    window.export_action.trigger()
+def exported(window, out) -> list[dict]:
+    export_from_menu(window, out)
     return json.loads((out / "image_data.json").read_text())
 
 
@@ -29,7 +17,7 @@ def test_dock_offset_unmatches_the_export_too(make_window, demo_data, tmp_path):
     window.load_poses(demo_data["poses"])
     window.pose_panel.offset.setValue(5000.0)  # past the end of the pose file
     assert window.pose_panel.values["summary"].text() == "0 / 6 images"
-    data = export_from_menu(window, tmp_path / "vg")
+    data = exported(window, tmp_path / "vg")
     assert len(data) == 5 and not any(d["robot_position"] for d in data)
 
 
@@ -39,7 +27,7 @@ def test_dock_interpolation_is_exported(make_window, demo_data, tmp_path):
     session = window.pose_panel.session
     nearest = {n: session.position_for(n) for n in session.names}
     window.pose_panel.interpolate.setChecked(True)
-    data = export_from_menu(window, tmp_path / "vg")
+    data = exported(window, tmp_path / "vg")
     moved = 0
     for d in data:
         shown = session.position_for(d["file_name"])

@@ -5,8 +5,7 @@ shortcuts (Delete, D, Ctrl+Z) compete with the table's keys exactly as they will
 """
 
 from PyQt5.QtCore import Qt
-from PyQt5.QtTest import QTest
-from PyQt5.QtWidgets import QApplication, QDockWidget
+from PyQt5.QtWidgets import QDockWidget
 
 from labelimg_rel.demo import MISLABELLED_FRAME
 from labelimg_rel.formats.voc import read_voc
@@ -38,13 +37,7 @@ def dock_matrix(window) -> RelationMatrixPanel:
 
 def mkey(window, panel, k, modifiers=Qt.NoModifier) -> None:
     """A key on the matrix table (window shortcuts see it too, as for a real key press)."""
-    for _ in range(400):  # a closed dialog hands activation back late
-        if QApplication.activeWindow() is window:
-            break
-        window.activateWindow()
-        QTest.qWait(5)
-    panel.view.setFocus()
-    QTest.keyClick(panel.view, k, modifiers)
+    key(window, k, modifiers, widget=panel.view)
 
 
 def current(panel) -> tuple[int, int]:
