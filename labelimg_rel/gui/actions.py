@@ -4,8 +4,11 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from PyQt5.QtCore import Qt
 from PyQt5.QtGui import QKeySequence
-from PyQt5.QtWidgets import QAction
+from PyQt5.QtWidgets import QAction, QDockWidget
+
+from .window_layout import style_toolbar
 
 if TYPE_CHECKING:
     from .main_window import MainWindow
@@ -67,6 +70,8 @@ def build_actions(w: MainWindow) -> None:
     w.zoom_out_action = a("Zoom &Out", lambda: w.view.zoom_by(0.8), "Ctrl+-")
     w.fit_action = a("&Fit Window", w.view.fit_window, "Ctrl+F")
     w.fit_width_action = a("Fit &Width", w.view.fit_width, "Ctrl+Shift+F")
+    w.focus_action = a("Only the &Focused Box's Relations", w.scene.set_focus_only, "F",
+                       checkable=True)
     menus = {
         "&File": [w.open_action, w.save_dir_action, w.poses_action,
                   w.save_action, w.export_action, None,
@@ -78,7 +83,7 @@ def build_actions(w: MainWindow) -> None:
                   w.inverse_action, None, w.next_issue_action, w.geometry_action,
                   None, w.overwrite_action],
         "&View": [w.zoom_in_action, w.zoom_out_action, w.fit_action,
-                  w.fit_width_action],
+                  w.fit_width_action, None, w.focus_action],
     }
     for title, actions in menus.items():
         menu = w.menuBar().addMenu(title)
@@ -86,10 +91,16 @@ def build_actions(w: MainWindow) -> None:
             menu.addSeparator() if act is None else menu.addAction(act)
     edit_menu = w.menuBar().actions()[1].menu()
     edit_menu.addAction(w.history_dock.toggleViewAction())
-    toolbar = w.addToolBar("Tools")
+    view_menu = w.menuBar().actions()[2].menu()
+    view_menu.addSeparator()
+    for dock in w.findChildren(QDockWidget):
+        view_menu.addAction(dock.toggleViewAction())
+    toolbar = w.toolbar = w.addToolBar("Tools")
     toolbar.setObjectName("tools_toolbar")
-    for act in (w.open_action, w.prev_action, w.next_action, w.save_action,
-                w.draw_action, w.relate_action, w.suggest_action,
+    toolbar.setFocusPolicy(Qt.NoFocus)
+    for act in (w.open_action, w.prev_action, w.next_action, w.save_action, None,
+                w.draw_action, w.relate_action, w.suggest_action, w.focus_action, None,
                 w.verify_action, w.next_issue_action, w.fit_action):
-        toolbar.addAction(act)
+        toolbar.addSeparator() if act is None else toolbar.addAction(act)
+    style_toolbar(w)
 

@@ -49,6 +49,9 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
         window.open_dir(image_dir, save_dir, poses_file)
     elif poses_file:
         window.load_poses(poses_file)
+    if demo:
+        window.demo_note = f"Demo dataset in {os.path.dirname(os.path.abspath(image_dir))}"
+        window.statusBar().showMessage(window.demo_note, 15000)
     return window
 
 
@@ -64,5 +67,7 @@ def run_app(image_dir: str | None = None, classes_file: str | None = None,
     except (OSError, AnnotationFileError) as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
         return 2
+    if demo:
+        print(f"labelimg-rel: {window.demo_note}")  # where its images and labels are
     window.show()
     return app.exec_()

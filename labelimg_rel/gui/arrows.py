@@ -9,6 +9,12 @@ Dense graphs (more than LABEL_LIMIT visible arrows): only the labels of selected
 hovered arrows are written (the rest would be an unreadable pile; the relation table lists them
 all, and flagged arrows keep their warning colour), and arrows are drawn without antialiasing
 and with open chevron heads, in one drawLines call per style, which is about 8x faster.
+
+Below that, plates go where the scene's plate layout put them (plate_layout.py: no two overlap,
+none covers a box label); a plate pushed off its arrow gets a thin leader back to it, one with
+no room is hidden until its arrow is hovered or selected. While a box is focused (hovered or
+selected) its outgoing and incoming arrows take their own colours and the rest are dimmed.
+Every arrow is drawn over a contrasting halo, so the warning colour reads on any background.
 """
 
 from __future__ import annotations
@@ -22,8 +28,12 @@ from PyQt5.QtWidgets import QGraphicsItem, QGraphicsObject, QStyleOptionGraphics
 from .items import Z_ARROW, Plate, border_point
 
 LABEL_LIMIT = 400
-SELECTED, WARNING, PENDING = QColor(0, 120, 255), QColor(220, 120, 0), QColor(0, 150, 60)
+SELECTED, WARNING, PENDING = QColor(0, 120, 255), QColor(255, 140, 0), QColor(0, 150, 60)
 NORMAL = QColor(20, 20, 20)
+OUTGOING, INCOMING = QColor(0, 90, 230), QColor(200, 0, 170)  # of the focused box
+PLATE_FILL = QColor(30, 30, 30, 225)
+DIM_ALPHA = 50
+LEADER_MIN_PX = 3.0  # a plate further than this from its arrow gets a leader line
 
 
 class RelationItem(QGraphicsObject):
@@ -40,7 +50,7 @@ class RelationItem(QGraphicsObject):
         self.setFlags(QGraphicsItem.ItemIsSelectable | QGraphicsItem.ItemHasNoContents)
         self.setAcceptHoverEvents(True)
         self.setZValue(Z_ARROW)
-        self.tag = Plate(centred=True)  # not an item: the layer writes it, shape() covers it
+        self.tag = Plate(centred=True, direction=True)  # the layer writes it; shape() covers it
         self.lane = 0
         self.pair = (0, 0)  # (subject id, object id) as last drawn
         self.gap = 10.0
@@ -49,6 +59,10 @@ class RelationItem(QGraphicsObject):
         self.flagged = False
         self.in_issue = False  # named by a review issue: drawn in the warning colour
         self.hovered = False
+        self.role = ""  # "out" / "in": an arrow of the focused box; "dim": of another box
+        self.laid_out = False  # placed by the scene's plate layout (else drawn at its anchor)
+        self.placed: QRectF | None = None  # the plate's rect in scene units; None = no room
+        self.anchor = QPointF()  # the plate's home on the arrow
         self._line = QLineF()
         self._head_polygon = QPolygonF()
         self._shape: QPainterPath | None = None
@@ -61,7 +75,7 @@ class RelationItem(QGraphicsObject):
     def set_text(self, text: str, flagged: bool) -> None:
         self.flagged = flagged
         self.tag.set_text(("⚠ " if flagged else "") + text)
-        self.tag.colour = QColor(200, 120, 0) if flagged else QColor(30, 30, 30, 220)
+        self.tag.colour = WARNING if flagged else PLATE_FILL
         self._shape = None
         self.changed()
 
@@ -74,8 +88,44 @@ class RelationItem(QGraphicsObject):
         if self.isSelected():
             return SELECTED
         if self.flagged or self.in_issue:
+            colour = QColor(WARNING)
+        elif self.role in ("out", "in"):
+            return OUTGOING if self.role == "out" else INCOMING
+        else:
+            colour = QColor(PENDING if self.pending else NORMAL)
+        if self.role == "dim":
+            colour.setAlpha(DIM_ALPHA)
+        return colour
+
+    def plate_fill(self) -> QColor:
+        """The plate's colour: the arrow's own state colour, so a plate names its arrow."""
+        if self.isSelected():
+            return SELECTED
+        if self.flagged or self.in_issue:
             return WARNING
-        return PENDING if self.pending else NORMAL
+        if self.role in ("out", "in"):
+            return OUTGOING if self.role == "out" else INCOMING
+        return self.tag.colour
+
+    def set_placement(self, rect: QRectF | None) -> None:
+        """Where the plate layout put the plate (None: no room, shown on hover only)."""
+        if self.laid_out and rect == self.placed:
+            return
+        self.prepareGeometryChange()
+        self.laid_out, self.placed = True, rect
+        self.tag.pos = rect.center() if rect is not None else self.anchor
+        self._update_bounds()
+
+    def clear_placement(self) -> None:
+        if self.laid_out:
+            self.prepareGeometryChange()
+            self.laid_out, self.placed = False, None
+            self.tag.pos = self.anchor
+            self._update_bounds()
+
+    def plate_shown(self) -> bool:
+        """Drawn by the layer: placed, or unplaced but hovered or selected."""
+        return not self.laid_out or self.placed is not None or self.hovered or self.isSelected()
 
     def update_geometry(self, a: QRectF, b: QRectF) -> None:
         ca, cb = a.center(), b.center()
@@ -97,16 +147,30 @@ class RelationItem(QGraphicsObject):
         self._head_polygon = QPolygonF([
             p2, QPointF(p2.x() - h * math.cos(angle - 0.4), p2.y() - h * math.sin(angle - 0.4)),
             QPointF(p2.x() - h * math.cos(angle + 0.4), p2.y() - h * math.sin(angle + 0.4))])
-        # Put the text nearer the subject so the labels of A->B and B->A do not overlap.
-        self.tag.pos = self._line.pointAt(0.38)
+        # Home nearer the subject, so the labels of A->B and B->A start apart; the plate
+        # layout moves it from here and the layer draws it where the layout put it.
+        self.anchor = self._line.pointAt(0.38)
+        self.tag.angle = angle
+        if not self.laid_out or self.placed is None:
+            self.tag.pos = self.anchor
         self._update_bounds()
         self.changed()
 
     def label_rect(self) -> QRectF:
-        """The label's area in scene units at the current zoom (it has a fixed screen size)."""
+        """The label's area in scene units at the current zoom (it has a fixed screen size);
+        empty while the layout found it no room and it is not shown."""
+        if self.laid_out:
+            if self.placed is not None:
+                return QRectF(self.placed)
+            if not (self.hovered or self.isSelected()):
+                return QRectF()
+        return self.anchor_rect()
+
+    def anchor_rect(self) -> QRectF:
+        """The plate's size at its home on the arrow (where a hidden plate shows on hover)."""
         s = self.layer.view_scale if self.layer is not None else 1.0
         r = self.tag.rect
-        return QRectF(self.tag.pos.x() + r.x() / s, self.tag.pos.y() + r.y() / s,
+        return QRectF(self.anchor.x() + r.x() / s, self.anchor.y() + r.y() / s,
                       r.width() / s, r.height() / s)
 
     def _update_bounds(self) -> None:
@@ -144,20 +208,33 @@ class RelationItem(QGraphicsObject):
         """Never called (ItemHasNoContents): ArrowLayer paints."""
 
     def hoverEnterEvent(self, event) -> None:  # noqa: N802, ANN001
-        self.hovered = True
-        self.changed()
+        self._set_hovered(True)
 
     def hoverLeaveEvent(self, event) -> None:  # noqa: N802, ANN001
-        self.hovered = False
+        self._set_hovered(False)
+
+    def _set_hovered(self, value: bool) -> None:
+        self.hovered = value
+        if self.laid_out and self.placed is None:
+            self.prepareGeometryChange()
+            self._update_bounds()
         self.changed()
+
+    def itemChange(self, change: QGraphicsItem.GraphicsItemChange, value):  # noqa: N802, ANN001, ANN201
+        if change == QGraphicsItem.ItemSelectedHasChanged and self.laid_out \
+                and self.placed is None:
+            self.prepareGeometryChange()  # a hidden plate shows (and is hit) while selected
+            self._update_bounds()
+        return super().itemChange(change, value)
 
 
 class ArrowLayer(QGraphicsItem):
     """Paints every RelationItem of its scene from cached, style-grouped geometry."""
 
-    def __init__(self, items: callable) -> None:  # noqa: D107 - items() -> iterable of arrows
+    def __init__(self, items: callable, before_rebuild: callable | None = None) -> None:  # noqa: D107
         super().__init__()
-        self.items = items
+        self.items = items  # items() -> iterable of arrows
+        self.before_rebuild = before_rebuild  # the scene's plate layout, if it is stale
         self.setZValue(Z_ARROW + 0.5)
         self.setAcceptedMouseButtons(Qt.NoButton)
         self.setAcceptHoverEvents(False)
@@ -165,7 +242,7 @@ class ArrowLayer(QGraphicsItem):
         self.view_scale = 1.0
         self._bounds = QRectF()
         self._groups: list[tuple[QColor, bool, bool, list[QLineF], list[QPolygonF]]] = []
-        self._labels: list[Plate] = []
+        self._labels: list[RelationItem] = []
         self._dense = False
 
     def invalidate(self) -> None:
@@ -181,7 +258,12 @@ class ArrowLayer(QGraphicsItem):
     def boundingRect(self) -> QRectF:  # noqa: N802
         return self._bounds
 
+    def dense(self) -> bool:
+        return sum(1 for a in self.items() if a.isVisible()) > LABEL_LIMIT
+
     def _rebuild(self) -> None:
+        if self.before_rebuild is not None:
+            self.before_rebuild()
         groups: dict[tuple[int, bool, bool], tuple[QColor, list[QLineF], list[QPolygonF]]] = {}
         visible = [a for a in self.items() if a.isVisible()]
         for arrow in visible:
@@ -192,16 +274,20 @@ class ArrowLayer(QGraphicsItem):
                 entry = groups[key] = (colour, [], [])
             entry[1].append(arrow.line())
             entry[2].append(arrow.head_polygon())
-        # Selected arrows last, so they are drawn on top.
+        # Dimmed first, selected last, so emphasised arrows are drawn on top.
         self._groups = sorted(((c, key[1], key[2], lines, heads)
                                for key, (c, lines, heads) in groups.items()),
-                              key=lambda g: g[1])
+                              key=lambda g: (g[1], g[0].alpha()))
         self._dense = len(visible) > LABEL_LIMIT
         if self._dense:
             for _c, _sel, _pend, lines, heads in self._groups:
                 lines.extend(QLineF(h[0], h[i]) for h in heads for i in (1, 2))
-        self._labels = [a.tag for a in visible
-                        if not self._dense or a.isSelected() or a.pending or a.hovered]
+            self._labels = [a for a in visible if a.isSelected() or a.pending or a.hovered]
+        else:
+            shown = [a for a in visible if a.plate_shown()]
+            # Hidden plates shown for hover or selection go on top; dimmed ones underneath.
+            self._labels = sorted(shown, key=lambda a: (a.role != "dim", a.placed is None
+                                                        and a.laid_out, a.isSelected()))
         self._dirty = False
 
     def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
@@ -212,7 +298,17 @@ class ArrowLayer(QGraphicsItem):
         if self._dense:
             painter.setRenderHint(QPainter.Antialiasing, False)
         for colour, selected, pending, lines, heads in self._groups:
-            pen = QPen(colour, 4 if selected else 2)
+            width = 4 if selected else 2
+            if not self._dense and colour.alpha() > DIM_ALPHA:
+                halo = QPen(_halo(colour), width + 3)
+                halo.setCosmetic(True)
+                halo.setJoinStyle(Qt.RoundJoin)
+                painter.setPen(halo)
+                painter.setBrush(Qt.NoBrush)
+                painter.drawLines(lines)
+                for head in heads:
+                    painter.drawPolygon(head)
+            pen = QPen(colour, width)
             pen.setCosmetic(True)
             if pending:
                 pen.setStyle(Qt.DashLine)
@@ -231,9 +327,36 @@ class ArrowLayer(QGraphicsItem):
         world = painter.worldTransform()
         painter.save()
         painter.resetTransform()
-        for tag in self._labels:
+        for arrow in self._labels:  # leaders first: plates cover their inner ends
+            at = world.map(arrow.tag.pos)
+            foot = world.map(_foot(arrow.line(), arrow.tag.pos))
+            if QLineF(at, foot).length() > LEADER_MIN_PX:
+                pen = QPen(arrow.colour(), 1)
+                painter.setPen(pen)
+                painter.drawLine(at, foot)
+        for arrow in self._labels:
+            tag = arrow.tag
             at = world.map(tag.pos)
+            painter.setOpacity(0.3 if arrow.role == "dim" else 1.0)
+            tag.outline = QColor(Qt.white) if arrow.role in ("out", "in") else None
             painter.translate(at)
-            tag.paint(painter)
+            tag.paint(painter, arrow.plate_fill())
             painter.translate(-at)
         painter.restore()
+
+
+def _halo(colour: QColor) -> QColor:
+    """A contrasting underlay: light under dark or saturated colours, dark under light ones."""
+    halo = QColor(Qt.black) if colour.lightnessF() > 0.7 else QColor(Qt.white)
+    halo.setAlpha(min(200, colour.alpha()))
+    return halo
+
+
+def _foot(line: QLineF, p: QPointF) -> QPointF:
+    """The point of ``line`` nearest ``p``: where a pushed-aside plate's leader meets it."""
+    d = line.p2() - line.p1()
+    n = d.x() ** 2 + d.y() ** 2
+    if n < 1e-12:
+        return line.p1()
+    t = ((p.x() - line.x1()) * d.x() + (p.y() - line.y1()) * d.y()) / n
+    return line.pointAt(min(max(t, 0.0), 1.0))

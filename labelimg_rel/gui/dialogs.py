@@ -2,25 +2,55 @@
 
 Fast paths for all-day use: the remembered choice is preselected (Enter accepts it), digits 1-9
 pick the N-th entry at once, typing filters the list, and a new name typed in full is accepted
-(unknown labels and predicates are kept, never refused).
+(unknown labels and predicates are kept, never refused). The dialog opens beside the box it is
+about (or the cursor), never over it: the user must see what they are naming.
 """
 
 from __future__ import annotations
 
-from PyQt5.QtCore import QEvent, QObject, Qt
-from PyQt5.QtGui import QKeyEvent
+from PyQt5.QtCore import QEvent, QObject, QPoint, QRect, Qt
+from PyQt5.QtGui import QCursor, QGuiApplication, QKeyEvent, QShowEvent
 from PyQt5.QtWidgets import QDialog, QDialogButtonBox, QLabel, QLineEdit, QListWidget, \
     QListWidgetItem, QVBoxLayout, QWidget
+
+PLACEHOLDER = "type to filter, 1-9 to pick, Enter to accept"
+MARGIN = 12  # screen pixels between the dialog and what it must not cover
+
+
+def place_beside(size: tuple[int, int], avoid: QRect, screen: QRect) -> QPoint:
+    """Top-left for a dialog of ``size`` next to ``avoid`` (right, left, below, above), kept on
+    ``screen``; where no side has room, the side that covers least of ``avoid``."""
+    w, h = size
+    cy = avoid.center().y() - h // 2
+    cx = avoid.center().x() - w // 2
+    cands = [QPoint(avoid.right() + MARGIN, cy), QPoint(avoid.left() - MARGIN - w, cy),
+             QPoint(cx, avoid.bottom() + MARGIN), QPoint(cx, avoid.top() - MARGIN - h)]
+
+    def clamp(p: QPoint) -> QPoint:
+        x = min(max(p.x(), screen.left()), screen.right() - w)
+        y = min(max(p.y(), screen.top()), screen.bottom() - h)
+        return QPoint(int(x), int(y))
+
+    def covered(p: QPoint) -> int:
+        r = QRect(p.x(), p.y(), w, h).intersected(avoid)
+        return r.width() * r.height() if r.isValid() else 0
+
+    placed = [clamp(p) for p in cands]
+    return min(placed, key=lambda p: (covered(p), placed.index(p)))
 
 
 class ChoiceDialog(QDialog):
     def __init__(self, parent: QWidget | None, title: str, items: list[str],
-                 current: str | None = None, hint: str = "") -> None:
+                 current: str | None = None, hint: str = "", avoid: QRect | None = None
+                 ) -> None:
         super().__init__(parent)
         self.setWindowTitle(title)
         self.items = list(items)
+        self.avoid = avoid
         self.edit = QLineEdit(self)
-        self.edit.setPlaceholderText("type to filter, 1-9 to pick, Enter to accept")
+        self.edit.setPlaceholderText(PLACEHOLDER)
+        fm = self.edit.fontMetrics()
+        self.edit.setMinimumWidth(fm.horizontalAdvance(PLACEHOLDER) + 24)  # the hint fits
         self.list = QListWidget(self)
         for i, text in enumerate(self.items):
             entry = QListWidgetItem(f"{i + 1}  {text}" if i < 9 else f"    {text}")
@@ -44,6 +74,14 @@ class ChoiceDialog(QDialog):
         elif self.items:
             self.list.setCurrentRow(0)
         self.edit.setFocus()
+
+    def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
+        super().showEvent(event)
+        screen = QGuiApplication.screenAt(QCursor.pos()) or QGuiApplication.primaryScreen()
+        area = screen.availableGeometry() if screen is not None else QRect(0, 0, 1366, 768)
+        size = self.frameGeometry().size()
+        avoid = self.avoid or QRect(QCursor.pos() - QPoint(8, 8), QCursor.pos() + QPoint(8, 8))
+        self.move(place_beside((size.width(), size.height()), avoid, area))
 
     def _filter(self, text: str) -> None:
         needle = text.strip().lower()
@@ -99,8 +137,9 @@ class ChoiceDialog(QDialog):
 
 
 def ask_choice(parent: QWidget | None, title: str, items: list[str], current: str | None = None,
-               hint: str = "") -> str | None:
-    dlg = ChoiceDialog(parent, title, items, current, hint)
+               hint: str = "", avoid: QRect | None = None) -> str | None:
+    """The picked or typed text, or None; the dialog stays clear of ``avoid`` (screen)."""
+    dlg = ChoiceDialog(parent, title, items, current, hint, avoid)
     accepted = dlg.exec_() == QDialog.Accepted
     dlg.deleteLater()
     return dlg.result_text if accepted else None

@@ -8,18 +8,49 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from PyQt5.QtCore import QObject, pyqtSignal
-from PyQt5.QtWidgets import QWidget
+from PyQt5.QtCore import QObject, QRect, QRectF, pyqtSignal
+from PyQt5.QtWidgets import QUndoCommand, QWidget
 
 from ..errors import ModelError
 from ..model import LabelSet
-from ..spatial import suggest_missing
+from ..spatial import predicate_between, suggest_missing
 from . import commands as cmd
 from .dialogs import ask_choice
 from .document import AnnotationDocument
 from .scene import AnnotationScene
 
 DUPLICATE_OFFSET = 10
+
+
+class NudgeBoxes(QUndoCommand):
+    """Nudge several boxes as one undo step; further nudges of the same boxes merge into it."""
+
+    MERGE_ID = 1002
+
+    def __init__(self, doc: AnnotationDocument, moves: dict[int, tuple[tuple, tuple]]) -> None:
+        super().__init__(f"Nudge {len(moves)} boxes")
+        self.doc, self.moves = doc, dict(moves)  # box id -> (old rect, new rect)
+
+    def id(self) -> int:  # noqa: A003 - Qt's name
+        return self.MERGE_ID
+
+    def mergeWith(self, other: QUndoCommand) -> bool:  # noqa: N802 - Qt's name
+        if not isinstance(other, NudgeBoxes) or other.moves.keys() != self.moves.keys():
+            return False
+        for bid, (_old, new) in other.moves.items():
+            self.moves[bid] = (self.moves[bid][0], new)
+        return True
+
+    def _apply(self, which: int) -> None:
+        for bid, rects in self.moves.items():
+            self.doc.ann.set_box_rect(bid, rects[which])
+            self.doc.box_changed.emit(bid)
+
+    def redo(self) -> None:
+        self._apply(1)
+
+    def undo(self) -> None:
+        self._apply(0)
 
 
 class EditController(QObject):
@@ -35,10 +66,28 @@ class EditController(QObject):
         self.last_predicate: str | None = None
         self.inverse_completion = True
         self.confirm: Callable[[str], bool] = self._ask_yes_no
+        # Where the next picker must not go (the box being labelled, on the screen).
+        self.avoid: QRect | None = None
         # Replaceable so tests and scripted use can answer without a modal dialog.
         self.ask: Callable[[str, list[str], str | None, str], str | None] = \
             lambda title, items, current, hint: ask_choice(parent_widget, title, items, current,
-                                                           hint)
+                                                           hint, self.avoid)
+
+    def _screen_rect(self, rects: list[QRectF]) -> QRect | None:
+        """``rects`` (scene) in global screen pixels, united: the area a dialog must leave."""
+        views = self.scene.views()
+        if not views or not rects:
+            return None
+        view, out = views[0], None
+        for r in rects:
+            b = view.mapFromScene(r).boundingRect()
+            g = QRect(view.viewport().mapToGlobal(b.topLeft()), b.size())
+            out = g if out is None else out.united(g)
+        return out
+
+    def _avoid_boxes(self, box_ids: list[int]) -> None:
+        self.avoid = self._screen_rect([self.scene.boxes[b].scene_rect_now()
+                                        for b in box_ids if b in self.scene.boxes])
 
     def _ask_yes_no(self, question: str) -> bool:
         from PyQt5.QtWidgets import QMessageBox
@@ -71,19 +120,25 @@ class EditController(QObject):
         if self.doc.ann is None or self.doc.read_only:
             self.message.emit("This image is read-only")
             return None
+        x1, y1, x2, y2 = rect
+        self.avoid = self._screen_rect([QRectF(x1, y1, x2 - x1, y2 - y1)])
         label = self.ask("Box label", self.labels.classes, self.last_label, "")
         if not label:
+            self.message.emit("No box made (label dialog cancelled)")
             return None
         self._remember_label(label)
         command = cmd.AddBox(self.doc, label, tuple(int(round(v)) for v in rect))
         self._push(command)
         self.scene.select_only([command.box_id] if command.box_id else [])
+        if command.box_id:
+            self.message.emit(f"Created box #{command.box_id} ({label})")
         return command.box_id
 
     def relabel(self, box_id: int) -> None:
         ann = self.doc.ann
         if ann is None or box_id not in ann.boxes:
             return
+        self._avoid_boxes([box_id])
         label = self.ask("Change label", self.labels.classes, ann.boxes[box_id].label, "")
         if label and label != ann.boxes[box_id].label:
             self._remember_label(label)
@@ -106,30 +161,45 @@ class EditController(QObject):
         ann = self.doc.ann
         if ann is None:
             return
-        new_ids = []
+        commands = []
         for bid in self.scene.selected_box_ids():
             box = ann.boxes[bid]
             d = DUPLICATE_OFFSET
             x1, y1, x2, y2 = box.rect
             if x2 + d > ann.width or y2 + d > ann.height:
                 d = -d
-            command = cmd.AddBox(self.doc, box.label, (x1 + d, y1 + d, x2 + d, y2 + d))
-            if self._push(command):
-                new_ids.append(command.box_id)
-        self.scene.select_only(new_ids)
+            commands.append(cmd.AddBox(self.doc, box.label, (x1 + d, y1 + d, x2 + d, y2 + d)))
+        if not commands:
+            return
+        if self.doc.read_only:
+            self.message.emit(f"Read-only: {self.doc.read_only_reason}")
+            return
+        # Several boxes: one undo step, as the user made one gesture.
+        if self.doc.push_all(f"Duplicate {len(commands)} boxes", commands):
+            self.scene.select_only([c.box_id for c in commands if c.box_id])
 
     def nudge_selected(self, dx: int, dy: int) -> None:
         ann = self.doc.ann
         if ann is None:
             return
-        for bid in self.scene.selected_box_ids():
+        boxes = self.scene.selected_box_ids()
+        # The whole selection moves by one step, so no box leaves the image and none lags.
+        if not boxes:
+            return
+        rects = [ann.boxes[bid].rect for bid in boxes]
+        dx_ok = min(max(dx, max(-r[0] for r in rects)), min(ann.width - r[2] for r in rects))
+        dy_ok = min(max(dy, max(-r[1] for r in rects)), min(ann.height - r[3] for r in rects))
+        if not (dx_ok or dy_ok):
+            return
+        moves = {}
+        for bid in boxes:
             x1, y1, x2, y2 = ann.boxes[bid].rect
-            dx_ok = max(-x1, min(dx, ann.width - x2))
-            dy_ok = max(-y1, min(dy, ann.height - y2))
-            if dx_ok or dy_ok:
-                self._push(cmd.SetBoxRect(self.doc, bid, (x1 + dx_ok, y1 + dy_ok, x2 + dx_ok,
-                                                          y2 + dy_ok), "Nudge box",
-                                          mergeable=True))
+            moves[bid] = ((x1, y1, x2, y2), (x1 + dx_ok, y1 + dy_ok, x2 + dx_ok, y2 + dy_ok))
+        if len(moves) == 1:
+            [(bid, (_old, new))] = moves.items()
+            self._push(cmd.SetBoxRect(self.doc, bid, new, "Nudge box", mergeable=True))
+        else:
+            self._push(NudgeBoxes(self.doc, moves))
 
     # ---- relations ------------------------------------------------------------------------
     def create_relation(self, subject_id: int, object_id: int, predicate: str | None = None
@@ -141,7 +211,10 @@ class EditController(QObject):
             return None
         if predicate is None:
             s, o = ann.boxes[subject_id], ann.boxes[object_id]
-            predicate = self.ask("Predicate", self.labels.predicates, self.last_predicate,
+            # The layout's answer for this pair first: mostly right, so Enter accepts it.
+            self._avoid_boxes([subject_id, object_id])
+            predicate = self.ask("Predicate", self.labels.predicates,
+                                 predicate_between(s, o) or self.last_predicate,
                                  f"{s.label} #{s.id}  →  {o.label} #{o.id}")
             if not predicate:
                 return None
@@ -187,11 +260,16 @@ class EditController(QObject):
         predicate = entry[1]
         if change:
             s, o = self.doc.ann.boxes[subject_id], self.doc.ann.boxes[object_id]
+            self._avoid_boxes([subject_id, object_id])
             predicate = self.ask("Predicate", self.labels.predicates, predicate,
                                  f"{s.label} #{s.id}  →  {o.label} #{o.id}")
             if not predicate:
                 return
-        self.doc.push(cmd.AddRelation(self.doc, subject_id, predicate, object_id))
+        if self.doc.push(cmd.AddRelation(self.doc, subject_id, predicate, object_id)):
+            left = len(self.scene.pending)
+            self.message.emit(f"Accepted {predicate}; {left} suggestion(s) left: Enter accepts "
+                              "all, Esc discards" if left else f"Accepted {predicate}; no "
+                              "suggestions left")
 
     def accept_all_pending(self) -> int:
         pending = [(s, p, o) for (s, o), (_item, p) in self.scene.pending.items()]
@@ -203,11 +281,37 @@ class EditController(QObject):
         return len(commands)
 
     def relate_picked(self, predicate: str | None = None) -> int | None:
+        """Relate the picked pair; with a relation selected, change that one instead (a second
+        relation between the same pair would contradict it)."""
+        selected = self.scene.selected_relation_ids()
+        if selected and self.doc.ann is not None:
+            return self.change_selected(selected, predicate)
         pair = self.scene.pair()
         if pair is None:
             self.message.emit("Pick a subject box, then an object box")
             return None
         return self.create_relation(pair[0], pair[1], predicate)
+
+    def change_selected(self, relation_ids: list[int], predicate: str | None = None
+                        ) -> int | None:
+        """Give the selected relations ``predicate`` (asked for, current one preselected)."""
+        ann = self.doc.ann
+        first = ann.relations.get(relation_ids[0])
+        if first is None:
+            return None
+        if predicate is None:
+            s, o = ann.boxes[first.subject_id], ann.boxes[first.object_id]
+            self._avoid_boxes([first.subject_id, first.object_id])
+            predicate = self.ask("Change predicate", self.labels.predicates, first.predicate,
+                                 f"{s.label} #{s.id}  →  {o.label} #{o.id}")
+            if not predicate:
+                return None
+        for rid in relation_ids:
+            if rid in ann.relations:
+                self.set_predicate(rid, predicate)
+        self.message.emit(f"Relation #{first.id} is now '{ann.relations[first.id].predicate}'"
+                          if first.id in ann.relations else "")
+        return first.id
 
     def relate_picked_number(self, n: int) -> None:
         if 1 <= n <= len(self.labels.predicates):

@@ -6,15 +6,18 @@ scene pushes, and the model's answer comes back through the document's signals.
 
 from __future__ import annotations
 
+import math
 import zlib
 
 from PyQt5.QtCore import QPointF, QRectF, Qt
-from PyQt5.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QStaticText
+from PyQt5.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, \
+    QStaticText
 from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, \
     QStyleOptionGraphicsItem, QWidget
 
 HANDLE_PX = 7.0  # half-size of a resize handle, in screen pixels
 Z_BOX, Z_ARROW, Z_TAG = 1.0, 2.0, 3.0
+ARROW_GLYPH_PX = 12  # room for the direction arrowhead on an arrow's plate
 
 
 def label_colour(label: str, known: list[str]) -> QColor:
@@ -27,18 +30,25 @@ def label_colour(label: str, known: list[str]) -> QColor:
 
 
 class Plate:
-    """Text on a filled plate, measured and laid out once, drawn at a fixed screen size."""
+    """Text on a filled plate, measured and laid out once, drawn at a fixed screen size.
+
+    An arrow's plate (``direction``) also carries a small arrowhead pointing along its arrow,
+    so the plates of A->B and B->A side by side still say which way each one reads.
+    """
 
     _font: QFont | None = None
     _layouts: dict[str, tuple[QStaticText, float, float]] = {}  # text -> laid out, width, height
 
     def __init__(self, text: str = "", colour: QColor | None = None,
-                 centred: bool = False) -> None:
+                 centred: bool = False, direction: bool = False) -> None:
         if Plate._font is None:
             Plate._font = QFont()
             Plate._font.setPixelSize(12)
         self.colour = colour or QColor(40, 40, 40)
         self.centred = centred
+        self.direction = direction
+        self.angle = 0.0  # the arrow's direction in screen coordinates (radians), if direction
+        self.outline: QColor | None = None  # focus emphasis
         self._text: str | None = None
         self._static = QStaticText()
         self.rect = QRectF()
@@ -59,31 +69,63 @@ class Plate:
             if len(Plate._layouts) < 10_000:
                 Plate._layouts[text] = layout
         self._static, w, h = layout
+        if self.direction:
+            w += ARROW_GLYPH_PX
         self.rect = QRectF(-w / 2, -h / 2, w, h) if self.centred else QRectF(0, -h, w, h)
         return True
 
     def text(self) -> str:
         return self._text or ""
 
+    @staticmethod
+    def measure(text: str, direction: bool = False) -> tuple[float, float]:
+        """The plate size of ``text`` in screen pixels, without making a plate item."""
+        probe = Plate(text, direction=direction)
+        return probe.rect.width(), probe.rect.height()
+
     def scenePos(self) -> QPointF:  # noqa: N802 - same name as on graphics items
         return self.pos
 
-    def paint(self, painter: QPainter) -> None:
-        """Draw at the painter's origin, in device pixels."""
-        painter.setPen(Qt.NoPen)
-        painter.setBrush(self.colour)
+    def text_colour(self, fill: QColor | None = None) -> QColor:
+        return QColor(Qt.white) if (fill or self.colour).lightnessF() < 0.6 else QColor(Qt.black)
+
+    def paint(self, painter: QPainter, fill: QColor | None = None) -> None:
+        """Draw at the painter's origin, in device pixels (``fill`` overrides the colour)."""
+        fill = fill or self.colour
+        ink = self.text_colour(fill)
+        halo = QColor(Qt.black) if ink == QColor(Qt.white) else QColor(Qt.white)
+        halo.setAlpha(170)
+        pen = QPen(self.outline or halo, 2 if self.outline else 1)
+        painter.setPen(pen)
+        painter.setBrush(fill)
         painter.drawRect(self.rect)
-        painter.setPen(Qt.white if self.colour.lightnessF() < 0.6 else Qt.black)
+        text_rect = QRectF(self.rect)
+        if self.direction:
+            glyph = QRectF(self.rect.left(), self.rect.top(), ARROW_GLYPH_PX, self.rect.height())
+            text_rect.setLeft(glyph.right() - 2)
+            c, r = glyph.center() + QPointF(1, 0), ARROW_GLYPH_PX * 0.36
+            ca, sa = math.cos(self.angle), math.sin(self.angle)
+            tip = QPointF(c.x() + r * ca, c.y() + r * sa)
+            back = [QPointF(c.x() + r * math.cos(self.angle + da), c.y() + r * math.sin(
+                self.angle + da)) for da in (2.4, -2.4)]
+            painter.setPen(Qt.NoPen)
+            painter.setBrush(ink)
+            painter.drawConvexPolygon(QPolygonF([tip, back[0], back[1]]))
+        painter.setPen(ink)
         painter.setFont(Plate._font)
         size = self._static.size()
-        painter.drawStaticText(QPointF(self.rect.center().x() - size.width() / 2,
-                                       self.rect.center().y() - size.height() / 2), self._static)
+        painter.drawStaticText(QPointF(text_rect.center().x() - size.width() / 2,
+                                       text_rect.center().y() - size.height() / 2), self._static)
 
 
 class LabelTag(QGraphicsItem):
-    """A Plate as a child item of a box: keeps its screen size at every zoom."""
+    """A box's label plate: keeps its screen size at every zoom.
 
-    def __init__(self, parent: QGraphicsItem, text: str = "", colour: QColor | None = None) -> None:
+    A top-level item its box keeps beside itself (not a child), so it is drawn above the
+    arrows: a child can never rise above the items its parent is below."""
+
+    def __init__(self, parent: QGraphicsItem | None = None, text: str = "",
+                 colour: QColor | None = None) -> None:
         super().__init__(parent)
         self.setFlag(QGraphicsItem.ItemIgnoresTransformations)
         self.setAcceptedMouseButtons(Qt.NoButton)
@@ -132,9 +174,15 @@ class BoxItem(QGraphicsRectItem):
         self.setAcceptHoverEvents(True)
         self.bounds = QRectF()  # the image rect, set by the scene
         self.view_scale = 1.0
-        self.tag = LabelTag(self)
+        self.tag = LabelTag()  # joins the box's scene (itemChange), follows its position
+        self._tag_offset = QPointF()
         self.role = ""  # "S" / "O" while picked as subject / object of the next relation
         self.flagged = False
+        self.full_text = ""
+        self.short = False  # the layout found room only for "#id"
+        self.label_hidden = False  # the layout found no room at all: shown on hover
+        self.hovered = False
+        self.on_hover = None  # set by the scene: called with (box id, entered)
         self._resize_corner: int | None = None
         self._press_rect: tuple[int, int, int, int] | None = None
         self.on_moved = None  # set by the scene: called live while dragging
@@ -166,7 +214,39 @@ class BoxItem(QGraphicsRectItem):
 
     def set_text(self, label: str) -> None:
         prefix = {"S": "subject: ", "O": "object: "}.get(self.role, "")
-        self.tag.set_text(f"{prefix}{label} #{self.box_id}")
+        self.full_text = f"{prefix}{label} #{self.box_id}"
+        self._show_text()
+
+    def short_text(self) -> str:
+        return {"S": "S ", "O": "O "}.get(self.role, "") + f"#{self.box_id}"
+
+    def _show_text(self) -> None:
+        self.tag.set_text(self.short_text() if self.short and not self.hovered
+                          else self.full_text)
+        self.tag.setVisible(self.isVisible() and (self.hovered or not self.label_hidden))
+        self.tag.setZValue(Z_TAG + (1 if self.hovered else 0))
+
+    def place_label(self, rect: tuple[float, float, float, float] | None, short: bool) -> None:
+        """Put the label where the layout says (scene rect), shortened, or hide it."""
+        self.short, self.label_hidden = short, rect is None
+        if rect is not None:
+            self._tag_offset = QPointF(rect[0] - self.pos().x(), rect[3] - self.pos().y())
+            self.tag.setPos(self.pos() + self._tag_offset)
+        self._show_text()
+
+    def hoverEnterEvent(self, event) -> None:  # noqa: N802, ANN001
+        self.hovered = True
+        self._show_text()
+        if self.on_hover:
+            self.on_hover(self.box_id, True)
+        super().hoverEnterEvent(event)
+
+    def hoverLeaveEvent(self, event) -> None:  # noqa: N802, ANN001
+        self.hovered = False
+        self._show_text()
+        if self.on_hover:
+            self.on_hover(self.box_id, False)
+        super().hoverLeaveEvent(event)
 
     # -- painting ---------------------------------------------------------------------------
     def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
@@ -219,8 +299,18 @@ class BoxItem(QGraphicsRectItem):
             x = min(max(value.x(), self.bounds.left()), self.bounds.right() - r.width())
             y = min(max(value.y(), self.bounds.top()), self.bounds.bottom() - r.height())
             return QPointF(round(x), round(y))
-        if change == QGraphicsItem.ItemPositionHasChanged and self.on_moved:
-            self.on_moved(self.box_id)
+        if change == QGraphicsItem.ItemPositionHasChanged:
+            self.tag.setPos(self.pos() + self._tag_offset)
+            if self.on_moved:
+                self.on_moved(self.box_id)
+        elif change == QGraphicsItem.ItemSceneHasChanged:
+            if self.tag.scene() is not None and self.tag.scene() is not value:
+                self.tag.scene().removeItem(self.tag)
+            if value is not None and self.tag.scene() is None:
+                value.addItem(self.tag)
+                self.tag.setPos(self.pos() + self._tag_offset)
+        elif change == QGraphicsItem.ItemVisibleHasChanged:
+            self._show_text()
         return super().itemChange(change, value)
 
     def mousePressEvent(self, event) -> None:  # noqa: N802, ANN001
@@ -248,6 +338,15 @@ class BoxItem(QGraphicsRectItem):
         self.setRect(QRectF(0, 0, new.width(), new.height()))
         if self.on_moved:
             self.on_moved(self.box_id)
+
+    def cancel_edit(self) -> bool:
+        """Esc during a move or resize: back to where the gesture started, nothing pushed."""
+        if self._press_rect is None:
+            return False
+        rect, self._press_rect, self._resize_corner = self._press_rect, None, None
+        self.prepareGeometryChange()
+        self.set_model_rect(rect)
+        return True
 
     @staticmethod
     def _corner_of(rect: QRectF, p: QPointF) -> int:

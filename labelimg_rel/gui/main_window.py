@@ -19,6 +19,7 @@ from ..model import ImageAnnotation, LabelSet
 from ..review import review
 from .document import AnnotationDocument
 from .actions import build_actions
+from .canvas_flow import CanvasFlow
 from .editing import EditController
 from .image_loader import ImageLoader, header_size
 from .export_dialog import ExportDialog, run_export
@@ -32,8 +33,10 @@ from .scene import AnnotationScene
 from .session import Session
 from .settings import Preferences
 from .view import CanvasView
+from .window_layout import apply_default_geometry, arrange_docks, scrolled
 
 APP_TITLE = "LabelImg-Rel"
+DRAW_HINT = "Drag a box on the image (Esc cancels)"
 
 
 class MainWindow(QMainWindow):
@@ -57,23 +60,24 @@ class MainWindow(QMainWindow):
         self.undo_view = QUndoView(self.doc.undo_stack)
         self.pose_panel = PosePanel()
         self.issues_panel = IssuesPanel()
-        predicates_dock = self._dock("Predicates", self.relations_panel, Qt.RightDockWidgetArea)
-        self._dock("Files", self.files_panel, Qt.RightDockWidgetArea)
-        objects_dock = self._dock("Objects", self.objects_panel, Qt.LeftDockWidgetArea)
-        self.history_dock = self._dock("History", self.undo_view, Qt.LeftDockWidgetArea)
-        self.pose_dock = self._dock("Robot Pose", self.pose_panel, Qt.LeftDockWidgetArea)
-        self.issues_dock = self._dock("Issues", self.issues_panel, Qt.LeftDockWidgetArea)
-        self.tabifyDockWidget(objects_dock, self.history_dock)
-        objects_dock.raise_()
+        predicates_dock = self._dock("Predicates", self.relations_panel)
+        files_dock = self._dock("Files", self.files_panel)
+        objects_dock = self._dock("Objects", self.objects_panel)
+        self.issues_dock = self._dock("Issues", self.issues_panel)
+        self.pose_dock = self._dock("Robot Pose", scrolled(self.pose_panel))
+        self.history_dock = self._dock("History", self.undo_view)
+        # One right-hand column: the canvas keeps most of a laptop screen's width.
+        arrange_docks(self, predicates_dock, [files_dock, objects_dock, self.issues_dock,
+                                              self.pose_dock], [self.history_dock])
         self.saver = SaveFlow(self)
         self.session = Session(self)
         self.zoom_label = QLabel()
         self.statusBar().addPermanentWidget(self.session.label)
         self.statusBar().addPermanentWidget(self.zoom_label)
         build_actions(self)
+        self.flow = CanvasFlow(self)
         self._connect()
-        self.resize(1400, 900)
-        self.resizeDocks([objects_dock, predicates_dock], [190, 480], Qt.Horizontal)
+        apply_default_geometry(self, predicates_dock, files_dock)
         geometry = self.prefs.geometry()
         if geometry is not None:
             self.restoreGeometry(geometry)
@@ -83,11 +87,10 @@ class MainWindow(QMainWindow):
         self._update_title()
 
     # ---- construction ---------------------------------------------------------------------
-    def _dock(self, title: str, widget, area: Qt.DockWidgetArea) -> QDockWidget:  # noqa: ANN001
+    def _dock(self, title: str, widget) -> QDockWidget:  # noqa: ANN001 - placed by arrange_docks
         dock = QDockWidget(title, self)
         dock.setObjectName(title.lower() + "_dock")
         dock.setWidget(widget)
-        self.addDockWidget(area, dock)
         return dock
 
     def _connect(self) -> None:
@@ -337,18 +340,27 @@ class MainWindow(QMainWindow):
             return
         self.scene.drawing = True
         self.view.viewport().setCursor(Qt.CrossCursor)
-        self.statusBar().showMessage("Drag a box on the image (Esc cancels)")
+        self.statusBar().showMessage(DRAW_HINT)
 
     def _box_drawn(self, rect: tuple) -> None:
         self.scene.drawing = False
         self.view.viewport().unsetCursor()
+        self.flow.clear_hint(DRAW_HINT)
         self.editor.create_box(rect)
 
     def _escape(self) -> None:
-        self.scene.drawing = False
+        """Esc cancels the gesture in progress first (nothing is made), else clears picks."""
+        was_drawing, self.scene.drawing = self.scene.drawing, False
         self.view.viewport().unsetCursor()
+        if self.scene.cancel_gesture() or was_drawing:
+            self.flow.clear_hint(DRAW_HINT)
+            self.statusBar().showMessage("Cancelled", 2000)
+            return
+        had_pending = bool(self.scene.pending)
         self.scene.clear_picks()
         self.scene.clear_pending()
+        if had_pending:
+            self.statusBar().showMessage("Suggestions discarded", 3000)
 
     def _set_geometry(self, on: bool) -> None:
         self.prefs.set_flag("geometry_check", on)
@@ -393,6 +405,8 @@ class MainWindow(QMainWindow):
             issues = review(self.doc.ann, self.labels, geometry=self.geometry_action.isChecked())
             self.issues_panel.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
+            if self.doc.is_dirty():
+                self.flow.update_file_counts(issues)
         self._update_overlay()
         self._update_title()
 
@@ -424,7 +438,16 @@ class MainWindow(QMainWindow):
 
     def _update_pair(self) -> None:
         ann, pair = self.doc.ann, self.scene.pair()
-        if ann is None or not self.scene.picks:
+        rels = self.scene.selected_relation_ids()
+        if ann is not None and len(rels) == 1 and rels[0] in ann.relations:
+            rel = ann.relations[rels[0]]
+            s, o = ann.boxes[rel.subject_id], ann.boxes[rel.object_id]
+            self.relations_panel.set_pair_text(
+                f"#{rel.id}: {s.label} #{s.id}  {rel.predicate}  {o.label} #{o.id}\n"
+                "A predicate button or 1-9 changes it.", True)
+            return
+        if ann is None or not self.scene.picks or \
+                any(b not in ann.boxes for b in self.scene.picks):  # a box is being removed
             self.relations_panel.set_pair_text("Click a subject box, then an object box.", False)
             return
         s = ann.boxes[self.scene.picks[0]]
@@ -437,10 +460,14 @@ class MainWindow(QMainWindow):
                                            "Pick a predicate (button or 1-9).", True)
 
     def _scene_selection_changed(self) -> None:
-        boxes = self.scene.selected_box_ids()
-        self.relations_panel.set_focus_boxes(set(boxes))
-        self.relations_panel.select_ids(self.scene.selected_relation_ids(), emit=False)
+        boxes, rels = self.scene.selected_box_ids(), self.scene.selected_relation_ids()
+        rp = self.relations_panel
+        if boxes or not rels:  # a selected relation keeps the box filter it was picked from
+            rp.set_focus_boxes(set(boxes))
+        rp.follow_selection(set(boxes), bool(boxes or rels))
+        rp.select_ids(rels, emit=False)
         self.objects_panel.select(boxes)
+        self._update_pair()
 
     def _panel_selection_changed(self, relation_ids: list[int]) -> None:
         self.scene.select_only(relation_ids=relation_ids)

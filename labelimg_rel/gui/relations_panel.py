@@ -14,6 +14,8 @@ from PyQt5.QtWidgets import QAbstractItemView, QComboBox, QGridLayout, QHBoxLayo
 from .document import AnnotationDocument
 
 FILTER_ALL, FILTER_SELECTED, FILTER_NONE = "All relations", "Selected box only", "None"
+# Outgoing and incoming relations of the focused box, as on the canvas.
+OUT_BG, IN_BG = QColor(215, 228, 255), QColor(250, 218, 244)
 COLUMNS = ("#", "Subject", "Predicate", "Object")
 
 
@@ -68,6 +70,13 @@ class RelationTableModel(QAbstractTableModel):
             return rel.flag
         if role == Qt.BackgroundRole and rel.flag:
             return QColor(255, 225, 170)
+        if role == Qt.BackgroundRole and len(self.focus_boxes) == 1:
+            if rel.subject_id in self.focus_boxes:
+                return OUT_BG
+            if rel.object_id in self.focus_boxes:
+                return IN_BG
+        if role == Qt.ForegroundRole and len(self.focus_boxes) == 1:
+            return QColor(Qt.black)
         return None
 
     def flags(self, index: QModelIndex) -> Qt.ItemFlags:
@@ -114,6 +123,7 @@ class RelationsPanel(QWidget):
         self.button_grid = QGridLayout()
         self.predicate_buttons: list[QPushButton] = []
         self.create_button = QPushButton("Create predicate (R)")
+        self.create_button.setFocusPolicy(Qt.NoFocus)
         self.create_button.clicked.connect(self.create_clicked)
         self.model = RelationTableModel(doc)
         self.table = QTableView()
@@ -131,10 +141,16 @@ class RelationsPanel(QWidget):
         self.filter = QComboBox()
         self.filter.addItems([FILTER_ALL, FILTER_SELECTED, FILTER_NONE])
         self.filter.currentTextChanged.connect(self._set_filter)
+        self.filter.setToolTip("Which relations the table lists; a selected box switches it to "
+                               "that box's relations until nothing is selected")
+        self._mode_before: str | None = None  # the filter before a box selection switched it
         reverse = QPushButton("Reverse")
         reverse.clicked.connect(self.reverse_clicked)
         delete = QPushButton("Delete")
         delete.clicked.connect(self.delete_clicked)
+        for b in (reverse, delete):
+            b.setFocusPolicy(Qt.NoFocus)
+        self.filter.setFocusPolicy(Qt.NoFocus)
         self.count_label = QLabel()
         row = QHBoxLayout()
         row.addWidget(reverse)
@@ -156,7 +172,9 @@ class RelationsPanel(QWidget):
         self.predicate_buttons = []
         for i, pred in enumerate(predicates):
             b = QPushButton(f"{i + 1}  {pred}" if i < 9 else pred)
-            b.setToolTip(f"Relate the picked subject and object with '{pred}'")
+            b.setFocusPolicy(Qt.NoFocus)  # the canvas keeps the keys (W, D, 1-9...)
+            b.setToolTip(f"Relate the picked subject and object with '{pred}', or change the "
+                         "selected relation to it")
             b.clicked.connect(lambda _checked=False, p=pred: self.predicate_clicked.emit(p))
             self.button_grid.addWidget(b, i // 2, i % 2)
             self.predicate_buttons.append(b)
@@ -174,6 +192,19 @@ class RelationsPanel(QWidget):
         self.model.focus_boxes = box_ids
         if self.model.mode == FILTER_SELECTED:
             self.refresh()
+        else:
+            self.table.viewport().update()
+
+    def follow_selection(self, box_ids: set[int], anything_selected: bool) -> None:
+        """A selected box switches the table to its relations; when nothing is selected any
+        more, the filter the user had comes back (a filter they chose meanwhile stays)."""
+        if box_ids and self.model.mode != FILTER_SELECTED:
+            self._mode_before = self.model.mode
+            self.filter.setCurrentText(FILTER_SELECTED)
+        elif not anything_selected and self._mode_before is not None:
+            mode, self._mode_before = self._mode_before, None
+            if self.model.mode == FILTER_SELECTED:
+                self.filter.setCurrentText(mode)
 
     def refresh(self) -> None:
         selected = self.selected_ids()

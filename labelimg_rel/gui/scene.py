@@ -3,11 +3,16 @@
 Gestures: in draw mode a left drag makes a box (the window asks for its label); a left click
 on a box picks it as subject, the next click on another box as object; a right drag from one box
 to another asks for a predicate. Arrows are rebuilt only for the boxes that moved.
+
+What is written on the canvas (box labels, predicate plates) is placed by canvas_layout.py so
+that nothing overlaps; the layout is redone, coalesced, after edits and zoom changes, never per
+paint. A focused box (the one selected, else the one under the mouse) has its arrows told
+apart by direction and the rest dimmed; focus-only mode hides the rest.
 """
 
 from __future__ import annotations
 
-from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, pyqtSignal
+from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, QTimer, pyqtSignal
 from PyQt5.QtGui import QColor, QPen, QPixmap
 from PyQt5.QtWidgets import QGraphicsLineItem, QGraphicsPixmapItem, QGraphicsRectItem, \
     QGraphicsScene, QGraphicsSceneMouseEvent
@@ -15,7 +20,9 @@ from PyQt5.QtWidgets import QGraphicsLineItem, QGraphicsPixmapItem, QGraphicsRec
 from .commands import SetBoxRect
 from .document import AnnotationDocument
 from .arrows import ArrowLayer, RelationItem
+from .canvas_layout import LayoutReport
 from .items import BoxItem, label_colour
+from .scene_focus import CanvasFocus
 
 MIN_BOX_PX = 3
 
@@ -27,13 +34,14 @@ def _dashed_pen(colour: QColor) -> QPen:
     return pen
 
 
-class AnnotationScene(QGraphicsScene):
+class AnnotationScene(CanvasFocus, QGraphicsScene):
     # Ids travel as Python objects: a pyqtSignal(int) aborts the process on a value >= 2**31.
     box_drawn = pyqtSignal(tuple)  # (x1, y1, x2, y2) in image pixels
     relation_requested = pyqtSignal(object, object)  # subject id, object id (right-drag)
     picks_changed = pyqtSignal()
     box_double_clicked = pyqtSignal(object)
     pending_clicked = pyqtSignal(object, object, bool)  # subject, object, change (not accept)
+    focus_changed = pyqtSignal(object)  # the focused box id, or None
 
     def __init__(self, doc: AnnotationDocument, known_labels: list[str]) -> None:
         super().__init__()
@@ -43,10 +51,20 @@ class AnnotationScene(QGraphicsScene):
         self.pixmap_item.setZValue(-1)
         self.pixmap_item.setTransformationMode(Qt.SmoothTransformation)
         self.addItem(self.pixmap_item)
-        self.arrow_layer = ArrowLayer(self._all_arrows)
+        self.arrow_layer = ArrowLayer(self._all_arrows, self.ensure_layout)
         self.addItem(self.arrow_layer)
         # Selection restyles arrows; visibility changes go through set_box_visible/relayout.
         self.selectionChanged.connect(self.arrow_layer.invalidate)
+        self.selectionChanged.connect(self._update_focus)
+        self.layout_report = LayoutReport()
+        self._layout_dirty = False
+        self._layout_timer = QTimer(self)
+        self._layout_timer.setSingleShot(True)
+        self._layout_timer.setInterval(0)
+        self._layout_timer.timeout.connect(self.ensure_layout)
+        self.focus_box: int | None = None
+        self.focus_only = False
+        self._hover_box: int | None = None
         self.boxes: dict[int, BoxItem] = {}
         self.view_scale = 1.0
         self.arrows: dict[int, RelationItem] = {}
@@ -75,9 +93,14 @@ class AnnotationScene(QGraphicsScene):
             item.set_view_scale(scale)
         for arrow in self._all_arrows():
             arrow.zoom_changed()
+        self.schedule_layout()
 
     def _all_arrows(self) -> list[RelationItem]:
         return [*self.arrows.values(), *(item for item, _ in self.pending.values())]
+
+    def all_arrows(self) -> list[RelationItem]:
+        """Every arrow on the canvas: relations and pending suggestions."""
+        return self._all_arrows()
 
     def set_image_size(self, width: int, height: int) -> None:
         """Size the canvas before the pixels arrive, so boxes and arrows show at once."""
@@ -104,6 +127,8 @@ class AnnotationScene(QGraphicsScene):
         self._by_box.clear()
         self.picks.clear()
         self.hidden_boxes.clear()
+        self._hover_box = self.focus_box = None
+        self.schedule_layout()
         ann = self.doc.ann
         if ann is None:
             return
@@ -129,6 +154,7 @@ class AnnotationScene(QGraphicsScene):
             item.set_view_scale(self.view_scale)
             item.on_moved = self._relayout_box
             item.on_edited = self._box_edited
+            item.on_hover = self._box_hovered
             item.setVisible(box_id not in self.hidden_boxes)
             self.addItem(item)
             self.boxes[box_id] = item
@@ -136,6 +162,7 @@ class AnnotationScene(QGraphicsScene):
             item.set_colour(colour)
         item.set_model_rect(box.rect)
         item.set_text(box.label)
+        self.schedule_layout()
         if update_arrows:
             self._relayout_box(box_id)
 
@@ -144,6 +171,11 @@ class AnnotationScene(QGraphicsScene):
         item = self.boxes.pop(box_id, None)
         if item is not None:
             self.removeItem(item)
+            self.schedule_layout()
+        if self._hover_box == box_id:
+            self._hover_box = None
+        if self.focus_box == box_id:
+            self._update_focus()
         if box_id in self.picks:
             self.picks.remove(box_id)
             self.picks_changed.emit()
@@ -156,6 +188,7 @@ class AnnotationScene(QGraphicsScene):
             self.addItem(item)
             self.arrows[relation_id] = item
         rel = self.doc.ann.relations[relation_id]
+        self.schedule_layout()
         self._unindex(item)
         item.pair = (rel.subject_id, rel.object_id)
         key = frozenset(item.pair)
@@ -163,6 +196,7 @@ class AnnotationScene(QGraphicsScene):
         for bid in item.pair:
             self._by_box.setdefault(bid, set()).add(key)
         item.set_text(rel.predicate, bool(rel.flag))
+        self._style_arrow(item)
         if rel.flag or item.toolTip():
             item.setToolTip(rel.flag or "")
         return item
@@ -216,7 +250,8 @@ class AnnotationScene(QGraphicsScene):
             item.lane = lanes.get(d, 0)
             lanes[d] = item.lane + 1
             item.update_geometry(sa.scene_rect_now(), sb.scene_rect_now())
-            item.setVisible(sa.isVisible() and sb.isVisible())
+            self._apply_visibility(item)
+        self.schedule_layout()
         for d in ((a, b), (b, a)):
             if d in self.pending and d[0] in self.boxes and d[1] in self.boxes:
                 item = self.pending[d][0]
@@ -244,6 +279,7 @@ class AnnotationScene(QGraphicsScene):
             item.pair = (s, o)
             item.set_text(predicate + " ?", False)
             item.tag.colour = QColor(0, 130, 50, 220)
+            self._style_arrow(item)
             item.setToolTip("Suggested: click to accept, Shift+click or double-click to change")
             self.addItem(item)
             self.pending[(s, o)] = (item, predicate)
@@ -253,6 +289,8 @@ class AnnotationScene(QGraphicsScene):
     def clear_pending(self) -> None:
         for item, _ in self.pending.values():
             self.removeItem(item)
+        if self.pending:
+            self.schedule_layout()
         self.pending.clear()
         self.arrow_layer.invalidate()
 
@@ -260,7 +298,7 @@ class AnnotationScene(QGraphicsScene):
         entry = self.pending.pop(pair, None)
         if entry is not None:
             self.removeItem(entry[0])
-            self.arrow_layer.invalidate()
+            self.schedule_layout()
 
     def _drop_pending_of(self, box_id: int) -> None:
         """Suggestions were made for the old geometry; a box edit makes them stale."""
@@ -296,6 +334,7 @@ class AnnotationScene(QGraphicsScene):
                 item.role = role
                 item.set_text(ann.boxes[bid].label)
                 item.update()
+                self.schedule_layout()
         self.picks_changed.emit()
 
     def _box_edited(self, box_id: int, rect: tuple[int, int, int, int], text: str) -> None:
@@ -303,6 +342,27 @@ class AnnotationScene(QGraphicsScene):
             self._on_box_changed(box_id)  # read-only: snap back
 
     # ---- mouse ----------------------------------------------------------------------------
+    def cancel_gesture(self) -> bool:
+        """Esc mid-gesture: drop the box being drawn, the relation being dragged, or put a box
+        being moved or resized back; nothing is created or changed. True if one was running."""
+        cancelled = False
+        if self._draw_item is not None:
+            self.removeItem(self._draw_item)
+            self._draw_item = self._draw_origin = None
+            cancelled = True
+        if self._drag_line is not None:
+            self.removeItem(self._drag_line)
+            self._drag_line = self._drag_from = None
+            cancelled = True
+        grabber = self.mouseGrabberItem()
+        for box in self.boxes.values():
+            if box.cancel_edit():
+                cancelled = True
+                self._relayout_box(box.box_id)
+        if grabber is not None:
+            grabber.ungrabMouse()
+        return cancelled
+
     def _box_at(self, pos: QPointF) -> BoxItem | None:
         for item in self.items(pos):
             if isinstance(item, BoxItem):

@@ -1,0 +1,98 @@
+"""Keyboard flow around the canvas: the canvas keeps the keys, panels follow the selection.
+
+Found by trying the window as a new user would: a click on a dock's button used to move the
+keyboard focus into a text field, so the next D or W was typed into the file filter. Here the
+docks' buttons never take focus, a panel that was used by mouse hands the focus back to the
+canvas, text fields give it back on Enter or Esc, and stale status messages are replaced as soon
+as what they describe is over. Also: the file list's counts follow edits before any save.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import TYPE_CHECKING
+
+from PyQt5.QtCore import QEvent, QObject, QRect, Qt, QTimer
+from PyQt5.QtGui import QKeyEvent
+from PyQt5.QtWidgets import QAbstractButton, QComboBox, QLineEdit, QWidget
+
+from ..dataset import FileInfo, Status
+
+if TYPE_CHECKING:
+    from ..review import Issue
+    from .main_window import MainWindow
+
+
+class CanvasFlow(QObject):
+    """Owned by the window; wires the focus and message fixes once its widgets exist."""
+
+    def __init__(self, w: MainWindow) -> None:
+        super().__init__(w)
+        self.w = w
+        for dock_widget in (w.relations_panel, w.files_panel, w.objects_panel, w.issues_panel,
+                            w.pose_panel):
+            for child in dock_widget.findChildren(QWidget):
+                if isinstance(child, (QAbstractButton, QComboBox)) and \
+                        not (isinstance(child, QComboBox) and child.isEditable()):
+                    child.setFocusPolicy(Qt.NoFocus)  # a click must not steal the keys
+                elif isinstance(child, QLineEdit):
+                    child.setFocusPolicy(Qt.ClickFocus)  # never reached by focus hand-over
+                    child.installEventFilter(self)
+        rp = w.relations_panel
+        for signal in (rp.predicate_clicked, rp.create_clicked, rp.reverse_clicked,
+                       rp.delete_clicked):
+            signal.connect(self.canvas_focus)
+        w.files_panel.activated.connect(self.canvas_focus)
+        w.objects_panel.box_clicked.connect(self.canvas_focus)
+
+    def canvas_focus(self, *_args: object) -> None:
+        """Give the keys back to the canvas after the event that used a panel is done."""
+        QTimer.singleShot(0, lambda: self.w.view.setFocus(Qt.OtherFocusReason))
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
+        if isinstance(obj, QLineEdit) and event.type() == QEvent.KeyPress:
+            key_event: QKeyEvent = event
+            if key_event.key() in (Qt.Key_Escape, Qt.Key_Return, Qt.Key_Enter):
+                self.w.view.setFocus(Qt.OtherFocusReason)
+                return key_event.key() == Qt.Key_Escape
+        return super().eventFilter(obj, event)
+
+    # ---- status messages ------------------------------------------------------------------
+    def clear_hint(self, hint: str) -> None:
+        """Drop a lasting hint once the step it describes is over (another message stays)."""
+        bar = self.w.statusBar()
+        if bar.currentMessage() == hint:
+            bar.clearMessage()
+
+    # ---- file list counts follow edits ----------------------------------------------------
+    def update_file_counts(self, issues: list[Issue]) -> None:
+        """The open image's row in the file list shows its current counts and issues."""
+        w, ann = self.w, self.w.doc.ann
+        if w.current is None or ann is None:
+            return
+        model = w.files_panel.model
+        old = model.infos.get(w.current)
+        flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
+        if old is None:
+            status = Status.VERIFIED if ann.verified else Status.ANNOTATED
+            old = FileInfo(status if not ann.is_empty() else Status.NONE)
+        new = dataclasses.replace(old, boxes=len(ann.boxes), relations=len(ann.relations),
+                                  flagged=flagged, issues=len(issues))
+        if old.status == Status.NONE and not ann.is_empty():
+            new.status = Status.ANNOTATED
+        if new != old or w.current not in model.infos:
+            model.set_info(w.current, new)
+
+
+def screen_rect_of(w: MainWindow, box_ids: list[int]) -> QRect | None:
+    """Where ``box_ids`` are on the screen (global pixels): what a dialog must not cover."""
+    rect = None
+    for bid in box_ids:
+        item = w.scene.boxes.get(bid)
+        if item is None:
+            continue
+        poly = w.view.mapFromScene(item.scene_rect_now())
+        r = poly.boundingRect()
+        r = QRect(w.view.viewport().mapToGlobal(r.topLeft()), r.size())
+        rect = r if rect is None else rect.united(r)
+    return rect

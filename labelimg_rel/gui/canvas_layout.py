@@ -1,0 +1,111 @@
+"""Apply the plate layout to the canvas: box labels first, then the arrows' predicate plates.
+
+The geometry is plate_layout.py's (pure, tested on its own); this module only gathers the
+visible boxes and arrows of a scene, converts their screen-pixel plate sizes to scene units at
+the current zoom, and writes the result back onto the items. The report it returns is what the
+tests (and the status bar) read: the placed rectangles and how many plates had no room.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+from PyQt5.QtCore import QRectF
+
+from .arrows import LABEL_LIMIT, RelationItem
+from .items import Plate
+from .plate_layout import Rect, place_labels, place_plates
+
+if TYPE_CHECKING:
+    from .scene import AnnotationScene
+
+GAP_PX = 2.0  # free space kept between two plates, in screen pixels
+
+
+@dataclass
+class LayoutReport:
+    """Scene-unit rectangles of everything written on the canvas, and what did not fit."""
+
+    label_rects: dict[int, QRectF] = field(default_factory=dict)  # box id -> label
+    plate_rects: dict[int, QRectF] = field(default_factory=dict)  # relation id -> plate
+    pending_rects: dict[tuple[int, int], QRectF] = field(default_factory=dict)
+    hidden_plates: int = 0  # arrows whose plate shows only on hover or selection
+    hidden_labels: int = 0
+    short_labels: int = 0
+    dense: bool = False  # too many arrows: plates only for selected / hovered ones
+
+    def all_rects(self) -> list[QRectF]:
+        return [*self.label_rects.values(), *self.plate_rects.values(),
+                *self.pending_rects.values()]
+
+    def summary(self) -> str:
+        shown = len(self.plate_rects) + len(self.pending_rects)
+        text = f"{shown} plate(s) shown"
+        if self.hidden_plates:
+            text += f", {self.hidden_plates} hidden (hover an arrow to read it)"
+        return text
+
+
+def _rect(r: QRectF) -> Rect:
+    return (r.left(), r.top(), r.right(), r.bottom())
+
+
+def layout_canvas(scene: AnnotationScene) -> LayoutReport:
+    """Place every visible label and plate of ``scene`` at its current zoom."""
+    report = LayoutReport()
+    s = scene.view_scale if scene.view_scale > 0 else 1.0
+    pad = GAP_PX / s
+    image = scene.image_rect()
+    bounds = _rect(image) if not image.isEmpty() else None
+    selected = set(scene.selected_box_ids())
+    boxes = sorted((b for b in scene.boxes.values() if b.isVisible()),
+                   key=lambda b: (b.box_id not in selected, b.box_id))
+    sizes = [Plate.measure(b.full_text) for b in boxes]
+    shorts = [Plate.measure(b.short_text()) for b in boxes]
+    labels = place_labels([_rect(b.scene_rect_now()) for b in boxes],
+                          [(w / s, h / s) for w, h in sizes],
+                          [(w / s, h / s) for w, h in shorts], bounds, pad)
+    for box, rect, short in zip(boxes, labels.rects, labels.short, strict=True):
+        box.place_label(rect, short)
+        if rect is None:
+            report.hidden_labels += 1
+        else:
+            report.label_rects[box.box_id] = QRectF(rect[0], rect[1], rect[2] - rect[0],
+                                                    rect[3] - rect[1])
+            report.short_labels += short
+    arrows = [a for a in scene.all_arrows() if a.isVisible()]
+    if len(arrows) > LABEL_LIMIT:
+        report.dense = True
+        for arrow in scene.all_arrows():
+            arrow.clear_placement()
+        return report
+
+    def priority(a: RelationItem) -> tuple:
+        # Selected, then flagged, then focused arrows first; short arrows (fewest spots) next.
+        return (not a.isSelected(), not (a.flagged or a.in_issue), a.role not in ("out", "in"),
+                a.line().length(), a.relation_id)
+
+    arrows.sort(key=priority)
+    placed = place_plates([(a.line().x1(), a.line().y1(), a.line().x2(), a.line().y2())
+                           for a in arrows],
+                          [(a.tag.rect.width() / s, a.tag.rect.height() / s) for a in arrows],
+                          list(labels_rects(labels.rects)), bounds, pad)
+    for arrow, rect in zip(arrows, placed, strict=True):
+        q = None if rect is None else QRectF(rect[0], rect[1], rect[2] - rect[0],
+                                             rect[3] - rect[1])
+        arrow.set_placement(q)
+        if q is None:
+            report.hidden_plates += 1
+        elif arrow.pending:
+            report.pending_rects[arrow.pair] = q
+        else:
+            report.plate_rects[arrow.relation_id] = q
+    for arrow in scene.all_arrows():
+        if not arrow.isVisible():
+            arrow.clear_placement()
+    return report
+
+
+def labels_rects(rects: list[Rect | None]) -> list[Rect]:
+    return [r for r in rects if r is not None]

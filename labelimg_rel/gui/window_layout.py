@@ -1,0 +1,116 @@
+"""The window's first size, dock arrangement and toolbar look: fit a 1366x768 laptop.
+
+The canvas is what the user works on, so it gets most of the width: every dock lives in one
+right-hand column (the predicate panel on top, the other panels tabbed below it), and the window
+starts no larger than the screen's available area. Icons are bundled SVGs (resources/) where
+Qt's standard set has nothing that fits.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from PyQt5.QtCore import QRect, QSize, Qt
+from PyQt5.QtGui import QIcon
+from PyQt5.QtWidgets import QApplication, QDockWidget, QFrame, QScrollArea, QStyle, QWidget
+
+if TYPE_CHECKING:
+    from .main_window import MainWindow
+
+MAX_SIZE = QSize(1400, 900)
+FRAME_ALLOWANCE = QSize(16, 48)  # title bar and borders the window manager adds
+DOCK_SHARE, DOCK_MIN, DOCK_MAX = 0.27, 260, 380
+
+_PKG = Path(__file__).resolve().parent.parent
+
+
+def resources_dir() -> Path:
+    for cand in (_PKG / "resources", _PKG.parent / "resources"):
+        if cand.is_dir():
+            return cand
+    return _PKG / "resources"
+
+
+def icon(name: str, fallback: QStyle.StandardPixmap | None = None) -> QIcon:
+    """A bundled ``resources/icon_<name>.svg``, else Qt's standard icon ``fallback``."""
+    path = resources_dir() / f"icon_{name}.svg"
+    if path.is_file():
+        return QIcon(str(path))
+    if fallback is not None:
+        return QApplication.style().standardIcon(fallback)
+    return QIcon()
+
+
+def standard_icon(pixmap: QStyle.StandardPixmap) -> QIcon:
+    return QApplication.style().standardIcon(pixmap)
+
+
+def scrolled(widget: QWidget) -> QScrollArea:
+    """A tall panel in a scroll area, so its tab does not squeeze the predicate panel."""
+    area = QScrollArea()
+    area.setWidget(widget)
+    area.setWidgetResizable(True)
+    area.setFrameShape(QFrame.NoFrame)
+    return area
+
+
+def default_window_size(available: QRect) -> QSize:
+    """The first window size on a screen with ``available`` area: at most 1400x900, never
+    larger than the screen less the window manager's frame."""
+    return QSize(max(640, min(MAX_SIZE.width(), available.width() - FRAME_ALLOWANCE.width())),
+                 max(480, min(MAX_SIZE.height(), available.height() - FRAME_ALLOWANCE.height())))
+
+
+def dock_width(window_width: int) -> int:
+    return int(round(min(DOCK_MAX, max(DOCK_MIN, window_width * DOCK_SHARE))))
+
+
+def arrange_docks(w: MainWindow, predicates: QDockWidget, tabbed: list[QDockWidget],
+                  hidden: list[QDockWidget] = ()) -> None:
+    """Predicates on top of the right column, the other docks tabbed below it (first raised);
+    ``hidden`` ones join the tabs but start closed (View menu) so the tab titles stay whole."""
+    for dock in [predicates, *tabbed, *hidden]:
+        w.addDockWidget(Qt.RightDockWidgetArea, dock)
+    w.splitDockWidget(predicates, tabbed[0], Qt.Vertical)
+    for dock in [*tabbed[1:], *hidden]:
+        w.tabifyDockWidget(tabbed[0], dock)
+    for dock in hidden:
+        dock.hide()
+    tabbed[0].raise_()
+
+
+def apply_default_geometry(w: MainWindow, predicates: QDockWidget, below: QDockWidget) -> None:
+    screen = w.screen() if hasattr(w, "screen") else None
+    screen = screen or QApplication.primaryScreen()
+    available = screen.availableGeometry() if screen is not None else QRect(0, 0, 1366, 768)
+    size = default_window_size(available)
+    w.resize(size)
+    w.resizeDocks([predicates], [dock_width(size.width())], Qt.Horizontal)
+    w.resizeDocks([predicates, below], [int(round(size.height() * 0.6)),
+                                        int(round(size.height() * 0.3))], Qt.Vertical)
+
+
+def style_toolbar(w: MainWindow) -> None:
+    """Icons with short text under them, like a desktop app's main toolbar."""
+    texts = [
+        (w.open_action, "Open", None, QStyle.SP_DirOpenIcon),
+        (w.prev_action, "Prev", None, QStyle.SP_ArrowBack),
+        (w.next_action, "Next", None, QStyle.SP_ArrowForward),
+        (w.save_action, "Save", None, QStyle.SP_DialogSaveButton),
+        (w.draw_action, "Box", "box", None),
+        (w.relate_action, "Relate", "relate", None),
+        (w.suggest_action, "Suggest", "suggest", None),
+        (w.focus_action, "Focus", "focus", None),
+        (w.verify_action, "Verify", None, QStyle.SP_DialogApplyButton),
+        (w.next_issue_action, "Issues", "issue", QStyle.SP_MessageBoxWarning),
+        (w.fit_action, "Fit", "fit", None),
+    ]
+    for act, text, name, fallback in texts:
+        act.setIconText(text)
+        act.setIcon(icon(name, fallback) if name else standard_icon(fallback))
+        shortcut = act.shortcut().toString()
+        if shortcut:
+            act.setToolTip(f"{act.text().replace('&', '')} ({shortcut})")
+    w.toolbar.setToolButtonStyle(Qt.ToolButtonTextUnderIcon)
+    w.toolbar.setIconSize(QSize(22, 22))
