@@ -5,7 +5,6 @@ shortcuts (Delete, D, Ctrl+Z) compete with the table's keys exactly as they will
 """
 
 from PyQt5.QtCore import Qt
-from PyQt5.QtWidgets import QDockWidget
 
 from labelimg_rel.demo import MISLABELLED_FRAME
 from labelimg_rel.formats.voc import read_voc
@@ -16,23 +15,9 @@ BOXES_ONLY_FRAME, CORRECT_FRAME = 2, 5  # demo frames: boxes without relations; 
 
 
 def dock_matrix(window) -> RelationMatrixPanel:
-    panel = RelationMatrixPanel(window.doc, window.editor, window.labels)
-    dock = QDockWidget("Relation Matrix", window)
-    dock.setObjectName("relation_matrix_dock")
-    dock.setWidget(panel)
-    window.addDockWidget(Qt.RightDockWidgetArea, dock)
-    panel.relations_selected.connect(window._panel_selection_changed)
-    window.scene.selectionChanged.connect(
-        lambda: panel.follow_relations(window.scene.selected_relation_ids()))
-
-    def sync() -> None:  # in the app: at the end of MainWindow._after_edit
-        panel.model.set_issues(window.issues_panel.issues)
-
-    window.doc.edited.connect(sync)
-    window.doc.reset.connect(sync)
-    sync()
-    dock.show()
-    return panel
+    """The window's own matrix dock, shown (Ctrl+M raises it the same way)."""
+    window.matrix_action.trigger()
+    return window.matrix_panel
 
 
 def mkey(window, panel, k, modifiers=Qt.NoModifier) -> None:

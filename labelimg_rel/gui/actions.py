@@ -8,6 +8,7 @@ from PyQt5.QtCore import Qt
 from PyQt5.QtGui import QKeySequence
 from PyQt5.QtWidgets import QAction, QDockWidget
 
+from .matrix_dock import focus_matrix
 from .window_layout import style_toolbar
 
 if TYPE_CHECKING:
@@ -72,6 +73,7 @@ def build_actions(w: MainWindow) -> None:
     w.fit_width_action = a("Fit &Width", w.view.fit_width, "Ctrl+Shift+F")
     w.focus_action = a("Only the &Focused Box's Relations", w.scene.set_focus_only, "F",
                        checkable=True)
+    w.matrix_action = a("Relation &Matrix", lambda: focus_matrix(w), "Ctrl+M")
     menus = {
         "&File": [w.open_action, w.save_dir_action, w.poses_action,
                   w.save_action, w.export_action, None,
@@ -83,7 +85,7 @@ def build_actions(w: MainWindow) -> None:
                   w.inverse_action, None, w.next_issue_action, w.geometry_action,
                   None, w.overwrite_action],
         "&View": [w.zoom_in_action, w.zoom_out_action, w.fit_action,
-                  w.fit_width_action, None, w.focus_action],
+                  w.fit_width_action, None, w.focus_action, w.matrix_action],
     }
     for title, actions in menus.items():
         menu = w.menuBar().addMenu(title)

@@ -21,6 +21,7 @@ from .document import AnnotationDocument
 from .actions import build_actions
 from .canvas_flow import CanvasFlow
 from .editing import EditController
+from .matrix_dock import attach_matrix
 from .image_loader import ImageLoader, header_size
 from .export_dialog import ExportDialog, run_export
 from .files_panel import FilesPanel
@@ -69,6 +70,7 @@ class MainWindow(QMainWindow):
         # One right-hand column: the canvas keeps most of a laptop screen's width.
         arrange_docks(self, predicates_dock, [files_dock, objects_dock, self.issues_dock,
                                               self.pose_dock], [self.history_dock])
+        self.matrix_dock = attach_matrix(self, predicates_dock)
         self.saver = SaveFlow(self)
         self.session = Session(self)
         self.zoom_label = QLabel()
@@ -404,6 +406,7 @@ class MainWindow(QMainWindow):
         if self.doc.ann is not None:
             issues = review(self.doc.ann, self.labels, geometry=self.geometry_action.isChecked())
             self.issues_panel.set_issues(issues)
+            self.matrix_panel.model.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
             if self.doc.is_dirty():
                 self.flow.update_file_counts(issues)

@@ -41,6 +41,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
     picks_changed = pyqtSignal()
     box_double_clicked = pyqtSignal(object)
     pending_clicked = pyqtSignal(object, object, bool)  # subject, object, change (not accept)
+    pending_changed = pyqtSignal()  # suggestions shown, accepted, dropped or cleared
     focus_changed = pyqtSignal(object)  # the focused box id, or None
 
     def __init__(self, doc: AnnotationDocument, known_labels: list[str]) -> None:
@@ -285,20 +286,25 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             self.pending[(s, o)] = (item, predicate)
         for s, o in {frozenset(p) for p in self.pending}:
             self._relayout_pair(s, o)
+        self.pending_changed.emit()
 
     def clear_pending(self) -> None:
         for item, _ in self.pending.values():
             self.removeItem(item)
-        if self.pending:
+        had = bool(self.pending)
+        if had:
             self.schedule_layout()
         self.pending.clear()
         self.arrow_layer.invalidate()
+        if had:
+            self.pending_changed.emit()
 
     def _remove_pending(self, pair: tuple[int, int]) -> None:
         entry = self.pending.pop(pair, None)
         if entry is not None:
             self.removeItem(entry[0])
             self.schedule_layout()
+            self.pending_changed.emit()
 
     def _drop_pending_of(self, box_id: int) -> None:
         """Suggestions were made for the old geometry; a box edit makes them stale."""
