@@ -1,6 +1,10 @@
-"""The README screenshot, taken from the real window on the demo data.
+"""The README screenshots, taken from the real window on the demo data at a laptop's size.
 
-python tools/screenshot.py resources/screenshot.png
+python tools/screenshot.py resources/      (run under xvfb-run, or QT_QPA_PLATFORM=offscreen)
+
+Writes screenshot.png (a demo frame), screenshot_matrix.png (the relation matrix on the
+mislabelled frame), screenshot_focus.png (a selected box's relations) and
+screenshot_10boxes.png (a 10-box frame with all 90 relations).
 """
 
 from __future__ import annotations
@@ -9,35 +13,70 @@ import os
 import sys
 import tempfile
 
+from PIL import Image
 from PyQt5.QtCore import QSettings
 from PyQt5.QtWidgets import QApplication
 
+SIZE = (1350, 720)  # what the window takes on a 1366x768 screen
 
-def main(out: str) -> None:
+
+def _ten_boxes(folder: str) -> str:
+    from labelimg_rel.formats.voc import write_voc
+    from labelimg_rel.model import ImageAnnotation
+    from labelimg_rel.spatial import all_pair_relations
+
+    os.makedirs(folder)
+    Image.new("RGB", (1920, 1080), (150, 110, 75)).save(os.path.join(folder, "ten.jpg"))
+    ann = ImageAnnotation(filename="ten.jpg", width=1920, height=1080)
+    labels = ("red container", "orange container", "yellow container", "robot manipulator")
+    for k in range(10):
+        x, y = 120 + (k % 4) * 440 + (k // 4) * 150, 100 + (k // 4) * 330
+        ann.add_box(labels[k % 4], (x, y, x + 220, y + 190))
+    for s, p, o in all_pair_relations(list(ann.boxes.values())):
+        ann.add_relation(s, p, o)
+    write_voc(ann, os.path.join(folder, "ten.xml"))
+    return folder
+
+
+def main(out_dir: str) -> None:
     tmp = tempfile.mkdtemp()
     QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tmp)
     app = QApplication(sys.argv[:1])
-    from labelimg_rel.demo import write_demo
+    from labelimg_rel.demo import MISLABELLED_FRAME, write_demo
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
     paths = write_demo(os.path.join(tmp, "demo"), n=12)
     window = MainWindow(load_label_set())
-    window.resize(1500, 900)
+    window.resize(*SIZE)
     window.show()
+
+    def settle() -> None:
+        window.files_panel.model.finish_scan()
+        window.loader.settle()
+        app.processEvents()
+        window.view.fit_window()
+        app.processEvents()
+
+    def shot(name: str) -> None:
+        settle()
+        window.grab().save(os.path.join(out_dir, name))
+
     window.open_dir(paths["images"], paths["labels"])
     window.load_poses(paths["poses"])
-    window.files_panel.model.finish_scan()
-    window.loader.settle()
-    app.processEvents()
-    window.view.fit_window()
-    window.relations_panel.table.selectRow(5)
-    app.processEvents()
-    window.grab().save(out)
+    shot("screenshot.png")
+    window.open_image(window.dataset.images[MISLABELLED_FRAME])
+    window.matrix_action.trigger()
+    shot("screenshot_matrix.png")
+    window.open_image(window.dataset.images[0])
+    window.scene.select_only([2])
+    shot("screenshot_focus.png")
+    window.open_dir(_ten_boxes(os.path.join(tmp, "ten")))
+    shot("screenshot_10boxes.png")
     window.close()
     window.deleteLater()
     app.processEvents()
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1] if len(sys.argv) > 1 else "resources")
