@@ -32,3 +32,14 @@ class RefusedError(AnnotationFileError):
 
 class ConflictError(AnnotationFileError):
     """The file changed on disk since it was opened: saving would lose someone else's edits."""
+
+
+class ChoiceNeeded(AnnotationFileError):
+    """The file holds several candidates (bag topics, tf child frames) and none was named:
+    the CLI prints the reason, the window offers ``choices`` for the ``option``."""
+
+    def __init__(self, path: str | os.PathLike[str], reason: str, option: str,
+                 choices: list[str]) -> None:
+        super().__init__(path, reason)
+        self.option = option
+        self.choices = choices

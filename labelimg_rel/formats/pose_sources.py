@@ -36,6 +36,8 @@ def load_pose_source(path: str | os.PathLike[str], stamp: str = "header",
                      progress: Callable[[int, int], bool] | None = None) -> PoseTrack:
     """The pose track of a text pose file or of one bag topic (``topic``/``frame`` pick it)."""
     path = os.fspath(path)
+    if os.path.basename(path) == "metadata.yaml":  # a ROS 2 recording picked by its metadata
+        path = os.path.dirname(path) or "."
     if not os.path.exists(path):
         raise AnnotationFileError(path, "no such pose file or bag")
     if is_bag(path):

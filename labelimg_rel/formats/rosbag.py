@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import AnnotationFileError
+from ..errors import AnnotationFileError, ChoiceNeeded
 from .poses import LoadReport, PoseTrack
 from .rosbag_images import ExtractReport, extract_images
 from .rosbag_io import (
@@ -153,8 +153,8 @@ def _pick_topic(path: str, infos: list[TopicInfo], topic: str | None, frame: str
     if not capable:
         raise AnnotationFileError(path, "no topic carries a pose (topics: "
                                         f"{_listing(infos) or 'none'})")
-    raise AnnotationFileError(path, f"several pose topics; name one with --topic: "
-                                    f"{_listing(capable)}")
+    raise ChoiceNeeded(path, f"several pose topics; name one with --topic: "
+                             f"{_listing(capable)}", "topic", [i.topic for i in capable])
 
 
 class _Ticker:
@@ -444,8 +444,10 @@ def _load_tf(bag: Bag, info: TopicInfo, frame: str | None, relative_to: str | No
         if len(candidates) != 1:
             listing = ", ".join(f"{c} ({n}{' static' if s else ''})" for c, (n, s) in
                                 sorted(candidates.items(), key=lambda kv: (-kv[1][0], kv[0])))
-            raise TfError(f"{info.topic} has {len(candidates)} child frames; name one with "
-                          f"--frame (and optionally --relative-to): {listing}")
+            ordered = sorted(candidates, key=lambda c: (-candidates[c][0], c))
+            raise ChoiceNeeded(bag.path, f"{info.topic} has {len(candidates)} child frames; "
+                                         f"name one with --frame (and optionally "
+                                         f"--relative-to): {listing}", "frame", ordered)
         frame = next(iter(candidates))
     chain = locate(tf.edges(), frame_name(frame),
                    frame_name(relative_to) if relative_to is not None else None)

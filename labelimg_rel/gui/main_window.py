@@ -37,6 +37,8 @@ from .view import CanvasView
 from .window_layout import apply_default_geometry, arrange_docks, scrolled
 
 APP_TITLE = "LabelImg-Rel"
+POSE_FILE_FILTER = ("Pose files and ROS bags (*.csv *.txt *.tum *.bag *.db3 *.mcap "
+                    "metadata.yaml);;All files (*)")
 DRAW_HINT = "Drag a box on the image (Esc cancels)"
 
 
@@ -247,9 +249,11 @@ class MainWindow(QMainWindow):
 
     def load_poses(self, path: str) -> bool:
         try:
-            track = self.pose_panel.load(path, self.dataset.images if self.dataset else [])
+            track = self.pose_panel.load_asking(path, self.dataset.images if self.dataset else [])
         except AnnotationFileError as exc:
             self.report_error("Cannot load robot poses", str(exc))
+            return False
+        if track is None:
             return False
         self.session.poses_loaded(path)
         self.statusBar().showMessage(f"Loaded {len(track)} poses ({track.layout})", 5000)
@@ -259,7 +263,7 @@ class MainWindow(QMainWindow):
     def choose_poses(self) -> None:
         path, _ = QFileDialog.getOpenFileName(self, "Load robot poses", self.session.poses_path
                                               or (self.dataset.image_dir if self.dataset else ""),
-                                              "Pose files (*.csv *.txt *.tum);;All files (*)")
+                                              POSE_FILE_FILTER)
         if path:
             self.load_poses(path)
 

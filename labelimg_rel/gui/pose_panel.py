@@ -10,9 +10,12 @@ from __future__ import annotations
 import os
 
 from PyQt5.QtCore import pyqtSignal
-from PyQt5.QtWidgets import QCheckBox, QDoubleSpinBox, QFormLayout, QLabel, QWidget
+from PyQt5.QtWidgets import QCheckBox, QDoubleSpinBox, QFormLayout, QInputDialog, QLabel, \
+    QWidget
 
-from ..formats.poses import PoseTrack, load_poses
+from ..errors import ChoiceNeeded
+from ..formats.pose_sources import load_pose_source
+from ..formats.poses import PoseTrack
 from ..model import RobotPosition
 from ..pose_session import PoseSession
 from ..sync import DEFAULT_TOLERANCE_MS, SyncResult
@@ -57,14 +60,35 @@ class PosePanel(QWidget):
     def result(self) -> SyncResult | None:
         return self.session.result
 
-    def load(self, path: str, names: list[str]) -> PoseTrack:
-        """Raises AnnotationFileError for files that cannot be used."""
-        track = load_poses(path)
+    def load(self, path: str, names: list[str], topic: str | None = None,
+             frame: str | None = None) -> PoseTrack:
+        """A pose file or ROS bag (``topic``/``frame`` pick within a bag). Raises
+        AnnotationFileError for files that cannot be used, ChoiceNeeded when a bag holds
+        several pose topics or tf child frames and none was named."""
+        track = load_pose_source(path, topic=topic, frame=frame)
         self.session.names = list(names)
         self.session.set_images(names)  # the stamps of the images, then one sync with the track
         self.session.set_track(track)
         self._show_summary()
         return track
+
+    def load_asking(self, path: str, names: list[str]) -> PoseTrack | None:
+        """``load``, asking the user to pick a topic or child frame when the bag has several;
+        None when they cancel."""
+        picked: dict[str, str] = {}
+        while True:
+            try:
+                return self.load(path, names, picked.get("topic"), picked.get("frame"))
+            except ChoiceNeeded as exc:
+                if exc.option in picked:
+                    raise
+                what = "pose topic" if exc.option == "topic" else "tf child frame to follow"
+                choice, ok = QInputDialog.getItem(self.window(), f"Choose the {what}",
+                                                  exc.reason.split(":")[0] + ":",
+                                                  exc.choices, 0, False)
+                if not ok:
+                    return None
+                picked[exc.option] = choice
 
     def unload(self) -> None:
         """Forget the pose file (it belongs to another folder): nothing is matched any more."""

@@ -1,0 +1,44 @@
+"""File → Load Robot Poses takes a ROS bag: with several pose topics the window asks which,
+as a user picks it (keys in the picker), and the positions shown are the chosen topic's."""
+
+import numpy as np
+import pytest
+from PyQt5.QtCore import Qt
+
+pytest.importorskip("rosbags")
+
+from tests.conftest import make_image  # noqa: E402
+from tests.gui_helpers import answer_next_dialog  # noqa: E402
+from tests.test_rosbag_poses import T0, BagWriter, trajectory  # noqa: E402
+
+
+def two_topic_bag(path):
+    with BagWriter(path, "ros1") as w:
+        for k in range(50):
+            ns = T0 + k * 20_000_000
+            xyz = trajectory(np.array([k]))[0]
+            w.write("/arm_pose", w.pose(ns, xyz), ns)
+            w.write("/camera_pose", w.pose(ns, (9.0, 9.0, 9.0)), ns)
+
+
+def test_the_window_asks_which_pose_topic(make_window, tmp_path):
+    bag = tmp_path / "run.bag"
+    two_topic_bag(bag)
+    frame = T0 + 10 * 20_000_000
+    make_image(tmp_path / "img" / f"{frame}.png", (64, 48))
+    window = make_window(tmp_path / "img")
+    seen = answer_next_dialog(keys=(Qt.Key_Return,))  # the first choice: /arm_pose
+    assert window.load_poses(str(bag))
+    assert seen == ["Choose the pose topic"]
+    pos = window.pose_panel.position_for(f"{frame}.png")
+    assert (pos.x, pos.y, pos.z) == pytest.approx(tuple(trajectory(np.array([10]))[0]))
+
+
+def test_cancelling_the_picker_loads_nothing(make_window, tmp_path):
+    bag = tmp_path / "run.bag"
+    two_topic_bag(bag)
+    make_image(tmp_path / "img" / f"{T0}.png", (64, 48))
+    window = make_window(tmp_path / "img")
+    answer_next_dialog(keys=(Qt.Key_Escape,))
+    assert not window.load_poses(str(bag))
+    assert window.pose_panel.track is None
