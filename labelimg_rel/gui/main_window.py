@@ -21,6 +21,7 @@ from .document import AnnotationDocument
 from .actions import build_actions
 from .canvas_flow import CanvasFlow
 from .editing import EditController
+from .carry import install as install_carry
 from .matrix_dock import attach_matrix
 from .image_loader import ImageLoader, header_size
 from .export_dialog import ExportDialog, run_export
@@ -79,6 +80,7 @@ class MainWindow(QMainWindow):
         self.statusBar().addPermanentWidget(self.session.label)
         self.statusBar().addPermanentWidget(self.zoom_label)
         build_actions(self)
+        self.carry = install_carry(self)
         self.flow = CanvasFlow(self)
         self._connect()
         apply_default_geometry(self, predicates_dock, files_dock)
@@ -114,7 +116,7 @@ class MainWindow(QMainWindow):
         self.view.number_pressed.connect(self.editor.relate_picked_number)
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
-        self.view.enter_pressed.connect(self.editor.accept_all_pending)
+        self.view.enter_pressed.connect(self.carry.enter)
         self.scene.pending_clicked.connect(self.editor.accept_pending)
         self.issues_panel.issue_selected.connect(self._issue_selected)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
@@ -238,8 +240,9 @@ class MainWindow(QMainWindow):
         if self.current is None:
             return
         target = self.files_panel.neighbour(self.current, delta)
-        if target is not None:
-            self.open_image(target, delta)
+        previous = (self.doc.ann, self.current)
+        if target is not None and self.open_image(target, delta) and delta == 1:
+            self.carry.offer(*previous)
 
     def choose_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Open image folder",
@@ -362,7 +365,8 @@ class MainWindow(QMainWindow):
             self.flow.clear_hint(DRAW_HINT)
             self.statusBar().showMessage("Cancelled", 2000)
             return
-        had_pending = bool(self.scene.pending)
+        had_pending = bool(self.scene.pending) or self.carry.pending
+        self.carry.discard()
         self.scene.clear_picks()
         self.scene.clear_pending()
         if had_pending:

@@ -1,0 +1,135 @@
+"""Carry a frame's labels forward in a sequence: stepping with D onto a frame without labels
+shows the frame just left's boxes as dashed pending boxes. Enter accepts them with the suggested
+relations (one undo step); Space accepts, marks the frame verified and steps on, so a frame whose
+scene did not change costs one key; Esc discards. Nothing is written until accepted.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from typing import TYPE_CHECKING
+
+from PyQt5.QtCore import QRectF, Qt
+from PyQt5.QtGui import QBrush, QColor, QPen
+from PyQt5.QtWidgets import QAction, QGraphicsRectItem, QGraphicsSimpleTextItem
+
+from ..effector import suggest_with_effector
+from ..model import ImageAnnotation
+from ..propagate import propagated_note
+from . import commands as cmd
+
+if TYPE_CHECKING:
+    from .main_window import MainWindow
+
+PENDING_COLOUR = QColor(0, 150, 60)
+_FRAME_NAME = re.compile(r"\d+([._]\d+)?$")  # stamps (ns, secs.frac, secs_nsecs) or frame_0042
+
+
+def looks_like_sequence(names: list[str]) -> bool:
+    """Frame folders (names are stamps or numbered frames) get carry-forward by default."""
+    stems = [os.path.splitext(n)[0] for n in names[:50]]
+    return bool(stems) and sum(bool(_FRAME_NAME.search(s)) for s in stems) >= 0.9 * len(stems)
+
+
+class CarryForward:
+    def __init__(self, w: MainWindow) -> None:
+        self.w = w
+        self.boxes: list[tuple[str, tuple[int, int, int, int]]] = []
+        self.source: str | None = None
+        self.items: list[QGraphicsRectItem] = []
+        self.action = QAction("Carry Labels &Forward to Unlabelled Frames", w, checkable=True)
+        self.action.setChecked(w.prefs.flag("carry_forward", True))
+        self.action.toggled.connect(lambda on: w.prefs.set_flag("carry_forward", on))
+        w.doc.reset.connect(self.discard)  # a new image: what was offered belongs to the old
+
+    @property
+    def pending(self) -> bool:
+        return bool(self.boxes)
+
+    def enabled(self) -> bool:
+        ds = self.w.dataset
+        return self.action.isChecked() and ds is not None and looks_like_sequence(ds.images)
+
+    # ---- offering -------------------------------------------------------------------------
+    def offer(self, previous: ImageAnnotation | None, previous_name: str | None) -> None:
+        """After stepping forward: offer ``previous``'s boxes if this frame has no labels."""
+        ann, doc = self.w.doc.ann, self.w.doc
+        if not self.enabled() or previous is None or ann is None or doc.read_only \
+                or doc.source_path is not None or ann.boxes or not previous.boxes:
+            return
+        self.source = previous_name
+        self.boxes = [(b.label, b.rect) for b in previous.boxes.values()]
+        pen = QPen(PENDING_COLOUR, 2, Qt.DashLine)
+        pen.setCosmetic(True)
+        for label, (x1, y1, x2, y2) in self.boxes:
+            item = QGraphicsRectItem(QRectF(x1, y1, x2 - x1, y2 - y1))
+            item.setPen(pen)
+            item.setBrush(QBrush(QColor(0, 150, 60, 30)))
+            item.setZValue(50)
+            text = QGraphicsSimpleTextItem(label + " ?", item)
+            text.setBrush(QBrush(PENDING_COLOUR))
+            text.setFlag(QGraphicsSimpleTextItem.ItemIgnoresTransformations)
+            text.setPos(x1, y1)
+            self.w.scene.addItem(item)
+            self.items.append(item)
+        self.w.statusBar().showMessage(
+            f"{len(self.boxes)} box(es) carried from {previous_name}: Space accepts, verifies "
+            "and steps on; Enter accepts; Esc discards", 8000)
+
+    # ---- answers --------------------------------------------------------------------------
+    def accept(self, verify: bool = False) -> bool:
+        """Boxes, their suggested relations (and the verified flag) as one undo step."""
+        doc = self.w.doc
+        if not self.pending or doc.ann is None or doc.read_only:
+            return False
+        boxes, source = self.boxes, self.source
+        self.discard()
+        stack = doc.undo_stack
+        stack.beginMacro(f"Carry {len(boxes)} boxes from {source}")
+        for label, rect in boxes:
+            doc.push(cmd.AddBox(doc, label, rect))
+        for s, p, o in suggest_with_effector(doc.ann):
+            doc.push(cmd.AddRelation(doc, s, p, o))
+        if verify:
+            doc.push(cmd.SetVerified(doc, True))
+        stack.endMacro()
+        self.w.statusBar().showMessage(f"Accepted {len(boxes)} carried box(es) and "
+                                       f"{len(doc.ann.relations)} relation(s)", 4000)
+        return True
+
+    def discard(self) -> None:
+        self.boxes, self.source = [], None
+        for item in self.items:
+            if item.scene() is not None:
+                item.scene().removeItem(item)
+        self.items = []
+
+    # ---- keys -----------------------------------------------------------------------------
+    def enter(self) -> None:
+        if not self.accept():
+            self.w.editor.accept_all_pending()
+
+    def space(self) -> None:
+        """Pending carry: accept, verify, next. A propagated, unverified frame: verify, next.
+        Otherwise Space toggles verified, as in LabelImg."""
+        ann = self.w.doc.ann
+        if self.pending:
+            if self.accept(verify=True):
+                self.w.step(1)
+            return
+        if ann is not None and not ann.verified and propagated_note(ann) is not None:
+            self.w.editor.toggle_verified()
+            self.w.step(1)
+            return
+        self.w.editor.toggle_verified()
+
+
+def install(w: MainWindow) -> CarryForward:
+    """Create the controller, its Edit-menu toggle, and route Space and Enter through it."""
+    carry = CarryForward(w)
+    w.menuBar().actions()[1].menu().addAction(carry.action)
+    w.carry_action = carry.action
+    w.verify_action.triggered.disconnect()
+    w.verify_action.triggered.connect(carry.space)
+    return carry
