@@ -13,7 +13,8 @@ from PyQt5.QtWidgets import QUndoCommand, QWidget
 
 from ..errors import ModelError
 from ..model import LabelSet
-from ..spatial import predicate_between, suggest_missing
+from ..effector import suggest_with_effector
+from ..spatial import predicate_between
 from . import commands as cmd
 from .dialogs import ask_choice
 from .document import AnnotationDocument
@@ -62,6 +63,9 @@ class EditController(QObject):
         super().__init__(parent_widget)
         self.doc, self.scene, self.labels = doc, scene, labels
         self.parent_widget = parent_widget
+        # The end effector's pixel in the open image, when a camera and poses are known
+        # (set by the camera overlay); G then places the robot there.
+        self.effector: Callable[[], tuple[float, float] | None] | None = None
         self.last_label: str | None = labels.classes[0] if labels.classes else None
         self.last_predicate: str | None = None
         self.inverse_completion = True
@@ -246,7 +250,7 @@ class EditController(QObject):
         ann = self.doc.ann
         if ann is None or self.doc.read_only:
             return 0
-        triples = suggest_missing(ann)
+        triples = suggest_with_effector(ann, effector=self.effector() if self.effector else None)
         self.scene.show_pending(triples)
         self.message.emit(f"{len(triples)} suggestion(s): Enter accepts all, click one to accept,"
                           " Shift+click to change, Esc discards" if triples

@@ -21,6 +21,7 @@ from .document import AnnotationDocument
 from .actions import build_actions
 from .canvas_flow import CanvasFlow
 from .editing import EditController
+from .camera_overlay import install as install_camera
 from .carry import install as install_carry
 from .matrix_dock import attach_matrix
 from .image_loader import ImageLoader, header_size
@@ -81,6 +82,7 @@ class MainWindow(QMainWindow):
         self.statusBar().addPermanentWidget(self.zoom_label)
         build_actions(self)
         self.carry = install_carry(self)
+        self.camera = install_camera(self)
         self.flow = CanvasFlow(self)
         self._connect()
         apply_default_geometry(self, predicates_dock, files_dock)
@@ -153,6 +155,7 @@ class MainWindow(QMainWindow):
         self.files_panel.model.set_dataset(dataset)
         note = self.session.opened(dataset, poses) or note
         self.pose_panel.set_images(dataset.images)
+        self.camera.autoload()
         if dataset.images:
             self.open_image(dataset.images[0])
         if note or not dataset.images:
@@ -439,6 +442,9 @@ class MainWindow(QMainWindow):
                          f"(Δt {pose.dt_ms:+.1f} ms)")
         elif self.pose_panel.track is not None:
             lines.append("robot  no pose within tolerance")
+        camera_line = self.camera.overlay_line()
+        if camera_line:
+            lines.append(camera_line)
         if ann.verified:
             lines.append("✔ verified")
             colour = QColor(20, 120, 40, 200)
