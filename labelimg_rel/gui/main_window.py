@@ -21,6 +21,7 @@ from .document import AnnotationDocument
 from .actions import build_actions
 from .canvas_flow import CanvasFlow
 from .editing import EditController
+from .calibration import install as install_calibration
 from .camera_overlay import install as install_camera
 from .carry import install as install_carry
 from .matrix_dock import attach_matrix
@@ -83,6 +84,7 @@ class MainWindow(QMainWindow):
         build_actions(self)
         self.carry = install_carry(self)
         self.camera = install_camera(self)
+        self.calibration = install_calibration(self)
         self.flow = CanvasFlow(self)
         self._connect()
         apply_default_geometry(self, predicates_dock, files_dock)
