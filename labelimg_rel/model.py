@@ -344,36 +344,11 @@ class ImageAnnotation:
         self._index_synced()  # same relations, new order: the index still holds
 
     def copy(self) -> ImageAnnotation:
+        """An independent copy (the relation index is rebuilt lazily from the copied dicts)."""
         return copy.deepcopy(self)
 
     def is_empty(self) -> bool:
         return not self.boxes and not self.relations and not self.unresolved
-
-
-def read_label_file(path: str) -> list[str]:
-    """One label per line; blank lines and ``#`` comments skipped, order kept, repeats dropped."""
-    out: list[str] = []
-    with open(path, encoding="utf-8") as fh:
-        for line in fh:
-            text = line.strip()
-            if text and not text.startswith("#") and text not in out:
-                out.append(text)
-    return out
-
-
-def read_inverse_file(path: str) -> dict[str, str]:
-    """``a | b`` lines -> {a: b, b: a}. See data/predicate_inverses.txt for the syntax."""
-    out: dict[str, str] = {}
-    with open(path, encoding="utf-8") as fh:
-        for line_no, line in enumerate(fh, 1):
-            text = line.split("#", 1)[0].strip()
-            if not text:
-                continue
-            parts = [p.strip() for p in text.split("|")]
-            if len(parts) != 2 or not all(parts):
-                raise ValueError(f"{path}:{line_no}: expected 'predicate | inverse', got {text!r}")
-            out[parts[0]], out[parts[1]] = parts[1], parts[0]
-    return out
 
 
 @dataclass

@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .errors import AnnotationFileError
-from .model import LabelSet, read_inverse_file, read_label_file
+from .model import LabelSet
 
 _PKG = Path(__file__).resolve().parent
 
@@ -36,6 +36,35 @@ def default_inverses_file() -> Path:
     return data_dir() / "predicate_inverses.txt"
 
 
+def read_label_file(path: str) -> list[str]:
+    """One label per line; blank lines and ``#`` comments skipped, order kept, repeats dropped.
+    Raises OSError/UnicodeDecodeError (``load_label_set`` names the file)."""
+    out: list[str] = []
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            text = line.strip()
+            if text and not text.startswith("#") and text not in out:
+                out.append(text)
+    return out
+
+
+def read_inverse_file(path: str) -> dict[str, str]:
+    """``a | b`` lines -> {a: b, b: a}. See data/predicate_inverses.txt for the syntax; a bad
+    line is the project's error, naming the file and line."""
+    out: dict[str, str] = {}
+    with open(path, encoding="utf-8") as fh:
+        for line_no, line in enumerate(fh, 1):
+            text = line.split("#", 1)[0].strip()
+            if not text:
+                continue
+            parts = [p.strip() for p in text.split("|")]
+            if len(parts) != 2 or not all(parts):
+                raise AnnotationFileError(path, f"inverse file line {line_no}: expected "
+                                                f"'predicate | inverse', got {text!r}")
+            out[parts[0]], out[parts[1]] = parts[1], parts[0]
+    return out
+
+
 def _read(reader, path: str, what: str):  # noqa: ANN001, ANN202 - one of the two readers
     if Path(path).is_dir():
         raise AnnotationFileError(path, f"{what} is a folder, expected a file")
@@ -47,8 +76,6 @@ def _read(reader, path: str, what: str):  # noqa: ANN001, ANN202 - one of the tw
         raise AnnotationFileError(path, f"{what}: cannot read: {exc.strerror or exc}") from exc
     except UnicodeDecodeError:
         raise AnnotationFileError(path, f"{what} is not UTF-8 text") from None
-    except ValueError as exc:  # read_inverse_file names the line
-        raise AnnotationFileError(path, f"{what}: {str(exc).split(': ', 1)[-1]}") from exc
 
 
 def load_label_set(classes_file: str | None = None, predicates_file: str | None = None,

@@ -37,8 +37,11 @@ def test_accept_all_is_one_undo_step_and_esc_discards(make_window, demo_data):
     window.undo_action.trigger()
     assert window.doc.ann.relations == {}
     key(window, Qt.Key_G)
+    assert window.scene.pending
+    arrows_before = len(window.scene.all_arrows())
     key(window, Qt.Key_Escape)
-    assert not window.scene.pending and not window.scene.items() == []
+    assert not window.scene.pending
+    assert len(window.scene.all_arrows()) < arrows_before  # the dashed arrows left the canvas
     assert window.doc.ann.relations == {}
 
 

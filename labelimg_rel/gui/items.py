@@ -177,7 +177,6 @@ class BoxItem(QGraphicsRectItem):
         self.tag = LabelTag()  # joins the box's scene (itemChange), follows its position
         self._tag_offset = QPointF()
         self.role = ""  # "S" / "O" while picked as subject / object of the next relation
-        self.flagged = False
         self.full_text = ""
         self.short = False  # the layout found room only for "#id"
         self.label_hidden = False  # the layout found no room at all: shown on hover
@@ -260,14 +259,10 @@ class BoxItem(QGraphicsRectItem):
         painter.setBrush(self.brush())
         painter.drawRect(self.rect())
         if self.isSelected():
-            scale = self._screen_scale()
-            s = HANDLE_PX / scale
+            s = HANDLE_PX / self.view_scale
             painter.setBrush(Qt.white)
             for c in self._corners():
                 painter.drawRect(QRectF(c.x() - s, c.y() - s, 2 * s, 2 * s))
-
-    def _screen_scale(self) -> float:
-        return self.view_scale
 
     def set_view_scale(self, scale: float) -> None:
         """The view's zoom, pushed by the scene: handles keep their size on screen."""
