@@ -105,3 +105,26 @@ def test_no_offer_on_a_frame_that_has_labels_or_outside_sequences(make_window, t
     window.open_dir(str(folder2))
     key(window, Qt.Key_D)
     assert not window.carry.pending  # frame 1 has its own labels
+
+
+def test_with_the_camera_the_robot_box_follows_its_end_effector(make_window, tmp_path):
+    from labelimg_rel.demo import write_demo
+
+    demo = write_demo(str(tmp_path / "d"), n=8, width=480, height=270)
+    window = make_window(demo["images"], demo["labels"])
+    window.load_poses(demo["poses"])
+    window.pose_panel.interpolate.setChecked(True)
+    window.open_image(window.dataset.images[2])  # boxes only; frame 3 is unlabelled
+    robot = next(b for b in window.doc.ann.boxes.values() if b.label == "robot manipulator")
+    before = robot.rect
+    there = window.camera.effector_for(window.current)
+    key(window, Qt.Key_D)
+    assert window.carry.pending
+    here = window.camera.effector_for(window.current)
+    key(window, Qt.Key_Return)
+    moved = next(b for b in window.doc.ann.boxes.values() if b.label == "robot manipulator")
+    dx, dy = moved.xmin - before[0], moved.ymin - before[1]
+    assert abs(dx - (here[0] - there[0])) <= 1 and abs(dy - (here[1] - there[1])) <= 1
+    truth = read_voc(os.path.join(demo["truth"], window.current[:-4] + ".xml"))
+    assert {r.key for r in window.doc.ann.relations.values()} == \
+        {r.key for r in truth.relations.values()}  # robot relations follow the end effector

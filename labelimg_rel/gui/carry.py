@@ -14,7 +14,7 @@ from PyQt5.QtCore import QRectF, Qt
 from PyQt5.QtGui import QBrush, QColor, QPen
 from PyQt5.QtWidgets import QAction, QGraphicsRectItem, QGraphicsSimpleTextItem
 
-from ..effector import suggest_with_effector
+from ..effector import DEFAULT_ROBOT_LABEL, suggest_with_effector
 from ..model import ImageAnnotation
 from ..propagate import propagated_note
 from . import commands as cmd
@@ -60,6 +60,7 @@ class CarryForward:
             return
         self.source = previous_name
         self.boxes = [(b.label, b.rect) for b in previous.boxes.values()]
+        self._follow_the_robot(previous_name)
         pen = QPen(PENDING_COLOUR, 2, Qt.DashLine)
         pen.setCosmetic(True)
         for label, (x1, y1, x2, y2) in self.boxes:
@@ -77,6 +78,26 @@ class CarryForward:
             f"{len(self.boxes)} box(es) carried from {previous_name}: Space accepts, verifies "
             "and steps on; Enter accepts; Esc discards", 8000)
 
+    def _follow_the_robot(self, previous_name: str | None) -> None:
+        """With a camera and poses, the robot box moves by its end effector's displacement
+        between the two frames (kept inside the image); without, it stays where it was."""
+        camera, ann = getattr(self.w, "camera", None), self.w.doc.ann
+        if camera is None or ann is None:
+            return
+        there, here = camera.effector_for(previous_name), camera.effector_for(self.w.current)
+        if there is None or here is None:
+            return
+        dx, dy = here[0] - there[0], here[1] - there[1]
+        moved = []
+        for label, (x1, y1, x2, y2) in self.boxes:
+            if label == DEFAULT_ROBOT_LABEL:
+                ddx = int(round(min(max(dx, -x1), ann.width - x2)))
+                ddy = int(round(min(max(dy, -y1), ann.height - y2)))
+                moved.append((label, (x1 + ddx, y1 + ddy, x2 + ddx, y2 + ddy)))
+            else:
+                moved.append((label, (x1, y1, x2, y2)))
+        self.boxes = moved
+
     # ---- answers --------------------------------------------------------------------------
     def accept(self, verify: bool = False) -> bool:
         """Boxes, their suggested relations (and the verified flag) as one undo step."""
@@ -89,7 +110,9 @@ class CarryForward:
         stack.beginMacro(f"Carry {len(boxes)} boxes from {source}")
         for label, rect in boxes:
             doc.push(cmd.AddBox(doc, label, rect))
-        for s, p, o in suggest_with_effector(doc.ann):
+        camera = getattr(self.w, "camera", None)
+        effector = camera.effector_for(self.w.current) if camera is not None else None
+        for s, p, o in suggest_with_effector(doc.ann, effector=effector):
             doc.push(cmd.AddRelation(doc, s, p, o))
         if verify:
             doc.push(cmd.SetVerified(doc, True))
