@@ -1,15 +1,27 @@
 """Drive the real main window offscreen on an N-image feeding dataset; print one JSON line.
 
-python benchmarks/bench_gui.py [--images N]     (default 20,000)
+python benchmarks/bench_gui.py [--images N] [--frames photo|synthetic] [--no-labelimg]
 
-The dataset (reused between runs) has N 1920x1080 JPEG frames (hard links to a few rendered
-frames, so the disk holds only those) and a VOC file with 4 boxes and 12 relations for two thirds
-of them. Figures: open_dir_s (until the first image's pixels are shown), status_scan_s (until
-every file's status is known), next_image_ms (median of 30 switches, cold and prefetched),
-save_ms (median), paint_ms (full repaint with 300 boxes and 3,000 arrows) and rss_mb.
+Frames: ``photo`` (default, N=1,000) are 1920x1080 JPEGs like camera frames (the feeding scene
+under texture and sensor noise, 600-900 KB each, every file distinct), which decode about as
+slowly as real photos; ``synthetic`` (N=20,000) are hard links to a few flat drawings (a few
+ms to decode: it measures scale, not decoding). Two thirds of the frames have a VOC file with 4
+boxes and 12 relations. The folder is kept under --dir between runs.
 
-If LabelImg 1.8.6 is importable (a benchmark-only install: pip install labelImg==1.8.6), the same
-files are opened in it in this run and the ratios are printed too.
+Every file is read once before timing, so the OS page cache serves both tools alike: the image
+figures measure decoding and drawing, not the disk. A switch is timed from the key (or the call
+it makes) until the canvas has been painted with the new image.
+
+Figures: open_dir_s (until the first image's pixels are shown), status_scan_s, review_scan_s;
+cold_switch_ms (D with an empty cache and no decode in flight), jump_ms (a file-list click on a
+far image), prefetched_switch_ms (D once the neighbours are cached), held_key (D at 30 Hz for
+--hold-seconds: median and worst time from each key to the painted frame it asked for, or a
+later one), startup_s (a fresh process on the folder until its first image is painted),
+save_ms, paint_ms (300 boxes and 3,000 arrows), rss_mb. Where the window asks for previews
+(a scaled first decode), ``no_preview`` repeats the image figures with previews off.
+
+If LabelImg 1.8.6 is importable (a benchmark-only install: pip install labelImg==1.8.6), the
+same files are opened in it in this run and the ratios (ours / LabelImg) are printed too.
 """
 
 from __future__ import annotations
@@ -21,14 +33,16 @@ import json
 import os
 import random
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
-from PyQt5.QtCore import QCoreApplication, QSettings  # noqa: E402
-from PyQt5.QtWidgets import QApplication  # noqa: E402
+from PyQt5.QtCore import QCoreApplication, QEvent, QObject, QSettings, Qt  # noqa: E402
+from PyQt5.QtTest import QTest  # noqa: E402
+from PyQt5.QtWidgets import QApplication, QWidget  # noqa: E402
 
 from labelimg_rel.demo import _draw_frame, demo_camera  # noqa: E402
 from labelimg_rel.formats.voc import to_voc_bytes  # noqa: E402
@@ -37,9 +51,29 @@ from labelimg_rel.spatial import all_pair_relations  # noqa: E402
 
 W, H = 1920, 1080
 SWITCHES = 30
+HOLD_HZ = 30.0
+CLASSES = "red container\norange container\nyellow container\nrobot manipulator\n"
+NOISE_ROWS, NOISE_COLS = 1024, 64  # noise pool offsets: (i % rows, i // rows) is unique per file
 
 
-def generate(root: str, n: int) -> tuple[str, str]:
+def _name(i: int) -> str:
+    return f"{1650000000000000000 + i * 200_000_000}.jpg"
+
+
+def _write_label(labels: str, name: str, drawn: list, i: int) -> None:
+    if i % 3 == 2:
+        return
+    ann = ImageAnnotation(filename=name, width=W, height=H, verified=i % 6 == 0)
+    for label, rect in drawn:
+        ann.add_box(label, rect)
+    for s, p, o in all_pair_relations(list(ann.boxes.values())):
+        ann.add_relation(s, p, o)
+    with open(os.path.join(labels, name[:-4] + ".xml"), "wb") as fh:
+        fh.write(to_voc_bytes(ann))
+
+
+def generate(root: str, n: int, frames: str = "photo") -> tuple[str, str]:
+    """The dataset under ``root`` (made once; a marker says it is complete)."""
     images, labels = os.path.join(root, "images"), os.path.join(root, "labels")
     marker = os.path.join(root, f".complete-{n}")
     if os.path.exists(marker):
@@ -47,29 +81,57 @@ def generate(root: str, n: int) -> tuple[str, str]:
     os.makedirs(images, exist_ok=True)
     os.makedirs(labels, exist_ok=True)
     rng = random.Random(1)
-    frames = []
-    for k in range(6):
-        img, drawn = _draw_frame(rng, k * 0.7, W, H, demo_camera(W, H))
-        path = os.path.join(root, f"frame{k}.jpg")
-        img.save(path, quality=90)
-        frames.append((path, drawn))
-    for i in range(n):
-        name = f"{1650000000000000000 + i * 200_000_000}.jpg"
-        src, drawn = frames[i % len(frames)]
-        target = os.path.join(images, name)
-        if not os.path.exists(target):
-            os.link(src, target)
-        if i % 3 == 2:
-            continue
-        ann = ImageAnnotation(filename=name, width=W, height=H, verified=i % 6 == 0)
-        for label, rect in drawn:
-            ann.add_box(label, rect)
-        for s, p, o in all_pair_relations(list(ann.boxes.values())):
-            ann.add_relation(s, p, o)
-        with open(os.path.join(labels, name[:-4] + ".xml"), "wb") as fh:
-            fh.write(to_voc_bytes(ann))
+    drawings = [_draw_frame(rng, k * 0.7, W, H, demo_camera(W, H)) for k in range(6)]
+    if frames == "synthetic":
+        paths = []
+        for k, (img, _drawn) in enumerate(drawings):
+            paths.append(os.path.join(root, f"frame{k}.jpg"))
+            img.save(paths[-1], quality=90)
+        for i in range(n):
+            target = os.path.join(images, _name(i))
+            if not os.path.exists(target):
+                os.link(paths[i % len(paths)], target)
+            _write_label(labels, _name(i), drawings[i % len(drawings)][1], i)
+    else:
+        _photos(images, labels, n, drawings)
     open(marker, "w").close()
     return images, labels
+
+
+def _photos(images: str, labels: str, n: int, drawings: list) -> None:
+    """Camera-like frames: the drawing under a smooth texture and sensor noise; each file gets
+    its own noise window, so no two files are alike (not hard links, as on a real disk)."""
+    import numpy as np
+    from PIL import Image
+
+    gen = np.random.default_rng(1)
+    coarse = Image.fromarray(gen.integers(0, 255, (H // 24 + 4, W // 24 + 4, 3), dtype=np.uint8))
+    fine = Image.fromarray(gen.integers(0, 255, (H // 4 + 4, W // 4 + 4, 3), dtype=np.uint8))
+    size = (W + 48, H + 48)
+    texture = (np.asarray(coarse.resize(size, Image.BICUBIC), dtype=np.int16) * 3 // 4
+               + np.asarray(fine.resize(size, Image.BILINEAR), dtype=np.int16) // 4) * 3 // 8
+    noise = gen.integers(-12, 13, (H + NOISE_ROWS, W + NOISE_COLS, 3), dtype=np.int16)
+    bases = [np.asarray(img.convert("RGB"), dtype=np.int16) * 5 // 8 for img, _ in drawings]
+    rng = random.Random(2)
+    for i in range(n):
+        name = _name(i)
+        ox, oy = rng.randrange(48), rng.randrange(48)
+        ny, nx = i % NOISE_ROWS, (i // NOISE_ROWS) % NOISE_COLS
+        pixels = bases[i % len(bases)] + texture[oy:oy + H, ox:ox + W] \
+            + noise[ny:ny + H, nx:nx + W]
+        Image.fromarray(np.clip(pixels, 0, 255).astype(np.uint8)).save(
+            os.path.join(images, name), "JPEG", quality=92)
+        _write_label(labels, name, drawings[i % len(drawings)][1], i)
+
+
+def warm_page_cache(images: str) -> float:
+    """Read every file once, so neither tool is timed on the disk; returns the mean KB."""
+    total = 0
+    names = os.listdir(images)
+    for name in names:
+        with open(os.path.join(images, name), "rb") as fh:
+            total += len(fh.read())
+    return total / max(1, len(names)) / 1024
 
 
 def wait(predicate, timeout: float = 120.0) -> float:  # noqa: ANN001
@@ -78,8 +140,80 @@ def wait(predicate, timeout: float = 120.0) -> float:  # noqa: ANN001
         QCoreApplication.processEvents()
         if time.perf_counter() - start > timeout:
             raise TimeoutError
-        time.sleep(0.0005)
+        time.sleep(0.0002)
     return time.perf_counter() - start
+
+
+class PaintProbe(QObject):
+    """Tells when ``widget`` has painted after ``arm()``: the time the event loop returns from
+    the first Paint event since (both tools are timed the same way)."""
+
+    def __init__(self, widget: QWidget) -> None:
+        super().__init__(widget)
+        self.armed = False
+        self.saw_paint = False
+        self.token: object = None
+        widget.installEventFilter(self)
+
+    def arm(self, token: object = None) -> None:
+        self.armed, self.saw_paint, self.token = True, False, token
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
+        if self.armed and event.type() == QEvent.Paint:
+            self.saw_paint = True
+        return False
+
+    def disarm(self) -> None:
+        self.armed = False
+
+    def painted(self) -> bool:
+        """After processEvents: True (and disarmed) once the armed paint has happened."""
+        if self.armed and self.saw_paint:
+            self.armed = False
+            return True
+        return False
+
+
+def until_painted(probe: PaintProbe, timeout: float = 60.0) -> float:
+    """processEvents until the probe's paint, then the time (perf_counter)."""
+    start = time.perf_counter()
+    while True:
+        QCoreApplication.processEvents()
+        if probe.painted():
+            return time.perf_counter()
+        if time.perf_counter() - start > timeout:
+            raise TimeoutError
+        time.sleep(0.0002)
+
+
+def hold_key(send_key, probe: PaintProbe, keys: int) -> dict[str, float]:  # noqa: ANN001
+    """A held key at HOLD_HZ: each press is due at its slot (a busy tool takes it late, as the
+    OS queues auto-repeat); its latency runs from the slot to the paint of its frame or a later
+    one. ``send_key(k)`` presses once; the probe's token is the index of the key shown."""
+    period = 1.0 / HOLD_HZ
+    latencies: list[float] = []
+    waiting: list[tuple[int, float]] = []  # (key index, due time)
+    start = time.perf_counter()
+    k = 0
+    deadline = start + keys * period + 5.0
+    while (k < keys or waiting) and time.perf_counter() < deadline:
+        now = time.perf_counter()
+        if k < keys and now >= start + k * period:
+            waiting.append((k, start + k * period))
+            send_key(k)
+            k += 1
+        QCoreApplication.processEvents()
+        if probe.painted() and probe.token is not None:
+            done = time.perf_counter()
+            shown = int(probe.token)
+            latencies += [(done - due) * 1e3 for idx, due in waiting if idx <= shown]
+            waiting = [(idx, due) for idx, due in waiting if idx > shown]
+        time.sleep(0.0002)
+    if not latencies:
+        return {"keys": keys, "median_ms": float("nan"), "worst_ms": float("nan")}
+    return {"keys": keys, "frames_painted": len(latencies) - len(waiting),
+            "median_ms": round(statistics.median(latencies), 1),
+            "worst_ms": round(max(latencies), 1)}
 
 
 def rss_mb() -> float:
@@ -104,16 +238,87 @@ def heavy_annotation() -> ImageAnnotation:
     return ann
 
 
-def advance(window) -> None:  # noqa: ANN001
-    """Like D, but wraps around at the end so small datasets work too."""
+def jump_targets(n: int, count: int, seed: int) -> list[int]:
+    """Far images (at least 10 apart from the one before), none visited twice."""
+    rng = random.Random(seed)
+    out: list[int] = []
+    pool = list(range(n))
+    rng.shuffle(pool)
+    for i in pool:
+        if len(out) == count:
+            break
+        if not out or abs(i - out[-1]) >= min(10, n // 3):
+            out.append(i)
+    return out
+
+
+def ensure_active(window: QWidget) -> None:
+    for _ in range(400):
+        if QApplication.activeWindow() is window:
+            return
+        window.activateWindow()
+        QTest.qWait(5)
+
+
+# ---- ours ---------------------------------------------------------------------------------
+def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # noqa: ANN001
+                   seed: int) -> dict[str, object]:
+    """Cold switches, far jumps and a held D on the open window (the same way each pass)."""
     names = window.dataset.images
-    if window.current == names[-1]:
-        window.open_image(names[0])
-    else:
-        window.step(1)
+    loader = window.loader
+
+    def show(action) -> float:  # noqa: ANN001
+        t = time.perf_counter()
+        probe.disarm()  # armed by image_shown: a paint of the boxes alone does not count
+        action()
+        return (until_painted(probe) - t) * 1e3
+
+    def step() -> None:
+        if window.current == names[-1]:
+            window.open_image(names[0])
+        else:
+            window.step(1)
+
+    cold = []
+    for _ in range(SWITCHES):
+        loader.settle()  # nothing in flight ...
+        loader.clear()  # ... and nothing cached: the decode is paid in full
+        cold.append(show(step))
+    warm = []
+    for _ in range(SWITCHES):
+        loader.settle()  # the neighbours are prefetched by now
+        warm.append(show(step))
+    jumps = []
+    view = window.files_panel.view
+    proxy = window.files_panel.proxy
+    for i in jump_targets(len(names), SWITCHES, seed):
+        loader.settle()
+        row = proxy.mapFromSource(window.files_panel.model.index(
+            window.files_panel.model.row_of(names[i])))
+        jumps.append(show(lambda row=row: view.clicked.emit(row)))  # a click in the file list
+    # The held key starts from the first image, its neighbours prefetched.
+    window.open_image(names[0])
+    loader.settle()
+    QCoreApplication.processEvents()
+    ensure_active(window)
+    window.view.setFocus()
+    key_of.clear()
+
+    def press(k: int) -> None:
+        target = window.files_panel.neighbour(window.current, 1)
+        if target is not None:
+            key_of[target] = k  # before the key: a cached frame is shown inside keyClick
+        QTest.keyClick(window.view, Qt.Key_D)
+
+    held = hold_key(press, probe, min(hold_keys, len(names) - 1))
+    loader.settle()
+    return {"cold_switch_ms": round(statistics.median(cold), 1),
+            "jump_ms": round(statistics.median(jumps), 1),
+            "prefetched_switch_ms": round(statistics.median(warm), 1), "held_key": held}
 
 
-def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float]:
+def measure_ours(app: QApplication, images: str, labels: str, hold_keys: int,
+                 compare: bool) -> dict[str, object]:
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
@@ -121,31 +326,25 @@ def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float
     window.resize(1600, 1000)
     window.show()
     app.processEvents()
-    shown: list[str] = []
-    window.image_shown.connect(shown.append)
+    probe = PaintProbe(window.view.viewport())
+    key_of: dict[str, int] = {}
+    previews: list[str] = []
+    window.image_shown.connect(lambda name: probe.arm(key_of.get(name)))
+    window.loader.preview_loaded.connect(lambda name, _image: previews.append(name))
     t0 = time.perf_counter()
     window.open_dir(images, labels)
-    wait(lambda: bool(shown))
+    until_painted(probe)
     open_s = time.perf_counter() - t0
     wait(window.files_panel.model.scan_complete)
     status_s = time.perf_counter() - t0
     window.loader.settle()
-    cold, warm = [], []
-    for _ in range(SWITCHES):
-        window.loader.clear()
-        window.loader.settle()
-        shown.clear()
-        t = time.perf_counter()
-        advance(window)
-        wait(lambda: bool(shown))
-        cold.append((time.perf_counter() - t) * 1e3)
-    for _ in range(SWITCHES):
-        window.loader.settle()  # the neighbours are prefetched by now
-        shown.clear()
-        t = time.perf_counter()
-        advance(window)
-        wait(lambda: bool(shown))
-        warm.append((time.perf_counter() - t) * 1e3)
+    out: dict[str, object] = {"open_dir_s": round(open_s, 3), "status_scan_s": round(status_s, 3)}
+    out.update(_image_figures(window, probe, key_of, hold_keys, seed=3))
+    out["previews_shown"] = len(previews)
+    if compare and previews:
+        window.loader.previews = False
+        out["no_preview"] = _image_figures(window, probe, key_of, hold_keys, seed=4)
+        window.loader.previews = True
     saves = []
     for _ in range(SWITCHES):
         window.editor.toggle_verified()
@@ -160,13 +359,9 @@ def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float
         window.view.viewport().grab()
         paints.append((time.perf_counter() - t) * 1e3)
     wait(window.files_panel.model.review_complete, timeout=600)
-    review_s = time.perf_counter() - t0
-    out = {"open_dir_s": round(open_s, 3), "status_scan_s": round(status_s, 3),
-           "review_scan_s": round(review_s, 2),
-           "next_image_ms": round(statistics.median(cold), 1),
-           "next_image_prefetched_ms": round(statistics.median(warm), 1),
-           "save_ms": round(statistics.median(saves), 2),
-           "paint_ms": round(statistics.median(paints), 1), "rss_mb": round(rss_mb(), 1)}
+    out["review_scan_s"] = round(time.perf_counter() - t0, 2)
+    out.update({"save_ms": round(statistics.median(saves), 2),
+                "paint_ms": round(statistics.median(paints), 1), "rss_mb": round(rss_mb(), 1)})
     window.autosave_action.setChecked(False)
     window.doc.mark_saved()
     window.close()
@@ -174,30 +369,84 @@ def measure_ours(app: QApplication, images: str, labels: str) -> dict[str, float
     return out
 
 
-def measure_labelimg(app: QApplication, images: str, labels: str) -> dict[str, float] | None:
+# ---- LabelImg -----------------------------------------------------------------------------
+def labelimg_available() -> bool:
     try:
-        from labelImg.labelImg import MainWindow as LabelImgWindow
+        import labelImg.labelImg  # noqa: F401
     except ImportError:
-        return None
+        return False
+    return True
+
+
+def _labelimg_home() -> tuple[str, str]:
     home = tempfile.mkdtemp()
     os.environ["HOME"] = home  # LabelImg pickles its settings into ~/.labelImgSettings.pkl
     classes = os.path.join(home, "classes.txt")
     with open(classes, "w") as fh:
-        fh.write("red container\norange container\nyellow container\nrobot manipulator\n")
+        fh.write(CLASSES)
+    return home, classes
+
+
+def _arm_on_load(win, probe: PaintProbe, counter: list[int]) -> None:  # noqa: ANN001
+    """LabelImg loads synchronously: its new pixmap is set when load_file returns."""
+    original = win.load_file
+
+    def load_file(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        result = original(*args, **kwargs)
+        probe.arm(counter[0])
+        return result
+
+    win.load_file = load_file
+
+
+def measure_labelimg(app: QApplication, images: str, labels: str,
+                     hold_keys: int) -> dict[str, object] | None:
+    if not labelimg_available():
+        return None
+    from labelImg.labelImg import MainWindow as LabelImgWindow
+
+    home, classes = _labelimg_home()
     win = LabelImgWindow(None, classes, labels)
     win.resize(1600, 1000)
     win.show()
     app.processEvents()
+    probe = PaintProbe(win.canvas)
+    counter = [0]
+    _arm_on_load(win, probe, counter)
     t = time.perf_counter()
     win.import_dir_images(images)
-    app.processEvents()
+    until_painted(probe)
     open_s = time.perf_counter() - t
-    switches = []
-    for _ in range(SWITCHES):
-        t = time.perf_counter()
-        win.open_next_image()
-        app.processEvents()
-        switches.append((time.perf_counter() - t) * 1e3)
+
+    def show(action) -> float:  # noqa: ANN001
+        start = time.perf_counter()
+        probe.disarm()
+        action()
+        return (until_painted(probe) - start) * 1e3
+
+    def step() -> None:  # D, wrapping around at the end like ours (small folders)
+        if win.cur_img_idx + 1 >= win.img_count:
+            win.cur_img_idx = 0
+            win.load_file(win.m_img_list[0])
+        else:
+            win.open_next_image()
+
+    switches = [show(step) for _ in range(SWITCHES)]
+    jumps = []
+    for i in jump_targets(win.img_count, SWITCHES, 3):
+        item = win.file_list_widget.item(i)
+        jumps.append(show(lambda item=item: win.file_item_double_clicked(item)))
+    win.load_file(win.m_img_list[0])
+    win.cur_img_idx = 0
+    until_painted(probe)
+    ensure_active(win)
+    win.canvas.setFocus()
+
+    def press(k: int) -> None:
+        counter[0] = k
+        QTest.keyClick(win.canvas, Qt.Key_D)
+
+    held = hold_key(press, probe, min(hold_keys, win.img_count - 1))
     saves = []
     target = os.path.join(home, "out.xml")
     with contextlib.redirect_stdout(io.StringIO()):  # LabelImg prints every save
@@ -207,30 +456,122 @@ def measure_labelimg(app: QApplication, images: str, labels: str) -> dict[str, f
             saves.append((time.perf_counter() - t) * 1e3)
     win.dirty = False
     win.close()
-    return {"open_dir_s": round(open_s, 3), "next_image_ms": round(statistics.median(switches), 1),
+    return {"open_dir_s": round(open_s, 3),
+            "cold_switch_ms": round(statistics.median(switches), 1),
+            "jump_ms": round(statistics.median(jumps), 1), "held_key": held,
             "save_ms": round(statistics.median(saves), 2)}
 
 
+# ---- startup: a fresh process until its first image is painted ----------------------------
+def _startup_child(tool: str, images: str, labels: str) -> None:
+    """Runs in the child: start the tool as its command does, print the wall time of the first
+    painted image, quit."""
+    def report(probe: PaintProbe) -> None:
+        if probe.painted():
+            print(f"painted {time.time():.6f}", flush=True)
+            QCoreApplication.exit(0)
+
+    from PyQt5.QtCore import QTimer
+
+    if tool == "ours":
+        QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
+        from labelimg_rel.gui.main_window import MainWindow
+        from labelimg_rel.paths import load_label_set
+
+        app = QApplication(sys.argv[:1])
+        window = MainWindow(load_label_set())  # what labelimg-rel IMAGE_DIR _ SAVE_DIR runs
+        window.resize(1600, 1000)
+        probe = PaintProbe(window.view.viewport())
+        window.image_shown.connect(lambda _name: probe.arm(0))
+        window.open_dir(images, labels)
+        window.show()
+    else:
+        _home, classes = _labelimg_home()
+        from labelImg.labelImg import get_main_app
+
+        app, win = get_main_app([sys.argv[0], images, classes, labels])
+        win.resize(1600, 1000)
+        probe = PaintProbe(win.canvas)
+        _arm_on_load(win, probe, [0])
+    timer = QTimer()
+    timer.timeout.connect(lambda: report(probe))
+    timer.start(0)
+    QTimer.singleShot(60_000, lambda: QCoreApplication.exit(1))
+    sys.exit(app.exec_())
+
+
+def measure_startup(tool: str, images: str, labels: str, runs: int = 3) -> float:
+    """Median seconds from process start to the first painted image."""
+    times = []
+    for _ in range(runs):
+        t0 = time.time()
+        out = subprocess.run([sys.executable, os.path.abspath(__file__), "--startup-child", tool,
+                              images, labels], capture_output=True, text=True, timeout=120,
+                             env={**os.environ, "QT_QPA_PLATFORM": "offscreen"}).stdout
+        stamps = [line.split()[1] for line in out.splitlines() if line.startswith("painted ")]
+        if stamps:
+            times.append(float(stamps[-1]) - t0)
+    return round(statistics.median(times), 3) if times else float("nan")
+
+
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--images", type=int, default=20_000)
+    if len(sys.argv) == 5 and sys.argv[1] == "--startup-child":
+        _startup_child(*sys.argv[2:])
+        return
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--images", type=int, help="default 1,000 photo / 20,000 synthetic frames")
+    p.add_argument("--frames", choices=("photo", "synthetic"), default="photo")
+    p.add_argument("--hold-seconds", type=float, default=10.0)
+    p.add_argument("--startup-runs", type=int, default=3)
     p.add_argument("--dir", default=os.path.join(tempfile.gettempdir(), "labelimg_rel_bench"))
     p.add_argument("--no-labelimg", action="store_true")
+    p.add_argument("--no-compare", action="store_true", help="skip the pass without previews")
     a = p.parse_args()
-    root = os.path.join(a.dir, f"gui_{a.images}")
-    images, labels = generate(root, a.images)
+    n = a.images or (1_000 if a.frames == "photo" else 20_000)
+    root = os.path.join(a.dir, f"gui_{n}" if a.frames == "synthetic" else f"gui_photo_{n}")
+    images, labels = generate(root, n, a.frames)
+    mean_kb = warm_page_cache(images)
+    hold_keys = max(1, round(a.hold_seconds * HOLD_HZ))
     settings = tempfile.mkdtemp()
     QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, settings)
     app = QApplication(sys.argv[:1])
-    result: dict[str, object] = {"images": a.images, **measure_ours(app, images, labels)}
-    theirs = None if a.no_labelimg else measure_labelimg(app, images, labels)
-    if theirs:
+    from labelimg_rel.gui import image_loader
+
+    result: dict[str, object] = {
+        "images": n, "frames": a.frames, "mean_file_kb": round(mean_kb),
+        "decoder": "simplejpeg" if image_loader.simplejpeg is not None else "qt",
+        "loadavg": [float(x) for x in open("/proc/loadavg").read().split()[:3]]}
+    result.update(measure_ours(app, images, labels, hold_keys, not a.no_compare))
+    startup_runs = a.startup_runs
+    if startup_runs:
+        result["startup_s"] = measure_startup("ours", images, labels, startup_runs)
+    if a.no_labelimg:
+        result["labelimg"] = "skipped (--no-labelimg)"
+    elif not labelimg_available():
+        result["labelimg"] = "skipped: LabelImg is not installed (pip install labelImg==1.8.6)"
+    else:
+        theirs = measure_labelimg(app, images, labels, hold_keys)
+        if startup_runs:
+            theirs["startup_s"] = measure_startup("labelimg", images, labels, startup_runs)
         result["labelimg"] = theirs
-        result["ratios"] = {k: round(result[k] / theirs[k], 3) for k in
-                            ("open_dir_s", "next_image_ms", "save_ms") if theirs[k]}
-        result["ratios"]["next_image_prefetched_ms"] = round(
-            result["next_image_prefetched_ms"] / theirs["next_image_ms"], 3)
+        result["ratios"] = _ratios(result, theirs)
+        if isinstance(result.get("no_preview"), dict):
+            result["ratios_no_preview"] = _ratios(result["no_preview"], theirs)
     print(json.dumps(result))
+
+
+def _ratios(ours: dict, theirs: dict) -> dict[str, float]:
+    """ours / LabelImg for every figure both have (below 1: we are faster)."""
+    def flat(d: dict) -> dict[str, float]:
+        out = {k: v for k, v in d.items() if isinstance(v, (int, float))}
+        for k in ("median_ms", "worst_ms"):
+            if isinstance(d.get("held_key"), dict):
+                out[f"held_{k}"] = d["held_key"][k]
+        return out
+
+    a, b = flat(ours), flat(theirs)
+    return {k: round(a[k] / b[k], 3) for k in b if k in a and b[k]}
 
 
 if __name__ == "__main__":

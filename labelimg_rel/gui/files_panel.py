@@ -256,6 +256,13 @@ class FilesPanel(QWidget):
         return [self.proxy.data(self.proxy.index(r, 0), Qt.UserRole)
                 for r in range(self.proxy.rowCount())]
 
+    def prefetch_order(self, name: str, direction: int = 1) -> list[str]:
+        """What to decode next: two ahead in the stepping direction, then one behind."""
+        ahead = 1 if direction >= 0 else -1
+        first = self.neighbour(name, ahead)
+        second = self.neighbour(first, ahead) if first is not None else None
+        return [n for n in (first, second, self.neighbour(name, -ahead)) if n is not None]
+
     def neighbour(self, name: str, step: int) -> str | None:
         """The next/previous visible file after ``name`` (filter respected)."""
         row = self.model.row_of(name)

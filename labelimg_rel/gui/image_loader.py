@@ -1,8 +1,18 @@
-"""Images decoded off the UI thread, with prefetch and a memory-bounded LRU cache.
+"""Images decoded off the UI thread: a fast preview first, then the full image, with prefetch
+and a memory-bounded LRU cache.
 
-QImageReader runs in a QThreadPool worker; the finished QImage comes back to the GUI thread
-through a queued signal (QPixmap must be made there). The cache holds decoded images up to a
-byte budget, so prefetching the neighbours makes A/D instant without growing memory unbounded.
+QImageReader (or libjpeg-turbo through simplejpeg, when installed) runs in a QThreadPool worker;
+the finished QImage comes back to the GUI thread through a queued signal (QPixmap must be made
+there). The cache holds full images up to a byte budget, so prefetching the neighbours makes A/D
+instant without growing memory unbounded.
+
+First pixels: a jump (file list, N, a filter) cannot be prefetched. ``request(..., target=)``
+with the size the view shows the image at decodes a JPEG first at a power-of-two reduction in
+the DCT (1/2 .. 1/8: the decoder skips most of the inverse DCT and colour work), sends it as
+``preview_loaded``, then decodes the full image in the same task (``loaded``). The window
+stretches the preview over the image rect, so boxes and arrows never move when it is replaced.
+Previews are never cached: they live for a few tens of milliseconds. Other formats have no
+cheap reduced decode, so they get the full decode only.
 
 Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
 workers without releasing the GIL, so destroying a busy pool deadlocks. ``shutdown`` therefore
@@ -12,52 +22,173 @@ that still arrive afterwards are ignored.
 
 from __future__ import annotations
 
+import itertools
 from collections import OrderedDict
+from collections.abc import Iterable
 
 from PyQt5.QtCore import QCoreApplication, QObject, QRunnable, QSize, QThreadPool, pyqtSignal
-from PyQt5.QtGui import QImage, QImageReader
+from PyQt5.QtGui import QImage, QImageIOHandler, QImageReader
+
+try:  # optional: libjpeg-turbo's decoder, about 25 % faster than Qt's on reduced decodes
+    import simplejpeg
+except ImportError:  # pragma: no cover - depends on the environment
+    simplejpeg = None
 
 DEFAULT_BUDGET = 128 * 2 ** 20  # about 15 decoded 1920x1080 frames
+# Below this a full decode takes a few milliseconds: a preview would only add work.
+PREVIEW_MIN_PIXELS = 1_000_000
+# A preview is on screen for a few tens of ms; 3/4 of the screen's pixel density is not told
+# apart from the sharp image in that time, and it lets a fit-to-window view take the 1/2 decode.
+PREVIEW_DENSITY = 0.75
+_PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
+def preview_size(full: QSize, target: QSize | None) -> QSize | None:
+    """The smallest power-of-two reduction of ``full`` (1/2, 1/4, 1/8: what a JPEG decodes to
+    in its DCT) still showing ``target`` (the image's size on screen, device pixels) at
+    PREVIEW_DENSITY or better; None when only the full image will do."""
+    if target is None or not target.isValid() or not full.isValid() \
+            or full.width() * full.height() < PREVIEW_MIN_PIXELS:
+        return None
+    best = None
+    for k in (1, 2, 3):
+        # Floor, so Qt's integer scale_denom (width // scaled width) comes out as 2 ** k.
+        w, h = full.width() >> k, full.height() >> k
+        if w < target.width() * PREVIEW_DENSITY or h < target.height() * PREVIEW_DENSITY:
+            break
+        best = QSize(w, h)
+    return best
 
 
-class _Relay(QObject):
-    done = pyqtSignal(str, QImage, str)  # name, image (null on failure), error
+def view_target(image_size: QSize, scale: float) -> QSize:
+    """The size an image of ``image_size`` covers on screen at ``scale`` device pixels per image
+    pixel (the view's zoom times the device pixel ratio), for ``request(target=)``."""
+    return QSize(max(1, round(image_size.width() * scale)),
+                 max(1, round(image_size.height() * scale)))
 
 
-class _Decode(QRunnable):
-    def __init__(self, name: str, path: str, relay: _Relay) -> None:
-        super().__init__()
-        self.name, self.path, self.relay = name, path, relay
-
-    def run(self) -> None:
-        reader = QImageReader(self.path)
-        reader.setAutoTransform(True)
-        image = reader.read()
-        self.relay.done.emit(self.name, image, "" if not image.isNull() else reader.errorString())
+def _oriented(reader: QImageReader, size: QSize) -> QSize:
+    """Qt reports the stored size; an EXIF rotation by 90 degrees swaps the shown one."""
+    if int(reader.transformation()) & int(QImageIOHandler.TransformationRotate90):
+        return QSize(size.height(), size.width())
+    return size
 
 
 def header_size(path: str) -> QSize:
-    """Pixel size from the file header only (no decoding); invalid when unreadable."""
+    """Pixel size as shown (EXIF rotation applied) from the file header only (no decoding);
+    invalid when unreadable."""
     reader = QImageReader(path)
     reader.setAutoTransform(True)
     size = reader.size()
-    return size if size.isValid() and reader.canRead() else QSize()
+    return _oriented(reader, size) if size.isValid() and reader.canRead() else QSize()
+
+
+class _Relay(QObject):
+    # name, image (null on failure), error, is_full, task token
+    done = pyqtSignal(str, QImage, str, bool, int)
+
+
+def _turbo(path: str, reader: QImageReader, scaled: QSize | None) -> QImage | None:
+    """libjpeg-turbo's decode of a plain (unrotated) JPEG, or None to let Qt do it. The full
+    decode uses the accurate DCT and upsampling (the same pixels as Qt's), a preview the fast
+    ones."""
+    if simplejpeg is None or bytes(reader.format()) != b"jpeg" \
+            or reader.transformation() != QImageIOHandler.TransformationNone:
+        return None
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read()
+        if scaled is None:
+            array = simplejpeg.decode_jpeg(data, colorspace="BGRA")
+        else:
+            array = simplejpeg.decode_jpeg(data, colorspace="BGRA", fastdct=True,
+                                           fastupsample=True, min_width=scaled.width(),
+                                           min_height=scaled.height())
+    except (OSError, ValueError):  # CMYK, truncated, unusual: Qt decides (and reports)
+        return None
+    height, width = array.shape[:2]
+    # BGRA bytes are Format_RGB32 on little-endian; copy so the image owns its pixels.
+    return QImage(array.data, width, height, array.strides[0], QImage.Format_RGB32).copy()
+
+
+class _Decode(QRunnable):
+    """One image: optionally a preview for ``target``, then the full decode. ``cancelled`` is
+    set from the GUI thread for work nobody waits for any more; a race only means one decode
+    too many, whose result is recognised by its token."""
+
+    def __init__(self, name: str, path: str, relay: _Relay, token: int, shown: bool,
+                 target: QSize | None = None) -> None:
+        super().__init__()
+        self.name, self.path, self.relay, self.token, self.target = name, path, relay, token, target
+        self.shown = shown  # asked for by the view, not a prefetch
+        self.cancelled = False
+        self.started = False
+
+    def run(self) -> None:
+        if self.cancelled:
+            return
+        self.started = True
+        if self.target is not None:
+            self._preview()
+            if self.cancelled:  # the user has moved on: no full image nobody looks at
+                return
+        self._full()
+
+    def _full(self) -> None:
+        reader = QImageReader(self.path)
+        reader.setAutoTransform(True)
+        image = _turbo(self.path, reader, None)
+        if image is None:
+            image = reader.read()
+        error = "" if not image.isNull() else reader.errorString()
+        self.relay.done.emit(self.name, image, error, True, self.token)
+
+    def _preview(self) -> bool:
+        """Send a reduced decode, if the format has a cheap one; True if sent."""
+        reader = QImageReader(self.path)
+        reader.setAutoTransform(True)
+        if bytes(reader.format()) != b"jpeg":
+            return False
+        shown = preview_size(_oriented(reader, reader.size()), self.target)
+        if shown is None:
+            return False
+        size = _oriented(reader, shown)  # back to the stored orientation, which is decoded
+        image = _turbo(self.path, reader, size)
+        if image is None:
+            reader.setQuality(0)  # Qt's fast DCT and upsampling, like the turbo preview
+            reader.setScaledSize(size)
+            image = reader.read()
+        if image.isNull():  # a broken file is reported by the full decode
+            return False
+        self.relay.done.emit(self.name, image, "", False, self.token)
+        return True
 
 
 class ImageLoader(QObject):
-    loaded = pyqtSignal(str, QImage)
+    loaded = pyqtSignal(str, QImage)  # the full image (also cached)
+    preview_loaded = pyqtSignal(str, QImage)  # a reduced first image; the full one follows
+    ready = pyqtSignal(str, QImage, bool)  # either of the above: name, image, is_full
     failed = pyqtSignal(str, str)
 
     def __init__(self, parent: QObject | None = None, budget_bytes: int = DEFAULT_BUDGET) -> None:
         super().__init__(parent)
         self.budget = budget_bytes
         self.cache: OrderedDict[str, QImage] = OrderedDict()
-        self.in_flight: set[str] = set()
+        self.previews = True  # False: full decodes only (benchmarks, comparisons)
+        self._tasks: dict[str, _Decode] = {}
+        self._tokens = itertools.count(1)
         self.pool = QThreadPool(self)
         self.pool.setMaxThreadCount(2)
         self._relay = _Relay(self)
         self._relay.done.connect(self._done)
+        # Prefetches wait while an on-screen image has no pixels yet: on two cores its decode
+        # then has one to itself and the GUI thread the other.
+        self._awaiting: set[str] = set()
+        self._deferred: list[tuple[str, str]] = []
         self.closed = False
+
+    @property
+    def in_flight(self) -> set[str]:
+        """Names whose full image is queued or being decoded."""
+        return set(self._tasks)
 
     def cached(self, name: str) -> QImage | None:
         image = self.cache.get(name)
@@ -65,11 +196,68 @@ class ImageLoader(QObject):
             self.cache.move_to_end(name)
         return image
 
-    def request(self, name: str, path: str) -> None:
-        if self.closed or name in self.cache or name in self.in_flight:
+    def request(self, name: str, path: str, target: QSize | None = None) -> None:
+        """Decode ``name`` (the full image arrives as ``loaded``). With ``target``, the size
+        the view shows it at, this is the image on screen: it goes before prefetches, a JPEG
+        big enough sends a reduced ``preview_loaded`` first, prefetches wait for its first
+        pixels, and earlier on-screen requests are dropped (the user has moved on; one being
+        decoded stops after its preview)."""
+        if self.closed or name in self.cache:
             return
-        self.in_flight.add(name)
-        self.pool.start(_Decode(name, path, self._relay))
+        shown = target is not None
+        if not self.previews:
+            target = None
+        task = self._tasks.get(name)
+        if shown:  # earlier on-screen images: the user has moved on
+            self._awaiting.add(name)  # first, so dropping them releases no prefetch
+            for other, queued in list(self._tasks.items()):
+                if other != name and queued.shown:
+                    self._cancel(other)
+        if task is not None:
+            if not shown or task.shown or task.started:
+                return  # already coming (a running decode is not restarted for a preview)
+            self._cancel(name, release=False)  # a queued prefetch: replaced by this request
+        self._start(name, path, shown, target)
+
+    def prefetch(self, items: Iterable[tuple[str, str]]) -> None:
+        """Decode these ``(name, path)`` pairs into the cache, most wanted first (the window
+        puts the stepping direction first). Queued prefetches not in ``items`` are dropped,
+        so a held key never leaves a backlog of frames it has passed."""
+        if self.closed:
+            return
+        items = list(items)
+        wanted = {name for name, _ in items}
+        for name, task in list(self._tasks.items()):
+            if not task.shown and not task.started and name not in wanted:
+                self._cancel(name)
+        if self._awaiting:
+            self._deferred = items
+            return
+        self._deferred = []
+        for rank, (name, path) in enumerate(items):
+            if name not in self.cache and name not in self._tasks:
+                self._start(name, path, False, None, rank)
+
+    def _first_pixels(self, name: str) -> None:
+        """``name`` is on screen (or gone): start the prefetches that waited for it."""
+        self._awaiting.discard(name)
+        if not self._awaiting and self._deferred:
+            self.prefetch(self._deferred)
+
+    def _start(self, name: str, path: str, shown: bool, target: QSize | None,
+               rank: int = 0) -> None:
+        task = _Decode(name, path, self._relay, next(self._tokens), shown, target)
+        self._tasks[name] = task
+        if shown:
+            self._awaiting.add(name)
+        self.pool.start(task, _PRIORITY_SHOW if shown else _PRIORITY_PREFETCH - min(rank, 40))
+
+    def _cancel(self, name: str, release: bool = True) -> None:
+        task = self._tasks.pop(name, None)
+        if task is not None:
+            task.cancelled = True
+        if release:
+            self._first_pixels(name)
 
     def clear(self) -> None:
         self.cache.clear()
@@ -83,9 +271,13 @@ class ImageLoader(QObject):
         running workers awaited with the GIL released (so they can finish emitting). Later
         results are ignored. Idempotent; False if a worker was still running after ``msecs``."""
         self.closed = True
+        for task in self._tasks.values():
+            task.cancelled = True  # a worker between preview and full decode stops there
+        self._tasks.clear()
+        self._awaiting.clear()
+        self._deferred = []
         self.pool.clear()
         done = self.pool.waitForDone(msecs)
-        self.in_flight.clear()
         self.cache.clear()
         return done
 
@@ -97,15 +289,26 @@ class ImageLoader(QObject):
     def cache_bytes(self) -> int:
         return sum(img.sizeInBytes() for img in self.cache.values())
 
-    def _done(self, name: str, image: QImage, error: str) -> None:
-        if self.closed:
+    def _done(self, name: str, image: QImage, error: str, is_full: bool, token: int) -> None:
+        if self.closed or name in self.cache:  # late, or a duplicate of a decode that won
             return
-        self.in_flight.discard(name)
+        if not is_full:
+            self.preview_loaded.emit(name, image)
+            self.ready.emit(name, image, False)
+            self._first_pixels(name)
+            return
+        task = self._tasks.get(name)
+        if task is not None and task.token == token:
+            del self._tasks[name]
         if image.isNull():
-            self.failed.emit(name, error or "unknown decoding error")
+            if task is not None and task.token == token:
+                self.failed.emit(name, error or "unknown decoding error")
+                self._first_pixels(name)
             return
         self.cache[name] = image
         self.cache.move_to_end(name)
         while len(self.cache) > 1 and self.cache_bytes() > self.budget:
             self.cache.popitem(last=False)
         self.loaded.emit(name, image)
+        self.ready.emit(name, image, True)
+        self._first_pixels(name)

@@ -25,7 +25,7 @@ from .calibration import install as install_calibration
 from .camera_overlay import install as install_camera
 from .carry import install as install_carry
 from .matrix_dock import attach_matrix
-from .image_loader import ImageLoader, header_size
+from .image_loader import ImageLoader, header_size, view_target
 from .export_dialog import ExportDialog, run_export
 from .files_panel import FilesPanel
 from .issues_panel import IssuesPanel
@@ -134,7 +134,7 @@ class MainWindow(QMainWindow):
         self.objects_panel.visibility_changed.connect(self.scene.set_box_visible)
         self.objects_panel.box_clicked.connect(lambda bid: self.scene.select_only([bid]))
         self.files_panel.activated.connect(self.open_image)
-        self.loader.loaded.connect(self._image_loaded)
+        self.loader.ready.connect(self._image_loaded)  # a preview, then the full image
         self.loader.failed.connect(self._mark_undecodable)
         self.pose_panel.synced.connect(self._poses_synced)
 
@@ -171,12 +171,12 @@ class MainWindow(QMainWindow):
         tried = set()
         while name is not None and name not in tried:
             tried.add(name)
-            if self._show(name):
+            if self._show(name, direction):
                 return True
             name = self.files_panel.neighbour(name, direction)
         return False
 
-    def _show(self, name: str) -> bool:
+    def _show(self, name: str, direction: int = 1) -> bool:
         """Open ``name`` at once from its header; the pixels follow from the loader."""
         assert self.dataset is not None
         path = self.dataset.image_path(name)
@@ -207,11 +207,12 @@ class MainWindow(QMainWindow):
         if image is not None:
             self._image_loaded(name, image)
         else:
-            self.loader.request(name, path)
+            target = view_target(size, self.view.device_scale_for(size))
+            self.loader.request(name, path, target=target)
         self.doc.load(ann, name, source, read_only)
         self.files_panel.show_current(name)
         self.view.refit()
-        self._prefetch(name)
+        self._prefetch(name, direction)
         flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
         if flagged:
             self.statusBar().showMessage(f"{flagged} relation(s) flagged for review", 8000)
@@ -225,16 +226,17 @@ class MainWindow(QMainWindow):
         if name is not None:
             self._show(name)
 
-    def _prefetch(self, name: str) -> None:
-        for step in (1, -1):
-            other = self.files_panel.neighbour(name, step)
-            if other is not None:
-                self.loader.request(other, self.dataset.image_path(other))
+    def _prefetch(self, name: str, direction: int = 1) -> None:
+        order = self.files_panel.prefetch_order(name, direction)
+        self.loader.prefetch([(n, self.dataset.image_path(n)) for n in order])
 
-    def _image_loaded(self, name: str, image) -> None:  # noqa: ANN001 - QImage
+    def _image_loaded(self, name: str, image, full: bool = True) -> None:  # noqa: ANN001 - QImage
+        """A preview (full=False) or the full image; ``image_shown`` at the first pixels."""
         if name == self.current:
-            self.scene.set_pixmap(QPixmap.fromImage(image))
-            self.image_shown.emit(name)
+            first = self.scene.pixmap_item.pixmap().isNull()
+            self.scene.set_pixmap(QPixmap.fromImage(image), full)
+            if first:
+                self.image_shown.emit(name)
 
     def _mark_undecodable(self, name: str, reason: str) -> None:
         self.files_panel.model.set_info(

@@ -337,8 +337,9 @@ class RelationMatrixPanel(QWidget):
 
     # ---- layout ---------------------------------------------------------------------------
     def _fit(self) -> None:
-        """Cells as small as their text (several predicates stack), for a ~300 px dock."""
-        if len(self.model.ids) <= RESIZE_LIMIT:
+        """Cells as small as their text (several predicates stack), for a ~300 px dock. A
+        hidden panel (its tab behind another) is fitted when shown, not on every image switch."""
+        if self.isVisible() and len(self.model.ids) <= RESIZE_LIMIT:
             self.view.resizeColumnsToContents()
             self.view.resizeRowsToContents()
             self.view.updateGeometry()

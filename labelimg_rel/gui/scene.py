@@ -13,7 +13,7 @@ apart by direction and the rest dimmed; focus-only mode hides the rest.
 from __future__ import annotations
 
 from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, QTimer, pyqtSignal
-from PyQt5.QtGui import QColor, QPen, QPixmap
+from PyQt5.QtGui import QColor, QPen, QPixmap, QTransform
 from PyQt5.QtWidgets import QGraphicsLineItem, QGraphicsPixmapItem, QGraphicsRectItem, \
     QGraphicsScene, QGraphicsSceneMouseEvent
 
@@ -106,12 +106,21 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
     def set_image_size(self, width: int, height: int) -> None:
         """Size the canvas before the pixels arrive, so boxes and arrows show at once."""
         self.pixmap_item.setPixmap(QPixmap())
+        self.pixmap_item.setTransform(QTransform())
         self.setSceneRect(QRectF(0, 0, width, height))
         self.arrow_layer.set_bounds(self.sceneRect())
 
-    def set_pixmap(self, pixmap: QPixmap) -> None:
+    def set_pixmap(self, pixmap: QPixmap, full: bool = True) -> None:
+        """The full image sizes the canvas; a preview (a reduced first decode) is stretched
+        over the image rect from set_image_size, so nothing moves when the full one arrives."""
         self.pixmap_item.setPixmap(pixmap)
-        self.setSceneRect(QRectF(pixmap.rect()))
+        rect = self.sceneRect()
+        if full or pixmap.isNull() or rect.isEmpty():
+            self.pixmap_item.setTransform(QTransform())
+            self.setSceneRect(QRectF(pixmap.rect()))
+        else:
+            self.pixmap_item.setTransform(QTransform.fromScale(rect.width() / pixmap.width(),
+                                                               rect.height() / pixmap.height()))
         self.arrow_layer.set_bounds(self.sceneRect())
 
     def image_rect(self) -> QRectF:

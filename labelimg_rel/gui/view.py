@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from PyQt5.QtCore import QPointF, QRectF, Qt, pyqtSignal
+from PyQt5.QtCore import QPointF, QRectF, QSize, Qt, pyqtSignal
 from PyQt5.QtGui import QColor, QFont, QKeyEvent, QMouseEvent, QPainter, QWheelEvent
 from PyQt5.QtWidgets import QGraphicsView
 
@@ -129,6 +129,18 @@ class CanvasView(QGraphicsView):
         super().keyPressEvent(event)
 
     # ---- overlay --------------------------------------------------------------------------
+    def device_scale_for(self, size: QSize) -> float:
+        """Device pixels per image pixel that an image of ``size`` is about to be shown at (the
+        fit, else the zoom): how much of it a first decode needs."""
+        port = self.viewport()
+        if self.fit_mode == "window":
+            zoom = min(port.width() / size.width(), port.height() / size.height())
+        elif self.fit_mode == "width":
+            zoom = (port.width() - 2) / size.width()
+        else:
+            zoom = self.zoom()
+        return zoom * self.devicePixelRatioF()
+
     def set_overlay(self, lines: list[str], colour: QColor | None = None) -> None:
         self.overlay_lines = lines
         if colour is not None:
