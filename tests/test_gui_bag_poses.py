@@ -42,3 +42,28 @@ def test_cancelling_the_picker_loads_nothing(make_window, tmp_path):
     answer_next_dialog(keys=(Qt.Key_Escape,))
     assert not window.load_poses(str(bag))
     assert window.pose_panel.track is None
+
+
+def test_a_cancelled_bag_read_loads_nothing(make_window, tmp_path):
+    from labelimg_rel.gui.pose_panel import _BagProgress
+
+    bag = tmp_path / "run.bag"
+    two_topic_bag(bag)
+    make_image(tmp_path / "img" / f"{T0}.png", (64, 48))
+    window = make_window(tmp_path / "img")
+    with _BagProgress(window, str(bag)) as progress:
+        assert progress(10, 100)
+        progress.dialog.cancel()
+        assert not progress(20, 100)  # the reader raises ReadCancelled on False
+    with _BagProgress(window, str(tmp_path / "poses.csv")) as progress:
+        assert progress is None  # text files need no dialog
+
+
+def test_the_terminal_progress_line_stays_out_of_pipes(tmp_path, capsys):
+    from labelimg_rel.cli import main
+
+    bag = tmp_path / "run.bag"
+    two_topic_bag(bag)
+    make_image(tmp_path / "img" / f"{T0}.png", (64, 48))
+    assert main(["poses", "check", str(tmp_path / "img"), str(bag), "--topic", "/arm_pose"]) == 0
+    assert "\r" not in capsys.readouterr().err

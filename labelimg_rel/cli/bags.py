@@ -11,43 +11,16 @@ from __future__ import annotations
 import json
 import os
 import sys
-import time
 from collections.abc import Callable, Sequence
 
 from ..errors import AnnotationFileError
 from ..formats.poses import parse_stamp
 from ..formats.rosbag import ReadCancelled, list_topics
 from ..formats.rosbag_images import COMPRESSED_TYPE, IMAGE_TYPE, extract_images
-from .common import EXIT_BAD_INPUT, EXIT_FOUND, EXIT_OK, CliError, Parser, existing_file
+from .common import EXIT_BAD_INPUT, EXIT_FOUND, EXIT_OK, CliError, Parser, TerminalProgress, \
+    existing_file
 
 ABSOLUTE_S = 1_000_000_000  # --start/--end at or above this are epoch seconds, below: offsets
-
-
-class TerminalProgress:
-    """A progress callback that redraws one stderr line, at most every 0.2 s, on a terminal only
-    (a log file or a pipe gets no carriage-return noise)."""
-
-    def __init__(self, what: str, stream=None) -> None:  # noqa: ANN001 - a text stream
-        self.what, self.stream = what, stream or sys.stderr
-        self.enabled = hasattr(self.stream, "isatty") and self.stream.isatty()
-        self._last = 0.0
-        self._shown = False
-
-    def __call__(self, done: int, total: int) -> bool:
-        now = time.monotonic()
-        if self.enabled and (now - self._last >= 0.2 or done >= total):
-            self._last = now
-            pct = f" ({100 * done / total:.0f}%)" if total else ""
-            self.stream.write(f"\r{self.what}: {done:,} / {total:,} messages{pct}")
-            self.stream.flush()
-            self._shown = True
-        return True
-
-    def close(self) -> None:
-        if self._shown:
-            self.stream.write("\n")
-            self.stream.flush()
-            self._shown = False
 
 
 def _run(body: Callable[[], int]) -> int:

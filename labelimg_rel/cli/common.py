@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 
 from ..dataset import Dataset
 from ..formats.poses import PoseTrack
@@ -57,9 +58,13 @@ def load_pose_arg(path: str, a: argparse.Namespace, what: str = "--poses",
         raise CliError(f"{what} {path}: no such file or bag")
     from ..formats.pose_sources import load_pose_source
 
-    return load_pose_source(path, "record" if record_time else "header",
-                            getattr(a, "topic", None), getattr(a, "frame", None),
-                            getattr(a, "relative_to", None))
+    progress = TerminalProgress("reading poses")  # a line on a terminal, nothing in a pipe
+    try:
+        return load_pose_source(path, "record" if record_time else "header",
+                                getattr(a, "topic", None), getattr(a, "frame", None),
+                                getattr(a, "relative_to", None), progress)
+    finally:
+        progress.close()
 
 
 def open_dataset(image_dir: str, save_dir: str | None, save_format: str = "voc") -> Dataset:
@@ -92,3 +97,30 @@ def refuse_existing(paths: list[str], overwrite: bool, what: str = "annotation f
         more = f" and {len(existing) - 1} more" if len(existing) > 1 else ""
         raise CliError(f"{existing[0]}{more}: {what}(s) already exist; not replaced "
                        "(use --overwrite to replace them)")
+
+
+class TerminalProgress:
+    """A progress callback that redraws one stderr line, at most every 0.2 s, on a terminal only
+    (a log file or a pipe gets no carriage-return noise)."""
+
+    def __init__(self, what: str, stream=None) -> None:  # noqa: ANN001 - a text stream
+        self.what, self.stream = what, stream or sys.stderr
+        self.enabled = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self._last = 0.0
+        self._shown = False
+
+    def __call__(self, done: int, total: int) -> bool:
+        now = time.monotonic()
+        if self.enabled and (now - self._last >= 0.2 or done >= total):
+            self._last = now
+            pct = f" ({100 * done / total:.0f}%)" if total else ""
+            self.stream.write(f"\r{self.what}: {done:,} / {total:,} messages{pct}")
+            self.stream.flush()
+            self._shown = True
+        return True
+
+    def close(self) -> None:
+        if self._shown:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._shown = False

@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import os
 
-from PyQt5.QtCore import pyqtSignal
-from PyQt5.QtWidgets import QCheckBox, QDoubleSpinBox, QFormLayout, QInputDialog, QLabel, \
-    QWidget
+from PyQt5.QtCore import Qt, pyqtSignal
+from PyQt5.QtWidgets import QApplication, QCheckBox, QDoubleSpinBox, QFormLayout, \
+    QInputDialog, QLabel, QProgressDialog, QWidget
 
 from ..errors import ChoiceNeeded
-from ..formats.pose_sources import load_pose_source
+from ..formats.pose_sources import is_bag, load_pose_source
+from ..formats.rosbag_io import ReadCancelled
 from ..formats.poses import PoseTrack
 from ..model import RobotPosition
 from ..pose_session import PoseSession
@@ -65,7 +66,8 @@ class PosePanel(QWidget):
         """A pose file or ROS bag (``topic``/``frame`` pick within a bag). Raises
         AnnotationFileError for files that cannot be used, ChoiceNeeded when a bag holds
         several pose topics or tf child frames and none was named."""
-        track = load_pose_source(path, topic=topic, frame=frame)
+        with _BagProgress(self.window(), path) as progress:
+            track = load_pose_source(path, topic=topic, frame=frame, progress=progress)
         self.session.names = list(names)
         self.session.set_images(names)  # the stamps of the images, then one sync with the track
         self.session.set_track(track)
@@ -79,6 +81,8 @@ class PosePanel(QWidget):
         while True:
             try:
                 return self.load(path, names, picked.get("topic"), picked.get("frame"))
+            except ReadCancelled:
+                return None
             except ChoiceNeeded as exc:
                 if exc.option in picked:
                     raise
@@ -143,3 +147,32 @@ class PosePanel(QWidget):
         self.values["stamp"].setText(str(pos.stamp_ns))
         self.values["dt"].setText(f"{pos.dt_ms:+.1f} ms")
         return pos
+
+
+class _BagProgress:
+    """A cancellable progress dialog while a ROS bag is read (text pose files are quick): it
+    appears only when the read takes longer than half a second."""
+
+    def __init__(self, parent: QWidget, path: str) -> None:
+        self.parent, self.dialog = parent, None
+        self.bag = is_bag(path)
+
+    def __enter__(self) -> _BagProgress | None:
+        if not self.bag:
+            return None
+        self.dialog = QProgressDialog("Reading robot poses from the bag…", "Cancel", 0, 0,
+                                      self.parent)
+        self.dialog.setWindowModality(Qt.WindowModal)
+        self.dialog.setMinimumDuration(500)
+        return self
+
+    def __call__(self, done: int, total: int) -> bool:
+        self.dialog.setMaximum(max(total, 1))
+        self.dialog.setValue(min(done, max(total, 1)))
+        QApplication.processEvents()
+        return not self.dialog.wasCanceled()
+
+    def __exit__(self, *exc: object) -> None:
+        if self.dialog is not None:
+            self.dialog.reset()
+            self.dialog.deleteLater()
