@@ -35,7 +35,7 @@ setup(
         "test": ["pytest>=7", "pytest-qt>=4.2", "pytest-timeout>=2.1", "ruff>=0.4"],
         "sgg": ["h5py>=3.0"],
         "ros": ["rosbags>=0.11,<0.12"],
-        "fast": ["simplejpeg>=1.7"],
+        "fast": ["simplejpeg>=1.7", "orjson>=3.8"],
     },
     entry_points={"console_scripts": ["labelimg-rel=labelimg_rel.cli:main"]},
 )

@@ -1,7 +1,9 @@
 """Pose loading and sync speed: python benchmarks/bench_poses.py [--rows N] [--images M]
 
-Writes a `rostopic echo -p` PoseStamped CSV of N rows at 100 Hz (reused if present), loads it, and
-syncs M image stamps at 5 Hz with jitter. Prints one JSON line with the figures.
+Writes a `rostopic echo -p` PoseStamped CSV and a TUM trajectory of N rows each at 100 Hz (reused
+if present), loads each (numpy column reader) and the rostopic file once more with the
+streaming reader alone, and syncs M image stamps at 5 Hz with jitter. Files are read once before
+timing (warm page cache). Prints one JSON line with the figures; peak RSS is the process's.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import time
 
 import numpy as np
 
+from labelimg_rel.formats import poses
 from labelimg_rel.formats.poses import load_poses
 from labelimg_rel.sync import sync
 
@@ -37,13 +40,44 @@ def write_csv(path: str, rows: int) -> None:
             fh.write("".join(lines))
 
 
+def write_tum(path: str, rows: int) -> None:
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write("# timestamp tx ty tz qx qy qz qw\n")
+        for start in range(0, rows, 100_000):
+            i = np.arange(start, min(rows, start + 100_000))
+            ns = T0 + 123_456_789 + i * 10_000_000
+            fh.write("".join(f"{s // 10**9}.{s % 10**9:09d} {0.5 + k * 1e-6:.6f} -0.1 0.3 0 0 0 1\n"
+                             for k, s in zip(i.tolist(), ns.tolist(), strict=True)))
+
+
+def timed_load(path: str, streaming: bool = False):  # noqa: ANN201
+    saved = poses._load_fast
+    if streaming:
+        poses._load_fast = lambda *a: None
+    try:
+        t = time.perf_counter()
+        track = load_poses(path)
+        return track, time.perf_counter() - t
+    finally:
+        poses._load_fast = saved
+
+
 def run(rows: int, images: int, folder: str) -> dict[str, float]:
     path = os.path.join(folder, f"poses_{rows}.csv")
+    tum = os.path.join(folder, f"poses_{rows}.tum")
     if not os.path.exists(path):
         write_csv(path, rows)
-    t = time.perf_counter()
-    track = load_poses(path)
-    load_s = time.perf_counter() - t
+    if not os.path.exists(tum):
+        write_tum(tum, rows)
+    for p in (path, tum):
+        with open(p, "rb") as fh:
+            fh.read()
+    track, load_s = timed_load(path)
+    tum_track, tum_s = timed_load(tum)
+    assert len(tum_track) == len(track)
+    rss_fast = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    slow_track, stream_s = timed_load(path, streaming=True)
+    assert np.array_equal(slow_track.stamps_ns, track.stamps_ns)
     rng = np.random.default_rng(0)
     period = (int(track.stamps_ns[-1]) - T0) // images  # spread the frames over the recording
     stamps = T0 + np.arange(images, dtype=np.int64) * period + \
@@ -54,8 +88,13 @@ def run(rows: int, images: int, folder: str) -> dict[str, float]:
     t = time.perf_counter()
     sync(stamps, track, interpolate=True)
     interp_s = time.perf_counter() - t
-    return {"rows": len(track), "images": int(len(stamps)), "load_s": round(load_s, 3),
-            "load_rows_per_s": round(len(track) / load_s), "sync_ms": round(sync_s * 1e3, 2),
+    return {"rows": len(track), "images": int(len(stamps)), "page_cache": "warm",
+            "load_s": round(load_s, 3), "load_rows_per_s": round(len(track) / load_s),
+            "tum_load_s": round(tum_s, 3), "tum_rows_per_s": round(len(tum_track) / tum_s),
+            "streaming_load_s": round(stream_s, 3),
+            "streaming_rows_per_s": round(len(track) / stream_s),
+            "load_avg_1m": round(os.getloadavg()[0], 2),
+            "max_rss_mb_fast_loads": round(rss_fast, 1), "sync_ms": round(sync_s * 1e3, 2),
             "sync_interpolate_ms": round(interp_s * 1e3, 2),
             "matched": int(res.matched.sum()),
             "file_mb": round(os.path.getsize(path) / 2**20, 1),

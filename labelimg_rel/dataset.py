@@ -18,13 +18,15 @@ from .atomic import atomic_write_text
 from .errors import AnnotationFileError, ConflictError, RefusedError
 from .formats.createml_rel import read_createml_rel_single, to_createml_rel
 from .formats.common import read_file_bytes
-from .formats.voc import parse_xml_bytes, read_voc, write_voc
+from .formats.vg import VGRecord, vg_record
+from .formats.voc import parse_voc_light, parse_xml_bytes, read_voc, write_voc
 from .images import image_size, is_image_name
 from .model import ImageAnnotation, LabelSet
 from .review import review
 
 _DIGITS = re.compile(r"(\d+)")
 SAVE_FORMATS = ("voc", "reference")
+PROPAGATED_TAG = "propagated_from"  # the note `propagate` leaves in the files it writes
 
 
 def natural_key(name: str) -> tuple[tuple[int, int | str], ...]:
@@ -72,6 +74,7 @@ class FileInfo:
     annotation_path: str | None = None
     error: str | None = None
     issues: int = 0
+    propagated: bool = False  # written by propagate, not yet verified by a person
 
 
 @dataclass(frozen=True)
@@ -245,7 +248,8 @@ class Dataset:
         if not boxes and not rels and not verified:
             return FileInfo(Status.NONE, annotation_path=path)
         return FileInfo(Status.VERIFIED if verified else Status.ANNOTATED, boxes, rels,
-                        annotation_path=path)
+                        annotation_path=path,
+                        propagated=not verified and PROPAGATED_TAG in tags)
 
     def info(self, name: str, labels: LabelSet | None = None) -> FileInfo:
         try:
@@ -271,14 +275,29 @@ def review_batch(names: list[str]) -> list[FileInfo]:
     return [dataset.info(n, labels) for n in names]
 
 
-def load_batch(names: list[str]) -> list[tuple[ImageAnnotation | None, str | None]]:
-    """(annotation or None, error or None) per name, in a worker set up by init_worker_process."""
-    assert _CHILD_DATASET is not None
-    dataset = _CHILD_DATASET[0]
-    out: list[tuple[ImageAnnotation | None, str | None]] = []
+def load_batch(names: list[str], vg: bool = False, dataset: Dataset | None = None
+               ) -> list[tuple[ImageAnnotation | VGRecord | None, str | None]]:
+    """(annotation or None, error or None) per name, in a worker set up by init_worker_process
+    (or with ``dataset``, here). With ``vg`` a VGRecord instead of the annotation: VOC files
+    are read by parse_voc_light (the reader's checks, no relation model) and encoded in the
+    worker, so only compact text crosses the process boundary."""
+    if dataset is None:
+        assert _CHILD_DATASET is not None
+        dataset = _CHILD_DATASET[0]
+    out: list[tuple[ImageAnnotation | VGRecord | None, str | None]] = []
     for name in names:
         try:
-            out.append((dataset.load(name, remember=False)[0], None))
+            if not vg:
+                out.append((dataset.load(name, remember=False)[0], None))
+                continue
+            path = dataset.annotation_path(name)
+            if path is None:
+                out.append((None, None))
+            elif path.lower().endswith(".xml"):
+                out.append((vg_record(*parse_voc_light(read_file_bytes(path), path)), None))
+            else:
+                ann = load_annotation(path, [dataset.image_dir])
+                out.append((vg_record(ann, [r.key for r in ann.relations.values()]), None))
         except AnnotationFileError as exc:
             out.append((None, str(exc)))
     return out
@@ -290,9 +309,12 @@ def file_info(ann: ImageAnnotation | None, path: str | None,
     if ann is None or (ann.is_empty() and not ann.verified):
         return FileInfo(Status.NONE, annotation_path=path)
     flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
+    propagated = not ann.verified and any(x.lstrip().startswith(f"<{PROPAGATED_TAG}")
+                                          for x in ann.extra_xml)
     return FileInfo(Status.VERIFIED if ann.verified else Status.ANNOTATED, len(ann.boxes),
                     len(ann.relations), flagged, path,
-                    issues=len(review(ann, labels)) if labels is not None else 0)
+                    issues=len(review(ann, labels)) if labels is not None else 0,
+                    propagated=propagated)
 
 
 def write_reference_entry(path: str, ann: ImageAnnotation) -> None:

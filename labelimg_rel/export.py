@@ -13,10 +13,11 @@ import shutil
 import stat
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 
 from .atomic import STALE_TMP_S, make_dirs, new_dir_mode, new_file_mode, refuse_read_only
 from .dataset import Dataset, init_worker_process, load_batch
@@ -26,13 +27,15 @@ from .export_sgb import next_image_id
 from .formats import sgg_h5
 from .formats.poses import PoseTrack
 from .pose_session import PoseSession
-from .formats.vg import VG_FILES, VGImage, build_vg
+from .formats.vg import VG_FILES, build_vg, json_text, vg_record
 from .model import LabelSet
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 
 H5_NAME, DICTS_NAME = "VG-SGG-with-attri.h5", "VG-SGG-dicts-with-attri.json"
 PARALLEL_MIN = 2000  # below this, starting worker processes costs more than it saves
 PARALLEL_CHUNK = 250
+PARALLEL_WORKERS = 5  # processes at most, this one included
+SEQUENTIAL_CHUNK = 50
 
 
 MANIFEST_NAME = "labelimg-rel-export.json"
@@ -140,28 +143,44 @@ Progress = Callable[[int, int], bool]  # (done, total) -> keep going?
 
 
 def _load_sequential(dataset: Dataset, names: list[str]):  # noqa: ANN202 - generator
-    for name in names:
-        try:
-            yield dataset.load(name, remember=False)[0], None
-        except AnnotationFileError as exc:
-            yield None, str(exc)
+    for start in range(0, len(names), SEQUENTIAL_CHUNK):  # small chunks: cancel stays prompt
+        yield from load_batch(names[start:start + SEQUENTIAL_CHUNK], vg=True, dataset=dataset)
 
 
 def _load_parallel(dataset: Dataset, names: list[str]):  # noqa: ANN202 - generator
-    """The same results in the same order, read by worker processes (one per core)."""
+    """The same results in the same order, read by worker processes and by this one: while
+    the next chunk in order is not back, this process reads the last chunk not yet handed to
+    a worker. So no core idles while the workers start (spawn imports the package afresh),
+    and there is one worker fewer than cores. Chunks are handed out a few at a time, so
+    nothing queued ever needs cancelling."""
     chunks = [names[s:s + PARALLEL_CHUNK] for s in range(0, len(names), PARALLEL_CHUNK)]
-    pool = ProcessPoolExecutor(max_workers=min(4, os.cpu_count() or 1),
+    workers = max(1, min(PARALLEL_WORKERS, os.cpu_count() or 1) - 1)
+    pool = ProcessPoolExecutor(max_workers=workers,
                                mp_context=multiprocessing.get_context("spawn"),
                                initializer=init_worker_process,
                                initargs=(dataset.image_dir, dataset.save_dir, None))
+    load = partial(load_batch, vg=True)
+    front, back = 0, len(chunks)  # chunks[:front] handed out, chunks[back:] read here
+    futures: dict[int, Future] = {}
+    stolen: dict[int, list] = {}
     try:
-        for results in pool.map(load_batch, chunks):
-            yield from results
+        for i in range(len(chunks)):
+            while front < back and len(futures) < 2 * workers + 1:
+                futures[front] = pool.submit(load, chunks[front])
+                front += 1
+            if i in stolen:
+                yield from stolen.pop(i)
+                continue
+            future = futures.pop(i)
+            while front < back and not future.done():
+                back -= 1
+                stolen[back] = load_batch(chunks[back], vg=True, dataset=dataset)
+            yield from future.result()
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _loaded(dataset: Dataset):  # noqa: ANN202 - generator of (annotation, error)
+def _loaded(dataset: Dataset):  # noqa: ANN202 - generator of (record, error)
     names = dataset.images
     done = 0
     if len(names) >= PARALLEL_MIN and (os.cpu_count() or 1) > 1:
@@ -176,7 +195,7 @@ def _loaded(dataset: Dataset):  # noqa: ANN202 - generator of (annotation, error
 
 
 def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: ExportSummary,
-             progress: Progress | None):  # noqa: ANN202 - generator of VGImage
+             progress: Progress | None):  # noqa: ANN202 - generator of build_vg's input
     """The images to export, yielded as they are read, so building the VG lists overlaps the
     reading in the worker processes."""
     positions = None
@@ -189,32 +208,33 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
     image_url = os.path.relpath(os.path.abspath(dataset.image_dir), out_dir).replace(os.sep, "/")
     loaded = _loaded(dataset)
     try:
-        for i, (name, (ann, error)) in enumerate(zip(dataset.images, loaded, strict=True)):
+        for i, (name, (rec, error)) in enumerate(zip(dataset.images, loaded, strict=True)):
             if progress is not None and i % 50 == 0 and not progress(i, total):
                 raise ExportCancelled()
             try:
                 if error is not None:
                     raise AnnotationFileError(name, error)
-                if ann is None:
+                if rec is None:
                     if not opts.include_unlabelled:
                         summary.excluded_unlabelled += 1
                         continue
-                    ann = dataset.new_annotation(name)
+                    rec = vg_record(dataset.new_annotation(name), [])
             except AnnotationFileError as exc:
                 summary.skipped.append(error or str(exc))
                 continue
-            if opts.only_verified and not ann.verified:
+            if opts.only_verified and not rec.verified:
                 summary.excluded_unverified += 1
                 path = dataset.annotation_path(name)
                 if path is not None and path.lower().endswith(".json"):
                     summary.unverified_reference += 1
                 continue
-            if ann.robot_position is None and positions is not None:
-                ann.robot_position = positions.position(i, opts.poses.frame_id)
+            if rec.robot is None and positions is not None:
+                pos = positions.position(i, opts.poses.frame_id)
+                if pos is not None:
+                    rec = rec._replace(robot=(pos.x, pos.y, pos.z, pos.stamp_ns))
             exported += 1
             image_id = next_image_id(image_id)
-            yield VGImage(image_id, name, name if image_url == "." else f"{image_url}/{name}",
-                          ann)
+            yield image_id, name, name if image_url == "." else f"{image_url}/{name}", rec
     finally:
         loaded.close()  # stops the worker processes on cancel or error
     if progress is not None and not progress(total, total):
@@ -240,11 +260,10 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
     mode = check_output_dir(out_dir, export_inputs(dataset, opts), overwrite)
     summary = ExportSummary(out_dir)
     vg = build_vg(_collect(dataset, out_dir, opts, summary, progress))
-    seen_labels = [o["names"][0] for g in vg["scene_graphs.json"] for o in g["objects"]]
-    seen_preds = [r["predicate"] for g in vg["scene_graphs.json"] for r in g["relationships"]]
+    seen_labels, seen_preds = vg.labels(), vg.predicates()
     summary.label_to_idx = sgg_h5.index_map(labels.classes, seen_labels)
     summary.predicate_to_idx = sgg_h5.index_map(labels.predicates, seen_preds)
-    summary.images = len(vg["image_data.json"])
+    summary.images = len(vg.image_data)
     summary.boxes, summary.relations = len(seen_labels), len(seen_preds)
     parent = os.path.dirname(out_dir)
     make_dirs(parent)
@@ -255,9 +274,10 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
         raise AnnotationFileError(out_dir, f"cannot write: {exc.strerror or exc}") from exc
     try:
         os.chmod(tmp, new_dir_mode())  # mkdtemp makes it 0700: teammates could not read it
-        written = list(vg)
-        for name, data in vg.items():
-            _write_json(os.path.join(tmp, name), data)
+        files = vg.files()
+        written = list(files)
+        for name, text in files.items():
+            _write_text(os.path.join(tmp, name), text)
         if opts.sgg:
             split = sgg_h5.make_split(summary.images, opts.test_fraction, opts.seed)
             arrays = sgg_h5.sgg_arrays(vg, summary.label_to_idx, summary.predicate_to_idx, split)
@@ -268,7 +288,7 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
             counts, warnings = export_sgb.write_images(
                 os.path.join(tmp, export_sgb.IMAGES_DIR),
                 [(d["image_id"], dataset.image_path(d["file_name"]))
-                 for d in vg["image_data.json"]], opts.sgg_jpeg)
+                 for d in vg.image_data], opts.sgg_jpeg)
             n_test = int((split == sgg_h5.SPLIT_TEST).sum())
             with open(os.path.join(tmp, export_sgb.NOTE_NAME), "w", encoding="utf-8") as fh:
                 fh.write(export_sgb.note_text(out_dir, summary.images - n_test, n_test))
@@ -323,8 +343,12 @@ def _manifest(dataset: Dataset, files: list[str]) -> dict[str, object]:
 
 
 def _write_json(path: str, data: object) -> None:
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(json.dumps(data, separators=(",", ":")))  # dumps uses the C encoder, dump not
+    _write_text(path, json_text(data))
+
+
+def _write_text(path: str, text: str) -> None:
+    with open(path, "wb") as fh:
+        fh.write(text.encode("utf-8"))
         fh.flush()
         os.fsync(fh.fileno())
 

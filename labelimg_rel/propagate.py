@@ -18,12 +18,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from PIL import Image
 
-from .dataset import Dataset
+from .dataset import PROPAGATED_TAG, Dataset
 from .errors import AnnotationFileError
 from .model import ImageAnnotation
 from .effector import EffectorPixel, suggest_with_effector
 
-NOTE_TAG = "propagated_from"
+NOTE_TAG = PROPAGATED_TAG
 MIN_NCC = 0.6  # below this the match is poor: the box stays and is flagged
 WORK_SIDE = 480  # long side of the grey image the matching runs on
 SEARCH_FRACTION = 0.05  # search radius as a fraction of the long side

@@ -11,14 +11,14 @@ def test_pose_benchmark_runs(tmp_path):
     out = subprocess.run([sys.executable, str(BENCH / "bench_poses.py"), "--rows", "2000",
                           "--images", "300", "--dir", str(tmp_path)],
                          capture_output=True, text=True, check=True).stdout
-    assert '"rows": 2000' in out and '"matched": ' in out
+    assert '"rows": 2000' in out and '"matched": ' in out and '"tum_rows_per_s": ' in out
 
 
 def test_export_benchmark_runs(tmp_path):
     out = subprocess.run([sys.executable, str(BENCH / "bench_export.py"), "--images", "20",
-                          "--dir", str(tmp_path)], capture_output=True, text=True,
-                         check=True).stdout
-    assert '"images": 20' in out and "vg_to_parse_ratio" in out
+                          "--repeat", "1", "--dir", str(tmp_path)], capture_output=True,
+                         text=True, check=True).stdout
+    assert '"images": 20' in out and "vg_to_parse_ratio" in out and "load_avg_1m" in out
 
 
 def test_suggest_benchmark_runs(tmp_path):
@@ -30,9 +30,12 @@ def test_suggest_benchmark_runs(tmp_path):
 
 def test_gui_benchmark_runs(tmp_path):
     out = subprocess.run([sys.executable, str(BENCH / "bench_gui.py"), "--images", "12",
-                          "--dir", str(tmp_path), "--no-labelimg"], capture_output=True,
+                          "--dir", str(tmp_path), "--no-labelimg", "--hold-seconds", "0.2",
+                          "--startup-runs", "1"], capture_output=True,
                          text=True, check=True, timeout=300).stdout
-    assert '"images": 12' in out and "paint_ms" in out
+    assert '"images": 12' in out and '"frames": "photo"' in out and "paint_ms" in out
+    for figure in ("cold_switch_ms", "jump_ms", "held_key", "worst_ms", "startup_s"):
+        assert figure in out
 
 
 def test_relations_benchmark_runs():

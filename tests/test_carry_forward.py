@@ -128,3 +128,17 @@ def test_with_the_camera_the_robot_box_follows_its_end_effector(make_window, tmp
     truth = read_voc(os.path.join(demo["truth"], window.current[:-4] + ".xml"))
     assert {r.key for r in window.doc.ann.relations.values()} == \
         {r.key for r in truth.relations.values()}  # robot relations follow the end effector
+
+
+def test_propagated_frames_show_in_the_file_list_until_verified(make_window, tmp_path):
+    folder = sequence(tmp_path, 3)
+    assert main(["propagate", str(folder)]) == 0
+    window = make_window(folder)
+    model = window.files_panel.model
+    second = f"{T0 + PERIOD}.png"
+    assert model.infos[second].propagated
+    assert "propagated, check it" in model.data(model.index(1, 0))
+    key(window, Qt.Key_D)  # onto frame 1: Space verifies it and steps on
+    key(window, Qt.Key_Space)
+    assert window.current == f"{T0 + 2 * PERIOD}.png"
+    assert xml(folder, 1).verified and not model.infos[second].propagated

@@ -12,6 +12,7 @@ size in memory; bad rows are skipped and counted with their first line numbers.
 
 from __future__ import annotations
 
+import codecs
 import csv
 import datetime as _dt
 import io
@@ -20,11 +21,13 @@ import os
 import re
 import stat
 from array import array
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import AnnotationFileError
+from . import pose_columns
 from .common import INT64_MAX, INT64_MIN
 
 NS = {"ns": 1, "us": 1_000, "ms": 1_000_000, "s": 1_000_000_000}
@@ -282,11 +285,56 @@ def load_poses(path: str | os.PathLike[str], stamp: str = "header",
                                             "rosbag, export the topic with `rostopic echo -b "
                                             "BAG -p TOPIC > poses.csv`)")
         fh.seek(0)
-        text = io.TextIOWrapper(fh, encoding="utf-8-sig", errors="replace", newline="")
         try:
+            track = _load_fast(fh, path, stamp, max_rows)
+            if track is not None:
+                return track
+            fh.seek(0)
+            text = io.TextIOWrapper(fh, encoding="utf-8-sig", errors="replace", newline="")
             return _load_stream(text, path, stamp, max_rows)
         except (ValueError, csv.Error) as exc:
             raise AnnotationFileError(path, _one_line(str(exc))) from None
+
+
+def _load_fast(fh: io.BufferedReader, path: str, prefer: str, max_rows: int) -> PoseTrack | None:
+    """The track read column-wise with numpy (pose_columns), or None when the file is not
+    plain enough (the streaming reader then reads it all, bad-row line numbers included).
+    The header goes through the streaming reader's own code, so both see the same columns."""
+    head = fh.read(1 << 16)
+    bom = 3 if head.startswith(codecs.BOM_UTF8) else 0
+    cut = head.rfind(b"\n")
+    if cut < 0 or not head[bom:cut].isascii() or b"\r" in head[:cut]:
+        return None
+    lines = [line + "\n" for line in head[bom:cut].decode("ascii").split("\n")]
+    try:
+        h = _read_header(iter(lines))
+        plan = _plan(h.names, prefer)
+    except ValueError:
+        return None  # the streaming reader gives the reason
+    fh.seek(bom + sum(map(len, lines[:h.lines if h.has_header else h.lines - 1])))
+    units: list[str | None] = list(plan.stamp_units)
+
+    def converters(first_stamp: str) -> list[Callable[[str], int]]:
+        if units[0] is None:  # as _read_rows: the unit from the first row's magnitude
+            units[0] = "iso" if _ISO.match(first_stamp) else _unit_from_magnitude(first_stamp)
+        return [_converter(u or "s") for u in units]
+
+    try:
+        got = pose_columns.read_columns(fh, ord(h.delim) if h.delim else 32, plan.stamp_cols,
+                                        plan.xyz_cols, plan.frame_col, units, converters,
+                                        max_rows)
+    except pose_columns.Irregular:
+        return None
+    except pose_columns.TooMany:  # every row before was a good one: the streaming reader's
+        raise ValueError(_too_many(max_rows)) from None  # error, without reading the rest
+    if got is None:
+        return None
+    return finish(*got, plan, units, path, LoadReport())
+
+
+def _too_many(max_rows: int) -> str:
+    return (f"more than {max_rows:,} pose rows; split the file or thin it (e.g. keep every "
+            "10th row) before loading")
 
 
 def _one_line(text: str, limit: int = 300) -> str:
@@ -295,10 +343,20 @@ def _one_line(text: str, limit: int = 300) -> str:
     return text if len(text) <= limit else text[:limit] + "..."
 
 
-def _load_stream(text: io.TextIOWrapper, path: str, prefer: str, max_rows: int) -> PoseTrack:
+@dataclass
+class _Header:
+    delim: str | None
+    names: list[str]
+    has_header: bool
+    first: str  # the first line that is not a comment
+    lines: int  # lines read, ``first`` included
+
+
+def _read_header(lines: Iterator[str]) -> _Header:
+    """The column names and delimiter, from the first lines of the file."""
     line_no, first = 0, ""
     comments: list[str] = []
-    for raw in text:
+    for raw in lines:
         line_no += 1
         if raw.strip():
             first = raw.strip()
@@ -314,8 +372,6 @@ def _load_stream(text: io.TextIOWrapper, path: str, prefer: str, max_rows: int) 
         names = next(csv.reader([header_text], delimiter=delim)) if delim else header_text.split()
         if first.startswith("%"):
             names[0] = "%" + names[0].lstrip("%")
-        data_lines = text
-        start = line_no + 1
     else:
         width = len(first.split(delim) if delim else first.split())
         names = (["timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"][:width] if width >= 4
@@ -324,10 +380,16 @@ def _load_stream(text: io.TextIOWrapper, path: str, prefer: str, max_rows: int) 
             names = comments[-1].lstrip("#").split()
         if len(names) < 4:
             raise ValueError(f"cannot tell the columns of a {width}-column file without a header")
-        data_lines = _chain([first + "\n"], text)
-        start = line_no
-    plan = _plan([n.strip() for n in names], prefer)
-    return _read_rows(data_lines, delim, plan, path, start, max_rows)
+    return _Header(delim, [n.strip() for n in names], has_header, first, line_no)
+
+
+def _load_stream(text: io.TextIOWrapper, path: str, prefer: str, max_rows: int) -> PoseTrack:
+    head = _read_header(text)
+    plan = _plan(head.names, prefer)
+    if head.has_header:
+        return _read_rows(text, head.delim, plan, path, head.lines + 1, max_rows)
+    return _read_rows(_chain([head.first + "\n"], text), head.delim, plan, path, head.lines,
+                      max_rows)
 
 
 def _looks_like_columns(line: str) -> bool:
@@ -397,16 +459,21 @@ def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int,  # 
         if frame_id is None and plan.frame_col is not None and plan.frame_col < len(cells):
             frame_id = cells[plan.frame_col].strip() or None
         if len(stamps) >= max_rows:
-            raise ValueError(f"more than {max_rows:,} pose rows; split the file or thin it "
-                             "(e.g. keep every 10th row) before loading")
+            raise ValueError(_too_many(max_rows))
         stamps.append(ns)
         xs.append(x)
         ys.append(y)
         zs.append(z)
     if not stamps:
         raise ValueError(f"no usable pose rows ({report.summary()})")
-    st = np.frombuffer(stamps, dtype=np.int64)
     xyz = np.stack([np.frombuffer(a, dtype=np.float64) for a in (xs, ys, zs)], axis=1)
+    return finish(np.frombuffer(stamps, dtype=np.int64), xyz, frame_id, plan, units, path,
+                  report)
+
+
+def finish(st: np.ndarray, xyz: np.ndarray, frame_id: str | None, plan: _Plan,
+           units: list[str | None], path: str, report: LoadReport) -> PoseTrack:
+    """Sorted, duplicate-free track from the rows in file order (both readers end here)."""
     report.unsorted = int(np.count_nonzero(np.diff(st) < 0))
     order = np.argsort(st, kind="stable")
     st, xyz = st[order], xyz[order]
@@ -415,5 +482,5 @@ def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int,  # 
     st, xyz = st[keep], xyz[keep]
     report.rows = len(st)
     unit_note = "+".join(u or "?" for u in units)
-    return PoseTrack(st.copy(), xyz.copy(), plan.layout, f"{plan.stamp_source} [{unit_note}]",
-                     path, frame_id, report)
+    return PoseTrack(np.ascontiguousarray(st), np.ascontiguousarray(xyz), plan.layout,
+                     f"{plan.stamp_source} [{unit_note}]", path, frame_id, report)

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from .vg import VGExport
+
 SPLIT_TRAIN, SPLIT_TEST = 0, 2
 
 
@@ -30,58 +32,58 @@ def make_split(n_images: int, test_fraction: float, seed: int) -> np.ndarray:
                     dtype=np.int32)
 
 
-def _scaled(obj: dict[str, Any], scale: float) -> list[int]:
-    w, h = obj["w"] * scale, obj["h"] * scale
-    cx, cy = obj["x"] * scale + w / 2, obj["y"] * scale + h / 2
-    return [int(round(cx)), int(round(cy)), max(1, int(round(w))), max(1, int(round(h)))]
+def _scaled(xywh: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """(cx, cy, w, h) at ``scale`` per box, rounded half to even as Python's round()."""
+    w, h = xywh[:, 2] * scale, xywh[:, 3] * scale
+    cx, cy = xywh[:, 0] * scale + w / 2, xywh[:, 1] * scale + h / 2
+    return np.stack([np.round(cx), np.round(cy), np.maximum(1, np.round(w)),
+                     np.maximum(1, np.round(h))], axis=1).astype(np.int32)
 
 
-def sgg_arrays(vg: dict[str, list[Any]], label_idx: dict[str, int], predicate_idx: dict[str, int],
+def _ranges(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Inclusive first/last row per image, -1 for an image with none."""
+    last = np.cumsum(counts) - 1
+    first = last - counts + 1
+    empty = counts == 0
+    return np.where(empty, -1, first).astype(np.int64), np.where(empty, -1, last).astype(np.int64)
+
+
+def sgg_arrays(vg: VGExport, label_idx: dict[str, int], predicate_idx: dict[str, int],
                split: np.ndarray) -> dict[str, np.ndarray]:
-    images, graphs = vg["image_data.json"], vg["scene_graphs.json"]
-    labels, b1024, b512, rels, preds = [], [], [], [], []
-    first_box, last_box, first_rel, last_rel, robots = [], [], [], [], []
-    for info, graph in zip(images, graphs, strict=True):
-        long_side = max(info["width"], info["height"])
-        box_index = {}
-        start = len(labels)
-        for obj in graph["objects"]:
-            box_index[obj["object_id"]] = len(labels)
-            labels.append(label_idx[obj["names"][0]])
-            b1024.append(_scaled(obj, 1024 / long_side))
-            b512.append(_scaled(obj, 512 / long_side))
-        first_box.append(start if len(labels) > start else -1)
-        last_box.append(len(labels) - 1 if len(labels) > start else -1)
-        rstart = len(rels)
-        for rel in graph["relationships"]:
-            rels.append([box_index[rel["subject_id"]], box_index[rel["object_id"]]])
-            preds.append(predicate_idx[rel["predicate"]])
-        first_rel.append(rstart if len(rels) > rstart else -1)
-        last_rel.append(len(rels) - 1 if len(rels) > rstart else -1)
-        rp = info.get("robot_position")
-        robots.append([rp["x"], rp["y"], rp["z"]] if rp else [np.nan] * 3)
-    n = len(labels)
+    """The h5 datasets, built column-wise from the export's records."""
+    records = vg.records
+    n_boxes = np.array([len(r.labels) for r in records], dtype=np.int64)
+    n_rels = np.array([len(r.pairs) for r in records], dtype=np.int64)
+    n = int(n_boxes.sum())
+    xywh = np.array([b for r in records for b in r.boxes], dtype=np.float64).reshape(n, 4)
+    long_side = np.array([max(r.width, r.height) for r in records], dtype=np.float64)
+    per_box = np.repeat(long_side, n_boxes)
+    first_box, last_box = _ranges(n_boxes)
+    first_rel, last_rel = _ranges(n_rels)
+    pairs = np.array([p for r in records for p in r.pairs], dtype=np.int64).reshape(-1, 2)
+    pairs += np.repeat(np.cumsum(n_boxes) - n_boxes, n_rels)[:, None]
+    robots = [r.robot[:3] if r.robot else (np.nan,) * 3 for r in records]
     return {
-        "labels": np.array(labels, dtype=np.int64).reshape(n, 1),
-        "boxes_1024": np.array(b1024, dtype=np.int32).reshape(n, 4),
-        "boxes_512": np.array(b512, dtype=np.int32).reshape(n, 4),
+        "labels": np.array([label_idx[x] for x in vg.labels()], dtype=np.int64).reshape(n, 1),
+        "boxes_1024": _scaled(xywh, 1024 / per_box),
+        "boxes_512": _scaled(xywh, 512 / per_box),
         "attributes": np.zeros((n, 10), dtype=np.int64),
-        "img_to_first_box": np.array(first_box, dtype=np.int64),
-        "img_to_last_box": np.array(last_box, dtype=np.int64),
-        "relationships": np.array(rels, dtype=np.int64).reshape(len(rels), 2),
-        "predicates": np.array(preds, dtype=np.int64).reshape(len(preds), 1),
-        "img_to_first_rel": np.array(first_rel, dtype=np.int64),
-        "img_to_last_rel": np.array(last_rel, dtype=np.int64),
+        "img_to_first_box": first_box,
+        "img_to_last_box": last_box,
+        "relationships": pairs,
+        "predicates": np.array([predicate_idx[p] for p in vg.predicates()],
+                               dtype=np.int64).reshape(len(pairs), 1),
+        "img_to_first_rel": first_rel,
+        "img_to_last_rel": last_rel,
         "split": np.asarray(split, dtype=np.int32),
-        "robot_positions": np.array(robots, dtype=np.float32).reshape(len(images), 3),
+        "robot_positions": np.array(robots, dtype=np.float32).reshape(len(records), 3),
     }
 
 
-def sgg_dicts(vg: dict[str, list[Any]], label_idx: dict[str, int],
+def sgg_dicts(vg: VGExport, label_idx: dict[str, int],
               predicate_idx: dict[str, int]) -> dict[str, Any]:
-    objects = Counter(o["names"][0] for g in vg["scene_graphs.json"] for o in g["objects"])
-    predicates = Counter(r["predicate"] for g in vg["scene_graphs.json"]
-                         for r in g["relationships"])
+    objects = Counter(vg.labels())
+    predicates = Counter(vg.predicates())
     return {
         "label_to_idx": label_idx,
         "idx_to_label": {str(i): name for name, i in label_idx.items()},

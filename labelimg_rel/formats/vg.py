@@ -8,73 +8,153 @@ keys); relationship ends use the v1.2 ``name`` spelling.
 
 from __future__ import annotations
 
+import json
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import Any
+from operator import itemgetter
+from typing import Any, NamedTuple
 
 from ..errors import AnnotationFileError, ModelError
-from ..model import Box, ImageAnnotation, RobotPosition
+from ..model import ImageAnnotation, RobotPosition
 from .common import MAX_SIDE, bad_text, coordinate, load_json_bytes, read_file_bytes, short
 
 VG_FILES = ("image_data.json", "objects.json", "relationships.json", "scene_graphs.json",
             "synsets.json")
 
 
+try:  # the optional [fast] extra: the same JSON content, written several times faster
+    import orjson as _orjson
+except ImportError:  # pragma: no cover - depends on the install
+    _orjson = None
+FAST_JSON = _orjson is not None
+
+
+def json_text(data: Any) -> str:
+    """Compact JSON: orjson when installed (UTF-8 text, not \\u escapes: the same content),
+    else the standard library; anything orjson refuses (a lone surrogate, a huge int) takes
+    the standard library too."""
+    if _orjson is not None:
+        try:
+            return _orjson.dumps(data).decode()
+        except TypeError:  # orjson.JSONEncodeError
+            pass
+    return json.dumps(data, separators=(",", ":"))
+
+
+class VGRecord(NamedTuple):
+    """One image's VG content, each object and relationship end encoded once, in the worker
+    process that read the file. The three texts are %-templates whose ``%d`` slots take
+    ``ids[j]`` for j in the matching ``*_slots``, where ``ids`` is (image id, object ids...,
+    relationship ids...): ``build_vg`` fills them once the global ids are known, so the main
+    process only splices."""
+
+    width: int
+    height: int
+    verified: bool
+    robot: tuple[float, float, float, int | None] | None
+    labels: list[str]
+    boxes: list[tuple[int, int, int, int]]  # x, y, w, h
+    predicates: list[str]
+    pairs: list[tuple[int, int]]  # subject, object as indices into boxes
+    objects_t: str  # its slots are ids[0], ids[1], ... in order
+    relationships_t: str
+    relationships_slots: tuple[int, ...]
+    graph_t: str
+    graph_slots: tuple[int, ...]
+
+
+_ENCODED: dict[str, str] = {}  # label or predicate -> JSON string, '%' doubled
+
+
+def _enc(text: str) -> str:
+    out = _ENCODED.get(text)
+    if out is None:
+        out = json_text(text).replace("%", "%%")
+        if len(_ENCODED) < 100_000:
+            _ENCODED[text] = out
+    return out
+
+
+def vg_record(ann: ImageAnnotation, triples: Iterable[tuple[int, str, int]]) -> VGRecord:
+    """The record of an annotation whose relations are ``triples`` (box ids, file order)."""
+    boxes = list(ann.boxes.values())
+    n = len(boxes)
+    local = {box.id: i for i, box in enumerate(boxes)}
+    objs, ends, geometry = [], [], []
+    for box in boxes:
+        x, y, w, h = box.xmin, box.ymin, box.xmax - box.xmin, box.ymax - box.ymin
+        geometry.append((x, y, w, h))
+        geo = f'"x":{x},"y":{y},"w":{w},"h":{h}'
+        label = _enc(box.label)
+        objs.append(f'{{"object_id":%d,{geo},"names":[{label}],"synsets":[]}}')
+        ends.append(f'{{"object_id":%d,{geo},"name":{label},"synsets":[]}}')
+    predicates, pairs, rels, graph_rels = [], [], [], []
+    rel_slots, graph_slots = [0], [0, *range(1, n + 1)]
+    for k, (subj, predicate, obj) in enumerate(triples, n + 1):
+        s, o = local[subj], local[obj]
+        predicates.append(predicate)
+        pairs.append((s, o))
+        head = f'{{"relationship_id":%d,"predicate":{_enc(predicate)},"synsets":[]'
+        rels.append(f'{head},"subject":{ends[s]},"object":{ends[o]}}}')
+        graph_rels.append(f'{head},"subject_id":%d,"object_id":%d}}')
+        rel_slots += (k, s + 1, o + 1)
+        graph_slots += (k, s + 1, o + 1)
+    obj_list = ",".join(objs)
+    rp = ann.robot_position
+    return VGRecord(
+        ann.width, ann.height, ann.verified,
+        None if rp is None else (rp.x, rp.y, rp.z, rp.stamp_ns),
+        [b.label for b in boxes], geometry, predicates, pairs,
+        f'{{"image_id":%d,"objects":[{obj_list}]}}',
+        f'{{"image_id":%d,"relationships":[{",".join(rels)}]}}', tuple(rel_slots),
+        f'{{"image_id":%d,"objects":[{obj_list}],"relationships":[{",".join(graph_rels)}]}}',
+        tuple(graph_slots))
+
+
 @dataclass
-class VGImage:
-    image_id: int
-    file_name: str
-    url: str
-    ann: ImageAnnotation
+class VGExport:
+    """The export in memory: image_data entries as dicts (small, read by the SGB writer), the
+    three large files as JSON text, and the records for the SGG arrays."""
+
+    image_data: list[dict[str, Any]] = field(default_factory=list)
+    records: list[VGRecord] = field(default_factory=list)
+    texts: dict[str, str] = field(default_factory=dict)
+
+    def labels(self) -> list[str]:
+        return [label for r in self.records for label in r.labels]
+
+    def predicates(self) -> list[str]:
+        return [p for r in self.records for p in r.predicates]
+
+    def files(self) -> dict[str, str]:
+        """File name -> JSON text, for every VG file."""
+        return {"image_data.json": json_text(self.image_data), **self.texts}
 
 
-def _vg_object(box: Box, object_id: int) -> dict[str, Any]:
-    return {"object_id": object_id, "x": box.xmin, "y": box.ymin, "w": box.width,
-            "h": box.height, "names": [box.label], "synsets": []}
-
-
-def _end(obj: dict[str, Any]) -> dict[str, Any]:
-    return {"object_id": obj["object_id"], "x": obj["x"], "y": obj["y"], "w": obj["w"],
-            "h": obj["h"], "name": obj["names"][0], "synsets": []}
-
-
-def _robot(pos: RobotPosition | None) -> dict[str, Any] | None:
-    if pos is None:
-        return None
-    return {"x": pos.x, "y": pos.y, "z": pos.z, "stamp_ns": pos.stamp_ns}
-
-
-def build_vg(images: Iterable[VGImage]) -> dict[str, list[Any]]:
-    """The five VG files as Python lists, ids assigned in image order."""
-    out: dict[str, list[Any]] = {name: [] for name in VG_FILES}
+def build_vg(images: Iterable[tuple[int, str, str, VGRecord]]) -> VGExport:
+    """The five VG files from (image id, file name, url, record), ids assigned in image order."""
+    out = VGExport()
+    objects, relationships, graphs = [], [], []
     next_obj = next_rel = 1
-    for img in images:
-        ann = img.ann
-        out["image_data.json"].append({
-            "image_id": img.image_id, "url": img.url, "width": ann.width, "height": ann.height,
-            "coco_id": None, "flickr_id": None, "file_name": img.file_name,
-            "robot_position": _robot(ann.robot_position)})
-        objs: dict[int, dict[str, Any]] = {}
-        ends: dict[int, dict[str, Any]] = {}  # one end dict per object, shared by its relations
-        for box in ann.boxes.values():
-            objs[box.id] = _vg_object(box, next_obj)
-            ends[box.id] = _end(objs[box.id])
-            next_obj += 1
-        rels, graph_rels = [], []
-        for rel in ann.relations.values():
-            s, o = objs[rel.subject_id], objs[rel.object_id]
-            rels.append({"relationship_id": next_rel, "predicate": rel.predicate, "synsets": [],
-                         "subject": ends[rel.subject_id], "object": ends[rel.object_id]})
-            graph_rels.append({"relationship_id": next_rel, "predicate": rel.predicate,
-                               "synsets": [], "subject_id": s["object_id"],
-                               "object_id": o["object_id"]})
-            next_rel += 1
-        out["objects.json"].append({"image_id": img.image_id, "objects": list(objs.values())})
-        out["relationships.json"].append({"image_id": img.image_id, "relationships": rels})
-        out["scene_graphs.json"].append({"image_id": img.image_id,
-                                         "objects": list(objs.values()),
-                                         "relationships": graph_rels})
+    for image_id, file_name, url, rec in images:
+        rp = rec.robot
+        out.image_data.append({
+            "image_id": image_id, "url": url, "width": rec.width, "height": rec.height,
+            "coco_id": None, "flickr_id": None, "file_name": file_name,
+            "robot_position": None if rp is None else
+            {"x": rp[0], "y": rp[1], "z": rp[2], "stamp_ns": rp[3]}})
+        n, m = len(rec.labels), len(rec.predicates)
+        ids = (image_id, *range(next_obj, next_obj + n), *range(next_rel, next_rel + m))
+        objects.append(rec.objects_t % ids[:n + 1])
+        relationships.append(rec.relationships_t % itemgetter(*rec.relationships_slots)(ids))
+        graphs.append(rec.graph_t % itemgetter(*rec.graph_slots)(ids))
+        next_obj += n
+        next_rel += m
+        out.records.append(rec)
+    out.texts = {"objects.json": f"[{','.join(objects)}]",
+                 "relationships.json": f"[{','.join(relationships)}]",
+                 "scene_graphs.json": f"[{','.join(graphs)}]", "synsets.json": "[]"}
     return out
 
 
@@ -110,6 +190,55 @@ def _key(value: Any) -> int | str | None:
     return value
 
 
+def _image_key(entry: dict[str, Any]) -> int | str | None:
+    """An entry's image id: ``image_id`` (VG 1.2), else ``id`` (VG 1.0/1.4 image_data.json;
+    the VG driver accepts both). Whole-number text counts as that number, so ``"7"`` in one
+    file finds ``7`` in another."""
+    raw = entry.get("image_id")
+    key = _key(raw if raw is not None else entry.get("id"))
+    if isinstance(key, str) and key.strip().isdigit() and len(key.strip()) < 19:
+        return int(key.strip())
+    return key
+
+
+@dataclass
+class _Meta:
+    """image_data.json by image id, and what made entries of it unusable."""
+
+    present: bool = False
+    by_id: dict[Any, dict[str, Any]] = field(default_factory=dict)
+    without_id: int = 0
+    entries: int = 0
+
+    def info(self, key: Any) -> dict[str, Any]:
+        """The image's entry; _Skip with the real reason when there is none."""
+        found = self.by_id.get(key)
+        if found is not None:
+            return found
+        if not self.present:
+            raise _Skip(f"image {short(key)}: no image_data.json in the folder (it holds the "
+                        "image sizes, which the annotation needs)")
+        extra = (f"; {self.without_id} of its {self.entries} entries have no usable image_id "
+                 "or id" if self.without_id else "")
+        raise _Skip(f"image {short(key)}: not listed in image_data.json (its width/height are "
+                    f"needed){extra}")
+
+
+def _load_meta(folder: str) -> _Meta:
+    meta = _Meta()
+    if not os.path.exists(os.path.join(folder, "image_data.json")):
+        return meta
+    meta.present = True
+    for d in _load_json(folder, "image_data.json"):
+        meta.entries += 1
+        key = _image_key(d) if isinstance(d, dict) else None
+        if key is None:
+            meta.without_id += 1
+        else:
+            meta.by_id.setdefault(key, d)  # a repeated id: the first entry counts
+    return meta
+
+
 def _obj_id(obj: dict[str, Any]) -> Any:
     return obj.get("object_id", obj.get("id"))
 
@@ -129,14 +258,14 @@ class _Skip(Exception):
 def _entries(folder: str) -> list[tuple[Any, Any, Any]]:
     """(image id, objects, relationships) per image, from either VG layout."""
     if os.path.exists(os.path.join(folder, "scene_graphs.json")):
-        return [(g.get("image_id"), g.get("objects", []), g.get("relationships", []))
+        return [(_image_key(g), g.get("objects", []), g.get("relationships", []))
                 if isinstance(g, dict) else (None, g, None)
                 for g in _load_json(folder, "scene_graphs.json")]
     if os.path.exists(os.path.join(folder, "objects.json")):
         objects: dict[Any, Any] = {}
         entries: list[tuple[Any, Any, Any]] = []
         for o in _load_json(folder, "objects.json"):
-            iid = _key(o.get("image_id")) if isinstance(o, dict) else None
+            iid = _image_key(o) if isinstance(o, dict) else None
             if iid is None:
                 entries.append((None, o, None))  # reported as skipped below
             else:
@@ -144,7 +273,7 @@ def _entries(folder: str) -> list[tuple[Any, Any, Any]]:
         rels: dict[Any, Any] = {}
         if os.path.exists(os.path.join(folder, "relationships.json")):
             for r in _load_json(folder, "relationships.json"):
-                iid = _key(r.get("image_id")) if isinstance(r, dict) else None
+                iid = _image_key(r) if isinstance(r, dict) else None
                 if iid is not None:
                     rels[iid] = r.get("relationships", [])
         return entries + [(iid, objs, rels.get(iid, [])) for iid, objs in objects.items()]
@@ -159,19 +288,16 @@ def read_vg(folder: str) -> tuple[list[ImageAnnotation], ImportReport]:
     """
     if not os.path.isdir(folder):
         raise AnnotationFileError(folder, "is not a folder")
-    meta: dict[Any, dict[str, Any]] = {}
-    if os.path.exists(os.path.join(folder, "image_data.json")):
-        for d in _load_json(folder, "image_data.json"):
-            if isinstance(d, dict) and _key(d.get("image_id")) is not None:
-                meta.setdefault(d["image_id"], d)
+    meta = _load_meta(folder)
     report = ImportReport()
     anns: list[ImageAnnotation] = []
     for image_id, objs, rels in _entries(folder):
         key = _key(image_id)
         try:
             if key is None:
-                raise _Skip(f"image {short(image_id)}: not an entry with an integer image_id")
-            ann = _read_image(key, meta.get(key, {}), objs, rels, report)
+                raise _Skip(f"image {short(image_id)}: not an entry with an integer image_id "
+                            "(or id)")
+            ann = _read_image(key, meta.info(key), objs, rels, report)
         except _Skip as exc:
             report.skipped_images.append(str(exc))
             continue
@@ -198,11 +324,11 @@ def _read_image(image_id: Any, info: dict[str, Any], objs: Any, rels: Any,
                 report: ImportReport) -> ImageAnnotation:
     name = _file_name(image_id, info)
     where = f"image {image_id} ({name})"
-    width, height = info.get("width"), info.get("height")
-    if any(isinstance(v, bool) or not isinstance(v, int) or not 0 < v <= MAX_SIDE
-           for v in (width, height)):
-        raise _Skip(f"{where}: no usable width/height in image_data.json "
-                    f"({short(width)} x {short(height)})")
+    width, height = _side(info.get("width")), _side(info.get("height"))
+    if width is None or height is None:
+        raise _Skip(f"{where}: width/height in image_data.json must be whole numbers from 1 "
+                    f"to {MAX_SIDE}, found {short(info.get('width'))} x "
+                    f"{short(info.get('height'))}")
     if not isinstance(objs, list) or not isinstance(rels or [], list):
         raise _Skip(f"{where}: \"objects\" and \"relationships\" must be lists")
     ann = ImageAnnotation(filename=name, width=width, height=height)
@@ -226,6 +352,15 @@ def _read_image(image_id: Any, info: dict[str, Any], objs: Any, rels: Any,
     for rel in rels or []:
         _read_relationship(ann, rel, local, where, report)
     return ann
+
+
+def _side(raw: Any) -> int | None:
+    """A pixel size: an int, or a float with no fraction (some writers emit 640.0)."""
+    if isinstance(raw, bool) or not isinstance(raw, (int, float)):
+        return None
+    if isinstance(raw, float) and not (raw == raw and raw.is_integer()):
+        return None
+    return int(raw) if 0 < raw <= MAX_SIDE else None
 
 
 def _robot_position(rp: Any) -> RobotPosition | None:

@@ -12,18 +12,21 @@ spellings are read.
 
 from __future__ import annotations
 
+import math
 import os
+from collections.abc import Iterator
 
 from lxml import etree
 
 from ..atomic import atomic_write_bytes
 from ..errors import AnnotationFileError, ModelError
-from .common import coordinate, finite_number, image_side, int64, parse_id, \
-    read_file_bytes, short
+from .common import MAX_ID, MAX_SIDE, coordinate, finite_number, image_side, int64, \
+    parse_id, read_file_bytes, short
 from ..model import Box, ImageAnnotation, RobotPosition, UnresolvedRelation
 
 _KNOWN_TOP = {"folder", "filename", "path", "size", "segmented", "robot_position", "object",
               "relation", "unresolved_relation"}
+_COORD_LIMIT = 10 * MAX_SIDE  # coordinate()'s default limit
 _KNOWN_OBJECT = {"id", "name", "pose", "truncated", "difficult", "bndbox"}
 
 
@@ -56,7 +59,7 @@ def _text(el: etree._Element | None, default: str = "") -> str:
     return el.text.strip()
 
 
-def _kids(el: etree._Element) -> dict[str, etree._Element]:
+def _kids(el: etree._Element | list[etree._Element]) -> dict[str, etree._Element]:
     """First child per tag, in one pass: much cheaper than a find() per field."""
     out: dict[str, etree._Element] = {}
     for child in el:
@@ -82,18 +85,22 @@ Problems = list[tuple[str, str]]  # (kind, message), filled by lenient parsing
 
 
 def _read_box(obj: etree._Element, path: str, index: int, width: int, height: int,
-              problems: Problems | None = None) -> Box:
-    what = f"object {index}"
+              problems: Problems | None = None) -> tuple[Box, str]:
+    """The box and its raw ``<id>`` text ("" when it has none)."""
     kids = _kids(obj)
     label = _text(kids.get("name"))
+    what = f"object {index}"
     if not label:
         raise AnnotationFileError(path, f"{what} has no <name>")
     bnd = kids.get("bndbox")
     if bnd is None:
         raise AnnotationFileError(path, f"{what} ({label!r}) has no <bndbox>")
     coords = {c.tag: c.text for c in reversed(bnd)}
-    x1, y1, x2, y2 = (coordinate((coords.get(t) or "").strip(), path, f"{what}: <{t}>")
-                      for t in ("xmin", "ymin", "xmax", "ymax"))
+    get = coords.get
+    x1 = _coordinate((get("xmin") or "").strip(), path, index, "xmin")
+    y1 = _coordinate((get("ymin") or "").strip(), path, index, "ymin")
+    x2 = _coordinate((get("xmax") or "").strip(), path, index, "xmax")
+    y2 = _coordinate((get("ymax") or "").strip(), path, index, "ymax")
     if x2 <= x1 or y2 <= y1:
         raise AnnotationFileError(path, f"{what} ({label!r}) is inverted or empty: "
                                         f"({x1:g},{y1:g})-({x2:g},{y2:g})")
@@ -110,7 +117,18 @@ def _read_box(obj: etree._Element, path: str, index: int, width: int, height: in
               pose=_text(kids.get("pose"), "Unspecified") or "Unspecified")
     if len(kids) > len(_KNOWN_OBJECT.intersection(kids)) or len(obj) > len(kids):
         box.extra_xml = [_serialize(c) for c in obj if _tag(c) not in _KNOWN_OBJECT]
-    return box
+    return box, _text(kids.get("id"))
+
+
+def _coordinate(text: str, path: str, index: int, tag: str) -> float:
+    """coordinate() of a <bndbox> value, its message built only for a bad value."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.inf
+    if math.isfinite(value) and abs(value) <= _COORD_LIMIT:
+        return value
+    return coordinate(text, path, f"object {index}: <{tag}>")  # raises with its reason
 
 
 def _tag(el: etree._Element) -> str:
@@ -138,10 +156,53 @@ def parse_voc(data: bytes, path: str = "<memory>", problems: Problems | None = N
     """Parse our VOC file. Strict by default; with a ``problems`` list, box and relation faults
     (outside the image, dangling, self, duplicate) are recorded there and the rest still loads,
     which is what the review tools need."""
-    root = parse_xml_bytes(data, path)
+    ann, relations = _read_head_and_boxes(parse_xml_bytes(data, path), path, problems)
+    _add_relations(ann, relations, path, problems)
+    return ann
+
+
+Triple = tuple[int, str, int]  # (subject box id, predicate, object box id)
+# (index, subject id, predicate, object id, relation id or None, flag, raw id text)
+_RelationFields = tuple[int, int, str, int, int | None, str | None, str]
+
+
+def parse_voc_light(data: bytes, path: str = "<memory>") -> tuple[ImageAnnotation, list[Triple]]:
+    """What strict ``parse_voc`` accepts, without building the relation model: the annotation
+    holds header and boxes (its ``relations`` may be empty), the relations come as triples in
+    file order. Exports read thousands of files and need no relation index. Every check is
+    parse_voc's own: a file with anything unusual in its relations goes through the model, so
+    it is refused with parse_voc's reason."""
+    ann, relations = _read_head_and_boxes(parse_xml_bytes(data, path), path, None)
+    try:
+        fields = list(_relation_fields(relations, path))
+    except AnnotationFileError:
+        fields = None  # the model path raises it again, after the relations before it
+    if fields is None or not _plain(ann, fields):
+        _add_relations(ann, relations, path, None)
+        return ann, [(r.subject_id, r.predicate, r.object_id) for r in ann.relations.values()]
+    return ann, [(f[1], f[2], f[3]) for f in fields]
+
+
+def _plain(ann: ImageAnnotation, fields: list[_RelationFields]) -> bool:
+    """True when the model would accept every relation as it stands: both ends exist, no self
+    relation, a predicate, no repeat, and no explicit id beside automatic ones or twice."""
+    boxes = ann.boxes
+    for _index, subj, predicate, obj_id, _rid, _flag, _raw in fields:
+        if subj == obj_id or not predicate or subj not in boxes or obj_id not in boxes:
+            return False
+    ids = [f[4] for f in fields if f[4] is not None]
+    if ids and (len(ids) != len(fields) or len(set(ids)) != len(ids)):
+        return False
+    return len({(f[1], f[2], f[3]) for f in fields}) == len(fields)
+
+
+def _read_head_and_boxes(root: etree._Element, path: str, problems: Problems | None
+                         ) -> tuple[ImageAnnotation, list[etree._Element]]:
+    """The annotation with header and boxes (ids assigned), and the relation elements."""
     if root.tag != "annotation":
         raise AnnotationFileError(path, f"root element is <{root.tag}>, expected <annotation>")
-    top = _kids(root)
+    children = list(root)  # one pass: a second would make every element proxy again
+    top = _kids(children)
     size_el = top.get("size")
     if size_el is None:
         raise AnnotationFileError(path, "missing <size> (image width and height)")
@@ -166,15 +227,14 @@ def parse_voc(data: bytes, path: str = "<memory>", problems: Problems | None = N
         ann.robot_position = _read_robot(top["robot_position"], path)
     boxes: list[tuple[int | None, Box]] = []
     relations: list[etree._Element] = []
-    for child in root:
+    for child in children:
         tag = child.tag
-        if tag == "object":
-            index = len(boxes) + 1
-            box = _read_box(child, path, index, width, height, problems)
-            raw_id = _text(child.find("id"))
-            boxes.append((_parse_id(raw_id, path, f"object {index}") if raw_id else None, box))
-        elif tag == "relation":
+        if tag == "relation":
             relations.append(child)
+        elif tag == "object":
+            index = len(boxes) + 1
+            box, raw_id = _read_box(child, path, index, width, height, problems)
+            boxes.append((_fast_id(raw_id, path, "object", index) if raw_id else None, box))
         elif tag == "unresolved_relation":
             k = _kids(child)
             ann.unresolved.append(UnresolvedRelation(
@@ -183,23 +243,48 @@ def parse_voc(data: bytes, path: str = "<memory>", problems: Problems | None = N
         elif isinstance(tag, str) and tag not in _KNOWN_TOP:
             ann.extra_xml.append(_serialize(child))
     _assign_box_ids(ann, boxes, path)
+    return ann, relations
+
+
+def _relation_fields(relations: list[etree._Element], path: str
+                     ) -> Iterator[_RelationFields]:
+    """Each relation's fields in file order, its ids checked (the model checks the rest)."""
     for index, rel_el in enumerate(relations, 1):
-        what = f"relation {index}"
         # Child texts in one pass (reversed, so the first of a repeated tag wins): relations
         # are the bulk of a scene-graph file, so this loop is kept lean.
         k = {c.tag: c.text for c in reversed(rel_el)}
-        subj = _parse_id(k.get("subject_id") or k.get("subject") or "", path, what + " subject")
-        obj_id = _parse_id(k.get("object_id") or k.get("object") or "", path, what + " object")
+        subj = _fast_id(k.get("subject_id") or k.get("subject") or "", path, "relation", index,
+                        " subject")
+        obj_id = _fast_id(k.get("object_id") or k.get("object") or "", path, "relation", index,
+                          " object")
         raw_id = (k.get("id") or "").strip()
+        yield (index, subj, (k.get("predicate") or "").strip(), obj_id,
+               _fast_id(raw_id, path, "relation", index) if raw_id else None,
+               (k.get("flag") or "").strip() or None, raw_id)
+
+
+def _fast_id(raw: str, path: str, kind: str, index: int, end: str = "") -> int:
+    """parse_id of the ``index``-th object or relation, its message built only for a bad id."""
+    try:
+        value = int(raw)
+    except ValueError:
+        value = 0
+    if 0 < value <= MAX_ID:
+        return value
+    return _parse_id(raw, path, f"{kind} {index}{end}")  # raises with parse_id's reason
+
+
+def _add_relations(ann: ImageAnnotation, relations: list[etree._Element], path: str,
+                   problems: Problems | None) -> None:
+    for index, subj, predicate, obj_id, rel_id, flag, raw_id in _relation_fields(relations,
+                                                                                  path):
+        what = f"relation {index}"
         try:
-            ann.add_relation(subj, (k.get("predicate") or "").strip(), obj_id,
-                             relation_id=_parse_id(raw_id, path, what) if raw_id else None,
-                             flag=(k.get("flag") or "").strip() or None)
+            ann.add_relation(subj, predicate, obj_id, relation_id=rel_id, flag=flag)
         except ModelError as exc:
             if problems is None:
                 raise AnnotationFileError(path, f"{what}: {exc}") from None
             problems.append((exc.kind, f"{what} (id {raw_id or '?'}): {exc}"))
-    return ann
 
 
 _parse_id = parse_id

@@ -20,6 +20,7 @@ from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
 from ..dataset import Dataset, FileInfo, Status, init_worker_process, review_batch
 from ..model import LabelSet
 
+PROPAGATED_COLOUR = QColor(190, 120, 0)  # carried by `propagate`, not yet looked at
 STATUS_COLOURS = {Status.NONE: QColor(150, 150, 150), Status.ANNOTATED: QColor(40, 110, 220),
                   Status.VERIFIED: QColor(30, 160, 60), Status.UNREADABLE: QColor(210, 40, 40)}
 SCAN_BATCH = 250
@@ -192,9 +193,10 @@ class FileListModel(QAbstractListModel):
             flag = (f"  ⚠ {info.issues} issue{'s' if info.issues > 1 else ''}" if info.issues
                     else (f", {info.flagged} flagged" if info.flagged else ""))
             pose = "  [no pose]" if name in self.unmatched else ""
-            return f"{name}  — {info.status.value}{extra}{flag}{pose}"
+            status = "propagated, check it" if info.propagated else info.status.value
+            return f"{name}  — {status}{extra}{flag}{pose}"
         if role == Qt.ForegroundRole and info is not None:
-            return STATUS_COLOURS[info.status]
+            return PROPAGATED_COLOUR if info.propagated else STATUS_COLOURS[info.status]
         if role == Qt.ToolTipRole and info is not None and info.error:
             return info.error
         if role == Qt.UserRole:
