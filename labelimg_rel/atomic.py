@@ -66,7 +66,7 @@ def refuse_read_only(path: str) -> os.stat_result | None:
 
 def sweep_stale_temp_files(folder: str, max_age_s: float = STALE_TMP_S) -> list[str]:
     """Remove temp files of our own naming left by a killed write; returns what was removed."""
-    removed = []
+    removed: list[str] = []
     now = time.time()
     try:
         with os.scandir(folder) as it:

@@ -211,7 +211,7 @@ def _refine(P: np.ndarray, Xh: np.ndarray, x: np.ndarray, iters: int = 50) -> np
         J[:, 1, 4:8] = Xh * w
         J[:, 0, 8:12] = -Xh * (h[:, 0:1] * w * w)
         J[:, 1, 8:12] = -Xh * (h[:, 1:2] * w * w)
-        J = J.reshape(-1, 12)
+        J = J.reshape(-1, 12)  # type: ignore[assignment]
         H, g = J.T @ J, J.T @ r
         while lam < 1e12:
             A = H + lam * np.diag(np.diag(H)) + 1e-12 * np.trace(H) * np.eye(12)

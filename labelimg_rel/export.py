@@ -228,7 +228,7 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
                 if path is not None and path.lower().endswith(".json"):
                     summary.unverified_reference += 1
                 continue
-            if rec.robot is None and positions is not None:
+            if rec.robot is None and positions is not None and opts.poses is not None:
                 pos = positions.position(i, opts.poses.frame_id)
                 if pos is not None:
                     rec = rec._replace(robot=(pos.x, pos.y, pos.z, pos.stamp_ns))

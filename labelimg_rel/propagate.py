@@ -148,7 +148,7 @@ def carry(source: ImageAnnotation, source_name: str, target: ImageAnnotation,
         target.add_box(box.label, box.rect)  # ids follow the source order, so they match
     robot = next((b.id for b in target.boxes.values() if b.label == robot_label), None)
     here = effector_px(target_name) if effector_px is not None and robot is not None else None
-    there = effector_px(source_name) if here is not None else None
+    there = effector_px(source_name) if effector_px is not None and here is not None else None
     if robot is not None and here is not None and there is not None:
         _shift_box(target, robot, here[0] - there[0], here[1] - there[1])
         out.moved_robot = True
@@ -197,7 +197,7 @@ def propagate(dataset: Dataset, robot_label: str = "robot manipulator",
             continue
         if path is not None:
             report.skipped_existing += 1
-            if is_source(ann):
+            if ann is not None and is_source(ann):
                 source, matcher = (name, ann), None
         elif source is None:
             report.before_first += 1

@@ -8,6 +8,8 @@ import os
 import sys
 import time
 
+from typing import NoReturn
+
 from ..dataset import Dataset
 from ..formats.poses import PoseTrack
 from ..images import IMAGE_EXTENSIONS
@@ -20,7 +22,7 @@ class CliError(Exception):
 
 
 class Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # argparse would exit 2 itself; keep one line
+    def error(self, message: str) -> NoReturn:  # argparse would exit 2 itself; keep one line
         self.print_usage(sys.stderr)
         raise CliError(message)
 

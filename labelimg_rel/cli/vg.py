@@ -115,7 +115,7 @@ def cmd_import(argv: Sequence[str]) -> int:
                                          "inside the output folder")
         elif target in targets:
             report.skipped_images.append(f"{ann.filename!r}: a second image named {base}")
-        else:
+        elif base is not None:
             ann.filename = base
             targets[target] = ann
     refuse_existing(list(targets), a.overwrite)

@@ -214,7 +214,7 @@ def _flow(text: str, i: int) -> tuple[object, int]:
                 items.append((key, val))
             else:
                 val, j = _flow(text, j)
-                items.append(val)
+                items.append(val)  # type: ignore[arg-type]  # a list, not pairs
         return (dict(items) if close == "}" else items), j + 1
     j = i
     while j < len(text) and text[j] not in ",]}":

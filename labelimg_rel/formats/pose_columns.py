@@ -100,7 +100,7 @@ def split_block(block: bytes, sep: int, ncols: int | None) -> tuple[np.ndarray, 
         ncols = int(np.argmax(is_nl[ends])) + 1
     if ends.size != rows * ncols:
         raise Irregular()
-    ends = ends.reshape(rows, ncols)
+    ends = ends.reshape(rows, ncols)  # type: ignore[assignment]  # 1-D until here
     if not (is_nl[ends[:, -1]].all() and (ncols == 1 or is_sep[ends[:, :-1]].all())):
         raise Irregular()
     starts = np.empty_like(ends)

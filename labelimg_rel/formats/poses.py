@@ -192,15 +192,16 @@ class _Plan:
 
 def _find_position(names: list[str]) -> tuple[tuple[int, int, int], str] | None:
     for pattern, layout in _POSITION_PATTERNS:
-        cols = []
+        cols: list[int | None] = []
         for a in "xyz":
             suffix = pattern.format(a=a)
             hit = next((i for i, n in enumerate(names)
                         if re.sub(r"\s*\[.*\]$", "", n) == suffix
                         or re.sub(r"\s*\[.*\]$", "", n).endswith("." + suffix)), None)
             cols.append(hit)
-        if None not in cols:
-            return (cols[0], cols[1], cols[2]), layout
+        x, y, z = cols
+        if x is not None and y is not None and z is not None:
+            return (x, y, z), layout
     return None
 
 
@@ -218,8 +219,10 @@ def _plan(raw_names: list[str], prefer: str) -> _Plan:
             header.append(((idx[secs], idx[nsecs]), f"{secs} + {nsecs}"))
     if "header.stamp" in idx:
         header.append(((idx["header.stamp"],), "header.stamp"))
-    record = [((idx[n],), n) for n in ("time", "timestamp", "timestamp [ns]", "t", "stamp",
-                                        "rosbag_time", "bag_time") if n in idx]
+    record_names = ("time", "timestamp", "timestamp [ns]", "t", "stamp", "rosbag_time",
+                    "bag_time")
+    record: list[tuple[tuple[int, ...], str]] = [((idx[n],), n) for n in record_names
+                                                  if n in idx]
     record += [((i,), n) for i, n in enumerate(names) if n.startswith("timestamp") and
                ((i,), n) not in record]
     if names and names[0] in UNNAMED_INDEX and 0 not in xyz:

@@ -401,11 +401,12 @@ def _gathered(buf: np.ndarray, off: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 
 def _transforms(msg: Any, single: bool) -> list[tuple[str, str, int, tuple[float, ...]]]:
-    out = []
+    out: list[tuple[str, str, int, tuple[float, ...]]] = []
     for tr in [msg] if single else msg.transforms:
         t, q = tr.transform.translation, tr.transform.rotation
-        out.append((tr.header.frame_id, tr.child_frame_id, _stamp_ns(tr.header),
-                    (t.x, t.y, t.z, q.x, q.y, q.z, q.w)))
+        out.append((str(tr.header.frame_id), str(tr.child_frame_id), _stamp_ns(tr.header),
+                    (float(t.x), float(t.y), float(t.z), float(q.x), float(q.y), float(q.z),
+                     float(q.w))))
     return out
 
 

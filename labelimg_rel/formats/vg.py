@@ -26,7 +26,7 @@ VG_FILES = ("image_data.json", "objects.json", "relationships.json", "scene_grap
 try:  # the optional [fast] extra: the same JSON content, written several times faster
     import orjson as _orjson
 except ImportError:  # pragma: no cover - depends on the install
-    _orjson = None
+    _orjson = None  # type: ignore[assignment]
 FAST_JSON = _orjson is not None
 
 
