@@ -1,4 +1,4 @@
-"""The window's actions, menus and toolbar: the keyboard map of DESIGN.md in one place."""
+"""The window's actions, menus and toolbar: the keyboard map (README's key table) in one place."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ from PyQt5.QtGui import QKeySequence
 from PyQt5.QtWidgets import QAction, QDockWidget
 
 from .matrix_dock import focus_matrix
+from .stats_dialog import open_stats
 from .window_layout import style_toolbar
 
 if TYPE_CHECKING:
@@ -74,9 +75,15 @@ def build_actions(w: MainWindow) -> None:
     w.focus_action = a("Only the &Focused Box's Relations", w.scene.set_focus_only, "F",
                        checkable=True)
     w.matrix_action = a("Relation &Matrix", lambda: focus_matrix(w), "Ctrl+M")
+    w.stats_action = a("Dataset &Statistics…", lambda: open_stats(w), "Ctrl+I")
+    w.reference_format_action = a(
+        "Save in &Reference JSON Format",
+        lambda on: w.session.set_save_format("reference" if on else "voc"), checkable=True)
+    w.reference_format_action.setToolTip("Save this image folder as <stem>.json for the "
+                                         "reference tool (remembered per folder); off: VOC")
     menus = {
         "&File": [w.open_action, w.save_dir_action, w.poses_action,
-                  w.save_action, w.export_action, None,
+                  w.save_action, w.reference_format_action, w.export_action, None,
                   w.next_action, w.prev_action, w.verify_action, None,
                   w.autosave_action, None, w.quit_action],
         "&Edit": [w.undo_action, w.redo_action, None, w.draw_action,
@@ -85,7 +92,8 @@ def build_actions(w: MainWindow) -> None:
                   w.inverse_action, None, w.next_issue_action, w.geometry_action,
                   None, w.overwrite_action],
         "&View": [w.zoom_in_action, w.zoom_out_action, w.fit_action,
-                  w.fit_width_action, None, w.focus_action, w.matrix_action],
+                  w.fit_width_action, None, w.focus_action, w.matrix_action,
+                  w.stats_action],
     }
     for title, actions in menus.items():
         menu = w.menuBar().addMenu(title)

@@ -147,7 +147,7 @@ class MainWindow(QMainWindow):
             return False
         save_dir, note = self.session.save_dir_for(image_dir, save_dir)
         try:
-            dataset = Dataset(image_dir, save_dir)
+            dataset = self.session.dataset_for(image_dir, save_dir)
         except AnnotationFileError as exc:
             self.report_error("Cannot open folder", str(exc))
             return False

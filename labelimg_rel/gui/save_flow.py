@@ -4,7 +4,12 @@ Two things can stop a save. Someone else changed the file since it was opened (C
 the user chooses whose version wins, or writes theirs elsewhere. Or the file cannot be written
 (read-only, a folder in the way, disk full): on Ctrl+S the error is shown and the edits stay open;
 when leaving the image (next image, another folder, closing) the user may Retry, Save As…,
-Discard or Cancel, so the window can always be closed.
+Discard or Cancel, so the window can always be closed. A write we refuse (RefusedError: in the
+reference format, an XML beside the JSON that would hide it) takes the same way, with its reason.
+
+In the reference format, what the JSON cannot hold of the image (two related boxes with one
+label, flags, the robot position) is said once per image after its first save, never dropped
+silently.
 """
 
 from __future__ import annotations
@@ -12,10 +17,11 @@ from __future__ import annotations
 import os
 from typing import TYPE_CHECKING
 
+from PyQt5.QtCore import Qt
 from PyQt5.QtWidgets import QMessageBox
 
 from ..dataset import file_info
-from ..errors import AnnotationFileError, ConflictError
+from ..errors import AnnotationFileError, ConflictError, RefusedError
 from ..formats.voc import write_voc
 from .save_dialogs import CANCEL, DISCARD, KEEP_MINE, LOAD_THEIRS, SAVE_AS, ask_conflict, \
     ask_save_failed, ask_save_path
@@ -27,6 +33,8 @@ if TYPE_CHECKING:
 class SaveFlow:
     def __init__(self, window: MainWindow) -> None:
         self.w = window
+        self.last_warnings: list[str] = []  # the losses shown after the last save (tests)
+        self.loss_box: QMessageBox | None = None
 
     def save(self, leaving: bool = False) -> bool:
         """Save the open image. True when the caller may go on: the edits are in the dataset,
@@ -62,7 +70,8 @@ class SaveFlow:
                 continue
             except AnnotationFileError as exc:
                 if not leaving:
-                    w.report_error("Save failed", f"{exc}\n\nYour edits are still open.")
+                    title = "Save refused" if isinstance(exc, RefusedError) else "Save failed"
+                    w.report_error(title, f"{exc}\n\nYour edits are still open.")
                     return False
                 choice = ask_save_failed(w, w.current, str(exc))
                 if choice == DISCARD:
@@ -89,6 +98,32 @@ class SaveFlow:
         w.doc.mark_saved()
         w.files_panel.model.set_info(w.current, file_info(w.doc.ann, path, w.labels))
         w.statusBar().showMessage(f"Saved {path}", 3000)
+        losses = w.dataset.new_warnings(w.current, w.doc.ann)
+        if losses:
+            self._show_losses(path, losses)
+
+    def _show_losses(self, path: str, losses: list[str]) -> None:
+        """Say once what the reference JSON lost: in the status bar, and in a non-modal box
+        when a relation end can no longer be told apart (the saved graph means less)."""
+        w = self.w
+        self.last_warnings = losses
+        w.statusBar().showMessage(f"Saved; not kept in {os.path.basename(path)}: "
+                                  + "; ".join(losses), 15000)
+        if not any("boxes are labelled" in loss for loss in losses):
+            return
+        if self.loss_box is not None:
+            self.loss_box.close()
+        box = self.loss_box = QMessageBox(
+            QMessageBox.Information, "Saved with losses",
+            f"{w.current} was saved in the reference format, which cannot hold all of it:",
+            QMessageBox.Ok, w)
+        box.setInformativeText("\n".join(f"• {loss}" for loss in losses)
+                               + "\n\nSave this folder as VOC (File menu) to keep everything.")
+        box.setAttribute(Qt.WA_DeleteOnClose)
+        box.setAttribute(Qt.WA_ShowWithoutActivating)  # the next D press stays on the canvas
+        box.setWindowModality(Qt.NonModal)
+        box.finished.connect(lambda _r: setattr(self, "loss_box", None))
+        box.show()
 
     def save_copy(self) -> bool:
         """Write the user's version to a file they pick; the dataset's file is not touched.

@@ -4,7 +4,11 @@ Opening a folder once kept the previous folder's save dir and poses, so the new 
 with the old folder's annotations of the same name and saved there with the old poses. Here every
 image folder has its own record (gui/settings.py): opening a folder takes its last save dir (else
 beside the images) and its last pose file (if it still exists) and drops a pose file that belongs
-to another folder. A permanent status-bar label names all three.
+to another folder. A permanent status-bar label names all three (and the save format, when it
+is the reference tool's JSON rather than VOC).
+
+The save format is per folder too (LabelImg's format toggle, remembered): a team that hands its
+files to the reference tool saves that folder as ``<stem>.json``; every other folder stays VOC.
 """
 
 from __future__ import annotations
@@ -15,20 +19,22 @@ from typing import TYPE_CHECKING
 from PyQt5.QtCore import Qt
 from PyQt5.QtWidgets import QLabel
 
-from ..dataset import Dataset
+from ..dataset import SAVE_FORMATS, Dataset, FileStamp
+from ..errors import AnnotationFileError
 
 if TYPE_CHECKING:
     from .main_window import MainWindow
 
 PART_WIDTH = 150  # px per path in the status bar: three fit beside the zoom at 1366x768
+FORMAT_NAMES = {"voc": "VOC + relations (.xml)", "reference": "reference JSON (.json)"}
 
 
 class SessionLabel(QLabel):
-    """Image dir, save dir and pose file, their ends shown (elided on the left); the full
-    paths are in the tooltip."""
+    """Image dir, save dir and pose file, their ends shown (elided on the left), and the save
+    format when it is not VOC; the full paths are in the tooltip."""
 
     def show_session(self, image_dir: str | None, save_dir: str | None,
-                     poses: str | None) -> None:
+                     poses: str | None, save_format: str = "voc") -> None:
         if image_dir is None:
             self.setText("No folder open")
             self.setToolTip("")
@@ -38,9 +44,13 @@ class SessionLabel(QLabel):
                  ("Save", "beside the images" if same else os.path.abspath(save_dir)),
                  ("Poses", os.path.abspath(poses) if poses else "none")]
         metrics = self.fontMetrics()
-        self.setText("   ".join(f"{title}: {metrics.elidedText(value, Qt.ElideLeft, PART_WIDTH)}"
-                                for title, value in parts))
-        self.setToolTip("\n".join(f"{title}: {value}" for title, value in parts))
+        text = "   ".join(f"{title}: {metrics.elidedText(value, Qt.ElideLeft, PART_WIDTH)}"
+                          for title, value in parts)
+        if save_format != "voc":  # VOC is the default and needs no word
+            text += "   Format: JSON"
+        self.setText(text)
+        self.setToolTip("\n".join(f"{title}: {value}" for title, value in parts)
+                        + f"\nSave format: {FORMAT_NAMES.get(save_format, save_format)}")
 
 
 class Session:
@@ -61,6 +71,52 @@ class Session:
         if not remembered or os.path.isdir(remembered):
             return remembered or None, ""
         return None, f"The remembered save dir {remembered} is gone: saving beside the images"
+
+    def save_format_for(self, image_dir: str) -> str:
+        """The format this folder was last saved in ("voc" when never chosen)."""
+        remembered = self.w.prefs.folder(image_dir).save_format
+        return remembered if remembered in SAVE_FORMATS else "voc"
+
+    def dataset_for(self, image_dir: str, save_dir: str | None) -> Dataset:
+        """The window's Dataset for ``image_dir``, saving in that folder's own format.
+        Raises AnnotationFileError like Dataset (not a folder, cannot list)."""
+        return Dataset(image_dir, save_dir, save_format=self.save_format_for(image_dir))
+
+    def set_save_format(self, save_format: str) -> bool:
+        """Switch the open folder's save format (the File menu toggle) and remember it.
+
+        Unsaved edits of the open image are saved in the NEW format first: saving them in the
+        old one would leave an XML beside the JSON that hides it (and blocks every later
+        reference save of that image). Then the image is reloaded, so the file shown is the one
+        the next save writes. False (old format kept) when there is no folder or the user
+        cancels the save."""
+        w, old = self.w, self.w.dataset
+        if old is None or save_format == old.save_format:
+            if old is None and save_format != "voc":
+                w.statusBar().showMessage("Open a folder first: the save format is chosen per "
+                                          "image folder", 5000)
+            self.show()
+            return old is not None
+        new = Dataset(old.image_dir, old.save_dir, save_format=save_format)
+        name = w.current
+        if name is not None:
+            try:  # the open image's new target as it is now: a later change is a conflict
+                new.stamps[name] = FileStamp.of(new.save_path(name))
+            except AnnotationFileError:
+                pass  # not a regular file: the save reports it
+        w.dataset = new
+        if w.doc.is_dirty() and not w.doc.read_only and not w.saver.save(leaving=True):
+            w.dataset = old
+            self.show()
+            return False
+        w.prefs.remember_folder(new.image_dir, save_format=save_format)
+        w.files_panel.model.set_dataset(new)  # statuses follow the new file precedence
+        w.files_panel.model.set_unmatched(w.pose_panel.unmatched_names())
+        if name is not None:
+            w.reload_current()
+        self.show()
+        w.statusBar().showMessage(f"Saving this folder as {FORMAT_NAMES[save_format]}", 6000)
+        return True
 
     def opened(self, dataset: Dataset, poses: str | None = None) -> str:
         """Remember the folder; swap the pose file for this folder's (``poses``, else its
@@ -111,6 +167,15 @@ class Session:
                 or os.path.join(os.path.dirname(os.path.abspath(dataset.image_dir)), "vg_export"))
 
     def show(self) -> None:
+        """Refresh the status-bar label and the format toggle from the open dataset."""
         dataset = self.w.dataset
+        save_format = dataset.save_format if dataset else "voc"
         self.label.show_session(dataset.image_dir if dataset else None,
-                                dataset.save_dir if dataset else None, self.poses_path)
+                                dataset.save_dir if dataset else None, self.poses_path,
+                                save_format)
+        toggle = getattr(self.w, "reference_format_action", None)  # built after the session
+        if toggle is not None:
+            toggle.blockSignals(True)
+            toggle.setChecked(save_format == "reference")
+            toggle.setEnabled(dataset is not None)
+            toggle.blockSignals(False)

@@ -1,8 +1,8 @@
 """Preferences in QSettings (INI format, user scope): tests point QSettings.setPath elsewhere.
 
-What belongs to a dataset (its save dir, pose file, export folder) is kept per image folder, in a
-group keyed by a hash of the folder's absolute path, never as loose last-used values: a loose
-"last save dir" once paired one folder's images with another folder's annotations.
+What belongs to a dataset (its save dir, pose file, export folder, save format) is kept per image
+folder, in a group keyed by a hash of the folder's absolute path, never as loose last-used values:
+a loose "last save dir" once paired one folder's images with another folder's annotations.
 """
 
 from __future__ import annotations
@@ -24,9 +24,10 @@ class FolderRecord:
     save_dir: str = ""
     poses: str = ""
     export_dir: str = ""
+    save_format: str = ""  # "voc", "reference"; "" = never chosen (VOC)
 
 
-FOLDER_KEYS = ("save_dir", "poses", "export_dir")
+FOLDER_KEYS = ("save_dir", "poses", "export_dir", "save_format")
 
 
 def folder_group(image_dir: str) -> str:
@@ -70,7 +71,8 @@ class Preferences:
         return FolderRecord(os.path.abspath(image_dir), **values)
 
     def remember_folder(self, image_dir: str, **values: str) -> None:
-        """Update some of ``save_dir``, ``poses``, ``export_dir`` for ``image_dir``."""
+        """Update some of ``save_dir``, ``poses``, ``export_dir``, ``save_format`` for
+        ``image_dir``."""
         group = folder_group(image_dir)
         self.qs.setValue(f"{group}/image_dir", os.path.abspath(image_dir))
         for key, value in values.items():
