@@ -19,6 +19,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import partial
 
+import numpy as np
+
+from .camera import Camera
 from .atomic import STALE_TMP_S, make_dirs, new_dir_mode, new_file_mode, refuse_read_only
 from .dataset import Dataset, init_worker_process, load_batch
 from .errors import AnnotationFileError, RefusedError
@@ -113,6 +116,7 @@ class ExportOptions:
     tolerance_ms: float = DEFAULT_TOLERANCE_MS
     offset_ms: float = 0.0
     interpolate: bool = False
+    camera: Camera | None = None  # projects robot positions to ``robot_pixel``
     sgg_jpeg: bool = False  # convert non-JPEG frames for SGB's images/ (else placed as they are)
 
 
@@ -241,6 +245,14 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
         raise ExportCancelled()
 
 
+def _projector(camera: Camera):  # noqa: ANN202 - xyz -> [u, v] or None
+    def project(xyz: tuple[float, float, float]) -> list[float] | None:
+        uv = camera.project(np.array([xyz], dtype=np.float64))[0]
+        return [round(float(uv[0]), 2), round(float(uv[1]), 2)] if np.isfinite(uv).all() \
+            else None
+    return project
+
+
 def export_inputs(dataset: Dataset, opts: ExportOptions) -> list[str]:
     """The paths an export reads and so must never write into."""
     inputs = [dataset.image_dir, dataset.save_dir]
@@ -259,7 +271,8 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
     out_dir = os.path.abspath(out_dir)
     mode = check_output_dir(out_dir, export_inputs(dataset, opts), overwrite)
     summary = ExportSummary(out_dir)
-    vg = build_vg(_collect(dataset, out_dir, opts, summary, progress))
+    vg = build_vg(_collect(dataset, out_dir, opts, summary, progress),
+                  _projector(opts.camera) if opts.camera is not None else None)
     seen_labels, seen_preds = vg.labels(), vg.predicates()
     summary.label_to_idx = sgg_h5.index_map(labels.classes, seen_labels)
     summary.predicate_to_idx = sgg_h5.index_map(labels.predicates, seen_preds)

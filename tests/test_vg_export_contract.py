@@ -35,7 +35,7 @@ def test_files_and_exact_keys(exported):
     assert files["synsets.json"] == []
     for img in files["image_data.json"]:
         assert set(img) == {"image_id", "url", "width", "height", "coco_id", "flickr_id",
-                            "file_name", "robot_position"}
+                            "file_name", "robot_position", "robot_pixel"}
         assert img["coco_id"] is None and img["flickr_id"] is None
         assert (img["width"], img["height"]) == (480, 270)
         assert set(img["robot_position"]) == {"x", "y", "z", "stamp_ns"}

@@ -14,6 +14,7 @@ import os
 from collections.abc import Sequence
 
 from ..errors import RefusedError
+from ..formats.camera_file import load_camera
 from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
 from ..formats.vg import read_vg
 from ..formats.voc import write_voc
@@ -51,6 +52,8 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("--poses", help="pose file or ROS bag: fills robot_position where an "
                                    "annotation has none")
     add_pose_source_options(v)
+    v.add_argument("--camera", help="camera.json or camera_info + transform: writes each "
+                                    "robot position's pixel as robot_pixel")
     v.add_argument("--classes", help="class order file (default: the predefined classes)")
     v.add_argument("--predicates", help="predicate order file")
     v.add_argument("--overwrite", action="store_true",
@@ -63,8 +66,9 @@ def cmd_export(argv: Sequence[str]) -> int:
     labels = load_label_set(existing_file(a.classes, "--classes"),
                             existing_file(a.predicates, "--predicates"))
     poses = load_pose_arg(a.poses, a) if a.poses else None
+    camera = load_camera(existing_file(a.camera, "--camera")) if a.camera else None
     opts = ExportOptions(a.only_verified, a.include_unlabelled, a.sgg, a.test_fraction, a.seed,
-                         poses, sgg_jpeg=a.sgg_jpeg)
+                         poses, sgg_jpeg=a.sgg_jpeg, camera=camera)
     try:
         summary = export_vg(dataset, a.out, labels, opts, overwrite=a.overwrite)
     except RefusedError as exc:

@@ -77,6 +77,9 @@ def sgg_arrays(vg: VGExport, label_idx: dict[str, int], predicate_idx: dict[str,
         "img_to_last_rel": last_rel,
         "split": np.asarray(split, dtype=np.int32),
         "robot_positions": np.array(robots, dtype=np.float32).reshape(len(records), 3),
+        "robot_pixels": np.array([d.get("robot_pixel") or (np.nan, np.nan)
+                                  for d in vg.image_data], dtype=np.float32
+                                 ).reshape(len(records), 2),
     }
 
 

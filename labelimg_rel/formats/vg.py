@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from operator import itemgetter
 from typing import Any, NamedTuple
@@ -132,8 +132,11 @@ class VGExport:
         return {"image_data.json": json_text(self.image_data), **self.texts}
 
 
-def build_vg(images: Iterable[tuple[int, str, str, VGRecord]]) -> VGExport:
-    """The five VG files from (image id, file name, url, record), ids assigned in image order."""
+def build_vg(images: Iterable[tuple[int, str, str, VGRecord]],
+             project: Callable[[tuple[float, float, float]], list[float] | None] | None = None
+             ) -> VGExport:
+    """The five VG files from (image id, file name, url, record), ids assigned in image order;
+    ``project`` (a camera) gives each robot position's pixel, ``robot_pixel`` [u, v] or null."""
     out = VGExport()
     objects, relationships, graphs = [], [], []
     next_obj = next_rel = 1
@@ -143,7 +146,8 @@ def build_vg(images: Iterable[tuple[int, str, str, VGRecord]]) -> VGExport:
             "image_id": image_id, "url": url, "width": rec.width, "height": rec.height,
             "coco_id": None, "flickr_id": None, "file_name": file_name,
             "robot_position": None if rp is None else
-            {"x": rp[0], "y": rp[1], "z": rp[2], "stamp_ns": rp[3]}})
+            {"x": rp[0], "y": rp[1], "z": rp[2], "stamp_ns": rp[3]},
+            "robot_pixel": None if rp is None or project is None else project(rp[:3])})
         n, m = len(rec.labels), len(rec.predicates)
         ids = (image_id, *range(next_obj, next_obj + n), *range(next_rel, next_rel + m))
         objects.append(rec.objects_t % ids[:n + 1])

@@ -15,6 +15,7 @@ from PyQt5.QtWidgets import QApplication, QCheckBox, QDialog, QDialogButtonBox, 
     QFileDialog, QFormLayout, QHBoxLayout, QLineEdit, QMessageBox, QProgressDialog, QPushButton, \
     QWidget
 
+from ..camera import Camera
 from ..dataset import Dataset
 from ..errors import AnnotationFileError
 from ..export import (
@@ -97,12 +98,14 @@ class ExportDialog(QDialog):
         if folder:
             self.out.setText(folder)
 
-    def options(self, poses: PoseSession | None) -> ExportOptions:
-        """The export options, with the pose dock's track and sync settings as they are."""
+    def options(self, poses: PoseSession | None, camera: Camera | None = None
+                ) -> ExportOptions:
+        """The export options, with the pose dock's track and sync settings as they are, and
+        the window's camera (robot_pixel)."""
         return ExportOptions(only_verified=self.only_verified.isChecked(),
                              include_unlabelled=self.include_unlabelled.isChecked(),
                              sgg=self.sgg.isChecked(), test_fraction=self.test_fraction.value(),
-                             **pose_options(poses))
+                             camera=camera, **pose_options(poses))
 
 
 def run_export(parent: QWidget, dataset: Dataset, out_dir: str, labels: LabelSet,

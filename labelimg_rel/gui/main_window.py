@@ -282,7 +282,8 @@ class MainWindow(QMainWindow):
             return
         dlg = ExportDialog(self, self.session.export_dir(), self.session.inputs())
         if dlg.exec_() == ExportDialog.Accepted:  # the dialog checked the folder (or refused)
-            self.export_to(dlg.out_dir(), dlg.options(self.pose_panel.session))
+            self.export_to(dlg.out_dir(), dlg.options(self.pose_panel.session,
+                                                            self.camera.camera))
 
     def export_to(self, out_dir: str, opts) -> None:  # noqa: ANN001 - ExportOptions
         assert self.dataset is not None
