@@ -49,3 +49,26 @@ def test_clicks_in_suggested_frames_give_the_camera(make_window, tmp_path):
     assert window.camera.path == path  # in use at once: the marker shows
     window.calibrate_action.trigger()  # off: clicks select again
     assert not window.view.viewport().testAttribute(Qt.WA_SetCursor)
+
+
+def test_the_clock_offset_is_estimated_from_the_clicks_and_applied(make_window, tmp_path):
+    demo = write_demo(str(tmp_path / "d"), n=40, width=480, height=270)
+    lines = open(demo["poses"]).read().splitlines()
+    shifted = [lines[0]]
+    for row in lines[1:]:  # the pose clock runs 40 ms ahead of the camera's
+        cells = row.split(",")
+        cells[2] = str(int(cells[2]) + 40_000_000)
+        shifted.append(",".join(cells))
+    open(demo["poses"], "w").write("\n".join(shifted) + "\n")
+    window = make_window(demo["images"], demo["labels"])
+    window.load_poses(demo["poses"])
+    window.pose_panel.interpolate.setChecked(True)
+    window.calibrate_action.trigger()
+    panel = window.calibration
+    for name in window.dataset.images[::3]:  # 14 clicks along the sweep
+        window.open_image(name)
+        click(window, *truth_px(name))
+    found = panel.estimate_offset()
+    assert abs(found - 40.0) < 10.0  # within one pose period
+    assert abs(window.pose_panel.offset.value() - found) < 1e-6
+    assert panel.result is not None and panel.result.rms_px < 1.0

@@ -15,9 +15,10 @@ from PyQt5.QtGui import QMouseEvent
 from PyQt5.QtWidgets import QAction, QDockWidget, QHBoxLayout, QLabel, QListWidget, \
     QListWidgetItem, QPushButton, QVBoxLayout, QWidget
 
-from ..camera import MIN_POINTS, CalibrationError, CalibrationResult, fit_dlt
+from ..camera import MIN_POINTS, CalibrationError, CalibrationResult, estimate_offset, fit_dlt
 from ..errors import AnnotationFileError
 from ..formats.camera_file import save_camera
+from ..sync import stamps_for_images
 from .camera_overlay import CAMERA_FILE
 
 if TYPE_CHECKING:
@@ -58,10 +59,14 @@ class CalibrationPanel(QWidget):
         self.suggested.itemActivated.connect(lambda item: w.open_image(item.text()))
         self.suggested.itemClicked.connect(lambda item: w.open_image(item.text()))
         remove, save = QPushButton("Remove click"), QPushButton("Save camera.json")
-        for button in (remove, save):
+        offset = QPushButton("Estimate clock offset")
+        offset.setToolTip("The image-to-pose clock offset that best explains the clicks; "
+                          "applied to the pose dock")
+        for button in (remove, save, offset):
             button.setFocusPolicy(Qt.NoFocus)
         remove.clicked.connect(self.remove_selected)
         save.clicked.connect(self.save)
+        offset.clicked.connect(self.estimate_offset)
         buttons = QHBoxLayout()
         buttons.addWidget(remove)
         buttons.addWidget(save)
@@ -69,6 +74,7 @@ class CalibrationPanel(QWidget):
         for widget in (self.hint, self.status, QLabel("Clicks"), self.points):
             layout.addWidget(widget)
         layout.addLayout(buttons)
+        layout.addWidget(offset)
         layout.addWidget(QLabel("Suggested frames (poses far apart)"))
         layout.addWidget(self.suggested)
 
@@ -122,6 +128,31 @@ class CalibrationPanel(QWidget):
             item = QListWidgetItem(text)
             item.setData(Qt.UserRole, name)
             self.points.addItem(item)
+
+    def estimate_offset(self) -> float | None:
+        """Search the clock offset minimising the reprojection error of the clicks (the track
+        interpolated), and apply it to the pose dock, which re-syncs every image."""
+        session = self.w.pose_panel.session
+        names = [n for n in session.names if n in self.clicks]
+        if session.track is None or len(names) < MIN_POINTS:
+            self.status.setText(f"The offset needs a pose file and {MIN_POINTS} or more clicks")
+            return None
+        stamps, known = stamps_for_images(names)
+        names = [n for n, ok in zip(names, known, strict=True) if ok]
+        stamps = stamps[known]
+        try:
+            found = estimate_offset(session.track, stamps,
+                                    np.array([self.clicks[n] for n in names]))
+        except CalibrationError as exc:
+            self.status.setText(f"No offset: {exc}")
+            return None
+        panel = self.w.pose_panel
+        panel.interpolate.setChecked(True)
+        panel.offset.setValue(found.offset_ms)  # the clicks' stamps had no offset applied
+        self.refit()
+        self.status.setText(self.status.text() + f"; clock offset {panel.offset.value():+.1f} ms"
+                            f" applied (RMS {found.rms_px:.2f} px there)")
+        return found.offset_ms
 
     def suggest(self) -> None:
         session = self.w.pose_panel.session
