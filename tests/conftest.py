@@ -104,3 +104,20 @@ def make_window(qtbot, isolated_settings):
             window.loader.shutdown()
     finally:
         guard.stop()
+
+
+@pytest.fixture
+def loader():
+    """A bare image loader, shut down before it is destroyed (a busy pool's destructor
+    deadlocks)."""
+    from labelimg_rel.gui.image_loader import ImageLoader
+
+    made = []
+
+    def build(**kwargs):  # noqa: ANN003, ANN202 - ImageLoader's keywords
+        made.append(ImageLoader(**kwargs))
+        return made[-1]
+
+    yield build
+    for each in made:
+        assert each.shutdown()

@@ -1,11 +1,9 @@
 """Images decode off the UI thread; neighbours are prefetched into a bounded cache."""
 
-import pytest
 from PyQt5.QtCore import Qt
 from PyQt5.QtGui import QImage
 
 from labelimg_rel.dataset import Status
-from labelimg_rel.gui.image_loader import ImageLoader
 from tests.conftest import make_image
 from tests.gui_helpers import key
 
@@ -19,20 +17,6 @@ def test_pixels_arrive_and_neighbours_are_prefetched(make_window, demo_data, qtb
     with qtbot.waitSignal(window.image_shown, timeout=5000) as blocker:
         key(window, Qt.Key_D)
     assert blocker.args == [names[1]]
-
-
-@pytest.fixture
-def loader():
-    """A bare loader, shut down before it is destroyed (a busy pool's destructor deadlocks)."""
-    made = []
-
-    def build(**kwargs) -> ImageLoader:
-        made.append(ImageLoader(**kwargs))
-        return made[-1]
-
-    yield build
-    for each in made:
-        assert each.shutdown()
 
 
 def test_cache_stays_within_its_byte_budget(tmp_path, qtbot, loader):

@@ -10,20 +10,6 @@ from labelimg_rel.gui.image_loader import ImageLoader, header_size, preview_size
 from tests.conftest import make_image
 
 
-@pytest.fixture
-def loader():
-    """A bare loader, shut down before it is destroyed (a busy pool's destructor deadlocks)."""
-    made = []
-
-    def build(**kwargs) -> ImageLoader:
-        made.append(ImageLoader(**kwargs))
-        return made[-1]
-
-    yield build
-    for each in made:
-        assert each.shutdown()
-
-
 @pytest.fixture(params=["turbo", "qt"])
 def decoder(request, monkeypatch):
     """Both decoders: libjpeg-turbo through simplejpeg when installed, and Qt's fallback."""
