@@ -10,8 +10,8 @@ import numpy as np
 
 from .camera import Camera
 from .formats.poses import PoseTrack
-from .model import ImageAnnotation
-from .spatial import point_predicate_matrix
+from .model import ImageAnnotation, LabelSet
+from .spatial import in_set, pairs_from_matrix, point_predicate_matrix, spatial_names
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 
 DEFAULT_ROBOT_LABEL = "robot manipulator"
@@ -48,13 +48,14 @@ def reference_points(ann: ImageAnnotation, robot_label: str = DEFAULT_ROBOT_LABE
 
 
 def suggest_with_effector(ann: ImageAnnotation, robot_label: str = DEFAULT_ROBOT_LABEL,
-                          effector: tuple[float, float] | None = None
-                          ) -> list[tuple[int, str, int]]:
-    """(subject, predicate, object) for every ordered pair without a relation yet."""
+                          effector: tuple[float, float] | None = None,
+                          labels: LabelSet | None = None) -> list[tuple[int, str, int]]:
+    """(subject, predicate, object) for every ordered pair without a relation yet, with the
+    predicate spelled as in ``labels``' predicate set; a pair whose geometric predicate the set
+    lacks gets none (as :func:`labelimg_rel.spatial.suggest_missing`)."""
     boxes = list(ann.boxes.values())
-    if len(boxes) < 2:
+    names = spatial_names(labels)
+    if len(boxes) < 2 or not names.spelling:
         return []
-    mat = point_predicate_matrix(reference_points(ann, robot_label, effector))
-    related = ann.related_pairs()
-    return [(s.id, mat[i, j], o.id) for i, s in enumerate(boxes) for j, o in enumerate(boxes)
-            if i != j and mat[i, j] and (s.id, o.id) not in related]
+    mat = in_set(point_predicate_matrix(reference_points(ann, robot_label, effector)), names)
+    return pairs_from_matrix(mat, [b.id for b in boxes], ann.related_pairs())

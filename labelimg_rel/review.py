@@ -3,17 +3,22 @@
 Kinds: ``contradiction`` (A left of B and A right of B), ``inverse_conflict`` (A left of B and
 B left of A: the relation disagrees with its inverse), ``self_relation``, ``duplicate``,
 ``missing_box`` (a relation naming a box that does not exist), ``unknown_label``,
-``unknown_predicate``, ``box_outside``, ``ambiguous`` and ``unresolved`` (label-based relations
-from reference files), ``geometry`` (optional: the predicate disagrees with the boxes' layout) and
-``unreadable`` (the file itself). Pure Python, shared by the GUI dock and ``labelimg-rel check``.
+``unknown_predicate``, ``box_outside``; from label-based reference files ``resolved`` (a repeated
+label placed by the box layout: likely right, worth a look), ``ambiguous`` (placed by the
+last-box rule or among several pairs that fit equally) and ``unresolved``; ``geometry``
+(optional: the predicate disagrees with the boxes' layout, judged with the predicate set's own
+names, see :class:`labelimg_rel.spatial.SpatialNames`) and ``unreadable`` (the file itself). Pure
+Python, shared by the GUI dock and ``labelimg-rel check``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+from .formats.createml_rel import is_resolved_flag
 from .model import ImageAnnotation, LabelSet
-from .spatial import GEOMETRIC, predicate_matrix
+from .spatial import SpatialNames, predicate_matrix, spatial_names
 
 
 @dataclass
@@ -77,28 +82,94 @@ def review(ann: ImageAnnotation, labels: LabelSet, problems: list[tuple[str, str
             issues.append(Issue("unknown_predicate", f"relation #{rel.id}: predicate "
                                 f"'{rel.predicate}' is not predefined", [rel.id]))
         if rel.flag:
-            issues.append(Issue("ambiguous", f"relation #{rel.id}: {rel.flag}", [rel.id],
+            issues.append(Issue("resolved" if is_resolved_flag(rel.flag) else "ambiguous",
+                                f"relation #{rel.id}: {rel.flag}", [rel.id],
                                 [rel.subject_id, rel.object_id]))
     for un in ann.unresolved:
         issues.append(Issue("unresolved", f"<{un.subject_label}, {un.predicate}, "
                                           f"{un.object_label}>: {un.reason}"))
     if geometry and rels:
-        issues.extend(_geometry(ann))
+        issues.extend(_geometry(ann, spatial_names(labels)))
     return issues
 
 
-def _geometry(ann: ImageAnnotation) -> list[Issue]:
-    """Only the default spatial predicates have a geometric meaning to compare with."""
+def _geometry(ann: ImageAnnotation, names: SpatialNames) -> list[Issue]:
+    """Predicates of the set that mean left of/right of/above/below, compared with the layout
+    (the same mapping the suggester uses); the expected one is named in the set's spelling."""
     ids = list(ann.boxes)
     index = {bid: i for i, bid in enumerate(ids)}
     mat = predicate_matrix([ann.boxes[b] for b in ids])
     out = []
     for rel in ann.relations.values():
-        if rel.predicate not in GEOMETRIC:
+        meaning = names.meaning(rel.predicate)
+        if meaning is None:
             continue
         expected = mat[index[rel.subject_id], index[rel.object_id]]
-        if expected and expected != rel.predicate:
+        if expected and expected != meaning:
+            shown = names.spelling.get(expected, expected)
             out.append(Issue("geometry", f"relation #{rel.id} says '{rel.predicate}' but the "
-                             f"boxes look '{expected}'", [rel.id],
+                             f"boxes look '{shown}'", [rel.id],
                              [rel.subject_id, rel.object_id]))
+    return out
+
+
+@dataclass
+class FlagCounts:
+    """Relations from label-based files: placed by geometry, still ambiguous, not placed."""
+
+    resolved: int = 0
+    ambiguous: int = 0
+    unresolved: int = 0
+
+    def add(self, ann: ImageAnnotation) -> FlagCounts:
+        for rel in ann.relations.values():
+            if rel.flag:
+                if is_resolved_flag(rel.flag):
+                    self.resolved += 1
+                else:
+                    self.ambiguous += 1
+        self.unresolved += len(ann.unresolved)
+        return self
+
+    @property
+    def total(self) -> int:
+        return self.resolved + self.ambiguous + self.unresolved
+
+    def summary(self) -> str:
+        return (f"{self.resolved} resolved by geometry, {self.ambiguous} still ambiguous, "
+                f"{self.unresolved} unresolved")
+
+
+def flag_counts(anns: Iterable[ImageAnnotation]) -> FlagCounts:
+    out = FlagCounts()
+    for ann in anns:
+        out.add(ann)
+    return out
+
+
+def flag_message(ann: ImageAnnotation) -> str | None:
+    """The window's line when an image with flagged relations opens (None: nothing flagged)."""
+    counts = flag_counts([ann])
+    if not counts.total:
+        return None
+    return f"Relations from label-based file: {counts.summary()}; review them in the Issues dock"
+
+
+def label_set_notes(labels: LabelSet) -> list[str]:
+    """What the user's predicate and inverse files mean for suggestions and the checks."""
+    out = []
+    note = spatial_names(labels).note()
+    if note is not None:
+        out.append(note)
+    known = set(labels.predefined_predicates)
+    if known:
+        strangers = sorted(p for p in labels.inverses if p not in known)
+        if strangers:
+            out.append("the inverse pairs name predicate(s) not in the predicate set: "
+                       + ", ".join(repr(p) for p in strangers))
+        spatial = spatial_names(labels).spelling.values()
+        if any(p not in labels.inverses for p in spatial):
+            lacking = [p for p in spatial if p not in labels.inverses]
+            out.append(f"no inverse given for {', '.join(repr(p) for p in lacking)}: "
+                       "contradictions with them are not found (give --inverses FILE)")
     return out

@@ -69,13 +69,15 @@ def test_ambiguous_and_unresolved_reference_relations_are_issues(tmp_path):
     boxes = [{"label": "red container", "coordinates": {"x": x, "y": 50, "width": 20,
                                                           "height": 20}} for x in (50, 200)]
     preds = [{"ID": "1", "subject_label": "red container", "object_label": "red container",
-              "predicate": "left of"},
-             {"ID": "2", "subject_label": "red container", "object_label": "spoon",
+              "predicate": "left of"},  # the layout says which red: resolved, still listed
+             {"ID": "2", "subject_label": "red container", "object_label": "red container",
+              "predicate": "above"},  # fits neither pair: ambiguous
+             {"ID": "3", "subject_label": "red container", "object_label": "spoon",
               "predicate": "left of"}]
     (tmp_path / "a.json").write_text(json.dumps([{"image": "a.png", "annotations": boxes,
                                                   "predicates": preds}]))
     [(_, _, issues)] = check_dataset(Dataset(tmp_path), load_label_set())
-    assert {i.kind for i in issues} == {"ambiguous", "unresolved"}
+    assert sorted(i.kind for i in issues) == ["ambiguous", "resolved", "unresolved"]
 
 
 def test_check_cli_json_and_exit_codes(tmp_path, capsys):

@@ -13,9 +13,10 @@ from collections.abc import Callable, Sequence
 
 from ..dataset import load_annotation, natural_key
 from ..errors import AnnotationFileError
-from ..formats.createml_rel import write_createml_rel
+from ..formats.createml_rel import is_resolved_flag, write_createml_rel
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation
+from ..review import FlagCounts
 from .common import (
     EXIT_BAD_INPUT,
     EXIT_FOUND,
@@ -120,6 +121,7 @@ def _cmd_convert(argv: Sequence[str]) -> int:
     refuse_existing(list(targets.values()), a.overwrite)
     ok = bad = boxes = rels = 0
     flagged: list[str] = []
+    counts = FlagCounts()
     for path in collisions:
         print(f"error: {path}: another source file has the same name; skipped", file=sys.stderr)
         bad += 1
@@ -135,25 +137,29 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         boxes += len(ann.boxes)
         rels += len(ann.relations)
         flagged.extend(describe_flags(path, ann))
+        counts.add(ann)
     for line in flagged:
         print(line)
+    detail = f" ({counts.summary()})" if counts.total else ""
     print(f"converted {ok} file(s) to {a.to} in {a.out}: {boxes} boxes, {rels} relations, "
-          f"{len(flagged)} flagged, {bad} unreadable")
+          f"{len(flagged)} flagged{detail}, {bad} unreadable")
     if bad and not ok:
         return EXIT_BAD_INPUT
     return EXIT_FOUND if bad else EXIT_OK
 
 
 def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:
-    """Human lines for every relation that needs review (ambiguous or unresolved)."""
+    """Human lines for every relation that needs review: placed by geometry (``resolved``),
+    ambiguous, or unresolved; the kind leads so each can be grepped."""
     out = []
     for rel in ann.relations.values():
         if rel.flag:
             s, o = ann.boxes[rel.subject_id], ann.boxes[rel.object_id]
-            out.append(f"flagged {path}: relation #{rel.id} <{s.label} #{s.id}, {rel.predicate}, "
-                       f"{o.label} #{o.id}>: {rel.flag}")
+            kind = "resolved" if is_resolved_flag(rel.flag) else "ambiguous"
+            out.append(f"flagged {path}: {kind}: relation #{rel.id} <{s.label} #{s.id}, "
+                       f"{rel.predicate}, {o.label} #{o.id}>: {rel.flag}")
     for un in ann.unresolved:
-        out.append(f"flagged {path}: unresolved <{un.subject_label}, {un.predicate}, "
+        out.append(f"flagged {path}: unresolved: <{un.subject_label}, {un.predicate}, "
                    f"{un.object_label}>: {un.reason}")
     return out
 

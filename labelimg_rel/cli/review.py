@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from collections import Counter
 from collections.abc import Sequence
 
 from ..dataset import SAVE_FORMATS, Dataset
@@ -13,7 +14,8 @@ from ..errors import AnnotationFileError
 from ..formats.camera_file import load_camera
 from ..model import LabelSet
 from ..paths import load_label_set
-from ..review import Issue, review
+from ..review import Issue, label_set_notes, review
+from ..spatial import suggestion_note
 from ..sync import DEFAULT_TOLERANCE_MS
 from .common import (
     EXIT_FOUND,
@@ -93,11 +95,17 @@ def cmd_check(argv: Sequence[str]) -> int:
     labels = dataset_labels(a)
     results = check_dataset(open_dataset(a.image_dir, a.save_dir), labels, a.geometry)
     total = sum(len(issues) for _, _, issues in results)
+    kinds = Counter(i.kind for _, _, issues in results for i in issues)
+    notes = label_set_notes(labels)
     if a.json:
-        print(json.dumps({"issues": total, "files": [
+        print(json.dumps({"issues": total, "notes": notes, "relations_from_labels": {
+            "resolved": kinds["resolved"], "ambiguous": kinds["ambiguous"],
+            "unresolved": kinds["unresolved"]}, "files": [
             {"image": name, "annotation": path, "issues": [i.to_json() for i in issues]}
             for name, path, issues in results if issues]}, indent=1))
     else:
+        for note in notes:
+            print(f"note: {note}")
         for name, path, issues in results:
             for issue in issues:
                 rels = f" [relation {', '.join(map(str, issue.relation_ids))}]" \
@@ -105,19 +113,27 @@ def cmd_check(argv: Sequence[str]) -> int:
                 print(f"{path or name}: {issue.kind}: {issue.message}{rels}")
         files = sum(1 for _, _, issues in results if issues)
         print(f"{total} issue(s) in {files} of {len(results)} annotated file(s)")
+        if kinds["resolved"] or kinds["ambiguous"] or kinds["unresolved"]:
+            print(f"relations named by label: {kinds['resolved']} resolved by geometry, "
+                  f"{kinds['ambiguous']} still ambiguous, {kinds['unresolved']} unresolved")
     return EXIT_FOUND if total else EXIT_OK
 
 
 def cmd_suggest(argv: Sequence[str]) -> int:
     p = dataset_parser("labelimg-rel suggest",
                         "Fill ordered box pairs that have no relation with the geometric "
-                        "predicate. Existing relations are never changed.")
+                        "predicate, spelled as in the predicate set (--predicates); pairs whose "
+                        "predicate the set lacks get none. Existing relations are never "
+                        "changed.")
     p.add_argument("--write", action="store_true", help="write the files (default: dry run)")
     p.add_argument("--format", choices=SAVE_FORMATS, default="voc",
                    help="save as VOC + relations (default) or in the reference tool's JSON")
     add_effector_options(p)
     a = p.parse_args(argv)
-    dataset_labels(a)  # a missing or bad label file is refused even though G needs none yet
+    labels = dataset_labels(a)
+    note = suggestion_note(labels)
+    if note is not None:
+        print(f"note: {note}")
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
     pixel = effector_from_args(a, dataset.images)
     added = files = unreadable = unwritten = 0
@@ -131,7 +147,7 @@ def cmd_suggest(argv: Sequence[str]) -> int:
         if ann is None or not ann.boxes:
             continue
         missing = suggest_with_effector(ann, a.robot_label,
-                                        pixel(name) if pixel is not None else None)
+                                        pixel(name) if pixel is not None else None, labels)
         if not missing:
             continue
         for s, pred, o in missing:

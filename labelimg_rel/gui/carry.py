@@ -112,7 +112,7 @@ class CarryForward:
             doc.push(cmd.AddBox(doc, label, rect))
         camera = getattr(self.w, "camera", None)
         effector = camera.effector_for(self.w.current) if camera is not None else None
-        for s, p, o in suggest_with_effector(doc.ann, effector=effector):
+        for s, p, o in suggest_with_effector(doc.ann, effector=effector, labels=self.w.labels):
             doc.push(cmd.AddRelation(doc, s, p, o))
         if verify:
             doc.push(cmd.SetVerified(doc, True))

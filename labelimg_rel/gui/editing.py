@@ -14,7 +14,7 @@ from PyQt5.QtWidgets import QUndoCommand, QWidget
 from ..errors import ModelError
 from ..model import LabelSet
 from ..effector import suggest_with_effector
-from ..spatial import predicate_between
+from ..spatial import predicate_between, suggestion_note
 from . import commands as cmd
 from .dialogs import ask_choice
 from .document import AnnotationDocument
@@ -250,11 +250,13 @@ class EditController(QObject):
         ann = self.doc.ann
         if ann is None or self.doc.read_only:
             return 0
-        triples = suggest_with_effector(ann, effector=self.effector() if self.effector else None)
+        triples = suggest_with_effector(ann, effector=self.effector() if self.effector else None,
+                                        labels=self.labels)
         self.scene.show_pending(triples)
         self.message.emit(f"{len(triples)} suggestion(s): Enter accepts all, click one to accept,"
                           " Shift+click to change, Esc discards" if triples
-                          else "Every pair of boxes already has a relation")
+                          else suggestion_note(self.labels)
+                          or "Every pair of boxes already has a relation")
         return len(triples)
 
     def accept_pending(self, subject_id: int, object_id: int, change: bool = False) -> None:

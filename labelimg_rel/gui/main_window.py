@@ -16,7 +16,7 @@ from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMess
 from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
-from ..review import review
+from ..review import flag_message, review
 from .document import AnnotationDocument
 from .actions import build_actions
 from .canvas_flow import CanvasFlow
@@ -213,9 +213,9 @@ class MainWindow(QMainWindow):
         self.files_panel.show_current(name)
         self.view.refit()
         self._prefetch(name, direction)
-        flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
+        flagged = flag_message(ann)
         if flagged:
-            self.statusBar().showMessage(f"{flagged} relation(s) flagged for review", 8000)
+            self.statusBar().showMessage(flagged, 8000)
         return True
 
     def reload_current(self) -> None:
