@@ -5,20 +5,24 @@ B left of A: the relation disagrees with its inverse), ``self_relation``, ``dupl
 ``missing_box`` (a relation naming a box that does not exist), ``unknown_label``,
 ``unknown_predicate``, ``box_outside``; from label-based reference files ``resolved`` (a repeated
 label placed by the box layout: likely right, worth a look), ``ambiguous`` (placed by the
-last-box rule or among several pairs that fit equally) and ``unresolved``; ``geometry``
-(optional: the predicate disagrees with the boxes' layout, judged with the predicate set's own
-names, see :class:`labelimg_rel.spatial.SpatialNames`) and ``unreadable`` (the file itself). Pure
-Python, shared by the GUI dock and ``labelimg-rel check``.
+last-box rule or among several pairs that fit equally) and ``unresolved``; ``pose_mismatch``
+(the robot's box does not hold its projected end effector), ``carried_box`` (a box
+``propagate`` could not match); ``geometry`` (optional: the predicate disagrees with the boxes'
+layout, judged with the predicate set's own names, see
+:class:`labelimg_rel.spatial.SpatialNames`) and ``unreadable`` (the file itself). Pure Python,
+shared by the GUI dock and ``labelimg-rel check``.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from .formats.createml_rel import is_resolved_flag
 from .model import ImageAnnotation, LabelSet
-from .spatial import SpatialNames, predicate_matrix, spatial_names
+from .effector import DEFAULT_ROBOT_LABEL, reference_points
+from .spatial import SpatialNames, point_predicate_matrix, spatial_names
 
 
 @dataclass
@@ -38,9 +42,13 @@ def _axis(predicate: str, inverses: dict[str, str]) -> frozenset[str] | None:
     return frozenset((predicate, inv)) if inv is not None else None
 
 
-def review(ann: ImageAnnotation, labels: LabelSet, problems: list[tuple[str, str]] = (),
-           geometry: bool = False) -> list[Issue]:
-    """Issues of one image. ``problems`` are the faults lenient parsing recorded for its file."""
+def review(ann: ImageAnnotation, labels: LabelSet,
+           problems: list[tuple[str, str]] | tuple[()] = (), geometry: bool = False,
+           effector: tuple[float, float] | None = None,
+           robot_label: str = DEFAULT_ROBOT_LABEL) -> list[Issue]:
+    """Issues of one image. ``problems`` are the faults lenient parsing recorded for its file;
+    ``effector`` (the robot's synced pose through the camera) adds ``pose_mismatch`` and puts
+    the robot at its end effector for the geometry check."""
     issues = [Issue(kind, message) for kind, message in problems]
     inv = labels.inverses
     boxes = ann.boxes
@@ -89,16 +97,54 @@ def review(ann: ImageAnnotation, labels: LabelSet, problems: list[tuple[str, str
         issues.append(Issue("unresolved", f"<{un.subject_label}, {un.predicate}, "
                                           f"{un.object_label}>: {un.reason}"))
     if geometry and rels:
-        issues.extend(_geometry(ann, spatial_names(labels)))
+        issues.extend(_geometry(ann, spatial_names(labels), effector, robot_label))
+    if effector is not None:
+        issues.extend(_pose_mismatch(ann, effector, robot_label))
+    issues.extend(_carried(ann))
     return issues
 
 
-def _geometry(ann: ImageAnnotation, names: SpatialNames) -> list[Issue]:
+def _pose_mismatch(ann: ImageAnnotation, effector: tuple[float, float],
+                   robot_label: str) -> list[Issue]:
+    """The robot's box must hold its projected end effector: if not, the pose, the clock
+    offset, the camera or the box is wrong."""
+    robots = [b for b in ann.boxes.values() if b.label == robot_label]
+    u, v = effector
+    if not robots or any(b.xmin <= u <= b.xmax and b.ymin <= v <= b.ymax for b in robots):
+        return []
+    return [Issue("pose_mismatch", f"the projected end effector ({u:.0f}, {v:.0f}) is outside "
+                                   f"the {robot_label} box #{robots[0].id}: check the box, the "
+                                   "pose sync or the camera", box_ids=[b.id for b in robots])]
+
+
+_CARRIED = re.compile(r'<propagated_from\b[^>]*\bflagged_boxes="([\d,]+)"')
+
+
+def _carried(ann: ImageAnnotation) -> list[Issue]:
+    """Boxes that `propagate` carried but could not match in this frame, until verified."""
+    if ann.verified:
+        return []
+    out = []
+    for xml in ann.extra_xml:
+        m = _CARRIED.search(xml)
+        if m:
+            ids = [int(x) for x in m.group(1).split(",") if x and int(x) in ann.boxes]
+            if ids:
+                out.append(Issue("carried_box", f"box(es) {', '.join(f'#{i}' for i in ids)} "
+                                                "matched poorly when carried from an earlier "
+                                                "frame: check where they are", box_ids=ids))
+    return out
+
+
+def _geometry(ann: ImageAnnotation, names: SpatialNames,
+              effector: tuple[float, float] | None = None,
+              robot_label: str = DEFAULT_ROBOT_LABEL) -> list[Issue]:
     """Predicates of the set that mean left of/right of/above/below, compared with the layout
-    (the same mapping the suggester uses); the expected one is named in the set's spelling."""
+    (the same mapping the suggester uses; the robot at its end effector when known); the
+    expected one is named in the set's spelling."""
     ids = list(ann.boxes)
     index = {bid: i for i, bid in enumerate(ids)}
-    mat = predicate_matrix([ann.boxes[b] for b in ids])
+    mat = point_predicate_matrix(reference_points(ann, robot_label, effector))
     out = []
     for rel in ann.relations.values():
         meaning = names.meaning(rel.predicate)

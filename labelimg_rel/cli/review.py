@@ -70,10 +70,14 @@ def dataset_labels(a: argparse.Namespace) -> LabelSet:
                           existing_file(a.inverses, "--inverses"))
 
 
-def check_dataset(dataset: Dataset, labels: LabelSet, geometry: bool = False
+def check_dataset(dataset: Dataset, labels: LabelSet, geometry: bool = False,
+                  pixel: EffectorPixel | None = None,
+                  robot_label: str = DEFAULT_ROBOT_LABEL
                   ) -> list[tuple[str, str | None, list[Issue]]]:
-    """(image, annotation path, issues) for every image that has an annotation file."""
-    out = []
+    """(image, annotation path, issues) for every image that has an annotation file; with
+    ``pixel`` (poses + camera) also pose_mismatch, and geometry with the robot at its end
+    effector."""
+    out: list[tuple[str, str | None, list[Issue]]] = []
     for name in dataset.images:
         problems: list[tuple[str, str]] = []
         try:
@@ -82,7 +86,9 @@ def check_dataset(dataset: Dataset, labels: LabelSet, geometry: bool = False
             out.append((name, exc.path, [Issue("unreadable", exc.reason)]))
             continue
         if ann is not None:
-            out.append((name, path, review(ann, labels, problems, geometry)))
+            out.append((name, path, review(ann, labels, problems, geometry,
+                                           pixel(name) if pixel is not None else None,
+                                           robot_label)))
     return out
 
 
@@ -91,9 +97,12 @@ def cmd_check(argv: Sequence[str]) -> int:
     p.add_argument("--geometry", action="store_true",
                    help="also flag predicates that disagree with the box layout")
     p.add_argument("--json", action="store_true")
+    add_effector_options(p)
     a = p.parse_args(argv)
     labels = dataset_labels(a)
-    results = check_dataset(open_dataset(a.image_dir, a.save_dir), labels, a.geometry)
+    dataset = open_dataset(a.image_dir, a.save_dir)
+    results = check_dataset(dataset, labels, a.geometry, effector_from_args(a, dataset.images),
+                            a.robot_label)
     total = sum(len(issues) for _, _, issues in results)
     kinds = Counter(i.kind for _, _, issues in results for i in issues)
     notes = label_set_notes(labels)

@@ -308,7 +308,7 @@ class MainWindow(QMainWindow):
 
     def _poses_synced(self) -> None:
         self.files_panel.model.set_unmatched(self.pose_panel.unmatched_names())
-        self._update_overlay()
+        self._after_edit()  # the review's pose_mismatch depends on the sync too
 
     def choose_save_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(
@@ -420,7 +420,8 @@ class MainWindow(QMainWindow):
     def _after_edit(self) -> None:
         self.relations_panel.refresh()
         if self.doc.ann is not None:
-            issues = review(self.doc.ann, self.labels, geometry=self.geometry_action.isChecked())
+            issues = review(self.doc.ann, self.labels, geometry=self.geometry_action.isChecked(),
+                            effector=self.camera.effector_for_current())
             self.issues_panel.set_issues(issues)
             self.matrix_panel.model.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
