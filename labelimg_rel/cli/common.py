@@ -8,7 +8,7 @@ import os
 import sys
 import time
 
-from typing import NoReturn
+from typing import NoReturn, overload
 
 from ..dataset import Dataset
 from ..formats.poses import PoseTrack
@@ -36,6 +36,10 @@ def existing_dir(path: str, what: str) -> str:
     return path
 
 
+@overload
+def existing_file(path: str, what: str) -> str: ...
+@overload
+def existing_file(path: None, what: str) -> None: ...
 def existing_file(path: str | None, what: str) -> str | None:
     if path is None:
         return None

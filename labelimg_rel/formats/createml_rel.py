@@ -167,7 +167,8 @@ def _resolve_relations(ann: ImageAnnotation, preds: list[dict[str, Any]], geomet
         for t in triples:
             if t.canon is not None and t.n_cands > 1:
                 groups.setdefault(frozenset((t.subj, t.obj)), []).append(t)
-        geo = pos = None
+        geo: Any = None
+        pos: dict[int, int] = {}
         budget = [SEARCH_STEPS]
         for group in groups.values():
             if len(group) > SEARCH_DEPTH or sum(t.n_cands for t in group) > SEARCH_CELLS:
@@ -273,22 +274,24 @@ def _plan_group(group: list[_Triple], by_label: dict[str, list[int]], budget: li
         pair = t.cands[c]
         if t.pred in raw.get(pair, ()):
             return None
+        meaning = t.canon or ""  # the search only places spatial triples
         here, back = canon.get(pair, {}), canon.get((pair[1], pair[0]), {})
-        contra = here.get(DEFAULT_INVERSES[t.canon], 0) + back.get(t.canon, 0)
+        contra = here.get(DEFAULT_INVERSES[meaning], 0) + back.get(meaning, 0)
         return (0, contra, 0 if t.agree[c] else 1, 1 if pair in raw else 0)
 
     def place(t: _Triple, c: int, sign: int) -> None:
         pair = t.cands[c]
+        meaning = t.canon or ""
         counts = canon.setdefault(pair, {})
-        counts[t.canon] = counts.get(t.canon, 0) + sign
+        counts[meaning] = counts.get(meaning, 0) + sign
         if sign > 0:
             raw.setdefault(pair, set()).add(t.pred)
             return
         raw[pair].discard(t.pred)
         if not raw[pair]:
             del raw[pair]
-        if not counts[t.canon]:
-            del counts[t.canon]
+        if not counts[meaning]:
+            del counts[meaning]
             if not counts:
                 del canon[pair]
 
@@ -372,7 +375,7 @@ def _relation_id(raw: Any, ann: ImageAnnotation) -> int | None:
 
 def is_resolved_flag(flag: str | None) -> bool:
     """A flag the geometric resolution set on a relation it is sure of."""
-    return bool(flag) and flag.startswith(RESOLVED_PREFIX)
+    return flag is not None and flag.startswith(RESOLVED_PREFIX)
 
 
 def read_createml_rel(
