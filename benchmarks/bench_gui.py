@@ -40,14 +40,14 @@ import time
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
-from PyQt5.QtCore import QCoreApplication, QEvent, QObject, QSettings, Qt  # noqa: E402
-from PyQt5.QtTest import QTest  # noqa: E402
-from PyQt5.QtWidgets import QApplication, QWidget  # noqa: E402
+from PyQt5.QtCore import QCoreApplication, QEvent, QObject, QSettings, Qt
+from PyQt5.QtTest import QTest
+from PyQt5.QtWidgets import QApplication, QWidget
 
-from labelimg_rel.demo import _draw_frame, demo_camera  # noqa: E402
-from labelimg_rel.formats.voc import to_voc_bytes  # noqa: E402
-from labelimg_rel.model import ImageAnnotation  # noqa: E402
-from labelimg_rel.spatial import all_pair_relations  # noqa: E402
+from labelimg_rel.demo import _draw_frame, demo_camera
+from labelimg_rel.formats.voc import to_voc_bytes
+from labelimg_rel.model import ImageAnnotation
+from labelimg_rel.spatial import all_pair_relations
 
 W, H = 1920, 1080
 SWITCHES = 30

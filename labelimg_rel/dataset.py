@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 from .atomic import atomic_write_text
 from .errors import AnnotationFileError, ConflictError, RefusedError
-from .formats.createml_rel import read_createml_rel_single, to_createml_rel
 from .formats.common import read_file_bytes
+from .formats.createml_rel import read_createml_rel_single, to_createml_rel
 from .formats.vg import VGRecord, vg_record
 from .formats.voc import parse_voc_light, parse_xml_bytes, read_voc, write_voc
 from .images import image_size, is_image_name

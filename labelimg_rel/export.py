@@ -13,25 +13,25 @@ import shutil
 import stat
 import tempfile
 import time
+from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import partial
 
 import numpy as np
 
-from .camera import Camera
+from . import export_sgb
 from .atomic import STALE_TMP_S, make_dirs, new_dir_mode, new_file_mode, refuse_read_only
+from .camera import Camera
 from .dataset import Dataset, init_worker_process, load_batch
 from .errors import AnnotationFileError, RefusedError
-from . import export_sgb
 from .export_sgb import next_image_id
 from .formats import sgg_h5
 from .formats.poses import PoseTrack
-from .pose_session import PoseSession
-from .formats.vg import VG_FILES, build_vg, json_text, vg_record
+from .formats.vg import VG_FILES, VGRecord, build_vg, json_text, vg_record
 from .model import LabelSet
+from .pose_session import PoseSession
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 
 H5_NAME, DICTS_NAME = "VG-SGG-with-attri.h5", "VG-SGG-dicts-with-attri.json"
@@ -199,7 +199,7 @@ def _loaded(dataset: Dataset):  # noqa: ANN202 - generator of (record, error)
 
 
 def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: ExportSummary,
-             progress: Progress | None):  # noqa: ANN202 - generator of build_vg's input
+             progress: Progress | None) -> Iterator[tuple[int, str, str, VGRecord]]:
     """The images to export, yielded as they are read, so building the VG lists overlaps the
     reading in the worker processes."""
     positions = None

@@ -19,9 +19,9 @@ import numpy as np
 from PIL import Image
 
 from .dataset import PROPAGATED_TAG, Dataset
+from .effector import EffectorPixel, suggest_with_effector
 from .errors import AnnotationFileError
 from .model import ImageAnnotation
-from .effector import EffectorPixel, suggest_with_effector
 
 NOTE_TAG = PROPAGATED_TAG
 MIN_NCC = 0.6  # below this the match is poor: the box stays and is flagged

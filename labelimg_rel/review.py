@@ -19,9 +19,9 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+from .effector import DEFAULT_ROBOT_LABEL, reference_points
 from .formats.createml_rel import is_resolved_flag
 from .model import ImageAnnotation, LabelSet
-from .effector import DEFAULT_ROBOT_LABEL, reference_points
 from .spatial import SpatialNames, point_predicate_matrix, spatial_names
 
 

@@ -6,10 +6,10 @@ import os
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
-import pytest  # noqa: E402
-from PIL import Image  # noqa: E402
+import pytest
+from PIL import Image
 
-from labelimg_rel.model import ImageAnnotation  # noqa: E402
+from labelimg_rel.model import ImageAnnotation
 
 
 def make_image(path, size=(640, 480), colour=(90, 120, 150)) -> str:
@@ -114,7 +114,7 @@ def loader():
 
     made = []
 
-    def build(**kwargs):  # noqa: ANN003, ANN202 - ImageLoader's keywords
+    def build(**kwargs):
         made.append(ImageLoader(**kwargs))
         return made[-1]
 

@@ -9,9 +9,9 @@ import pytest
 
 pytest.importorskip("rosbags")
 
-from labelimg_rel.cli import main  # noqa: E402
-from tests.conftest import make_image  # noqa: E402
-from tests.test_rosbag_poses import N, PERIOD, T0, bag_path, write_pose_bag  # noqa: E402
+from labelimg_rel.cli import main
+from tests.conftest import make_image
+from tests.test_rosbag_poses import PERIOD, T0, N, bag_path, write_pose_bag
 
 
 @pytest.fixture

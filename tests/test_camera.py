@@ -14,8 +14,8 @@ from labelimg_rel.camera import (
     estimate_offset,
     fit_dlt,
 )
-from labelimg_rel.formats.camera_file import load_camera, parse_yaml, save_camera
 from labelimg_rel.errors import AnnotationFileError, RefusedError
+from labelimg_rel.formats.camera_file import load_camera, parse_yaml, save_camera
 from labelimg_rel.formats.poses import LoadReport, PoseTrack
 
 CENTRE = np.array([0.5, 0.0, 0.3])  # the middle of the workspace, robot base frame (m)

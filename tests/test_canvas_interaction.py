@@ -81,6 +81,7 @@ def test_relabel_by_double_click(make_window, tmp_path):
     _draw(window, (50, 50), (150, 150), "red")
     answer_next_dialog("yellow")
     from PyQt5.QtTest import QTest
+
     from tests.gui_helpers import to_view
     QTest.mouseDClick(window.view.viewport(), Qt.LeftButton, Qt.NoModifier,
                       to_view(window, 100, 100))

@@ -17,8 +17,7 @@ from PyQt5.QtWidgets import QMessageBox
 from labelimg_rel.formats.voc import read_voc, write_voc
 from labelimg_rel.model import ImageAnnotation
 from tests.conftest import make_image
-from tests.gui_helpers import key
-from tests.gui_helpers import Answers
+from tests.gui_helpers import Answers, key
 
 
 def snapshot(root) -> dict[str, object]:

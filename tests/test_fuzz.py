@@ -19,7 +19,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-
 from fuzz_corpus import INT31, Corpus, build, crowded_voc, png_bytes, tree_digest, voc
 
 TIMEOUT_S = 40
@@ -249,7 +248,7 @@ WINDOW_SCRIPT = textwrap.dedent("""
 """)
 
 
-def exercise_window(window, folder: str, process_events) -> int:  # noqa: ANN001
+def exercise_window(window, folder: str, process_events) -> int:
     """Open the folder and, on every image: paint, G (suggest), Enter (accept all), undo,
     select everything, then move on (D). Returns the number of images shown."""
     window.open_dir(folder)

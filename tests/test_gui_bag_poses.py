@@ -7,9 +7,9 @@ from PyQt5.QtCore import Qt
 
 pytest.importorskip("rosbags")
 
-from tests.conftest import make_image  # noqa: E402
-from tests.gui_helpers import answer_next_dialog  # noqa: E402
-from tests.test_rosbag_poses import T0, BagWriter, trajectory  # noqa: E402
+from tests.conftest import make_image
+from tests.gui_helpers import answer_next_dialog
+from tests.test_rosbag_poses import T0, BagWriter, trajectory
 
 
 def two_topic_bag(path):

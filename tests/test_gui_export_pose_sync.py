@@ -4,6 +4,7 @@ interpolation travel with the export (they once stayed in the widget)."""
 import json
 
 import pytest
+
 from tests.gui_helpers import export_from_menu
 
 

@@ -3,9 +3,8 @@
 from PyQt5.QtCore import Qt
 from PyQt5.QtTest import QTest
 
-from labelimg_rel.formats.voc import read_voc
+from labelimg_rel.formats.voc import read_voc, write_voc
 from labelimg_rel.model import ImageAnnotation
-from labelimg_rel.formats.voc import write_voc
 from tests.conftest import make_image
 from tests.gui_helpers import answer_next_dialog, box_centre, click, click_box, drag, key
 

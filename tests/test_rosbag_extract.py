@@ -12,14 +12,14 @@ import pytest
 
 pytest.importorskip("rosbags")
 
-from PIL import Image  # noqa: E402
+from PIL import Image
 
-from labelimg_rel.cli.bags import cmd_extract  # noqa: E402
-from labelimg_rel.dataset import list_images  # noqa: E402
-from labelimg_rel.errors import AnnotationFileError  # noqa: E402
-from labelimg_rel.formats.rosbag import extract_images, load_bag_poses  # noqa: E402
-from labelimg_rel.sync import sync_images  # noqa: E402
-from tests.test_rosbag_poses import T0, BagWriter, bag_path, trajectory  # noqa: E402
+from labelimg_rel.cli.bags import cmd_extract
+from labelimg_rel.dataset import list_images
+from labelimg_rel.errors import AnnotationFileError
+from labelimg_rel.formats.rosbag import extract_images, load_bag_poses
+from labelimg_rel.sync import sync_images
+from tests.test_rosbag_poses import T0, BagWriter, bag_path, trajectory
 
 RAW, COMP = "/camera/image_raw", "/camera/image/compressed"
 FRAME = 100_000_000  # 10 Hz
@@ -38,7 +38,7 @@ def encoded(k: int, fmt: str) -> bytes:
     return buf.getvalue()
 
 
-def raw_msg(w: BagWriter, ns: int, enc: str, px: np.ndarray, pad: int = 0):  # noqa: ANN201
+def raw_msg(w: BagWriter, ns: int, enc: str, px: np.ndarray, pad: int = 0):
     ch = 1 if px.ndim == 2 else px.shape[2]
     size = px.dtype.itemsize
     rows = px.reshape(H, W * ch * size) if size == 1 else \
@@ -49,12 +49,12 @@ def raw_msg(w: BagWriter, ns: int, enc: str, px: np.ndarray, pad: int = 0):  # n
                                         data=rows.ravel())
 
 
-def comp_msg(w: BagWriter, ns: int, fmt: str, data: bytes):  # noqa: ANN201
+def comp_msg(w: BagWriter, ns: int, fmt: str, data: bytes):
     return w.t("sensor_msgs/msg/CompressedImage")(header=w.header(ns, "camera"), format=fmt,
                                                   data=np.frombuffer(data, np.uint8))
 
 
-def write_camera_bag(path, kind: str, frames: int = 12, poses: bool = False):  # noqa: ANN001, ANN201
+def write_camera_bag(path, kind: str, frames: int = 12, poses: bool = False):
     """Raw frames cycling rgb8, bgr8 (row padding), mono8, mono16; compressed jpeg and png;
     optionally 50 Hz poses. Returns {stamp: (encoding, expected RGB/L pixels or bytes)}."""
     raw, comp = {}, {}
@@ -121,7 +121,7 @@ def test_every_start_end(tmp_path, capsys):
     _, comp = write_camera_bag(path, "ros1", frames=20)
     stamps = sorted(comp)
 
-    def names(folder) -> list[int]:  # noqa: ANN001
+    def names(folder) -> list[int]:
         return sorted(int(n.split(".")[0]) for n in os.listdir(folder))
 
     assert cmd_extract([str(path), "--topic", COMP, "-o", str(tmp_path / "a"),

@@ -15,15 +15,15 @@ import pytest
 
 pytest.importorskip("rosbags")
 
-from rosbags.rosbag1 import Writer as Writer1  # noqa: E402
-from rosbags.rosbag2 import StoragePlugin  # noqa: E402
-from rosbags.rosbag2 import Writer as Writer2  # noqa: E402
-from rosbags.typesys import Stores, get_types_from_msg, get_typestore  # noqa: E402
+from rosbags.rosbag1 import Writer as Writer1
+from rosbags.rosbag2 import StoragePlugin
+from rosbags.rosbag2 import Writer as Writer2
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from labelimg_rel.cli.bags import cmd_poses_topics  # noqa: E402
-from labelimg_rel.errors import AnnotationFileError  # noqa: E402
-from labelimg_rel.formats.rosbag import ReadCancelled, list_topics, load_bag_poses  # noqa: E402
-from labelimg_rel.sync import sync  # noqa: E402
+from labelimg_rel.cli.bags import cmd_poses_topics
+from labelimg_rel.errors import AnnotationFileError
+from labelimg_rel.formats.rosbag import ReadCancelled, list_topics, load_bag_poses
+from labelimg_rel.sync import sync
 
 T0 = 1_650_000_000_123_456_789
 PERIOD = 20_000_000  # 50 Hz
@@ -60,35 +60,35 @@ class BagWriter:
     def __exit__(self, *exc: object) -> None:
         self.writer.close()
 
-    def t(self, name: str):  # noqa: ANN201 - a message class
+    def t(self, name: str):
         return self.ts.types[name]
 
-    def header(self, ns: int, frame: str = "base_link"):  # noqa: ANN201
+    def header(self, ns: int, frame: str = "base_link"):
         stamp = self.t("builtin_interfaces/msg/Time")(sec=ns // 10**9, nanosec=ns % 10**9)
         extra = {"seq": 0} if self.ros1 else {}
         return self.t("std_msgs/msg/Header")(stamp=stamp, frame_id=frame, **extra)
 
-    def write(self, topic: str, msg, record_ns: int) -> None:  # noqa: ANN001
+    def write(self, topic: str, msg, record_ns: int) -> None:
         msgtype = msg.__msgtype__
         if topic not in self.conns:
             self.conns[topic] = self.writer.add_connection(topic, msgtype, typestore=self.ts)
         data = (self.ts.serialize_ros1 if self.ros1 else self.ts.serialize_cdr)(msg, msgtype)
         self.writer.write(self.conns[topic], record_ns, data)
 
-    def pose(self, ns: int, xyz, frame: str = "base_link"):  # noqa: ANN001, ANN201
+    def pose(self, ns: int, xyz, frame: str = "base_link"):
         point = self.t("geometry_msgs/msg/Point")(x=xyz[0], y=xyz[1], z=xyz[2])
         quat = self.t("geometry_msgs/msg/Quaternion")(x=0.0, y=0.0, z=0.0, w=1.0)
         pose = self.t("geometry_msgs/msg/Pose")(position=point, orientation=quat)
         return self.t("geometry_msgs/msg/PoseStamped")(header=self.header(ns, frame), pose=pose)
 
-    def transform(self, ns: int, parent: str, child: str, xyz, q):  # noqa: ANN001, ANN201
+    def transform(self, ns: int, parent: str, child: str, xyz, q):
         tr = self.t("geometry_msgs/msg/Transform")(
             translation=self.t("geometry_msgs/msg/Vector3")(x=xyz[0], y=xyz[1], z=xyz[2]),
             rotation=self.t("geometry_msgs/msg/Quaternion")(x=q[0], y=q[1], z=q[2], w=q[3]))
         return self.t("geometry_msgs/msg/TransformStamped")(header=self.header(ns, parent),
                                                              child_frame_id=child, transform=tr)
 
-    def tf(self, *transforms):  # noqa: ANN002, ANN201
+    def tf(self, *transforms):
         return self.t("tf2_msgs/msg/TFMessage")(transforms=list(transforms))
 
 
@@ -117,7 +117,7 @@ STATIC_Q = tuple(float(v) for v in np.array([0.1, 0.2, 0.5, 0.8]) / math.sqrt(0.
 STATIC_T = (1.5, -2.0, 0.25)
 
 
-def rotation_matrix(q) -> np.ndarray:  # noqa: ANN001 - the textbook formula, independent of ours
+def rotation_matrix(q) -> np.ndarray:
     x, y, z, w = q
     return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
                      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],

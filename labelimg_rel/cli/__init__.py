@@ -17,6 +17,8 @@ from ..formats.createml_rel import is_resolved_flag, write_createml_rel
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation
 from ..review import FlagCounts
+from .bags import cmd_extract
+from .calibrate import cmd_calibrate
 from .common import (
     EXIT_BAD_INPUT,
     EXIT_FOUND,
@@ -28,13 +30,10 @@ from .common import (
     refuse_existing,
 )
 from .poses import cmd_poses
-from .bags import cmd_extract
-from .calibrate import cmd_calibrate
 from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
 from .stats import cmd_stats
 from .vg import cmd_export, cmd_import
-
 
 
 def _gui_parser() -> argparse.ArgumentParser:

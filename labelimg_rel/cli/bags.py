@@ -17,8 +17,15 @@ from ..errors import AnnotationFileError
 from ..formats.poses import parse_stamp
 from ..formats.rosbag import ReadCancelled, list_topics
 from ..formats.rosbag_images import COMPRESSED_TYPE, IMAGE_TYPE, extract_images
-from .common import EXIT_BAD_INPUT, EXIT_FOUND, EXIT_OK, CliError, Parser, TerminalProgress, \
-    existing_file
+from .common import (
+    EXIT_BAD_INPUT,
+    EXIT_FOUND,
+    EXIT_OK,
+    CliError,
+    Parser,
+    TerminalProgress,
+    existing_file,
+)
 
 ABSOLUTE_S = 1_000_000_000  # --start/--end at or above this are epoch seconds, below: offsets
 

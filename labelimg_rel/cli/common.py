@@ -7,7 +7,6 @@ import argparse
 import os
 import sys
 import time
-
 from typing import NoReturn, overload
 
 from ..dataset import Dataset

@@ -6,8 +6,14 @@ import json
 from collections.abc import Sequence
 
 from ..stats import DatasetStats, dataset_stats
-from .common import EXIT_FOUND, EXIT_OK, add_pose_source_options, load_pose_arg, open_dataset, \
-    refuse_existing
+from .common import (
+    EXIT_FOUND,
+    EXIT_OK,
+    add_pose_source_options,
+    load_pose_arg,
+    open_dataset,
+    refuse_existing,
+)
 from .review import dataset_labels, dataset_parser
 
 

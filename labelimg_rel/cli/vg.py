@@ -14,8 +14,8 @@ import os
 from collections.abc import Sequence
 
 from ..errors import RefusedError
-from ..formats.camera_file import load_camera
 from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
+from ..formats.camera_file import load_camera
 from ..formats.vg import read_vg
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation

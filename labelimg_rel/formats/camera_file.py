@@ -10,8 +10,15 @@ import os
 import numpy as np
 
 from ..atomic import atomic_write_text
-from ..camera import DISTORTION_MODELS, EXTRINSIC_KEYS, FORMAT, INVERSE_EXTRINSIC_KEYS, VERSION, \
-    CalibrationResult, Camera
+from ..camera import (
+    DISTORTION_MODELS,
+    EXTRINSIC_KEYS,
+    FORMAT,
+    INVERSE_EXTRINSIC_KEYS,
+    VERSION,
+    CalibrationResult,
+    Camera,
+)
 from ..errors import AnnotationFileError
 
 

@@ -24,8 +24,15 @@ from ..errors import AnnotationFileError
 from ..images import image_size
 from ..model import ImageAnnotation, UnresolvedRelation
 from ..spatial import DEFAULT_INVERSES, geometric_meaning, predicate_matrix
-from .common import MAX_ID, bad_text, check_text, coordinate, load_json_bytes, \
-    read_file_bytes, short
+from .common import (
+    MAX_ID,
+    bad_text,
+    check_text,
+    coordinate,
+    load_json_bytes,
+    read_file_bytes,
+    short,
+)
 
 SizeLookup = Callable[[str], tuple[int, int]]
 

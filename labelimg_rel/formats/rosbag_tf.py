@@ -17,7 +17,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-
 _U32 = struct.Struct("<I")
 _STAMP = struct.Struct("<II")
 _TQ = struct.Struct("<7d")

@@ -20,9 +20,18 @@ from lxml import etree
 
 from ..atomic import atomic_write_bytes
 from ..errors import AnnotationFileError, ModelError
-from .common import MAX_ID, MAX_SIDE, coordinate, finite_number, image_side, int64, \
-    parse_id, read_file_bytes, short
 from ..model import Box, ImageAnnotation, RobotPosition, UnresolvedRelation
+from .common import (
+    MAX_ID,
+    MAX_SIDE,
+    coordinate,
+    finite_number,
+    image_side,
+    int64,
+    parse_id,
+    read_file_bytes,
+    short,
+)
 
 _KNOWN_TOP = {"folder", "filename", "path", "size", "segmented", "robot_position", "object",
               "relation", "unresolved_relation"}

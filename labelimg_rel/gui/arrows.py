@@ -231,7 +231,7 @@ class RelationItem(QGraphicsObject):
 class ArrowLayer(QGraphicsItem):
     """Paints every RelationItem of its scene from cached, style-grouped geometry."""
 
-    def __init__(self, items: callable, before_rebuild: callable | None = None) -> None:  # noqa: D107
+    def __init__(self, items: callable, before_rebuild: callable | None = None) -> None:
         super().__init__()
         self.items = items  # items() -> iterable of arrows
         self.before_rebuild = before_rebuild  # the scene's plate layout, if it is stale

@@ -12,8 +12,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 from PyQt5.QtCore import QEvent, QObject, Qt
 from PyQt5.QtGui import QMouseEvent
-from PyQt5.QtWidgets import QAction, QDockWidget, QHBoxLayout, QLabel, QListWidget, \
-    QListWidgetItem, QPushButton, QVBoxLayout, QWidget
+from PyQt5.QtWidgets import (
+    QAction,
+    QDockWidget,
+    QHBoxLayout,
+    QLabel,
+    QListWidget,
+    QListWidgetItem,
+    QPushButton,
+    QVBoxLayout,
+    QWidget,
+)
 
 from ..camera import MIN_POINTS, CalibrationError, CalibrationResult, estimate_offset, fit_dlt
 from ..errors import AnnotationFileError

@@ -11,8 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from PyQt5.QtCore import QPointF, QRectF, Qt
 from PyQt5.QtGui import QColor, QPainter, QPen
-from PyQt5.QtWidgets import QAction, QFileDialog, QGraphicsItem, QStyleOptionGraphicsItem, \
-    QWidget
+from PyQt5.QtWidgets import QAction, QFileDialog, QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 from ..camera import Camera
 from ..errors import AnnotationFileError

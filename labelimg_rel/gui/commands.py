@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from PyQt5.QtWidgets import QUndoCommand
 
-from ..model import Box, Relation
+from ..model import Box, ImageAnnotation, Relation
 from .document import AnnotationDocument
 
 Rect = tuple[int, int, int, int]
@@ -20,7 +20,7 @@ class _DocCommand(QUndoCommand):
         self.doc = doc
 
     @property
-    def ann(self):  # noqa: ANN201 - the model of the document, never None while commands run
+    def ann(self) -> ImageAnnotation:
         assert self.doc.ann is not None
         return self.doc.ann
 
@@ -54,7 +54,7 @@ class SetBoxRect(_DocCommand):
         self.old = doc.ann.box(box_id).rect if doc.ann else new
         self.mergeable = mergeable
 
-    def id(self) -> int:  # noqa: A003 - Qt's name
+    def id(self) -> int:
         return self.MERGE_ID if self.mergeable else -1
 
     def mergeWith(self, other: QUndoCommand) -> bool:  # noqa: N802 - Qt's name

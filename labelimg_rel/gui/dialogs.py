@@ -10,8 +10,16 @@ from __future__ import annotations
 
 from PyQt5.QtCore import QEvent, QObject, QPoint, QRect, Qt
 from PyQt5.QtGui import QCursor, QGuiApplication, QKeyEvent, QShowEvent
-from PyQt5.QtWidgets import QDialog, QDialogButtonBox, QLabel, QLineEdit, QListWidget, \
-    QListWidgetItem, QVBoxLayout, QWidget
+from PyQt5.QtWidgets import (
+    QDialog,
+    QDialogButtonBox,
+    QLabel,
+    QLineEdit,
+    QListWidget,
+    QListWidgetItem,
+    QVBoxLayout,
+    QWidget,
+)
 
 PLACEHOLDER = "type to filter, 1-9 to pick, Enter to accept"
 MARGIN = 12  # screen pixels between the dialog and what it must not cover

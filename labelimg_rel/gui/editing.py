@@ -11,9 +11,9 @@ from collections.abc import Callable
 from PyQt5.QtCore import QObject, QRect, QRectF, pyqtSignal
 from PyQt5.QtWidgets import QUndoCommand, QWidget
 
+from ..effector import suggest_with_effector
 from ..errors import ModelError
 from ..model import LabelSet
-from ..effector import suggest_with_effector
 from ..spatial import predicate_between, suggestion_note
 from . import commands as cmd
 from .dialogs import ask_choice
@@ -32,7 +32,7 @@ class NudgeBoxes(QUndoCommand):
         super().__init__(f"Nudge {len(moves)} boxes")
         self.doc, self.moves = doc, dict(moves)  # box id -> (old rect, new rect)
 
-    def id(self) -> int:  # noqa: A003 - Qt's name
+    def id(self) -> int:
         return self.MERGE_ID
 
     def mergeWith(self, other: QUndoCommand) -> bool:  # noqa: N802 - Qt's name

@@ -11,9 +11,21 @@ import importlib.util
 import os
 
 from PyQt5.QtCore import Qt
-from PyQt5.QtWidgets import QApplication, QCheckBox, QDialog, QDialogButtonBox, QDoubleSpinBox, \
-    QFileDialog, QFormLayout, QHBoxLayout, QLineEdit, QMessageBox, QProgressDialog, QPushButton, \
-    QWidget
+from PyQt5.QtWidgets import (
+    QApplication,
+    QCheckBox,
+    QDialog,
+    QDialogButtonBox,
+    QDoubleSpinBox,
+    QFileDialog,
+    QFormLayout,
+    QHBoxLayout,
+    QLineEdit,
+    QMessageBox,
+    QProgressDialog,
+    QPushButton,
+    QWidget,
+)
 
 from ..camera import Camera
 from ..dataset import Dataset

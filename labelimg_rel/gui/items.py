@@ -10,10 +10,8 @@ import math
 import zlib
 
 from PyQt5.QtCore import QPointF, QRectF, Qt
-from PyQt5.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, \
-    QStaticText
-from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, \
-    QStyleOptionGraphicsItem, QWidget
+from PyQt5.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QStaticText
+from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QStyleOptionGraphicsItem, QWidget
 
 HANDLE_PX = 7.0  # half-size of a resize handle, in screen pixels
 Z_BOX, Z_ARROW, Z_TAG = 1.0, 2.0, 3.0

@@ -10,25 +10,24 @@ import os
 
 from PyQt5.QtCore import Qt, pyqtSignal
 from PyQt5.QtGui import QCloseEvent, QColor, QPixmap
-from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, \
-    QUndoView
+from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QUndoView
 
 from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
 from ..review import flag_message, review
-from .document import AnnotationDocument
 from .actions import build_actions
-from .canvas_flow import CanvasFlow
-from .editing import EditController
 from .calibration import install as install_calibration
 from .camera_overlay import install as install_camera
+from .canvas_flow import CanvasFlow
 from .carry import install as install_carry
-from .matrix_dock import attach_matrix
-from .image_loader import ImageLoader, header_size, view_target
+from .document import AnnotationDocument
+from .editing import EditController
 from .export_dialog import ExportDialog, run_export
 from .files_panel import FilesPanel
+from .image_loader import ImageLoader, header_size, view_target
 from .issues_panel import IssuesPanel
+from .matrix_dock import attach_matrix
 from .objects_panel import ObjectsPanel
 from .pose_panel import PosePanel
 from .relations_panel import RelationsPanel

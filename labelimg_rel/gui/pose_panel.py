@@ -10,13 +10,21 @@ from __future__ import annotations
 import os
 
 from PyQt5.QtCore import Qt, pyqtSignal
-from PyQt5.QtWidgets import QApplication, QCheckBox, QDoubleSpinBox, QFormLayout, \
-    QInputDialog, QLabel, QProgressDialog, QWidget
+from PyQt5.QtWidgets import (
+    QApplication,
+    QCheckBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QInputDialog,
+    QLabel,
+    QProgressDialog,
+    QWidget,
+)
 
 from ..errors import ChoiceNeeded
 from ..formats.pose_sources import is_bag, load_pose_source
-from ..formats.rosbag_io import ReadCancelled
 from ..formats.poses import PoseTrack
+from ..formats.rosbag_io import ReadCancelled
 from ..model import RobotPosition
 from ..pose_session import PoseSession
 from ..sync import DEFAULT_TOLERANCE_MS, SyncResult

@@ -23,8 +23,16 @@ from PyQt5.QtWidgets import QMessageBox
 from ..dataset import file_info
 from ..errors import AnnotationFileError, ConflictError, RefusedError
 from ..formats.voc import write_voc
-from .save_dialogs import CANCEL, DISCARD, KEEP_MINE, LOAD_THEIRS, SAVE_AS, ask_conflict, \
-    ask_save_failed, ask_save_path
+from .save_dialogs import (
+    CANCEL,
+    DISCARD,
+    KEEP_MINE,
+    LOAD_THEIRS,
+    SAVE_AS,
+    ask_conflict,
+    ask_save_failed,
+    ask_save_path,
+)
 
 if TYPE_CHECKING:
     from .main_window import MainWindow

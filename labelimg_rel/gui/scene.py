@@ -14,13 +14,18 @@ from __future__ import annotations
 
 from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, QTimer, pyqtSignal
 from PyQt5.QtGui import QColor, QPen, QPixmap, QTransform
-from PyQt5.QtWidgets import QGraphicsLineItem, QGraphicsPixmapItem, QGraphicsRectItem, \
-    QGraphicsScene, QGraphicsSceneMouseEvent
+from PyQt5.QtWidgets import (
+    QGraphicsLineItem,
+    QGraphicsPixmapItem,
+    QGraphicsRectItem,
+    QGraphicsScene,
+    QGraphicsSceneMouseEvent,
+)
 
-from .commands import SetBoxRect
-from .document import AnnotationDocument
 from .arrows import ArrowLayer, RelationItem
 from .canvas_layout import LayoutReport
+from .commands import SetBoxRect
+from .document import AnnotationDocument
 from .items import BoxItem, label_colour
 from .scene_focus import CanvasFocus
 

@@ -19,11 +19,24 @@ from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QEvent, QObject, QSize, Qt, QThread, pyqtSignal
 from PyQt5.QtGui import QColor, QPainter, QPaintEvent, QPen
-from PyQt5.QtWidgets import QDialog, QDialogButtonBox, QFileDialog, QFrame, QHBoxLayout, \
-    QLabel, QMessageBox, QProgressBar, QPushButton, QScrollArea, QSizePolicy, QVBoxLayout, \
-    QWidget
+from PyQt5.QtWidgets import (
+    QDialog,
+    QDialogButtonBox,
+    QFileDialog,
+    QFrame,
+    QHBoxLayout,
+    QLabel,
+    QMessageBox,
+    QProgressBar,
+    QPushButton,
+    QScrollArea,
+    QSizePolicy,
+    QVBoxLayout,
+    QWidget,
+)
 
 from ..errors import AnnotationFileError
+from ..model import ImageAnnotation
 from ..stats import DatasetStats, dataset_stats
 from ..stats_plot import write_png
 
@@ -207,7 +220,8 @@ class _Reader:
         self._dataset, self._stop, self._tick = dataset, stop, tick
         self._done = 0
 
-    def load(self, name: str, problems: list | None = None, remember: bool = False):  # noqa: ANN201
+    def load(self, name: str, problems: list | None = None, remember: bool = False
+             ) -> tuple[ImageAnnotation | None, str | None]:
         if self._stop.is_set():
             raise _Cancelled
         self._done += 1
