@@ -19,6 +19,8 @@ setup(
         "labelimg_rel.formats",
         "labelimg_rel.cli",
         "labelimg_rel.gui",
+        "labelimg_rel.gui.canvas",
+        "labelimg_rel.gui.panels",
         "labelimg_rel.data",
         "labelimg_rel.resources",
     ],

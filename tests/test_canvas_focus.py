@@ -4,7 +4,7 @@ from PyQt5.QtCore import Qt
 from PyQt5.QtTest import QTest
 
 from labelimg_rel.formats.voc import write_voc
-from labelimg_rel.gui.relations_panel import FILTER_ALL, FILTER_SELECTED
+from labelimg_rel.gui.panels.relations_panel import FILTER_ALL, FILTER_SELECTED
 from labelimg_rel.model import ImageAnnotation
 from tests.conftest import make_image
 from tests.gui_helpers import click, click_box, key, to_view

@@ -45,7 +45,7 @@ def test_cancelling_the_picker_loads_nothing(make_window, tmp_path):
 
 
 def test_a_cancelled_bag_read_loads_nothing(make_window, tmp_path):
-    from labelimg_rel.gui.pose_panel import _BagProgress
+    from labelimg_rel.gui.panels.pose_panel import _BagProgress
 
     bag = tmp_path / "run.bag"
     two_topic_bag(bag)

@@ -6,7 +6,7 @@ from PyQt5.QtCore import QRect
 from PyQt5.QtWidgets import QApplication
 
 from labelimg_rel.formats.voc import write_voc
-from labelimg_rel.gui.plate_layout import any_overlap, place_labels, place_plates
+from labelimg_rel.gui.canvas.plate_layout import any_overlap, place_labels, place_plates
 from labelimg_rel.gui.window_layout import default_window_size
 from labelimg_rel.model import ImageAnnotation
 from labelimg_rel.spatial import all_pair_relations

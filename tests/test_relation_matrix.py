@@ -8,7 +8,7 @@ from PyQt5.QtCore import Qt
 
 from labelimg_rel.demo import MISLABELLED_FRAME
 from labelimg_rel.formats.voc import read_voc
-from labelimg_rel.gui.matrix_panel import ISSUE_BG, PENDING_BG, RelationMatrixPanel
+from labelimg_rel.gui.panels.matrix_panel import ISSUE_BG, PENDING_BG, RelationMatrixPanel
 from tests.gui_helpers import answer_next_dialog, key
 
 BOXES_ONLY_FRAME, CORRECT_FRAME = 2, 5  # demo frames: boxes without relations; all 12 right

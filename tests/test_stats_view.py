@@ -7,7 +7,7 @@ from PIL import Image
 from PyQt5.QtCore import Qt, QTimer
 from PyQt5.QtWidgets import QApplication, QMessageBox
 
-from labelimg_rel.gui.stats_dialog import StatsDialog, chart_model
+from labelimg_rel.gui.panels.stats_dialog import StatsDialog, chart_model
 from labelimg_rel.stats import dataset_stats
 from tests.gui_helpers import Answers, key
 from tests.test_stats import _dataset as hand_counted_folder

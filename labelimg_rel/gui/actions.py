@@ -8,8 +8,8 @@ from PyQt5.QtCore import Qt
 from PyQt5.QtGui import QKeySequence
 from PyQt5.QtWidgets import QAction, QDockWidget
 
-from .matrix_dock import focus_matrix
-from .stats_dialog import open_stats
+from .panels.matrix_dock import focus_matrix
+from .panels.stats_dialog import open_stats
 from .window_layout import style_toolbar
 
 if TYPE_CHECKING:

@@ -16,9 +16,9 @@ from ..errors import ModelError
 from ..model import LabelSet
 from ..spatial import predicate_between, suggestion_note
 from . import commands as cmd
+from .canvas.scene import AnnotationScene
 from .dialogs import ask_choice
 from .document import AnnotationDocument
-from .scene import AnnotationScene
 
 DUPLICATE_OFFSET = 10
 

@@ -17,25 +17,25 @@ from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
 from ..review import flag_message, review
 from .actions import build_actions
-from .calibration import install as install_calibration
-from .camera_overlay import install as install_camera
-from .canvas_flow import CanvasFlow
-from .carry import install as install_carry
+from .canvas.camera_overlay import install as install_camera
+from .canvas.canvas_flow import CanvasFlow
+from .canvas.carry import install as install_carry
+from .canvas.scene import AnnotationScene
+from .canvas.view import CanvasView
 from .document import AnnotationDocument
 from .editing import EditController
 from .export_dialog import ExportDialog, run_export
-from .files_panel import FilesPanel
 from .image_loader import ImageLoader, header_size, view_target
-from .issues_panel import IssuesPanel
-from .matrix_dock import attach_matrix
-from .objects_panel import ObjectsPanel
-from .pose_panel import PosePanel
-from .relations_panel import RelationsPanel
+from .panels.calibration import install as install_calibration
+from .panels.files_panel import FilesPanel
+from .panels.issues_panel import IssuesPanel
+from .panels.matrix_dock import attach_matrix
+from .panels.objects_panel import ObjectsPanel
+from .panels.pose_panel import PosePanel
+from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
-from .scene import AnnotationScene
 from .session import Session
 from .settings import Preferences
-from .view import CanvasView
 from .window_layout import apply_default_geometry, arrange_docks, scrolled
 
 APP_TITLE = "LabelImg-Rel"

@@ -25,8 +25,8 @@ from PyQt5.QtCore import (
 from PyQt5.QtGui import QColor
 from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
 
-from ..dataset import Dataset, FileInfo, Status, init_worker_process, review_batch
-from ..model import LabelSet
+from ...dataset import Dataset, FileInfo, Status, init_worker_process, review_batch
+from ...model import LabelSet
 
 PROPAGATED_COLOUR = QColor(190, 120, 0)  # carried by `propagate`, not yet looked at
 STATUS_COLOURS = {Status.NONE: QColor(150, 150, 150), Status.ANNOTATED: QColor(40, 110, 220),

@@ -24,14 +24,14 @@ from PyQt5.QtWidgets import (
     QWidget,
 )
 
-from ..camera import MIN_POINTS, CalibrationError, CalibrationResult, estimate_offset, fit_dlt
-from ..errors import AnnotationFileError
-from ..formats.camera_file import save_camera
-from ..sync import stamps_for_images
-from .camera_overlay import CAMERA_FILE
+from ...camera import MIN_POINTS, CalibrationError, CalibrationResult, estimate_offset, fit_dlt
+from ...errors import AnnotationFileError
+from ...formats.camera_file import save_camera
+from ...sync import stamps_for_images
+from ..canvas.camera_overlay import CAMERA_FILE
 
 if TYPE_CHECKING:
-    from .main_window import MainWindow
+    from ..main_window import MainWindow
 
 SUGGESTED = 8
 

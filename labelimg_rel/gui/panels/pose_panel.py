@@ -21,13 +21,13 @@ from PyQt5.QtWidgets import (
     QWidget,
 )
 
-from ..errors import ChoiceNeeded
-from ..formats.pose_sources import is_bag, load_pose_source
-from ..formats.poses import PoseTrack
-from ..formats.rosbag_io import ReadCancelled
-from ..model import RobotPosition
-from ..pose_session import PoseSession
-from ..sync import DEFAULT_TOLERANCE_MS, SyncResult
+from ...errors import ChoiceNeeded
+from ...formats.pose_sources import is_bag, load_pose_source
+from ...formats.poses import PoseTrack
+from ...formats.rosbag_io import ReadCancelled
+from ...model import RobotPosition
+from ...pose_session import PoseSession
+from ...sync import DEFAULT_TOLERANCE_MS, SyncResult
 
 
 class PosePanel(QWidget):

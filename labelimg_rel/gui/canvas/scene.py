@@ -22,10 +22,10 @@ from PyQt5.QtWidgets import (
     QGraphicsSceneMouseEvent,
 )
 
+from ..commands import SetBoxRect
+from ..document import AnnotationDocument
 from .arrows import ArrowLayer, RelationItem
 from .canvas_layout import LayoutReport
-from .commands import SetBoxRect
-from .document import AnnotationDocument
 from .items import BoxItem, label_colour
 from .scene_focus import CanvasFocus
 

@@ -16,11 +16,11 @@ from PyQt5.QtCore import QEvent, QObject, QRect, Qt, QTimer
 from PyQt5.QtGui import QKeyEvent
 from PyQt5.QtWidgets import QAbstractButton, QComboBox, QLineEdit, QWidget
 
-from ..dataset import FileInfo, Status
+from ...dataset import FileInfo, Status
 
 if TYPE_CHECKING:
-    from ..review import Issue
-    from .main_window import MainWindow
+    from ...review import Issue
+    from ..main_window import MainWindow
 
 
 class CanvasFlow(QObject):

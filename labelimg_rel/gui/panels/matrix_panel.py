@@ -25,10 +25,10 @@ from PyQt5.QtWidgets import (
     QWidget,
 )
 
-from ..model import LabelSet
-from ..review import Issue
-from .document import AnnotationDocument
-from .editing import EditController
+from ...model import LabelSet
+from ...review import Issue
+from ..document import AnnotationDocument
+from ..editing import EditController
 
 ISSUE_BG = QColor(255, 196, 110)  # warning orange, light enough for black text
 PENDING_BG = QColor(200, 238, 205)  # the canvas's suggestion green, pale

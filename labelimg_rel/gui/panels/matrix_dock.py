@@ -11,7 +11,7 @@ from PyQt5.QtWidgets import QDockWidget
 from .matrix_panel import RelationMatrixPanel
 
 if TYPE_CHECKING:
-    from .main_window import MainWindow
+    from ..main_window import MainWindow
 
 
 def attach_matrix(w: MainWindow, beside: QDockWidget) -> QDockWidget:

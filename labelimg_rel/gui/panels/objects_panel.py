@@ -5,7 +5,7 @@ from __future__ import annotations
 from PyQt5.QtCore import Qt, pyqtSignal
 from PyQt5.QtWidgets import QListWidget, QListWidgetItem, QVBoxLayout, QWidget
 
-from .document import AnnotationDocument
+from ..document import AnnotationDocument
 
 
 class ObjectsPanel(QWidget):

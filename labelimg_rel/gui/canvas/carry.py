@@ -14,13 +14,13 @@ from PyQt5.QtCore import QRectF, Qt
 from PyQt5.QtGui import QBrush, QColor, QPen
 from PyQt5.QtWidgets import QAction, QGraphicsRectItem, QGraphicsSimpleTextItem
 
-from ..effector import DEFAULT_ROBOT_LABEL, suggest_with_effector
-from ..model import ImageAnnotation
-from ..propagate import propagated_note
-from . import commands as cmd
+from ...effector import DEFAULT_ROBOT_LABEL, suggest_with_effector
+from ...model import ImageAnnotation
+from ...propagate import propagated_note
+from .. import commands as cmd
 
 if TYPE_CHECKING:
-    from .main_window import MainWindow
+    from ..main_window import MainWindow
 
 PENDING_COLOUR = QColor(0, 150, 60)
 _FRAME_NAME = re.compile(r"\d+([._]\d+)?$")  # stamps (ns, secs.frac, secs_nsecs) or frame_0042

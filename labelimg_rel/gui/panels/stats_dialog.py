@@ -35,14 +35,14 @@ from PyQt5.QtWidgets import (
     QWidget,
 )
 
-from ..errors import AnnotationFileError
-from ..model import ImageAnnotation
-from ..stats import DatasetStats, dataset_stats
-from ..stats_plot import write_png
+from ...errors import AnnotationFileError
+from ...model import ImageAnnotation
+from ...stats import DatasetStats, dataset_stats
+from ...stats_plot import write_png
 
 if TYPE_CHECKING:
-    from ..dataset import Dataset
-    from .main_window import MainWindow
+    from ...dataset import Dataset
+    from ..main_window import MainWindow
 
 MAX_BARS, MAX_TRIPLES, MAX_BINS = 30, 15, 16
 COLOURS = {"classes": QColor(70, 130, 180), "predicates": QColor(60, 160, 90),

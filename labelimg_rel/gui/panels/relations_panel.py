@@ -22,7 +22,7 @@ from PyQt5.QtWidgets import (
     QWidget,
 )
 
-from .document import AnnotationDocument
+from ..document import AnnotationDocument
 
 FILTER_ALL, FILTER_SELECTED, FILTER_NONE = "All relations", "Selected box only", "None"
 # Outgoing and incoming relations of the focused box, as on the canvas.

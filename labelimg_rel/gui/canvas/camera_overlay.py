@@ -13,12 +13,12 @@ from PyQt5.QtCore import QPointF, QRectF, Qt
 from PyQt5.QtGui import QColor, QPainter, QPen
 from PyQt5.QtWidgets import QAction, QFileDialog, QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
-from ..camera import Camera
-from ..errors import AnnotationFileError
-from ..formats.camera_file import load_camera
+from ...camera import Camera
+from ...errors import AnnotationFileError
+from ...formats.camera_file import load_camera
 
 if TYPE_CHECKING:
-    from .main_window import MainWindow
+    from ..main_window import MainWindow
 
 CAMERA_FILE = "camera.json"
 MARKER_COLOUR = QColor(0, 220, 255)
