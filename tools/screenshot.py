@@ -4,7 +4,8 @@ python tools/screenshot.py resources/      (run under xvfb-run, or QT_QPA_PLATFO
 
 Writes screenshot.png (a demo frame), screenshot_matrix.png (the relation matrix on the
 mislabelled frame), screenshot_focus.png (a selected box's relations) and
-screenshot_10boxes.png (a 10-box frame with all 90 relations).
+screenshot_10boxes.png (a 10-box frame with all 90 relations) and screenshot_calibration.png
+(calibrating by clicks, the projected end effector shown).
 """
 
 from __future__ import annotations
@@ -36,6 +37,29 @@ def _ten_boxes(folder: str) -> str:
         ann.add_relation(s, p, o)
     write_voc(ann, os.path.join(folder, "ten.xml"))
     return folder
+
+
+def _calibration(window, folder: str, shot) -> None:  # noqa: ANN001 - window, callable
+    """Seven end-effector clicks on a fresh demo without a camera, then the saved camera."""
+    import numpy as np
+
+    from labelimg_rel.demo import START_NS, _effector_xyz, demo_camera, write_demo
+
+    demo = write_demo(folder, n=40)
+    os.remove(demo["camera"])
+    window.open_dir(demo["images"], demo["labels"])
+    window.load_poses(demo["poses"])
+    window.pose_panel.interpolate.setChecked(True)
+    window.calibrate_action.trigger()
+    panel, camera = window.calibration, demo_camera(1920, 1080)
+    for i in range(min(7, panel.suggested.count())):
+        name = panel.suggested.item(i).text()
+        t = (int(name.split(".")[0]) - START_NS) / 1e9
+        u, v = camera.project(np.array([_effector_xyz(t)]))[0]
+        window.open_image(name)
+        panel.add_click(name, float(u), float(v))
+    panel.save()
+    shot("screenshot_calibration.png")
 
 
 def main(out_dir: str) -> None:
@@ -73,6 +97,7 @@ def main(out_dir: str) -> None:
     shot("screenshot_focus.png")
     window.open_dir(_ten_boxes(os.path.join(tmp, "ten")))
     shot("screenshot_10boxes.png")
+    _calibration(window, os.path.join(tmp, "cal"), shot)
     window.close()
     window.deleteLater()
     app.processEvents()
