@@ -11,7 +11,7 @@ import re
 from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QRectF, Qt
-from PyQt5.QtGui import QBrush, QColor, QPen
+from PyQt5.QtGui import QBrush, QColor, QPen, QTransform
 from PyQt5.QtWidgets import QAction, QGraphicsRectItem, QGraphicsSimpleTextItem
 
 from ...effector import DEFAULT_ROBOT_LABEL, suggest_with_effector
@@ -69,14 +69,18 @@ class CarryForward:
             item.setBrush(QBrush(QColor(0, 150, 60, 30)))
             item.setZValue(50)
             text = QGraphicsSimpleTextItem(label + " ?", item)
-            text.setBrush(QBrush(PENDING_COLOUR))
+            text.setBrush(QBrush(QColor(255, 255, 255)))
             text.setFlag(QGraphicsSimpleTextItem.ItemIgnoresTransformations)
             text.setPos(x1, y1)
+            text.setTransform(QTransform.fromTranslate(2, -18))  # above the box, in screen px
+            plate = QGraphicsRectItem(text.boundingRect().adjusted(-2, -1, 2, 1), text)
+            plate.setBrush(QBrush(PENDING_COLOUR))
+            plate.setPen(QPen(Qt.NoPen))
+            plate.setFlag(QGraphicsRectItem.ItemStacksBehindParent)
             self.w.scene.addItem(item)
             self.items.append(item)
-        self.w.statusBar().showMessage(
-            f"{len(self.boxes)} box(es) carried from {previous_name}: Space accepts, verifies "
-            "and steps on; Enter accepts; Esc discards", 8000)
+        self.w.statusBar().showMessage(f"{len(self.boxes)} boxes carried: Space accept + next, "
+                                       "Enter accept, Esc discard", 8000)
 
     def _follow_the_robot(self, previous_name: str | None) -> None:
         """With a camera and poses, the robot box moves by its end effector's displacement
