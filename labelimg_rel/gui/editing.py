@@ -66,6 +66,8 @@ class EditController(QObject):
         # The end effector's pixel in the open image, when a camera and poses are known
         # (set by the camera overlay); G then places the robot there.
         self.effector: Callable[[], tuple[float, float] | None] | None = None
+        if scene is not None:  # the controller's own logic is tested without a canvas
+            scene.edit_box_rect = self.edit_box_rect
         self.last_label: str | None = labels.classes[0] if labels.classes else None
         self.last_predicate: str | None = None
         self.inverse_completion = True
@@ -108,11 +110,29 @@ class EditController(QObject):
         found = ann.find_relation(rel.object_id, inv, rel.subject_id) if inv else None
         return found.id if found is not None else None
 
-    def _push(self, command: cmd.QUndoCommand) -> bool:
+    def apply(self, text: str, commands: list[QUndoCommand]) -> bool:
+        """The one way an edit reaches the document: refused (and said so, once) on a
+        read-only image or without one; several commands become one undo step."""
+        if not commands or not self.editable():
+            return False
+        return self.doc.push_all(text, commands)
+
+    def editable(self) -> bool:
+        """Checked before asking the user anything (a label, a predicate), so a read-only image
+        refuses at once, with the same message as ``apply``."""
+        if self.doc.ann is None:
+            return False
         if self.doc.read_only:
             self.message.emit(f"Read-only: {self.doc.read_only_reason}")
             return False
-        return self.doc.push(command)
+        return True
+
+    def _push(self, command: QUndoCommand) -> bool:
+        return self.apply(command.text(), [command])
+
+    def edit_box_rect(self, box_id: int, rect: tuple[int, int, int, int], text: str) -> bool:
+        """A move or resize the canvas finished (its intent); False snaps the box back."""
+        return self._push(cmd.SetBoxRect(self.doc, box_id, rect, text))
 
     def _remember_label(self, label: str) -> None:
         self.last_label = label
@@ -121,8 +141,7 @@ class EditController(QObject):
 
     # ---- boxes ----------------------------------------------------------------------------
     def create_box(self, rect: tuple[float, float, float, float]) -> int | None:
-        if self.doc.ann is None or self.doc.read_only:
-            self.message.emit("This image is read-only")
+        if not self.editable():
             return None
         x1, y1, x2, y2 = rect
         self.avoid = self._screen_rect([QRectF(x1, y1, x2 - x1, y2 - y1)])
@@ -175,11 +194,8 @@ class EditController(QObject):
             commands.append(cmd.AddBox(self.doc, box.label, (x1 + d, y1 + d, x2 + d, y2 + d)))
         if not commands:
             return
-        if self.doc.read_only:
-            self.message.emit(f"Read-only: {self.doc.read_only_reason}")
-            return
         # Several boxes: one undo step, as the user made one gesture.
-        if self.doc.push_all(f"Duplicate {len(commands)} boxes", commands):
+        if self.apply(f"Duplicate {len(commands)} boxes", commands):
             self.scene.select_only([c.box_id for c in commands if c.box_id])
 
     def nudge_selected(self, dx: int, dy: int) -> None:
@@ -232,8 +248,7 @@ class EditController(QObject):
         if inverse and ann.find_relation(object_id, inverse, subject_id) is None:
             commands.append(cmd.AddRelation(self.doc, object_id, inverse, subject_id))
         text = commands[0].text() + (" and its inverse" if len(commands) > 1 else "")
-        if self.doc.read_only or not self.doc.push_all(text, commands):
-            self.message.emit(f"Read-only: {self.doc.read_only_reason}")
+        if not self.apply(text, commands):
             return None
         self.last_predicate = predicate
         if self.labels.add_predicate(predicate):
@@ -248,7 +263,7 @@ class EditController(QObject):
     # ---- suggestions ----------------------------------------------------------------------
     def suggest(self) -> int:
         ann = self.doc.ann
-        if ann is None or self.doc.read_only:
+        if ann is None or not self.editable():
             return 0
         triples = suggest_with_effector(ann, effector=self.effector() if self.effector else None,
                                         labels=self.labels)
@@ -271,7 +286,7 @@ class EditController(QObject):
                                  f"{s.label} #{s.id}  →  {o.label} #{o.id}")
             if not predicate:
                 return
-        if self.doc.push(cmd.AddRelation(self.doc, subject_id, predicate, object_id)):
+        if self._push(cmd.AddRelation(self.doc, subject_id, predicate, object_id)):
             left = len(self.scene.pending)
             self.message.emit(f"Accepted {predicate}; {left} suggestion(s) left: Enter accepts "
                               "all, Esc discards" if left else f"Accepted {predicate}; no "
@@ -282,7 +297,8 @@ class EditController(QObject):
         if not pending:
             return 0
         commands = [cmd.AddRelation(self.doc, s, p, o) for s, p, o in pending]
-        self.doc.push_all(f"Accept {len(commands)} suggested relations", commands)
+        if not self.apply(f"Accept {len(commands)} suggested relations", commands):
+            return 0
         self.message.emit(f"Accepted {len(commands)} suggested relations")
         return len(commands)
 
@@ -343,9 +359,8 @@ class EditController(QObject):
                     self.confirm(f"Also change the inverse relation #{inverse_id} "
                                  f"('{inv_rel.predicate}') to '{new_inverse}'?"):
                 commands.append(cmd.SetPredicate(self.doc, inverse_id, new_inverse))
-        if not self.doc.read_only:
-            self.doc.push_all(commands[0].text() + (" and its inverse" if len(commands) > 1
-                                                    else ""), commands)
+        self.apply(commands[0].text() + (" and its inverse" if len(commands) > 1 else ""),
+                   commands)
 
     def reverse(self, relation_ids: list[int]) -> None:
         ann = self.doc.ann

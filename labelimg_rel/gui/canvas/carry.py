@@ -110,17 +110,20 @@ class CarryForward:
             return False
         boxes, source = self.boxes, self.source
         self.discard()
-        stack = doc.undo_stack
-        stack.beginMacro(f"Carry {len(boxes)} boxes from {source}")
+        # The relations are suggested on a copy holding the carried boxes: AddBox gives the
+        # same ids on the document (same order, same next-id rule), so all goes in one step.
+        preview = doc.ann.copy()
         for label, rect in boxes:
-            doc.push(cmd.AddBox(doc, label, rect))
+            preview.add_box(label, rect)
         camera = getattr(self.w, "camera", None)
         effector = camera.effector_for(self.w.current) if camera is not None else None
-        for s, p, o in suggest_with_effector(doc.ann, effector=effector, labels=self.w.labels):
-            doc.push(cmd.AddRelation(doc, s, p, o))
+        commands = [cmd.AddBox(doc, label, rect) for label, rect in boxes]
+        commands += [cmd.AddRelation(doc, s, p, o) for s, p, o in
+                     suggest_with_effector(preview, effector=effector, labels=self.w.labels)]
         if verify:
-            doc.push(cmd.SetVerified(doc, True))
-        stack.endMacro()
+            commands.append(cmd.SetVerified(doc, True))
+        if not self.w.editor.apply(f"Carry {len(boxes)} boxes from {source}", commands):
+            return False
         self.w.statusBar().showMessage(f"Accepted {len(boxes)} carried box(es) and "
                                        f"{len(doc.ann.relations)} relation(s)", 4000)
         return True

@@ -12,6 +12,8 @@ apart by direction and the rest dimmed; focus-only mode hides the rest.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, QTimer, pyqtSignal
 from PyQt5.QtGui import QColor, QPen, QPixmap, QTransform
 from PyQt5.QtWidgets import (
@@ -22,7 +24,6 @@ from PyQt5.QtWidgets import (
     QGraphicsSceneMouseEvent,
 )
 
-from ..commands import SetBoxRect
 from ..document import AnnotationDocument
 from .arrows import ArrowLayer, RelationItem
 from .canvas_layout import LayoutReport
@@ -80,6 +81,9 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self.picks: list[int] = []
         # Suggested relations not yet accepted: (subject, object) -> (arrow, predicate).
         self.pending: dict[tuple[int, int], tuple[RelationItem, str]] = {}
+        # Set by the edit controller: (box id, rect, undo text) -> accepted. The scene never
+        # builds commands itself; a move or resize is an intent it hands over.
+        self.edit_box_rect: Callable[[int, tuple[int, int, int, int], str], bool] | None = None
         self.drawing = False
         self.hidden_boxes: set[int] = set()
         self._draw_origin: QPointF | None = None
@@ -358,8 +362,11 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self.picks_changed.emit()
 
     def _box_edited(self, box_id: int, rect: tuple[int, int, int, int], text: str) -> None:
-        if not self.doc.push(SetBoxRect(self.doc, box_id, rect, text)):
-            self._on_box_changed(box_id)  # read-only: snap back
+        """A move or resize ended: the intent goes out; whoever edits (the controller) answers
+        False to refuse it, and the box snaps back."""
+        handler = self.edit_box_rect
+        if handler is None or not handler(box_id, rect, text):
+            self._on_box_changed(box_id)
 
     # ---- mouse ----------------------------------------------------------------------------
     def cancel_gesture(self) -> bool:
