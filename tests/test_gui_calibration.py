@@ -72,3 +72,30 @@ def test_the_clock_offset_is_estimated_from_the_clicks_and_applied(make_window, 
     assert abs(found - 40.0) < 10.0  # within one pose period
     assert abs(window.pose_panel.offset.value() - found) < 1e-6
     assert panel.result is not None and panel.result.rms_px < 1.0
+
+
+def test_an_existing_camera_json_is_replaced_only_when_the_user_agrees(make_window, tmp_path):
+    from PyQt5.QtWidgets import QMessageBox
+
+    from tests.gui_helpers import Answers
+
+    demo = write_demo(str(tmp_path / "d"), n=40, width=480, height=270)
+    os.remove(demo["camera"])
+    window = make_window(demo["images"], demo["labels"])
+    window.load_poses(demo["poses"])
+    window.pose_panel.interpolate.setChecked(True)
+    window.calibrate_action.trigger()
+    panel = window.calibration
+    for i in range(panel.suggested.count()):
+        name = panel.suggested.item(i).text()
+        window.open_image(name)
+        click(window, *truth_px(name))
+    existing = os.path.join(demo["labels"], "camera.json")
+    with open(existing, "w") as fh:
+        fh.write('{"mine": true}\n')
+    answers = Answers(QMessageBox.No)
+    assert panel.save() is None and answers.done
+    assert open(existing).read() == '{"mine": true}\n'  # byte-identical
+    answers = Answers(QMessageBox.Yes)
+    assert panel.save() == existing and answers.done
+    assert load_camera(existing).image_size == (480, 270)

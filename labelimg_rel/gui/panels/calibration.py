@@ -19,6 +19,7 @@ from PyQt5.QtWidgets import (
     QLabel,
     QListWidget,
     QListWidgetItem,
+    QMessageBox,
     QPushButton,
     QVBoxLayout,
     QWidget,
@@ -178,6 +179,16 @@ class CalibrationPanel(QWidget):
                                            5000)
             return None
         path = os.path.join(self.w.dataset.save_dir, CAMERA_FILE)
+        if os.path.lexists(path) and QMessageBox.question(
+                self.w, "Replace camera.json?",
+                f"{path} already holds a camera (maybe another calibration); replace it with "
+                f"this fit (RMS {self.result.rms_px:.2f} px)?",
+                QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
+            self.w.statusBar().showMessage(f"Not saved: {path} kept as it was", 6000)
+            return None
+        ann = self.w.doc.ann
+        if ann is not None and self.result.camera.image_size is None:
+            self.result.camera.image_size = (ann.width, ann.height)  # the frames it was fit on
         try:
             save_camera(self.result.camera, path, self.result)
             self.w.camera.load(path)
