@@ -54,7 +54,7 @@ def test_predicate_button_leaves_the_keys_with_the_canvas(make_window, tmp_path)
     assert window.scene.drawing
     QTest.keyClick(QApplication.focusWidget(), Qt.Key_Escape)
     QTest.keyClick(QApplication.focusWidget(), Qt.Key_G)
-    assert window.scene.pending
+    assert window.suggestions
 
 
 def test_file_filter_gives_the_keys_back_on_enter(make_window, tmp_path):
@@ -138,9 +138,9 @@ def test_status_messages_and_file_counts_stay_current(make_window, tmp_path):
     message = window.statusBar().currentMessage()
     assert "Drag a box" not in message and "Created box #4" in message
     key(window, Qt.Key_G)
-    n = len(window.scene.pending)
+    n = len(window.suggestions)
     assert f"{n} suggestion(s)" in window.statusBar().currentMessage()
-    rect = window.scene.ensure_layout().pending_rects[next(iter(window.scene.pending))]
+    rect = window.scene.ensure_layout().pending_rects[window.suggestions.pairs()[0]]
     click(window, rect.center().x(), rect.center().y())
     assert f"{n - 1} suggestion(s) left" in window.statusBar().currentMessage()
     key(window, Qt.Key_Escape)

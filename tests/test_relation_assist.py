@@ -18,10 +18,11 @@ def test_g_enter_d_relates_a_frame_in_three_actions(make_window, demo_data):
     window = boxes_only_frame(make_window, demo_data)
     name = window.current
     key(window, Qt.Key_G)
-    assert len(window.scene.pending) == 12
-    assert all(item.pending for item, _ in window.scene.pending.values())
+    assert len(window.suggestions) == 12 and len(window.scene.pending_items) == 12
+    assert all(item.pending for item in window.scene.pending_items.values())
     key(window, Qt.Key_Return)
-    assert len(window.doc.ann.relations) == 12 and not window.scene.pending
+    assert len(window.doc.ann.relations) == 12 and not window.suggestions
+    assert not window.scene.pending_items
     key(window, Qt.Key_D)  # autosave on the way to the next image
     saved = read_voc(window.dataset.save_path(name))
     assert len(saved.relations) == 12
@@ -37,28 +38,29 @@ def test_accept_all_is_one_undo_step_and_esc_discards(make_window, demo_data):
     window.undo_action.trigger()
     assert window.doc.ann.relations == {}
     key(window, Qt.Key_G)
-    assert window.scene.pending
+    assert window.suggestions
     arrows_before = len(window.scene.all_arrows())
     key(window, Qt.Key_Escape)
-    assert not window.scene.pending
+    assert not window.suggestions
     assert len(window.scene.all_arrows()) < arrows_before  # the dashed arrows left the canvas
     assert window.doc.ann.relations == {}
 
 
 def _pending_point(window, pair):
     """Where the user clicks: on the suggestion's own "predicate ?" label."""
-    return window.scene.pending[pair][0].tag.scenePos()
+    return window.scene.pending_items[pair].tag.scenePos()
 
 
 def test_click_accepts_one_and_shift_click_changes_it(make_window, demo_data):
     window = boxes_only_frame(make_window, demo_data)
     key(window, Qt.Key_G)
     pair = (1, 2)
-    predicate = window.scene.pending[pair][1]
+    predicate = window.suggestions.predicate(*pair)
     p = _pending_point(window, pair)
     click(window, p.x(), p.y())
     assert [r.key for r in window.doc.ann.relations.values()] == [(1, predicate, 2)]
-    assert pair not in window.scene.pending and len(window.scene.pending) == 11
+    assert pair not in window.suggestions and len(window.suggestions) == 11
+    assert pair not in window.scene.pending_items
     other = (2, 1)
     p = _pending_point(window, other)
     answer_next_dialog(keys=(Qt.Key_3,))  # change the suggestion to 'above'

@@ -173,3 +173,23 @@ def test_objects_dock_hides_a_box_and_its_arrows(make_window, tmp_path):
     assert not window.scene.arrows[1].isVisible()
     item.setCheckState(Qt.Checked)
     assert window.scene.boxes[2].isVisible() and window.scene.arrows[1].isVisible()
+
+
+def test_a_hidden_box_stays_hidden_through_edits_until_the_image_reloads(make_window, tmp_path):
+    window = _window_with_boxes(make_window, tmp_path)
+    window.objects_panel.list.item(2).setCheckState(Qt.Unchecked)  # box #3
+    assert not window.scene.boxes[3].isVisible()
+    click_box(window, 1)
+    key(window, Qt.Key_Right)  # an edit of another box rebuilds the list
+    assert window.objects_panel.list.item(2).checkState() == Qt.Unchecked
+    assert not window.scene.boxes[3].isVisible()
+    window.visibility.set_visible(3, True)  # one state: the list follows the canvas' store
+    assert window.scene.boxes[3].isVisible()
+    assert window.objects_panel.list.item(2).checkState() == Qt.Checked
+    window.scene.select_only([3])
+    window.visibility.set_visible(3, False)
+    key(window, Qt.Key_Delete)  # hiding deselected it: Delete removes nothing unseen
+    assert 3 in window.doc.ann.boxes and not window.scene.boxes[3].isVisible()
+    window.reload_current()  # another load of the image: every box shows again
+    assert window.scene.boxes[3].isVisible() and not window.visibility.hidden()
+    assert window.objects_panel.list.item(2).checkState() == Qt.Checked

@@ -227,21 +227,19 @@ def test_pending_suggestions_are_coloured_and_a_number_accepts_one(make_window, 
     window = make_window(demo_data["images"], demo_data["labels"])
     window.open_image(window.dataset.images[BOXES_ONLY_FRAME])
     panel = dock_matrix(window)
-    window.suggest_action.triggered.connect(lambda: panel.model.set_pending(
-        (s, o, p) for (s, o), (_item, p) in window.scene.pending.items()))
     key(window, Qt.Key_G)
-    predicate = window.scene.pending[(1, 2)][1]
+    predicate = window.suggestions.predicate(1, 2)
     assert cell(panel, 1, 2) == f"{predicate} ?"
     assert cell(panel, 1, 2, Qt.BackgroundRole) == PENDING_BG
     go_to(window, panel, (1, 2))
     mkey(window, panel, Qt.Key_1 + window.labels.predicates.index(predicate))
     assert cell(panel, 1, 2) == predicate
     assert cell(panel, 1, 2, Qt.BackgroundRole) is None
-    assert (1, 2) not in window.scene.pending  # the canvas dropped the same suggestion
+    assert (1, 2) not in window.scene.pending_items  # the canvas dropped the same suggestion
     name = window.current
     mkey(window, panel, Qt.Key_A)  # away and back (autosaved): the suggestions are gone, as on
     mkey(window, panel, Qt.Key_D)  # the canvas, though the same box ids are back
-    assert window.current == name and not window.scene.pending
+    assert window.current == name and not window.suggestions
     assert len(window.doc.ann.relations) == 2  # the accepted one and its inverse
     assert all(cell(panel, s, o, Qt.BackgroundRole) != PENDING_BG
                for s in panel.model.ids for o in panel.model.ids)

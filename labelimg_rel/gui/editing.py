@@ -15,6 +15,7 @@ from ..effector import suggest_with_effector
 from ..errors import ModelError
 from ..model import LabelSet
 from ..spatial import predicate_between, suggestion_note
+from ..view_state import Suggestions
 from . import commands as cmd
 from .canvas.scene import AnnotationScene
 from .dialogs import ask_choice
@@ -58,10 +59,17 @@ class EditController(QObject):
     message = pyqtSignal(str)
     labels_changed = pyqtSignal()
 
-    def __init__(self, doc: AnnotationDocument, scene: AnnotationScene, labels: LabelSet,
-                 parent_widget: QWidget) -> None:
+    def __init__(self, doc: AnnotationDocument, scene: AnnotationScene | None, labels: LabelSet,
+                 parent_widget: QWidget | None, suggestions: Suggestions | None = None) -> None:
         super().__init__(parent_widget)
         self.doc, self.scene, self.labels = doc, scene, labels
+        self.suggestions = suggestions if suggestions is not None else Suggestions()
+        # A suggestion lasts until its pair gets a relation, a box of it changes, or the
+        # image changes; the controller keeps that true so no view has to.
+        doc.reset.connect(self.suggestions.clear)
+        doc.box_changed.connect(self.suggestions.discard_box)
+        doc.box_removed.connect(self.suggestions.discard_box)
+        doc.relation_changed.connect(self._relation_changed)
         self.parent_widget = parent_widget
         # The end effector's pixel in the open image, when a camera and poses are known
         # (set by the camera overlay); G then places the robot there.
@@ -79,6 +87,11 @@ class EditController(QObject):
             lambda title, items, current, hint: ask_choice(parent_widget, title, items, current,
                                                            hint, self.avoid)
 
+    def _relation_changed(self, relation_id: int) -> None:
+        rel = self.doc.ann.relations.get(relation_id) if self.doc.ann is not None else None
+        if rel is not None:
+            self.suggestions.discard((rel.subject_id, rel.object_id))
+
     def _screen_rect(self, rects: list[QRectF]) -> QRect | None:
         """``rects`` (scene) in global screen pixels, united: the area a dialog must leave."""
         views = self.scene.views()
@@ -92,6 +105,8 @@ class EditController(QObject):
         return out
 
     def _avoid_boxes(self, box_ids: list[int]) -> None:
+        if self.scene is None:
+            return
         self.avoid = self._screen_rect([self.scene.boxes[b].scene_rect_now()
                                         for b in box_ids if b in self.scene.boxes])
 
@@ -267,7 +282,7 @@ class EditController(QObject):
             return 0
         triples = suggest_with_effector(ann, effector=self.effector() if self.effector else None,
                                         labels=self.labels)
-        self.scene.show_pending(triples)
+        self.suggestions.replace(triples)
         self.message.emit(f"{len(triples)} suggestion(s): Enter accepts all, click one to accept,"
                           " Shift+click to change, Esc discards" if triples
                           else suggestion_note(self.labels)
@@ -275,10 +290,9 @@ class EditController(QObject):
         return len(triples)
 
     def accept_pending(self, subject_id: int, object_id: int, change: bool = False) -> None:
-        entry = self.scene.pending.get((subject_id, object_id))
-        if entry is None:
+        predicate = self.suggestions.predicate(subject_id, object_id)
+        if predicate is None:
             return
-        predicate = entry[1]
         if change:
             s, o = self.doc.ann.boxes[subject_id], self.doc.ann.boxes[object_id]
             self._avoid_boxes([subject_id, object_id])
@@ -287,13 +301,13 @@ class EditController(QObject):
             if not predicate:
                 return
         if self._push(cmd.AddRelation(self.doc, subject_id, predicate, object_id)):
-            left = len(self.scene.pending)
+            left = len(self.suggestions)
             self.message.emit(f"Accepted {predicate}; {left} suggestion(s) left: Enter accepts "
                               "all, Esc discards" if left else f"Accepted {predicate}; no "
                               "suggestions left")
 
     def accept_all_pending(self) -> int:
-        pending = [(s, p, o) for (s, o), (_item, p) in self.scene.pending.items()]
+        pending = self.suggestions.triples()
         if not pending:
             return 0
         commands = [cmd.AddRelation(self.doc, s, p, o) for s, p, o in pending]

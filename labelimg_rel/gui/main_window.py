@@ -16,6 +16,7 @@ from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
 from ..review import flag_message, review
+from ..view_state import BoxVisibility, Suggestions
 from .actions import build_actions
 from .canvas.camera_overlay import install as install_camera
 from .canvas.canvas_flow import CanvasFlow
@@ -55,12 +56,14 @@ class MainWindow(QMainWindow):
         self.dataset: Dataset | None = None
         self.current: str | None = None
         self.doc = AnnotationDocument(self)
-        self.scene = AnnotationScene(self.doc, labels.classes)
+        self.suggestions = Suggestions()
+        self.visibility = BoxVisibility()
+        self.scene = AnnotationScene(self.doc, labels.classes, self.suggestions, self.visibility)
         self.view = CanvasView(self.scene)
         self.setCentralWidget(self.view)
-        self.editor = EditController(self.doc, self.scene, labels, self)
+        self.editor = EditController(self.doc, self.scene, labels, self, self.suggestions)
         self.relations_panel = RelationsPanel(self.doc, labels.predicates)
-        self.objects_panel = ObjectsPanel(self.doc)
+        self.objects_panel = ObjectsPanel(self.doc, self.visibility)
         self.files_panel = FilesPanel(labels)
         self.undo_view = QUndoView(self.doc.undo_stack)
         self.pose_panel = PosePanel()
@@ -106,6 +109,7 @@ class MainWindow(QMainWindow):
         self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
         self.doc.edited.connect(self._after_edit)
         self.doc.reset.connect(self._after_edit)
+        self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
         self.doc.verified_changed.connect(lambda _v: self._update_overlay())
         self.doc.read_only_changed.connect(lambda _v: self._update_overlay())
         self.editor.message.connect(lambda text: self.statusBar().showMessage(text, 5000))
@@ -130,7 +134,6 @@ class MainWindow(QMainWindow):
         rp.delete_clicked.connect(lambda: self.editor.delete_relations(rp.selected_ids()))
         rp.model.predicate_edited.connect(self.editor.set_predicate)
         rp.relations_selected.connect(self._panel_selection_changed)
-        self.objects_panel.visibility_changed.connect(self.scene.set_box_visible)
         self.objects_panel.box_clicked.connect(lambda bid: self.scene.select_only([bid]))
         self.files_panel.activated.connect(self.open_image)
         self.loader.ready.connect(self._image_loaded)  # a preview, then the full image
@@ -372,10 +375,10 @@ class MainWindow(QMainWindow):
             self.flow.clear_hint(DRAW_HINT)
             self.statusBar().showMessage("Cancelled", 2000)
             return
-        had_pending = bool(self.scene.pending) or self.carry.pending
+        had_pending = bool(self.suggestions) or self.carry.pending
         self.carry.discard()
         self.scene.clear_picks()
-        self.scene.clear_pending()
+        self.suggestions.clear()
         if had_pending:
             self.statusBar().showMessage("Suggestions discarded", 3000)
 

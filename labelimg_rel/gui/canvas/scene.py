@@ -24,6 +24,7 @@ from PyQt5.QtWidgets import (
     QGraphicsSceneMouseEvent,
 )
 
+from ...view_state import BoxVisibility, Pair, Suggestions
 from ..document import AnnotationDocument
 from .arrows import ArrowLayer, RelationItem
 from .canvas_layout import LayoutReport
@@ -47,12 +48,17 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
     picks_changed = pyqtSignal()
     box_double_clicked = pyqtSignal(object)
     pending_clicked = pyqtSignal(object, object, bool)  # subject, object, change (not accept)
-    pending_changed = pyqtSignal()  # suggestions shown, accepted, dropped or cleared
     focus_changed = pyqtSignal(object)  # the focused box id, or None
 
-    def __init__(self, doc: AnnotationDocument, known_labels: list[str]) -> None:
+    def __init__(self, doc: AnnotationDocument, known_labels: list[str],
+                 suggestions: Suggestions | None = None,
+                 visibility: BoxVisibility | None = None) -> None:
         super().__init__()
         self.doc = doc
+        # The canvas draws these; it never changes them (the edit controller and the objects
+        # panel do).
+        self.suggestions = suggestions if suggestions is not None else Suggestions()
+        self.visibility = visibility if visibility is not None else BoxVisibility()
         self.known_labels = known_labels
         self.pixmap_item = QGraphicsPixmapItem()
         self.pixmap_item.setZValue(-1)
@@ -60,7 +66,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self.addItem(self.pixmap_item)
         self.arrow_layer = ArrowLayer(self._all_arrows, self.ensure_layout)
         self.addItem(self.arrow_layer)
-        # Selection restyles arrows; visibility changes go through set_box_visible/relayout.
+        # Selection restyles arrows; visibility changes go through _visibility_changed.
         self.selectionChanged.connect(self.arrow_layer.invalidate)
         self.selectionChanged.connect(self._update_focus)
         self.layout_report = LayoutReport()
@@ -79,13 +85,13 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self._by_pair: dict[frozenset[int], set[int]] = {}
         self._by_box: dict[int, set[frozenset[int]]] = {}
         self.picks: list[int] = []
-        # Suggested relations not yet accepted: (subject, object) -> (arrow, predicate).
-        self.pending: dict[tuple[int, int], tuple[RelationItem, str]] = {}
+        # The dashed arrows of self.suggestions, by (subject, object).
+        self.pending_items: dict[Pair, RelationItem] = {}
+        self._pending_serial = 0
         # Set by the edit controller: (box id, rect, undo text) -> accepted. The scene never
         # builds commands itself; a move or resize is an intent it hands over.
         self.edit_box_rect: Callable[[int, tuple[int, int, int, int], str], bool] | None = None
         self.drawing = False
-        self.hidden_boxes: set[int] = set()
         self._draw_origin: QPointF | None = None
         self._draw_item: QGraphicsRectItem | None = None
         self._drag_from: int | None = None
@@ -95,6 +101,8 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         doc.box_removed.connect(self._on_box_removed)
         doc.relation_changed.connect(self._on_relation_changed)
         doc.relation_removed.connect(self._on_relation_removed)
+        self.suggestions.observe(self._suggestions_changed)
+        self.visibility.observe(self._visibility_changed)
 
     # ---- image and full rebuild -----------------------------------------------------------
     def set_view_scale(self, scale: float) -> None:
@@ -106,7 +114,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self.schedule_layout()
 
     def _all_arrows(self) -> list[RelationItem]:
-        return [*self.arrows.values(), *(item for item, _ in self.pending.values())]
+        return [*self.arrows.values(), *self.pending_items.values()]
 
     def all_arrows(self) -> list[RelationItem]:
         """Every arrow on the canvas: relations and pending suggestions."""
@@ -137,15 +145,14 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         return QRectF(0, 0, ann.width, ann.height) if ann else QRectF()
 
     def rebuild(self) -> None:
-        self.clear_pending()
-        for item in [*self.boxes.values(), *self.arrows.values()]:
+        for item in [*self.boxes.values(), *self.arrows.values(), *self.pending_items.values()]:
             self.removeItem(item)
+        self.pending_items.clear()  # the controller clears the suggestions themselves
         self.boxes.clear()
         self.arrows.clear()
         self._by_pair.clear()
         self._by_box.clear()
         self.picks.clear()
-        self.hidden_boxes.clear()
         self._hover_box = self.focus_box = None
         self.schedule_layout()
         ann = self.doc.ann
@@ -162,7 +169,6 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
 
     # ---- document -> items ----------------------------------------------------------------
     def _on_box_changed(self, box_id: int, update_arrows: bool = True) -> None:
-        self._drop_pending_of(box_id)
         ann = self.doc.ann
         box = ann.boxes[box_id]
         item = self.boxes.get(box_id)
@@ -174,7 +180,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             item.on_moved = self._relayout_box
             item.on_edited = self._box_edited
             item.on_hover = self._box_hovered
-            item.setVisible(box_id not in self.hidden_boxes)
+            item.setVisible(self.visibility.is_visible(box_id))
             self.addItem(item)
             self.boxes[box_id] = item
         else:
@@ -186,7 +192,6 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             self._relayout_box(box_id)
 
     def _on_box_removed(self, box_id: int) -> None:
-        self._drop_pending_of(box_id)
         item = self.boxes.pop(box_id, None)
         if item is not None:
             self.removeItem(item)
@@ -222,7 +227,6 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
 
     def _on_relation_changed(self, relation_id: int) -> None:
         rel = self.doc.ann.relations[relation_id]
-        self._remove_pending((rel.subject_id, rel.object_id))
         self._ensure_arrow(relation_id)
         self._relayout_pair(rel.subject_id, rel.object_id)
 
@@ -272,8 +276,8 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             self._apply_visibility(item)
         self.schedule_layout()
         for d in ((a, b), (b, a)):
-            if d in self.pending and d[0] in self.boxes and d[1] in self.boxes:
-                item = self.pending[d][0]
+            item = self.pending_items.get(d)
+            if item is not None and d[0] in self.boxes and d[1] in self.boxes:
                 item.lane = lanes.get(d, 0)
                 item.update_geometry(self.boxes[d[0]].scene_rect_now(),
                                      self.boxes[d[1]].scene_rect_now())
@@ -282,17 +286,26 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         for rid, item in self.arrows.items():
             item.set_in_issue(rid in relation_ids)
 
-    def set_box_visible(self, box_id: int, visible: bool) -> None:
-        (self.hidden_boxes.discard if visible else self.hidden_boxes.add)(box_id)
-        if box_id in self.boxes:
-            self.boxes[box_id].setVisible(visible)
-            self._relayout_box(box_id)
+    def _visibility_changed(self, box_id: int | None, visible: bool) -> None:
+        targets = list(self.boxes) if box_id is None else [box_id]
+        for bid in targets:
+            item = self.boxes.get(bid)
+            if item is not None and item.isVisible() != self.visibility.is_visible(bid):
+                item.setVisible(self.visibility.is_visible(bid))
+                self._relayout_box(bid)
 
     # ---- pending suggestions --------------------------------------------------------------
-    def show_pending(self, triples: list[tuple[int, str, int]]) -> None:
-        self.clear_pending()
-        for k, (s, predicate, o) in enumerate(triples):
-            item = RelationItem(-(k + 1), self.arrow_layer)
+    def _suggestions_changed(self, added: list[Pair], removed: list[Pair]) -> None:
+        for pair in removed:
+            item = self.pending_items.pop(pair, None)
+            if item is not None:
+                self.removeItem(item)
+        for s, o in added:
+            predicate = self.suggestions.predicate(s, o)
+            if predicate is None or s not in self.boxes or o not in self.boxes:
+                continue
+            self._pending_serial += 1  # negative ids: never a relation's
+            item = RelationItem(-self._pending_serial, self.arrow_layer)
             item.gap, item.head = self._gap, self._head
             item.pending = True
             item.pair = (s, o)
@@ -301,33 +314,11 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             self._style_arrow(item)
             item.setToolTip("Suggested: click to accept, Shift+click or double-click to change")
             self.addItem(item)
-            self.pending[(s, o)] = (item, predicate)
-        for s, o in {frozenset(p) for p in self.pending}:
+            self.pending_items[(s, o)] = item
+        for s, o in {frozenset(p) for p in added}:
             self._relayout_pair(s, o)
-        self.pending_changed.emit()
-
-    def clear_pending(self) -> None:
-        for item, _ in self.pending.values():
-            self.removeItem(item)
-        had = bool(self.pending)
-        if had:
-            self.schedule_layout()
-        self.pending.clear()
+        self.schedule_layout()
         self.arrow_layer.invalidate()
-        if had:
-            self.pending_changed.emit()
-
-    def _remove_pending(self, pair: tuple[int, int]) -> None:
-        entry = self.pending.pop(pair, None)
-        if entry is not None:
-            self.removeItem(entry[0])
-            self.schedule_layout()
-            self.pending_changed.emit()
-
-    def _drop_pending_of(self, box_id: int) -> None:
-        """Suggestions were made for the old geometry; a box edit makes them stale."""
-        for pair in [p for p in self.pending if box_id in p]:
-            self._remove_pending(pair)
 
     # ---- picks (subject, object) ----------------------------------------------------------
     def pick(self, box_id: int) -> None:

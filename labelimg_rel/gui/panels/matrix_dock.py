@@ -27,9 +27,8 @@ def attach_matrix(w: MainWindow, beside: QDockWidget) -> QDockWidget:
     panel.message.connect(lambda text: w.statusBar().showMessage(text, 4000))
     w.scene.selectionChanged.connect(
         lambda: panel.follow_relations(w.scene.selected_relation_ids()))
-    w.scene.pending_changed.connect(
-        lambda: panel.model.set_pending([(s, o, p) for (s, o), (_i, p)
-                                         in w.scene.pending.items()]))
+    w.suggestions.observe(lambda _added, _removed: panel.model.set_pending(
+        [(s, o, p) for s, p, o in w.suggestions.triples()]))
     return dock
 
 

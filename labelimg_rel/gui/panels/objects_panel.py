@@ -1,34 +1,42 @@
-"""The objects dock: the image's boxes with ids and visibility checkboxes."""
+"""The objects dock: the image's boxes with ids and checkboxes that show or hide them (the
+choice lives in the window's BoxVisibility, which the canvas follows too)."""
 
 from __future__ import annotations
 
 from PyQt5.QtCore import Qt, pyqtSignal
 from PyQt5.QtWidgets import QListWidget, QListWidgetItem, QVBoxLayout, QWidget
 
+from ...view_state import BoxVisibility
 from ..document import AnnotationDocument
 
 
 class ObjectsPanel(QWidget):
     # Box ids as Python objects: a pyqtSignal(int) aborts the process on a value >= 2**31.
-    visibility_changed = pyqtSignal(object, bool)
     box_clicked = pyqtSignal(object)
 
-    def __init__(self, doc: AnnotationDocument) -> None:
+    def __init__(self, doc: AnnotationDocument, visibility: BoxVisibility | None = None) -> None:
         super().__init__()
         self.doc = doc
+        self.visibility = visibility if visibility is not None else BoxVisibility()
         self.list = QListWidget()
-        self.hidden: set[int] = set()
         layout = QVBoxLayout(self)
         layout.addWidget(self.list)
         self.list.itemChanged.connect(self._item_changed)
         self.list.itemClicked.connect(lambda item: self.box_clicked.emit(item.data(Qt.UserRole)))
-        doc.reset.connect(self._reset)
+        doc.reset.connect(self.refresh)
         doc.box_changed.connect(self.refresh)
         doc.box_removed.connect(self.refresh)
+        self.visibility.observe(self._visibility_changed)
 
-    def _reset(self) -> None:
-        self.hidden.clear()  # visibility is a view choice per image, not saved
-        self.refresh()
+    def _visibility_changed(self, box_id: int | None, visible: bool) -> None:
+        self.list.blockSignals(True)
+        for row in range(self.list.count()):
+            item = self.list.item(row)
+            bid = item.data(Qt.UserRole)
+            if box_id is None or bid == box_id:
+                item.setCheckState(Qt.Checked if self.visibility.is_visible(bid)
+                                   else Qt.Unchecked)
+        self.list.blockSignals(False)
 
     def refresh(self, *_args: object) -> None:
         if self.doc.ann is None:
@@ -41,15 +49,14 @@ class ObjectsPanel(QWidget):
                                                                else ""))
             item.setData(Qt.UserRole, box.id)
             item.setFlags(item.flags() | Qt.ItemIsUserCheckable)
-            item.setCheckState(Qt.Unchecked if box.id in self.hidden else Qt.Checked)
+            item.setCheckState(Qt.Checked if self.visibility.is_visible(box.id)
+                               else Qt.Unchecked)
             self.list.addItem(item)
         self.list.blockSignals(False)
 
     def _item_changed(self, item: QListWidgetItem) -> None:
         bid = item.data(Qt.UserRole)
-        visible = item.checkState() == Qt.Checked
-        (self.hidden.discard if visible else self.hidden.add)(bid)
-        self.visibility_changed.emit(bid, visible)
+        self.visibility.set_visible(bid, item.checkState() == Qt.Checked)
 
     def select(self, box_ids: list[int]) -> None:
         self.list.blockSignals(True)
