@@ -362,7 +362,7 @@ def measure_ours(app: QApplication, images: str, labels: str, hold_keys: int,
     out["review_scan_s"] = round(time.perf_counter() - t0, 2)
     out.update({"save_ms": round(statistics.median(saves), 2),
                 "paint_ms": round(statistics.median(paints), 1), "rss_mb": round(rss_mb(), 1)})
-    window.autosave_action.setChecked(False)
+    window.acts.autosave.setChecked(False)
     window.doc.mark_saved()
     window.close()
     app.processEvents()

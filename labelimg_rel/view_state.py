@@ -1,5 +1,5 @@
-"""What the window shows besides the annotation: relations suggested but not yet accepted, and
-boxes the user hid. Neither is saved, both last one image.
+"""What the window shows besides the annotation: relations suggested but not yet accepted, boxes
+the user hid (neither saved, both last one image) and what the live review checks.
 
 Plain observable objects, so the canvas, the relation matrix and the objects list show one state
 instead of three copies, and the edit controller reads suggestions without a canvas.
@@ -8,6 +8,7 @@ instead of three copies, and the edit controller reads suggestions without a can
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 
 Pair = tuple[int, int]  # (subject id, object id)
 Triple = tuple[int, str, int]  # (subject id, predicate, object id)
@@ -110,3 +111,10 @@ class BoxVisibility:
         self._hidden.clear()
         if had:
             self._notify(None, True)
+
+
+@dataclass
+class ReviewOptions:
+    """What the live review checks beyond consistency; the window keeps it with the prefs."""
+
+    geometry: bool = False  # also flag predicates that the boxes' positions contradict

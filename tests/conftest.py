@@ -66,7 +66,7 @@ def make_window(qtbot, isolated_settings):
         window = MainWindow(load_label_set())
         windows.append(window)
         if autosave is not None:
-            window.autosave_action.setChecked(autosave)
+            window.acts.autosave.setChecked(autosave)
         qtbot.addWidget(window)
         window.resize(1200, 800)
         window.show()

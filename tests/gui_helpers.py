@@ -148,4 +148,4 @@ def export_from_menu(window, out, sgg: bool = False) -> None:
         dlg.accept()
 
     QTimer.singleShot(0, fill)
-    window.export_action.trigger()
+    window.acts.export.trigger()

@@ -59,7 +59,7 @@ def test_f_shows_only_the_focused_box_relations(make_window, tmp_path):
     window = _window(make_window, tmp_path)
     click_box(window, 3)
     key(window, Qt.Key_F)
-    assert window.focus_action.isChecked()
+    assert window.acts.focus.isChecked()
     visible = {rid for rid, a in window.scene.arrows.items() if a.isVisible()}
     assert visible == {3, 4}
     report = window.scene.ensure_layout()

@@ -59,9 +59,9 @@ def test_move_resize_nudge_and_undo(make_window, tmp_path):
     key(window, Qt.Key_Right)
     key(window, Qt.Key_Down, Qt.ShiftModifier)
     assert box.rect == (before[0] + 2, before[1] + 10, before[2] + 2, before[3] + 10)
-    window.undo_action.trigger()  # nudges merge into one step
+    window.acts.undo.trigger()  # nudges merge into one step
     assert box.rect == before
-    assert window.undo_action.text().startswith("&Undo Resize box")
+    assert window.acts.undo.text().startswith("&Undo Resize box")
 
 
 def test_delete_and_duplicate_box(make_window, tmp_path):

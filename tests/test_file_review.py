@@ -62,7 +62,7 @@ def test_unlabelled_frame_gets_a_file_only_when_edited(make_window, demo_data):
 
 def test_autosave_off_asks_and_is_remembered(make_window, demo_data, monkeypatch):
     window = make_window(demo_data["images"], demo_data["labels"])
-    window.autosave_action.trigger()  # off
+    window.acts.autosave.trigger()  # off
     assert window.prefs.autosave is False
     key(window, Qt.Key_Space)
     asked = []
@@ -75,7 +75,7 @@ def test_autosave_off_asks_and_is_remembered(make_window, demo_data, monkeypatch
     key(window, Qt.Key_D)
     assert window.current != current
     assert not os.path.exists(window.dataset.save_path(current))
-    assert make_window().autosave_action.isChecked() is False
+    assert make_window().acts.autosave.isChecked() is False
 
 
 def test_closing_with_unsaved_changes_asks(make_window, demo_data, monkeypatch):
@@ -113,7 +113,7 @@ def test_unreadable_annotation_is_left_byte_identical(make_window, tmp_path):
     assert "left untouched" in dismiss_dialogs(window)[0]  # the refused save says why
     assert bad.read_bytes() == b"<annotation><object><name>cup</name>"
     assert window.files_panel.model.infos["a.png"].status == Status.UNREADABLE
-    window.overwrite_action.trigger()
+    window.acts.overwrite.trigger()
     key(window, Qt.Key_Space)
     key(window, Qt.Key_S, Qt.ControlModifier)
     assert read_voc(bad).verified

@@ -239,7 +239,7 @@ WINDOW_SCRIPT = textwrap.dedent("""
     from test_fuzz import exercise_window
     app = QApplication([])
     window = MainWindow(load_label_set())
-    window.autosave_action.setChecked(False)
+    window.acts.autosave.setChecked(False)
     window.resize(1000, 700)
     window.show()
     visited = exercise_window(window, sys.argv[1], app.processEvents)

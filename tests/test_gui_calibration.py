@@ -25,7 +25,7 @@ def test_clicks_in_suggested_frames_give_the_camera(make_window, tmp_path):
     window = make_window(demo["images"], demo["labels"])
     window.load_poses(demo["poses"])
     window.pose_panel.interpolate.setChecked(True)
-    window.calibrate_action.trigger()
+    window.acts.calibrate.trigger()
     panel = window.calibration
     frames = [panel.suggested.item(i).text() for i in range(panel.suggested.count())]
     assert len(frames) == 8 and len(set(frames)) == 8
@@ -47,7 +47,7 @@ def test_clicks_in_suggested_frames_give_the_camera(make_window, tmp_path):
         assert np.hypot(*(got - np.array(truth_px(name)))) < 1.0
     assert json.loads(open(path).read())["calibration"]["points"] == 7
     assert window.camera.path == path  # in use at once: the marker shows
-    window.calibrate_action.trigger()  # off: clicks select again
+    window.acts.calibrate.trigger()  # off: clicks select again
     assert not window.view.viewport().testAttribute(Qt.WA_SetCursor)
 
 
@@ -63,7 +63,7 @@ def test_the_clock_offset_is_estimated_from_the_clicks_and_applied(make_window, 
     window = make_window(demo["images"], demo["labels"])
     window.load_poses(demo["poses"])
     window.pose_panel.interpolate.setChecked(True)
-    window.calibrate_action.trigger()
+    window.acts.calibrate.trigger()
     panel = window.calibration
     for name in window.dataset.images[::3]:  # 14 clicks along the sweep
         window.open_image(name)
@@ -84,7 +84,7 @@ def test_an_existing_camera_json_is_replaced_only_when_the_user_agrees(make_wind
     window = make_window(demo["images"], demo["labels"])
     window.load_poses(demo["poses"])
     window.pose_panel.interpolate.setChecked(True)
-    window.calibrate_action.trigger()
+    window.acts.calibrate.trigger()
     panel = window.calibration
     for i in range(panel.suggested.count()):
         name = panel.suggested.item(i).text()

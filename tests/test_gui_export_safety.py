@@ -34,7 +34,7 @@ def drive_export_dialog(window, steps) -> dict:
         dlg.reject()
 
     QTimer.singleShot(0, fill)
-    window.export_action.trigger()
+    window.acts.export.trigger()
     return log
 
 

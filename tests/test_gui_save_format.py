@@ -46,9 +46,9 @@ def json_frame(window):
 
 
 def to_reference(window):
-    window.reference_format_action.trigger()
+    window.acts.reference_format.trigger()
     assert window.dataset.save_format == "reference"
-    assert window.reference_format_action.isChecked()
+    assert window.acts.reference_format.isChecked()
 
 
 def ctrl_s(window):
@@ -134,11 +134,11 @@ def test_choice_is_remembered_per_folder(make_window, demo_data, tmp_path):
 
     again = make_window(demo_data["images"], demo_data["labels"])
     assert again.dataset.save_format == "reference"
-    assert again.reference_format_action.isChecked()
+    assert again.acts.reference_format.isChecked()
     assert "Format: JSON" in again.session.label.text()
     again.open_dir(other["images"], other["labels"])
     assert again.dataset.save_format == "voc"
-    assert not again.reference_format_action.isChecked()
+    assert not again.acts.reference_format.isChecked()
     assert "Format" not in again.session.label.text()
     again.open_dir(demo_data["images"])  # its remembered save dir and format come back
     assert again.dataset.save_dir == demo_data["labels"]

@@ -20,8 +20,8 @@ def _window(make_window, tmp_path, n_images=1):
             ann.add_box(label, (40 + 180 * j, 150, 140 + 180 * j, 250))
         write_voc(ann, tmp_path / "img" / f"a{i}.xml")
     window = make_window(tmp_path / "img")
-    if window.inverse_action.isChecked():
-        window.inverse_action.trigger()
+    if window.acts.inverse.isChecked():
+        window.acts.inverse.trigger()
     return window
 
 
@@ -219,11 +219,11 @@ def test_nudge_and_duplicate_of_several_boxes_are_one_undo_step(make_window, tmp
         x1, y1, x2, y2 = before[b]
         assert window.doc.ann.boxes[b].rect == (x1 + 2, y1 + 10, x2 + 2, y2 + 10)
     assert _undo_texts(window) == ["Nudge 2 boxes"]
-    window.undo_action.trigger()
+    window.acts.undo.trigger()
     assert {b: window.doc.ann.boxes[b].rect for b in (1, 2)} == before
     window.scene.select_only([1, 2])
     key(window, Qt.Key_D, Qt.ControlModifier)
     assert len(window.doc.ann.boxes) == 5
     assert _undo_texts(window)[-1] == "Duplicate 2 boxes"
-    window.undo_action.trigger()
+    window.acts.undo.trigger()
     assert len(window.doc.ann.boxes) == 3

@@ -35,7 +35,7 @@ def test_accept_all_is_one_undo_step_and_esc_discards(make_window, demo_data):
     window = boxes_only_frame(make_window, demo_data)
     key(window, Qt.Key_G)
     key(window, Qt.Key_Return)
-    window.undo_action.trigger()
+    window.acts.undo.trigger()
     assert window.doc.ann.relations == {}
     key(window, Qt.Key_G)
     assert window.suggestions
@@ -72,13 +72,13 @@ def test_click_accepts_one_and_shift_click_changes_it(make_window, demo_data):
 
 def test_inverse_completion_creates_both_in_one_step(make_window, demo_data):
     window = boxes_only_frame(make_window, demo_data)
-    assert window.inverse_action.isChecked()  # on by default
+    assert window.acts.inverse.isChecked()  # on by default
     click_box(window, 1)
     click_box(window, 2)
     key(window, Qt.Key_1)
     keys = sorted(r.key for r in window.doc.ann.relations.values())
     assert keys == [(1, "left of", 2), (2, "right of", 1)]
-    window.undo_action.trigger()
+    window.acts.undo.trigger()
     assert window.doc.ann.relations == {}
 
 

@@ -19,8 +19,8 @@ def _window_with_boxes(make_window, tmp_path, labels=("red container", "orange c
         ann.add_box(label, (40 + 180 * i, 150, 140 + 180 * i, 250))
     write_voc(ann, tmp_path / "img" / "a.xml")
     window = make_window(tmp_path / "img")
-    if window.inverse_action.isChecked() != inverse:
-        window.inverse_action.trigger()
+    if window.acts.inverse.isChecked() != inverse:
+        window.acts.inverse.trigger()
     return window
 
 
@@ -143,8 +143,8 @@ def test_change_reverse_and_delete_in_the_panel_are_undoable(make_window, tmp_pa
     assert keys_of(window) == [(2, "above", 1)]
     texts = [window.doc.undo_stack.text(i) for i in range(window.doc.undo_stack.count())]
     assert texts[-2:] == ["Change relation #1 to 'above'", "Reverse relation #1"]
-    window.undo_action.trigger()
-    window.undo_action.trigger()
+    window.acts.undo.trigger()
+    window.acts.undo.trigger()
     assert keys_of(window) == [(1, "left of", 2)]
     panel.select_ids([1])
     window.relations_panel.delete_clicked.emit()

@@ -16,7 +16,7 @@ BOXES_ONLY_FRAME, CORRECT_FRAME = 2, 5  # demo frames: boxes without relations; 
 
 def dock_matrix(window) -> RelationMatrixPanel:
     """The window's own matrix dock, shown (Ctrl+M raises it the same way)."""
-    window.matrix_action.trigger()
+    window.acts.matrix.trigger()
     return window.matrix_panel
 
 
@@ -123,7 +123,7 @@ def test_create_with_inverse_completion_fills_the_mirror_cell_and_undoes_as_one(
                                                                                demo_data):
     window = make_window(demo_data["images"], demo_data["labels"])
     panel = dock_matrix(window)
-    assert window.inverse_action.isChecked()
+    assert window.acts.inverse.isChecked()
     for _ in range(BOXES_ONLY_FRAME):
         mkey(window, panel, Qt.Key_D)
     assert window.doc.ann.relations == {} and len(panel.model.ids) == 4
@@ -157,7 +157,7 @@ def test_delete_removes_the_cell_and_offers_the_inverse_undo_restores(make_windo
     text, mirror = cell(panel, 3, 4), cell(panel, 4, 3)
     assert text and mirror
     shortcut = []  # the window's Delete (canvas selection) must leave the key to the matrix
-    window.delete_action.triggered.connect(lambda: shortcut.append(True))
+    window.acts.delete.triggered.connect(lambda: shortcut.append(True))
     seen = answer_next_dialog(keys=(Qt.Key_Escape,))  # "Also delete the inverse?" No
     mkey(window, panel, Qt.Key_Delete)
     assert seen == ["Inverse relation"]
@@ -252,7 +252,7 @@ def test_stacked_predicates_and_box_edits_keep_the_matrix_in_step(make_window, d
     window.open_image(window.dataset.images[CORRECT_FRAME])
     panel = dock_matrix(window)
     first = cell(panel, 1, 2)
-    window.inverse_action.trigger()  # off: one extra relation on the pair, nothing else
+    window.acts.inverse.trigger()  # off: one extra relation on the pair, nothing else
     window.editor.create_relation(1, 2, "above")
     assert cell(panel, 1, 2) == f"{first}\nabove"  # stacked, in id order
     go_to(window, panel, (1, 2))

@@ -44,7 +44,7 @@ def two_datasets(tmp_path) -> tuple[dict, dict]:
 
 def open_dir_from_menu(window, folder) -> None:
     answers = Answers(folder)
-    window.open_action.trigger()
+    window.acts.open_dir.trigger()
     assert answers.done, answers.seen
     window.files_panel.model.finish_scan()
 

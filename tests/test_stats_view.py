@@ -14,7 +14,7 @@ from tests.test_stats import _dataset as hand_counted_folder
 
 
 def open_stats(window, qtbot) -> StatsDialog:
-    window.stats_action.trigger()
+    window.acts.stats.trigger()
     dlg = window.stats_dialog
     qtbot.waitUntil(lambda: dlg.thread is None and dlg.stats is not None, timeout=20000)
     return dlg
@@ -120,7 +120,7 @@ def test_unsaved_edits_are_saved_first_or_noted(make_window, tmp_path, qtbot):
     assert not window.doc.is_dirty() and not dlg.note.isVisible()
     assert sum(n for _l, n in painted(dlg)["classes"]) == 4
 
-    window.autosave_action.trigger()  # off: the window asks; Cancel keeps the edit unsaved
+    window.acts.autosave.trigger()  # off: the window asks; Cancel keeps the edit unsaved
     window.scene.select_only([next(iter(window.doc.ann.boxes))])
     key(window, Qt.Key_Delete)
     answers = Answers(QMessageBox.Cancel)

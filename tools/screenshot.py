@@ -50,7 +50,7 @@ def _calibration(window, folder: str, shot) -> None:  # noqa: ANN001 - window, c
     window.open_dir(demo["images"], demo["labels"])
     window.load_poses(demo["poses"])
     window.pose_panel.interpolate.setChecked(True)
-    window.calibrate_action.trigger()
+    window.acts.calibrate.trigger()
     panel, camera = window.calibration, demo_camera(1920, 1080)
     for i in range(min(7, panel.suggested.count())):
         name = panel.suggested.item(i).text()
@@ -90,7 +90,7 @@ def main(out_dir: str) -> None:
     window.load_poses(paths["poses"])
     shot("screenshot.png")
     window.open_image(window.dataset.images[MISLABELLED_FRAME])
-    window.matrix_action.trigger()
+    window.acts.matrix.trigger()
     shot("screenshot_matrix.png")
     window.open_image(window.dataset.images[0])
     window.scene.select_only([2])

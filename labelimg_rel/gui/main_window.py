@@ -16,7 +16,7 @@ from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
 from ..review import flag_message, review
-from ..view_state import BoxVisibility, Suggestions
+from ..view_state import BoxVisibility, ReviewOptions, Suggestions
 from .actions import build_actions
 from .canvas.camera_overlay import install as install_camera
 from .canvas.canvas_flow import CanvasFlow
@@ -58,6 +58,7 @@ class MainWindow(QMainWindow):
         self.doc = AnnotationDocument(self)
         self.suggestions = Suggestions()
         self.visibility = BoxVisibility()
+        self.review_options = ReviewOptions(geometry=self.prefs.flag("geometry_check", False))
         self.scene = AnnotationScene(self.doc, labels.classes, self.suggestions, self.visibility)
         self.view = CanvasView(self.scene)
         self.setCentralWidget(self.view)
@@ -83,7 +84,7 @@ class MainWindow(QMainWindow):
         self.zoom_label = QLabel()
         self.statusBar().addPermanentWidget(self.session.label)
         self.statusBar().addPermanentWidget(self.zoom_label)
-        build_actions(self)
+        self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         self.carry = install_carry(self)
         self.camera = install_camera(self)
         self.calibration = install_calibration(self)
@@ -331,7 +332,7 @@ class MainWindow(QMainWindow):
         self.prefs.autosave = on
 
     def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802
-        if not self.maybe_save(ask=not self.autosave_action.isChecked()):
+        if not self.maybe_save(ask=not self.acts.autosave.isChecked()):
             event.ignore()
             return
         self.prefs.save_window(self.saveGeometry(), self.saveState())
@@ -383,6 +384,7 @@ class MainWindow(QMainWindow):
             self.statusBar().showMessage("Suggestions discarded", 3000)
 
     def _set_geometry(self, on: bool) -> None:
+        self.review_options.geometry = on
         self.prefs.set_flag("geometry_check", on)
         self._after_edit()
 
@@ -422,7 +424,7 @@ class MainWindow(QMainWindow):
     def _after_edit(self) -> None:
         self.relations_panel.refresh()
         if self.doc.ann is not None:
-            issues = review(self.doc.ann, self.labels, geometry=self.geometry_action.isChecked(),
+            issues = review(self.doc.ann, self.labels, geometry=self.review_options.geometry,
                             effector=self.camera.effector_for_current())
             self.issues_panel.set_issues(issues)
             self.matrix_panel.model.set_issues(issues)

@@ -159,7 +159,7 @@ class SaveFlow:
         w = self.w
         if not w.doc.is_dirty() or w.doc.read_only or w.current is None:
             return True
-        if w.autosave_action.isChecked() and not ask:
+        if w.acts.autosave.isChecked() and not ask:
             return self.save(leaving=True)
         answer = QMessageBox.question(
             w, "Unsaved changes", f"{w.current} has unsaved changes. Save them?",

@@ -173,8 +173,9 @@ class Session:
         self.label.show_session(dataset.image_dir if dataset else None,
                                 dataset.save_dir if dataset else None, self.poses_path,
                                 save_format)
-        toggle = getattr(self.w, "reference_format_action", None)  # built after the session
-        if toggle is not None:
+        acts = getattr(self.w, "acts", None)  # built after the session
+        if acts is not None:
+            toggle = acts.reference_format
             toggle.blockSignals(True)
             toggle.setChecked(save_format == "reference")
             toggle.setEnabled(dataset is not None)

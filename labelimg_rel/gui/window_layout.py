@@ -16,6 +16,7 @@ from PyQt5.QtGui import QIcon
 from PyQt5.QtWidgets import QApplication, QDockWidget, QFrame, QScrollArea, QStyle, QWidget
 
 if TYPE_CHECKING:
+    from .actions import Actions
     from .main_window import MainWindow
 
 MAX_SIZE = QSize(1400, 900)
@@ -91,20 +92,20 @@ def apply_default_geometry(w: MainWindow, predicates: QDockWidget, below: QDockW
                                         int(round(size.height() * 0.3))], Qt.Vertical)
 
 
-def style_toolbar(w: MainWindow) -> None:
+def style_toolbar(acts: Actions) -> None:
     """Icons with short text under them, like a desktop app's main toolbar."""
     texts = [
-        (w.open_action, "Open", None, QStyle.SP_DirOpenIcon),
-        (w.prev_action, "Prev", None, QStyle.SP_ArrowBack),
-        (w.next_action, "Next", None, QStyle.SP_ArrowForward),
-        (w.save_action, "Save", None, QStyle.SP_DialogSaveButton),
-        (w.draw_action, "Box", "box", None),
-        (w.relate_action, "Relate", "relate", None),
-        (w.suggest_action, "Suggest", "suggest", None),
-        (w.focus_action, "Focus", "focus", None),
-        (w.verify_action, "Verify", None, QStyle.SP_DialogApplyButton),
-        (w.next_issue_action, "Issues", "issue", QStyle.SP_MessageBoxWarning),
-        (w.fit_action, "Fit", "fit", None),
+        (acts.open_dir, "Open", None, QStyle.SP_DirOpenIcon),
+        (acts.prev_image, "Prev", None, QStyle.SP_ArrowBack),
+        (acts.next_image, "Next", None, QStyle.SP_ArrowForward),
+        (acts.save, "Save", None, QStyle.SP_DialogSaveButton),
+        (acts.draw, "Box", "box", None),
+        (acts.relate, "Relate", "relate", None),
+        (acts.suggest, "Suggest", "suggest", None),
+        (acts.focus, "Focus", "focus", None),
+        (acts.verify, "Verify", None, QStyle.SP_DialogApplyButton),
+        (acts.next_issue, "Issues", "issue", QStyle.SP_MessageBoxWarning),
+        (acts.fit, "Fit", "fit", None),
     ]
     for act, text, name, fallback in texts:
         act.setIconText(text)
@@ -112,5 +113,5 @@ def style_toolbar(w: MainWindow) -> None:
         shortcut = act.shortcut().toString()
         if shortcut:
             act.setToolTip(f"{act.text().replace('&', '')} ({shortcut})")
-    w.toolbar.setToolButtonStyle(Qt.ToolButtonTextUnderIcon)
-    w.toolbar.setIconSize(QSize(22, 22))
+    acts.toolbar.setToolButtonStyle(Qt.ToolButtonTextUnderIcon)
+    acts.toolbar.setIconSize(QSize(22, 22))

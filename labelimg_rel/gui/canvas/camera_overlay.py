@@ -150,9 +150,8 @@ def _calibration_rms(path: str) -> float | None:
 def install(w: MainWindow) -> CameraOverlay:
     """The overlay, its File-menu action and its updates on image, pose and folder changes."""
     overlay = CameraOverlay(w)
-    file_menu = w.menuBar().actions()[0].menu()
-    file_menu.insertAction(w.save_action, overlay.action)
-    w.camera_action = overlay.action
+    w.acts.menu("file").insertAction(w.acts.save, overlay.action)
+    w.acts.camera = overlay.action
     w.pose_panel.synced.connect(overlay.update)
     w.doc.reset.connect(overlay.update)
     return overlay

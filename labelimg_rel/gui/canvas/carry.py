@@ -158,8 +158,8 @@ class CarryForward:
 def install(w: MainWindow) -> CarryForward:
     """Create the controller, its Edit-menu toggle, and route Space and Enter through it."""
     carry = CarryForward(w)
-    w.menuBar().actions()[1].menu().addAction(carry.action)
-    w.carry_action = carry.action
-    w.verify_action.triggered.disconnect()
-    w.verify_action.triggered.connect(carry.space)
+    w.acts.menu("edit").addAction(carry.action)
+    w.acts.carry = carry.action
+    w.acts.verify.triggered.disconnect()
+    w.acts.verify.triggered.connect(carry.space)
     return carry

@@ -224,7 +224,7 @@ def install(w: MainWindow) -> CalibrationPanel:
             viewport.unsetCursor()
 
     action.toggled.connect(toggled)
-    w.menuBar().actions()[0].menu().insertAction(w.save_action, action)
-    w.calibrate_action = action
+    w.acts.menu("file").insertAction(w.acts.save, action)
+    w.acts.calibrate = action
     w.calibration_dock = dock
     return panel
