@@ -336,6 +336,16 @@ def write_reference_entry(path: str, ann: ImageAnnotation) -> None:
             break
     else:
         entries.append(new)
+    _write_reference(path, entries)
+
+
+def write_reference_copy(path: str, ann: ImageAnnotation) -> None:
+    """A reference JSON holding this image alone: the user's version, kept apart from the
+    dataset's file (the save dialog already asked before replacing ``path``)."""
+    _write_reference(path, to_createml_rel([ann]))
+
+
+def _write_reference(path: str, entries: list[object]) -> None:
     atomic_write_text(path, json.dumps(entries, indent=2) + "\n")
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from PyQt5.QtCore import Qt
 
+from labelimg_rel.formats.createml_rel import read_createml_rel
 from labelimg_rel.formats.voc import read_voc
 from tests.conftest import make_image
 from tests.gui_helpers import Answers, draw_box, key
@@ -117,3 +118,25 @@ def test_close_asks_and_save_mine_as_keeps_both(make_window, tmp_path):
     assert answers.done and not b.isVisible()
     assert target.read_bytes() == theirs and labels_in(copy) == ["yellow container"]
     assert sorted(os.listdir(target.parent)) == ["a.png", "a.xml", "b.png"]
+
+
+def test_save_mine_as_in_a_reference_folder_writes_reference_json(make_window, tmp_path):
+    folder = shared_folder(tmp_path)
+    a, b = make_window(folder), make_window(folder)
+    for w in (a, b):
+        w.acts.reference_format.trigger()
+    assert a.dataset.save_format == b.dataset.save_format == "reference"
+    draw_box(a, "red")
+    key(a, Qt.Key_S, Qt.ControlModifier)
+    target = folder / "a.json"
+    theirs = target.read_bytes()
+    draw_box(b, "yel", (200, 100), (300, 200))
+    copy = tmp_path / "elsewhere" / "a-mine.json"
+    copy.parent.mkdir()
+    answers = Answers("save_as", copy)
+    key(b, Qt.Key_S, Qt.ControlModifier)
+    assert answers.done, answers.seen
+    assert target.read_bytes() == theirs and not (folder / "a.xml").exists()
+    [entry] = read_createml_rel(copy, [str(folder)])
+    assert [x.label for x in entry.boxes.values()] == ["yellow container"]
+    b.doc.mark_saved()

@@ -64,12 +64,15 @@ def ask_save_failed(parent: QWidget | None, name: str, reason: str) -> str:
          (CANCEL, "Cancel", QMessageBox.RejectRole)])
 
 
-def ask_save_path(parent: QWidget | None, suggested: str) -> str:
-    """A file to write the user's version to ("" when cancelled). Qt's own dialog, so it
-    behaves the same everywhere and tests can fill it in."""
-    dlg = QFileDialog(parent, "Save my version as", suggested, "VOC annotation (*.xml)")
+def ask_save_path(parent: QWidget | None, suggested: str, reference: bool = False) -> str:
+    """A file to write the user's version to ("" when cancelled), in the folder's save format
+    unless they pick the other. Qt's own dialog, so it behaves the same everywhere and tests
+    can fill it in."""
+    filters = ["VOC annotation (*.xml)", "Reference JSON (*.json)"]
+    dlg = QFileDialog(parent, "Save my version as", suggested,
+                      ";;".join(filters[::-1] if reference else filters))
     dlg.setAcceptMode(QFileDialog.AcceptSave)
-    dlg.setDefaultSuffix("xml")
+    dlg.setDefaultSuffix("json" if reference else "xml")
     dlg.setOption(QFileDialog.DontUseNativeDialog, True)
     dlg.selectFile(suggested)
     accepted = dlg.exec_() == QFileDialog.Accepted

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 from PyQt5.QtCore import Qt
 from PyQt5.QtWidgets import QMessageBox
 
-from ..dataset import file_info
+from ..dataset import file_info, write_reference_copy
 from ..errors import AnnotationFileError, ConflictError, RefusedError
 from ..formats.voc import write_voc
 from .save_dialogs import (
@@ -139,14 +139,20 @@ class SaveFlow:
         w = self.w
         target = os.path.abspath(w.dataset.save_path(w.current))
         stem = os.path.splitext(os.path.basename(target))[0]
-        path = ask_save_path(w, os.path.join(os.path.dirname(target), f"{stem}.mine.xml"))
+        reference = w.dataset.save_format == "reference"
+        path = ask_save_path(w, os.path.join(os.path.dirname(target),
+                                             f"{stem}.mine.{'json' if reference else 'xml'}"),
+                             reference)
         if not path:
             return False
         try:
             if os.path.abspath(path) == target or (
                     os.path.exists(path) and os.path.samefile(path, target)):
                 raise AnnotationFileError(path, "is the file being protected; pick another one")
-            write_voc(w.doc.ann, path)
+            if path.lower().endswith(".json"):  # the format the name asks for
+                write_reference_copy(path, w.doc.ann)
+            else:
+                write_voc(w.doc.ann, path)
         except (AnnotationFileError, OSError) as exc:
             QMessageBox.warning(w, "Not saved", f"Your version was not written: {exc}")
             return False
