@@ -181,6 +181,22 @@ def test_evenly_spaced_records_read_the_same(tmp_path):
 
 
 @pytest.mark.parametrize("kind", KINDS)
+def test_two_interleaved_pose_topics_each_read_whole(tmp_path, kind):
+    """Two publishers alternate, so each topic's records are evenly spaced, and the last one
+    of the second topic ends its chunk less than a stride from the end."""
+    path = bag_path(tmp_path, kind)
+    stamps = T0 + np.arange(50, dtype=np.int64) * 20_000_000
+    arm = trajectory(np.arange(50))
+    with BagWriter(path, kind) as w:
+        for ns, xyz in zip(stamps.tolist(), arm, strict=True):
+            w.write("/arm_pose", w.pose(ns, xyz), ns)
+            w.write("/camera_pose", w.pose(ns, (9.0, 8.0, 7.0)), ns)
+    for topic, want in (("/arm_pose", arm), ("/camera_pose", np.tile([9.0, 8.0, 7.0], (50, 1)))):
+        track = load_bag_poses(path, topic=topic)
+        assert np.array_equal(track.stamps_ns, stamps) and np.array_equal(track.xyz, want)
+
+
+@pytest.mark.parametrize("kind", KINDS)
 def test_list_topics(tmp_path, kind):
     path = bag_path(tmp_path, kind)
     write_pose_bag(path, kind)

@@ -345,6 +345,14 @@ def _strided(data: bytes, off: np.ndarray) -> tuple[np.ndarray, np.ndarray] | No
     pos = body + 16 + n
     if pos + 24 > stride or o + stride * (len(off) - 1) + pos + 24 > len(data):
         return None
+    if o + stride * len(off) > len(data):
+        # The last record ends the chunk short of a whole stride (topics interleave: the
+        # stride spans the other topic's record too): view the rest, gather that one.
+        head = _strided(data, off[:-1])
+        if head is None:
+            return None
+        tail = _gathered(np.frombuffer(data, dtype=np.uint8), off[-1:])
+        return np.concatenate([head[0], tail[0]]), np.concatenate([head[1], tail[1]])
     layout = np.dtype({"names": ["hl", "dl", "sec", "nsec", "n", "xyz"],
                        "formats": ["<u4", "<u4", "<u4", "<u4", "<u4", ("<f8", 3)],
                        "offsets": [0, 4 + hl, body + 4, body + 8, body + 12, pos],
