@@ -49,7 +49,9 @@ def _gui_parser() -> argparse.ArgumentParser:
     p.add_argument("--classes", help="predefined classes file (same as CLASS_FILE)")
     p.add_argument("--predicates", help="predefined predicates file")
     p.add_argument("--save-dir", help="annotation folder (default: beside each image)")
-    p.add_argument("--poses", help="robot pose file to sync with the images")
+    p.add_argument("--poses", help="robot pose file or ROS bag to sync with the images")
+    p.add_argument("--topic", help="ROS bag: the pose topic (asked for when the bag has several)")
+    p.add_argument("--frame", help="ROS bag tf: the child frame to follow")
     p.add_argument("--demo", action="store_true",
                    help="build the sample dataset in your user data folder and open it")
     return p
@@ -193,7 +195,7 @@ def _run_gui(argv: Sequence[str]) -> int:
         existing_dir(a.save_dir or a.save_dir_pos, "save dir")
     existing_file(a.classes or a.class_file, "class file")
     existing_file(a.predicates, "--predicates")
-    existing_file(a.poses, "--poses")
+    _check_window_poses(a)
     from ..gui.app import run_app
 
     return run_app(
@@ -203,7 +205,20 @@ def _run_gui(argv: Sequence[str]) -> int:
         save_dir=a.save_dir or a.save_dir_pos,
         poses_file=a.poses,
         demo=a.demo,
+        pose_pick={k: v for k, v in (("topic", a.topic), ("frame", a.frame)) if v},
     )
+
+
+def _check_window_poses(a: argparse.Namespace) -> None:
+    """Refuse before a window opens what it could only report later: a missing pose source,
+    and a topic or frame for something that is not a bag."""
+    if a.poses is not None and not os.path.exists(a.poses):
+        raise CliError(f"--poses {a.poses}: no such file or bag")
+    if a.topic or a.frame:
+        from ..formats.pose_sources import is_bag
+
+        if a.poses is None or not is_bag(a.poses):
+            raise CliError("--topic and --frame pick within a ROS bag given with --poses")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

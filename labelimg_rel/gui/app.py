@@ -33,7 +33,8 @@ def ensure_demo() -> dict[str, str]:
 
 def create_window(image_dir: str | None = None, classes_file: str | None = None,
                   predicates_file: str | None = None, save_dir: str | None = None,
-                  demo: bool = False, poses_file: str | None = None) -> MainWindow:
+                  demo: bool = False, poses_file: str | None = None,
+                  pose_pick: dict[str, str] | None = None) -> MainWindow:
     """The window on ``image_dir`` (default: the folder open at the last exit). A folder opened
     without ``save_dir``/``poses_file`` gets the ones last used with THAT folder (its record in
     the settings), never another folder's."""
@@ -46,9 +47,9 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
     elif image_dir is None and os.path.isdir(window.prefs.text("last_dir")):
         image_dir = window.prefs.text("last_dir")
     if image_dir:
-        window.open_dir(image_dir, save_dir, poses_file)
+        window.open_dir(image_dir, save_dir, poses_file, pose_pick)
     elif poses_file:
-        window.load_poses(poses_file)
+        window.load_poses(poses_file, pose_pick)
     if demo:
         window.demo_note = f"Demo dataset in {os.path.dirname(os.path.abspath(image_dir))}"
         window.statusBar().showMessage(window.demo_note, 15000)
@@ -57,13 +58,14 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
 
 def run_app(image_dir: str | None = None, classes_file: str | None = None,
             predicates_file: str | None = None, save_dir: str | None = None,
-            poses_file: str | None = None, demo: bool = False) -> int:
+            poses_file: str | None = None, demo: bool = False,
+            pose_pick: dict[str, str] | None = None) -> int:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setOrganizationName(ORGANIZATION)
     app.setApplicationName(APPLICATION)
     try:
         window = create_window(image_dir, classes_file, predicates_file, save_dir, demo,
-                               poses_file)
+                               poses_file, pose_pick)
     except (OSError, AnnotationFileError) as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
         return 2

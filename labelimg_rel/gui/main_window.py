@@ -142,10 +142,11 @@ class MainWindow(QMainWindow):
         self.pose_panel.synced.connect(self._poses_synced)
 
     # ---- opening --------------------------------------------------------------------------
-    def open_dir(self, image_dir: str, save_dir: str | None = None,
-                 poses: str | None = None) -> bool:
+    def open_dir(self, image_dir: str, save_dir: str | None = None, poses: str | None = None,
+                 pose_pick: dict[str, str] | None = None) -> bool:
         """Open a folder with ``save_dir`` (default: the one last used for THIS folder, else
-        beside the images) and ``poses`` (default: this folder's last pose file)."""
+        beside the images) and ``poses`` (default: this folder's last pose file, and for a bag
+        its topic/frame; ``pose_pick`` names them)."""
         if not self.maybe_save():
             return False
         save_dir, note = self.session.save_dir_for(image_dir, save_dir)
@@ -158,7 +159,7 @@ class MainWindow(QMainWindow):
         self.current = None
         self.loader.clear()
         self.files_panel.model.set_dataset(dataset)
-        note = self.session.opened(dataset, poses) or note
+        note = self.session.opened(dataset, poses, pose_pick) or note
         self.pose_panel.set_images(dataset.images)
         self.camera.autoload()
         if dataset.images:
@@ -260,15 +261,17 @@ class MainWindow(QMainWindow):
         if folder:
             self.open_dir(folder)  # its own save dir and poses, never the previous folder's
 
-    def load_poses(self, path: str) -> bool:
+    def load_poses(self, path: str, pick: dict[str, str] | None = None) -> bool:
+        """A pose file or bag (``pick``: its "topic"/"frame", asked for when needed)."""
         try:
-            track = self.pose_panel.load_asking(path, self.dataset.images if self.dataset else [])
+            track = self.pose_panel.load_asking(path, self.dataset.images if self.dataset else [],
+                                                pick)
         except AnnotationFileError as exc:
             self.report_error("Cannot load robot poses", str(exc))
             return False
         if track is None:
             return False
-        self.session.poses_loaded(path)
+        self.session.poses_loaded(path, self.pose_panel.picked)
         self.statusBar().showMessage(f"Loaded {len(track)} poses ({track.layout})", 5000)
         self.pose_dock.raise_()
         return True

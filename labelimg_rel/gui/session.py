@@ -61,6 +61,7 @@ class Session:
         self.label = SessionLabel()
         self.poses_path: str | None = None  # the loaded pose file
         self.poses_owner: str | None = None  # the image folder it was loaded for
+        self.pose_pick: dict[str, str] = {}  # its bag topic/frame, if it is a bag
         self.label.show_session(None, None, None)
 
     def save_dir_for(self, image_dir: str, explicit: str | None) -> tuple[str | None, str]:
@@ -118,9 +119,10 @@ class Session:
         w.statusBar().showMessage(f"Saving this folder as {FORMAT_NAMES[save_format]}", 6000)
         return True
 
-    def opened(self, dataset: Dataset, poses: str | None = None) -> str:
-        """Remember the folder; swap the pose file for this folder's (``poses``, else its
-        record's). Returns a note for the status bar ("" if none)."""
+    def opened(self, dataset: Dataset, poses: str | None = None,
+               pick: dict[str, str] | None = None) -> str:
+        """Remember the folder; swap the pose file for this folder's (``poses`` with its bag
+        ``pick``, else its record's). Returns a note for the status bar ("" if none)."""
         w, image_dir = self.w, os.path.abspath(dataset.image_dir)
         w.prefs.set_text("last_dir", image_dir)
         w.prefs.remember_folder(image_dir, save_dir=os.path.abspath(dataset.save_dir))
@@ -128,24 +130,30 @@ class Session:
         if self.poses_owner is not None and self.poses_owner != image_dir:
             self.drop_poses()
         if poses is None and self.poses_path is None:
-            remembered = w.prefs.folder(image_dir).poses
-            if remembered and os.path.isfile(remembered):
+            record = w.prefs.folder(image_dir)
+            remembered = record.poses
+            if remembered and os.path.exists(remembered):  # a ROS 2 bag is a folder
                 poses = remembered
+                pick = {k: v for k, v in (("topic", record.pose_topic),
+                                          ("frame", record.pose_frame)) if v}
             elif remembered:
                 note = f"The remembered pose file {remembered} is gone: no poses loaded"
         if poses is not None:
-            w.load_poses(poses)
+            w.load_poses(poses, pick)
         elif self.poses_path is not None and self.poses_owner is None:
-            self.poses_loaded(self.poses_path)  # loaded before any folder was open: adopted
+            self.poses_loaded(self.poses_path, self.pose_pick)  # loaded before a folder: adopted
         self.show()
         return note
 
-    def poses_loaded(self, path: str) -> None:
+    def poses_loaded(self, path: str, pick: dict[str, str] | None = None) -> None:
         self.poses_path = os.path.abspath(path)
+        self.pose_pick = dict(pick or {})
         dataset = self.w.dataset
         self.poses_owner = os.path.abspath(dataset.image_dir) if dataset else None
         if dataset is not None:
-            self.w.prefs.remember_folder(dataset.image_dir, poses=self.poses_path)
+            self.w.prefs.remember_folder(dataset.image_dir, poses=self.poses_path,
+                                         pose_topic=self.pose_pick.get("topic", ""),
+                                         pose_frame=self.pose_pick.get("frame", ""))
         self.show()
 
     def drop_poses(self) -> None:

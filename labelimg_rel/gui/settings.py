@@ -25,9 +25,11 @@ class FolderRecord:
     poses: str = ""
     export_dir: str = ""
     save_format: str = ""  # "voc", "reference"; "" = never chosen (VOC)
+    pose_topic: str = ""  # within a ROS bag: the topic and tf child frame picked for it
+    pose_frame: str = ""
 
 
-FOLDER_KEYS = ("save_dir", "poses", "export_dir", "save_format")
+FOLDER_KEYS = ("save_dir", "poses", "export_dir", "save_format", "pose_topic", "pose_frame")
 
 
 def folder_group(image_dir: str) -> str:
@@ -71,8 +73,7 @@ class Preferences:
         return FolderRecord(os.path.abspath(image_dir), **values)
 
     def remember_folder(self, image_dir: str, **values: str) -> None:
-        """Update some of ``save_dir``, ``poses``, ``export_dir``, ``save_format`` for
-        ``image_dir``."""
+        """Update some of the FOLDER_KEYS values for ``image_dir``."""
         group = folder_group(image_dir)
         self.qs.setValue(f"{group}/image_dir", os.path.abspath(image_dir))
         for key, value in values.items():

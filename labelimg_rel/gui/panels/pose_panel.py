@@ -36,6 +36,7 @@ class PosePanel(QWidget):
     def __init__(self, session: PoseSession | None = None) -> None:
         super().__init__()
         self.session = session or PoseSession()
+        self.picked: dict[str, str] = {}  # the bag topic/frame of the last load ({} for a file)
         self.values = {k: QLabel("–") for k in ("x", "y", "z", "stamp", "dt", "source",
                                                    "summary")}
         self.values["source"].setWordWrap(True)
@@ -82,13 +83,17 @@ class PosePanel(QWidget):
         self._show_summary()
         return track
 
-    def load_asking(self, path: str, names: list[str]) -> PoseTrack | None:
-        """``load``, asking the user to pick a topic or child frame when the bag has several;
-        None when they cancel."""
-        picked: dict[str, str] = {}
+    def load_asking(self, path: str, names: list[str],
+                    picked: dict[str, str] | None = None) -> PoseTrack | None:
+        """``load`` with the ``picked`` topic/frame, asking the user to pick one when the bag
+        has several and none was given; None when they cancel. ``self.picked`` then says what
+        was used, so the folder can remember it."""
+        picked = dict(picked or {})
         while True:
             try:
-                return self.load(path, names, picked.get("topic"), picked.get("frame"))
+                track = self.load(path, names, picked.get("topic"), picked.get("frame"))
+                self.picked = picked
+                return track
             except ReadCancelled:
                 return None
             except ChoiceNeeded as exc:
