@@ -1,9 +1,11 @@
 """Fewer clicks, fewer mislabels: suggestions, inverse completion, the issues dock and N."""
 
-from PyQt5.QtCore import Qt
+from PyQt5.QtCore import Qt, QTimer
 from PyQt5.QtTest import QTest
+from PyQt5.QtWidgets import QApplication
 
 from labelimg_rel.formats.voc import read_voc
+from labelimg_rel.gui.canvas.canvas_flow import screen_rect_of
 from tests.gui_helpers import answer_next_dialog, click, click_box, key, to_view
 
 
@@ -144,3 +146,31 @@ def test_manual_labelling_of_a_frame_takes_18_actions_with_inverse_completion(ma
     assert actions == 18
     assert {r.key for r in window.doc.ann.relations.values()} == \
         {r.key for r in truth.relations.values()}
+
+
+def test_the_inverse_question_leaves_the_pair_in_sight(make_window, demo_data):
+    window = boxes_only_frame(make_window, demo_data)
+    click_box(window, 1)
+    click_box(window, 2)
+    key(window, Qt.Key_1)
+    pair = window.scene.boxes[1].scene_rect_now().united(window.scene.boxes[2].scene_rect_now())
+    window.view.zoom_by(2.5)
+    window.view.centerOn(pair.center())  # the pair fills the middle of the window
+    shown = []
+
+    def answer() -> None:
+        dlg = QApplication.activeModalWidget()
+        if dlg is None:
+            QTimer.singleShot(10, answer)
+            return
+        shown.append((dlg.windowTitle(), dlg.frameGeometry()))
+        QTest.keyClick(dlg, Qt.Key_Escape)  # No: the inverse stays
+
+    for change in (lambda: window.editor.set_predicate(1, "above"),
+                   lambda: window.editor.delete_relations([1])):
+        QTimer.singleShot(0, answer)
+        change()
+        title, where = shown[-1]
+        assert title == "Inverse relation"
+        assert not where.intersects(screen_rect_of(window, [1, 2]))
+    assert [r.key for r in window.doc.ann.relations.values()] == [(2, "right of", 1)]

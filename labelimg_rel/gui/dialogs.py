@@ -17,6 +17,7 @@ from PyQt5.QtWidgets import (
     QLineEdit,
     QListWidget,
     QListWidgetItem,
+    QMessageBox,
     QVBoxLayout,
     QWidget,
 )
@@ -85,11 +86,7 @@ class ChoiceDialog(QDialog):
 
     def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
         super().showEvent(event)
-        screen = QGuiApplication.screenAt(QCursor.pos()) or QGuiApplication.primaryScreen()
-        area = screen.availableGeometry() if screen is not None else QRect(0, 0, 1366, 768)
-        size = self.frameGeometry().size()
-        avoid = self.avoid or QRect(QCursor.pos() - QPoint(8, 8), QCursor.pos() + QPoint(8, 8))
-        self.move(place_beside((size.width(), size.height()), avoid, area))
+        move_beside(self, self.avoid)
 
     def _filter(self, text: str) -> None:
         needle = text.strip().lower()
@@ -142,6 +139,39 @@ class ChoiceDialog(QDialog):
     def _finish(self, text: str) -> None:
         self.result_text = text
         self.accept()
+
+
+def move_beside(dialog: QWidget, avoid: QRect | None) -> None:
+    """Move a just-shown dialog next to ``avoid`` (screen pixels), else next to the cursor."""
+    screen = QGuiApplication.screenAt(QCursor.pos()) or QGuiApplication.primaryScreen()
+    area = screen.availableGeometry() if screen is not None else QRect(0, 0, 1366, 768)
+    size = dialog.frameGeometry().size()
+    avoid = avoid or QRect(QCursor.pos() - QPoint(8, 8), QCursor.pos() + QPoint(8, 8))
+    dialog.move(place_beside((size.width(), size.height()), avoid, area))
+
+
+class _BesideBox(QMessageBox):
+    def __init__(self, parent: QWidget | None, avoid: QRect | None) -> None:
+        super().__init__(parent)
+        self.avoid = avoid
+
+    def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
+        super().showEvent(event)
+        move_beside(self, self.avoid)
+
+
+def ask_yes_no(parent: QWidget | None, title: str, question: str,
+               avoid: QRect | None = None) -> bool:
+    """A Yes/No question (Yes preselected) that leaves the boxes it is about in sight."""
+    box = _BesideBox(parent, avoid)
+    box.setWindowTitle(title)
+    box.setText(question)
+    box.setIcon(QMessageBox.Question)
+    box.setStandardButtons(QMessageBox.Yes | QMessageBox.No)
+    box.setDefaultButton(QMessageBox.Yes)
+    answer = box.exec_()
+    box.deleteLater()
+    return answer == QMessageBox.Yes
 
 
 def ask_choice(parent: QWidget | None, title: str, items: list[str], current: str | None = None,

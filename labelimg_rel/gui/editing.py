@@ -18,7 +18,7 @@ from ..spatial import predicate_between, suggestion_note
 from ..view_state import Suggestions
 from . import commands as cmd
 from .canvas.scene import AnnotationScene
-from .dialogs import ask_choice
+from .dialogs import ask_choice, ask_yes_no
 from .document import AnnotationDocument
 
 DUPLICATE_OFFSET = 10
@@ -111,11 +111,7 @@ class EditController(QObject):
                                         for b in box_ids if b in self.scene.boxes])
 
     def _ask_yes_no(self, question: str) -> bool:
-        from PyQt5.QtWidgets import QMessageBox
-
-        answer = QMessageBox.question(self.parent_widget, "Inverse relation", question,
-                                      QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes)
-        return answer == QMessageBox.Yes
+        return ask_yes_no(self.parent_widget, "Inverse relation", question, self.avoid)
 
     def _inverse_of(self, relation_id: int) -> int | None:
         """The relation B -> A that is the inverse of A -> B, if there is one."""
@@ -369,6 +365,7 @@ class EditController(QObject):
         inverse_id, new_inverse = self._inverse_of(relation_id), self.labels.inverses.get(predicate)
         if inverse_id is not None and new_inverse is not None:
             inv_rel = ann.relation(inverse_id)
+            self._avoid_boxes([rel.subject_id, rel.object_id])
             if ann.find_relation(inv_rel.subject_id, new_inverse, inv_rel.object_id) is None and \
                     self.confirm(f"Also change the inverse relation #{inverse_id} "
                                  f"('{inv_rel.predicate}') to '{new_inverse}'?"):
@@ -393,6 +390,8 @@ class EditController(QObject):
         ids = list(relation_ids)
         inverses = [i for i in dict.fromkeys(self._inverse_of(r) for r in ids)
                     if i is not None and i not in ids]
+        rels = [self.doc.ann.relations[r] for r in ids if r in self.doc.ann.relations]
+        self._avoid_boxes(sorted({b for rel in rels for b in (rel.subject_id, rel.object_id)}))
         if inverses and self.confirm(f"Also delete the inverse relation(s) "
                                      f"{', '.join('#' + str(i) for i in inverses)}?"):
             ids += inverses
