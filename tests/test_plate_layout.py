@@ -94,3 +94,23 @@ def test_ten_boxes_with_ninety_relations(make_window, tmp_path):
     window.view.zoom_by(2.0)
     more, fewer = _check_frame(window)
     assert fewer <= hidden
+
+
+def test_the_status_bar_counts_the_hidden_plates(make_window, tmp_path):
+    make_image(tmp_path / "img" / "ten.jpg", (1920, 1080), (150, 110, 70))
+    ann = ImageAnnotation(filename="ten.jpg", width=1920, height=1080)
+    for i in range(10):
+        x = 40 + i * 185
+        ann.add_box("red container", (x, 500, x + 150, 640))
+    for s, p, o in all_pair_relations(list(ann.boxes.values())):
+        ann.add_relation(s, p, o)
+    write_voc(ann, os.path.join(tmp_path, "img", "ten.xml"))
+    window = _open_default(make_window, tmp_path / "img")
+    label = window.flow.plates_label
+    _placed, hidden = _check_frame(window)
+    assert hidden > 0  # ten boxes in a row: most arrows share the same strip
+    assert label.isVisibleTo(window) and label.text() == f"{hidden} plates hidden"
+    assert "hover an arrow" in label.toolTip()
+    window.editor.delete_relations(list(window.doc.ann.relations))
+    assert window.scene.ensure_layout().hidden_plates == 0
+    assert not label.isVisibleTo(window)  # nothing hidden: nothing said

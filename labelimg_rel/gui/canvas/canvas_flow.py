@@ -14,13 +14,14 @@ from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QEvent, QObject, QRect, Qt, QTimer
 from PyQt5.QtGui import QKeyEvent
-from PyQt5.QtWidgets import QAbstractButton, QComboBox, QLineEdit, QWidget
+from PyQt5.QtWidgets import QAbstractButton, QComboBox, QLabel, QLineEdit, QWidget
 
 from ...dataset import FileInfo, Status
 
 if TYPE_CHECKING:
     from ...review import Issue
     from ..main_window import MainWindow
+    from .canvas_layout import LayoutReport
 
 
 class CanvasFlow(QObject):
@@ -44,6 +45,21 @@ class CanvasFlow(QObject):
             signal.connect(self.canvas_focus)
         w.files_panel.activated.connect(self.canvas_focus)
         w.objects_panel.box_clicked.connect(self.canvas_focus)
+        # Plates with no room show only on hover: say how many, or the user never knows.
+        self.plates_label = QLabel()
+        self.plates_label.setObjectName("hidden_plates_label")
+        self.plates_label.setContentsMargins(0, 0, 14, 0)  # apart from the session label
+        self.plates_label.hide()
+        w.statusBar().insertPermanentWidget(0, self.plates_label)
+        w.scene.layout_changed.connect(self.show_hidden_plates)
+
+    def show_hidden_plates(self, report: LayoutReport) -> None:
+        hidden = report.hidden_plates
+        self.plates_label.setText(f"{hidden} plate{'s' if hidden != 1 else ''} hidden")
+        self.plates_label.setToolTip(report.summary() + (
+            "; dense graph: plates of the selected and hovered arrows only" if report.dense
+            else ""))
+        self.plates_label.setVisible(hidden > 0)
 
     def canvas_focus(self, *_args: object) -> None:
         """Give the keys back to the canvas after the event that used a panel is done."""

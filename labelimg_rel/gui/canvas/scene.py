@@ -49,6 +49,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
     box_double_clicked = pyqtSignal(object)
     pending_clicked = pyqtSignal(object, object, bool)  # subject, object, change (not accept)
     focus_changed = pyqtSignal(object)  # the focused box id, or None
+    layout_changed = pyqtSignal(object)  # a new LayoutReport: what got placed, what is hidden
 
     def __init__(self, doc: AnnotationDocument, known_labels: list[str],
                  suggestions: Suggestions | None = None,

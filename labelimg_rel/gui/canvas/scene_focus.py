@@ -29,6 +29,7 @@ class CanvasFocus:
             self._layout_timer.stop()
             self.layout_report = layout_canvas(self)
             self.arrow_layer.invalidate()
+            self.layout_changed.emit(self.layout_report)
         return self.layout_report
 
     # ---- focus ----------------------------------------------------------------------------
