@@ -21,7 +21,7 @@ from PIL import Image
 from .dataset import PROPAGATED_TAG, Dataset
 from .effector import EffectorPixel, suggest_with_effector
 from .errors import AnnotationFileError
-from .model import ImageAnnotation
+from .model import ImageAnnotation, LabelSet
 
 NOTE_TAG = PROPAGATED_TAG
 MIN_NCC = 0.6  # below this the match is poor: the box stays and is flagged
@@ -141,8 +141,9 @@ def _shift_box(ann: ImageAnnotation, bid: int, dx: float, dy: float) -> None:
 def carry(source: ImageAnnotation, source_name: str, target: ImageAnnotation,
           target_name: str, robot_label: str, effector_px: EffectorPixel | None = None,
           shifts: dict[int, tuple[float, float] | None] | None = None,
-          relations: str = "suggest") -> Carried:
-    """``target`` (an empty annotation of the new frame) filled from ``source``."""
+          relations: str = "suggest", labels: LabelSet | None = None) -> Carried:
+    """``target`` (an empty annotation of the new frame) filled from ``source``; suggested
+    predicates are spelled as in ``labels`` (default: the built-in set)."""
     out = Carried(target, source_name)
     for box in source.boxes.values():
         target.add_box(box.label, box.rect)  # ids follow the source order, so they match
@@ -160,7 +161,7 @@ def carry(source: ImageAnnotation, source_name: str, target: ImageAnnotation,
     if relations == "copy":
         for rel in source.relations.values():
             target.add_relation(rel.subject_id, rel.predicate, rel.object_id)
-    for s, pred, o in suggest_with_effector(target, robot_label, here):
+    for s, pred, o in suggest_with_effector(target, robot_label, here, labels):
         target.add_relation(s, pred, o)
     flagged = f' flagged_boxes="{",".join(map(str, out.flagged))}"' if out.flagged else ""
     target.extra_xml.append(f"<{NOTE_TAG}{flagged}>{html.escape(source_name)}</{NOTE_TAG}>")
@@ -182,8 +183,8 @@ class PropagateReport:
 
 def propagate(dataset: Dataset, robot_label: str = "robot manipulator",
               effector_px: EffectorPixel | None = None, refine: bool = False,
-              until: str | None = None, relations: str = "suggest", write: bool = True
-              ) -> PropagateReport:
+              until: str | None = None, relations: str = "suggest", write: bool = True,
+              labels: LabelSet | None = None) -> PropagateReport:
     """Fill every frame without an annotation file that comes after a labelled frame. Frames
     with any file are never touched; written frames are unverified and carry a note."""
     report = PropagateReport()
@@ -207,7 +208,7 @@ def propagate(dataset: Dataset, robot_label: str = "robot manipulator",
                 matcher = _Matcher(dataset.image_path(source[0]), source[1], robot_ids)
             shifts = matcher.match(dataset.image_path(name)) if matcher is not None else None
             carried = carry(source[1], source[0], dataset.new_annotation(name), name,
-                            robot_label, effector_px, shifts, relations)
+                            robot_label, effector_px, shifts, relations, labels)
             if write:
                 dataset.save(name, carried.ann)
             report.filled.append(carried)

@@ -155,3 +155,18 @@ def test_bad_arguments_are_one_line_errors(tmp_path, capsys):
     assert main(["propagate", str(images), "--save-dir", str(labels), "--until", "x.jpg"]) == 2
     assert "no such image" in capsys.readouterr().err
     assert tree(labels) == before
+
+
+def test_propagated_relations_are_spelled_as_in_the_predicate_set(tmp_path, capsys):
+    images, labels, names, _cam = make_sequence(tmp_path)
+    preds = tmp_path / "preds.txt"
+    preds.write_text("Left_of\nRight_of\nAbove\nBelow\n")
+    assert main(["propagate", str(images), "--save-dir", str(labels), "--until", names[1],
+                 "--predicates", str(preds)]) == 0
+    ann = read_voc(labels / (names[1][:-4] + ".xml"))
+    assert len(ann.relations) == 12
+    assert {r.predicate for r in ann.relations.values()} <= {"Left_of", "Right_of", "Above",
+                                                             "Below"}
+    assert main(["check", str(images), "--save-dir", str(labels), "--predicates",
+                 str(preds)]) == 0  # the set's own names: nothing unknown
+    assert "unknown_predicate" not in capsys.readouterr().out

@@ -7,17 +7,16 @@ from collections.abc import Sequence
 
 from ..dataset import SAVE_FORMATS
 from ..propagate import propagate
-from .common import EXIT_FOUND, EXIT_OK, CliError, Parser, open_dataset
-from .review import add_effector_options, effector_from_args
+from .common import EXIT_FOUND, EXIT_OK, CliError, open_dataset
+from .review import add_effector_options, dataset_labels, dataset_parser, effector_from_args
 
 
 def cmd_propagate(argv: Sequence[str]) -> int:
-    p = Parser(prog="labelimg-rel propagate",
-               description="Fill every frame without an annotation file that follows a labelled "
-                           "frame with that frame's boxes and suggested relations. Frames that "
-                           "have a file are never touched; written frames are unverified.")
-    p.add_argument("image_dir")
-    p.add_argument("--save-dir", help="annotation folder (default: beside the images)")
+    p = dataset_parser("labelimg-rel propagate",
+                       "Fill every frame without an annotation file that follows a labelled "
+                       "frame with that frame's boxes and suggested relations (spelled as in "
+                       "--predicates). Frames that have a file are never touched; written "
+                       "frames are unverified.")
     add_effector_options(p)
     p.add_argument("--refine", action="store_true",
                    help="follow slowly moving boxes by image matching; poor matches are flagged")
@@ -28,12 +27,13 @@ def cmd_propagate(argv: Sequence[str]) -> int:
                    help="save as VOC + relations (default) or in the reference tool's JSON")
     p.add_argument("--dry-run", action="store_true", help="report, write nothing")
     a = p.parse_args(argv)
+    labels = dataset_labels(a)
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
     if a.until is not None and a.until not in dataset.images:
         raise CliError(f"--until {a.until}: no such image in {a.image_dir}")
     pixel = effector_from_args(a, dataset.images)
     report = propagate(dataset, a.robot_label, pixel, a.refine, a.until, a.relations,
-                       write=not a.dry_run)
+                       write=not a.dry_run, labels=labels)
     for carried in report.filled:
         if carried.flagged:
             print(f"flagged: {carried.ann.filename}: box(es) {', '.join(map(str, carried.flagged))}"
