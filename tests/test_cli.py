@@ -51,3 +51,16 @@ def test_bad_arguments_exit_2_with_one_line(tmp_path, capsys):
     assert "no such folder" in capsys.readouterr().err
     assert main(["convert", str(tmp_path), "--to", "yaml", "-o", "x"]) == 2
     assert "invalid choice" in capsys.readouterr().err
+
+
+def test_the_window_without_a_display_is_one_line(tmp_path):
+    import pytest
+
+    if not sys.platform.startswith("linux"):
+        pytest.skip("X11/Wayland only")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("QT_QPA_PLATFORM", "DISPLAY", "WAYLAND_DISPLAY")}
+    run = subprocess.run([sys.executable, "-m", "labelimg_rel", str(tmp_path)], env=env,
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2
+    assert run.stderr.startswith("labelimg-rel: no display") and run.stderr.count("\n") == 1

@@ -14,6 +14,18 @@ from .main_window import MainWindow
 from .settings import APPLICATION, ORGANIZATION
 
 
+def no_display() -> str | None:
+    """Why the window cannot open here, said before Qt aborts the process with a page of
+    plugin names; None where a display (or a chosen Qt platform) is there."""
+    if not sys.platform.startswith("linux") or os.environ.get("QT_QPA_PLATFORM"):
+        return None
+    if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
+        return None
+    return ("no display to open the window on (DISPLAY is not set): run it in a desktop "
+            "session, under `xvfb-run`, or with QT_QPA_PLATFORM=offscreen; the subcommands "
+            "need no display")
+
+
 def demo_dir() -> str:
     base = QStandardPaths.writableLocation(QStandardPaths.AppDataLocation)
     return os.path.join(base or os.path.expanduser("~/.labelimg-rel"), "demo")
@@ -60,6 +72,10 @@ def run_app(image_dir: str | None = None, classes_file: str | None = None,
             predicates_file: str | None = None, save_dir: str | None = None,
             poses_file: str | None = None, demo: bool = False,
             pose_pick: dict[str, str] | None = None) -> int:
+    missing = no_display()
+    if missing and QApplication.instance() is None:
+        print(f"labelimg-rel: {missing}", file=sys.stderr)
+        return 2
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setOrganizationName(ORGANIZATION)
     app.setApplicationName(APPLICATION)
