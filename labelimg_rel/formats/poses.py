@@ -23,6 +23,7 @@ import stat
 from array import array
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from decimal import ROUND_HALF_EVEN, Decimal, InvalidOperation
 
 import numpy as np
 
@@ -106,8 +107,13 @@ def _unit_from_name(raw: str) -> str | None:
 
 
 def _unit_from_magnitude(text: str) -> str:
-    """Epoch stamps: 10 integer digits are seconds, 13 ms, 16 us, 19 ns."""
-    digits = len(text.split(".")[0].lstrip("-+"))
+    """Epoch stamps: 10 integer digits are seconds, 13 ms, 16 us, 19 ns (``1.65e+09`` has 10:
+    evo and numpy.savetxt write every number that way)."""
+    value = _scientific(text.strip()) if "e" in text.lower() else None
+    if value is not None:
+        digits = max(value.adjusted() + 1, 1)
+    else:
+        digits = len(text.split(".")[0].lstrip("-+"))
     return "s" if digits <= 11 else ("ms" if digits <= 14 else ("us" if digits <= 17 else "ns"))
 
 
@@ -118,16 +124,28 @@ def in_int64(ns: int) -> int:
     return ns
 
 
+def _scientific(text: str) -> Decimal | None:
+    """The exact decimal value of ``1.65e+09``-style text; None when it is no finite number
+    or its exponent is beyond any stamp (a 1e999999 must not become a huge int)."""
+    try:
+        value = Decimal(text)
+    except InvalidOperation:
+        return None
+    return value if value.is_finite() and abs(value.adjusted()) <= 30 else None
+
+
 def parse_stamp(text: str, unit: str) -> int:
     """Exact integer nanoseconds from a decimal string in ``unit`` (no float rounding).
 
     ValueError for anything that is not a stamp, including one beyond the int64 range."""
     text = text.strip()
-    if not text or "e" in text.lower():
-        value = float(text) * NS[unit]  # scientific notation: rare, and only for small stamps
-        if not math.isfinite(value) or abs(value) > 2.0**63:
+    if not text:
+        raise ValueError("empty stamp")
+    if "e" in text.lower():  # evo's TUM files: '1.650000000009999990e+09', exact as written
+        value = _scientific(text)
+        if value is None:
             raise ValueError(text[:40])
-        return in_int64(int(round(value)))
+        return in_int64(int((value * NS[unit]).to_integral_value(ROUND_HALF_EVEN)))
     sign = -1 if text.startswith("-") else 1
     whole, _, frac = text.lstrip("+-").partition(".")
     # isdigit() accepts '²' and other digits int() refuses; 20 digits is already past int64.
