@@ -40,8 +40,9 @@ setup(
         "ros": ["rosbags>=0.11,<0.12"],
         "fast": ["simplejpeg>=1.7", "orjson>=3.8"],
         # Real third-party tools the interop tests read and write with (LabelImg's VOC
-        # reader/writer, evo's TUM trajectories); the tests skip without them.
-        "interop": ["labelImg==1.8.6", "evo>=1.28,<2"],
+        # reader/writer, evo's TUM trajectories, the Visual Genome driver); tests skip
+        # without them.
+        "interop": ["labelImg==1.8.6", "evo>=1.28,<2", "visual_genome==1.1.1"],
     },
     entry_points={"console_scripts": ["labelimg-rel=labelimg_rel.cli:main"]},
 )
