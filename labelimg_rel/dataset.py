@@ -12,6 +12,7 @@ import json
 import os
 import re
 import stat
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from .atomic import atomic_write_text
@@ -345,7 +346,7 @@ def write_reference_copy(path: str, ann: ImageAnnotation) -> None:
     _write_reference(path, to_createml_rel([ann]))
 
 
-def _write_reference(path: str, entries: list[object]) -> None:
+def _write_reference(path: str, entries: Sequence[object]) -> None:
     atomic_write_text(path, json.dumps(entries, indent=2) + "\n")
 
 

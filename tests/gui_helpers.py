@@ -55,16 +55,21 @@ def key(window, k, modifiers=Qt.NoModifier, widget=None) -> None:
     QTest.keyClick(target, k, modifiers)
 
 
-def answer_next_dialog(text: str | None = None, keys: tuple = (Qt.Key_Return,)) -> list:
-    """Type into the next modal dialog and press keys; returns a list filled with its title."""
+def answer_next_dialog(text: str | None = None, keys: tuple = (Qt.Key_Return,),
+                       geometry: bool = False, timeout_s: float = 10.0) -> list:
+    """Type into the next modal dialog and press keys; returns a list filled with its title
+    (with ``geometry``: (title, frame rect)). Gives up after ``timeout_s``: a dialog that
+    never came must not be answered in a later test."""
     seen: list = []
+    deadline = time.monotonic() + timeout_s
 
     def act() -> None:
         dlg = QApplication.activeModalWidget()
         if dlg is None:
-            QTimer.singleShot(10, act)
+            if time.monotonic() < deadline:
+                QTimer.singleShot(10, act)
             return
-        seen.append(dlg.windowTitle())
+        seen.append((dlg.windowTitle(), dlg.frameGeometry()) if geometry else dlg.windowTitle())
         focus = dlg.focusWidget() or dlg
         if text:
             QTest.keyClicks(focus, text)

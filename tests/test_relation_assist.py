@@ -1,8 +1,7 @@
 """Fewer clicks, fewer mislabels: suggestions, inverse completion, the issues dock and N."""
 
-from PyQt5.QtCore import Qt, QTimer
+from PyQt5.QtCore import Qt
 from PyQt5.QtTest import QTest
-from PyQt5.QtWidgets import QApplication
 
 from labelimg_rel.formats.voc import read_voc
 from labelimg_rel.gui.canvas.canvas_flow import screen_rect_of
@@ -152,25 +151,15 @@ def test_the_inverse_question_leaves_the_pair_in_sight(make_window, demo_data):
     window = boxes_only_frame(make_window, demo_data)
     click_box(window, 1)
     click_box(window, 2)
-    key(window, Qt.Key_1)
+    key(window, Qt.Key_1)  # #1 left of, #2 its inverse
     pair = window.scene.boxes[1].scene_rect_now().united(window.scene.boxes[2].scene_rect_now())
     window.view.zoom_by(2.5)
     window.view.centerOn(pair.center())  # the pair fills the middle of the window
-    shown = []
-
-    def answer() -> None:
-        dlg = QApplication.activeModalWidget()
-        if dlg is None:
-            QTimer.singleShot(10, answer)
-            return
-        shown.append((dlg.windowTitle(), dlg.frameGeometry()))
-        QTest.keyClick(dlg, Qt.Key_Escape)  # No: the inverse stays
-
-    for change in (lambda: window.editor.set_predicate(1, "above"),
-                   lambda: window.editor.delete_relations([1])):
-        QTimer.singleShot(0, answer)
+    for change, answer in ((lambda: window.editor.set_predicate(1, "right of"), Qt.Key_Return),
+                           (lambda: window.editor.delete_relations([1]), Qt.Key_Escape)):
+        shown = answer_next_dialog(keys=(answer,), geometry=True)  # Yes, then No
         change()
-        title, where = shown[-1]
+        [(title, where)] = shown
         assert title == "Inverse relation"
         assert not where.intersects(screen_rect_of(window, [1, 2]))
-    assert [r.key for r in window.doc.ann.relations.values()] == [(2, "right of", 1)]
+    assert [r.key for r in window.doc.ann.relations.values()] == [(2, "left of", 1)]
