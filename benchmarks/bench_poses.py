@@ -1,9 +1,12 @@
-"""Pose loading and sync speed: python benchmarks/bench_poses.py [--rows N] [--images M]
+"""Pose loading and sync speed: python benchmarks/bench_poses.py [--rows N] [--repeat R] ...
 
 Writes a `rostopic echo -p` PoseStamped CSV and a TUM trajectory of N rows each at 100 Hz (reused
-if present), loads each (numpy column reader) and the rostopic file once more with the
-streaming reader alone, and syncs M image stamps at 5 Hz with jitter. Files are read once before
-timing (warm page cache). Prints one JSON line with the figures; peak RSS is the process's.
+if present), loads each R times (numpy column reader; the median is reported) and the rostopic
+file once more with the streaming reader alone, and syncs M image stamps at 5 Hz with jitter.
+Files are read once before timing (warm page cache). Prints one JSON line with the figures.
+Memory: ``*_peak_mb`` is the most one load had allocated at once (tracemalloc, which numpy
+reports to; an untimed extra load), max_rss_mb_fast_loads the process's peak RSS after the fast
+loads (the interpreter, numpy and both tracks included), max_rss_mb the peak at the end.
 """
 
 from __future__ import annotations
@@ -12,8 +15,10 @@ import argparse
 import json
 import os
 import resource
+import statistics
 import tempfile
 import time
+import tracemalloc
 
 import numpy as np
 
@@ -50,19 +55,34 @@ def write_tum(path: str, rows: int) -> None:
                              for k, s in zip(i.tolist(), ns.tolist(), strict=True)))
 
 
-def timed_load(path: str, streaming: bool = False):  # noqa: ANN201
+def timed_load(path: str, streaming: bool = False, repeat: int = 1):  # noqa: ANN201
+    """(track, median seconds of ``repeat`` loads)."""
     saved = poses._load_fast
     if streaming:
         poses._load_fast = lambda *a: None
     try:
-        t = time.perf_counter()
-        track = load_poses(path)
-        return track, time.perf_counter() - t
+        times = []
+        for _ in range(repeat):
+            track = None  # the last track is freed before the next load
+            t = time.perf_counter()
+            track = load_poses(path)
+            times.append(time.perf_counter() - t)
+        return track, statistics.median(times)
     finally:
         poses._load_fast = saved
 
 
-def run(rows: int, images: int, folder: str) -> dict[str, float]:
+def peak_mb(path: str, streaming: bool = False) -> float:
+    """The most one load had allocated at once, in MB (the track it returns included)."""
+    tracemalloc.start()
+    try:
+        timed_load(path, streaming)
+        return round(tracemalloc.get_traced_memory()[1] / 2**20, 1)
+    finally:
+        tracemalloc.stop()
+
+
+def run(rows: int, images: int, folder: str, repeat: int = 3) -> dict[str, float]:
     path = os.path.join(folder, f"poses_{rows}.csv")
     tum = os.path.join(folder, f"poses_{rows}.tum")
     if not os.path.exists(path):
@@ -72,12 +92,17 @@ def run(rows: int, images: int, folder: str) -> dict[str, float]:
     for p in (path, tum):
         with open(p, "rb") as fh:
             fh.read()
-    track, load_s = timed_load(path)
-    tum_track, tum_s = timed_load(tum)
+    load_avg = os.getloadavg()[0]
+    track, load_s = timed_load(path, repeat=repeat)
+    tum_track, tum_s = timed_load(tum, repeat=repeat)
     assert len(tum_track) == len(track)
     rss_fast = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     slow_track, stream_s = timed_load(path, streaming=True)
     assert np.array_equal(slow_track.stamps_ns, track.stamps_ns)
+    assert np.array_equal(slow_track.xyz, track.xyz)
+    del slow_track
+    peaks = {"fast_load_peak_mb": peak_mb(path), "tum_load_peak_mb": peak_mb(tum),
+             "streaming_load_peak_mb": peak_mb(path, streaming=True)}
     rng = np.random.default_rng(0)
     period = (int(track.stamps_ns[-1]) - T0) // images  # spread the frames over the recording
     stamps = T0 + np.arange(images, dtype=np.int64) * period + \
@@ -89,11 +114,13 @@ def run(rows: int, images: int, folder: str) -> dict[str, float]:
     sync(stamps, track, interpolate=True)
     interp_s = time.perf_counter() - t
     return {"rows": len(track), "images": int(len(stamps)), "page_cache": "warm",
-            "load_s": round(load_s, 3), "load_rows_per_s": round(len(track) / load_s),
+            "repeat": repeat, "load_s": round(load_s, 3),
+            "load_rows_per_s": round(len(track) / load_s),
             "tum_load_s": round(tum_s, 3), "tum_rows_per_s": round(len(tum_track) / tum_s),
             "streaming_load_s": round(stream_s, 3),
             "streaming_rows_per_s": round(len(track) / stream_s),
-            "load_avg_1m": round(os.getloadavg()[0], 2),
+            "load_avg_1m": round(load_avg, 2), "load_avg_1m_end": round(os.getloadavg()[0], 2),
+            **peaks,
             "max_rss_mb_fast_loads": round(rss_fast, 1), "sync_ms": round(sync_s * 1e3, 2),
             "sync_interpolate_ms": round(interp_s * 1e3, 2),
             "matched": int(res.matched.sum()),
@@ -105,10 +132,11 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--rows", type=int, default=1_000_000)
     p.add_argument("--images", type=int, default=100_000)
+    p.add_argument("--repeat", type=int, default=3, help="timed loads of each file (median)")
     p.add_argument("--dir", default=os.path.join(tempfile.gettempdir(), "labelimg_rel_bench"))
     a = p.parse_args()
     os.makedirs(a.dir, exist_ok=True)
-    print(json.dumps(run(a.rows, a.images, a.dir)))
+    print(json.dumps(run(a.rows, a.images, a.dir, max(1, a.repeat))))
 
 
 if __name__ == "__main__":

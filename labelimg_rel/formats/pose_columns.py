@@ -1,28 +1,56 @@
 """Column reading of regular pose tables with numpy: the fast path of ``poses.load_poses``.
 
-A block of rows is split by finding every delimiter at once; each needed column becomes a
-fixed-width byte array that numpy converts with Python's own int() and float() rules, so a
-value means exactly what the streaming reader would make of it (stamps stay exact int64
-nanoseconds: the integer digits are never a float). Anything the streaming reader would treat
-row by row (quotes, comments, blank or short rows, a bad value, control or non-ASCII bytes)
-makes the block irregular: the caller then reads the whole file with the streaming reader,
-which skips and counts bad rows with their line numbers.
+Fast because no Python object is made per field: a block of whole lines is split by one pass
+that finds every delimiter, each needed field is fetched as up to three 8-byte words in one
+gather, and its sign, digits and decimal point are worked out with whole-word integer
+arithmetic (SWAR: eight characters per operation), with constant masks when a column has one
+shape (fixed-format writers: %.6f, integer ns), else with masks per row. Exact because stamps
+are integers of nanoseconds built from the digits (never a float), and a coordinate is
+float(mantissa) / 10**decimals only where both are exact doubles (mantissa < 2**53, decimals
+<= 22), in which case the one IEEE rounding of the division is the rounding float() of the
+text does; any other field goes through Python's own float() or the streaming reader's stamp
+converter. Anything the streaming reader would treat row by row (quotes, comments, blank or
+short rows, a bad value, control or non-ASCII bytes) makes the block irregular: the caller
+then reads the whole file with the streaming reader, which skips and counts bad rows with
+their line numbers. Memory: one block of text and the result arrays, sized from the file.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import BinaryIO
+import csv
+import io
+import os
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
 from .common import INT64_MAX, INT64_MIN
 
-MAX_FIELD = 64  # bytes: a longer number is no pose value, and csv might refuse the row
+BLOCK = 1 << 20  # bytes of rows per numpy pass: memory stays bounded for any file size
+PAD = 32  # bytes before each block, so that a field's word window never starts before it
+_FILLER = b"A" * PAD  # no delimiter, digit, control or special character: never a field
+WORDS = 3  # 8-byte words of a field window: longer fields go through float() or a converter
 _NS_DIGITS = {"ns": 0, "us": 3, "ms": 6, "s": 9}
 
 
-BLOCK = 4 << 20  # bytes of rows per numpy pass: memory stays bounded for any file size
+def _u(value: int) -> np.uint64:
+    return np.uint64(value)
+
+
+def _rep(byte: int) -> np.uint64:
+    return _u(byte * 0x0101010101010101)
+
+
+_ONE, _ONES, _HIGH, _LOW7 = _u(1), _rep(0x01), _rep(0x80), _rep(0x7F)
+_DOTS, _ZEROS, _TO_HIGH = _rep(0x2E), _rep(0x30), _rep(0x76)  # (byte ^ '0') + 0x76 >= 0x80:
+# the byte is no digit (ASCII bytes only, so no carry crosses into the next byte)
+_SH = {n: _u(n) for n in (1, 7, 8, 16, 32, 56)}
+# _KEEP[o]: the bytes after the first o of a word (little-endian: the later characters)
+_KEEP = np.array([(2**64 - 1) ^ ((1 << 8 * o) - 1) for o in range(9)], dtype=np.uint64)
+_P10F = np.array([float(10**k) for k in range(8 * WORDS + 1)])  # exact up to 10**22
+_P10U = np.array([10**k for k in range(19)], dtype=np.uint64)
+_FITS = np.array([INT64_MAX // 10**k for k in range(19)], dtype=np.uint64)  # n * 10**k fits
+_MANTISSA_MAX = _u(2**53)
 
 
 class Irregular(Exception):
@@ -33,7 +61,7 @@ class TooMany(Exception):
     """More rows than the caller's limit."""
 
 
-def read_columns(fh: BinaryIO, sep: int, stamp_cols: tuple[int, ...],
+def read_columns(fh: io.BufferedIOBase, sep: int, stamp_cols: tuple[int, ...],
                  xyz_cols: tuple[int, int, int], frame_col: int | None,
                  units: list[str | None], converters: Callable[[str], list[Callable[[str], int]]],
                  max_rows: int) -> tuple[np.ndarray, np.ndarray, str | None] | None:
@@ -41,99 +69,190 @@ def read_columns(fh: BinaryIO, sep: int, stamp_cols: tuple[int, ...],
     block; None for no rows. ``converters(first stamp text)`` fixes the stamp units (it may
     fill ``units``) and gives the streaming reader's converters."""
     need = max(*xyz_cols, *stamp_cols) + 1
-    convert, frame_id, ncols, rows = None, None, None, 0
-    parts: list[tuple[np.ndarray, np.ndarray]] = []
-    carry = b""
-    while True:
-        chunk = fh.read(BLOCK)
-        block, carry = carry + chunk, b""
-        if chunk:
-            end = block.rfind(b"\n") + 1
-            block, carry = block[:end], block[end:]
-            if not block:
-                continue
-        elif not block:
-            break
-        elif not block.endswith(b"\n"):
-            block += b"\n"
-        starts, ends, ncols = split_block(block, sep, ncols)
+    convert, frame_id, ncols = None, None, None
+    out = _Rows(fh, max_rows)
+    for buf, end in _blocks(fh, BLOCK):
+        arr = np.frombuffer(buf, dtype=np.uint8, count=end)
+        ends, ncols = split_block(buf, arr, sep, ncols)
         if ncols < need:
             raise Irregular()
-        col = stamp_cols[0]
+        cache: dict[int, np.ndarray] = {}
+        if sep == 32:  # str.split() merges runs of spaces, so no column up to the last one
+            # read may be empty (the columns read are checked as they are parsed)
+            for c in set(range(need)) - {*stamp_cols, *xyz_cols}:
+                s, e = field_bounds(ends, c, cache)
+                if (s == e).any():
+                    raise Irregular()
+        bounds = [field_bounds(ends, c, cache) for c in stamp_cols]
         if convert is None:
-            convert = converters(block[starts[0, col]:ends[0, col]].decode("ascii").strip())
-        arr = _padded(block)
-        st = stamp_column(arr, starts[:, col], ends[:, col], units[0] or "s", convert[0])
+            s, e = bounds[0]
+            convert = converters(_text(arr, int(s[0]), int(e[0])).strip())
+        spaces = sep != 32
+        st = stamp_column(arr, *bounds[0], units[0] or "s", convert[0], spaces)
         if len(stamp_cols) == 2:
-            col = stamp_cols[1]
-            st = add_exact(st, stamp_column(arr, starts[:, col], ends[:, col],
-                                            units[1] or "s", convert[1]))
-        xyz = np.stack([float_column(arr, starts[:, c], ends[:, c]) for c in xyz_cols], axis=1)
+            st = add_exact(st, stamp_column(arr, *bounds[1], units[1] or "s", convert[1],
+                                            spaces))
+        stamps, xyz = out.take(len(st), end - PAD)
+        stamps[:] = st
+        for k, c in enumerate(xyz_cols):
+            xyz[:, k] = float_column(arr, *field_bounds(ends, c, cache), spaces)
         if frame_id is None and frame_col is not None and frame_col < ncols:
-            frame_id = first_text(block, starts[:, frame_col], ends[:, frame_col])
-        rows += len(st)
-        if rows > max_rows:
+            frame_id = first_text(arr, *field_bounds(ends, frame_col, cache))
+    return None if not out.rows else (*out.result(), frame_id)
+
+
+class _Rows:
+    """The stamps and xyz of all blocks, in arrays sized from the file size and the first
+    block's bytes a row (doubled when short): no list of parts to concatenate at the end,
+    which held every value twice at once."""
+
+    def __init__(self, fh: io.BufferedIOBase, max_rows: int) -> None:
+        try:
+            self.left = os.fstat(fh.fileno()).st_size - fh.tell()
+        except (AttributeError, OSError, ValueError):  # not a file: grow as rows come
+            self.left = 0
+        self.max_rows, self.rows = max_rows, 0
+        self.stamps, self.xyz = np.empty(0, dtype=np.int64), np.empty((0, 3))
+
+    def take(self, n: int, size: int) -> tuple[np.ndarray, np.ndarray]:
+        """Room for the next ``n`` rows (``size`` bytes of text); TooMany past the limit."""
+        if self.rows + n > self.max_rows:
             raise TooMany()
-        parts.append((st, xyz))
-    if not parts:
-        return None
-    return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
-            frame_id)
+        if self.rows + n > len(self.stamps):
+            guess = int(self.left / size * n * 1.02) + n if not self.rows else 0
+            room = min(max(guess, 2 * len(self.stamps), self.rows + n), self.max_rows)
+            stamps, xyz = np.empty(room, dtype=np.int64), np.empty((room, 3))
+            stamps[:self.rows], xyz[:self.rows] = self.stamps[:self.rows], self.xyz[:self.rows]
+            self.stamps, self.xyz = stamps, xyz
+        part = slice(self.rows, self.rows + n)
+        self.rows += n
+        return self.stamps[part], self.xyz[part]
+
+    def result(self) -> tuple[np.ndarray, np.ndarray]:
+        """The rows read; copied out when the arrays are much larger (a wrong guess)."""
+        st, xyz = self.stamps[:self.rows], self.xyz[:self.rows]
+        if len(self.stamps) > self.rows * 1.1 + 1024:
+            return st.copy(), xyz.copy()
+        return st, xyz
 
 
-def split_block(block: bytes, sep: int, ncols: int | None) -> tuple[np.ndarray, np.ndarray, int]:
-    """(field starts, field ends, columns): (rows, ncols) offsets into ``block``, which holds
-    whole lines each ending in b"\\n"; every line must have the same number of fields."""
-    if b'"' in block or b"#" in block or b"\r" in block:
-        raise Irregular()
-    arr = np.frombuffer(block, dtype=np.uint8)
-    if arr.size == 0 or int(arr.max()) > 126:
+def _blocks(fh: io.BufferedIOBase, size: int) -> Iterator[tuple[bytearray, int]]:
+    """The rest of ``fh`` as blocks of whole lines (a last line gets its b"\\n"): (buffer,
+    end), the buffer holding PAD filler bytes and then the lines up to ``end``. One buffer is
+    read into again and again (no copy besides the read), so a block is only valid until the
+    next one is taken."""
+    buf = bytearray(_FILLER + bytes(size))
+    keep = 0  # bytes of an unfinished line at buf[PAD:PAD + keep]
+    while True:
+        if len(buf) - PAD - keep < size // 2 + 1:  # a line longer than half a block
+            buf = buf[:PAD + keep] + bytearray(size + 1)
+        with memoryview(buf) as view:
+            got = fh.readinto(view[PAD + keep:]) or 0
+        total = PAD + keep + got
+        if got:
+            end = buf.rfind(b"\n", PAD, total) + 1
+            if not end:
+                keep = total - PAD
+                continue
+        elif keep:
+            buf[total] = 10
+            end = total = total + 1
+        else:
+            return
+        yield buf, end
+        keep = total - end
+        buf[PAD:PAD + keep] = buf[end:total]
+
+
+def split_block(buf: bytearray, arr: np.ndarray, sep: int,
+                ncols: int | None) -> tuple[np.ndarray, int]:
+    """(field ends, columns): the (rows, columns) positions in ``arr`` (the block, which
+    ``buf`` holds) of the delimiter or b"\\n" after every field. Every line must have
+    ``ncols`` fields (the first line's number when None) and be split by the csv module (or
+    str.split() for ``sep`` 32, a space) just as by a plain split; Irregular otherwise."""
+    grid = None
+    if sep in (32, 44):  # one comparison finds the delimiters when no other byte is as low
+        # (for spaces up to '#': a quote or comment mark then fails the count, as below)
+        low = arr.view(np.int8) <= (35 if sep == 32 else sep)
+        grid = _grid(arr, np.flatnonzero(low), ncols)
+        if grid is not None and np.count_nonzero(arr == sep) != grid.size - len(grid):
+            grid = None  # spaces, signs, quotes, control or non-ASCII bytes: look closer
+    if grid is None:
+        grid = _checked_grid(buf, arr, sep, ncols)
+    rows, ncols = grid.shape
+    if sep != 32:  # a field over csv's size limit is a bad row there
+        line_ends = grid[:, -1]
+        longest = max(int(line_ends[0]) + 1 - PAD, int(np.diff(line_ends).max(initial=0)))
+        if longest > csv.field_size_limit():
+            raise Irregular()
+    return grid, ncols
+
+
+def _has(buf: bytearray, end: int, *needles: bytes) -> bool:
+    return any(buf.find(n, PAD, end) >= 0 for n in needles)
+
+
+def _checked_grid(buf: bytearray, arr: np.ndarray, sep: int, ncols: int | None) -> np.ndarray:
+    """The grid found byte class by byte class, for blocks with spaces, signs or other seps."""
+    if _has(buf, arr.size, b'"', b"#", b"\r") or int(arr.max()) > 126:
         raise Irregular()
     is_nl = arr == 10
     is_sep = arr == sep
-    rows = int(np.count_nonzero(is_nl))
+    lines = int(np.count_nonzero(is_nl))
     control = int(np.count_nonzero(arr < 32))
-    if control != rows + (int(np.count_nonzero(is_sep)) if sep < 32 else 0):
-        raise Irregular()  # NUL, CR, form feed...: the csv module treats these its own way
-    ends = np.flatnonzero(is_sep | is_nl)
+    if control != lines + (int(np.count_nonzero(is_sep)) if sep < 32 else 0):
+        raise Irregular()  # NUL, form feed...: the csv module treats these its own way
+    grid = _grid(arr, np.flatnonzero(is_sep | is_nl), ncols)
+    if grid is None or len(grid) != lines:
+        raise Irregular()
+    return grid
+
+
+def _grid(arr: np.ndarray, delims: np.ndarray, ncols: int | None) -> np.ndarray | None:
+    """``delims`` as (lines, ncols) when every ncols-th one ends a line, else None."""
     if ncols is None:
-        ncols = int(np.argmax(is_nl[ends])) + 1
-    if ends.size != rows * ncols:
-        raise Irregular()
-    ends = ends.reshape(rows, ncols)  # type: ignore[assignment]  # 1-D until here
-    if not (is_nl[ends[:, -1]].all() and (ncols == 1 or is_sep[ends[:, :-1]].all())):
-        raise Irregular()
-    starts = np.empty_like(ends)
-    starts[:, 1:] = ends[:, :-1] + 1
-    starts[0, 0] = 0
-    starts[1:, 0] = ends[:-1, -1] + 1
-    if (ends - starts == 0).any() or (ends - starts > MAX_FIELD).any():
-        raise Irregular()  # an empty field (two delimiters, a blank line) or a huge one
-    return starts, ends, ncols
+        first = np.flatnonzero(arr[delims[:4096]] == 10)
+        if not first.size:
+            return None
+        ncols = int(first[0]) + 1
+    rows, extra = divmod(delims.size, ncols)
+    if extra or not rows:
+        return None
+    grid = delims.reshape(rows, ncols)
+    return grid if (arr[grid[:, -1]] == 10).all() else None
 
 
-def _fixed(arr: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    """The fields as a numpy bytes array (zero-padded, which numpy strips); ``arr`` is the
-    block with MAX_FIELD zero bytes after it (``_padded``), so every window fits."""
-    width = int((ends - starts).max())
-    mat = np.lib.stride_tricks.sliding_window_view(arr, width)[starts]
-    mat[np.arange(width) >= (ends - starts)[:, None]] = 0
-    return mat.view(f"S{width}").ravel()
+def field_bounds(ends: np.ndarray, col: int,
+                 cache: dict[int, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """(starts, ends) in the block of column ``col``'s fields, from split_block's ends
+    (``cache`` keeps the columns already taken out, for the next field's starts)."""
+    e = _column(ends, col, cache)
+    if col:
+        return _column(ends, col - 1, cache) + 1, e
+    s = np.empty_like(e)
+    s[0] = PAD
+    s[1:] = _column(ends, ends.shape[1] - 1, cache)[:-1] + 1
+    return s, e
 
 
-def _padded(block: bytes) -> np.ndarray:
-    return np.frombuffer(block + bytes(MAX_FIELD), dtype=np.uint8)
+def _column(ends: np.ndarray, col: int, cache: dict[int, np.ndarray]) -> np.ndarray:
+    if col not in cache:
+        cache[col] = np.ascontiguousarray(ends[:, col])
+    return cache[col]
 
 
-def first_text(block: bytes, starts: np.ndarray, ends: np.ndarray) -> str | None:
+def _text(arr: np.ndarray, start: int, end: int) -> str:
+    return arr[start:end].tobytes().decode("ascii")
+
+
+def first_text(arr: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> str | None:
     """The first field that is not blank, stripped (the frame id), or None."""
-    text = block[starts[0]:ends[0]].decode("ascii").strip()
+    text = _text(arr, int(starts[0]), int(ends[0])).strip()
     if text:
         return text
-    arr = np.frombuffer(block, dtype=np.uint8)
     filled = np.concatenate(([0], np.cumsum(arr != 32)))
     hit = np.flatnonzero(filled[ends] - filled[starts] > 0)
-    return block[starts[hit[0]]:ends[hit[0]]].decode("ascii").strip() if hit.size else None
+    return _text(arr, int(starts[hit[0]]), int(ends[hit[0]])).strip() if hit.size else None
 
 
 def add_exact(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -144,69 +263,216 @@ def add_exact(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return total
 
 
-def float_column(arr: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    """float() of every field; Irregular when one is not a finite number."""
-    try:
-        values = _fixed(arr, starts, ends).astype(np.float64)
-    except ValueError:
-        raise Irregular() from None
-    if not np.isfinite(values).all():
-        raise Irregular()
+def float_column(arr: np.ndarray, starts: np.ndarray, ends: np.ndarray,
+                 spaces: bool = True) -> np.ndarray:
+    """float() of every field, bit for bit; Irregular when one is not a finite number.
+    ``spaces``: a field may start with spaces (csv's skipinitialspace)."""
+    redo, neg, mantissa, decimals = parse_decimal(arr, starts, ends, spaces)
+    if mantissa.max() >= _MANTISSA_MAX:  # more than 15 digits: rare in fixed formats
+        redo = _either(redo, mantissa >= _MANTISSA_MAX)
+    if isinstance(decimals, int):
+        if decimals > 22:
+            redo = np.ones(len(mantissa), dtype=bool)
+    elif decimals.max() > 22:
+        redo = _either(redo, decimals > 22)
+    values = mantissa.astype(np.float64)
+    if not isinstance(decimals, int) or decimals:
+        values /= _P10F[np.minimum(decimals, 22)]
+    if neg.any():
+        np.negative(values, out=values, where=neg)
+    if redo is not None and redo.any():
+        rest, text = np.flatnonzero(redo), arr.data  # ASCII: float() reads it as the str
+        try:
+            exact = np.array([float(text[s:e]) for s, e in
+                              zip(starts[rest].tolist(), ends[rest].tolist(), strict=True)])
+        except ValueError:
+            raise Irregular() from None
+        if not np.isfinite(exact).all():
+            raise Irregular()
+        values[rest] = exact
     return values
 
 
 def stamp_column(arr: np.ndarray, starts: np.ndarray, ends: np.ndarray, unit: str,
-                 convert: Callable[[str], int]) -> np.ndarray:
+                 convert: Callable[[str], int], spaces: bool = True) -> np.ndarray:
     """Exact int64 nanoseconds of every field in ``unit``, equal to what ``convert`` (the
-    streaming reader's converter) gives. Integer ns text goes through numpy with int()'s rules;
-    plain ``[-]whole[.frac]`` text is split into integer parts (never a float); any other
-    field goes through ``convert`` itself. Irregular when a field is no stamp."""
-    fixed = _fixed(arr, starts, ends)
-    if unit == "ns":
+    streaming reader's converter) gives: plain ``[-]whole[.frac]`` text with no more decimals
+    than the unit has below ns is whole * 10**digits + frac as integers; other fields go
+    through ``convert`` itself. Irregular when a field is no stamp."""
+    redo, neg, mantissa, decimals = parse_decimal(arr, starts, ends, spaces)
+    digits = _NS_DIGITS.get(unit)
+    if digits is None:  # ISO date-times
+        redo, shift = np.ones(len(mantissa), dtype=bool), np.zeros_like(mantissa)
+    else:
+        shift = np.clip(digits - decimals, 0, 18)
+        over = (decimals > digits) | (mantissa > _FITS[shift])
+        if over.any():
+            redo = _either(redo, over)
+    if isinstance(shift, np.ndarray) or shift:
+        mantissa *= _P10U[shift]
+    values = mantissa.view(np.int64)
+    if neg.any():
+        np.negative(values, out=values, where=neg)
+    if redo is not None and redo.any():
+        rest = np.flatnonzero(redo)
         try:
-            return fixed.astype(np.int64)  # int() rules; OverflowError beyond int64
+            for i, s, e in zip(rest.tolist(), starts[rest].tolist(), ends[rest].tolist(),
+                               strict=True):
+                values[i] = convert(_text(arr, s, e))
         except (ValueError, OverflowError):
-            pass
-    ok, values = _decimal_ns(fixed, _NS_DIGITS.get(unit, 0))
-    if unit not in _NS_DIGITS:
-        ok[:] = False
-    try:
-        for i in np.flatnonzero(~ok).tolist():
-            values[i] = convert(fixed[i].decode("ascii"))
-    except (ValueError, OverflowError):
-        raise Irregular() from None
+            raise Irregular() from None
+    assert values.min(initial=0) >= INT64_MIN
     return values
 
 
-_POW10 = 10 ** np.arange(19, dtype=np.int64)
+def _either(a: np.ndarray | None, b: np.ndarray) -> np.ndarray:
+    return b if a is None else a | b
 
 
-def _decimal_ns(fixed: np.ndarray, digits: int) -> tuple[np.ndarray, np.ndarray]:
-    """(ok, ns) for fields of the form ``[-]whole[.frac]``: parse_stamp's arithmetic (whole
-    times 10**digits plus the first ``digits`` fraction digits) in int64; ``ok`` is False where
-    a field has another form or would not fit, and its value is left for the caller."""
-    n = len(fixed)
-    mat = fixed.view(np.uint8).reshape(n, -1)
-    pos = np.arange(mat.shape[1])
-    length = np.count_nonzero(mat, axis=1)
-    neg = (mat[:, 0] == 45).astype(np.int64)
-    is_dot = mat == 46
-    dots = np.count_nonzero(is_dot, axis=1)
-    dotpos = np.where(dots > 0, np.argmax(is_dot, axis=1), length)
-    digit = (mat >= 48) & (mat <= 57)
-    inside = (pos >= neg[:, None]) & (pos < length[:, None])
-    ok = (dots <= 1) & ((digit | is_dot) == inside).all(axis=1) \
-        & (np.count_nonzero(digit, axis=1) > 0) & (dotpos - neg <= 18)
-    d = mat.astype(np.int64) - 48
-    whole_exp = dotpos[:, None] - 1 - pos
-    in_whole = digit & (pos < dotpos[:, None]) & (whole_exp >= 0) & ok[:, None]
-    whole = (np.where(in_whole, d, 0) * _POW10[np.clip(whole_exp, 0, 18)]).sum(axis=1)
-    scale = 10 ** digits
-    ok &= whole <= (INT64_MAX - (scale - 1)) // scale
-    frac_exp = digits - (pos - dotpos[:, None])
-    in_frac = digit & (pos > dotpos[:, None]) & (frac_exp >= 0) & ok[:, None]
-    frac = (np.where(in_frac, d, 0) * _POW10[np.clip(frac_exp, 0, 18)]).sum(axis=1)
-    values = np.where(ok, whole, 0) * scale + frac
-    values[neg == 1] *= -1
-    assert values.min(initial=0) >= INT64_MIN
-    return ok, values
+def parse_decimal(arr: np.ndarray, starts: np.ndarray, ends: np.ndarray, spaces: bool = True
+                  ) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray | int]:
+    """(redo, negative, mantissa, decimals) of the fields ``arr[starts:ends]`` read as
+    ``[spaces][+|-]digits[.digits]`` with a digit at least: the digits without the point as a
+    uint64 and how many follow the point (one int when all fields have the same shape).
+    ``redo`` marks (None: no) fields of any other text or with more digits than the words
+    hold, whose other values are then undefined. int(), float() and the stamp parser strip
+    the same leading spaces (``spaces``: there may be some) and read such text as this number."""
+    s = starts
+    first = arr[s]
+    if spaces and (first == 32).any():  # csv's skipinitialspace (rarely more than one space)
+        s = s.copy()
+        for _ in range(4):
+            s += (first == 32) & (s < ends)
+            first = arr[s]
+    neg = first == 45
+    signed = neg | (first == 43)
+    if signed.any():
+        s = s + signed
+    length = ends - s
+    size = int(length[0])
+    same = bool((length == size).all())
+    k = max(1, min(WORDS, ((size if same else int(length.max())) + 7) // 8))
+    width = 8 * k
+    if k == 1:
+        view = np.ndarray((arr.size - 7,), dtype="<u8", buffer=arr, strides=(1,))
+        words = view[ends - 8].reshape(1, -1)
+    else:
+        view = np.ndarray((arr.size - width + 1,), dtype=f"V{width}", buffer=arr, strides=(1,))
+        words = view[ends - width].view("<u8").reshape(-1, k).T.copy()
+    shape = _same_shape(arr[int(s[0]):int(ends[0])].tobytes(), width) if same else None
+    if shape is None:
+        bad, mantissa, decimals = _read_any(words, length, width)
+        return bad, neg, mantissa, decimals
+    redo, mantissa = _read_same(words, *shape[:4])
+    return redo, neg, mantissa, shape[4]
+
+
+def _same_shape(text: bytes, width: int
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None, int] | None:
+    """Word masks (kept bytes, expected characters, addends that set a byte's top bit unless
+    it is the expected one, bytes moved over the point), all (k, 1), and the decimals of
+    ``text``'s shape, when it is plain: fixed-format writers (%.6f, %.9f, integer ns) give a
+    whole column of one shape, checked then with constant masks."""
+    size = len(text)
+    if not (0 < size <= width and text.replace(b".", b"", 1).isdigit()):
+        return None
+    point, lead = text.find(b"."), width - size
+
+    def masks(row: bytes) -> np.ndarray:
+        return np.frombuffer(row, dtype="<u8").astype(np.uint64).reshape(-1, 1)
+    expect = bytes(lead) + text.translate(_EXPECT)
+    # after expect: a digit is 0-9 (+ 0x76 stays below 0x80), the point must be 0 (+ 0x7F)
+    addend = bytes(lead) + text.translate(_ADDEND)
+    moved = None if point < 0 else masks(b"\xff" * (lead + point + 1) + bytes(size - point - 1))
+    return (masks(bytes(lead) + b"\xff" * size), masks(expect), masks(addend), moved,
+            0 if point < 0 else size - point - 1)
+
+
+_EXPECT = bytes(46 if c == 46 else 48 for c in range(256))  # digits as '0', the point kept
+_ADDEND = bytes(0x7F if c == 46 else 0x76 for c in range(256))
+
+
+def _read_same(words: np.ndarray, keep: np.ndarray, expect: np.ndarray, addend: np.ndarray,
+               moved: np.ndarray | None) -> tuple[np.ndarray | None, np.ndarray]:
+    """(redo, mantissa) of fields of one shape: each operation does all k words at once."""
+    words &= keep
+    words ^= expect  # digits become 0-9, the point 0; any other byte stays above 9 (above 0)
+    flags = words + addend
+    flags &= _HIGH
+    redo = np.any(flags, axis=0) if flags.any() else None
+    if moved is not None:  # remove the point: the bytes before it move one place on
+        shifted = words << _SH[8]
+        shifted[1:] |= words[:-1] >> _SH[56]
+        shifted &= moved
+        words &= ~moved
+        words |= shifted
+    mantissa, big = _number(_eight_digits(words, masked=True))
+    return (redo if big is None else _either(redo, big)), mantissa
+
+
+def _read_any(words: np.ndarray, length: np.ndarray,
+              width: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(redo, mantissa, decimals) of fields of any shape: masks per row, word by word."""
+    k = len(words)
+    bad = length > width
+    outside = np.clip(width - length, 0, width)
+    dots, count = [], np.zeros(len(length), dtype=np.uint64)
+    for j, w in enumerate(words):
+        keep = _KEEP[np.clip(outside - 8 * j, 0, 8)]
+        w &= keep  # the bytes before the field (the previous fields) become 0
+        y = w ^ _DOTS
+        dot = ~(((y & _LOW7) + _LOW7) | y | _LOW7)  # 0x80 on every '.' byte, 0 elsewhere
+        other = (((w ^ _ZEROS) + _TO_HIGH) & _HIGH) & keep  # 0x80 on every non-digit byte
+        bad |= other != dot
+        count += ((dot >> _SH[7]) * _ONES) >> _SH[56]
+        dots.append(dot)
+    bad |= (count > 1) | (length - count.view(np.int64) < 1)
+    # Remove the point: the bytes before it move one place on (the bytes after it stay).
+    before, later = [], np.zeros(len(length), dtype=np.uint64)
+    for j in reversed(range(k)):
+        here = np.negative((dots[j] != 0).astype(np.uint64))  # all ones: the point is here
+        before.append((((dots[j] << _SH[1]) - _ONE) & here) | later)
+        later |= here
+    before.reverse()
+    placed = np.zeros(len(length), dtype=np.uint64)  # bytes up to and with the point
+    carry = np.zeros(len(length), dtype=np.uint64)
+    for j, w in enumerate(words):
+        move = before[j]
+        moved = ((w << _SH[8]) | carry) & move
+        carry = w >> _SH[56]
+        w &= ~move
+        w |= moved
+        placed += ((move & _ONES) * _ONES) >> _SH[56]
+    mantissa, big = _number(_eight_digits(words))
+    decimals = np.where(later != 0, width - placed.view(np.int64), 0)
+    return (bad if big is None else bad | big), mantissa, decimals
+
+
+def _number(parts: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """(value, too big or None) of (k, rows) 8-digit parts, first the highest; the first of
+    three must be < 1844: 19 digits at most, so that the value fits in 64 bits."""
+    value = parts[0]
+    if len(parts) == 1:
+        return value, None
+    big = value > 1843 if len(parts) == WORDS else None
+    for part in parts[1:]:
+        value *= _u(10**8)
+        value += part
+    return value, (big if big is not None and big.any() else None)
+
+
+def _eight_digits(w: np.ndarray, masked: bool = False) -> np.ndarray:
+    """``w`` made, in place, the 8-digit numbers of its words of digit characters (0 bytes
+    count as '0'; ``masked``: digit values 0-9 already), first character in the lowest byte:
+    pairs, then quads, then the eight, by multiply and shift."""
+    for step, (mask, factor, shift) in enumerate(_SWAR):
+        if step or not masked:
+            w &= mask
+        w *= factor
+        w >>= shift
+    return w
+
+
+_SWAR = [(_rep(0x0F), _u(10 * 256 + 1), _SH[8]),
+         (_u(0x00FF00FF00FF00FF), _u(100 * 65536 + 1), _SH[16]),
+         (_u(0x0000FFFF0000FFFF), _u(10000 * 2**32 + 1), _SH[32])]

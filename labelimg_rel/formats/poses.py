@@ -495,12 +495,14 @@ def _read_rows(lines, delim: str | None, plan: _Plan, path: str, start: int,  # 
 def finish(st: np.ndarray, xyz: np.ndarray, frame_id: str | None, plan: _Plan,
            units: list[str | None], path: str, report: LoadReport) -> PoseTrack:
     """Sorted, duplicate-free track from the rows in file order (both readers end here)."""
-    report.unsorted = int(np.count_nonzero(np.diff(st) < 0))
-    order = np.argsort(st, kind="stable")
-    st, xyz = st[order], xyz[order]
-    keep = np.concatenate(([True], np.diff(st) != 0))
-    report.duplicates = int(np.count_nonzero(~keep))
-    st, xyz = st[keep], xyz[keep]
+    steps = np.diff(st)
+    report.unsorted = int(np.count_nonzero(steps < 0))
+    if report.unsorted or not steps.all():  # strictly increasing (the usual): nothing to do
+        order = np.argsort(st, kind="stable")
+        st, xyz = st[order], xyz[order]
+        keep = np.concatenate(([True], np.diff(st) != 0))
+        report.duplicates = int(np.count_nonzero(~keep))
+        st, xyz = st[keep], xyz[keep]
     report.rows = len(st)
     unit_note = "+".join(u or "?" for u in units)
     return PoseTrack(np.ascontiguousarray(st), np.ascontiguousarray(xyz), plan.layout,
