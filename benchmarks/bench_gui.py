@@ -10,15 +10,19 @@ boxes and 12 relations. The folder is kept under --dir between runs.
 
 Every file is read once before timing, so the OS page cache serves both tools alike: the image
 figures measure decoding and drawing, not the disk. A switch is timed from the key (or the call
-it makes) until the canvas has been painted with the new image.
+it makes) until the canvas has been painted with the new image. While waiting, the harness
+blocks in the event loop as an application does (it never spins: that would take CPU from the
+threads that decode), and a cold switch or a jump starts with an empty cache and nothing
+decoding (settle() waits until no decode is queued, running or undelivered).
 
-Figures: open_dir_s (until the first image's pixels are shown), status_scan_s, review_scan_s;
-cold_switch_ms (D with an empty cache and no decode in flight), jump_ms (a file-list click on a
-far image), prefetched_switch_ms (D once the neighbours are cached), held_key (D at 30 Hz for
---hold-seconds: median and worst time from each key to the painted frame it asked for, or a
-later one), startup_s (a fresh process on the folder until its first image is painted),
-save_ms, paint_ms (300 boxes and 3,000 arrows), rss_mb. Where the window asks for previews
-(a scaled first decode), ``no_preview`` repeats the image figures with previews off.
+Figures: open_dir_s (until the first image's pixels are shown), status_scan_s, review_scan_s
+(when the last file's review arrived); cold_switch_ms (D with an empty cache and no decode in
+flight), jump_ms (a file-list click on a far image, also cold), prefetched_switch_ms (D once
+the neighbours are cached), held_key (D at 30 Hz for --hold-seconds: median and worst time
+from each key to the painted frame it asked for, or a later one), startup_s (a fresh process
+on the folder until its first image is painted), save_ms, paint_ms (300 boxes and 3,000
+arrows), rss_mb. Where the window asks for previews (a scaled first decode), ``no_preview``
+repeats the image figures with previews off.
 
 If LabelImg 1.8.6 is importable (a benchmark-only install: pip install labelImg==1.8.6), the
 same files are opened in it in this run and the ratios (ours / LabelImg) are printed too.
@@ -30,6 +34,7 @@ import argparse
 import contextlib
 import io
 import json
+import math
 import os
 import random
 import statistics
@@ -40,7 +45,7 @@ import time
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
-from PyQt5.QtCore import QCoreApplication, QEvent, QObject, QSettings, Qt
+from PyQt5.QtCore import QCoreApplication, QEvent, QEventLoop, QObject, QSettings, Qt, QTimer
 from PyQt5.QtTest import QTest
 from PyQt5.QtWidgets import QApplication, QWidget
 
@@ -54,6 +59,7 @@ SWITCHES = 30
 HOLD_HZ = 30.0
 CLASSES = "red container\norange container\nyellow container\nrobot manipulator\n"
 NOISE_ROWS, NOISE_COLS = 1024, 64  # noise pool offsets: (i % rows, i // rows) is unique per file
+DEFAULT_SWITCH_INTERVAL = sys.getswitchinterval()
 
 
 def _name(i: int) -> str:
@@ -153,6 +159,7 @@ class PaintProbe(QObject):
         self.armed = False
         self.saw_paint = False
         self.token: object = None
+        self.on_paint = None  # called once the event loop is back from the armed paint
         widget.installEventFilter(self)
 
     def arm(self, token: object = None) -> None:
@@ -161,6 +168,8 @@ class PaintProbe(QObject):
     def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
         if self.armed and event.type() == QEvent.Paint:
             self.saw_paint = True
+            if self.on_paint is not None:
+                QTimer.singleShot(0, self.on_paint)
         return False
 
     def disarm(self) -> None:
@@ -175,15 +184,17 @@ class PaintProbe(QObject):
 
 
 def until_painted(probe: PaintProbe, timeout: float = 60.0) -> float:
-    """processEvents until the probe's paint, then the time (perf_counter)."""
+    """Run the event loop until the probe's paint, then the time (perf_counter). The loop
+    blocks between events, as the application's own loop does: a harness spinning on
+    processEvents would take a tenth of a core from the threads decoding the image."""
     start = time.perf_counter()
-    while True:
-        QCoreApplication.processEvents()
-        if probe.painted():
-            return time.perf_counter()
+    guard = QTimer()  # wakes the blocked loop now and then, so the timeout is noticed
+    guard.start(50)
+    while not probe.painted():
         if time.perf_counter() - start > timeout:
             raise TimeoutError
-        time.sleep(0.0002)
+        QCoreApplication.processEvents(QEventLoop.AllEvents | QEventLoop.WaitForMoreEvents)
+    return time.perf_counter()
 
 
 def hold_key(send_key, probe: PaintProbe, keys: int) -> dict[str, float]:  # noqa: ANN001
@@ -196,19 +207,28 @@ def hold_key(send_key, probe: PaintProbe, keys: int) -> dict[str, float]:  # noq
     start = time.perf_counter()
     k = 0
     deadline = start + keys * period + 5.0
+    # Between events the loop blocks, as the application's own does (spinning would take CPU
+    # from the threads decoding ahead); a precise timer wakes it when the next key is due.
+    tick = QTimer()
+    tick.setTimerType(Qt.PreciseTimer)
+    tick.setSingleShot(True)
     while (k < keys or waiting) and time.perf_counter() < deadline:
         now = time.perf_counter()
         if k < keys and now >= start + k * period:
             waiting.append((k, start + k * period))
             send_key(k)
             k += 1
-        QCoreApplication.processEvents()
+        if k < keys and not tick.isActive():
+            due = start + k * period - time.perf_counter()
+            tick.start(max(0, math.ceil(due * 1000)))
+        elif k >= keys and not tick.isActive():
+            tick.start(50)  # wake now and then for the deadline
+        QCoreApplication.processEvents(QEventLoop.AllEvents | QEventLoop.WaitForMoreEvents)
         if probe.painted() and probe.token is not None:
             done = time.perf_counter()
             shown = int(probe.token)
             latencies += [(done - due) * 1e3 for idx, due in waiting if idx <= shown]
             waiting = [(idx, due) for idx, due in waiting if idx > shown]
-        time.sleep(0.0002)
     if not latencies:
         return {"keys": keys, "median_ms": float("nan"), "worst_ms": float("nan")}
     return {"keys": keys, "frames_painted": len(latencies) - len(waiting),
@@ -293,6 +313,7 @@ def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # n
     proxy = window.files_panel.proxy
     for i in jump_targets(len(names), SWITCHES, seed):
         loader.settle()
+        loader.clear()  # a far image is never cached: an earlier pass may have left it there
         row = proxy.mapFromSource(window.files_panel.model.index(
             window.files_panel.model.row_of(names[i])))
         jumps.append(show(lambda row=row: view.clicked.emit(row)))  # a click in the file list
@@ -331,6 +352,14 @@ def measure_ours(app: QApplication, images: str, labels: str, hold_keys: int,
     previews: list[str] = []
     window.image_shown.connect(lambda name: probe.arm(key_of.get(name)))
     window.loader.preview_loaded.connect(lambda name, _image: previews.append(name))
+    reviewed: list[float] = []  # when every file's review is in (not when we next look)
+    model = window.files_panel.model
+
+    def note_review() -> None:
+        if not reviewed and model.review_complete():
+            reviewed.append(time.perf_counter())
+
+    model.progress_changed.connect(note_review)
     t0 = time.perf_counter()
     window.open_dir(images, labels)
     until_painted(probe)
@@ -359,7 +388,7 @@ def measure_ours(app: QApplication, images: str, labels: str, hold_keys: int,
         window.view.viewport().grab()
         paints.append((time.perf_counter() - t) * 1e3)
     wait(window.files_panel.model.review_complete, timeout=600)
-    out["review_scan_s"] = round(time.perf_counter() - t0, 2)
+    out["review_scan_s"] = round((reviewed[0] if reviewed else time.perf_counter()) - t0, 2)
     out.update({"save_ms": round(statistics.median(saves), 2),
                 "paint_ms": round(statistics.median(paints), 1), "rss_mb": round(rss_mb(), 1)})
     window.acts.autosave.setChecked(False)
@@ -404,6 +433,8 @@ def measure_labelimg(app: QApplication, images: str, labels: str,
     if not labelimg_available():
         return None
     from labelImg.labelImg import MainWindow as LabelImgWindow
+
+    sys.setswitchinterval(DEFAULT_SWITCH_INTERVAL)  # as it runs alone (our loader lowers it)
 
     home, classes = _labelimg_home()
     win = LabelImgWindow(None, classes, labels)
@@ -465,13 +496,12 @@ def measure_labelimg(app: QApplication, images: str, labels: str,
 # ---- startup: a fresh process until its first image is painted ----------------------------
 def _startup_child(tool: str, images: str, labels: str) -> None:
     """Runs in the child: start the tool as its command does, print the wall time of the first
-    painted image, quit."""
+    painted image, quit. Nothing polls: the probe reports from the event loop after the paint
+    (a zero-interval timer would spin a core the tool's decoding threads need)."""
     def report(probe: PaintProbe) -> None:
         if probe.painted():
             print(f"painted {time.time():.6f}", flush=True)
             QCoreApplication.exit(0)
-
-    from PyQt5.QtCore import QTimer
 
     if tool == "ours":
         QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
@@ -493,9 +523,7 @@ def _startup_child(tool: str, images: str, labels: str) -> None:
         win.resize(1600, 1000)
         probe = PaintProbe(win.canvas)
         _arm_on_load(win, probe, [0])
-    timer = QTimer()
-    timer.timeout.connect(lambda: report(probe))
-    timer.start(0)
+    probe.on_paint = lambda: report(probe)
     QTimer.singleShot(60_000, lambda: QCoreApplication.exit(1))
     sys.exit(app.exec_())
 

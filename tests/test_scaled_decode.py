@@ -1,8 +1,10 @@
 """First pixels fast: a reduced (DCT-scaled) preview, then the full image; prefetch order."""
 
+import threading
+
 import pytest
 from PIL import Image
-from PyQt5.QtCore import QSize
+from PyQt5.QtCore import QRunnable, QSize
 from PyQt5.QtGui import QImage
 
 from labelimg_rel.gui import image_loader
@@ -118,14 +120,30 @@ def test_prefetch_follows_the_given_order_and_drops_what_was_passed(tmp_path, qt
     loader = loader()
     paths = {f"{i}.png": str(make_image(tmp_path / f"{i}.png", (64, 48))) for i in range(6)}
     loader.pool.setMaxThreadCount(1)
+    busy, release = threading.Event(), threading.Event()
+    loader.pool.start(_Blocker(busy, release))  # the one worker is busy: nothing starts yet
+    assert busy.wait(10)
     loader.prefetch([(n, paths[n]) for n in ("1.png", "2.png", "0.png")])
     loader.prefetch([(n, paths[n]) for n in ("4.png", "5.png", "3.png")])  # the key went on
+    release.set()
     loader.settle()
     loader.settle()
     assert {"4.png", "5.png", "3.png"} <= set(loader.cache)
-    # Of the first batch at most the one already running was decoded.
-    assert len(set(loader.cache) & {"1.png", "2.png", "0.png"}) <= 1
+    assert not set(loader.cache) & {"1.png", "2.png", "0.png"}  # passed before they started
     assert loader.in_flight == set()
+
+
+class _Blocker(QRunnable):
+    """Holds the pool's only thread until released (a decode queue that is not drained yet,
+    whatever the machine's load)."""
+
+    def __init__(self, busy: threading.Event, release: threading.Event) -> None:
+        super().__init__()
+        self.busy, self.release = busy, release
+
+    def run(self) -> None:
+        self.busy.set()
+        self.release.wait(10)
 
 
 def test_prefetches_wait_for_the_shown_images_first_pixels(tmp_path, qtbot, loader):

@@ -14,6 +14,10 @@ stretches the preview over the image rect, so boxes and arrows never move when i
 Previews are never cached: they live for a few tens of milliseconds. Other formats have no
 cheap reduced decode, so they get the full decode only.
 
+With ``hold=True`` the caller promises ``frame_shown(name)`` once the preview is painted: until
+then (at most HOLD_S) the full decode and the prefetches wait, so on two cores the first frame
+is painted while nothing else competes with the GUI thread for the CPU.
+
 Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
 workers without releasing the GIL, so destroying a busy pool deadlocks. ``shutdown`` therefore
 drops the queue and waits with the GIL released before anyone may destroy the loader; results
@@ -23,6 +27,8 @@ that still arrive afterwards are ignored.
 from __future__ import annotations
 
 import itertools
+import sys
+import threading
 from collections import OrderedDict
 from collections.abc import Iterable
 
@@ -41,6 +47,14 @@ PREVIEW_MIN_PIXELS = 1_000_000
 # apart from the sharp image in that time, and it lets a fit-to-window view take the 1/2 decode.
 PREVIEW_DENSITY = 0.75
 _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
+HOLD_S = 0.1  # the longest a held full decode waits for frame_shown()
+# A worker needs the GIL to start, and again after each file read and decode. While the GUI
+# thread runs Python (building the scene of the image being decoded) CPython hands the GIL
+# over only every switch interval, 5 ms by default: a preview would start late and wait again
+# twice. A shorter interval costs the threads a little throughput for that latency.
+SWITCH_INTERVAL_S = 0.0005
+
+
 def preview_size(full: QSize, target: QSize | None) -> QSize | None:
     """The smallest power-of-two reduction of ``full`` (1/2, 1/4, 1/8: what a JPEG decodes to
     in its DCT) still showing ``target`` (the image's size on screen, device pixels) at
@@ -115,19 +129,25 @@ class _Decode(QRunnable):
     too many, whose result is recognised by its token."""
 
     def __init__(self, name: str, path: str, relay: _Relay, token: int, shown: bool,
-                 target: QSize | None = None) -> None:
+                 target: QSize | None = None, hold: bool = False) -> None:
         super().__init__()
         self.name, self.path, self.relay, self.token, self.target = name, path, relay, token, target
         self.shown = shown  # asked for by the view, not a prefetch
+        self.hold = hold  # after a preview, the full decode waits for ``go``
+        self.go = threading.Event()
         self.cancelled = False
         self.started = False
+
+    def release(self) -> None:
+        self.go.set()
 
     def run(self) -> None:
         if self.cancelled:
             return
         self.started = True
         if self.target is not None:
-            self._preview()
+            if self._preview() and self.hold:
+                self.go.wait(HOLD_S)  # the GIL is released while waiting
             if self.cancelled:  # the user has moved on: no full image nobody looks at
                 return
         self._full()
@@ -184,6 +204,8 @@ class ImageLoader(QObject):
         self._awaiting: set[str] = set()
         self._deferred: list[tuple[str, str]] = []
         self.closed = False
+        if sys.getswitchinterval() > SWITCH_INTERVAL_S:
+            sys.setswitchinterval(SWITCH_INTERVAL_S)
 
     @property
     def in_flight(self) -> set[str]:
@@ -196,12 +218,14 @@ class ImageLoader(QObject):
             self.cache.move_to_end(name)
         return image
 
-    def request(self, name: str, path: str, target: QSize | None = None) -> None:
+    def request(self, name: str, path: str, target: QSize | None = None,
+                hold: bool = False) -> None:
         """Decode ``name`` (the full image arrives as ``loaded``). With ``target``, the size
         the view shows it at, this is the image on screen: it goes before prefetches, a JPEG
         big enough sends a reduced ``preview_loaded`` first, prefetches wait for its first
         pixels, and earlier on-screen requests are dropped (the user has moved on; one being
-        decoded stops after its preview)."""
+        decoded stops after its preview). ``hold``: after a preview, the full decode and the
+        prefetches also wait for ``frame_shown(name)`` (at most HOLD_S)."""
         if self.closed or name in self.cache:
             return
         shown = target is not None
@@ -217,7 +241,14 @@ class ImageLoader(QObject):
             if not shown or task.shown or task.started:
                 return  # already coming (a running decode is not restarted for a preview)
             self._cancel(name, release=False)  # a queued prefetch: replaced by this request
-        self._start(name, path, shown, target)
+        self._start(name, path, shown, target, hold=shown and hold and target is not None)
+
+    def frame_shown(self, name: str) -> None:
+        """The preview of ``name`` is painted: its full decode and the prefetches may start."""
+        task = self._tasks.get(name)
+        if task is not None:
+            task.release()
+        self._first_pixels(name)
 
     def prefetch(self, items: Iterable[tuple[str, str]]) -> None:
         """Decode these ``(name, path)`` pairs into the cache, most wanted first (the window
@@ -245,8 +276,8 @@ class ImageLoader(QObject):
             self.prefetch(self._deferred)
 
     def _start(self, name: str, path: str, shown: bool, target: QSize | None,
-               rank: int = 0) -> None:
-        task = _Decode(name, path, self._relay, next(self._tokens), shown, target)
+               rank: int = 0, hold: bool = False) -> None:
+        task = _Decode(name, path, self._relay, next(self._tokens), shown, target, hold)
         self._tasks[name] = task
         if shown:
             self._awaiting.add(name)
@@ -256,6 +287,7 @@ class ImageLoader(QObject):
         task = self._tasks.pop(name, None)
         if task is not None:
             task.cancelled = True
+            task.release()  # a worker waiting after its preview ends now
         if release:
             self._first_pixels(name)
 
@@ -273,6 +305,7 @@ class ImageLoader(QObject):
         self.closed = True
         for task in self._tasks.values():
             task.cancelled = True  # a worker between preview and full decode stops there
+            task.release()
         self._tasks.clear()
         self._awaiting.clear()
         self._deferred = []
@@ -282,9 +315,14 @@ class ImageLoader(QObject):
         return done
 
     def settle(self, msecs: int = 10_000) -> None:
-        """Wait for the workers and deliver their results (tests, tools, benchmarks)."""
-        self.wait(msecs)
-        QCoreApplication.processEvents()
+        """Wait until nothing is queued, decoding or undelivered (tests, tools, benchmarks):
+        delivering a result may start more work (held prefetches), so wait again after it."""
+        QCoreApplication.processEvents()  # a frame_shown() already queued releases its decode
+        for _ in range(100):
+            self.wait(msecs)
+            QCoreApplication.processEvents()
+            if not self._tasks and self.pool.activeThreadCount() == 0:
+                return
 
     def cache_bytes(self) -> int:
         return sum(img.sizeInBytes() for img in self.cache.values())
@@ -295,7 +333,9 @@ class ImageLoader(QObject):
         if not is_full:
             self.preview_loaded.emit(name, image)
             self.ready.emit(name, image, False)
-            self._first_pixels(name)
+            task = self._tasks.get(name)
+            if task is None or task.token != token or not task.hold:
+                self._first_pixels(name)  # else at frame_shown(), or with the full image
             return
         task = self._tasks.get(name)
         if task is not None and task.token == token:

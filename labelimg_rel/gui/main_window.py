@@ -181,7 +181,9 @@ class MainWindow(QMainWindow):
         return False
 
     def _show(self, name: str, direction: int = 1) -> bool:
-        """Open ``name`` at once from its header; the pixels follow from the loader."""
+        """Open ``name`` at once from its header; the pixels follow from the loader. The decode
+        is asked for first, so it runs while the annotation is read and the scene rebuilt; the
+        canvas keeps its last frame until the pixels come (no boxes on a blank canvas)."""
         assert self.dataset is not None
         path = self.dataset.image_path(name)
         image = self.loader.cached(name)
@@ -189,6 +191,12 @@ class MainWindow(QMainWindow):
         if not size.isValid():
             self._mark_undecodable(name, "unreadable image header")
             return False
+        if image is None:  # its results are delivered (queued) only after this returns
+            target = view_target(size, self.view.device_scale_for(size))
+            self.loader.request(name, path, target=target, hold=True)
+        self.view.switching((self.relations_panel, self.objects_panel, self.files_panel,
+                             self.issues_panel, self.matrix_panel, self.pose_panel,
+                             self.statusBar()), hold=image is None)
         read_only = None
         try:
             ann, source = self.dataset.load(name)
@@ -207,12 +215,10 @@ class MainWindow(QMainWindow):
         if len(self.labels.predicates) != n_predicates:
             self.relations_panel.set_predicates(self.labels.predicates)
         self.current = name
+        self.view.keep_until_painted(self.scene.pixmap_item.pixmap())
         self.scene.set_image_size(size.width(), size.height())
         if image is not None:
             self._image_loaded(name, image)
-        else:
-            target = view_target(size, self.view.device_scale_for(size))
-            self.loader.request(name, path, target=target)
         self.doc.load(ann, name, source, read_only)
         self.files_panel.show_current(name)
         self.view.refit()
@@ -240,6 +246,8 @@ class MainWindow(QMainWindow):
             first = self.scene.pixmap_item.pixmap().isNull()
             self.scene.set_pixmap(QPixmap.fromImage(image), full)
             if first:
+                self.view.release_frame()
+                self.view.after_paint(lambda: self.loader.frame_shown(name))
                 self.image_shown.emit(name)
 
     def _mark_undecodable(self, name: str, reason: str) -> None:

@@ -36,6 +36,9 @@ class Plate:
 
     _font: QFont | None = None
     _layouts: dict[str, tuple[QStaticText, float, float]] = {}  # text -> laid out, width, height
+    # (fill rgba, outline rgba) -> (border pen, ink): plates are painted every frame, and a
+    # frame has a handful of fills, so the pens are made once, not per plate and paint.
+    _styles: dict[tuple[int, int | None], tuple[QPen, QColor]] = {}
 
     def __init__(self, text: str = "", colour: QColor | None = None,
                  centred: bool = False, direction: bool = False) -> None:
@@ -51,6 +54,8 @@ class Plate:
         self._static = QStaticText()
         self.rect = QRectF()
         self.pos = QPointF()  # where it is anchored, in scene coordinates (arrow labels)
+        self._text_at = QPointF()  # the text's top-left, set with the text
+        self._glyph: tuple[float, QPolygonF] | None = None  # (angle, arrowhead) last drawn
         if text:
             self.set_text(text)
 
@@ -70,6 +75,13 @@ class Plate:
         if self.direction:
             w += ARROW_GLYPH_PX
         self.rect = QRectF(-w / 2, -h / 2, w, h) if self.centred else QRectF(0, -h, w, h)
+        text_rect = QRectF(self.rect)
+        if self.direction:
+            text_rect.setLeft(self.rect.left() + ARROW_GLYPH_PX - 2)
+        size = self._static.size()
+        self._text_at = QPointF(text_rect.center().x() - size.width() / 2,
+                                text_rect.center().y() - size.height() / 2)
+        self._glyph = None
         return True
 
     def text(self) -> str:
@@ -87,33 +99,42 @@ class Plate:
     def text_colour(self, fill: QColor | None = None) -> QColor:
         return QColor(Qt.white) if (fill or self.colour).lightnessF() < 0.6 else QColor(Qt.black)
 
+    def _style(self, fill: QColor) -> tuple[QPen, QColor]:
+        key = (fill.rgba(), self.outline.rgba() if self.outline is not None else None)
+        style = Plate._styles.get(key)
+        if style is None:
+            ink = self.text_colour(fill)
+            halo = QColor(Qt.black) if ink == QColor(Qt.white) else QColor(Qt.white)
+            halo.setAlpha(170)
+            style = (QPen(self.outline or halo, 2 if self.outline else 1), ink)
+            if len(Plate._styles) < 1000:
+                Plate._styles[key] = style
+        return style
+
+    def _arrowhead(self) -> QPolygonF:
+        """The direction glyph at the plate's left end, pointing along ``angle``."""
+        if self._glyph is None or self._glyph[0] != self.angle:
+            c = QPointF(self.rect.left() + ARROW_GLYPH_PX / 2 + 1, self.rect.center().y())
+            r = ARROW_GLYPH_PX * 0.36
+            points = [QPointF(c.x() + r * math.cos(self.angle + da),
+                              c.y() + r * math.sin(self.angle + da)) for da in (0.0, 2.4, -2.4)]
+            self._glyph = (self.angle, QPolygonF(points))
+        return self._glyph[1]
+
     def paint(self, painter: QPainter, fill: QColor | None = None) -> None:
         """Draw at the painter's origin, in device pixels (``fill`` overrides the colour)."""
         fill = fill or self.colour
-        ink = self.text_colour(fill)
-        halo = QColor(Qt.black) if ink == QColor(Qt.white) else QColor(Qt.white)
-        halo.setAlpha(170)
-        pen = QPen(self.outline or halo, 2 if self.outline else 1)
+        pen, ink = self._style(fill)
         painter.setPen(pen)
         painter.setBrush(fill)
         painter.drawRect(self.rect)
-        text_rect = QRectF(self.rect)
         if self.direction:
-            glyph = QRectF(self.rect.left(), self.rect.top(), ARROW_GLYPH_PX, self.rect.height())
-            text_rect.setLeft(glyph.right() - 2)
-            c, r = glyph.center() + QPointF(1, 0), ARROW_GLYPH_PX * 0.36
-            ca, sa = math.cos(self.angle), math.sin(self.angle)
-            tip = QPointF(c.x() + r * ca, c.y() + r * sa)
-            back = [QPointF(c.x() + r * math.cos(self.angle + da), c.y() + r * math.sin(
-                self.angle + da)) for da in (2.4, -2.4)]
             painter.setPen(Qt.NoPen)
             painter.setBrush(ink)
-            painter.drawConvexPolygon(QPolygonF([tip, back[0], back[1]]))
+            painter.drawConvexPolygon(self._arrowhead())
         painter.setPen(ink)
         painter.setFont(Plate._font)
-        size = self._static.size()
-        painter.drawStaticText(QPointF(text_rect.center().x() - size.width() / 2,
-                                       text_rect.center().y() - size.height() / 2), self._static)
+        painter.drawStaticText(self._text_at, self._static)
 
 
 class LabelTag(QGraphicsItem):
@@ -128,8 +149,6 @@ class LabelTag(QGraphicsItem):
         self.setFlag(QGraphicsItem.ItemIgnoresTransformations)
         self.setAcceptedMouseButtons(Qt.NoButton)
         self.setZValue(Z_TAG)
-        # Repaints blit a cached pixmap instead of calling back into Python.
-        self.setCacheMode(QGraphicsItem.DeviceCoordinateCache)
         self.plate = Plate(text, colour)
 
     @property
@@ -162,13 +181,17 @@ class LabelTag(QGraphicsItem):
 class BoxItem(QGraphicsRectItem):
     """A box. Position is the top-left corner in image pixels; rect is (0, 0, w, h)."""
 
+    # From this many boxes on, the scene paints boxes and labels from cached pixmaps: a repaint
+    # (hover, drag) then blits instead of calling back into Python per item. Below it the cache
+    # costs more than it saves: each new image's first frame would render a pixmap per item.
+    CACHE_MIN_BOXES = 40
+
     def __init__(self, box_id: int, colour: QColor) -> None:
         super().__init__()
         self.box_id = box_id
         self.setFlags(QGraphicsItem.ItemIsSelectable | QGraphicsItem.ItemIsMovable
                       | QGraphicsItem.ItemSendsGeometryChanges)
         self.setZValue(Z_BOX)
-        self.setCacheMode(QGraphicsItem.DeviceCoordinateCache)
         self.setAcceptHoverEvents(True)
         self.bounds = QRectF()  # the image rect, set by the scene
         self.view_scale = 1.0
@@ -185,6 +208,13 @@ class BoxItem(QGraphicsRectItem):
         self.on_moved = None  # set by the scene: called live while dragging
         self.on_edited = None  # set by the scene: called with the final rect on release
         self.set_colour(colour)
+
+    def set_cached(self, on: bool) -> None:
+        """Paint the box and its label from cached pixmaps, or directly (CACHE_MIN_BOXES)."""
+        mode = QGraphicsItem.DeviceCoordinateCache if on else QGraphicsItem.NoCache
+        if self.cacheMode() != mode:
+            self.setCacheMode(mode)
+            self.tag.setCacheMode(mode)
 
     # -- geometry ---------------------------------------------------------------------------
     def set_model_rect(self, rect: tuple[int, int, int, int]) -> None:

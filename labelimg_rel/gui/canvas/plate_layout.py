@@ -11,7 +11,7 @@ screen-pixel sizes by the zoom), so the layout is redone on zoom changes only, n
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 
 Rect = tuple[float, float, float, float]
@@ -98,21 +98,27 @@ def plate_candidates(seg: Segment, w: float, h: float, steps: int = SIDE_STEPS
                      ) -> list[tuple[float, float]]:
     """Plate centres to try: along the arrow first (t = 0.3..0.7 from the subject), then
     stepped aside, the arrow's own lane side (its right, as lanes are) before the other."""
+    return list(_candidates(seg, w, h, steps))
+
+
+def _candidates(seg: Segment, w: float, h: float, steps: int = SIDE_STEPS
+                ) -> Iterator[tuple[float, float]]:
+    """plate_candidates, lazily: most plates take one of the first few (every switch lays
+    out all of an image's plates before its first frame)."""
     x1, y1, x2, y2 = seg
     dx, dy = x2 - x1, y2 - y1
     length = math.hypot(dx, dy)
     if length < 1e-9:
-        return [(x1, y1)]
+        yield (x1, y1)
+        return
     nx, ny = -dy / length, dx / length  # the lane side (Qt's normalVector direction)
     across = abs(nx) * w / 2 + abs(ny) * h / 2  # half the plate's extent across the arrow
     step = 2 * across
-    out = []
     for k in range(0, steps + 1):
         for sign in ((1,) if k == 0 else (1, -1)):
             off = sign * k * step
             for t in T_STEPS:
-                out.append((x1 + dx * t + nx * off, y1 + dy * t + ny * off))
-    return out
+                yield (x1 + dx * t + nx * off, y1 + dy * t + ny * off)
 
 
 def place_plates(segments: Sequence[Segment], sizes: Sequence[tuple[float, float]],
@@ -128,7 +134,7 @@ def place_plates(segments: Sequence[Segment], sizes: Sequence[tuple[float, float
     placed: list[Rect | None] = []
     for seg, (w, h) in zip(segments, sizes, strict=True):
         chosen = None
-        for cx, cy in plate_candidates(seg, w, h):
+        for cx, cy in _candidates(seg, w, h):
             cand = (cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
             if inside(cand, bounds) and not index.hits(_grown(cand, pad)):
                 chosen = cand

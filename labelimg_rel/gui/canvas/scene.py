@@ -163,6 +163,9 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self._gap, self._head = max(6.0, diag * 0.01), max(8.0, diag * 0.012)
         for bid in ann.boxes:
             self._on_box_changed(bid, update_arrows=False)
+        if len(self.boxes) >= BoxItem.CACHE_MIN_BOXES:
+            for item in self.boxes.values():
+                item.set_cached(True)
         for rid in ann.relations:
             self._ensure_arrow(rid)
         self._relayout_all()

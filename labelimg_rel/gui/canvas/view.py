@@ -1,14 +1,40 @@
-"""The canvas view: zoom, fit, pan, keyboard nudging, and the corner overlay."""
+"""The canvas view: zoom, fit, pan, keyboard nudging, the corner overlay, and the frame hold.
+
+Frame hold: on a switch to an image that is not decoded yet, the window builds the new boxes
+and arrows at once, but painting them over a blank canvas would cost the GUI thread a full
+frame while the decode it waits for needs the CPU, and would flash grey. ``switching`` keeps
+the last frame on screen until ``release_frame`` (the first pixels arrived) or a deadline; the
+docks it is given (``followers``) repaint after the canvas, so the first frame of the new image
+is the canvas alone and a held key does not repaint every dock 30 times a second. Only pixels
+wait: every model and widget state is current, so keys and clicks act on the new image.
+``after_paint`` runs work that may wait (decodes nobody looks at yet) once a frame is shown.
+"""
 
 from __future__ import annotations
 
-from PyQt5.QtCore import QPointF, QRectF, QSize, Qt, pyqtSignal
-from PyQt5.QtGui import QColor, QFont, QKeyEvent, QMouseEvent, QPainter, QWheelEvent
-from PyQt5.QtWidgets import QGraphicsView
+from collections.abc import Callable, Iterable
+
+from PyQt5.QtCore import QPointF, QRectF, QSize, Qt, QTimer, pyqtSignal
+from PyQt5.QtGui import (
+    QColor,
+    QFont,
+    QKeyEvent,
+    QMouseEvent,
+    QPainter,
+    QPaintEvent,
+    QWheelEvent,
+)
+from PyQt5.QtWidgets import QGraphicsView, QWidget
 
 from .scene import AnnotationScene
 
 ZOOM_STEP = 1.25
+# The longest the last frame is kept waiting for the new image's pixels: a preview takes
+# 10-30 ms; an image without a cheap preview (a big PNG) shows its boxes on grey after this.
+HOLD_MS = 60
+# Docks repaint this long after the canvas when no other switch came (a held key repeats
+# every 30-40 ms), and at least this often while switching goes on.
+FOLLOW_MS, FOLLOW_MAX_MS = 40, 250
 
 
 class CanvasView(QGraphicsView):
@@ -32,6 +58,96 @@ class CanvasView(QGraphicsView):
         self.fit_mode: str | None = "window"  # kept on resize until the user zooms by hand
         self._font = QFont()
         self._font.setPixelSize(13)
+        self._held = False
+        self._hold_timer = self._single_shot(self.release_frame)
+        self._followers: list[QWidget] = []
+        self._followers_quiet = self._single_shot(self._release_followers)
+        self._followers_deadline = self._single_shot(self._release_followers)
+        self._after_paint: list[Callable[[], None]] = []
+        self._after_paint_deadline = self._single_shot(self._flush_after_paint)
+        self._kept: list[object] = []
+
+    def _single_shot(self, slot: Callable[[], None]) -> QTimer:
+        timer = QTimer(self)
+        timer.setSingleShot(True)
+        timer.timeout.connect(slot)
+        return timer
+
+    # ---- frame hold -----------------------------------------------------------------------
+    def switching(self, followers: Iterable[QWidget] = (), hold: bool = True) -> None:
+        """A new image is being shown. ``hold``: its pixels are still decoding, so keep the
+        last frame until release_frame(), at most HOLD_MS from the first hold (a held key
+        cannot freeze the canvas by holding again and again). ``followers`` (docks) repaint
+        once the canvas has painted and no switch followed for FOLLOW_MS, at most
+        FOLLOW_MAX_MS after this: while a key is held they skip the frames nobody reads."""
+        if not self.isVisible():
+            return  # nothing on screen to keep, and no paint would end the hold
+        for widget in followers:
+            if widget.updatesEnabled() and widget not in self._followers:
+                widget.setUpdatesEnabled(False)
+                self._followers.append(widget)
+        if self._followers:
+            self._followers_quiet.stop()
+            if not self._followers_deadline.isActive():
+                self._followers_deadline.start(FOLLOW_MAX_MS)
+        if hold and not self._held:
+            self._held = True
+            self.viewport().setUpdatesEnabled(False)
+            self._hold_timer.start(HOLD_MS)
+
+    def release_frame(self) -> None:
+        """Paint the canvas again (all of it, at the next event loop turn)."""
+        if self._held:
+            self._held = False
+            self._hold_timer.stop()
+            self.viewport().setUpdatesEnabled(True)
+
+    def frame_held(self) -> bool:
+        return self._held
+
+    def _release_followers(self) -> None:
+        self._followers_quiet.stop()
+        self._followers_deadline.stop()
+        followers, self._followers = self._followers, []
+        for widget in followers:
+            widget.setUpdatesEnabled(True)
+
+    def after_paint(self, callback: Callable[[], None]) -> None:
+        """Call ``callback`` once the next frame of the canvas is painted and flushed (queued
+        from the paint, so it runs after the window's backing store reached the screen); at
+        once, queued, if the canvas is not on screen to paint, and after FOLLOW_MAX_MS at the
+        latest (a minimized window is "visible" but never paints)."""
+        if self.isVisible():
+            self._after_paint.append(callback)
+            if not self._after_paint_deadline.isActive():
+                self._after_paint_deadline.start(FOLLOW_MAX_MS)
+        else:
+            QTimer.singleShot(0, callback)
+
+    def keep_until_painted(self, obj: object) -> None:
+        """Hold ``obj`` until the next frame is shown: freeing the last image's pixels (8 MB
+        unmapped) is work the new image's first frame need not wait for."""
+        if not self._kept:
+            self.after_paint(self._kept.clear)
+        self._kept.append(obj)
+
+    def paintEvent(self, event: QPaintEvent) -> None:  # noqa: N802
+        super().paintEvent(event)
+        if self._followers and not self._held:
+            self._followers_quiet.start(FOLLOW_MS)
+        if self._after_paint:  # these were waiting for this frame, not for the next one
+            callbacks, self._after_paint = self._after_paint, []
+            self._after_paint_deadline.stop()
+            QTimer.singleShot(0, lambda: self._run(callbacks))
+
+    def _flush_after_paint(self) -> None:
+        callbacks, self._after_paint = self._after_paint, []
+        self._run(callbacks)
+
+    @staticmethod
+    def _run(callbacks: list[Callable[[], None]]) -> None:
+        for callback in callbacks:
+            callback()
 
     # ---- zoom -----------------------------------------------------------------------------
     def zoom(self) -> float:
@@ -146,6 +262,33 @@ class CanvasView(QGraphicsView):
         if colour is not None:
             self.overlay_colour = colour
         self.viewport().update()
+
+    def drawBackground(self, painter: QPainter, rect: QRectF) -> None:  # noqa: N802
+        """The background around the image only: under an opaque image the fill would be
+        painted over at once, and it is a third of a frame's pixels."""
+        item = self.scene().pixmap_item
+        pixmap = item.pixmap()
+        if pixmap.isNull() or pixmap.hasAlphaChannel() or not item.isVisible():
+            super().drawBackground(painter, rect)
+            return
+        edge = 2 / max(self.zoom(), 1e-6)  # smoothed edge pixels blend with what is below
+        inner = item.sceneBoundingRect().adjusted(edge, edge, -edge, -edge) & rect
+        if inner.isEmpty():
+            super().drawBackground(painter, rect)
+            return
+        brush = self.backgroundBrush()
+        painter.save()
+        painter.setRenderHint(QPainter.Antialiasing, False)  # strips tile without seams
+        for strip in (QRectF(rect.left(), rect.top(), rect.width(), inner.top() - rect.top()),
+                      QRectF(rect.left(), inner.bottom(), rect.width(),
+                             rect.bottom() - inner.bottom()),
+                      QRectF(rect.left(), inner.top(), inner.left() - rect.left(),
+                             inner.height()),
+                      QRectF(inner.right(), inner.top(), rect.right() - inner.right(),
+                             inner.height())):
+            if strip.width() > 0 and strip.height() > 0:
+                painter.fillRect(strip, brush)
+        painter.restore()
 
     def drawForeground(self, painter: QPainter, rect: QRectF) -> None:  # noqa: N802
         if not self.overlay_lines:

@@ -22,6 +22,7 @@ def attach_matrix(w: MainWindow, beside: QDockWidget) -> QDockWidget:
     dock.setWidget(panel)
     w.tabifyDockWidget(beside, dock)
     beside.raise_()
+    dock.visibilityChanged.connect(panel.shown_on_screen)
     panel.relations_selected.connect(w._panel_selection_changed)
     panel.pair_selected.connect(lambda s, o: w.scene.set_picks([s, o]))
     panel.message.connect(lambda text: w.statusBar().showMessage(text, 4000))

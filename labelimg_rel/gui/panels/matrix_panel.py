@@ -346,17 +346,24 @@ class RelationMatrixPanel(QWidget):
         self.refresh_legend()
 
     # ---- layout ---------------------------------------------------------------------------
-    def _fit(self) -> None:
+    def _fit(self, force: bool = False) -> None:
         """Cells as small as their text (several predicates stack), for a ~300 px dock. A
-        hidden panel (its tab behind another) is fitted when shown, not on every image switch."""
-        if self.isVisible() and len(self.model.ids) <= RESIZE_LIMIT:
+        panel not on screen is fitted when it shows, not on every image switch: a dock tabbed
+        behind another stays "visible" to Qt, moved off screen, so its visible region tells."""
+        on_screen = force or not self.visibleRegion().isEmpty()
+        if self.isVisible() and on_screen and len(self.model.ids) <= RESIZE_LIMIT:
             self.view.resizeColumnsToContents()
             self.view.resizeRowsToContents()
             self.view.updateGeometry()
 
+    def shown_on_screen(self, visible: bool) -> None:
+        """The dock's tab came to the front (QDockWidget.visibilityChanged)."""
+        if visible:
+            self._fit(force=True)
+
     def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
         super().showEvent(event)
-        self._fit()  # fonts and headers are final only once polished
+        self._fit(force=True)  # fonts and headers are final only once polished
 
     def refresh_legend(self) -> None:
         """Which number is which predicate (labels can grow while annotating)."""

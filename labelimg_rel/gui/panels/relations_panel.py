@@ -28,6 +28,9 @@ FILTER_ALL, FILTER_SELECTED, FILTER_NONE = "All relations", "Selected box only",
 # Outgoing and incoming relations of the focused box, as on the canvas.
 OUT_BG, IN_BG = QColor(215, 228, 255), QColor(250, 218, 244)
 COLUMNS = ("#", "Subject", "Predicate", "Object")
+# The roles data() answers: a view asks for a dozen per cell and paint, most answered None.
+_ROLES = frozenset((Qt.DisplayRole, Qt.EditRole, Qt.ToolTipRole, Qt.BackgroundRole,
+                    Qt.ForegroundRole))
 
 
 class RelationTableModel(QAbstractTableModel):
@@ -64,7 +67,7 @@ class RelationTableModel(QAbstractTableModel):
 
     def data(self, index: QModelIndex, role: int = Qt.DisplayRole):  # noqa: ANN201
         ann = self.doc.ann
-        if ann is None or not index.isValid():
+        if role not in _ROLES or ann is None or not index.isValid():
             return None
         rel = ann.relations.get(self.ids[index.row()])
         if rel is None:
