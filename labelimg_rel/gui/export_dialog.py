@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import Qt
 from PyQt5.QtWidgets import (
@@ -40,6 +41,9 @@ from ..export import (
 )
 from ..model import LabelSet
 from ..pose_session import PoseSession
+
+if TYPE_CHECKING:
+    from .main_window import MainWindow
 
 
 def confirm_output_dir(parent: QWidget | None, out_dir: str, inputs: list[str]) -> bool:
@@ -143,3 +147,35 @@ def run_export(parent: QWidget, dataset: Dataset, out_dir: str, labels: LabelSet
     finally:
         progress.reset()
         progress.deleteLater()
+
+
+def ask_and_export(w: MainWindow) -> None:
+    """File → Export: the dialog (it checks the folder or refuses), then the export."""
+    if w.dataset is None or not w.maybe_save():
+        return
+    dlg = ExportDialog(w, w.session.export_dir(), w.session.inputs())
+    if dlg.exec_() == ExportDialog.Accepted:
+        export_to(w, dlg.out_dir(), dlg.options(w.pose_panel.session, w.camera.camera))
+
+
+def export_to(w: MainWindow, out_dir: str, opts: ExportOptions) -> None:
+    """Export the open folder to ``out_dir``, saying in the window what happened."""
+    assert w.dataset is not None
+    try:
+        summary = run_export(w, w.dataset, out_dir, w.labels, opts)
+    except AnnotationFileError as exc:
+        w.report_error("Export failed", f"{exc}\n\nNo partial export was left behind.")
+        return
+    if summary is None:
+        w.statusBar().showMessage("Export cancelled; nothing was written", 6000)
+        return
+    w.prefs.remember_folder(w.dataset.image_dir, export_dir=os.path.abspath(out_dir))
+    text = (f"Exported {summary.images} images, {summary.boxes} objects, "
+            f"{summary.relations} relationships to {summary.out_dir}")
+    if summary.skipped:
+        w.report_error("Export finished with skipped images",
+                       text + f"\n\nSkipped {len(summary.skipped)}:\n"
+                       + "\n".join(summary.skipped[:20]))
+    else:
+        w.statusBar().showMessage(text, 8000)
+    w.last_export = summary

@@ -25,7 +25,7 @@ from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
 from .document import AnnotationDocument
 from .editing import EditController
-from .export_dialog import ExportDialog, run_export
+from .export_dialog import ask_and_export, export_to
 from .image_loader import ImageLoader, header_size, view_target
 from .panels.calibration import install as install_calibration
 from .panels.files_panel import FilesPanel
@@ -292,33 +292,10 @@ class MainWindow(QMainWindow):
             self.load_poses(path)
 
     def export_dialog(self) -> None:
-        if self.dataset is None or not self.maybe_save():
-            return
-        dlg = ExportDialog(self, self.session.export_dir(), self.session.inputs())
-        if dlg.exec_() == ExportDialog.Accepted:  # the dialog checked the folder (or refused)
-            self.export_to(dlg.out_dir(), dlg.options(self.pose_panel.session,
-                                                            self.camera.camera))
+        ask_and_export(self)
 
     def export_to(self, out_dir: str, opts) -> None:  # noqa: ANN001 - ExportOptions
-        assert self.dataset is not None
-        try:
-            summary = run_export(self, self.dataset, out_dir, self.labels, opts)
-        except AnnotationFileError as exc:
-            self.report_error("Export failed", f"{exc}\n\nNo partial export was left behind.")
-            return
-        if summary is None:
-            self.statusBar().showMessage("Export cancelled; nothing was written", 6000)
-            return
-        self.prefs.remember_folder(self.dataset.image_dir, export_dir=os.path.abspath(out_dir))
-        text = (f"Exported {summary.images} images, {summary.boxes} objects, "
-                f"{summary.relations} relationships to {summary.out_dir}")
-        if summary.skipped:
-            self.report_error("Export finished with skipped images",
-                              text + f"\n\nSkipped {len(summary.skipped)}:\n"
-                              + "\n".join(summary.skipped[:20]))
-        else:
-            self.statusBar().showMessage(text, 8000)
-        self.last_export = summary
+        export_to(self, out_dir, opts)
 
     def _poses_synced(self) -> None:
         self.files_panel.model.set_unmatched(self.pose_panel.unmatched_names())
