@@ -146,3 +146,21 @@ def test_a_remembered_pose_file_that_is_gone_is_not_loaded(make_window, tmp_path
     window.open_dir(str(a["images"]))
     assert window.pose_panel.track is None and window.session.poses_path is None
     assert "pose file" in window.statusBar().currentMessage()
+
+
+def test_an_empty_folder_shows_nothing_of_the_previous_one(make_window, tmp_path):
+    a, _b = two_datasets(tmp_path)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    window = make_window(a["images"], a["labels"])
+    assert labels_on_screen(window) == ["red container"]
+    a_before = snapshot(a["root"])
+    assert window.open_dir(str(empty))
+    assert window.current is None and window.doc.ann is None
+    assert not window.scene.boxes and window.relations_panel.model.rowCount() == 0
+    assert "no image" in window.windowTitle()
+    assert window.statusBar().currentMessage() == f"No images in {empty}"
+    for k in (Qt.Key_D, Qt.Key_A, Qt.Key_W, Qt.Key_G, Qt.Key_Space, Qt.Key_N, Qt.Key_R):
+        key(window, k)  # nothing to act on: nothing happens, nothing is written
+    key(window, Qt.Key_S, Qt.ControlModifier)
+    assert os.listdir(empty) == [] and snapshot(a["root"]) == a_before

@@ -55,6 +55,17 @@ class AnnotationDocument(QObject):
         self.reset.emit()
         self.read_only_changed.emit(self.read_only)
 
+    def unload(self) -> None:
+        """No image is open (another folder was opened): the views show nothing."""
+        self.ann, self.name, self.source_path, self.read_only_reason = None, "", None, None
+        self._loading = True
+        try:
+            self.undo_stack.clear()
+        finally:
+            self._loading = False
+        self.reset.emit()
+        self.read_only_changed.emit(False)
+
     def allow_overwrite(self) -> None:
         """The user chose to replace an unreadable file: edits and saves are allowed again."""
         self.read_only_reason = None

@@ -54,7 +54,6 @@ class MainWindow(QMainWindow):
         self.labels = labels
         self.prefs = prefs or Preferences()
         self.dataset: Dataset | None = None
-        self.current: str | None = None
         self.doc = AnnotationDocument(self)
         self.suggestions = Suggestions()
         self.visibility = BoxVisibility()
@@ -98,6 +97,11 @@ class MainWindow(QMainWindow):
         if state is not None:
             self.restoreState(state)
         self._update_title()
+
+    @property
+    def current(self) -> str | None:
+        """The open image's name: the document's, so window and document never disagree."""
+        return self.doc.name or None
 
     # ---- construction ---------------------------------------------------------------------
     def _dock(self, title: str, widget) -> QDockWidget:  # noqa: ANN001 - placed by arrange_docks
@@ -156,7 +160,7 @@ class MainWindow(QMainWindow):
             self.report_error("Cannot open folder", str(exc))
             return False
         self.dataset = dataset
-        self.current = None
+        self.doc.unload()  # the previous folder's image is not this folder's
         self.loader.clear()
         self.files_panel.model.set_dataset(dataset)
         note = self.session.opened(dataset, poses, pose_pick) or note
@@ -214,12 +218,11 @@ class MainWindow(QMainWindow):
         self.labels.absorb(ann)
         if len(self.labels.predicates) != n_predicates:
             self.relations_panel.set_predicates(self.labels.predicates)
-        self.current = name
         self.view.keep_until_painted(self.scene.pixmap_item.pixmap())
         self.scene.set_image_size(size.width(), size.height())
+        self.doc.load(ann, name, source, read_only)  # from here on it is the current image
         if image is not None:
             self._image_loaded(name, image)
-        self.doc.load(ann, name, source, read_only)
         self.files_panel.show_current(name)
         self.view.refit()
         self._prefetch(name, direction)
@@ -230,7 +233,7 @@ class MainWindow(QMainWindow):
 
     def reload_current(self) -> None:
         """Show the open image's annotation as it is on disk now (local edits dropped)."""
-        name, self.current = self.current, None
+        name = self.current
         if self.dataset is not None:
             self.dataset.refresh()  # the folder listing is cached; their file may be new
         if name is not None:
