@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import sys
 import tempfile
+import time
 
 from PIL import Image
 from PyQt5.QtCore import QSettings
@@ -80,7 +81,10 @@ def main(out_dir: str) -> None:
         window.loader.settle()
         app.processEvents()
         window.view.fit_window()
-        app.processEvents()
+        deadline = time.monotonic() + 0.4  # the docks repaint shortly after the canvas
+        while time.monotonic() < deadline:
+            app.processEvents()
+            time.sleep(0.01)
 
     def shot(name: str) -> None:
         settle()
