@@ -1,10 +1,15 @@
-"""Pose loading and sync speed: python benchmarks/bench_poses.py [--rows N] [--repeat R] ...
+"""Pose loading and sync speed: python benchmarks/bench_poses.py [--rows N] [--values V] ...
 
 Writes a `rostopic echo -p` PoseStamped CSV and a TUM trajectory of N rows each at 100 Hz (reused
-if present), loads each R times (numpy column reader; the median is reported) and the rostopic
-file once more with the streaming reader alone, and syncs M image stamps at 5 Hz with jitter.
-Files are read once before timing (warm page cache). Prints one JSON line with the figures.
-Memory: ``*_peak_mb`` is the most one load had allocated at once (tracemalloc, which numpy
+if present), loads each R times (numpy column reader; the median is reported) and each once more
+with the streaming reader alone (which must give the same bits), and syncs M image stamps at
+5 Hz with jitter. ``--values realistic`` (the default) writes what real tools write: rostopic's
+Python repr floats (16-17 significant digits) of a seeded random-walk position and random unit
+quaternions, and a TUM file as evo writes it (numpy.savetxt's '%.18e' for every number, stamps
+included, no header); ``--values fixed`` writes '%.6f'-style values, the easy case of a
+fixed-format writer, so both figures can be quoted. Files are read once before timing (warm
+page cache). Prints one JSON line with the figures and the load averages (1 min) at start and
+end. Memory: ``*_peak_mb`` is the most one load had allocated at once (tracemalloc, which numpy
 reports to; an untimed extra load), max_rss_mb_fast_loads the process's peak RSS after the fast
 loads (the interpreter, numpy and both tracks included), max_rss_mb the peak at the end.
 """
@@ -19,6 +24,7 @@ import statistics
 import tempfile
 import time
 import tracemalloc
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -27,32 +33,64 @@ from labelimg_rel.formats.poses import load_poses
 from labelimg_rel.sync import sync
 
 T0 = 1_650_000_000_000_000_000
+ROSTOPIC_HEADER = ("%time,field.header.seq,field.header.stamp,field.header.frame_id,"
+                   "field.pose.position.x,field.pose.position.y,field.pose.position.z,"
+                   "field.pose.orientation.x,field.pose.orientation.y,"
+                   "field.pose.orientation.z,field.pose.orientation.w\n")
+CHUNK = 100_000  # rows written at a time: the writers' memory stays small
 
 
-def write_csv(path: str, rows: int) -> None:
-    header = ("%time,field.header.seq,field.header.stamp,field.header.frame_id,"
-              "field.pose.position.x,field.pose.position.y,field.pose.position.z,"
-              "field.pose.orientation.x,field.pose.orientation.y,field.pose.orientation.z,"
-              "field.pose.orientation.w\n")
+def trajectory(rows: int, seed: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """(xyz, unit quaternions xyzw) of a seeded random walk (1 cm steps from (0.5, -0.1, 0.3))
+    with random orientations, CHUNK rows at a time: the digits real poses have."""
+    rng = np.random.default_rng(seed)
+    last = np.array([0.5, -0.1, 0.3])
+    for start in range(0, rows, CHUNK):
+        n = min(rows, start + CHUNK) - start
+        xyz = last + np.cumsum(rng.normal(scale=0.01, size=(n, 3)), axis=0)
+        q = rng.normal(size=(n, 4))
+        last = xyz[-1]
+        yield xyz, q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def write_csv(path: str, rows: int, values: str = "realistic") -> None:
+    """A PoseStamped topic as `rostopic echo -p` writes it: integer ns stamps, Python repr
+    floats (``values="fixed"``: '%.6f' positions and a constant orientation)."""
     with open(path, "w", encoding="utf-8") as fh:
-        fh.write(header)
-        chunk = 100_000
-        for start in range(0, rows, chunk):
-            i = np.arange(start, min(rows, start + chunk))
+        fh.write(ROSTOPIC_HEADER)
+        walk = trajectory(rows, seed=0)
+        for start in range(0, rows, CHUNK):
+            i = np.arange(start, min(rows, start + CHUNK))
             stamps = T0 + i * 10_000_000
-            lines = [f"{s + 1_500_000},{k},{s},base_link,{0.5 + k * 1e-6:.6f},-0.1,0.3,0,0,0,1\n"
-                     for k, s in zip(i.tolist(), stamps.tolist(), strict=True)]
+            if values == "fixed":
+                lines = [f"{s + 1_500_000},{k},{s},base_link,{0.5 + k * 1e-6:.6f},-0.1,0.3,0,0,0,"
+                         "1\n" for k, s in zip(i.tolist(), stamps.tolist(), strict=True)]
+            else:
+                xyz, q = next(walk)
+                lines = [f"{s + 1_500_000},{k},{s},map,{x!r},{y!r},{z!r},{a!r},{b!r},{c!r},"
+                         f"{d!r}\n" for k, s, (x, y, z), (a, b, c, d) in
+                         zip(i.tolist(), stamps.tolist(), xyz.tolist(), q.tolist(), strict=True)]
             fh.write("".join(lines))
 
 
-def write_tum(path: str, rows: int) -> None:
+def write_tum(path: str, rows: int, values: str = "realistic") -> None:
+    """A TUM trajectory as evo writes it: ``np.savetxt(path, mat, delimiter=" ")`` ('%.18e'
+    everywhere, stamps in float seconds at 100 Hz off the round seconds, no header);
+    ``values="fixed"``: '%.9f' stamps and '%.6f' positions under a comment header."""
     with open(path, "w", encoding="utf-8") as fh:
-        fh.write("# timestamp tx ty tz qx qy qz qw\n")
-        for start in range(0, rows, 100_000):
-            i = np.arange(start, min(rows, start + 100_000))
-            ns = T0 + 123_456_789 + i * 10_000_000
-            fh.write("".join(f"{s // 10**9}.{s % 10**9:09d} {0.5 + k * 1e-6:.6f} -0.1 0.3 0 0 0 1\n"
-                             for k, s in zip(i.tolist(), ns.tolist(), strict=True)))
+        if values == "fixed":
+            fh.write("# timestamp tx ty tz qx qy qz qw\n")
+        walk = trajectory(rows, seed=1)
+        for start in range(0, rows, CHUNK):
+            i = np.arange(start, min(rows, start + CHUNK))
+            if values == "fixed":
+                ns = T0 + 123_456_789 + i * 10_000_000
+                fh.write("".join(f"{s // 10**9}.{s % 10**9:09d} {0.5 + k * 1e-6:.6f} -0.1 0.3 0 "
+                                 "0 0 1\n" for k, s in zip(i.tolist(), ns.tolist(), strict=True)))
+            else:
+                xyz, q = next(walk)
+                stamps = T0 / 1e9 + 0.0031 + i * 0.01
+                np.savetxt(fh, np.column_stack((stamps, xyz, q)), delimiter=" ")
 
 
 def timed_load(path: str, streaming: bool = False, repeat: int = 1):  # noqa: ANN201
@@ -82,16 +120,18 @@ def peak_mb(path: str, streaming: bool = False) -> float:
         tracemalloc.stop()
 
 
-def run(rows: int, images: int, folder: str, repeat: int = 3) -> dict[str, float]:
-    path = os.path.join(folder, f"poses_{rows}.csv")
-    tum = os.path.join(folder, f"poses_{rows}.tum")
+def run(rows: int, images: int, folder: str, repeat: int = 3,
+        values: str = "realistic") -> dict[str, float | str]:
+    path = os.path.join(folder, f"poses_{rows}_{values}.csv")
+    tum = os.path.join(folder, f"poses_{rows}_{values}.tum")
     if not os.path.exists(path):
-        write_csv(path, rows)
+        write_csv(path, rows, values)
     if not os.path.exists(tum):
-        write_tum(tum, rows)
-    for p in (path, tum):
-        with open(p, "rb") as fh:
-            fh.read()
+        write_tum(tum, rows, values)
+    for p in (path, tum):  # warm the page cache, 16 MB at a time (a whole-file read would be
+        with open(p, "rb") as fh:  # the peak RSS reported below)
+            while fh.read(1 << 24):
+                pass
     load_avg = os.getloadavg()[0]
     track, load_s = timed_load(path, repeat=repeat)
     tum_track, tum_s = timed_load(tum, repeat=repeat)
@@ -99,7 +139,10 @@ def run(rows: int, images: int, folder: str, repeat: int = 3) -> dict[str, float
     rss_fast = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     slow_track, stream_s = timed_load(path, streaming=True)
     assert np.array_equal(slow_track.stamps_ns, track.stamps_ns)
-    assert np.array_equal(slow_track.xyz, track.xyz)
+    assert np.array_equal(slow_track.xyz.view(np.int64), track.xyz.view(np.int64))
+    slow_track, tum_stream_s = timed_load(tum, streaming=True)
+    assert np.array_equal(slow_track.stamps_ns, tum_track.stamps_ns)
+    assert np.array_equal(slow_track.xyz.view(np.int64), tum_track.xyz.view(np.int64))
     del slow_track
     peaks = {"fast_load_peak_mb": peak_mb(path), "tum_load_peak_mb": peak_mb(tum),
              "streaming_load_peak_mb": peak_mb(path, streaming=True)}
@@ -113,18 +156,21 @@ def run(rows: int, images: int, folder: str, repeat: int = 3) -> dict[str, float
     t = time.perf_counter()
     sync(stamps, track, interpolate=True)
     interp_s = time.perf_counter() - t
-    return {"rows": len(track), "images": int(len(stamps)), "page_cache": "warm",
+    return {"rows": len(track), "values": values, "images": int(len(stamps)),
+            "page_cache": "warm",
             "repeat": repeat, "load_s": round(load_s, 3),
             "load_rows_per_s": round(len(track) / load_s),
             "tum_load_s": round(tum_s, 3), "tum_rows_per_s": round(len(tum_track) / tum_s),
             "streaming_load_s": round(stream_s, 3),
             "streaming_rows_per_s": round(len(track) / stream_s),
+            "tum_streaming_rows_per_s": round(len(tum_track) / tum_stream_s),
             "load_avg_1m": round(load_avg, 2), "load_avg_1m_end": round(os.getloadavg()[0], 2),
             **peaks,
             "max_rss_mb_fast_loads": round(rss_fast, 1), "sync_ms": round(sync_s * 1e3, 2),
             "sync_interpolate_ms": round(interp_s * 1e3, 2),
             "matched": int(res.matched.sum()),
             "file_mb": round(os.path.getsize(path) / 2**20, 1),
+            "tum_file_mb": round(os.path.getsize(tum) / 2**20, 1),
             "max_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)}
 
 
@@ -133,10 +179,13 @@ def main() -> None:
     p.add_argument("--rows", type=int, default=1_000_000)
     p.add_argument("--images", type=int, default=100_000)
     p.add_argument("--repeat", type=int, default=3, help="timed loads of each file (median)")
+    p.add_argument("--values", choices=["realistic", "fixed"], default="realistic",
+                   help="realistic: repr floats (rostopic) and '%%.18e' (evo's TUM); "
+                        "fixed: '%%.6f' values")
     p.add_argument("--dir", default=os.path.join(tempfile.gettempdir(), "labelimg_rel_bench"))
     a = p.parse_args()
     os.makedirs(a.dir, exist_ok=True)
-    print(json.dumps(run(a.rows, a.images, a.dir, max(1, a.repeat))))
+    print(json.dumps(run(a.rows, a.images, a.dir, max(1, a.repeat), a.values)))
 
 
 if __name__ == "__main__":

@@ -1,8 +1,8 @@
-"""The word-arithmetic number reading of the pose fast path (pose_columns), checked value by
-value against Python itself: every coordinate bit for bit against float() of its text, every
-stamp against the streaming reader's converter, on random values of every shape, through both
-the one-shape path (constant masks) and the any-shape path (masks per row), and whole files
-against the streaming reader."""
+"""The word-arithmetic number reading of the pose fast path (pose_digits, pose_numbers),
+checked value by value against Python itself: every coordinate bit for bit against float() of
+its text, every stamp against the streaming reader's converter, on random values of every
+shape, through the one-shape path (constant masks), the point search and the word-by-word path
+(masks per row), and whole files against the streaming reader."""
 
 import io
 import math
@@ -12,11 +12,11 @@ import re
 import numpy as np
 import pytest
 
-from labelimg_rel.formats import pose_columns, poses
+from labelimg_rel.formats import pose_columns, pose_digits, poses
 from labelimg_rel.formats.poses import load_poses
 from tests.test_pose_fast_path import outcome
 
-PATHS = ["one_shape", "any_shape"]
+PATHS = ["one_shape", "any_shape", "word_by_word"]
 
 
 def column(texts: list[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -28,11 +28,21 @@ def column(texts: list[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return arr, starts, ends
 
 
+def _no_point_found(arr, s, e, length):
+    """_read_pointed's answer when no field has its point among the first characters."""
+    n = len(s)
+    return (np.zeros(n, dtype=bool), np.zeros(n, dtype=np.uint64), np.zeros(n, dtype=np.int64),
+            np.ones(n, dtype=bool))
+
+
 @pytest.fixture(params=PATHS)
 def path_kind(request, monkeypatch):
-    """Run a test through each path: "any_shape" turns the one-shape path off."""
-    if request.param == "any_shape":
-        monkeypatch.setattr(pose_columns, "_same_shape", lambda *a: None)
+    """Run a test through each path: "any_shape" turns the one-shape path off (fields go
+    through the point search, the rest word by word), "word_by_word" the point search too."""
+    if request.param != "one_shape":
+        monkeypatch.setattr(pose_digits, "_same_shape", lambda *a: None)
+    if request.param == "word_by_word":
+        monkeypatch.setattr(pose_digits, "_read_pointed", _no_point_found)
     return request.param
 
 
