@@ -8,7 +8,9 @@ Generates (or reuses) N annotation files with placeholder image files and reads 
 every file with bare lxml (one process), the VG export (worker processes for >= 2000 files), the
 same export in this process only (a ratio that shared cores cannot skew: both sides use one
 core), and the VG + SGG export. Prints one JSON line of medians with the load average, since
-other processes on the machine slow the multi-process export more than the one-core parse.
+other processes on the machine slow the multi-process export more than the one-core parse; the
+one-process ratio is also given in CPU time of this process (``*_cpu``), which other processes
+disturb least.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from lxml import etree
 from labelimg_rel import export
 from labelimg_rel.dataset import Dataset
 from labelimg_rel.export import ExportOptions, export_vg
-from labelimg_rel.formats.vg import FAST_JSON
+from labelimg_rel.formats.fast_json import FAST_JSON
 from labelimg_rel.formats.voc import to_voc_bytes
 from labelimg_rel.model import ImageAnnotation
 from labelimg_rel.paths import load_label_set
@@ -55,10 +57,11 @@ def generate(folder: str, n: int) -> None:
     open(marker, "w").close()
 
 
-def timed(fn) -> float:  # noqa: ANN001
-    t = time.perf_counter()
+def timed(fn) -> tuple[float, float]:  # noqa: ANN001
+    """Wall and CPU seconds (this process) of ``fn()``."""
+    t, c = time.perf_counter(), time.process_time()
     fn()
-    return time.perf_counter() - t
+    return time.perf_counter() - t, time.process_time() - c
 
 
 def in_this_process(fn):  # noqa: ANN001, ANN201
@@ -97,10 +100,14 @@ def main() -> None:
                                              ExportOptions(sgg=True, test_fraction=0.2)),
     }
     times: dict[str, list[float]] = {k: [] for k in steps}
+    cpu: dict[str, list[float]] = {k: [] for k in steps}
     for _ in range(max(1, a.repeat)):
         for key, fn in steps.items():
-            times[key].append(timed(fn))
+            wall, used = timed(fn)
+            times[key].append(wall)
+            cpu[key].append(used)
     med = {k: statistics.median(v) for k, v in times.items()}
+    med_cpu = {k: statistics.median(cpu[k]) for k in ("bare_parse_s", "vg_one_process_s")}
     n = len(xmls)
     parse_s = med["bare_parse_s"]
     print(json.dumps({
@@ -113,6 +120,8 @@ def main() -> None:
         "parse_images_per_s": round(n / parse_s),
         "vg_to_parse_ratio": round(med["vg_export_s"] / parse_s, 2),
         "vg_one_process_to_parse_ratio": round(med["vg_one_process_s"] / parse_s, 2),
+        "vg_one_process_to_parse_ratio_cpu": round(med_cpu["vg_one_process_s"]
+                                                   / med_cpu["bare_parse_s"], 2),
         "vg_sgg_to_parse_ratio": round(med["vg_sgg_export_s"] / parse_s, 2)}))
 
 

@@ -20,7 +20,8 @@ from .errors import AnnotationFileError, ConflictError, RefusedError
 from .formats.common import read_file_bytes
 from .formats.createml_rel import read_createml_rel_single, to_createml_rel
 from .formats.vg import VGRecord, vg_record
-from .formats.voc import parse_voc_light, parse_xml_bytes, read_voc, write_voc
+from .formats.vg_from_voc import voc_vg_record
+from .formats.voc import parse_xml_bytes, read_voc, write_voc
 from .images import image_size, is_image_name
 from .model import ImageAnnotation, LabelSet
 from .review import review
@@ -280,8 +281,8 @@ def load_batch(names: list[str], vg: bool = False, dataset: Dataset | None = Non
                ) -> list[tuple[ImageAnnotation | VGRecord | None, str | None]]:
     """(annotation or None, error or None) per name, in a worker set up by init_worker_process
     (or with ``dataset``, here). With ``vg`` a VGRecord instead of the annotation: VOC files
-    are read by parse_voc_light (the reader's checks, no relation model) and encoded in the
-    worker, so only compact text crosses the process boundary."""
+    are read by voc_vg_record (straight from the tree, the reader's verdicts, no model) and
+    encoded in the worker, so only compact text crosses the process boundary."""
     if dataset is None:
         assert _CHILD_DATASET is not None
         dataset = _CHILD_DATASET[0]
@@ -295,7 +296,7 @@ def load_batch(names: list[str], vg: bool = False, dataset: Dataset | None = Non
             if path is None:
                 out.append((None, None))
             elif path.lower().endswith(".xml"):
-                out.append((vg_record(*parse_voc_light(read_file_bytes(path), path)), None))
+                out.append((voc_vg_record(read_file_bytes(path), path), None))
             else:
                 ann = load_annotation(path, [dataset.image_dir])
                 out.append((vg_record(ann, [r.key for r in ann.relations.values()]), None))

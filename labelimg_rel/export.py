@@ -6,6 +6,7 @@ complete, so a failed or cancelled export leaves no partial folder (and an older
 
 from __future__ import annotations
 
+import gc
 import json
 import multiprocessing
 import os
@@ -16,6 +17,7 @@ import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import partial
 
@@ -28,8 +30,9 @@ from .dataset import Dataset, init_worker_process, load_batch
 from .errors import AnnotationFileError, RefusedError
 from .export_sgb import next_image_id
 from .formats import sgg_h5
+from .formats.fast_json import json_text
 from .formats.poses import PoseTrack
-from .formats.vg import VG_FILES, VGRecord, build_vg, json_text, vg_record
+from .formats.vg import VG_FILES, VGRecord, build_vg, vg_record
 from .model import LabelSet
 from .pose_session import PoseSession
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
@@ -253,6 +256,19 @@ def _projector(camera: Camera):  # noqa: ANN202 - xyz -> [u, v] or None
     return project
 
 
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """No garbage collection during an export: its records hold ~20 containers per image
+    and no reference cycles, and the collector's passes over them cost ~5% of the export."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
 def export_inputs(dataset: Dataset, opts: ExportOptions) -> list[str]:
     """The paths an export reads and so must never write into."""
     inputs = [dataset.image_dir, dataset.save_dir]
@@ -267,7 +283,13 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
               overwrite: bool = False) -> ExportSummary:
     """Write the export; refuses (RefusedError) an output folder that ``check_output_dir``
     refuses, before reading anything."""
-    opts = opts or ExportOptions()
+    with _collector_paused():  # resumed once the export's records are freed
+        return _export_vg(dataset, out_dir, labels, opts or ExportOptions(), progress,
+                          overwrite)
+
+
+def _export_vg(dataset: Dataset, out_dir: str, labels: LabelSet, opts: ExportOptions,
+               progress: Progress | None, overwrite: bool) -> ExportSummary:
     out_dir = os.path.abspath(out_dir)
     mode = check_output_dir(out_dir, export_inputs(dataset, opts), overwrite)
     summary = ExportSummary(out_dir)

@@ -33,17 +33,33 @@ def short(raw: object, limit: int = 40) -> str:
 
 
 def read_file_bytes(path: str | os.PathLike[str]) -> bytes:
+    """The file's bytes. Opened non-blocking and checked on the open descriptor, so a FIFO or
+    device is refused without waiting, in four system calls (exports read thousands)."""
     path = os.fspath(path)
-    if os.path.isdir(path):
-        raise AnnotationFileError(path, "is a directory, expected a file")
     try:
-        st = os.stat(path)
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+    except OSError as exc:
+        if os.path.isdir(path):  # Windows refuses to open a folder
+            raise AnnotationFileError(path, "is a directory, expected a file") from None
+        raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
+    try:
+        st = os.fstat(fd)
+        if stat.S_ISDIR(st.st_mode):
+            raise AnnotationFileError(path, "is a directory, expected a file")
         if not stat.S_ISREG(st.st_mode):  # a FIFO or device would block or never end
             raise AnnotationFileError(path, "is not a regular file")
-        with open(path, "rb") as fh:
-            return fh.read()
+        data = os.read(fd, st.st_size + 1)
+        if len(data) == st.st_size:
+            return data
+        parts = [data]  # it grew or shrank since fstat: read on to the end
+        while data:
+            data = os.read(fd, 1 << 20)
+            parts.append(data)
+        return b"".join(parts)
     except OSError as exc:
         raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
+    finally:
+        os.close(fd)
 
 
 def load_json_bytes(data: bytes, path: str) -> Any:

@@ -8,7 +8,6 @@ keys); relationship ends use the v1.2 ``name`` spelling.
 
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -18,36 +17,21 @@ from typing import Any, NamedTuple
 from ..errors import AnnotationFileError, ModelError
 from ..model import ImageAnnotation, RobotPosition
 from .common import MAX_SIDE, bad_text, coordinate, load_json_bytes, read_file_bytes, short
+from .fast_json import float_json, json_text
 
 VG_FILES = ("image_data.json", "objects.json", "relationships.json", "scene_graphs.json",
             "synsets.json")
 
 
-try:  # the optional [fast] extra: the same JSON content, written several times faster
-    import orjson as _orjson
-except ImportError:  # pragma: no cover - depends on the install
-    _orjson = None  # type: ignore[assignment]
-FAST_JSON = _orjson is not None
-
-
-def json_text(data: Any) -> str:
-    """Compact JSON: orjson when installed (UTF-8 text, not \\u escapes: the same content),
-    else the standard library; anything orjson refuses (a lone surrogate, a huge int) takes
-    the standard library too."""
-    if _orjson is not None:
-        try:
-            return _orjson.dumps(data).decode()
-        except TypeError:  # orjson.JSONEncodeError
-            pass
-    return json.dumps(data, separators=(",", ":"))
+Layout = tuple[Callable[[tuple[str, ...]], tuple[str, ...]], ...]
 
 
 class VGRecord(NamedTuple):
-    """One image's VG content, each object and relationship end encoded once, in the worker
-    process that read the file. The three texts are %-templates whose ``%d`` slots take
-    ``ids[j]`` for j in the matching ``*_slots``, where ``ids`` is (image id, object ids...,
-    relationship ids...): ``build_vg`` fills them once the global ids are known, so the main
-    process only splices."""
+    """One image's VG content, each object and predicate encoded once, in the worker process
+    that read the file. Its JSON in objects.json, relationships.json and scene_graphs.json is
+    ``"".join(layout[i](args))``, where ``args`` is (image id, object ids..., relationship
+    ids...) as text + ``texts``: ``build_vg`` supplies the ids once the global ids are known,
+    so the main process only joins ready pieces (no formatting or scanning of text)."""
 
     width: int
     height: int
@@ -57,59 +41,115 @@ class VGRecord(NamedTuple):
     boxes: list[tuple[int, int, int, int]]  # x, y, w, h
     predicates: list[str]
     pairs: list[tuple[int, int]]  # subject, object as indices into boxes
-    objects_t: str  # its slots are ids[0], ids[1], ... in order
-    relationships_t: str
-    relationships_slots: tuple[int, ...]
-    graph_t: str
-    graph_slots: tuple[int, ...]
+    texts: tuple[str, ...]
+    layout: Layout  # shared by every image with the same boxes count and pairs
 
 
-_ENCODED: dict[str, str] = {}  # label or predicate -> JSON string, '%' doubled
+# The pieces every image's JSON shares, first in every record's texts (in this order).
+_PIECES = ('{"image_id":', ',"objects":[{"object_id":', ',"objects":[]}',
+           ',"objects":[],"relationships":[]}', ',"relationships":[{"relationship_id":',
+           ',"relationships":[]}', ',"object_id":', '},{"relationship_id":', "}]}")
+_IMG, _OBJS, _NO_OBJS, _NO_GRAPH, _RELS, _NO_RELS, _OBJ_ID, _NEXT_REL, _LAST_REL = range(9)
+_ENCODED: dict[str, str] = {}  # label or predicate -> JSON string
+_PREDICATE: dict[str, tuple[str, str]] = {}  # predicate -> its texts in the two files
+_LAYOUTS: dict[tuple[int, tuple[tuple[int, int], ...]], Layout] = {}
+_CACHED = 100_000  # entries per cache at most: a hostile dataset cannot grow them forever
+_LAYOUTS_CACHED = 4096  # a layout holds a few hundred ints
 
 
 def _enc(text: str) -> str:
     out = _ENCODED.get(text)
     if out is None:
-        out = json_text(text).replace("%", "%%")
-        if len(_ENCODED) < 100_000:
+        out = json_text(text)
+        if len(_ENCODED) < _CACHED:
             _ENCODED[text] = out
+    return out
+
+
+def _predicate(predicate: str) -> tuple[str, str]:
+    """The text between a relationship's id and its subject's id, in relationships.json and
+    in scene_graphs.json: the same for every relationship with this predicate."""
+    out = _PREDICATE.get(predicate)
+    if out is None:
+        head = f',"predicate":{_enc(predicate)},"synsets":[]'
+        out = f'{head},"subject":{{"object_id":', f'{head},"subject_id":'
+        if len(_PREDICATE) < _CACHED:
+            _PREDICATE[predicate] = out
     return out
 
 
 def vg_record(ann: ImageAnnotation, triples: Iterable[tuple[int, str, int]]) -> VGRecord:
     """The record of an annotation whose relations are ``triples`` (box ids, file order)."""
     boxes = list(ann.boxes.values())
-    n = len(boxes)
     local = {box.id: i for i, box in enumerate(boxes)}
-    objs, ends, geometry = [], [], []
-    for box in boxes:
-        x, y, w, h = box.xmin, box.ymin, box.xmax - box.xmin, box.ymax - box.ymin
-        geometry.append((x, y, w, h))
-        geo = f'"x":{x},"y":{y},"w":{w},"h":{h}'
-        label = _enc(box.label)
-        objs.append(f'{{"object_id":%d,{geo},"names":[{label}],"synsets":[]}}')
-        ends.append(f'{{"object_id":%d,{geo},"name":{label},"synsets":[]}}')
-    predicates, pairs, rels, graph_rels = [], [], [], []
-    rel_slots, graph_slots = [0], [0, *range(1, n + 1)]
-    for k, (subj, predicate, obj) in enumerate(triples, n + 1):
-        s, o = local[subj], local[obj]
-        predicates.append(predicate)
-        pairs.append((s, o))
-        head = f'{{"relationship_id":%d,"predicate":{_enc(predicate)},"synsets":[]'
-        rels.append(f'{head},"subject":{ends[s]},"object":{ends[o]}}}')
-        graph_rels.append(f'{head},"subject_id":%d,"object_id":%d}}')
-        rel_slots += (k, s + 1, o + 1)
-        graph_slots += (k, s + 1, o + 1)
-    obj_list = ",".join(objs)
     rp = ann.robot_position
-    return VGRecord(
-        ann.width, ann.height, ann.verified,
-        None if rp is None else (rp.x, rp.y, rp.z, rp.stamp_ns),
-        [b.label for b in boxes], geometry, predicates, pairs,
-        f'{{"image_id":%d,"objects":[{obj_list}]}}',
-        f'{{"image_id":%d,"relationships":[{",".join(rels)}]}}', tuple(rel_slots),
-        f'{{"image_id":%d,"objects":[{obj_list}],"relationships":[{",".join(graph_rels)}]}}',
-        tuple(graph_slots))
+    return make_record(ann.width, ann.height, ann.verified,
+                       None if rp is None else (rp.x, rp.y, rp.z, rp.stamp_ns),
+                       [b.label for b in boxes],
+                       [(b.xmin, b.ymin, b.xmax - b.xmin, b.ymax - b.ymin) for b in boxes],
+                       [(local[s], p, local[o]) for s, p, o in triples])
+
+
+def make_record(width: int, height: int, verified: bool,
+                robot: tuple[float, float, float, int | None] | None, labels: list[str],
+                geometry: list[tuple[int, int, int, int]], rels: list[tuple[int, str, int]]
+                ) -> VGRecord:
+    """The record from boxes (label, x y w h) and relations (subject index, predicate, object
+    index): the one encoder of both readings, so they give the same bytes."""
+    n, m = len(labels), len(rels)
+    entries, subjects, objects = [], [], []
+    for label, (x, y, w, h) in zip(labels, geometry, strict=True):
+        geo = f',"x":{x},"y":{y},"w":{w},"h":{h}'
+        name = _enc(label)
+        entries.append(f'{geo},"names":[{name}],"synsets":[]}},{{"object_id":')
+        end = f'{geo},"name":{name},"synsets":[]}}'
+        subjects.append(f'{end},"object":{{"object_id":')
+        objects.append(f'{end}}},{{"relationship_id":')
+    last_graph = last_object = ""
+    if n:
+        last = entries[-1][:-len(',{"object_id":')]
+        entries[-1] = f"{last}]}}"
+        last_graph = f'{last}],"relationships":[' + ('{"relationship_id":' if m else "]}")
+    if m:
+        last_object = objects[rels[-1][2]][:-len(',{"relationship_id":')] + "]}"
+    heads: list[str] = []
+    for _, predicate, _ in rels:
+        heads += _PREDICATE.get(predicate) or _predicate(predicate)
+    pairs = [(s, o) for s, _, o in rels]
+    key = (n, tuple(pairs))
+    return VGRecord(width, height, verified, robot, labels, geometry, [r[1] for r in rels],
+                    pairs,
+                    (*_PIECES, *entries, *subjects, *objects, last_graph, last_object, *heads),
+                    _LAYOUTS.get(key) or _layout(key))
+
+
+def _layout(key: tuple[int, tuple[tuple[int, int], ...]]) -> Layout:
+    """Which args make each file's JSON, for ``n`` boxes related as ``pairs``: args are
+    0 the image id, 1.. the object ids, 1+n.. the relationship ids, then from t the texts of
+    make_record: _PIECES; per box its text after its id in objects.json, as a subject and as an
+    object in relationships.json; the last box's text in scene_graphs.json; the last
+    relationship's object text; per relationship its two predicate texts."""
+    n, pairs = key
+    m = len(pairs)
+    t = 1 + n + m
+    e, sj, ob = t + 9, t + 9 + n, t + 9 + 2 * n
+    obj_slots = [t + _IMG, 0, t + (_OBJS if n else _NO_OBJS)]
+    for i in range(n):
+        obj_slots += (1 + i, e + i)
+    graph_slots = obj_slots.copy()
+    graph_slots[-1] = e + 3 * n if n else t + _NO_GRAPH
+    rel_slots = [t + _IMG, 0, t + (_RELS if m else _NO_RELS)]
+    p = e + 3 * n + 2
+    for k, (s, o) in enumerate(pairs):
+        rel_slots += (1 + n + k, p + 2 * k, 1 + s, sj + s, 1 + o, ob + o)
+        graph_slots += (1 + n + k, p + 2 * k + 1, 1 + s, t + _OBJ_ID, 1 + o, t + _NEXT_REL)
+    if m:
+        rel_slots[-1] = e + 3 * n + 1
+        graph_slots[-1] = t + _LAST_REL
+    layout = (itemgetter(*obj_slots), itemgetter(*rel_slots), itemgetter(*graph_slots))
+    if len(_LAYOUTS) < _LAYOUTS_CACHED:
+        _LAYOUTS[key] = layout
+    return layout
 
 
 @dataclass
@@ -129,7 +169,25 @@ class VGExport:
 
     def files(self) -> dict[str, str]:
         """File name -> JSON text, for every VG file."""
-        return {"image_data.json": json_text(self.image_data), **self.texts}
+        return dict(self.texts)
+
+
+def _number(value: float) -> str:
+    return str(value) if type(value) is int else float_json(value)
+
+
+def _image_json(entry: dict[str, Any]) -> str:
+    """An image_data.json entry, its floats by float_json (the text is the same with or
+    without orjson)."""
+    rp, px = entry["robot_position"], entry["robot_pixel"]
+    robot = "null" if rp is None else (
+        f'{{"x":{_number(rp["x"])},"y":{_number(rp["y"])},"z":{_number(rp["z"])},'
+        f'"stamp_ns":{"null" if rp["stamp_ns"] is None else int(rp["stamp_ns"])}}}')
+    pixel = "null" if px is None else f"[{','.join(map(_number, px))}]"
+    return (f'{{"image_id":{entry["image_id"]},"url":{json_text(entry["url"])},'
+            f'"width":{entry["width"]},"height":{entry["height"]},"coco_id":null,'
+            f'"flickr_id":null,"file_name":{json_text(entry["file_name"])},'
+            f'"robot_position":{robot},"robot_pixel":{pixel}}}')
 
 
 def build_vg(images: Iterable[tuple[int, str, str, VGRecord]],
@@ -149,14 +207,17 @@ def build_vg(images: Iterable[tuple[int, str, str, VGRecord]],
             {"x": rp[0], "y": rp[1], "z": rp[2], "stamp_ns": rp[3]},
             "robot_pixel": None if rp is None or project is None else project(rp[:3])})
         n, m = len(rec.labels), len(rec.predicates)
-        ids = (image_id, *range(next_obj, next_obj + n), *range(next_rel, next_rel + m))
-        objects.append(rec.objects_t % ids[:n + 1])
-        relationships.append(rec.relationships_t % itemgetter(*rec.relationships_slots)(ids))
-        graphs.append(rec.graph_t % itemgetter(*rec.graph_slots)(ids))
+        args = (str(image_id), *map(str, range(next_obj, next_obj + n)),
+                *map(str, range(next_rel, next_rel + m)), *rec.texts)
+        objects_of, relationships_of, graph_of = rec.layout
+        objects.append("".join(objects_of(args)))
+        relationships.append("".join(relationships_of(args)))
+        graphs.append("".join(graph_of(args)))
         next_obj += n
         next_rel += m
         out.records.append(rec)
-    out.texts = {"objects.json": f"[{','.join(objects)}]",
+    out.texts = {"image_data.json": f"[{','.join(map(_image_json, out.image_data))}]",
+                 "objects.json": f"[{','.join(objects)}]",
                  "relationships.json": f"[{','.join(relationships)}]",
                  "scene_graphs.json": f"[{','.join(graphs)}]", "synsets.json": "[]"}
     return out

@@ -39,19 +39,23 @@ _COORD_LIMIT = 10 * MAX_SIDE  # coordinate()'s default limit
 _KNOWN_OBJECT = {"id", "name", "pose", "truncated", "difficult", "bndbox"}
 
 
-def safe_parser() -> etree.XMLParser:
-    """A parser for files from other people: no entity expansion, no DTD loading, no network."""
+def safe_parser(remove_blank_text: bool = False) -> etree.XMLParser:
+    """A parser for files from other people: no entity expansion, no DTD loading, no network.
+    ``remove_blank_text`` drops whitespace between elements (readers that only read field
+    values parse faster so)."""
     return etree.XMLParser(
         resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
-        huge_tree=False, remove_comments=False,
+        huge_tree=False, remove_comments=False, remove_blank_text=remove_blank_text,
     )
 
 
-def parse_xml_bytes(data: bytes, path: str) -> etree._Element:
+def parse_xml_bytes(data: bytes, path: str, parser: etree.XMLParser | None = None
+                    ) -> etree._Element:
+    """The root of ``data``; ``parser`` is a reused safe_parser (one per thread)."""
     if not data.strip():
         raise AnnotationFileError(path, "file is empty")
     try:
-        tree = etree.fromstring(data, safe_parser()).getroottree()
+        tree = etree.fromstring(data, parser or safe_parser()).getroottree()
     except etree.XMLSyntaxError as exc:
         raise AnnotationFileError(path, f"not well-formed XML: {exc}") from exc
     # Entities are never expanded, but a file that declares them is hostile or foreign: refuse
@@ -84,6 +88,20 @@ def _number(kids: dict[str, etree._Element], tag: str, path: str, what: str) -> 
 
 def _side(kids: dict[str, etree._Element], tag: str, path: str) -> int:
     return image_side(_text(kids.get(tag)), path, f"size: <{tag}>")
+
+
+def read_size(size_el: etree._Element, path: str) -> tuple[int, int, int]:
+    """Width, height and depth of ``<size>``, checked (shared with the VG export's reading)."""
+    size = _kids(size_el)
+    width, height = _side(size, "width", path), _side(size, "height", path)
+    depth_raw = _text(size.get("depth"), "3") or "3"
+    # isdigit() is True for '²', which int() refuses; more than 16 channels is no image;
+    # int() raises on thousands of digits.
+    if not (depth_raw.isascii() and depth_raw.isdigit() and len(depth_raw) < 100
+            and int(depth_raw) <= 16):
+        raise AnnotationFileError(path, f"size: <depth> {short(depth_raw)} is not a channel "
+                                        "count (0 to 16)")
+    return width, height, int(depth_raw)
 
 
 def _flag(el: etree._Element | None) -> bool:
@@ -215,14 +233,7 @@ def _read_head_and_boxes(root: etree._Element, path: str, problems: Problems | N
     size_el = top.get("size")
     if size_el is None:
         raise AnnotationFileError(path, "missing <size> (image width and height)")
-    size = _kids(size_el)
-    width, height = _side(size, "width", path), _side(size, "height", path)
-    depth_raw = _text(size.get("depth"), "3") or "3"
-    # isdigit() is True for '²', which int() refuses; more than 16 channels is no image.
-    if not (depth_raw.isascii() and depth_raw.isdigit() and int(depth_raw) <= 16):
-        raise AnnotationFileError(path, f"size: <depth> {short(depth_raw)} is not a channel "
-                                        "count (0 to 16)")
-    depth = int(depth_raw)
+    width, height, depth = read_size(size_el, path)
     ann = ImageAnnotation(
         filename=_text(top.get("filename")),
         width=width, height=height,
