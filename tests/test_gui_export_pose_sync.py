@@ -36,3 +36,22 @@ def test_dock_interpolation_is_exported(make_window, demo_data, tmp_path):
             pytest.approx((shown.x, shown.z), abs=1e-12)
         moved += shown.x != nearest[d["file_name"]].x
     assert moved  # interpolation changed what is written, as it changed what is shown
+
+
+def test_the_command_line_exports_the_same_sync_as_the_window(make_window, demo_data, tmp_path,
+                                                             capsys):
+    from labelimg_rel.cli import main
+
+    window = make_window(demo_data["images"], demo_data["labels"])
+    window.load_poses(demo_data["poses"])
+    window.pose_panel.interpolate.setChecked(True)
+    window.pose_panel.offset.setValue(3.0)
+    gui = exported(window, tmp_path / "gui")
+    assert main(["export", "vg", demo_data["images"], "--save-dir", demo_data["labels"],
+                 "-o", str(tmp_path / "cli"), "--poses", demo_data["poses"], "--interpolate",
+                 "--offset-ms", "3"]) == 0
+    cli = json.loads((tmp_path / "cli" / "image_data.json").read_text())
+    assert [d["robot_position"] for d in cli] == [d["robot_position"] for d in gui]
+    assert main(["export", "vg", demo_data["images"], "-o", str(tmp_path / "x"),
+                 "--tolerance-ms", "nan"]) == 2
+    assert "--tolerance-ms must be" in capsys.readouterr().err

@@ -31,7 +31,8 @@ MAX_TOLERANCE_MS = 86_400_000.0
 MAX_OFFSET_MS = 100 * 365.25 * 86_400_000.0
 
 
-def _check_times(tolerance_ms: float, offset_ms: float) -> None:
+def check_times(tolerance_ms: float, offset_ms: float) -> None:
+    """Refuse sync times no clock could mean (one line, exit 2)."""
     if not (math.isfinite(tolerance_ms) and 0 <= tolerance_ms <= MAX_TOLERANCE_MS):
         raise CliError(f"--tolerance-ms must be a number from 0 to {MAX_TOLERANCE_MS:.0f} "
                        f"(one day), got {tolerance_ms:g}")
@@ -59,7 +60,7 @@ def cmd_poses(argv: Sequence[str]) -> int:
                    help="use the bag record time instead of the header stamp")
     c.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    _check_times(a.tolerance_ms, a.offset_ms)
+    check_times(a.tolerance_ms, a.offset_ms)
     names = open_dataset(a.image_dir, None).images
     track = load_pose_arg(a.pose_file, a, "pose file", a.record_time)
     stamps = load_image_stamps(a.image_stamps) if a.image_stamps else None

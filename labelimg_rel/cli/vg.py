@@ -20,6 +20,7 @@ from ..formats.vg import read_vg
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation
 from ..paths import load_label_set
+from ..sync import DEFAULT_TOLERANCE_MS
 from .common import (
     EXIT_FOUND,
     EXIT_OK,
@@ -33,6 +34,7 @@ from .common import (
     output_name,
     refuse_existing,
 )
+from .poses import check_times
 
 
 def cmd_export(argv: Sequence[str]) -> int:
@@ -52,6 +54,11 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("--poses", help="pose file or ROS bag: fills robot_position where an "
                                    "annotation has none")
     add_pose_source_options(v)
+    v.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS,
+                   help="largest image-to-pose time gap that still matches")
+    v.add_argument("--offset-ms", type=float, default=0.0, help="added to every image time")
+    v.add_argument("--interpolate", action="store_true",
+                   help="positions between the two nearest poses (as in the window)")
     v.add_argument("--camera", help="camera.json or camera_info + transform: writes each "
                                     "robot position's pixel as robot_pixel")
     v.add_argument("--classes", help="class order file (default: the predefined classes)")
@@ -62,13 +69,15 @@ def cmd_export(argv: Sequence[str]) -> int:
     a = p.parse_args(argv)
     if not 0.0 <= a.test_fraction <= 1.0:  # also refuses nan
         raise CliError("--test-fraction must be between 0 and 1")
+    check_times(a.tolerance_ms, a.offset_ms)
     dataset = open_dataset(a.image_dir, a.save_dir)
     labels = load_label_set(existing_file(a.classes, "--classes"),
                             existing_file(a.predicates, "--predicates"))
     poses = load_pose_arg(a.poses, a) if a.poses else None
     camera = load_camera(existing_file(a.camera, "--camera")) if a.camera else None
     opts = ExportOptions(a.only_verified, a.include_unlabelled, a.sgg, a.test_fraction, a.seed,
-                         poses, sgg_jpeg=a.sgg_jpeg, camera=camera)
+                         poses, tolerance_ms=a.tolerance_ms, offset_ms=a.offset_ms,
+                         interpolate=a.interpolate, sgg_jpeg=a.sgg_jpeg, camera=camera)
     try:
         summary = export_vg(dataset, a.out, labels, opts, overwrite=a.overwrite)
     except RefusedError as exc:
