@@ -18,6 +18,9 @@ try:  # the optional [fast] extra: the same JSON text, written several times fas
 except ImportError:  # pragma: no cover - depends on the install
     _orjson = None  # type: ignore[assignment]
 FAST_JSON = _orjson is not None
+# orjson 3.9+ writes '1e+16' where older releases wrote '1e16'; follow the installed one, and
+# without orjson the current spelling (the same as Python's repr).
+_EXP_PLUS = _orjson is None or _orjson.dumps(1e16) == b"1e+16"
 _SURROGATE = re.compile("[\ud800-\udfff]")
 
 
@@ -37,7 +40,8 @@ def json_text(data: Any) -> str:
 
 def float_json(value: float) -> str:
     """A float as orjson writes it (shortest round-trip digits; plain notation from 1e-5 to
-    below 1e16, else ``1.5e-7``), null when not finite, with or without orjson installed."""
+    below 1e16, else ``1.5e-7`` / ``1e+16``), null when not finite, with or without orjson
+    installed."""
     if not math.isfinite(value):
         return "null"
     text = repr(float(value))
@@ -57,4 +61,5 @@ def float_json(value: float) -> str:
     if -5 < point <= 0:
         return f"{sign}0.{'0' * -point}{digits}"
     rest = f".{digits[1:]}" if len(digits) > 1 else ""
-    return f"{sign}{digits[0]}{rest}e{point - 1}"
+    plus = "+" if _EXP_PLUS and point > 1 else ""
+    return f"{sign}{digits[0]}{rest}e{plus}{point - 1}"
