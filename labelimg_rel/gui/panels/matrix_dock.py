@@ -28,8 +28,6 @@ def attach_matrix(w: MainWindow, beside: QDockWidget) -> QDockWidget:
     panel.message.connect(lambda text: w.statusBar().showMessage(text, 4000))
     w.scene.selectionChanged.connect(
         lambda: panel.follow_relations(w.scene.selected_relation_ids()))
-    w.suggestions.observe(lambda _added, _removed: panel.model.set_pending(
-        [(s, o, p) for s, p, o in w.suggestions.triples()]))
     return dock
 
 

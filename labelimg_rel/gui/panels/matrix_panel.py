@@ -27,6 +27,7 @@ from PyQt5.QtWidgets import (
 
 from ...model import LabelSet
 from ...review import Issue
+from ...view_state import Pair, Suggestions
 from ..document import AnnotationDocument
 from ..editing import EditController
 
@@ -39,8 +40,6 @@ SHORT_LABEL = 10  # header labels longer than this are shortened (the tooltip ha
 RESIZE_LIMIT = 30  # above this many boxes, fixed column widths: measuring N*N cells is slow
 HINT = "Rows → columns. 1-9 set predicate, Del remove, arrows move"
 
-Pair = tuple[int, int]
-
 
 def short_label(label: str) -> str:
     """'robot manipulator' -> 'robot': keeps 4 columns inside a narrow dock."""
@@ -52,15 +51,17 @@ def short_label(label: str) -> str:
 class RelationMatrixModel(QAbstractTableModel):
     """N x N view of the document's relations; (row, column) = (subject, object)."""
 
-    def __init__(self, doc: AnnotationDocument) -> None:
+    def __init__(self, doc: AnnotationDocument, suggestions: Suggestions | None = None) -> None:
         super().__init__()
         self.doc = doc
+        # Read, never copied: the edit controller keeps them true for canvas and matrix alike.
+        self.suggestions = suggestions if suggestions is not None else Suggestions()
         self.ids: list[int] = []  # box ids, the order of both rows and columns
         self._pos: dict[int, int] = {}
         self._cells: dict[Pair, set[int]] = {}  # (subject, object) -> relation ids
         self._cell_of: dict[int, Pair] = {}  # relation id -> its cell, for removals
         self._issues: dict[int, list[str]] = {}  # relation id -> issue messages
-        self._pending: dict[Pair, str] = {}
+        self.suggestions.observe(self._suggestions_changed)
         doc.reset.connect(self._new_image)
         doc.box_changed.connect(self._box_changed)
         doc.box_removed.connect(lambda _bid: self.rebuild())
@@ -71,7 +72,7 @@ class RelationMatrixModel(QAbstractTableModel):
 
     # ---- document -> cells ----------------------------------------------------------------
     def _new_image(self) -> None:
-        self._pending, self._issues = {}, {}  # the canvas drops its suggestions too
+        self._issues = {}
         self.rebuild()
 
     def rebuild(self) -> None:
@@ -83,8 +84,6 @@ class RelationMatrixModel(QAbstractTableModel):
         self._cells, self._cell_of = {}, {}
         for rel in ann.relations.values() if ann else ():
             self._place(rel.id, (rel.subject_id, rel.object_id))
-        self._pending = {p: v for p, v in self._pending.items()
-                         if p[0] in self._pos and p[1] in self._pos}
         self.endResetModel()
 
     def _place(self, rid: int, pair: Pair) -> None:
@@ -109,7 +108,6 @@ class RelationMatrixModel(QAbstractTableModel):
         if box_id not in self._pos:
             self.rebuild()
             return
-        self._pending = {p: v for p, v in self._pending.items() if box_id not in p}
         self.headerDataChanged.emit(Qt.Horizontal, 0, len(self.ids) - 1)
         self.headerDataChanged.emit(Qt.Vertical, 0, len(self.ids) - 1)
         self._repaint()  # labels are in every tooltip of its row and column
@@ -121,7 +119,6 @@ class RelationMatrixModel(QAbstractTableModel):
         if rel is not None:
             pair = (rel.subject_id, rel.object_id)
             self._place(relation_id, pair)
-            self._pending.pop(pair, None)  # as on the canvas: a relation replaces a suggestion
             if pair != old:
                 self._cell_changed(pair)
 
@@ -151,10 +148,12 @@ class RelationMatrixModel(QAbstractTableModel):
     def issue_relations(self) -> set[int]:
         return set(self._issues)
 
-    def set_pending(self, triples: Iterable[tuple[int, int, str]]) -> None:
-        """Pending suggestions as (subject, object, predicate); an empty list clears them."""
-        self._pending = {(s, o): p for s, o, p in triples}
-        self._repaint()
+    def _suggestions_changed(self, added: list[Pair], removed: list[Pair]) -> None:
+        if len(added) + len(removed) > 64:
+            self._repaint()
+            return
+        for pair in (*added, *removed):
+            self._cell_changed(pair)
 
     # ---- lookups --------------------------------------------------------------------------
     def pair(self, index: QModelIndex) -> Pair | None:
@@ -209,7 +208,7 @@ class RelationMatrixModel(QAbstractTableModel):
                     Qt.DisplayRole: "—"}.get(role)
         rels = [ann.relations[r] for r in sorted(self._cells.get(pair, ()))
                 if r in ann.relations]
-        pending = None if rels else self._pending.get(pair)
+        pending = None if rels else self.suggestions.predicate(*pair)
         if role == Qt.DisplayRole:
             if rels:
                 return "\n".join(r.predicate for r in rels)
@@ -308,7 +307,7 @@ class RelationMatrixPanel(QWidget):
         self.setFocusPolicy(Qt.NoFocus)  # only the table takes focus, and only when used
         self.doc, self.editor = doc, editor
         self.labels = labels if labels is not None else editor.labels
-        self.model = RelationMatrixModel(doc)
+        self.model = RelationMatrixModel(doc, editor.suggestions)
         self.view = _MatrixView()
         self.view.setModel(self.model)
         self.view.setItemDelegate(_CellDelegate(self.view))
