@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import os
+import sys
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+# tests/unit and tests/e2e import the shared helpers (gui_helpers, fuzz_corpus) by bare name.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import pytest
 from PIL import Image
@@ -16,6 +19,17 @@ def make_image(path, size=(640, 480), colour=(90, 120, 150)) -> str:
     os.makedirs(os.path.dirname(str(path)), exist_ok=True)
     Image.new("RGB", size, colour).save(str(path))
     return str(path)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Tests under tests/e2e/ drive a real window; tests/unit/ never build one: mark each half so
+    either runs alone (``-m unit`` / ``-m e2e``)."""
+    for item in items:
+        parts = item.path.parts
+        if "e2e" in parts:
+            item.add_marker(pytest.mark.e2e)
+        elif "unit" in parts:
+            item.add_marker(pytest.mark.unit)
 
 
 @pytest.fixture
