@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .formats.poses import PoseTrack
-from .sync import sync
+from .sync import default_max_gap_ms, sync
 
 FORMAT = "labelimg-rel-camera"
 VERSION = 1
@@ -392,11 +392,12 @@ def covered(track: PoseTrack, stamps_ns: np.ndarray, lo_ms: float, hi_ms: float,
 def estimate_offset(track: PoseTrack, image_stamps_ns: np.ndarray, uv: np.ndarray,
                     camera: Camera | None = None, search_ms: tuple[float, float] = (-500, 500),
                     step_ms: float | None = None, *, robust: bool = True,
-                    max_gap_ms: float = 50.0, threshold_px: float | None = None
+                    max_gap_ms: float | None = None, threshold_px: float | None = None
                     ) -> OffsetResult:
     """The image-to-pose clock offset minimising reprojection error, coarse to fine. Without a
     camera one is fitted at every offset tried. The cost is the RMS of the best 80 % of the clicks
-    (all when not robust), so a wrong click weighs the same at every offset."""
+    (all when not robust), so a wrong click weighs the same at every offset. The track is
+    interpolated by the one rule of ``sync`` (``max_gap_ms`` None: the track's default)."""
     lo, hi = (float(v) for v in search_ms)
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise CalibrationError(f"search window {lo:g}..{hi:g} ms is empty or not finite")
@@ -404,6 +405,8 @@ def estimate_offset(track: PoseTrack, image_stamps_ns: np.ndarray, uv: np.ndarra
         raise CalibrationError("the pose track has fewer than 2 poses; nothing to interpolate")
     stamps = np.asarray(image_stamps_ns, dtype=np.int64)
     uv = np.asarray(uv, dtype=np.float64)
+    if max_gap_ms is None:
+        max_gap_ms = default_max_gap_ms(track)
     used = covered(track, stamps, lo, hi, max_gap_ms)
     if used.sum() < MIN_POINTS:
         raise CalibrationError(f"only {int(used.sum())} click(s) have poses over the whole "
@@ -416,7 +419,7 @@ def estimate_offset(track: PoseTrack, image_stamps_ns: np.ndarray, uv: np.ndarra
         off = round(off, 4)
         refine = refine and camera is None
         if (off, refine) not in tried:
-            xyz = sync(st, track, max_gap_ms, off, interpolate=True).xyz
+            xyz = sync(st, track, max_gap_ms, off, True, max_gap_ms).xyz
             try:
                 if camera is not None:
                     r = np.linalg.norm(camera.project(xyz) - x, axis=1)
@@ -445,7 +448,7 @@ def estimate_offset(track: PoseTrack, image_stamps_ns: np.ndarray, uv: np.ndarra
         fine = np.clip(best + np.arange(-10, 11) * step_ms, lo, hi)
         best = min(fine, key=lambda o: cost(float(o), level == 2))
     best = round(float(best), 4)
-    xyz = sync(st, track, max_gap_ms, best, interpolate=True).xyz
+    xyz = sync(st, track, max_gap_ms, best, True, max_gap_ms).xyz
     result = None
     if camera is None:
         result = fit_dlt(xyz, x, robust=robust, threshold_px=threshold_px)

@@ -20,9 +20,11 @@ EffectorPixel = Callable[[str], "tuple[float, float] | None"]  # image name -> (
 
 def effector_pixels(names: list[str], track: PoseTrack, camera: Camera,
                     tolerance_ms: float = DEFAULT_TOLERANCE_MS, offset_ms: float = 0.0,
-                    interpolate: bool = False) -> EffectorPixel:
+                    interpolate: bool = False, max_gap_ms: float | None = None
+                    ) -> EffectorPixel:
     """Image name -> the end effector's pixel, or None (no pose in tolerance, behind camera)."""
-    res, _known = sync_images(names, track, None, tolerance_ms, offset_ms, interpolate)
+    res, _known = sync_images(names, track, None, tolerance_ms, offset_ms, interpolate,
+                              max_gap_ms)
     uv = camera.project(np.asarray(res.xyz, dtype=np.float64))
     row = {name: i for i, name in enumerate(names)}
 

@@ -45,6 +45,8 @@ SEQUENTIAL_CHUNK = 50
 
 
 MANIFEST_NAME = "labelimg-rel-export.json"
+# A test split by default: SGB evaluates on it (SGB_README.md names robot_VG_test).
+DEFAULT_TEST_FRACTION = 0.2
 
 
 def _contains(folder: str, path: str) -> bool:
@@ -113,12 +115,13 @@ class ExportOptions:
     only_verified: bool = False
     include_unlabelled: bool = False
     sgg: bool = False
-    test_fraction: float = 0.0
+    test_fraction: float = DEFAULT_TEST_FRACTION
     seed: int = 0
     poses: PoseTrack | None = None
     tolerance_ms: float = DEFAULT_TOLERANCE_MS
     offset_ms: float = 0.0
     interpolate: bool = False
+    max_gap_ms: float | None = None  # interpolation bridges gaps up to this (None: track default)
     camera: Camera | None = None  # projects robot positions to ``robot_pixel``
     sgg_jpeg: bool = False  # convert non-JPEG frames for SGB's images/ (else placed as they are)
 
@@ -128,7 +131,8 @@ def pose_options(session: PoseSession | None) -> dict[str, object]:
     if session is None or session.track is None:
         return {}
     return {"poses": session.track, "tolerance_ms": session.tolerance_ms,
-            "offset_ms": session.offset_ms, "interpolate": session.interpolate}
+            "offset_ms": session.offset_ms, "interpolate": session.interpolate,
+            "max_gap_ms": session.max_gap_ms}
 
 
 @dataclass
@@ -208,7 +212,7 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
     positions = None
     if opts.poses is not None:
         positions, _ = sync_images(dataset.images, opts.poses, None, opts.tolerance_ms,
-                                   opts.offset_ms, opts.interpolate)
+                                   opts.offset_ms, opts.interpolate, opts.max_gap_ms)
     total = len(dataset.images)
     exported = image_id = 0
     # Relative paths from one relpath of the folder (relpath per image is costly).

@@ -19,6 +19,7 @@ class PoseSession:
     tolerance_ms: float = DEFAULT_TOLERANCE_MS
     offset_ms: float = 0.0
     interpolate: bool = False
+    max_gap_ms: float | None = None  # None: the track's default (sync.default_max_gap_ms)
     names: list[str] = field(default_factory=list)
     result: SyncResult | None = None
     _row: dict[str, int] = field(default_factory=dict, repr=False)
@@ -41,7 +42,7 @@ class PoseSession:
             self.result = None
             return
         self.result, _known = sync_images(self.names, self.track, None, self.tolerance_ms,
-                                          self.offset_ms, self.interpolate)
+                                          self.offset_ms, self.interpolate, self.max_gap_ms)
 
     def matched_count(self) -> int:
         return int(self.result.matched.sum()) if self.result is not None else 0

@@ -1,8 +1,12 @@
 """Match each image to the robot pose nearest in time (numpy.searchsorted, all images at once).
 
 An image whose nearest pose is further than the tolerance is *unmatched* and says so: it is never
-snapped to a far pose. With ``interpolate`` the position is the linear blend of the two poses
-around the image time (when both exist and lie within the tolerance).
+snapped to a far pose. With ``interpolate`` (one rule for the window, every command and the
+calibration) the position is the linear blend of the two poses that bracket the image time when
+they are at most ``max_gap_ms`` apart; by default that is MAX_GAP_PERIODS times the track's median
+pose period, so a 30 Hz topic interpolates whatever the tolerance, one or two lost messages are
+bridged, and a pause in the recording is not. Elsewhere (before the first pose, after the last,
+across a longer gap) the nearest pose within the tolerance is used, as without interpolation.
 """
 
 from __future__ import annotations
@@ -16,6 +20,17 @@ from .formats.poses import PoseTrack
 from .model import RobotPosition
 
 DEFAULT_TOLERANCE_MS = 20.0
+MAX_GAP_PERIODS = 3.0  # the default --max-gap-ms, in median pose periods
+
+
+def default_max_gap_ms(track: PoseTrack) -> float:
+    """MAX_GAP_PERIODS times the median gap between successive distinct pose stamps (0 for a
+    track with fewer than two distinct stamps: nothing to interpolate between)."""
+    steps = np.diff(track.stamps_ns)
+    steps = steps[steps > 0]
+    if not len(steps):
+        return 0.0
+    return MAX_GAP_PERIODS * float(np.median(steps)) / 1e6
 
 
 @dataclass
@@ -51,9 +66,11 @@ def _gap(stamps: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def sync(image_stamps: np.ndarray, track: PoseTrack, tolerance_ms: float = DEFAULT_TOLERANCE_MS,
-         offset_ms: float = 0.0, interpolate: bool = False) -> SyncResult:
-    """ValueError for a non-finite or absurd tolerance or offset. Stamps so extreme that a gap
-    would overflow int64 (only corrupt ones are) come back unmatched, never wrapped."""
+         offset_ms: float = 0.0, interpolate: bool = False,
+         max_gap_ms: float | None = None) -> SyncResult:
+    """ValueError for a non-finite or absurd tolerance, offset or gap. Stamps so extreme that a
+    gap would overflow int64 (only corrupt ones are) come back unmatched, never wrapped.
+    ``max_gap_ms`` None: default_max_gap_ms(track)."""
     raw = np.asarray(image_stamps, dtype=np.int64)
     offset = _ns(offset_ms, "clock offset")
     tol = np.int64(max(0, _ns(tolerance_ms, "tolerance")))
@@ -75,10 +92,11 @@ def sync(image_stamps: np.ndarray, track: PoseTrack, tolerance_ms: float = DEFAU
     matched = (np.abs(dt) <= tol) & ok
     xyz = track.xyz[nearest].copy()
     if interpolate:
-        inside = (s[left] <= t) & (t <= s[right]) & (right > left) & \
-                 (d_left <= tol) & (d_right <= tol) & ok
-        span = (s[right] - s[left]).astype(np.float64)
-        w = np.where(inside, (t - s[left]) / np.where(span > 0, span, 1.0), 0.0)
+        gap = _ns(default_max_gap_ms(track) if max_gap_ms is None else max_gap_ms, "max gap")
+        span = d_left.astype(np.float64) + d_right.astype(np.float64)  # no int64 wrap
+        inside = (s[left] <= t) & (t <= s[right]) & (right > left) & safe_l & safe_r & \
+                 (span <= max(0, gap)) & ok
+        w = np.where(inside, d_left.astype(np.float64) / np.where(span > 0, span, 1.0), 0.0)
         blend = track.xyz[left] * (1 - w)[:, None] + track.xyz[right] * w[:, None]
         xyz = np.where(inside[:, None], blend, xyz)
         matched = matched | inside
@@ -102,10 +120,11 @@ def stamps_for_images(names: list[str], stamp_list: dict[str, int] | None = None
 
 def sync_images(names: list[str], track: PoseTrack, stamp_list: dict[str, int] | None = None,
                 tolerance_ms: float = DEFAULT_TOLERANCE_MS, offset_ms: float = 0.0,
-                interpolate: bool = False) -> tuple[SyncResult, np.ndarray]:
+                interpolate: bool = False, max_gap_ms: float | None = None
+                ) -> tuple[SyncResult, np.ndarray]:
     """Sync named images; images without a known stamp come back unmatched."""
     stamps, known = stamps_for_images(names, stamp_list)
-    res = sync(stamps, track, tolerance_ms, offset_ms, interpolate)
+    res = sync(stamps, track, tolerance_ms, offset_ms, interpolate, max_gap_ms)
     res.matched &= known
     res.xyz[~res.matched] = np.nan
     return res, known

@@ -7,6 +7,7 @@ command), 2 bad arguments or unreadable input (one line on stderr says why).
 from __future__ import annotations
 
 import argparse
+import difflib
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -61,8 +62,9 @@ def _cmd_demo(argv: Sequence[str]) -> int:
     p = Parser(prog="labelimg-rel demo", description="Write the sample robot-feeding dataset.")
     p.add_argument("out", help="output folder")
     p.add_argument("-n", type=int, default=12, help="number of frames (default 12)")
-    p.add_argument("--width", type=int, default=1920)
-    p.add_argument("--height", type=int, default=1080)
+    p.add_argument("--width", type=int, default=1920, help="frame width in pixels (default 1920)")
+    p.add_argument("--height", type=int, default=1080,
+                   help="frame height in pixels (default 1080)")
     a = p.parse_args(argv)
     if not (1 <= a.n <= 100_000 and 64 <= a.width <= 8192 and 64 <= a.height <= 8192):
         raise CliError("need 1 <= -n <= 100000 and a frame from 64x64 to 8192x8192")
@@ -95,8 +97,9 @@ def _cmd_convert(argv: Sequence[str]) -> int:
                             "Exit 0 when all converted, 1 when some were skipped (each "
                             "listed), 2 when none could be read or the output would replace "
                             "existing files without --overwrite.")
-    p.add_argument("src_dir")
-    p.add_argument("--to", required=True, choices=("voc", "createml-rel"))
+    p.add_argument("src_dir", help="folder of .xml / .json annotation files")
+    p.add_argument("--to", required=True, choices=("voc", "createml-rel"),
+                   help="voc: VOC + relations .xml; createml-rel: the reference tool's .json")
     p.add_argument("-o", "--out", required=True, help="output folder")
     p.add_argument("--images", help="image folder (the reference format needs image sizes)")
     p.add_argument("--overwrite", action="store_true",
@@ -221,11 +224,25 @@ def _check_window_poses(a: argparse.Namespace) -> None:
             raise CliError("--topic and --frame pick within a ROS bag given with --poses")
 
 
+def _refuse_unknown_command(args: Sequence[str]) -> None:
+    """A first word that is neither a command nor an existing path (nor path-like) is a typo of a
+    command, not an image folder: say so, with the nearest command and the list."""
+    word = args[0] if args else ""
+    if not word or word.startswith("-") or os.path.exists(word) or "/" in word \
+            or os.sep in word:
+        return
+    close = difflib.get_close_matches(word, COMMANDS, n=1, cutoff=0.6)
+    hint = f" (did you mean {close[0]}?)" if close else ""
+    raise CliError(f"unknown command {word!r}{hint}; commands: {', '.join(sorted(COMMANDS))}"
+                   " (or an image folder to open in the window)")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     try:
         if args and args[0] in COMMANDS:
             return COMMANDS[args[0]](args[1:])
+        _refuse_unknown_command(args)
         return _run_gui(args)
     except CliError as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)

@@ -61,7 +61,7 @@ def cmd_poses_topics(argv: Sequence[str]) -> int:
         p = Parser(prog="labelimg-rel poses topics",
                    description="List a bag's topics with message counts and which carry a pose.")
         p.add_argument("bag", help="ROS 1 .bag, or ROS 2 folder / .db3 / .mcap")
-        p.add_argument("--json", action="store_true")
+        p.add_argument("--json", action="store_true", help="print the topics as JSON")
         a = p.parse_args(argv)
         infos = list_topics(a.bag)
         if a.json:

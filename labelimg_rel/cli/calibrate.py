@@ -34,7 +34,9 @@ from .common import (
     EXIT_OK,
     CliError,
     Parser,
+    MAX_GAP_HELP,
     add_pose_source_options,
+    check_max_gap,
     existing_dir,
     existing_file,
     load_pose_arg,
@@ -83,7 +85,7 @@ def _parser() -> Parser:
     p = Parser(prog="labelimg-rel calibrate",
                description="Fit a camera (robot base coordinates -> pixels) from clicks on the "
                            "end effector; writes camera.json.")
-    p.add_argument("image_dir")
+    p.add_argument("image_dir", help="folder of the clicked images (named by time stamp)")
     p.add_argument("pose_file", help="pose file or ROS bag")
     add_pose_source_options(p)
     p.add_argument("--points", required=True, help="CSV with a header image,u,v")
@@ -94,7 +96,8 @@ def _parser() -> Parser:
                    help="largest image-to-pose gap used (default %(default)g)")
     p.add_argument("--offset-ms", type=float, default=0.0, help="added to every image time")
     p.add_argument("--nearest", action="store_true",
-                   help="take the nearest pose instead of interpolating between the two around")
+                   help="take the nearest pose instead of interpolating (the default here)")
+    p.add_argument("--max-gap-ms", type=float, help=MAX_GAP_HELP)
     p.add_argument("--record-time", action="store_true",
                    help="use the bag record time instead of the header stamp")
     p.add_argument("--threshold-px", type=float,
@@ -128,6 +131,7 @@ def _run(argv: Sequence[str]) -> int:
                              ("--threshold-px", a.threshold_px, 1e6)):
         if value is not None and not 0 < value <= top:
             raise CliError(f"{flag} {value:g}: must be more than 0 and at most {top:g}")
+    check_max_gap(a.max_gap_ms)
     if not abs(a.offset_ms) <= 3.6e6:
         raise CliError(f"--offset-ms {a.offset_ms:g}: must be finite, at most an hour")
     clicks = load_points(a.points)
@@ -165,7 +169,7 @@ def _run(argv: Sequence[str]) -> int:
     if a.estimate_offset:
         found = estimate_offset(track, stamps, uv, search_ms=(a.offset_ms - a.search_ms,
                                                               a.offset_ms + a.search_ms),
-                                robust=robust, max_gap_ms=2 * a.tolerance_ms,
+                                robust=robust, max_gap_ms=a.max_gap_ms,
                                 threshold_px=a.threshold_px)
         for c in (c for c, u in zip(rows, found.used, strict=True) if not u):
             skipped.append(f"line {c[3]}: {c[0]}: poses do not cover the image time "
@@ -181,9 +185,10 @@ def _run(argv: Sequence[str]) -> int:
         assert result is not None  # no camera was given, so one was fitted
     else:
         offset = a.offset_ms
-        res = sync(stamps, track, a.tolerance_ms, offset, interpolate=not a.nearest)
+        res = sync(stamps, track, a.tolerance_ms, offset, not a.nearest, a.max_gap_ms)
         for c in (c for c, m in zip(rows, res.matched, strict=True) if not m):
-            skipped.append(f"line {c[3]}: {c[0]}: no pose within {a.tolerance_ms:g} ms")
+            skipped.append(f"line {c[3]}: {c[0]}: no pose within {a.tolerance_ms:g} ms"
+                           + ("" if a.nearest else ", nor two around it within --max-gap-ms"))
         rows = [c for c, m in zip(rows, res.matched, strict=True) if m]
         result = fit_dlt(res.xyz[res.matched], uv[res.matched], robust=robust,
                          threshold_px=a.threshold_px)
@@ -203,7 +208,7 @@ def _run(argv: Sequence[str]) -> int:
 def _rms_at(track: PoseTrack, stamps: np.ndarray, uv: np.ndarray, a: argparse.Namespace,
             robust: bool) -> str:
     """The RMS at the offset the user gave, for comparison (or why there is none)."""
-    res = sync(stamps, track, a.tolerance_ms, a.offset_ms, interpolate=not a.nearest)
+    res = sync(stamps, track, a.tolerance_ms, a.offset_ms, not a.nearest, a.max_gap_ms)
     try:
         fit = fit_dlt(res.xyz[res.matched], uv[res.matched], robust=robust,
                       threshold_px=a.threshold_px)

@@ -4,6 +4,7 @@ every command makes on the paths it is given before it reads or writes anything.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 import time
@@ -12,6 +13,7 @@ from typing import NoReturn, overload
 from ..dataset import Dataset
 from ..formats.poses import PoseTrack
 from ..images import IMAGE_EXTENSIONS
+from ..sync import DEFAULT_TOLERANCE_MS, MAX_GAP_PERIODS
 
 EXIT_OK, EXIT_FOUND, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -21,9 +23,17 @@ class CliError(Exception):
 
 
 class Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> NoReturn:  # argparse would exit 2 itself; keep one line
-        self.print_usage(sys.stderr)
-        raise CliError(message)
+    """argparse with one-line errors: argparse prints the whole usage block and exits itself;
+    we name what is wrong (a missing argument by its usage name) and where the help is."""
+
+    def error(self, message: str) -> NoReturn:
+        required = "the following arguments are required: "
+        if message.startswith(required):
+            names = [n if n.startswith("-") else n.upper()
+                     for n in message[len(required):].split(", ")]
+            message = f"missing {', '.join(names)}"
+        command = self.prog.removeprefix("labelimg-rel").strip()
+        raise CliError(f"{command + ': ' if command else ''}{message} (see {self.prog} --help)")
 
 
 def existing_dir(path: str, what: str) -> str:
@@ -51,9 +61,34 @@ def existing_file(path: str | None, what: str) -> str | None:
 
 def add_pose_source_options(p: argparse.ArgumentParser) -> None:
     """--topic/--frame/--relative-to: which bag topic (and tf child frame) gives the poses."""
-    p.add_argument("--topic", help="ROS bag: the pose topic (see `labelimg-rel poses topics`)")
+    p.add_argument("--topic", help="ROS bag: the pose topic (see 'labelimg-rel poses topics')")
     p.add_argument("--frame", help="ROS bag tf / TransformStamped: the child frame to follow")
     p.add_argument("--relative-to", help="ROS bag tf: the reference frame (default: tf root)")
+
+
+INTERPOLATE_HELP = ("blend the two poses around the image time when they are at most "
+                    "--max-gap-ms apart (else: the nearest pose within the tolerance)")
+MAX_GAP_HELP = (f"--interpolate bridges pose gaps up to this (default {MAX_GAP_PERIODS:g} "
+                "times the track's median pose period)")
+
+
+def add_sync_options(p: argparse.ArgumentParser) -> None:
+    """--tolerance-ms/--offset-ms/--interpolate/--max-gap-ms: the one pose sync rule that the
+    window, every command and the calibration share (labelimg_rel.sync)."""
+    p.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS,
+                   help="largest image-to-pose time gap for the nearest pose (default "
+                        "%(default)g)")
+    p.add_argument("--offset-ms", type=float, default=0.0,
+                   help="clock offset added to every image time (default 0)")
+    p.add_argument("--interpolate", action="store_true", help=INTERPOLATE_HELP)
+    p.add_argument("--max-gap-ms", type=float, help=MAX_GAP_HELP)
+
+
+def check_max_gap(value: float | None) -> None:
+    """Refuse a gap no sync could mean (one line, exit 2); None keeps the track's default."""
+    if value is not None and not (math.isfinite(value) and 0 <= value <= 86_400_000):
+        raise CliError(f"--max-gap-ms must be a number from 0 to 86400000 (one day), "
+                       f"got {value:g}")
 
 
 def load_pose_arg(path: str, a: argparse.Namespace, what: str = "--poses",

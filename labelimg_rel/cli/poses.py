@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..formats.image_stamps import load_image_stamps
-from ..sync import DEFAULT_TOLERANCE_MS, sync_images
+from ..sync import default_max_gap_ms, sync_images
 from .bags import cmd_poses_topics
 from .common import (
     EXIT_FOUND,
@@ -21,6 +21,8 @@ from .common import (
     CliError,
     Parser,
     add_pose_source_options,
+    add_sync_options,
+    check_max_gap,
     load_pose_arg,
     open_dataset,
 )
@@ -45,26 +47,31 @@ def cmd_poses(argv: Sequence[str]) -> int:
     if argv and argv[0] == "topics":
         return cmd_poses_topics(argv[1:])
     p = Parser(prog="labelimg-rel poses", description="Robot pose files and ROS bags.")
-    sub = p.add_subparsers(dest="action", required=True, parser_class=Parser)
+    sub = p.add_subparsers(dest="action", required=True, parser_class=Parser,
+                           help="what to do (labelimg-rel poses ACTION --help for each)")
     sub.add_parser("topics", help="the topics of a ROS bag, and which carry a pose",
                    add_help=False)
-    c = sub.add_parser("check", help="detect the layout and sync the poses to the images")
-    c.add_argument("image_dir")
-    c.add_argument("pose_file", help="pose file or ROS bag")
+    c = sub.add_parser("check", help="detect the layout and sync the poses to the images",
+                       description="Detect a pose file's layout (or read a bag topic) and sync "
+                                   "its poses to the images by time. Exit 0 when every image "
+                                   "matched, 1 when some did not, 2 on unreadable input.")
+    c.add_argument("image_dir", help="folder of images named by their time stamps")
+    c.add_argument("pose_file", help="pose file or ROS bag (a .bag, a ROS 2 folder, its "
+                                     "metadata.yaml, a .db3 or .mcap)")
     add_pose_source_options(c)
     c.add_argument("--image-stamps", help="EuRoC data.csv, TUM rgb.txt or image,stamp CSV")
-    c.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS)
-    c.add_argument("--offset-ms", type=float, default=0.0, help="added to every image time")
-    c.add_argument("--interpolate", action="store_true")
+    add_sync_options(c)
     c.add_argument("--record-time", action="store_true",
                    help="use the bag record time instead of the header stamp")
-    c.add_argument("--json", action="store_true")
+    c.add_argument("--json", action="store_true", help="print the result per image as JSON")
     a = p.parse_args(argv)
     check_times(a.tolerance_ms, a.offset_ms)
+    check_max_gap(a.max_gap_ms)
     names = open_dataset(a.image_dir, None).images
     track = load_pose_arg(a.pose_file, a, "pose file", a.record_time)
     stamps = load_image_stamps(a.image_stamps) if a.image_stamps else None
-    res, known = sync_images(names, track, stamps, a.tolerance_ms, a.offset_ms, a.interpolate)
+    res, known = sync_images(names, track, stamps, a.tolerance_ms, a.offset_ms, a.interpolate,
+                             a.max_gap_ms)
     matched = int(res.matched.sum())
     if a.json:
         images = []
@@ -82,8 +89,12 @@ def cmd_poses(argv: Sequence[str]) -> int:
     else:
         print(f"{a.pose_file}: layout {track.layout}, stamps from {track.stamp_source}; "
               f"{track.report.summary()}")
+        how = ""
+        if a.interpolate:
+            gap = default_max_gap_ms(track) if a.max_gap_ms is None else a.max_gap_ms
+            how = f", interpolated over gaps up to {gap:.3g} ms"
         print(f"{len(names)} images: {matched} matched, {len(names) - matched} unmatched "
-              f"(tolerance {a.tolerance_ms:g} ms, offset {a.offset_ms:g} ms)")
+              f"(tolerance {a.tolerance_ms:g} ms, offset {a.offset_ms:g} ms{how})")
         if (~known).any():
             print(f"{int((~known).sum())} image(s) have no timestamp in their name or list")
         if matched:

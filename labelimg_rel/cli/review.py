@@ -16,13 +16,14 @@ from ..model import LabelSet
 from ..paths import load_label_set
 from ..review import Issue, label_set_notes, review
 from ..spatial import suggestion_note
-from ..sync import DEFAULT_TOLERANCE_MS
 from .common import (
     EXIT_FOUND,
     EXIT_OK,
     CliError,
     Parser,
     add_pose_source_options,
+    add_sync_options,
+    check_max_gap,
     existing_file,
     load_pose_arg,
     open_dataset,
@@ -31,7 +32,7 @@ from .common import (
 
 def dataset_parser(prog: str, description: str) -> Parser:
     p = Parser(prog=prog, description=description)
-    p.add_argument("image_dir")
+    p.add_argument("image_dir", help="folder of images (annotations beside them or --save-dir)")
     p.add_argument("--save-dir", help="annotation folder (default: beside the images)")
     p.add_argument("--classes", help="predefined classes file")
     p.add_argument("--predicates", help="predefined predicates file")
@@ -45,10 +46,9 @@ def add_effector_options(p: argparse.ArgumentParser) -> None:
                                    "follow the pose)")
     add_pose_source_options(p)
     p.add_argument("--camera", help="camera.json or camera_info + transform")
-    p.add_argument("--robot-label", default=DEFAULT_ROBOT_LABEL)
-    p.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS)
-    p.add_argument("--offset-ms", type=float, default=0.0)
-    p.add_argument("--interpolate", action="store_true")
+    p.add_argument("--robot-label", default=DEFAULT_ROBOT_LABEL,
+                   help="the class of the robot's box (default '%(default)s')")
+    add_sync_options(p)
 
 
 def effector_from_args(a: argparse.Namespace, names: list[str]) -> EffectorPixel | None:
@@ -59,9 +59,11 @@ def effector_from_args(a: argparse.Namespace, names: list[str]) -> EffectorPixel
                        "projected end effector)")
     if not (0 < a.tolerance_ms < math.inf) or not math.isfinite(a.offset_ms):
         raise CliError("--tolerance-ms must be a positive number and --offset-ms finite")
+    check_max_gap(a.max_gap_ms)
     camera = load_camera(existing_file(a.camera, "--camera"))
     track = load_pose_arg(a.poses, a)
-    return effector_pixels(names, track, camera, a.tolerance_ms, a.offset_ms, a.interpolate)
+    return effector_pixels(names, track, camera, a.tolerance_ms, a.offset_ms, a.interpolate,
+                           a.max_gap_ms)
 
 
 def dataset_labels(a: argparse.Namespace) -> LabelSet:
@@ -96,7 +98,7 @@ def cmd_check(argv: Sequence[str]) -> int:
     p = dataset_parser("labelimg-rel check", "List every consistency issue; exit 1 if any.")
     p.add_argument("--geometry", action="store_true",
                    help="also flag predicates that disagree with the box layout")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print the issues as JSON")
     add_effector_options(p)
     a = p.parse_args(argv)
     labels = dataset_labels(a)

@@ -46,7 +46,7 @@ def cmd_stats(argv: Sequence[str]) -> int:
     p = dataset_parser("labelimg-rel stats", "Counts of images, boxes, relations and predicates.")
     p.add_argument("--poses", help="pose file or ROS bag: count the images with a matched pose")
     add_pose_source_options(p)
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print the counts as JSON")
     p.add_argument("--plot", metavar="OUT.png", help="write the counts as bar charts")
     p.add_argument("--overwrite", action="store_true", help="replace an existing --plot file")
     a = p.parse_args(argv)

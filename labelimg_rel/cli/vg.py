@@ -14,19 +14,20 @@ import os
 from collections.abc import Sequence
 
 from ..errors import RefusedError
-from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
+from ..export import DEFAULT_TEST_FRACTION, DICTS_NAME, H5_NAME, ExportOptions, export_vg
 from ..formats.camera_file import load_camera
 from ..formats.vg import read_vg
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation
 from ..paths import load_label_set
-from ..sync import DEFAULT_TOLERANCE_MS
 from .common import (
     EXIT_FOUND,
     EXIT_OK,
     CliError,
     Parser,
     add_pose_source_options,
+    add_sync_options,
+    check_max_gap,
     existing_dir,
     existing_file,
     load_pose_arg,
@@ -36,29 +37,51 @@ from .common import (
 )
 from .poses import check_times
 
+EXPORT_EXITS = ("Exit 0 when everything was exported; 1 when it finished but skipped something "
+                "(each listed); 2 on bad arguments, nothing usable, or an output folder it "
+                "refuses (an input folder, a non-empty folder holding no previous export).")
+IMPORT_EXITS = ("Exit 0 when everything was imported; 1 when an image or relationship was "
+                "skipped (each listed); 2 on bad arguments, unreadable VG files, or existing "
+                "annotation files without --overwrite.")
+
+
+def require_h5py() -> None:
+    """--sgg needs the optional h5py: say so in one line before anything is read or written."""
+    try:
+        import h5py  # noqa: F401
+    except ImportError:
+        raise CliError("--sgg needs h5py: pip install 'labelimg-rel[sgg]' (or export without "
+                       "--sgg)") from None
+
 
 def cmd_export(argv: Sequence[str]) -> int:
-    p = Parser(prog="labelimg-rel export", description="Export annotations. " + __doc__)
-    sub = p.add_subparsers(dest="format", required=True, parser_class=Parser)
-    v = sub.add_parser("vg", help="Visual Genome JSON (+ Scene-Graph-Benchmark h5 with --sgg)")
-    v.add_argument("image_dir")
-    v.add_argument("-o", "--out", required=True)
+    p = Parser(prog="labelimg-rel export", description="Export annotations. " + EXPORT_EXITS)
+    sub = p.add_subparsers(dest="format", required=True, parser_class=Parser,
+                           help="the format to write (labelimg-rel export vg --help)")
+    v = sub.add_parser("vg", help="Visual Genome JSON (+ Scene-Graph-Benchmark h5 with --sgg)",
+                       description="Export the folder's annotations as Visual Genome JSON (with "
+                                   "--sgg also Scene-Graph-Benchmark's h5 layout). "
+                                   + EXPORT_EXITS)
+    v.add_argument("image_dir", help="folder of images (annotations beside them or --save-dir)")
+    v.add_argument("-o", "--out", required=True,
+                   help="export folder: new, empty, or a previous export (replaced whole)")
     v.add_argument("--save-dir", help="annotation folder (default: beside the images)")
-    v.add_argument("--only-verified", action="store_true")
-    v.add_argument("--include-unlabelled", action="store_true")
+    v.add_argument("--only-verified", action="store_true",
+                   help="export only images marked verified (Space in the window)")
+    v.add_argument("--include-unlabelled", action="store_true",
+                   help="also export images without an annotation file, with no objects")
     v.add_argument("--sgg", action="store_true", help=f"also write {H5_NAME} and {DICTS_NAME}")
     v.add_argument("--sgg-jpeg", action="store_true",
                    help="with --sgg: convert non-JPEG frames to JPEG for SGB's images/ folder")
-    v.add_argument("--test-fraction", type=float, default=0.0)
-    v.add_argument("--seed", type=int, default=0)
+    v.add_argument("--test-fraction", type=float, default=DEFAULT_TEST_FRACTION,
+                   help="with --sgg: share of images in the h5 test split (default "
+                        "%(default)g; the rest is train)")
+    v.add_argument("--seed", type=int, default=0,
+                   help="with --sgg: seed of the random train/test split (default 0)")
     v.add_argument("--poses", help="pose file or ROS bag: fills robot_position where an "
                                    "annotation has none")
     add_pose_source_options(v)
-    v.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS,
-                   help="largest image-to-pose time gap that still matches")
-    v.add_argument("--offset-ms", type=float, default=0.0, help="added to every image time")
-    v.add_argument("--interpolate", action="store_true",
-                   help="positions between the two nearest poses (as in the window)")
+    add_sync_options(v)
     v.add_argument("--camera", help="camera.json or camera_info + transform: writes each "
                                     "robot position's pixel as robot_pixel")
     v.add_argument("--classes", help="class order file (default: the predefined classes)")
@@ -70,6 +93,9 @@ def cmd_export(argv: Sequence[str]) -> int:
     if not 0.0 <= a.test_fraction <= 1.0:  # also refuses nan
         raise CliError("--test-fraction must be between 0 and 1")
     check_times(a.tolerance_ms, a.offset_ms)
+    check_max_gap(a.max_gap_ms)
+    if a.sgg:
+        require_h5py()
     dataset = open_dataset(a.image_dir, a.save_dir)
     labels = load_label_set(existing_file(a.classes, "--classes"),
                             existing_file(a.predicates, "--predicates"))
@@ -77,7 +103,7 @@ def cmd_export(argv: Sequence[str]) -> int:
     camera = load_camera(existing_file(a.camera, "--camera")) if a.camera else None
     opts = ExportOptions(a.only_verified, a.include_unlabelled, a.sgg, a.test_fraction, a.seed,
                          poses, tolerance_ms=a.tolerance_ms, offset_ms=a.offset_ms,
-                         interpolate=a.interpolate, sgg_jpeg=a.sgg_jpeg, camera=camera)
+                         interpolate=a.interpolate, max_gap_ms=a.max_gap_ms, sgg_jpeg=a.sgg_jpeg, camera=camera)
     try:
         summary = export_vg(dataset, a.out, labels, opts, overwrite=a.overwrite)
     except RefusedError as exc:
@@ -106,10 +132,14 @@ def cmd_export(argv: Sequence[str]) -> int:
 
 
 def cmd_import(argv: Sequence[str]) -> int:
-    p = Parser(prog="labelimg-rel import", description="Import annotations. " + __doc__)
-    sub = p.add_subparsers(dest="format", required=True, parser_class=Parser)
-    v = sub.add_parser("vg", help="a VG folder into per-image VOC + relations files")
-    v.add_argument("vg_dir")
+    p = Parser(prog="labelimg-rel import", description="Import annotations. " + IMPORT_EXITS)
+    sub = p.add_subparsers(dest="format", required=True, parser_class=Parser,
+                           help="the format to read (labelimg-rel import vg --help)")
+    v = sub.add_parser("vg", help="a VG folder into per-image VOC + relations files",
+                       description="Read a Visual Genome folder (scene_graphs.json, or "
+                                   "objects.json + relationships.json, with image_data.json) "
+                                   "into one VOC + relations file per image. " + IMPORT_EXITS)
+    v.add_argument("vg_dir", help="the Visual Genome folder")
     v.add_argument("-o", "--out", required=True, help="annotation folder to write")
     v.add_argument("--overwrite", action="store_true",
                    help="replace annotation files that already exist in the output folder")

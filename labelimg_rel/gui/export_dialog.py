@@ -32,6 +32,7 @@ from ..camera import Camera
 from ..dataset import Dataset
 from ..errors import AnnotationFileError
 from ..export import (
+    DEFAULT_TEST_FRACTION,
     ExportCancelled,
     ExportOptions,
     ExportSummary,
@@ -87,6 +88,7 @@ class ExportDialog(QDialog):
         self.test_fraction = QDoubleSpinBox()
         self.test_fraction.setRange(0.0, 1.0)
         self.test_fraction.setSingleStep(0.05)
+        self.test_fraction.setValue(DEFAULT_TEST_FRACTION)  # as the command line
         buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel, parent=self)
         buttons.accepted.connect(self.accept)
         buttons.rejected.connect(self.reject)
