@@ -23,6 +23,9 @@ from .atomic import new_file_mode
 SGB_DROPPED_IDS = frozenset({1592, 1722, 4616, 4617})
 IMAGES_DIR = "images"
 NOTE_NAME = "SGB_README.md"
+# SGB's DatasetCatalog.get routes a name to its VG loader only when it contains upper-case "VG"
+# (and neither "coco" nor "voc"), then splits "<entry>_<train|val|test>" at the last "_".
+CATALOG_NAME = "robot_VG"
 
 
 def next_image_id(previous: int) -> int:
@@ -86,25 +89,39 @@ def note_text(out_dir: str, n_train: int, n_test: int) -> str:
     """The settings SGB needs for this export, with absolute paths."""
     val = max(1, n_train // 10) if n_train > 1 else 0
     out = os.path.abspath(out_dir)
+    name = CATALOG_NAME
+    train = f"`DATASETS.TRAIN \"('{name}_train',)\"`"
+    val_set = f"`DATASETS.VAL \"('{name}_val',)\"`"
+    if n_test:
+        test = f"{train}, {val_set}\n   and `DATASETS.TEST \"('{name}_test',)\"`"
+        no_test = ""
+    else:
+        test = f"{train} and {val_set}"
+        no_test = ("\n   This export has no test split (`--test-fraction 0` or too few "
+                   "images): export again\n   with `--test-fraction 0.2` (the default) to "
+                   f"evaluate on `{name}_test`.")
     return f"""# Training Scene-Graph-Benchmark on this export
 
 Written by `labelimg-rel export vg --sgg`: {n_train} train and {n_test} test images.
 
 1. In `maskrcnn_benchmark/config/paths_catalog.py` add to `DatasetCatalog.DATASETS`:
 
-       "robot_vg": {{
+       "{name}": {{
            "img_dir": "{out}/{IMAGES_DIR}",
            "roidb_file": "{out}/VG-SGG-with-attri.h5",
            "dict_file": "{out}/VG-SGG-dicts-with-attri.json",
            "image_file": "{out}/image_data.json",
        }},
 
-   and train with `DATASETS.TRAIN "('robot_vg_train',)" DATASETS.VAL "('robot_vg_val',)"
-   DATASETS.TEST "('robot_vg_test',)"` (the name must contain "VG").
+   and train with {test}.
+   `DatasetCatalog.get` sends only names containing upper-case "VG" to the VG loader and
+   splits them at the last "_" into this entry and the split.{no_test}
 2. In `maskrcnn_benchmark/data/datasets/visual_genome.py`, `load_image_filenames` asserts the
    original VG size (`assert len(fns) == 108073`, twice): remove or relax both lines.
-3. `VGDataset(num_val_im=5000)` takes the validation images from the front of the train split;
-   with {n_train} train images set it to about {val}, or training gets no images.
+3. The validation images are the first `num_val_im` (default 5000) of the train split, so a
+   train split of {n_train} images would keep none to train on. The catalog does not pass it:
+   edit the default `num_val_im=5000` of `VGDataset.__init__` in the same `visual_genome.py`
+   to about {val}.
 4. For SGDet training with few overlapping boxes add
    `MODEL.ROI_RELATION_HEAD.REQUIRE_BOX_OVERLAP False`, or images whose boxes do not overlap
    are dropped from training.

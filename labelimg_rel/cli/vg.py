@@ -103,7 +103,8 @@ def cmd_export(argv: Sequence[str]) -> int:
     camera = load_camera(existing_file(a.camera, "--camera")) if a.camera else None
     opts = ExportOptions(a.only_verified, a.include_unlabelled, a.sgg, a.test_fraction, a.seed,
                          poses, tolerance_ms=a.tolerance_ms, offset_ms=a.offset_ms,
-                         interpolate=a.interpolate, max_gap_ms=a.max_gap_ms, sgg_jpeg=a.sgg_jpeg, camera=camera)
+                         interpolate=a.interpolate, max_gap_ms=a.max_gap_ms,
+                         sgg_jpeg=a.sgg_jpeg, camera=camera)
     try:
         summary = export_vg(dataset, a.out, labels, opts, overwrite=a.overwrite)
     except RefusedError as exc:

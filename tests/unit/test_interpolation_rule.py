@@ -130,9 +130,9 @@ def _camera() -> Camera:
     z = (centre - eye) / np.linalg.norm(centre - eye)
     x = np.cross(z, [0.0, 0.0, 1.0])
     x /= np.linalg.norm(x)
-    R = np.stack([x, np.cross(z, x), z])
-    K = np.array([[1000.0, 0.0, 960.0], [0.0, 1000.0, 540.0], [0.0, 0.0, 1.0]])
-    return Camera.from_krt(K, R, -R @ eye, image_size=(1920, 1080))
+    rot = np.stack([x, np.cross(z, x), z])
+    k = np.array([[1000.0, 0.0, 960.0], [0.0, 1000.0, 540.0], [0.0, 0.0, 1.0]])
+    return Camera.from_krt(k, rot, -rot @ eye, image_size=(1920, 1080))
 
 
 def test_calibrate_interpolates_a_30hz_topic_as_poses_check_does(tmp_path, capsys):
