@@ -16,8 +16,10 @@ ROS1_MAGIC = b"#ROSBAG V2.0\n"
 
 def is_bag(path: str | os.PathLike[str]) -> bool:
     """A ROS 1 bag, a ROS 2 recording folder, or a single ROS 2 .db3/.mcap file."""
+    from .rosbag_io import is_ros2_metadata
+
     path = os.fspath(path)
-    if os.path.isdir(path):
+    if os.path.isdir(path) or is_ros2_metadata(path):
         return True  # a ROS 2 recording is a folder; anything else is refused by the reader
     if path.lower().endswith(BAG_SUFFIXES):
         return True

@@ -29,6 +29,9 @@ from ..errors import AnnotationFileError
 NEEDS_EXTRA = "reading ROS bags needs the optional extra: pip install 'labelimg-rel[ros]'"
 ROS1_MAGIC = b"#ROSBAG V2.0\n"
 ROS2_SUFFIXES = (".db3", ".mcap")
+ROS2_METADATA = "metadata.yaml"
+BAG_KINDS = ("expected a ROS 1 .bag file, or a ROS 2 recording (its folder, its metadata.yaml, "
+             "a .db3 or .mcap)")
 _U32 = struct.Struct("<I")
 _U64 = struct.Struct("<Q")
 # One ROS 1 index entry: record time (sec, nsec) and the record's offset in the chunk.
@@ -94,6 +97,12 @@ class Bag:
         self.close()
 
 
+def is_ros2_metadata(path: str | os.PathLike[str]) -> bool:
+    """A ROS 2 recording's ``metadata.yaml``: it names the recording as well as its folder does
+    (it is what a file dialog lets one pick)."""
+    return os.path.basename(os.fspath(path)) == ROS2_METADATA
+
+
 def open_bag(path: str | os.PathLike[str]) -> Bag:
     """The bag at ``path``; AnnotationFileError with a one-line reason when it cannot be read."""
     path = os.fspath(path)
@@ -102,14 +111,18 @@ def open_bag(path: str | os.PathLike[str]) -> Bag:
         raise AnnotationFileError(path, NEEDS_EXTRA)
     if not os.path.exists(path):
         raise AnnotationFileError(path, "no such file or folder")
+    if is_ros2_metadata(path):
+        path = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path) and not os.path.isfile(os.path.join(path, ROS2_METADATA)):
+        raise AnnotationFileError(path, f"a folder without {ROS2_METADATA}, so no ROS 2 "
+                                        f"recording; {BAG_KINDS}")
     try:
         if os.path.isdir(path) or path.lower().endswith(ROS2_SUFFIXES):
             return _Ros2Bag(path, mods)
         with open(path, "rb") as fh:
             magic = fh.read(len(ROS1_MAGIC))
         if magic != ROS1_MAGIC:
-            raise AnnotationFileError(path, "not a ROS bag (expected a ROS 1 .bag file, or a ROS 2 "
-                                            "recording folder, .db3 or .mcap)")
+            raise AnnotationFileError(path, f"not a ROS bag; {BAG_KINDS}")
         return _Ros1Bag(path, mods)
     except AnnotationFileError:
         raise
