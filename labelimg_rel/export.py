@@ -225,8 +225,8 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
             try:
                 if error is not None:
                     raise AnnotationFileError(name, error)
-                if rec is None:
-                    if not opts.include_unlabelled:
+                if rec is None:  # no file: never verified, so --only-verified leaves it out
+                    if not opts.include_unlabelled or opts.only_verified:
                         summary.excluded_unlabelled += 1
                         continue
                     rec = vg_record(dataset.new_annotation(name), [])

@@ -237,6 +237,16 @@ def _refuse_unknown_command(args: Sequence[str]) -> None:
                    " (or an image folder to open in the window)")
 
 
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush into the closed pipe does not
+    print 'Exception ignored … BrokenPipeError' (the recipe of Python's signal docs)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # a stdout without a file descriptor
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     try:
@@ -250,6 +260,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except AnnotationFileError as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # `| head` stopped reading: nothing to say, to anyone
+        _silence_stdout()
+        return EXIT_FOUND
     except OSError as exc:  # what the core did not already name: still one line, no traceback
         where = f"{exc.filename}: " if exc.filename else ""
         print(f"labelimg-rel: {where}{exc.strerror or exc}", file=sys.stderr)

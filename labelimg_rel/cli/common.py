@@ -96,6 +96,7 @@ def load_pose_arg(path: str, a: argparse.Namespace, what: str = "--poses",
     """The track of a pose file or bag named on the command line (one-line errors)."""
     if not os.path.exists(path):
         raise CliError(f"{what} {path}: no such file or bag")
+    _refuse_structured_file(path, what)
     from ..formats.pose_sources import load_pose_source
 
     progress = TerminalProgress("reading poses")  # a line on a terminal, nothing in a pipe
@@ -105,6 +106,22 @@ def load_pose_arg(path: str, a: argparse.Namespace, what: str = "--poses",
                                 getattr(a, "relative_to", None), progress)
     finally:
         progress.close()
+
+
+def _refuse_structured_file(path: str, what: str) -> None:
+    """A JSON or XML file (a camera.json, an annotation) given as poses: say what it is instead
+    of quoting its first line as a column list."""
+    try:
+        if not os.path.isfile(path) or os.stat(path).st_size == 0:
+            return  # folders are bags; FIFOs are not peeked (the reader refuses them)
+        with open(path, "rb") as fh:
+            head = fh.read(512).lstrip(b"\xef\xbb\xbf \t\r\n")
+    except OSError:
+        return  # the reader names the error
+    kind = {b"{": "a JSON file", b"[": "a JSON file", b"<": "an XML file"}.get(head[:1])
+    if kind is not None:
+        raise CliError(f"{what} {path}: {kind}, not a pose table (expected CSV, TUM or EuRoC "
+                       "rows of a time and x, y, z, or a ROS bag)")
 
 
 def open_dataset(image_dir: str, save_dir: str | None, save_format: str = "voc") -> Dataset:

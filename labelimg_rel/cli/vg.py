@@ -121,6 +121,9 @@ def cmd_export(argv: Sequence[str]) -> int:
     if summary.excluded_unlabelled or summary.excluded_unverified:
         print(f"left out by choice: {summary.excluded_unlabelled} unlabelled, "
               f"{summary.excluded_unverified} not verified")
+    if a.only_verified and a.include_unlabelled and summary.excluded_unlabelled:
+        print("note: --include-unlabelled has no effect with --only-verified: an image without "
+              "an annotation file was never verified")
     if summary.unverified_reference:
         print(f"note: {summary.images} of {summary.images + summary.excluded_unverified} "
               f"labelled images are verified; {summary.unverified_reference} are reference JSON "

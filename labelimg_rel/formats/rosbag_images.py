@@ -167,7 +167,7 @@ def extract_images(path: str | os.PathLike[str], topic: str, out_dir: str | os.P
         images = [f"{x.name} ({x.msgtype.rsplit('/', 1)[-1]}, {x.count})"
                   for x in bag.topics.values() if x.msgtype in (IMAGE_TYPE, COMPRESSED_TYPE)]
         if t is None or t.msgtype not in (IMAGE_TYPE, COMPRESSED_TYPE):
-            what = "no topic" if t is None else f"topic {t.name} ({t.msgtype}) is not an image,"
+            what = "no topic" if t is None else f"topic {t.name} ({t.msgtype}) is not an image"
             raise AnnotationFileError(path, f"{what} {topic if t is None else ''}".strip() +
                                       f" (image topics: {', '.join(images) or 'none'})")
         if os.path.exists(out_dir) and not os.path.isdir(out_dir):
@@ -195,13 +195,25 @@ def _extract(bag: Bag, topic: str, msgtype: str, out_dir: str, every: int,
                                    "image file(s) already exist; not replaced (use --overwrite "
                                    "to replace them)")
     report = ExtractReport(out_dir, topic)
+    created = not os.path.isdir(out_dir)
     make_dirs(out_dir)
-    with _Writers() as writers:
-        _write_all(bag, topic, msgtype, out_dir, every, start_ns, end_ns, progress, relative,
-                   report, writers)
+    try:
+        with _Writers() as writers:
+            _write_all(bag, topic, msgtype, out_dir, every, start_ns, end_ns, progress,
+                       relative, report, writers)
+    finally:
+        if created and not report.written:
+            _remove_if_empty(out_dir)  # no frame written: leave no empty folder behind
     if progress is not None and not progress(report.frames, report.frames):
         raise ReadCancelled()
     return report
+
+
+def _remove_if_empty(folder: str) -> None:
+    try:
+        os.rmdir(folder)  # refuses a folder that holds anything
+    except OSError:
+        pass
 
 
 class _Writers:

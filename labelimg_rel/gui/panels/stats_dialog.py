@@ -63,6 +63,12 @@ class ChartSection:
     marks: dict[int, str] = field(default_factory=dict)
 
 
+def mark_tag(share: str) -> str:
+    """The words on a dashed cover line ("50 % of relations ↑"): never "50 % above", which
+    read as the predicate "above" printed beside it."""
+    return f"{share} of relations \u2191"
+
+
 def long_tail_text(st: DatasetStats) -> str:
     """The long-tail line, e.g. "'left of' is 40 % of relations; 2 predicates cover 50 %, 4
     cover 90 %": how far a model that says the head predicate gets on recall."""
@@ -186,7 +192,7 @@ class BarChart(QWidget):
         label_w = self.label_width()
         x0 = PAD + label_w
         count_w = PAD + max([metrics.horizontalAdvance(f"{n}  ") for _l, n in self.section.bars]
-                            + [metrics.horizontalAdvance(f"{m} above")
+                            + [metrics.horizontalAdvance(mark_tag(m))
                                for m in self.section.marks.values()])
         span = max(10, self.width() - x0 - count_w)
         top = max(n for _l, n in self.section.bars) or 1
@@ -202,7 +208,7 @@ class BarChart(QWidget):
                 painter.setPen(QPen(QColor(200, 40, 40), 1, Qt.DashLine))
                 mark_y = y + BAR_H + GAP // 2
                 painter.drawLine(PAD, mark_y, self.width() - PAD, mark_y)
-                tag = f"{self.section.marks[i]} above"
+                tag = mark_tag(self.section.marks[i])
                 painter.drawText(self.width() - PAD - metrics.horizontalAdvance(tag),
                                  mark_y - 2, tag)
             y += BAR_H + GAP
