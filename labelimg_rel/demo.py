@@ -54,10 +54,12 @@ def demo_camera(width: int, height: int) -> Camera:
 
 
 def _effector_xyz(t: float) -> tuple[float, float, float]:
-    """End effector in the robot base frame (m) along a slow 3D feeding sweep."""
-    return (round(0.5 + 0.32 * math.sin(t * 0.6), 4),
-            round(0.05 + 0.08 * math.sin(t * 0.9 + 1.0), 4),
-            round(0.35 + 0.07 * math.sin(t * 1.1), 4))
+    """End effector in the robot base frame (m): a sweep across the table while it reaches in
+    and out and dips up and down, so even the default 12 frames (2.4 s) span all three
+    directions and calibrate from them (a flatter sweep gave coplanar positions: refused)."""
+    return (round(0.5 + 0.3 * math.sin(t * 0.9), 4),
+            round(0.05 + 0.1 * math.sin(t * 2.3 + 1.0), 4),
+            round(0.35 + 0.08 * math.sin(t * 3.1 + 2.0), 4))
 
 
 def _effector_px(camera: Camera, t: float) -> tuple[float, float]:
