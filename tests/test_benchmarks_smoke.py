@@ -32,7 +32,7 @@ def test_gui_benchmark_runs(tmp_path):
     out = subprocess.run([sys.executable, str(BENCH / "bench_gui.py"), "--images", "12",
                           "--dir", str(tmp_path), "--no-labelimg", "--hold-seconds", "0.2",
                           "--startup-runs", "1"], capture_output=True,
-                         text=True, check=True, timeout=300).stdout
+                         text=True, check=True, timeout=90).stdout  # under pytest.ini's 120 s
     assert '"images": 12' in out and '"frames": "photo"' in out and "paint_ms" in out
     for figure in ("cold_switch_ms", "jump_ms", "held_key", "worst_ms", "startup_s"):
         assert figure in out

@@ -140,22 +140,56 @@ def _check_result(res: Result) -> list[str]:
     return errs
 
 
-def test_every_command_survives_the_corpus(tmp_path):
-    corpus = build(tmp_path / "corpus")
-    out = tmp_path / "out"
+# The corpus runs as one case per command family, the big families in a few parts, so no case
+# takes more than a few seconds of subprocesses on a loaded machine (all ~100 runs in one test
+# took 40-64 s there and hit the per-test limit).
+PARTS = {"demo": 1, "gui": 1, "convert": 1, "check": 1, "suggest": 1, "export": 2, "import": 4,
+         "poses": 6}
+CASES = [f"{family}-{k}" for family, n in PARTS.items() for k in range(n)]
+
+
+def _family(run: Run) -> str:
+    return run.name.split("-", 1)[0]
+
+
+@dataclass
+class Campaign:
+    """One corpus and its runs, built once per test process and shared by the cases."""
+
+    corpus: Corpus
+    runs: list[Run]
+    env: dict[str, str]
+
+
+@pytest.fixture(scope="module")
+def campaign(tmp_path_factory) -> Campaign:
+    root = tmp_path_factory.mktemp("fuzz")
+    corpus = build(root / "corpus")
+    out = root / "out"
     out.mkdir()
-    runs = _runs(corpus, out)
-    before = tree_digest(corpus.root)
-    env = _env(tmp_path)
+    return Campaign(corpus, _runs(corpus, out), _env(root))
+
+
+def test_the_corpus_covers_every_command(campaign):
+    families = {_family(r) for r in campaign.runs}
+    assert families == set(PARTS), families ^ set(PARTS)
+    assert len(campaign.runs) >= 60 and campaign.corpus.inputs >= 300
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_every_command_survives_the_corpus(campaign, case):
+    family, part = case.rsplit("-", 1)
+    mine = [r for r in campaign.runs if _family(r) == family][int(part)::PARTS[family]]
+    assert mine, case
+    before = tree_digest(campaign.corpus.root)
     with ThreadPoolExecutor(max_workers=3) as pool:
-        results = list(pool.map(lambda r: _execute(r, env), runs))
+        results = list(pool.map(lambda r: _execute(r, campaign.env), mine))
     problems = [p for res in results for p in _check_result(res)
                 if res.run.name not in KNOWN_FAILURES]
-    after = tree_digest(corpus.root)
+    after = tree_digest(campaign.corpus.root)
     changed = sorted(k for k in before.keys() | after.keys() if before.get(k) != after.get(k))
     assert not changed, f"inputs changed: {changed[:10]}"
     assert not problems, "\n".join(problems)
-    assert len(runs) >= 60 and corpus.inputs >= 300
 
 
 # Commands that still block on a FIFO in code this test's author does not own; remove an entry
