@@ -282,7 +282,7 @@ def ensure_active(window: QWidget) -> None:
 
 # ---- ours ---------------------------------------------------------------------------------
 def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # noqa: ANN001
-                   seed: int) -> dict[str, object]:
+                   seed: int, switches: int = SWITCHES) -> dict[str, object]:
     """Cold switches, far jumps and a held D on the open window (the same way each pass)."""
     names = window.dataset.images
     loader = window.loader
@@ -300,18 +300,18 @@ def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # n
             window.step(1)
 
     cold = []
-    for _ in range(SWITCHES):
+    for _ in range(switches):
         loader.settle()  # nothing in flight ...
         loader.clear()  # ... and nothing cached: the decode is paid in full
         cold.append(show(step))
     warm = []
-    for _ in range(SWITCHES):
+    for _ in range(switches):
         loader.settle()  # the neighbours are prefetched by now
         warm.append(show(step))
     jumps = []
     view = window.files_panel.view
     proxy = window.files_panel.proxy
-    for i in jump_targets(len(names), SWITCHES, seed):
+    for i in jump_targets(len(names), switches, seed):
         loader.settle()
         loader.clear()  # a far image is never cached: an earlier pass may have left it there
         row = proxy.mapFromSource(window.files_panel.model.index(
@@ -339,7 +339,7 @@ def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # n
 
 
 def measure_ours(app: QApplication, images: str, labels: str, hold_keys: int,
-                 compare: bool) -> dict[str, object]:
+                 compare: bool, switches: int = SWITCHES) -> dict[str, object]:
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
@@ -368,11 +368,12 @@ def measure_ours(app: QApplication, images: str, labels: str, hold_keys: int,
     status_s = time.perf_counter() - t0
     window.loader.settle()
     out: dict[str, object] = {"open_dir_s": round(open_s, 3), "status_scan_s": round(status_s, 3)}
-    out.update(_image_figures(window, probe, key_of, hold_keys, seed=3))
+    out.update(_image_figures(window, probe, key_of, hold_keys, seed=3, switches=switches))
     out["previews_shown"] = len(previews)
     if compare and previews:
         window.loader.previews = False
-        out["no_preview"] = _image_figures(window, probe, key_of, hold_keys, seed=4)
+        out["no_preview"] = _image_figures(window, probe, key_of, hold_keys, seed=4,
+                                           switches=switches)
         window.loader.previews = True
     saves = []
     for _ in range(SWITCHES):
@@ -429,7 +430,7 @@ def _arm_on_load(win, probe: PaintProbe, counter: list[int]) -> None:  # noqa: A
 
 
 def measure_labelimg(app: QApplication, images: str, labels: str,
-                     hold_keys: int) -> dict[str, object] | None:
+                     hold_keys: int, switches: int = SWITCHES) -> dict[str, object] | None:
     if not labelimg_available():
         return None
     from labelImg.labelImg import MainWindow as LabelImgWindow
@@ -462,9 +463,9 @@ def measure_labelimg(app: QApplication, images: str, labels: str,
         else:
             win.open_next_image()
 
-    switches = [show(step) for _ in range(SWITCHES)]
+    times = [show(step) for _ in range(switches)]
     jumps = []
-    for i in jump_targets(win.img_count, SWITCHES, 3):
+    for i in jump_targets(win.img_count, switches, 3):
         item = win.file_list_widget.item(i)
         jumps.append(show(lambda item=item: win.file_item_double_clicked(item)))
     win.load_file(win.m_img_list[0])
@@ -488,7 +489,7 @@ def measure_labelimg(app: QApplication, images: str, labels: str,
     win.dirty = False
     win.close()
     return {"open_dir_s": round(open_s, 3),
-            "cold_switch_ms": round(statistics.median(switches), 1),
+            "cold_switch_ms": round(statistics.median(times), 1),
             "jump_ms": round(statistics.median(jumps), 1), "held_key": held,
             "save_ms": round(statistics.median(saves), 2)}
 
@@ -555,6 +556,8 @@ def main() -> None:
     p.add_argument("--dir", default=os.path.join(tempfile.gettempdir(), "labelimg_rel_bench"))
     p.add_argument("--no-labelimg", action="store_true")
     p.add_argument("--no-compare", action="store_true", help="skip the pass without previews")
+    p.add_argument("--switches", type=int, default=SWITCHES,
+                   help=f"cold switches, prefetched switches and jumps timed (default {SWITCHES})")
     a = p.parse_args()
     n = a.images or (1_000 if a.frames == "photo" else 20_000)
     root = os.path.join(a.dir, f"gui_{n}" if a.frames == "synthetic" else f"gui_photo_{n}")
@@ -570,7 +573,7 @@ def main() -> None:
         "images": n, "frames": a.frames, "mean_file_kb": round(mean_kb),
         "decoder": "simplejpeg" if image_loader.simplejpeg is not None else "qt",
         "loadavg": [float(x) for x in open("/proc/loadavg").read().split()[:3]]}
-    result.update(measure_ours(app, images, labels, hold_keys, not a.no_compare))
+    result.update(measure_ours(app, images, labels, hold_keys, not a.no_compare, a.switches))
     startup_runs = a.startup_runs
     if startup_runs:
         result["startup_s"] = measure_startup("ours", images, labels, startup_runs)
@@ -579,7 +582,7 @@ def main() -> None:
     elif not labelimg_available():
         result["labelimg"] = "skipped: LabelImg is not installed (pip install labelImg==1.8.6)"
     else:
-        theirs = measure_labelimg(app, images, labels, hold_keys)
+        theirs = measure_labelimg(app, images, labels, hold_keys, a.switches)
         if startup_runs:
             theirs["startup_s"] = measure_startup("labelimg", images, labels, startup_runs)
         result["labelimg"] = theirs

@@ -29,9 +29,11 @@ def test_suggest_benchmark_runs(tmp_path):
 
 
 def test_gui_benchmark_runs(tmp_path):
+    """A smoke run only (2 switches of each kind, one startup): the figures are measured by
+    running the benchmark at its defaults, not here."""
     out = subprocess.run([sys.executable, str(BENCH / "bench_gui.py"), "--images", "12",
                           "--dir", str(tmp_path), "--no-labelimg", "--hold-seconds", "0.2",
-                          "--startup-runs", "1"], capture_output=True,
+                          "--startup-runs", "1", "--switches", "2"], capture_output=True,
                          text=True, check=True, timeout=90).stdout  # under pytest.ini's 120 s
     assert '"images": 12' in out and '"frames": "photo"' in out and "paint_ms" in out
     for figure in ("cold_switch_ms", "jump_ms", "held_key", "worst_ms", "startup_s"):
