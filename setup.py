@@ -34,8 +34,8 @@ setup(
     },
     install_requires=["PyQt5>=5.15", "lxml>=4.9", "numpy>=1.24", "Pillow>=9.0"],
     extras_require={
-        "test": ["pytest>=7", "pytest-qt>=4.2", "pytest-timeout>=2.1", "ruff>=0.4",
-                 "mypy>=1.8"],
+        "test": ["pytest>=7", "pytest-qt>=4.2", "pytest-timeout>=2.1", "pytest-xdist>=3.0",
+                 "ruff>=0.4", "mypy>=1.8"],
         "sgg": ["h5py>=3.0"],
         "ros": ["rosbags>=0.11,<0.12"],
         "fast": ["simplejpeg>=1.7", "orjson>=3.8"],

@@ -93,7 +93,9 @@ def _parser() -> Parser:
     p.add_argument("--overwrite", action="store_true", help="replace an existing output file")
     p.add_argument("--image-stamps", help="EuRoC data.csv, TUM rgb.txt or image,stamp CSV")
     p.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS,
-                   help="largest image-to-pose gap used (default %(default)g)")
+                   help="largest gap to the nearest pose, used with --nearest and where no "
+                        "two poses around the image are within --max-gap-ms (default "
+                        "%(default)g)")
     p.add_argument("--offset-ms", type=float, default=0.0, help="added to every image time")
     p.add_argument("--nearest", action="store_true",
                    help="take the nearest pose instead of interpolating (the default here)")
