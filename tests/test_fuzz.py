@@ -143,8 +143,8 @@ def _check_result(res: Result) -> list[str]:
 # The corpus runs as one case per command family, the big families in a few parts, so no case
 # takes more than a few seconds of subprocesses on a loaded machine (all ~100 runs in one test
 # took 40-64 s there and hit the per-test limit).
-PARTS = {"demo": 1, "gui": 1, "convert": 1, "check": 1, "suggest": 1, "export": 2, "import": 4,
-         "poses": 6}
+PARTS = {"demo": 1, "gui": 1, "convert": 2, "check": 1, "suggest": 1, "export": 3, "import": 6,
+         "poses": 8}
 CASES = [f"{family}-{k}" for family, n in PARTS.items() for k in range(n)]
 
 
@@ -282,13 +282,14 @@ WINDOW_SCRIPT = textwrap.dedent("""
 """)
 
 
-def exercise_window(window, folder: str, process_events) -> int:
-    """Open the folder and, on every image: paint, G (suggest), Enter (accept all), undo,
-    select everything, then move on (D). Returns the number of images shown."""
+def exercise_window(window, folder: str, process_events, part: int = 0, parts: int = 1) -> int:
+    """Open the folder and, on every image (every ``parts``-th from ``part``): paint, G
+    (suggest), Enter (accept all), undo, select everything, then move on (D). Returns the
+    number of images shown."""
     window.open_dir(folder)
     window.files_panel.model.finish_scan()
     seen = 0
-    for name in list(window.dataset.images):
+    for name in list(window.dataset.images)[part::parts]:
         window.open_image(name)
         process_events()
         if window.current != name:
@@ -320,7 +321,11 @@ def test_window_survives_ids_and_sizes_at_the_edge(tmp_path):
     assert tree_digest(folder) == before
 
 
-def test_window_steps_through_the_malformed_corpus(make_window, qtbot, tmp_path, monkeypatch):
+@pytest.mark.parametrize(("folder", "part", "parts", "least"),
+                         [("images", 0, 2, 50), ("images", 1, 2, 50), ("bad_images", 0, 1, 5)])
+def test_window_steps_through_the_malformed_corpus(make_window, qtbot, tmp_path, monkeypatch,
+                                                   folder, part, parts, least):
+    """The corpus in three cases (in one test it took over a minute under load)."""
     corpus = build(tmp_path / "corpus")
     before = tree_digest(corpus.root)
     escaped: list[str] = []
@@ -329,8 +334,8 @@ def test_window_steps_through_the_malformed_corpus(make_window, qtbot, tmp_path,
     window = make_window(autosave=False)
     from PyQt5.QtWidgets import QApplication
 
-    seen = exercise_window(window, str(corpus.images), QApplication.processEvents)
-    seen += exercise_window(window, str(corpus.bad_images), QApplication.processEvents)
+    seen = exercise_window(window, str(getattr(corpus, folder)), QApplication.processEvents,
+                           part, parts)
     assert not escaped, escaped[:5]
-    assert seen > 100
+    assert seen >= least
     assert tree_digest(corpus.root) == before
