@@ -510,3 +510,15 @@ def tree_digest(root: Path, exclude: tuple[Path, ...] = ()) -> dict[str, str]:
             else:
                 out[rel] = f"special:{stat.S_IFMT(st.st_mode)}"
     return out
+
+
+def non_utf8_folder(root: Path) -> bytes:
+    """An image folder whose own name and whose file names hold bytes that are not UTF-8 (as
+    a Latin-1 system writes them); returns its path as bytes."""
+    folder = os.path.join(os.fsencode(root), b"frames\xff\xfe")
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, b"caf\xe9.png"), "wb") as fh:
+        fh.write(png_bytes())
+    with open(os.path.join(folder, b"caf\xe9.xml"), "wb") as fh:
+        fh.write(voc([(1, "cup", 2, 2, 20, 20), (2, "bowl\u00e9", 30, 10, 60, 40)]).encode())
+    return folder

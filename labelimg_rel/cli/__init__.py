@@ -7,6 +7,7 @@ command), 2 bad arguments or unreadable input (one line on stderr says why).
 from __future__ import annotations
 
 import argparse
+import codecs
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -221,8 +222,31 @@ def _check_window_poses(a: argparse.Namespace) -> None:
             raise CliError("--topic and --frame pick within a ROS bag given with --poses")
 
 
+def _replace_unencodable(exc: UnicodeError) -> tuple[str | bytes, int]:
+    """A file name that is not valid UTF-8 (kept by Python as lone surrogates) prints as
+    replacement characters instead of aborting the command; the name itself stays usable.
+    (The UTF-8 encoder takes only ASCII text or bytes back from a handler.)"""
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    mark = "\ufffd".encode(exc.encoding, "replace") if exc.encoding else b"?"
+    return mark * (exc.end - exc.start), exc.end
+
+
+codecs.register_error("labelimg-rel-replace", _replace_unencodable)
+
+
+def _tolerant_output() -> None:
+    """stdout/stderr never raise on a name they cannot encode (``PYTHONIOENCODING=utf-8`` is
+    strict, and so is a pipe under the C locale)."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None and getattr(stream, "errors", "") == "strict":
+            reconfigure(errors="labelimg-rel-replace")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
+    _tolerant_output()
     try:
         if args and args[0] in COMMANDS:
             return COMMANDS[args[0]](args[1:])

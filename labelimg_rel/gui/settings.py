@@ -35,7 +35,7 @@ FOLDER_KEYS = ("save_dir", "poses", "export_dir", "save_format", "pose_topic", "
 def folder_group(image_dir: str) -> str:
     """The settings group of an image folder: a hash of its absolute path (INI-key safe)."""
     path = os.path.normcase(os.path.abspath(image_dir))
-    return "folders/" + hashlib.sha1(path.encode("utf-8")).hexdigest()[:20]
+    return "folders/" + hashlib.sha1(path.encode("utf-8", "surrogateescape")).hexdigest()[:20]
 
 
 class Preferences:
