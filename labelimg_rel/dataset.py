@@ -23,6 +23,7 @@ from .formats.vg import VGRecord, vg_record
 from .formats.vg_from_voc import voc_vg_record
 from .formats.voc import parse_xml_bytes, read_voc, write_voc
 from .images import image_size, is_image_name
+from .limits import MAX_ANNOTATION_BYTES, size_text
 from .model import ImageAnnotation, LabelSet
 from .review import review
 
@@ -94,8 +95,12 @@ class FileStamp:
             st = os.stat(path)
             if not stat.S_ISREG(st.st_mode):  # a FIFO would block the open forever
                 raise AnnotationFileError(path, "is not a regular file")
+            if st.st_size > MAX_ANNOTATION_BYTES:  # refused by the readers too: never hashed
+                raise AnnotationFileError(path, f"is {size_text(st.st_size)}, larger than the "
+                                                f"{size_text(MAX_ANNOTATION_BYTES)} an "
+                                                "annotation file may be; not read")
             with open(path, "rb") as fh:
-                digest = hashlib.sha256(fh.read()).hexdigest()
+                digest = hashlib.file_digest(fh, "sha256").hexdigest()
         except FileNotFoundError:
             return None
         except OSError as exc:

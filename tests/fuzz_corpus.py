@@ -500,6 +500,8 @@ def tree_digest(root: Path, exclude: tuple[Path, ...] = ()) -> dict[str, str]:
         dirs[:] = [d for d in dirs if os.path.abspath(os.path.join(folder, d)) not in skip]
         for name in files + [d for d in dirs if os.path.islink(os.path.join(folder, d))]:
             path = os.path.join(folder, name)
+            if os.path.abspath(path) in skip:
+                continue
             st = os.lstat(path)
             rel = os.path.relpath(path, root)
             if stat.S_ISLNK(st.st_mode):
@@ -521,4 +523,21 @@ def non_utf8_folder(root: Path) -> bytes:
         fh.write(png_bytes())
     with open(os.path.join(folder, b"caf\xe9.xml"), "wb") as fh:
         fh.write(voc([(1, "cup", 2, 2, 20, 20), (2, "bowl\u00e9", 30, 10, 60, 40)]).encode())
+    return folder
+
+
+SPARSE_SIZE = 3 * 1024**3  # 3 GiB, sparse: no disk used, but every reader sees its size
+
+
+def sparse_huge_folder(root: Path) -> Path:
+    """Two frames, the first with a 3 GiB sparse annotation file (``.xml``), the second with
+    a 3 GiB sparse reference ``.json`` beside a good VOC file of a third frame."""
+    folder = root / "sparse"
+    folder.mkdir(parents=True, exist_ok=True)
+    for stem in ("a", "b", "c"):
+        _write(folder / f"{stem}.png", png_bytes())
+    for name in ("a.xml", "b.json"):
+        with open(folder / name, "wb") as fh:
+            fh.truncate(SPARSE_SIZE)
+    _write(folder / "c.xml", voc().encode())
     return folder

@@ -15,6 +15,7 @@ import stat
 from typing import Any
 
 from ..errors import AnnotationFileError
+from ..limits import MAX_ANNOTATION_BYTES, size_text
 
 MAX_ID = 2**31 - 1  # ids are C ints in Qt signals and widgets
 INT64_MIN, INT64_MAX = -(2**63), 2**63 - 1
@@ -32,9 +33,10 @@ def short(raw: object, limit: int = 40) -> str:
     return text if len(text) <= limit else text[:limit] + "..."
 
 
-def read_file_bytes(path: str | os.PathLike[str]) -> bytes:
+def read_file_bytes(path: str | os.PathLike[str], max_bytes: int = MAX_ANNOTATION_BYTES) -> bytes:
     """The file's bytes. Opened non-blocking and checked on the open descriptor, so a FIFO or
-    device is refused without waiting, in four system calls (exports read thousands)."""
+    device is refused without waiting, in four system calls (exports read thousands). A file
+    over ``max_bytes`` is refused at once: a sparse or corrupt file can claim gigabytes."""
     path = os.fspath(path)
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
@@ -48,13 +50,22 @@ def read_file_bytes(path: str | os.PathLike[str]) -> bytes:
             raise AnnotationFileError(path, "is a directory, expected a file")
         if not stat.S_ISREG(st.st_mode):  # a FIFO or device would block or never end
             raise AnnotationFileError(path, "is not a regular file")
+        if st.st_size > max_bytes:
+            raise AnnotationFileError(path, f"is {size_text(st.st_size)}, larger than the "
+                                            f"{size_text(max_bytes)} limit for this kind of file "
+                                            "(a corrupt or foreign file?); not read")
         data = os.read(fd, st.st_size + 1)
         if len(data) == st.st_size:
             return data
         parts = [data]  # it grew or shrank since fstat: read on to the end
+        total = len(data)
         while data:
             data = os.read(fd, 1 << 20)
             parts.append(data)
+            total += len(data)
+            if total > max_bytes:
+                raise AnnotationFileError(path, f"grew past {size_text(max_bytes)} while being "
+                                                "read; not read")
         return b"".join(parts)
     except OSError as exc:
         raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc

@@ -15,6 +15,7 @@ from operator import itemgetter
 from typing import Any, NamedTuple
 
 from ..errors import AnnotationFileError, ModelError
+from ..limits import MAX_VG_FILE_BYTES
 from ..model import ImageAnnotation, RobotPosition
 from .common import MAX_SIDE, bad_text, coordinate, load_json_bytes, read_file_bytes, short
 from .fast_json import float_json, json_text
@@ -241,7 +242,7 @@ class ImportReport:
 def _load_json(folder: str, name: str, kind: type = list) -> Any:
     """A VG file, which must hold a JSON ``kind`` (a list for every file we read)."""
     path = os.path.join(folder, name)
-    doc = load_json_bytes(read_file_bytes(path), path)
+    doc = load_json_bytes(read_file_bytes(path, MAX_VG_FILE_BYTES), path)
     if not isinstance(doc, kind):
         raise AnnotationFileError(path, f"expected a JSON {kind.__name__}, found "
                                         f"{type(doc).__name__}")
