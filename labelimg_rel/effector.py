@@ -11,7 +11,7 @@ import numpy as np
 from .camera import Camera
 from .formats.poses import PoseTrack
 from .model import ImageAnnotation, LabelSet
-from .spatial import in_set, pairs_from_matrix, point_predicate_matrix, spatial_names
+from .spatial import pairs_from_codes, point_predicate_codes, spatial_names
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 
 DEFAULT_ROBOT_LABEL = "robot manipulator"
@@ -57,5 +57,5 @@ def suggest_with_effector(ann: ImageAnnotation, robot_label: str = DEFAULT_ROBOT
     names = spatial_names(labels)
     if len(boxes) < 2 or not names.spelling:
         return []
-    mat = in_set(point_predicate_matrix(reference_points(ann, robot_label, effector)), names)
-    return pairs_from_matrix(mat, [b.id for b in boxes], ann.related_pairs())
+    codes = point_predicate_codes(reference_points(ann, robot_label, effector))
+    return pairs_from_codes(codes, [b.id for b in boxes], names, ann.related_pairs())

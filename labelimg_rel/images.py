@@ -9,6 +9,8 @@ from __future__ import annotations
 import os
 import stat
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 from PIL import Image, UnidentifiedImageError
 
@@ -17,6 +19,9 @@ from .errors import AnnotationFileError
 IMAGE_EXTENSIONS = frozenset({".jpg", ".jpeg", ".png", ".bmp", ".tif", ".tiff"})
 # 16k x 16k, about 1 GB decoded as RGBA: far above any robot camera, far below a bomb.
 MAX_IMAGE_PIXELS = 16_384 * 16_384
+# Pillow's own guard (89 M pixels, an error at twice that) is below ours: a 16000 x 16000 frame
+# that our check accepts would fail inside Pillow. Ours decides, before anything is decoded.
+Image.MAX_IMAGE_PIXELS = MAX_IMAGE_PIXELS
 
 
 def is_image_name(name: str) -> bool:
@@ -50,3 +55,23 @@ def image_size(path: str | os.PathLike[str]) -> tuple[int, int]:
         raise AnnotationFileError(path, f"cannot read image header: {reason}") from exc
     check_pixels(path, width, height)
     return width, height
+
+
+@contextmanager
+def open_image(path: str | os.PathLike[str]) -> Iterator[Image.Image]:
+    """The image opened lazily with its size checked against our limit, for a decode that
+    follows; any failure to open or decode inside the block (truncated, corrupt, a bomb) is
+    one AnnotationFileError naming the file."""
+    path = os.fspath(path)
+    image_size(path)  # a FIFO, a bad header or a bomb is refused before Pillow decodes
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            with Image.open(path) as img:
+                yield img
+    except Image.DecompressionBombError as exc:
+        raise AnnotationFileError(path, "image claims too many pixels (a corrupt file or a "
+                                        "decompression bomb)") from exc
+    except (OSError, UnidentifiedImageError, ValueError, SyntaxError, EOFError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise AnnotationFileError(path, f"image does not decode: {reason}") from exc

@@ -16,11 +16,12 @@ import re
 from dataclasses import dataclass, field
 
 import numpy as np
-from PIL import Image
 
 from .dataset import PROPAGATED_TAG, Dataset
 from .effector import EffectorPixel, suggest_with_effector
 from .errors import AnnotationFileError
+from .images import open_image
+from .limits import pairwise_refusal
 from .model import ImageAnnotation, LabelSet
 
 NOTE_TAG = PROPAGATED_TAG
@@ -54,8 +55,9 @@ def is_source(ann: ImageAnnotation | None) -> bool:
 
 
 def _grey(path: str) -> tuple[np.ndarray, float]:
-    """A small grey image and its scale (small px per image px)."""
-    with Image.open(path) as img:
+    """A small grey image and its scale (small px per image px); AnnotationFileError naming
+    the file when it does not decode."""
+    with open_image(path) as img:
         long_side = max(img.size)
         img.draft("L", (WORK_SIDE, WORK_SIDE))  # JPEG: a DCT-scaled decode, much faster
         grey = img.convert("L")
@@ -186,10 +188,13 @@ def propagate(dataset: Dataset, robot_label: str = "robot manipulator",
               until: str | None = None, relations: str = "suggest", write: bool = True,
               labels: LabelSet | None = None) -> PropagateReport:
     """Fill every frame without an annotation file that comes after a labelled frame. Frames
-    with any file are never touched; written frames are unverified and carry a note."""
+    with any file are never touched; written frames are unverified and carry a note. A frame
+    that cannot be filled (its image does not decode, the source's does not, too many boxes
+    for pairwise suggestions) is listed in ``unreadable`` and the run goes on, so a re-run
+    fills the same frames and skips the same ones."""
     report = PropagateReport()
     source: tuple[str, ImageAnnotation] | None = None
-    matcher: _Matcher | None = None
+    matcher: _Matcher | AnnotationFileError | None = None
     for name in dataset.images:
         try:
             ann, path = dataset.load(name)
@@ -204,15 +209,44 @@ def propagate(dataset: Dataset, robot_label: str = "robot manipulator",
             report.before_first += 1
         else:
             if refine and matcher is None:
-                robot_ids = {b.id for b in source[1].boxes.values() if b.label == robot_label}
-                matcher = _Matcher(dataset.image_path(source[0]), source[1], robot_ids)
-            shifts = matcher.match(dataset.image_path(name)) if matcher is not None else None
-            carried = carry(source[1], source[0], dataset.new_annotation(name), name,
-                            robot_label, effector_px, shifts, relations, labels)
-            if write:
-                dataset.save(name, carried.ann)
-            report.filled.append(carried)
+                matcher = _matcher(dataset, source, robot_label)
+            try:
+                carried = _fill(dataset, name, source, matcher, robot_label, effector_px,
+                                relations, labels)
+                if write:
+                    dataset.save(name, carried.ann)
+            except AnnotationFileError as exc:
+                report.unreadable.append(f"{exc} (frame {name} not filled)")
+            else:
+                report.filled.append(carried)
         if until is not None and name == until:
             break
     return report
 
+
+def _matcher(dataset: Dataset, source: tuple[str, ImageAnnotation], robot_label: str
+             ) -> _Matcher | AnnotationFileError:
+    """The source frame's templates, or the reason its image cannot give any."""
+    robot_ids = {b.id for b in source[1].boxes.values() if b.label == robot_label}
+    try:
+        return _Matcher(dataset.image_path(source[0]), source[1], robot_ids)
+    except AnnotationFileError as exc:
+        return exc
+
+
+def _fill(dataset: Dataset, name: str, source: tuple[str, ImageAnnotation],
+          matcher: _Matcher | AnnotationFileError | None, robot_label: str,
+          effector_px: EffectorPixel | None, relations: str, labels: LabelSet | None
+          ) -> Carried:
+    """One frame carried from ``source``; AnnotationFileError (naming the file) when it
+    cannot be."""
+    too_many = pairwise_refusal(len(source[1].boxes))
+    if too_many is not None:
+        raise AnnotationFileError(dataset.image_path(source[0]), too_many)
+    if isinstance(matcher, AnnotationFileError):
+        raise AnnotationFileError(matcher.path, f"{matcher.reason}; the source frame's "
+                                                "boxes cannot be followed (--refine)")
+    target = dataset.new_annotation(name)  # the header's size: a bomb is refused here
+    shifts = matcher.match(dataset.image_path(name)) if matcher is not None else None
+    return carry(source[1], source[0], target, name, robot_label, effector_px, shifts,
+                 relations, labels)

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from .effector import DEFAULT_ROBOT_LABEL, reference_points
 from .formats.createml_rel import is_resolved_flag
 from .model import ImageAnnotation, LabelSet
-from .spatial import SpatialNames, point_predicate_matrix, spatial_names
+from .spatial import SpatialNames, pair_predicates, spatial_names
 
 
 @dataclass
@@ -142,15 +142,14 @@ def _geometry(ann: ImageAnnotation, names: SpatialNames,
     """Predicates of the set that mean left of/right of/above/below, compared with the layout
     (the same mapping the suggester uses; the robot at its end effector when known); the
     expected one is named in the set's spelling."""
-    ids = list(ann.boxes)
-    index = {bid: i for i, bid in enumerate(ids)}
-    mat = point_predicate_matrix(reference_points(ann, robot_label, effector))
+    index = {bid: i for i, bid in enumerate(ann.boxes)}
+    spatial = [(rel, meaning) for rel in ann.relations.values()
+               if (meaning := names.meaning(rel.predicate)) is not None]
+    layout = pair_predicates(reference_points(ann, robot_label, effector),
+                             [index[rel.subject_id] for rel, _m in spatial],
+                             [index[rel.object_id] for rel, _m in spatial])
     out = []
-    for rel in ann.relations.values():
-        meaning = names.meaning(rel.predicate)
-        if meaning is None:
-            continue
-        expected = mat[index[rel.subject_id], index[rel.object_id]]
+    for (rel, meaning), expected in zip(spatial, layout, strict=True):
         if expected and expected != meaning:
             shown = names.spelling.get(expected, expected)
             out.append(Issue("geometry", f"relation #{rel.id} says '{rel.predicate}' but the "

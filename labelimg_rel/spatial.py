@@ -101,15 +101,69 @@ def predicate_matrix(boxes: Sequence[Box]) -> np.ndarray:
     return point_predicate_matrix(centres(boxes))
 
 
-def point_predicate_matrix(c: np.ndarray) -> np.ndarray:
-    """The same rule for arbitrary reference points (N, 2), e.g. a robot's end effector."""
-    dx = c[:, None, 0] - c[None, :, 0]
-    dy = c[:, None, 1] - c[None, :, 1]
+# Predicate codes: one byte per ordered pair instead of a Python string reference (8 bytes)
+# and the '<U8' temporaries (32 bytes each) a string matrix needs.
+NONE, CODE_LEFT, CODE_RIGHT, CODE_ABOVE, CODE_BELOW = range(5)
+CODE_NAMES = ("", LEFT, RIGHT, ABOVE, BELOW)
+_CODE_NAMES = np.array(CODE_NAMES, dtype=object)
+_BLOCK_CELLS = 1 << 20  # pairs per block: the float temporaries stay near 8 MB each
+
+
+def _codes(dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """The rule on centre offsets (any shape), as int8 codes."""
     horizontal = np.abs(dx) >= np.abs(dy)
-    out = np.where(horizontal, np.where(dx < 0, LEFT, RIGHT), np.where(dy < 0, ABOVE, BELOW))
-    out = out.astype(object)
-    out[(dx == 0) & (dy == 0)] = ""
+    out = np.where(horizontal, np.where(dx < 0, CODE_LEFT, CODE_RIGHT),
+                   np.where(dy < 0, CODE_ABOVE, CODE_BELOW)).astype(np.int8)
+    out[(dx == 0) & (dy == 0)] = NONE
     return out
+
+
+def point_predicate_codes(c: np.ndarray) -> np.ndarray:
+    """(N, N) int8 codes into CODE_NAMES, computed a block of rows at a time, so memory is one
+    byte per ordered pair (10,000 points: 100 MB, where the string matrix asked for GiBs)."""
+    c = np.asarray(c, dtype=np.float64).reshape(-1, 2)
+    n = len(c)
+    out = np.empty((n, n), dtype=np.int8)
+    step = max(1, _BLOCK_CELLS // max(1, n))
+    for start in range(0, n, step):
+        rows = c[start:start + step]
+        out[start:start + step] = _codes(rows[:, None, 0] - c[None, :, 0],
+                                         rows[:, None, 1] - c[None, :, 1])
+    return out
+
+
+def point_predicate_matrix(c: np.ndarray) -> np.ndarray:
+    """The same rule for arbitrary reference points (N, 2), e.g. a robot's end effector, as an
+    object array of predicate names."""
+    return _CODE_NAMES[point_predicate_codes(c)]
+
+
+def pair_predicates(c: np.ndarray, subjects: Sequence[int], objects: Sequence[int]) -> list[str]:
+    """The predicate of point ``subjects[k]`` relative to ``objects[k]`` for each k: what the
+    geometry check needs, in memory linear in the pairs asked for (no N x N matrix)."""
+    c = np.asarray(c, dtype=np.float64).reshape(-1, 2)
+    if not len(subjects):
+        return []
+    s, o = np.asarray(subjects, dtype=np.intp), np.asarray(objects, dtype=np.intp)
+    return _CODE_NAMES[_codes(c[s, 0] - c[o, 0], c[s, 1] - c[o, 1])].tolist()
+
+
+def pairs_from_codes(codes: np.ndarray, ids: Sequence[int], names: SpatialNames,
+                     skip: set[tuple[int, int]] | frozenset = frozenset()
+                     ) -> list[tuple[int, str, int]]:
+    """(subject id, predicate in the set's spelling, object id) for every pair whose layout
+    predicate the set has, except the pairs in ``skip``."""
+    spelled = np.array([""] + [names.spelling.get(p, "") for p in CODE_NAMES[1:]], dtype=object)
+    keep = (spelled != "")[codes]
+    if skip:
+        pos = {bid: i for i, bid in enumerate(ids)}
+        rows = [(pos[s], pos[o]) for s, o in skip if s in pos and o in pos]
+        if rows:
+            r, c = zip(*rows, strict=True)
+            keep[list(r), list(c)] = False
+    ii, jj = np.nonzero(keep)
+    preds = spelled[codes[ii, jj]].tolist()
+    return [(ids[i], p, ids[j]) for i, p, j in zip(ii.tolist(), preds, jj.tolist(), strict=True)]
 
 
 def in_set(mat: np.ndarray, names: SpatialNames) -> np.ndarray:
@@ -147,7 +201,8 @@ def _pairs(boxes: Sequence[Box], skip: set[tuple[int, int]] | frozenset = frozen
     """Vectorised: 300 boxes are 89,700 ordered pairs, too many for a Python double loop."""
     if len(boxes) < 2 or not names.spelling:
         return []
-    return pairs_from_matrix(in_set(predicate_matrix(boxes), names), [b.id for b in boxes], skip)
+    return pairs_from_codes(point_predicate_codes(centres(boxes)), [b.id for b in boxes], names,
+                            skip)
 
 
 def all_pair_relations(boxes: Sequence[Box], labels: LabelSet | None = None

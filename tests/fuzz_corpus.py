@@ -541,3 +541,49 @@ def sparse_huge_folder(root: Path) -> Path:
             fh.truncate(SPARSE_SIZE)
     _write(folder / "c.xml", voc().encode())
     return folder
+
+
+def big_png(width: int, height: int) -> bytes:
+    """A real, decodable grey PNG of ``width`` x ``height`` (a few hundred kB: flat pixels).
+    9500 x 9500 is above Pillow's warning limit, 13400 x 13400 above its error limit; both
+    are within the project's own limit (16384 x 16384)."""
+    buf = io.BytesIO()
+    Image.new("L", (width, height), 128).save(buf, "PNG", compress_level=1)
+    return buf.getvalue()
+
+
+def truncated_jpeg(size: tuple[int, int] = (64, 48)) -> bytes:
+    """A JPEG cut in its entropy-coded data: the header reads, the decode fails."""
+    buf = io.BytesIO()
+    Image.effect_noise(size, 60).convert("RGB").save(buf, "JPEG", quality=90)
+    data = buf.getvalue()
+    return data[:len(data) * 2 // 3]
+
+
+def sequence_folder(root: Path, frames: dict[str, bytes]) -> Path:
+    """A sequence: ``f0.png`` labelled (three boxes, verified) and then ``frames`` (name ->
+    image bytes), unlabelled, in name order."""
+    folder = root / "seq"
+    good = png_bytes((64, 48))
+    _write(folder / "f0.png", good)
+    _write(folder / "f0.xml", voc([(1, "cup", 2, 2, 20, 20), (2, "bowl", 30, 10, 60, 40),
+                                   (3, "spoon", 5, 25, 25, 45)], [],
+                                  attrs=' verified="yes"').encode())
+    for name, data in frames.items():
+        _write(folder / name, data)
+    return folder
+
+
+def crowded_folder(root: Path, n: int, rels: int = 0, name: str = "crowd") -> Path:
+    """One 640x480 frame with ``n`` boxes (crowded_voc) and, when ``rels``, that many
+    'left of' relations between box k and box k+1 (some contradict the layout)."""
+    folder = root / f"{name}{n}"
+    _write(folder / "f.png", png_bytes((640, 480)))
+    text = crowded_voc(n)
+    if rels:
+        extra = "".join(f"<relation><id>{k + 1}</id><subject_id>{k + 1}</subject_id>"
+                        f"<predicate>left of</predicate><object_id>{k + 2}</object_id>"
+                        "</relation>" for k in range(min(rels, n - 1)))
+        text = text.replace("</annotation>", extra + "</annotation>")
+    _write(folder / "f.xml", text.encode())
+    return folder

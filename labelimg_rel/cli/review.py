@@ -12,6 +12,7 @@ from ..dataset import SAVE_FORMATS, Dataset
 from ..effector import DEFAULT_ROBOT_LABEL, EffectorPixel, effector_pixels, suggest_with_effector
 from ..errors import AnnotationFileError
 from ..formats.camera_file import load_camera
+from ..limits import pairwise_refusal
 from ..model import LabelSet
 from ..paths import load_label_set
 from ..review import Issue, label_set_notes, review
@@ -145,7 +146,7 @@ def cmd_suggest(argv: Sequence[str]) -> int:
         print(f"note: {note}")
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
     pixel = effector_from_args(a, dataset.images)
-    added = files = unreadable = unwritten = 0
+    added = files = unreadable = unwritten = crowded = 0
     for name in dataset.images:
         try:
             ann, _path = dataset.load(name)
@@ -154,6 +155,11 @@ def cmd_suggest(argv: Sequence[str]) -> int:
             unreadable += 1
             continue
         if ann is None or not ann.boxes:
+            continue
+        too_many = pairwise_refusal(len(ann.boxes))
+        if too_many is not None:
+            print(f"skipped: {dataset.save_path(name)}: {too_many}")
+            crowded += 1
             continue
         missing = suggest_with_effector(ann, a.robot_label,
                                         pixel(name) if pixel is not None else None, labels)
@@ -174,5 +180,6 @@ def cmd_suggest(argv: Sequence[str]) -> int:
         files += 1
     verb = "added" if a.write else "would add"
     print(f"{verb} {added} relation(s) to {files} file(s); {unreadable} unreadable skipped"
+          + (f"; {crowded} with too many boxes skipped" if crowded else "")
           + (f"; {unwritten} file(s) not written" if a.write else ""))
-    return EXIT_FOUND if unreadable or unwritten else EXIT_OK
+    return EXIT_FOUND if unreadable or unwritten or crowded else EXIT_OK
