@@ -235,6 +235,12 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
                 if path is not None and path.lower().endswith(".json"):
                     summary.unverified_reference += 1
                 continue
+            if opts.sgg and opts.sgg_jpeg and not export_sgb.is_jpeg_name(name):
+                try:
+                    export_sgb.check_convertible(dataset.image_path(name))
+                except AnnotationFileError as exc:
+                    summary.skipped.append(str(exc))
+                    continue
             if rec.robot is None and positions is not None and opts.poses is not None:
                 pos = positions.position(i, opts.poses.frame_id)
                 if pos is not None:

@@ -16,9 +16,8 @@ import errno
 import os
 import shutil
 
-from PIL import Image
-
 from .atomic import new_file_mode
+from .images import open_image
 
 SGB_DROPPED_IDS = frozenset({1592, 1722, 4616, 4617})
 IMAGES_DIR = "images"
@@ -31,6 +30,18 @@ def next_image_id(previous: int) -> int:
     while image_id in SGB_DROPPED_IDS:
         image_id += 1
     return image_id
+
+
+def is_jpeg_name(path: str) -> bool:
+    return os.path.splitext(path)[1].lower() in (".jpg", ".jpeg")
+
+
+def check_convertible(src: str) -> None:
+    """AnnotationFileError naming ``src`` when ``--sgg-jpeg`` could not convert it: checked
+    while the export is read, so such an image is skipped and listed like any unreadable one
+    (the h5 rows and the image ids are assigned after)."""
+    with open_image(src) as img:
+        img.load()
 
 
 def place_image(src: str, dst: str) -> str:
@@ -64,8 +75,9 @@ def write_images(folder: str, images: list[tuple[int, str]], convert: bool) -> t
         if ext in (".jpg", ".jpeg"):
             how = place_image(src, os.path.join(folder, f"{image_id}.jpg"))
         elif convert:
-            with Image.open(src) as img:
-                img.convert("RGB").save(os.path.join(folder, f"{image_id}.jpg"), quality=95)
+            with open_image(src) as img:
+                rgb = img.convert("RGB")
+            rgb.save(os.path.join(folder, f"{image_id}.jpg"), quality=95)
             os.chmod(os.path.join(folder, f"{image_id}.jpg"), new_file_mode())
             how = "converted"
         else:
