@@ -22,11 +22,17 @@ def _font(size: int) -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
         return ImageFont.load_default()
 
 
+def _clip(text: str, limit: int = 48) -> str:
+    """Labels are the user's (one was over a million characters): Pillow refuses text over 1M
+    characters, and nobody reads more than a line."""
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
 def chart_sections(st: DatasetStats) -> list[tuple[str, list[tuple[str, int]]]]:
     triples = [(f"{s} · {p} · {o}", n) for (s, p, o), n in st.triples.most_common(MAX_BARS)]
     tail = st.long_tail()
-    head = (f": '{tail['head']}' is {tail['head_share']:.0%}; {tail['for_90']} predicate(s) "
-            "cover 90 %") if tail["head"] else ""
+    head = (f": '{_clip(tail['head'], 40)}' is {tail['head_share']:.0%}; {tail['for_90']} "
+            "predicate(s) cover 90 %") if tail["head"] else ""
     return [(f"Boxes per class ({sum(st.classes.values())})",
              st.classes.most_common(MAX_BARS)),
             (f"Relations per predicate ({sum(st.predicates.values())}){head}",
@@ -55,7 +61,7 @@ def render_png(st: DatasetStats) -> bytes:
             draw.text((MARGIN, y), "none", fill=(120, 120, 120), font=font)
             y += BAR_H + GAP
         for label, count in bars:
-            shown = label if len(label) <= 48 else label[:45] + "..."
+            shown = _clip(label)
             draw.text((MARGIN, y + 2), shown, fill="black", font=font)
             x0 = MARGIN + LABEL_W
             draw.rectangle((x0, y, x0 + max(1, round(span * count / top)), y + BAR_H),

@@ -587,3 +587,23 @@ def crowded_folder(root: Path, n: int, rels: int = 0, name: str = "crowd") -> Pa
         text = text.replace("</annotation>", extra + "</annotation>")
     _write(folder / "f.xml", text.encode())
     return folder
+
+
+TEN_MB_LABEL = "c" * (10 * 1024 * 1024)  # over libxml2's 10,000,000-byte text node limit
+
+
+def long_label_folder(root: Path) -> Path:
+    """Frames whose labels are far too long: ``a`` a reference JSON with a 10 MiB label (and a
+    second box, so suggest has a pair), ``b`` a VOC file with a 1.2 M-character predicate and
+    label (readable; Pillow refuses to draw text over 1 M characters)."""
+    folder = root / "long"
+    for stem in ("a", "b"):
+        _write(folder / f"{stem}.png", png_bytes())
+    _write(folder / "a.json", json.dumps(ref_json(
+        [{"label": TEN_MB_LABEL, "coordinates": {"x": 12, "y": 12, "width": 10, "height": 10}},
+         {"label": "bowl", "coordinates": {"x": 45, "y": 25, "width": 20, "height": 20}}],
+        [], image="a.png")).encode())
+    long = "p" * 1_200_000
+    _write(folder / "b.xml", voc([(1, long, 2, 2, 20, 20), (2, "bowl", 30, 10, 60, 40)],
+                                 [(1, 1, long, 2)]).encode())
+    return folder

@@ -20,6 +20,7 @@ from lxml import etree
 
 from ..atomic import atomic_write_bytes
 from ..errors import AnnotationFileError, ModelError
+from ..limits import MAX_ANNOTATION_BYTES, size_text
 from ..model import Box, ImageAnnotation, RobotPosition, UnresolvedRelation
 from .common import (
     MAX_ID,
@@ -37,6 +38,9 @@ _KNOWN_TOP = {"folder", "filename", "path", "size", "segmented", "robot_position
               "relation", "unresolved_relation"}
 _COORD_LIMIT = 10 * MAX_SIDE  # coordinate()'s default limit
 _KNOWN_OBJECT = {"id", "name", "pose", "truncated", "difficult", "bndbox"}
+
+
+MAX_XML_TEXT = 10_000_000  # libxml2's limit on one text node without huge_tree (bytes)
 
 
 def safe_parser(remove_blank_text: bool = False) -> etree.XMLParser:
@@ -405,11 +409,38 @@ def to_voc_bytes(ann: ImageAnnotation) -> bytes:
     return etree.tostring(root, encoding="utf-8", xml_declaration=False, pretty_print=True)
 
 
+def _overlong_text(ann: ImageAnnotation) -> str | None:
+    """The first field too long for the reader (libxml2 refuses a text node over 10 MB)."""
+    fields: list[tuple[str, str]] = [("the file name", ann.filename), ("the path", ann.path),
+                                     ("the folder", ann.folder)]
+    fields += [(f"the label of box #{b.id}", b.label) for b in ann.boxes.values()]
+    fields += [(f"the predicate of relation #{r.id}", r.predicate)
+               for r in ann.relations.values()]
+    fields += [("a flag", r.flag) for r in ann.relations.values() if r.flag]
+    fields += [("an unresolved relation", f"{u.subject_label}{u.predicate}{u.object_label}")
+               for u in ann.unresolved]
+    for what, text in fields:
+        # 4 bytes a character at most: only a long text needs its exact UTF-8 length
+        if len(text) * 4 > MAX_XML_TEXT and len(text.encode("utf-8", "replace")) > MAX_XML_TEXT:
+            return (f"{what} is {size_text(len(text.encode('utf-8', 'replace')))}, longer "
+                    f"than the {MAX_XML_TEXT // 1_000_000} MB an XML reader accepts")
+    return None
+
+
 def write_voc(ann: ImageAnnotation, path: str | os.PathLike[str]) -> None:
-    """Refuses (AnnotationFileError) text that XML 1.0 cannot hold rather than half-writing."""
+    """Refuses (AnnotationFileError) what the reader would refuse rather than writing it: text
+    that XML 1.0 cannot hold, a text over libxml2's limit, a file over the size limit."""
     path = os.fspath(path)
+    why = _overlong_text(ann)
+    if why is not None:
+        raise AnnotationFileError(path, f"cannot be written: {why}; shorten it")
     try:
         data = to_voc_bytes(ann)
     except ValueError as exc:  # lxml: "All strings must be XML compatible"
         raise AnnotationFileError(path, f"cannot be written: {exc}") from None
+    if len(data) > MAX_ANNOTATION_BYTES:
+        raise AnnotationFileError(path, f"cannot be written: it would be "
+                                        f"{size_text(len(data))}, more than the "
+                                        f"{size_text(MAX_ANNOTATION_BYTES)} an annotation file "
+                                        "may be")
     atomic_write_bytes(path, data)
