@@ -29,9 +29,9 @@ def pairwise_refusal(n_boxes: int) -> str | None:
 
 
 def size_text(n_bytes: int) -> str:
-    """A file size for a message: 3.0 GiB, 64 MiB, 812 kB."""
-    for unit, scale in (("GiB", 1 << 30), ("MiB", 1 << 20)):
+    """A file size for a message: 3.0 GiB, 64 MiB, 256 KiB."""
+    for unit, scale in (("GiB", 1 << 30), ("MiB", 1 << 20), ("KiB", 1 << 10)):
         if n_bytes >= scale:
             value = n_bytes / scale
             return f"{value:.1f} {unit}" if value < 10 else f"{value:.0f} {unit}"
-    return f"{max(1, n_bytes // 1000)} kB"
+    return f"{n_bytes} bytes"

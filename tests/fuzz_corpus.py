@@ -607,3 +607,28 @@ def long_label_folder(root: Path) -> Path:
     _write(folder / "b.xml", voc([(1, long, 2, 2, 20, 20), (2, "bowl", 30, 10, 60, 40)],
                                  [(1, 1, long, 2)]).encode())
     return folder
+
+
+def camera_family(root: Path) -> dict[str, Path]:
+    """Camera files that are not cameras, by case name."""
+    folder = root / "cameras"
+    head = "image_width: 64\nimage_height: 48\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: ["
+    cases = {
+        "unclosed_lines.yaml": (head + "1,\n" * 200_000).encode(),  # the 73 s hang
+        "unclosed_line.yaml": (head + "1," * 60_000).encode(),
+        "deep.yaml": (head + "[" * 50_000).encode(),
+        "binary.yaml": b"\x00\xff" * 500,
+        "latin1.yaml": "camera_matrix: caf\xe9\n".encode("latin-1"),
+        "huge_values.json": json.dumps({"format": "labelimg-rel-camera", "version": 1,
+                                        "P": [[1e308, 0, 0, 0], [0, 1e308, 0, 0],
+                                              [0, 0, 1, 0]]}).encode(),
+        "empty.yaml": b"",
+    }
+    out = {}
+    for name, data in cases.items():
+        _write(folder / name, data)
+        out[name] = folder / name
+    if hasattr(os, "mkfifo"):
+        os.mkfifo(folder / "fifo.yaml")
+        out["fifo.yaml"] = folder / "fifo.yaml"
+    return out

@@ -20,6 +20,12 @@ from ..camera import (
     Camera,
 )
 from ..errors import AnnotationFileError
+from .common import read_file_bytes
+
+# A camera file is a few dozen lines; a bigger one is not a camera (and a 200k-line YAML with an
+# unclosed bracket kept the parser busy for a minute).
+MAX_CAMERA_BYTES, MAX_CAMERA_LINES = 256 * 1024, 2000
+MAX_CAMERA_VALUE = 1e12  # pixels, metres: anything larger overflows the projection
 
 
 def _mat(value: object, shape: tuple[int, int], key: str) -> np.ndarray:
@@ -35,6 +41,10 @@ def _mat(value: object, shape: tuple[int, int], key: str) -> np.ndarray:
         a = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         raise ValueError(f"{key}: not a list of numbers") from None
+    if a.size == shape[0] * shape[1] and np.isfinite(a).all() \
+            and np.abs(a).max() > MAX_CAMERA_VALUE:
+        raise ValueError(f"{key}: holds {np.abs(a).max():.3g}, beyond any camera (at most "
+                         f"{MAX_CAMERA_VALUE:g})")
     if a.size != shape[0] * shape[1] or a.ndim not in (1, 2) or not np.isfinite(a).all():
         raise ValueError(f"{key}: expected {shape[0]}x{shape[1]} finite numbers, got "
                          f"{a.size} value(s)")
@@ -121,12 +131,16 @@ def load_camera(path: str | os.PathLike[str]) -> Camera:
     """Our camera.json, or ROS camera_info (JSON, or YAML as ROS writes it) with a camera-from-
     base transform. Any problem is an AnnotationFileError with a one-line reason."""
     path = os.fspath(path)
+    data = read_file_bytes(path, MAX_CAMERA_BYTES)  # a FIFO, a device, a huge file: refused
     try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = getattr(exc, "strerror", None) or str(exc)
-        raise AnnotationFileError(path, f"cannot read: {reason}") from exc
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise AnnotationFileError(path, f"cannot read: not UTF-8 text ({exc.reason} at byte "
+                                        f"{exc.start})") from exc
+    if text.count("\n") > MAX_CAMERA_LINES:
+        raise AnnotationFileError(path, f"has {text.count(chr(10)):,} lines; a camera file has "
+                                        f"a few dozen (at most {MAX_CAMERA_LINES}): not a "
+                                        "camera file")
     try:
         if not text.strip():
             raise ValueError("empty file")

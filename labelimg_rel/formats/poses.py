@@ -307,7 +307,10 @@ def load_poses(path: str | os.PathLike[str], stamp: str = "header",
                                             "BAG -p TOPIC > poses.csv`)")
         fh.seek(0)
         try:
-            track = _load_fast(fh, path, stamp, max_rows)
+            try:
+                track = _load_fast(fh, path, stamp, max_rows)
+            except ValueError:  # numbers the vectorised parser was not built for (1e-200):
+                track = None  # the streaming reader below reads them, or names the bad row
             if track is not None:
                 return track
             fh.seek(0)

@@ -40,6 +40,17 @@ def _scaled(xywh: np.ndarray, scale: np.ndarray) -> np.ndarray:
                      np.maximum(1, np.round(h))], axis=1).astype(np.int32)
 
 
+_F32_MAX = float(np.finfo(np.float32).max)
+
+
+def _float32(rows: list, width: int) -> np.ndarray:
+    """float32 columns; a value beyond float32's range (a robot 1e300 m away: corrupt, kept
+    exact in the JSON) is NaN, unknown, instead of an overflow warning and an infinity."""
+    arr = np.array(rows, dtype=np.float64).reshape(len(rows), width)
+    arr[np.abs(arr) > _F32_MAX] = np.nan
+    return arr.astype(np.float32)
+
+
 def _ranges(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Inclusive first/last row per image, -1 for an image with none."""
     last = np.cumsum(counts) - 1
@@ -76,10 +87,9 @@ def sgg_arrays(vg: VGExport, label_idx: dict[str, int], predicate_idx: dict[str,
         "img_to_first_rel": first_rel,
         "img_to_last_rel": last_rel,
         "split": np.asarray(split, dtype=np.int32),
-        "robot_positions": np.array(robots, dtype=np.float32).reshape(len(records), 3),
-        "robot_pixels": np.array([d.get("robot_pixel") or (np.nan, np.nan)
-                                  for d in vg.image_data], dtype=np.float32
-                                 ).reshape(len(records), 2),
+        "robot_positions": _float32(robots, 3),
+        "robot_pixels": _float32([d.get("robot_pixel") or (np.nan, np.nan)
+                                  for d in vg.image_data], 2),
     }
 
 
