@@ -20,6 +20,7 @@ import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 from PIL import Image
 
 SEED = 20240611
@@ -631,4 +632,55 @@ def camera_family(root: Path) -> dict[str, Path]:
     if hasattr(os, "mkfifo"):
         os.mkfifo(folder / "fifo.yaml")
         out["fifo.yaml"] = folder / "fifo.yaml"
+    return out
+
+
+def truncated_bags(root: Path) -> dict[str, Path]:
+    """ROS 2 recordings written with rosbags' own writer (2000 PoseStamped, 5 JPEG frames),
+    then damaged: a ``.mcap`` cut to 8 bytes, a ``.db3`` missing its last 100 bytes, each also
+    cut in half, and a recording folder whose ``metadata.yaml`` names a cut ``.db3``. Needs
+    the [ros] extra (rosbags)."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    ts = get_typestore(Stores.ROS2_HUMBLE)
+    t = ts.types
+    whole: dict[str, Path] = {}
+    for kind, plugin in (("mcap", StoragePlugin.MCAP), ("db3", StoragePlugin.SQLITE3)):
+        folder = root / f"rec_{kind}"
+        writer = Writer(folder, version=9, storage_plugin=plugin)
+        writer.open()
+        poses = writer.add_connection("/pose", "geometry_msgs/msg/PoseStamped", typestore=ts)
+        images = writer.add_connection("/cam", "sensor_msgs/msg/CompressedImage", typestore=ts)
+        jpeg = io.BytesIO()
+        Image.new("RGB", (32, 24), (90, 120, 150)).save(jpeg, "JPEG")
+        for k in range(2000):
+            ns = T0 + k * 20_000_000
+            header = t["std_msgs/msg/Header"](
+                stamp=t["builtin_interfaces/msg/Time"](sec=ns // 10**9, nanosec=ns % 10**9),
+                frame_id="base_link")
+            pose = t["geometry_msgs/msg/Pose"](
+                position=t["geometry_msgs/msg/Point"](x=0.5, y=0.1, z=0.3 + k * 1e-3),
+                orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0))
+            msg = t["geometry_msgs/msg/PoseStamped"](header=header, pose=pose)
+            writer.write(poses, ns, ts.serialize_cdr(msg, msg.__msgtype__))
+            if k % 400 == 0:
+                img = t["sensor_msgs/msg/CompressedImage"](
+                    header=header, format="jpeg",
+                    data=np.frombuffer(jpeg.getvalue(), dtype=np.uint8))
+                writer.write(images, ns, ts.serialize_cdr(img, img.__msgtype__))
+        writer.close()
+        whole[kind] = next(folder.glob(f"*.{kind}"))
+    out: dict[str, Path] = {}
+    for kind, path in whole.items():
+        data = path.read_bytes()
+        cuts = {"mcap": {"8": data[:8], "half": data[:len(data) // 2]},
+                "db3": {"tail": data[:-100], "half": data[:len(data) // 2]}}[kind]
+        for cut, part in cuts.items():
+            out[f"{kind}_{cut}"] = root / f"cut_{cut}.{kind}"
+            _write(out[f"{kind}_{cut}"], part)
+    folder = root / "rec_db3"
+    db3 = whole["db3"]
+    db3.write_bytes(db3.read_bytes()[:-100])
+    out["folder_db3_tail"] = folder
     return out

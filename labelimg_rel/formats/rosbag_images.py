@@ -178,7 +178,9 @@ def extract_images(path: str | os.PathLike[str], topic: str, out_dir: str | os.P
         except (AnnotationFileError, ReadCancelled):
             raise
         except read_errors(mods) as exc:
-            raise AnnotationFileError(path, f"cannot read {t.name}: {one_line(exc)}") from None
+            raise AnnotationFileError(path, f"cannot read {t.name}: {one_line(exc)}; no frame "
+                                            "written (a truncated recording: copy it again)"
+                                      ) from None
 
 
 def _extract(bag: Bag, topic: str, msgtype: str, out_dir: str, every: int,
@@ -195,13 +197,40 @@ def _extract(bag: Bag, topic: str, msgtype: str, out_dir: str, every: int,
                                    "image file(s) already exist; not replaced (use --overwrite "
                                    "to replace them)")
     report = ExtractReport(out_dir, topic)
+    new_dir = not os.path.isdir(out_dir)
     make_dirs(out_dir)
-    with _Writers() as writers:
-        _write_all(bag, topic, msgtype, out_dir, every, start_ns, end_ns, progress, relative,
-                   report, writers)
+    before = set() if new_dir else set(os.listdir(out_dir))
+    try:
+        with _Writers() as writers:
+            _write_all(bag, topic, msgtype, out_dir, every, start_ns, end_ns, progress,
+                       relative, report, writers)
+    except BaseException:  # a bag damaged half-way, a full disk: a re-run must not be refused
+        _remove_new_frames(out_dir, before, new_dir)
+        raise
     if progress is not None and not progress(report.frames, report.frames):
         raise ReadCancelled()
     return report
+
+
+def _remove_new_frames(out_dir: str, before: set[str], new_dir: bool) -> None:
+    """Remove the frames this run wrote (``<stamp>.png|.jpg`` not there before), and the folder
+    when this run made it: a failed extract leaves the folder as it found it."""
+    try:
+        names = set(os.listdir(out_dir)) - before
+    except OSError:
+        return
+    for name in names:
+        stem, ext = os.path.splitext(name)
+        if stem.isdigit() and ext in _EXTS:
+            try:
+                os.unlink(os.path.join(out_dir, name))
+            except OSError:
+                pass
+    if new_dir:
+        try:
+            os.rmdir(out_dir)
+        except OSError:
+            pass
 
 
 class _Writers:

@@ -48,15 +48,23 @@ def rosbags_modules() -> dict[str, Any]:
         from rosbags.typesys import Stores, TypesysError, get_types_from_msg, get_typestore
     except ImportError:
         return {}
+    errors: tuple[type[BaseException], ...] = (AnyReaderError, Reader2Error, SerdeError,
+                                               TypesysError)
+    try:  # rosbags reads .db3 through apsw when it is installed: its errors are its own
+        import apsw
+
+        errors += (apsw.Error,)
+    except ImportError:
+        pass
     return {"AnyReader": AnyReader, "Stores": Stores, "get_typestore": get_typestore,
-            "get_types_from_msg": get_types_from_msg,
-            "errors": (AnyReaderError, Reader2Error, SerdeError, TypesysError)}
+            "get_types_from_msg": get_types_from_msg, "errors": errors}
 
 
 def read_errors(mods: dict[str, Any]) -> tuple[type[BaseException], ...]:
-    """Everything a damaged bag can raise while it is read (turned into one-line errors)."""
+    """Everything a damaged bag can raise while it is read (turned into one-line errors); a
+    .mcap cut to 8 bytes makes rosbags' own reader fail with TypeError."""
     return (*mods.get("errors", ()), OSError, ValueError, KeyError, IndexError, struct.error,
-            sqlite3.Error, EOFError, RuntimeError, AssertionError)
+            sqlite3.Error, EOFError, RuntimeError, AssertionError, TypeError)
 
 
 @dataclass
@@ -113,6 +121,9 @@ def open_bag(path: str | os.PathLike[str]) -> Bag:
         return _Ros1Bag(path, mods)
     except AnnotationFileError:
         raise
+    except TypeError as exc:  # rosbags' mcap reader on a file cut short
+        raise AnnotationFileError(path, f"cannot read the bag: truncated or damaged "
+                                        f"({one_line(exc)})") from None
     except read_errors(mods) as exc:
         raise AnnotationFileError(path, f"cannot read the bag: {one_line(exc)}") from None
 
