@@ -29,6 +29,7 @@ from .camera import Camera
 from .dataset import Dataset, init_worker_process, load_batch
 from .errors import AnnotationFileError, RefusedError
 from .export_sgb import next_image_id
+from .folder_swap import recover_interrupted_swap, replace_folder
 from .formats import sgg_h5
 from .formats.fast_json import json_text
 from .formats.poses import PoseTrack
@@ -88,6 +89,11 @@ def check_output_dir(out_dir: str, inputs: list[str], overwrite: bool = False) -
         return "new"
     if not os.path.isdir(out_dir):
         raise RefusedError(out_dir, "exists and is not a folder")
+    if os.path.ismount(real):
+        raise RefusedError(out_dir, "is a mount point: an export is written beside its folder "
+                                    "and renamed into place, which a mount point cannot be; "
+                                    "export into a folder inside it (e.g. "
+                                    f"{os.path.join(out_dir, 'vg')})")
     try:
         present = set(os.listdir(out_dir))
     except OSError as exc:
@@ -297,8 +303,12 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
 def _export_vg(dataset: Dataset, out_dir: str, labels: LabelSet, opts: ExportOptions,
                progress: Progress | None, overwrite: bool) -> ExportSummary:
     out_dir = os.path.abspath(out_dir)
+    recovered = recover_interrupted_swap(out_dir, lambda folder: read_manifest(folder) is not None)
     mode = check_output_dir(out_dir, export_inputs(dataset, opts), overwrite)
     summary = ExportSummary(out_dir)
+    if recovered is not None:
+        summary.notes.append(f"{out_dir} was missing after an interrupted replacement; the "
+                             f"previous export was restored from {os.path.basename(recovered)}")
     vg = build_vg(_collect(dataset, out_dir, opts, summary, progress),
                   _projector(opts.camera) if opts.camera is not None else None)
     seen_labels, seen_preds = vg.labels(), vg.predicates()
@@ -395,17 +405,13 @@ def _write_text(path: str, text: str) -> None:
 
 
 def _swap_into_place(tmp: str, out_dir: str) -> None:
-    """Replace out_dir (missing, empty or a previous export) by tmp. The old folder is moved
-    aside first and emptied file by file afterwards: only the names its manifest listed are
-    removed, so a file that appeared meanwhile survives (in the renamed-aside folder)."""
-    old = None
+    """Replace out_dir (missing, empty or a previous export) by tmp, atomically where the
+    platform allows (see folder_swap). The old folder is emptied file by file afterwards: only
+    the names its manifest listed are removed, so a file that appeared meanwhile survives (in
+    the hidden folder)."""
     if os.path.exists(out_dir):
         os.chmod(tmp, stat.S_IMODE(os.stat(out_dir).st_mode))  # keep the folder's mode
-        old = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}.old-",
-                               dir=os.path.dirname(out_dir))
-        os.rmdir(old)
-        os.rename(out_dir, old)
-    os.rename(tmp, out_dir)
+    old = replace_folder(tmp, out_dir)
     if old is not None:
         for name in (read_manifest(old) or []) + [MANIFEST_NAME]:
             _remove_own(os.path.join(old, name))
@@ -440,6 +446,8 @@ def _merge_into(tmp: str, out_dir: str, names: list[str]) -> None:
     for name in names:
         if name != export_sgb.IMAGES_DIR:
             refuse_read_only(os.path.join(out_dir, name))
-    for name in names:
+    if read_manifest(out_dir) is not None:  # a kill mid-way must not leave it vouching for a
+        os.unlink(os.path.join(out_dir, MANIFEST_NAME))  # mix of old and new files
+    for name in names:  # the manifest comes last: present means every file is this export's
         os.replace(os.path.join(tmp, name), os.path.join(out_dir, name))
     os.rmdir(tmp)
