@@ -85,6 +85,20 @@ def sweep_stale_temp_files(folder: str, max_age_s: float = STALE_TMP_S) -> list[
     return removed
 
 
+def sweep_folders(*folders: str | None) -> list[str]:
+    """At the start of a command or window session: remove our own stale temp files from each
+    folder it works on (once per process), so a run with nothing to write sweeps too."""
+    removed: list[str] = []
+    for folder in folders:
+        if folder is None:
+            continue
+        key = os.path.abspath(folder)
+        if key not in _swept and os.path.isdir(key):
+            _swept.add(key)
+            removed += sweep_stale_temp_files(key)
+    return removed
+
+
 def _apply_identity(fd: int, old: os.stat_result | None) -> None:
     if old is None:
         os.fchmod(fd, new_file_mode())

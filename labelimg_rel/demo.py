@@ -18,21 +18,26 @@ always right.
 
 from __future__ import annotations
 
+import io
 import math
 import os
 import random
+import shutil
+import tempfile
 
 import numpy as np
 from PIL import Image, ImageDraw
 
-from .atomic import atomic_write_text, make_dirs
+from .atomic import atomic_write_bytes, atomic_write_text, make_dirs, new_dir_mode
 from .camera import Camera
-from .errors import RefusedError
+from .errors import AnnotationFileError, RefusedError
+from .folder_swap import replace_folder
 from .formats.camera_file import save_camera
 from .formats.createml_rel import write_createml_rel
 from .formats.voc import write_voc
 from .model import ImageAnnotation, RobotPosition
 from .spatial import DEFAULT_INVERSES, centres, point_predicate_matrix
+from .staged_writes import partial_prefix, sweep_stale_partials
 
 START_NS = 1_650_000_000_000_000_000
 FRAME_PERIOD_NS = 200_000_000
@@ -106,18 +111,53 @@ def write_demo(out: str, n: int = 12, width: int = 1920, height: int = 1080, see
         if os.listdir(out):
             raise RefusedError(out, "is not empty; the demo is written only into a new or "
                                     "empty folder")
+    # Built in a hidden sibling and renamed into place: a full disk or a kill leaves no
+    # half-written OUT that the next run would refuse as not empty.
+    out = os.path.abspath(out)
+    make_dirs(os.path.dirname(out))
+    sweep_stale_partials(out)
+    try:
+        work = tempfile.mkdtemp(prefix=partial_prefix(out), dir=os.path.dirname(out))
+        os.chmod(work, new_dir_mode())
+    except OSError as exc:
+        raise AnnotationFileError(out, f"cannot write the demo: {exc.strerror or exc}") from exc
+    try:
+        _write_demo(work, out, n, width, height, seed)
+        empty = replace_folder(work, out)
+        if empty is not None:
+            os.rmdir(empty)
+    except (OSError, AnnotationFileError) as exc:
+        shutil.rmtree(work, ignore_errors=True)
+        what = exc.reason if isinstance(exc, AnnotationFileError) else (exc.strerror or exc)
+        where = exc.path if isinstance(exc, AnnotationFileError) else exc.filename
+        where = os.path.relpath(where, work) if where and str(where).startswith(work) else None
+        raise AnnotationFileError(out, f"cannot write the demo: {what}"
+                                       + (f" (at {where})" if where else "")
+                                       + "; nothing written: free some space or choose "
+                                         "another folder") from exc
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    return {k: os.path.join(out, k) for k in ("images", "labels", "truth")} | {
+        "poses": os.path.join(out, "poses.csv"), "camera": os.path.join(out, "camera.json")}
+
+
+def _write_demo(work: str, out: str, n: int, width: int, height: int, seed: int) -> None:
+    """The demo's files under ``work``; the annotations name their images under ``out``."""
     rng = random.Random(seed)
     camera = demo_camera(width, height)
-    paths = {k: os.path.join(out, k) for k in ("images", "labels", "truth")}
+    paths = {k: os.path.join(work, k) for k in ("images", "labels", "truth")}
     for p in paths.values():
         make_dirs(p)
     for i in range(n):
         stamp = START_NS + i * FRAME_PERIOD_NS + rng.randint(0, 4) * 1_000_000
         name = f"{stamp}.jpg"
         img, drawn = _draw_frame(rng, stamp / 1e9 - START_NS / 1e9, width, height, camera)
-        img.save(os.path.join(paths["images"], name), quality=88)
+        jpeg = io.BytesIO()  # Pillow's own file writes ignored a full disk (a cut JPEG)
+        img.save(jpeg, "JPEG", quality=88)
+        atomic_write_bytes(os.path.join(paths["images"], name), jpeg.getvalue())
         truth = ImageAnnotation(filename=name, width=width, height=height, folder="images",
-                                path=os.path.join(paths["images"], name))
+                                path=os.path.join(out, "images", name))
         for label, rect in drawn:
             truth.add_box(label, rect)
         t = stamp / 1e9 - START_NS / 1e9
@@ -145,11 +185,8 @@ def write_demo(out: str, n: int = 12, width: int = 1920, height: int = 1080, see
                 rel = next(iter(labelled.relations.values()))
                 labelled.set_predicate(rel.id, DEFAULT_INVERSES[rel.predicate])
             write_voc(labelled, os.path.join(paths["labels"], stem + ".xml"))
-    paths["poses"] = os.path.join(out, "poses.csv")
-    _write_poses(paths["poses"], n)
-    paths["camera"] = os.path.join(out, "camera.json")
-    save_camera(camera, paths["camera"])
-    return paths
+    _write_poses(os.path.join(work, "poses.csv"), n)
+    save_camera(camera, os.path.join(work, "camera.json"))
 
 
 def _write_poses(path: str, n: int) -> None:

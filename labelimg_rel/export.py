@@ -303,6 +303,7 @@ def export_vg(dataset: Dataset, out_dir: str, labels: LabelSet,
 def _export_vg(dataset: Dataset, out_dir: str, labels: LabelSet, opts: ExportOptions,
                progress: Progress | None, overwrite: bool) -> ExportSummary:
     out_dir = os.path.abspath(out_dir)
+    _sweep_stale_folders(os.path.dirname(out_dir), os.path.basename(out_dir))
     recovered = recover_interrupted_swap(out_dir, lambda folder: read_manifest(folder) is not None)
     mode = check_output_dir(out_dir, export_inputs(dataset, opts), overwrite)
     summary = ExportSummary(out_dir)
@@ -318,7 +319,6 @@ def _export_vg(dataset: Dataset, out_dir: str, labels: LabelSet, opts: ExportOpt
     summary.boxes, summary.relations = len(seen_labels), len(seen_preds)
     parent = os.path.dirname(out_dir)
     make_dirs(parent)
-    _sweep_stale_folders(parent, os.path.basename(out_dir))
     try:
         tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out_dir)}.partial-", dir=parent)
     except OSError as exc:
@@ -356,7 +356,17 @@ def _export_vg(dataset: Dataset, out_dir: str, labels: LabelSet, opts: ExportOpt
             _swap_into_place(tmp, out_dir)
     except OSError as exc:
         shutil.rmtree(tmp, ignore_errors=True)
-        raise AnnotationFileError(out_dir, f"export failed: {exc.strerror or exc}") from exc
+        raise AnnotationFileError(out_dir, f"export failed: {exc.strerror or exc}; nothing "
+                                           "written (free some space or choose another "
+                                           "folder)") from exc
+    except AnnotationFileError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        if not _contains(tmp, os.path.abspath(exc.path)):
+            raise
+        raise AnnotationFileError(out_dir, f"export failed writing "
+                                           f"{os.path.relpath(exc.path, tmp)}: {exc.reason}; "
+                                           "nothing written (free some space or choose "
+                                           "another folder)") from exc
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -13,10 +13,11 @@ of the train split, which leaves a small dataset no training images; and with
 from __future__ import annotations
 
 import errno
+import io
 import os
 import shutil
 
-from .atomic import new_file_mode
+from .atomic import atomic_write_bytes, new_file_mode
 from .images import open_image
 
 SGB_DROPPED_IDS = frozenset({1592, 1722, 4616, 4617})
@@ -77,8 +78,9 @@ def write_images(folder: str, images: list[tuple[int, str]], convert: bool) -> t
         elif convert:
             with open_image(src) as img:
                 rgb = img.convert("RGB")
-            rgb.save(os.path.join(folder, f"{image_id}.jpg"), quality=95)
-            os.chmod(os.path.join(folder, f"{image_id}.jpg"), new_file_mode())
+            jpeg = io.BytesIO()  # Pillow's own file writes ignored a full disk (a cut JPEG)
+            rgb.save(jpeg, "JPEG", quality=95)
+            atomic_write_bytes(os.path.join(folder, f"{image_id}.jpg"), jpeg.getvalue())
             how = "converted"
         else:
             how = place_image(src, os.path.join(folder, f"{image_id}{ext}"))

@@ -16,6 +16,7 @@ import os
 import random
 import stat
 import struct
+import time
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -684,3 +685,51 @@ def truncated_bags(root: Path) -> dict[str, Path]:
     db3.write_bytes(db3.read_bytes()[:-100])
     out["folder_db3_tail"] = folder
     return out
+
+
+def vg_import_folder(root: Path, long_name: bool = False, big_objects: int = 0) -> Path:
+    """A VG folder of three images; with ``long_name`` the second one's file_name has 300
+    characters (longer than a file system's 255-byte names), with ``big_objects`` the third
+    holds that many objects (a large annotation file, for a write that runs out of space)."""
+    folder = root / "vg_in"
+    info, graphs = [], []
+    for k in (1, 2, 3):
+        name = ("n" * 296 + ".png") if long_name and k == 2 else f"img{k}.png"
+        info.append({"image_id": k, "width": 640, "height": 480, "file_name": name})
+        count = big_objects if k == 3 and big_objects else 2
+        objects = [{"object_id": k * 100_000 + j, "x": j % 600, "y": 10, "w": 20, "h": 20,
+                    "names": ["cup" if j % 2 else "bowl"], "synsets": []} for j in range(count)]
+        rels = [{"relationship_id": k, "predicate": "left of",
+                 "subject_id": objects[0]["object_id"], "object_id": objects[1]["object_id"]}]
+        graphs.append({"image_id": k, "objects": objects, "relationships": rels})
+    _write(folder / "image_data.json", json.dumps(info).encode())
+    _write(folder / "scene_graphs.json", json.dumps(graphs).encode())
+    return folder
+
+
+def fsize_limit(max_bytes: int):
+    """A child-process setup that makes every file larger than ``max_bytes`` fail to write
+    (EFBIG, as a full disk fails with ENOSPC): RLIMIT_FSIZE, with SIGXFSZ ignored so the
+    write returns an error instead of killing the process."""
+    import resource
+    import signal
+
+    def setup() -> None:
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (max_bytes, max_bytes))
+
+    return setup
+
+
+def stale_temps(folder: Path, age_s: float = 120.0) -> dict[str, Path]:
+    """Leftovers of killed writes in ``folder``: our own temp file (``.NAME.XXXXXXXX.tmp``)
+    ``age_s`` old, the same one a second old, and a foreign file that only looks alike."""
+    folder.mkdir(parents=True, exist_ok=True)
+    files = {"stale": folder / ".a.xml.k3j9x0qz.tmp", "young": folder / ".b.xml.p0q9r8s7.tmp",
+             "foreign": folder / ".notes.tmp"}
+    for path in files.values():
+        path.write_bytes(b"<annotation>")
+    old = time.time() - age_s
+    os.utime(files["stale"], (old, old))
+    os.utime(files["foreign"], (old, old))
+    return files

@@ -12,6 +12,7 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 
+from ..atomic import sweep_folders
 from ..dataset import load_annotation, natural_key
 from ..errors import AnnotationFileError
 from ..formats.createml_rel import is_resolved_flag, write_createml_rel
@@ -121,19 +122,26 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         else:
             targets[path] = target
     refuse_existing(list(targets.values()), a.overwrite)
-    ok = bad = boxes = rels = 0
+    ok = bad = unwritten = boxes = rels = 0
     flagged: list[str] = []
     counts = FlagCounts()
+    sweep_folders(a.out)
     for path in collisions:
         print(f"error: {path}: another source file has the same name; skipped", file=sys.stderr)
         bad += 1
     for path, target in targets.items():
         try:
             ann = load_annotation(path, image_dirs)
-            _write_converted(ann, a.to, target)
         except AnnotationFileError as exc:
             print(f"error: {exc}", file=sys.stderr)
             bad += 1
+            continue
+        try:
+            _write_converted(ann, a.to, target)
+        except AnnotationFileError as exc:  # our write failed, not the source's read
+            print(f"not written: {exc} (converted from {path}; fix the output folder and run "
+                  "again)", file=sys.stderr)
+            unwritten += 1
             continue
         ok += 1
         boxes += len(ann.boxes)
@@ -144,10 +152,11 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         print(line)
     detail = f" ({counts.summary()})" if counts.total else ""
     print(f"converted {ok} file(s) to {a.to} in {a.out}: {boxes} boxes, {rels} relations, "
-          f"{len(flagged)} flagged{detail}, {bad} unreadable")
-    if bad and not ok:
+          f"{len(flagged)} flagged{detail}, {bad} unreadable"
+          + (f", {unwritten} not written" if unwritten else ""))
+    if (bad or unwritten) and not ok:
         return EXIT_BAD_INPUT
-    return EXIT_FOUND if bad else EXIT_OK
+    return EXIT_FOUND if bad or unwritten else EXIT_OK
 
 
 def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:

@@ -9,6 +9,7 @@ import sys
 import time
 from typing import NoReturn, overload
 
+from ..atomic import sweep_folders
 from ..dataset import Dataset
 from ..formats.poses import PoseTrack
 from ..images import IMAGE_EXTENSIONS
@@ -77,6 +78,7 @@ def open_dataset(image_dir: str, save_dir: str | None, save_format: str = "voc")
     existing_dir(image_dir, "image folder")
     if save_dir is not None:
         existing_dir(save_dir, "--save-dir")
+    sweep_folders(image_dir, save_dir)  # a run with nothing to write sweeps too
     dataset = Dataset(image_dir, save_dir, save_format)
     if not dataset.images:
         raise CliError(f"{image_dir}: no images in this folder (looked for "
@@ -91,6 +93,18 @@ def output_name(name: str) -> str | None:
     if not base or base in (".", "..") or base.startswith(".") or "\0" in base:
         return None
     return base
+
+
+def name_max(folder: str) -> int:
+    """The longest file name (bytes) the file system of ``folder`` (or its nearest existing
+    parent) takes; 255 where it cannot say."""
+    probe = os.path.abspath(folder)
+    while not os.path.isdir(probe) and os.path.dirname(probe) != probe:
+        probe = os.path.dirname(probe)
+    try:
+        return int(os.pathconf(probe, "PC_NAME_MAX"))
+    except (OSError, ValueError, AttributeError):
+        return 255
 
 
 def refuse_existing(paths: list[str], overwrite: bool, what: str = "annotation file") -> None:

@@ -13,13 +13,16 @@ import json
 import os
 from collections.abc import Sequence
 
+from ..atomic import sweep_folders
 from ..errors import RefusedError
 from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
 from ..formats.camera_file import load_camera
+from ..formats.common import short
 from ..formats.vg import read_vg
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation
 from ..paths import load_label_set
+from ..staged_writes import StagedFolder
 from ..sync import DEFAULT_TOLERANCE_MS
 from .common import (
     EXIT_FOUND,
@@ -30,6 +33,7 @@ from .common import (
     existing_dir,
     existing_file,
     load_pose_arg,
+    name_max,
     open_dataset,
     output_name,
     refuse_existing,
@@ -119,13 +123,19 @@ def cmd_import(argv: Sequence[str]) -> int:
         raise CliError(f"{a.vg_dir}: no images in the VG files")
     if os.path.exists(a.out) and not os.path.isdir(a.out):
         raise CliError(f"{a.out}: is a file, expected a folder")
+    sweep_folders(a.out)
     targets: dict[str, ImageAnnotation] = {}
+    longest = name_max(a.out)
     for ann in anns:
         base = output_name(ann.filename)
         target = os.path.join(a.out, os.path.splitext(base)[0] + ".xml") if base else None
         if target is None:
             report.skipped_images.append(f"{ann.filename!r}: file name is not a plain name "
                                          "inside the output folder")
+        elif len(os.fsencode(os.path.basename(target))) > longest:
+            report.skipped_images.append(f"{short(ann.filename)}: its annotation file name "
+                                         f"would be longer than the {longest} bytes the file "
+                                         "system allows")
         elif target in targets:
             report.skipped_images.append(f"{ann.filename!r}: a second image named {base}")
         elif base is not None:
@@ -135,8 +145,9 @@ def cmd_import(argv: Sequence[str]) -> int:
     report.images = len(targets)
     report.boxes = sum(len(ann.boxes) for ann in targets.values())
     report.relations = sum(len(ann.relations) for ann in targets.values())
-    for target, ann in targets.items():
-        write_voc(ann, target)
+    with StagedFolder(a.out) as stage:  # all or nothing: a failed run can be run again
+        for target, ann in targets.items():
+            stage.write(os.path.basename(target), lambda path, ann=ann: write_voc(ann, path))
     for line in report.skipped_images:
         print(f"skipped: {line}")
     for line in report.dangling:

@@ -12,6 +12,7 @@ from PyQt5.QtCore import Qt, pyqtSignal
 from PyQt5.QtGui import QCloseEvent, QColor, QPixmap
 from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QUndoView
 
+from ..atomic import sweep_folders
 from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
@@ -160,6 +161,7 @@ class MainWindow(QMainWindow):
             self.report_error("Cannot open folder", str(exc))
             return False
         self.dataset = dataset
+        sweep_folders(dataset.image_dir, dataset.save_dir)  # our stale temps, once a session
         self.doc.unload()  # the previous folder's image is not this folder's
         self.loader.clear()
         self.files_panel.model.set_dataset(dataset)
