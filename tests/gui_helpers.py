@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+import numpy as np
 from PyQt5.QtCore import QEvent, QMetaObject, QPoint, QPointF, Qt, QTimer
 from PyQt5.QtGui import QMouseEvent
 from PyQt5.QtTest import QTest
@@ -154,3 +155,36 @@ def export_from_menu(window, out, sgg: bool = False) -> None:
 
     QTimer.singleShot(0, fill)
     window.acts.export.trigger()
+
+
+def on_screen(widget) -> np.ndarray:
+    """What ``widget`` shows right now, as (h, w, 3) uint8 RGB: read from its window's backing
+    store after pending paints, not re-rendered (``grab()`` would paint afresh and hide ghosts
+    that a partial repaint left behind)."""
+    from PyQt5.QtGui import QImage
+
+    for _ in range(3):
+        QApplication.processEvents()
+        QTest.qWait(5)
+    window = widget.window()
+    top = widget.mapTo(window, QPoint(0, 0))
+    image = QApplication.primaryScreen().grabWindow(window.winId(), top.x(), top.y(),
+                                                    widget.width(), widget.height()).toImage()
+    image = image.convertToFormat(QImage.Format_RGB888)
+    data = np.frombuffer(image.constBits().asstring(image.sizeInBytes()), dtype=np.uint8)
+    return data.reshape(image.height(), image.bytesPerLine())[:, :image.width() * 3] \
+        .reshape(image.height(), image.width(), 3).copy()
+
+
+def pan(window, start: QPoint, delta: QPoint, steps: int = 4) -> None:
+    """Middle-drag the canvas by ``delta`` viewport pixels, painting after every step as a
+    real pan does."""
+    vp = window.view.viewport()
+    QTest.mousePress(vp, Qt.MiddleButton, Qt.NoModifier, start)
+    p = start
+    for i in range(1, steps + 1):
+        p = start + delta * i / steps
+        QApplication.sendEvent(vp, QMouseEvent(QEvent.MouseMove, QPointF(p), Qt.MiddleButton,
+                                               Qt.MiddleButton, Qt.NoModifier))
+        QApplication.processEvents()
+    QTest.mouseRelease(vp, Qt.MiddleButton, Qt.NoModifier, p)

@@ -14,10 +14,11 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 
-from PyQt5.QtCore import QPointF, QRectF, QSize, Qt, QTimer, pyqtSignal
+from PyQt5.QtCore import QPointF, QRect, QRectF, QSize, Qt, QTimer, pyqtSignal
 from PyQt5.QtGui import (
     QColor,
     QFont,
+    QFontMetrics,
     QKeyEvent,
     QMouseEvent,
     QPainter,
@@ -290,16 +291,33 @@ class CanvasView(QGraphicsView):
                 painter.fillRect(strip, brush)
         painter.restore()
 
+    def _overlay_rect(self) -> QRect:
+        """Where the corner info box is painted, in viewport pixels (empty without one)."""
+        if not self.overlay_lines:
+            return QRect()
+        fm = QFontMetrics(self._font)
+        w = max(fm.horizontalAdvance(t) for t in self.overlay_lines) + 16
+        return QRect(8, 8, w, fm.height() * len(self.overlay_lines) + 10)
+
+    def scrollContentsBy(self, dx: int, dy: int) -> None:  # noqa: N802
+        """A pan scrolls the painted pixels, the info box with them, and repaints only the
+        strip that came into view: the box would stay behind as a ghost (and be missing from
+        its corner) until the next full repaint. Repaint both places."""
+        super().scrollContentsBy(dx, dy)
+        box = self._overlay_rect()
+        if not box.isEmpty():
+            box.adjust(-2, -2, 2, 2)  # antialiased corners
+            self.viewport().update(box)
+            self.viewport().update(box.translated(dx, dy))
+
     def drawForeground(self, painter: QPainter, rect: QRectF) -> None:  # noqa: N802
         if not self.overlay_lines:
             return
+        box = QRectF(self._overlay_rect())
         painter.save()
         painter.resetTransform()
         painter.setFont(self._font)
         fm = painter.fontMetrics()
-        w = max(fm.horizontalAdvance(t) for t in self.overlay_lines) + 16
-        h = fm.height() * len(self.overlay_lines) + 10
-        box = QRectF(8, 8, w, h)
         painter.setPen(Qt.NoPen)
         painter.setBrush(self.overlay_colour)
         painter.drawRoundedRect(box, 4, 4)
