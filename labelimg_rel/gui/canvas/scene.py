@@ -435,11 +435,23 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
                 self.pending_clicked.emit(s, o, bool(event.modifiers() & Qt.ShiftModifier))
                 event.accept()
                 return
+            if isinstance(top, RelationItem):
+                self._select_arrow(top, bool(event.modifiers() & Qt.ControlModifier))
+                event.accept()
+                return
             if isinstance(top, BoxItem):
                 self.pick(top.box_id)
             elif top is None:
                 self.clear_picks()
         super().mousePressEvent(event)
+
+    def _select_arrow(self, arrow: RelationItem, toggle: bool) -> None:
+        """Select the arrow the click chose (its plate first): Qt's own press handler would
+        select whatever item is stacked on top there, e.g. a long arrow under the plate."""
+        if toggle:
+            arrow.setSelected(not arrow.isSelected())
+        elif not arrow.isSelected() or len(self.selectedItems()) > 1:
+            self.select_only(relation_ids=[arrow.relation_id])
 
     def mouseMoveEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
         if self._draw_item is not None and self._draw_origin is not None:
