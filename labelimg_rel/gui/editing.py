@@ -279,6 +279,8 @@ class EditController(QObject):
         triples = suggest_with_effector(ann, effector=self.effector() if self.effector else None,
                                         labels=self.labels)
         self.suggestions.replace(triples)
+        if triples and self.scene is not None:
+            self.scene.clear_focus()  # the box drawn last must not dim the suggestions
         self.message.emit(f"{len(triples)} suggestion(s): Enter accepts all, click one to accept,"
                           " Shift+click to change, Esc discards" if triples
                           else suggestion_note(self.labels)

@@ -40,6 +40,15 @@ class CanvasFocus:
             self._hover_box = None
         self._update_focus()
 
+    def clear_focus(self) -> None:
+        """Focus no box: unselect the boxes and forget the hovered one until the mouse enters
+        a box again. After G the user reads every suggestion; the box drawn last (still
+        selected, the mouse still on it) would dim all but its own."""
+        self._hover_box = None
+        if self.selected_box_ids():
+            self.select_only(relation_ids=self.selected_relation_ids())
+        self._update_focus()
+
     def set_focus_only(self, on: bool) -> None:
         """Show only the focused box's arrows (all arrows while no box is focused)."""
         self.focus_only = on
