@@ -15,7 +15,8 @@ from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QStyleOptionGraphi
 
 HANDLE_PX = 7.0  # half-size of a resize handle, in screen pixels
 Z_BOX, Z_ARROW, Z_TAG = 1.0, 2.0, 3.0
-ARROW_GLYPH_PX = 12  # room for the direction arrowhead on an arrow's plate
+ARROW_GLYPH_PX = 12  # room for the direction mark on an arrow's plate
+MARK_PEN_PX = 1.6
 
 
 def label_colour(label: str, known: list[str]) -> QColor:
@@ -30,15 +31,17 @@ def label_colour(label: str, known: list[str]) -> QColor:
 class Plate:
     """Text on a filled plate, measured and laid out once, drawn at a fixed screen size.
 
-    An arrow's plate (``direction``) also carries a small arrowhead pointing along its arrow,
-    so the plates of A->B and B->A side by side still say which way each one reads.
+    An arrow's plate (``direction``) also carries a small arrow (shaft and open head) pointing
+    along its arrow, so the plates of A->B and B->A side by side still say which way each one
+    reads. Not a filled triangle: one this small has no clear axis, and on a diagonal arrow
+    it reads as a down or left pointer.
     """
 
     _font: QFont | None = None
     _layouts: dict[str, tuple[QStaticText, float, float]] = {}  # text -> laid out, width, height
     # (fill rgba, outline rgba) -> (border pen, ink): plates are painted every frame, and a
     # frame has a handful of fills, so the pens are made once, not per plate and paint.
-    _styles: dict[tuple[int, int | None], tuple[QPen, QColor]] = {}
+    _styles: dict[tuple[int, int | None], tuple[QPen, QColor, QPen]] = {}
 
     def __init__(self, text: str = "", colour: QColor | None = None,
                  centred: bool = False, direction: bool = False) -> None:
@@ -55,7 +58,7 @@ class Plate:
         self.rect = QRectF()
         self.pos = QPointF()  # where it is anchored, in scene coordinates (arrow labels)
         self._text_at = QPointF()  # the text's top-left, set with the text
-        self._glyph: tuple[float, QPolygonF] | None = None  # (angle, arrowhead) last drawn
+        self._glyph: tuple[float, QPolygonF] | None = None  # (angle, mark) last drawn
         if text:
             self.set_text(text)
 
@@ -99,39 +102,42 @@ class Plate:
     def text_colour(self, fill: QColor | None = None) -> QColor:
         return QColor(Qt.white) if (fill or self.colour).lightnessF() < 0.6 else QColor(Qt.black)
 
-    def _style(self, fill: QColor) -> tuple[QPen, QColor]:
+    def _style(self, fill: QColor) -> tuple[QPen, QColor, QPen]:
         key = (fill.rgba(), self.outline.rgba() if self.outline is not None else None)
         style = Plate._styles.get(key)
         if style is None:
             ink = self.text_colour(fill)
             halo = QColor(Qt.black) if ink == QColor(Qt.white) else QColor(Qt.white)
             halo.setAlpha(170)
-            style = (QPen(self.outline or halo, 2 if self.outline else 1), ink)
+            mark = QPen(ink, MARK_PEN_PX, Qt.SolidLine, Qt.RoundCap, Qt.RoundJoin)
+            style = (QPen(self.outline or halo, 2 if self.outline else 1), ink, mark)
             if len(Plate._styles) < 1000:
                 Plate._styles[key] = style
         return style
 
-    def _arrowhead(self) -> QPolygonF:
-        """The direction glyph at the plate's left end, pointing along ``angle``."""
+    def _mark(self) -> QPolygonF:
+        """The direction mark at the plate's left end, pointing along ``angle``: one open
+        polyline, head barb - tip - other barb - tip - tail (the shaft)."""
         if self._glyph is None or self._glyph[0] != self.angle:
             c = QPointF(self.rect.left() + ARROW_GLYPH_PX / 2 + 1, self.rect.center().y())
-            r = ARROW_GLYPH_PX * 0.36
-            points = [QPointF(c.x() + r * math.cos(self.angle + da),
-                              c.y() + r * math.sin(self.angle + da)) for da in (0.0, 2.4, -2.4)]
-            self._glyph = (self.angle, QPolygonF(points))
+            a, half, barb = self.angle, ARROW_GLYPH_PX * 0.45, ARROW_GLYPH_PX * 0.36
+            tip = QPointF(c.x() + half * math.cos(a), c.y() + half * math.sin(a))
+            tail = QPointF(c.x() - half * math.cos(a), c.y() - half * math.sin(a))
+            barbs = [QPointF(tip.x() - barb * math.cos(a + da), tip.y() - barb * math.sin(a + da))
+                     for da in (0.55, -0.55)]
+            self._glyph = (a, QPolygonF([barbs[0], tip, barbs[1], tip, tail]))
         return self._glyph[1]
 
     def paint(self, painter: QPainter, fill: QColor | None = None) -> None:
         """Draw at the painter's origin, in device pixels (``fill`` overrides the colour)."""
         fill = fill or self.colour
-        pen, ink = self._style(fill)
+        pen, ink, mark = self._style(fill)
         painter.setPen(pen)
         painter.setBrush(fill)
         painter.drawRect(self.rect)
         if self.direction:
-            painter.setPen(Qt.NoPen)
-            painter.setBrush(ink)
-            painter.drawConvexPolygon(self._arrowhead())
+            painter.setPen(mark)
+            painter.drawPolyline(self._mark())
         painter.setPen(ink)
         painter.setFont(Plate._font)
         painter.drawStaticText(self._text_at, self._static)
