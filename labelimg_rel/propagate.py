@@ -4,9 +4,10 @@ containers barely move, only the arm does), so an annotator confirms instead of 
 Containers keep their boxes, optionally refined by normalised cross-correlation on a downscaled
 grey image (the template always comes from the human-labelled frame, so errors do not
 accumulate; the search starts where the previous frame found it, so slow drift is followed). The
-robot box moves by the displacement of the projected end effector when the caller can project it
-(poses + camera). Relations come from the geometric suggester, with the robot at its end effector
-when that is known, or are copied from the source frame.
+robot box follows the projected end effector when the caller can project it (poses + camera): its
+edge on the end effector's side moves with it, the base's edge stays (effector.follow_effector).
+Relations come from the geometric suggester, with the robot at its end effector when that is
+known, or are copied from the source frame.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import numpy as np
 from PIL import Image
 
 from .dataset import PROPAGATED_TAG, Dataset
-from .effector import EffectorPixel, suggest_with_effector
+from .effector import EffectorPixel, follow_effector, suggest_with_effector
 from .errors import AnnotationFileError
 from .model import ImageAnnotation, LabelSet
 
@@ -151,7 +152,8 @@ def carry(source: ImageAnnotation, source_name: str, target: ImageAnnotation,
     here = effector_px(target_name) if effector_px is not None and robot is not None else None
     there = effector_px(source_name) if effector_px is not None and here is not None else None
     if robot is not None and here is not None and there is not None:
-        _shift_box(target, robot, here[0] - there[0], here[1] - there[1])
+        target.set_box_rect(robot, follow_effector(target.boxes[robot].rect, there, here,
+                                                   target.width, target.height))
         out.moved_robot = True
     for bid, shift in (shifts or {}).items():
         if shift is None:

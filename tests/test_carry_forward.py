@@ -115,17 +115,13 @@ def test_with_the_camera_the_robot_box_follows_its_end_effector(make_window, tmp
     window.load_poses(demo["poses"])
     window.pose_panel.interpolate.setChecked(True)
     window.open_image(window.dataset.images[2])  # boxes only; frame 3 is unlabelled
-    robot = next(b for b in window.doc.ann.boxes.values() if b.label == "robot manipulator")
-    before = robot.rect
-    there = window.camera.effector_for(window.current)
     key(window, Qt.Key_D)
     assert window.carry.pending
-    here = window.camera.effector_for(window.current)
     key(window, Qt.Key_Return)
     moved = next(b for b in window.doc.ann.boxes.values() if b.label == "robot manipulator")
-    dx, dy = moved.xmin - before[0], moved.ymin - before[1]
-    assert abs(dx - (here[0] - there[0])) <= 1 and abs(dy - (here[1] - there[1])) <= 1
     truth = read_voc(os.path.join(demo["truth"], window.current[:-4] + ".xml"))
+    on_arm = next(b for b in truth.boxes.values() if b.label == "robot manipulator")
+    assert max(abs(a - b) for a, b in zip(moved.rect, on_arm.rect, strict=True)) <= 2
     assert {r.key for r in window.doc.ann.relations.values()} == \
         {r.key for r in truth.relations.values()}  # robot relations follow the end effector
 

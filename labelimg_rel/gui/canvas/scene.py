@@ -82,6 +82,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self.boxes: dict[int, BoxItem] = {}
         self.view_scale = 1.0
         self.arrows: dict[int, RelationItem] = {}
+        self._gap, self._head = 10.0, 14.0  # arrow lane gap and head length, set per image
         # Arrow indices, so moving one box re-lays out only its own arrows (O(its relations)).
         self._by_pair: dict[frozenset[int], set[int]] = {}
         self._by_box: dict[int, set[frozenset[int]]] = {}
@@ -113,6 +114,10 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         for arrow in self._all_arrows():
             arrow.zoom_changed()
         self.schedule_layout()
+
+    def arrow_metrics(self) -> tuple[float, float]:
+        """(lane gap, head length) of this image's arrows, in scene units."""
+        return self._gap, self._head
 
     def _all_arrows(self) -> list[RelationItem]:
         return [*self.arrows.values(), *self.pending_items.values()]
