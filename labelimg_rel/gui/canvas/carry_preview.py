@@ -11,7 +11,7 @@ same rules as the canvas's (plate_layout.py), again after each zoom.
 from __future__ import annotations
 
 from PyQt5.QtCore import QRectF, Qt
-from PyQt5.QtGui import QBrush, QColor, QPen, QTransform
+from PyQt5.QtGui import QBrush, QColor, QFont, QPen, QTransform
 from PyQt5.QtWidgets import QGraphicsRectItem, QGraphicsSimpleTextItem
 
 from .arrows import PENDING, ArrowLayer, RelationItem
@@ -22,7 +22,7 @@ from .view import CanvasView
 
 Rect = tuple[int, int, int, int]
 Z_PREVIEW = 50.0
-LABEL_RISE_PX = 18  # the label plate sits this far above its box, in screen pixels
+LABEL_RISE_PX = 16  # the label plate sits this far above its box, in screen pixels
 
 
 class CarryPreview:
@@ -33,6 +33,8 @@ class CarryPreview:
         self.boxes: list[QGraphicsRectItem] = []
         self.arrows: list[RelationItem] = []
         self._rects: list[Rect] = []
+        self._font = QFont()
+        self._font.setPixelSize(12)  # as the canvas's own labels and plates
         self.layer = ArrowLayer(lambda: self.arrows, self._lay_out_plates)
         self.layer.setZValue(Z_PREVIEW - 0.5)  # under the labels, as on the canvas
         view.zoom_changed.connect(self._zoomed)
@@ -48,6 +50,7 @@ class CarryPreview:
             item.setBrush(QBrush(QColor(0, 150, 60, 30)))
             item.setZValue(Z_PREVIEW)
             text = QGraphicsSimpleTextItem(label + " ?", item)
+            text.setFont(self._font)
             text.setBrush(QBrush(QColor(255, 255, 255)))
             text.setFlag(QGraphicsSimpleTextItem.ItemIgnoresTransformations)
             text.setPos(x1, y1)

@@ -293,7 +293,7 @@ class CanvasView(QGraphicsView):
 
     def _overlay_rect(self) -> QRect:
         """Where the corner info box is painted, in viewport pixels (empty without one)."""
-        if not self.overlay_lines:
+        if not getattr(self, "overlay_lines", None):  # scrolled while being built
             return QRect()
         fm = QFontMetrics(self._font)
         w = max(fm.horizontalAdvance(t) for t in self.overlay_lines) + 16
