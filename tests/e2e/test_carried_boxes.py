@@ -55,11 +55,12 @@ def test_carried_relations_are_drawn_before_space_and_space_adds_only_those(make
 def test_the_carried_robot_box_stays_on_the_arm(make_window, demo_data):
     window = _onto_unlabelled_frame(make_window, demo_data)
     carried = dict(window.carry.boxes)[ROBOT]
-    drawn = window.carry.preview.box_rects()[[lab for lab, _r in window.carry.boxes].index(ROBOT)]
-    assert (drawn.left(), drawn.top(), drawn.right(), drawn.bottom()) == carried
     truth = next(b.rect for b in _truth(demo_data, window.current).boxes.values()
                  if b.label == ROBOT)
-    assert max(abs(a - b) for a, b in zip(carried, truth, strict=True)) <= 2
+    off = max(abs(a - b) for a, b in zip(carried, truth, strict=True))
+    assert off <= 2, f"carried robot box {carried} is {off} px off the arm {truth}"
+    drawn = window.carry.preview.box_rects()[[lab for lab, _r in window.carry.boxes].index(ROBOT)]
+    assert (drawn.left(), drawn.top(), drawn.right(), drawn.bottom()) == carried
 
 
 def test_space_does_not_verify_carried_boxes_that_are_off_screen(make_window, demo_data):
