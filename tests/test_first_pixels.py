@@ -136,18 +136,18 @@ def test_boxes_are_painted_from_a_cache_only_when_there_are_many(make_window, tm
     assert load(BoxItem.CACHE_MIN_BOXES) == {QGraphicsItem.DeviceCoordinateCache}
 
 
-def test_a_plates_arrowhead_follows_its_arrow_and_its_text_stays_centred():
+def test_a_plates_direction_mark_follows_its_arrow_and_its_text_stays_centred():
     plate = Plate("left of", centred=True, direction=True)
     plate.angle = 0.0
-    right = [(p.x(), p.y()) for p in plate._arrowhead()]
+    right = [(p.x(), p.y()) for p in plate._mark()]  # barb, tip, barb, tip, tail
     plate.angle = math.pi / 2
-    down = [(p.x(), p.y()) for p in plate._arrowhead()]
+    down = [(p.x(), p.y()) for p in plate._mark()]
     assert right != down
-    assert right[0][0] > right[1][0]  # the tip points right
-    assert down[0][1] > down[1][1]  # then down
+    assert right[1][0] > right[4][0]  # the tip points right
+    assert down[1][1] > down[4][1]  # then down
     before = plate._text_at
     plate.set_text("on top of")
-    assert plate._text_at != before and plate._arrowhead() is not None
+    assert plate._text_at != before and plate._mark() is not None
 
 
 def test_the_background_is_painted_around_the_image_only_and_looks_the_same(
