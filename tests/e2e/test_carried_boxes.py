@@ -76,3 +76,14 @@ def test_space_does_not_verify_carried_boxes_that_are_off_screen(make_window, de
     window.view.fit_window()
     key(window, Qt.Key_Space)  # now seen: Space toggles verified as usual
     assert window.doc.ann.verified
+
+
+def test_space_does_not_verify_carried_predicates_that_found_no_room(make_window, demo_data):
+    window = _onto_unlabelled_frame(make_window, demo_data)
+    name = window.current
+    window.view.zoom_by(0.2)  # every box in view, but the plates are wider than the frame
+    assert len(window.carry.preview.shown_relations()) < 12
+    key(window, Qt.Key_Space)
+    assert window.current == name and not window.doc.ann.verified
+    assert len(window.doc.ann.relations) == 12
+    assert "had no room" in window.statusBar().currentMessage()
