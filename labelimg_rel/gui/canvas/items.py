@@ -39,8 +39,8 @@ class Plate:
 
     _font: QFont | None = None
     _layouts: dict[str, tuple[QStaticText, float, float]] = {}  # text -> laid out, width, height
-    # (fill rgba, outline rgba) -> (border pen, ink): plates are painted every frame, and a
-    # frame has a handful of fills, so the pens are made once, not per plate and paint.
+    # (fill rgba, outline rgba) -> (border pen, ink, mark pen): plates are painted every frame,
+    # and a frame has a handful of fills, so the pens are made once, not per plate and paint.
     _styles: dict[tuple[int, int | None], tuple[QPen, QColor, QPen]] = {}
 
     def __init__(self, text: str = "", colour: QColor | None = None,
