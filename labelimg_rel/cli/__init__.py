@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import codecs
+import difflib
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -62,8 +63,9 @@ def _cmd_demo(argv: Sequence[str]) -> int:
     p = Parser(prog="labelimg-rel demo", description="Write the sample robot-feeding dataset.")
     p.add_argument("out", help="output folder")
     p.add_argument("-n", type=int, default=12, help="number of frames (default 12)")
-    p.add_argument("--width", type=int, default=1920)
-    p.add_argument("--height", type=int, default=1080)
+    p.add_argument("--width", type=int, default=1920, help="frame width in pixels (default 1920)")
+    p.add_argument("--height", type=int, default=1080,
+                   help="frame height in pixels (default 1080)")
     a = p.parse_args(argv)
     if not (1 <= a.n <= 100_000 and 64 <= a.width <= 8192 and 64 <= a.height <= 8192):
         raise CliError("need 1 <= -n <= 100000 and a frame from 64x64 to 8192x8192")
@@ -96,8 +98,9 @@ def _cmd_convert(argv: Sequence[str]) -> int:
                             "Exit 0 when all converted, 1 when some were skipped (each "
                             "listed), 2 when none could be read or the output would replace "
                             "existing files without --overwrite.")
-    p.add_argument("src_dir")
-    p.add_argument("--to", required=True, choices=("voc", "createml-rel"))
+    p.add_argument("src_dir", help="folder of .xml / .json annotation files")
+    p.add_argument("--to", required=True, choices=("voc", "createml-rel"),
+                   help="voc: VOC + relations .xml; createml-rel: the reference tool's .json")
     p.add_argument("-o", "--out", required=True, help="output folder")
     p.add_argument("--images", help="image folder (the reference format needs image sizes)")
     p.add_argument("--overwrite", action="store_true",
@@ -242,6 +245,27 @@ def _tolerant_output() -> None:
         reconfigure = getattr(stream, "reconfigure", None)
         if reconfigure is not None and getattr(stream, "errors", "") == "strict":
             reconfigure(errors="labelimg-rel-replace")
+def _refuse_unknown_command(args: Sequence[str]) -> None:
+    """A first word that is neither a command nor an existing path (nor path-like) is a typo of a
+    command, not an image folder: say so, with the nearest command and the list."""
+    word = args[0] if args else ""
+    if not word or word.startswith("-") or os.path.exists(word) or "/" in word \
+            or os.sep in word:
+        return
+    close = difflib.get_close_matches(word, COMMANDS, n=1, cutoff=0.6)
+    hint = f" (did you mean {close[0]}?)" if close else ""
+    raise CliError(f"unknown command {word!r}{hint}; commands: {', '.join(sorted(COMMANDS))}"
+                   " (or an image folder to open in the window)")
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush into the closed pipe does not
+    print 'Exception ignored … BrokenPipeError' (the recipe of Python's signal docs)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # a stdout without a file descriptor
+        pass
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -250,6 +274,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args and args[0] in COMMANDS:
             return COMMANDS[args[0]](args[1:])
+        _refuse_unknown_command(args)
         return _run_gui(args)
     except CliError as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
@@ -257,6 +282,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except AnnotationFileError as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # `| head` stopped reading: nothing to say, to anyone
+        _silence_stdout()
+        return EXIT_FOUND
     except OSError as exc:  # what the core did not already name: still one line, no traceback
         where = f"{exc.filename}: " if exc.filename else ""
         print(f"labelimg-rel: {where}{exc.strerror or exc}", file=sys.stderr)
