@@ -29,6 +29,7 @@ from .common import (
     existing_file,
     refuse_existing,
 )
+from .eval import cmd_eval
 from .poses import cmd_poses
 from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
@@ -184,6 +185,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "propagate": cmd_propagate,
     "extract": cmd_extract,
     "calibrate": cmd_calibrate,
+    "eval": cmd_eval,
 }
 
 

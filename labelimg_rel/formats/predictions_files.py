@@ -1,0 +1,340 @@
+"""Readers of model predictions: Scene-Graph-Benchmark's custom output, our own prediction JSON
+and COCO detection results. Pure functions from bytes to :class:`RawImage` records, no Qt.
+
+Each reader checks what it reads (lengths agree, indices in range, numbers finite) and turns a
+problem into one AnnotationFileError line naming the file, so a truncated or foreign file is
+refused instead of half-loaded. Names stay as the file spells them; mapping them onto the
+folder's label set is ``predictions.py``'s job.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import AnnotationFileError
+from .common import load_json_bytes, read_file_bytes, short
+
+_orjson: Any
+try:  # the optional [fast] extra: several times faster on a 100 MB prediction file
+    import orjson as _orjson
+except ImportError:  # pragma: no cover - exercised where orjson is not installed
+    _orjson = None
+
+OUR_FORMAT = "labelimg-rel-predictions"
+SGB_INFO_FILE = "custom_data_info.json"
+
+
+@dataclass
+class RawImage:
+    """One image's predictions as read: boxes xyxy in ``space`` ("frame" pixels or SGB's
+    "resized" input), labels/predicates as indices into the file's name lists."""
+
+    file: str
+    boxes: np.ndarray  # (N, 4) float64
+    box_labels: np.ndarray  # (N,) int64 into RawFile.classes
+    box_scores: np.ndarray  # (N,) float64
+    rel_pairs: np.ndarray  # (R, 2) int64 box indices
+    rel_labels: np.ndarray  # (R,) int64 into RawFile.predicates
+    rel_scores: np.ndarray  # (R,) float64
+    rel_all: np.ndarray | None  # (R, P) per-predicate scores (NaN: not given), or None
+
+
+@dataclass
+class RawFile:
+    fmt: str  # "sgb", "ours", "coco"
+    space: str  # "resized" (SGB) or "frame"
+    classes: list[str]
+    predicates: list[str]
+    images: list[RawImage]
+
+
+def parse_json(path: str) -> Any:
+    data = read_file_bytes(path)
+    if _orjson is not None:
+        try:
+            return _orjson.loads(data[3:] if data.startswith(b"\xef\xbb\xbf") else data)
+        except _orjson.JSONDecodeError:
+            pass  # the standard library's message names the line
+    return load_json_bytes(data, path)
+
+
+def detect(doc: Any) -> str | None:
+    """Which reader a parsed file needs, from its shape; None for none of ours."""
+    if isinstance(doc, dict):
+        if doc.get("format") == OUR_FORMAT:
+            return "ours"
+        first = next(iter(doc.values()), None) if doc else None
+        if isinstance(first, dict) and "rel_pairs" in first and "bbox" in first:
+            return "sgb"
+        if doc and all(isinstance(v, dict) for v in doc.values()) and \
+                all(k.isdigit() for k in doc):
+            return "sgb"
+        if "images" in doc and "annotations" in doc:
+            return "coco-ground-truth"
+    if isinstance(doc, list) and (not doc or isinstance(doc[0], dict)
+                                  and {"image_id", "category_id", "bbox"} <= doc[0].keys()):
+        return "coco"
+    return None
+
+
+# ---- checks ---------------------------------------------------------------------------------
+def _array(raw: Any, path: str, what: str, shape: tuple[int, ...], dtype: type) -> np.ndarray:
+    """``raw`` as a checked array; ``shape`` uses -1 for any length (an empty list is fine)."""
+    if not isinstance(raw, list):
+        raise AnnotationFileError(path, f"{what}: expected a list, got {short(raw)}")
+    try:
+        arr = np.asarray(raw, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise AnnotationFileError(path, f"{what}: not a list of numbers") from None
+    if arr.size == 0:
+        arr = arr.reshape((0, *shape[1:]))
+    if arr.ndim != len(shape) or \
+            any(s not in (-1, d) for s, d in zip(shape, arr.shape, strict=True)):
+        raise AnnotationFileError(path, f"{what}: expected shape {shape}, got {arr.shape}")
+    if not np.isfinite(arr).all():
+        raise AnnotationFileError(path, f"{what}: holds a non-finite number")
+    if dtype is int:
+        if not (arr == np.round(arr)).all():
+            raise AnnotationFileError(path, f"{what}: expected whole numbers")
+        return arr.astype(np.int64)
+    return arr
+
+
+def _index(arr: np.ndarray, size: int, path: str, what: str) -> None:
+    if arr.size and (arr.min() < 0 or arr.max() >= size):
+        raise AnnotationFileError(path, f"{what}: index {int(arr.max())} out of range "
+                                        f"(0-{size - 1})")
+
+
+def _names(raw: Any, path: str, what: str) -> list[str]:
+    if not isinstance(raw, list) or not all(isinstance(n, str) for n in raw):
+        raise AnnotationFileError(path, f"{what}: expected a list of names")
+    return list(raw)
+
+
+def _field(entry: Any, key: str, path: str, where: str) -> Any:
+    if not isinstance(entry, dict) or key not in entry:
+        raise AnnotationFileError(path, f"{where}: no '{key}'")
+    return entry[key]
+
+
+# ---- Scene-Graph-Benchmark custom output ----------------------------------------------------
+def read_sgb(doc: dict[str, Any], path: str, info_path: str | None = None) -> RawFile:
+    """``custom_prediction.json`` (index -> bbox, bbox_labels, bbox_scores, rel_pairs,
+    rel_labels, rel_scores, rel_all_scores) with ``custom_data_info.json`` (idx_to_files,
+    ind_to_classes, ind_to_predicates; found beside it unless given). Index 0 of both name
+    lists is SGB's background; rel_all_scores keep their background column until here."""
+    info_path = info_path or os.path.join(os.path.dirname(os.path.abspath(path)), SGB_INFO_FILE)
+    if not os.path.exists(info_path):
+        raise AnnotationFileError(path, f"SGB predictions need {SGB_INFO_FILE} beside them "
+                                        f"(not found: {info_path})")
+    info = parse_json(info_path)
+    if not isinstance(info, dict):
+        raise AnnotationFileError(info_path, "expected an object with idx_to_files, "
+                                             "ind_to_classes, ind_to_predicates")
+    files = _names(_field(info, "idx_to_files", info_path, "custom_data_info"), info_path,
+                   "idx_to_files")
+    classes = _names(_field(info, "ind_to_classes", info_path, "custom_data_info"), info_path,
+                     "ind_to_classes")
+    predicates = _names(_field(info, "ind_to_predicates", info_path, "custom_data_info"),
+                        info_path, "ind_to_predicates")
+    if len(classes) < 2 or len(predicates) < 2:
+        raise AnnotationFileError(info_path, "ind_to_classes and ind_to_predicates need the "
+                                             "background entry and at least one name")
+    n_pred = len(predicates)
+    images = []
+    for key, entry in doc.items():
+        where = f"image {key}"
+        if not key.isdigit() or int(key) >= len(files):
+            raise AnnotationFileError(path, f"{where}: no such index in idx_to_files "
+                                            f"({len(files)} files)")
+        boxes = _array(_field(entry, "bbox", path, where), path, f"{where} bbox", (-1, 4), float)
+        n = len(boxes)
+        labels = _array(_field(entry, "bbox_labels", path, where), path,
+                        f"{where} bbox_labels", (n,), int)
+        _index(labels, len(classes), path, f"{where} bbox_labels")
+        scores = _array(_field(entry, "bbox_scores", path, where), path,
+                        f"{where} bbox_scores", (n,), float)
+        pairs = _array(_field(entry, "rel_pairs", path, where), path, f"{where} rel_pairs",
+                       (-1, 2), int)
+        _index(pairs, n, path, f"{where} rel_pairs")
+        r = len(pairs)
+        rel_labels = _array(_field(entry, "rel_labels", path, where), path,
+                            f"{where} rel_labels", (r,), int)
+        _index(rel_labels, n_pred, path, f"{where} rel_labels")
+        rel_scores = _array(_field(entry, "rel_scores", path, where), path,
+                            f"{where} rel_scores", (r,), float)
+        rel_all = None
+        if entry.get("rel_all_scores") is not None:
+            rel_all = _array(entry["rel_all_scores"], path, f"{where} rel_all_scores",
+                             (r, n_pred), float)[:, 1:]
+        if rel_labels.size and rel_labels.min() < 1:
+            raise AnnotationFileError(path, f"{where} rel_labels: 0 is SGB's background")
+        images.append(RawImage(files[int(key)], boxes, labels - 1, scores, pairs,
+                               rel_labels - 1, rel_scores, rel_all))
+    if any(lbl.size and lbl.min() < 0 for lbl in (im.box_labels for im in images)):
+        raise AnnotationFileError(path, "bbox_labels: 0 is SGB's background")
+    return RawFile("sgb", "resized", classes[1:], predicates[1:], images)
+
+
+# ---- our own prediction JSON ----------------------------------------------------------------
+class _Vocab:
+    def __init__(self, names: list[str] | None = None) -> None:
+        self.names: list[str] = list(names or [])
+        self.index = {n: i for i, n in enumerate(self.names)}
+
+    def id(self, name: Any, path: str, what: str) -> int:
+        if not isinstance(name, str) or not name.strip():
+            raise AnnotationFileError(path, f"{what}: expected a name, got {short(name)}")
+        found = self.index.get(name)
+        if found is None:
+            found = self.index[name] = len(self.names)
+            self.names.append(name)
+        return found
+
+
+def _score(raw: Any, path: str, what: str) -> float:
+    if isinstance(raw, bool) or not isinstance(raw, (int, float)) or not math.isfinite(raw):
+        raise AnnotationFileError(path, f"{what}: expected a finite score, got {short(raw)}")
+    return float(raw)
+
+
+def read_ours(doc: dict[str, Any], path: str) -> RawFile:
+    """``{"format": "labelimg-rel-predictions", "version": 1, "predicates": [...optional order of
+    score vectors], "images": [{"file", "boxes": [{"label", "box": [x1, y1, x2, y2], "score"}],
+    "relations": [{"subject", "object", "predicate", "score", "scores": [...]}]}]}``; a
+    relation may also be the list ``[subject, object, predicate, score]``. Boxes in frame px."""
+    if doc.get("version", 1) != 1:
+        raise AnnotationFileError(path, f"version {short(doc.get('version'))} is not one this "
+                                        "tool reads (1)")
+    order = doc.get("predicates")
+    classes, predicates = _Vocab(), _Vocab(_names(order, path, "predicates") if order else None)
+    n_vector = len(predicates.names) if order else 0
+    entries = doc.get("images")
+    if not isinstance(entries, list):
+        raise AnnotationFileError(path, "'images': expected a list of images")
+    images = []
+    for i, entry in enumerate(entries):
+        where = f"images[{i}]"
+        name = _field(entry, "file", path, where)
+        if not isinstance(name, str) or not name:
+            raise AnnotationFileError(path, f"{where}: 'file' must name the image")
+        raw_boxes = entry.get("boxes") or []
+        raw_rels = entry.get("relations") or []
+        if not isinstance(raw_boxes, list) or not isinstance(raw_rels, list):
+            raise AnnotationFileError(path, f"{where}: 'boxes' and 'relations' must be lists")
+        coords, labels, scores = [], [], []
+        for j, b in enumerate(raw_boxes):
+            bw = f"{where} box {j}"
+            coords.append(_field(b, "box", path, bw))
+            labels.append(classes.id(_field(b, "label", path, bw), path, f"{bw} label"))
+            scores.append(_score(b.get("score", 1.0), path, f"{bw} score"))
+        boxes = _array(coords, path, f"{where} boxes", (-1, 4), float)
+        pairs, rel_labels, rel_scores, vectors = [], [], [], []
+        for j, r in enumerate(raw_rels):
+            rw = f"{where} relation {j}"
+            if isinstance(r, list):
+                if len(r) != 4:
+                    raise AnnotationFileError(path, f"{rw}: expected [subject, object, "
+                                                    "predicate, score]")
+                s, o, pred, sc, vec = r[0], r[1], r[2], r[3], None
+            else:
+                s, o = _field(r, "subject", path, rw), _field(r, "object", path, rw)
+                pred, sc, vec = r.get("predicate"), r.get("score"), r.get("scores")
+            if vec is not None:
+                if not n_vector:
+                    raise AnnotationFileError(path, f"{rw}: 'scores' needs the file's "
+                                                    "'predicates' list (their order)")
+                v = _array(vec, path, f"{rw} scores", (n_vector,), float)
+                vectors.append(v)
+                if pred is None:
+                    pred = predicates.names[int(np.argmax(v))]
+                if sc is None:
+                    sc = float(v[predicates.index[pred]]) if pred in predicates.index else None
+            elif vectors:
+                raise AnnotationFileError(path, f"{rw}: no 'scores' while others have them")
+            pairs.append([s, o])
+            rel_labels.append(predicates.id(pred, path, f"{rw} predicate"))
+            rel_scores.append(_score(sc, path, f"{rw} score"))
+        pair_arr = _array(pairs, path, f"{where} relation ends", (-1, 2), int)
+        _index(pair_arr, len(boxes), path, f"{where} relation ends")
+        all_scores = None
+        if vectors:
+            all_scores = np.full((len(pairs), len(predicates.names)), np.nan)
+            all_scores[:, :n_vector] = np.asarray(vectors)
+        images.append(RawImage(name, boxes, np.asarray(labels, dtype=np.int64),
+                               np.asarray(scores, dtype=np.float64), pair_arr,
+                               np.asarray(rel_labels, dtype=np.int64),
+                               np.asarray(rel_scores, dtype=np.float64), all_scores))
+    width = len(predicates.names)
+    for im in images:  # predicates first met after an image's vectors: NaN (not given)
+        if im.rel_all is not None and im.rel_all.shape[1] < width:
+            pad = np.full((len(im.rel_all), width - im.rel_all.shape[1]), np.nan)
+            im.rel_all = np.hstack([im.rel_all, pad])
+    return RawFile("ours", "frame", classes.names, predicates.names, images)
+
+
+# ---- COCO detection results -----------------------------------------------------------------
+def read_coco(results: list[Any], path: str, coco_path: str | None) -> RawFile:
+    """``[{image_id, category_id, bbox: [x, y, w, h], score}]`` (frame pixels) with the COCO file
+    whose ``images`` (id, file_name) and ``categories`` (id, name) they refer to. Box only."""
+    if coco_path is None:
+        raise AnnotationFileError(path, "COCO detection results need the COCO file that names "
+                                        "their images and categories (--coco FILE)")
+    coco = parse_json(coco_path)
+    if not isinstance(coco, dict) or not isinstance(coco.get("images"), list) or \
+            not isinstance(coco.get("categories"), list):
+        raise AnnotationFileError(coco_path, "expected a COCO file with 'images' and "
+                                             "'categories'")
+    files, cats = {}, {}
+    for im in coco["images"]:
+        files[_field(im, "id", coco_path, "image")] = _field(im, "file_name", coco_path, "image")
+    for c in coco["categories"]:
+        cats[_field(c, "id", coco_path, "category")] = _field(c, "name", coco_path, "category")
+    classes = _Vocab()
+    per_image: dict[Any, tuple[list, list, list]] = {}
+    for i, det in enumerate(results):
+        where = f"result {i}"
+        image_id, cat = _field(det, "image_id", path, where), _field(det, "category_id", path,
+                                                                     where)
+        if image_id not in files:
+            raise AnnotationFileError(path, f"{where}: image_id {short(image_id)} is not in "
+                                            f"{coco_path}")
+        if cat not in cats:
+            raise AnnotationFileError(path, f"{where}: category_id {short(cat)} is not in "
+                                            f"{coco_path}")
+        box = _array(_field(det, "bbox", path, where), path, f"{where} bbox", (4,), float)
+        coords, labels, scores = per_image.setdefault(image_id, ([], [], []))
+        coords.append([box[0], box[1], box[0] + box[2], box[1] + box[3]])
+        labels.append(classes.id(cats[cat], path, f"{where} category"))
+        scores.append(_score(det.get("score", 1.0), path, f"{where} score"))
+    empty_pairs = np.zeros((0, 2), dtype=np.int64)
+    images = [RawImage(str(files[image_id]), np.asarray(c, dtype=np.float64),
+                       np.asarray(lbl, dtype=np.int64), np.asarray(s, dtype=np.float64),
+                       empty_pairs, np.zeros(0, dtype=np.int64), np.zeros(0), None)
+              for image_id, (c, lbl, s) in per_image.items()]
+    return RawFile("coco", "frame", classes.names, [], images)
+
+
+def read_prediction_file(path: str, companion: str | None = None) -> RawFile:
+    """Any of the three formats, told apart by their content; ``companion`` is SGB's
+    custom_data_info.json (default: beside the file) or the COCO file of COCO results."""
+    doc = parse_json(path)
+    kind = detect(doc)
+    if kind == "ours":
+        return read_ours(doc, path)
+    if kind == "sgb":
+        return read_sgb(doc, path, companion)
+    if kind == "coco":
+        return read_coco(doc, path, companion)
+    if kind == "coco-ground-truth":
+        raise AnnotationFileError(path, "this is a COCO ground-truth file; give the detection "
+                                        "results (a list of detections) with --coco THIS_FILE")
+    raise AnnotationFileError(path, "not a prediction file this tool reads (SGB "
+                                    "custom_prediction.json, labelimg-rel-predictions JSON, or "
+                                    "COCO detection results)")

@@ -1,0 +1,269 @@
+"""Scene-graph recall as Scene-Graph-Benchmark (SGB) computes it, on our labels.
+
+The rules (SGB's ``sgg_eval.py`` / ``vg_eval.py``, after Neural-MOTIFS), restated:
+
+* A predicted triple matches a labelled one when subject label, predicate and object label are
+  equal and, in sgdet, both boxes reach IoU >= 0.5 (IoU counts pixels inclusively: widths and
+  heights get +1, as SGB's ``boxlist_iou``). In sgcls/predcls the model was given the labelled
+  boxes; a predicted box stands for the labelled box it overlaps most (and, in predcls, takes
+  its label).
+* Graph constraint: each predicted pair carries its best non-background predicate; pairs are
+  ranked by relation score x subject score x object score (SGB's post-processor). No graph
+  constraint: every (pair, predicate) is a candidate, ranked by predicate score x both object
+  scores (object scores are 1 in predcls), and the top 100 are kept. Ties keep file order.
+* Recall@K of an image: labelled triples matched by any of the top K / labelled triples. The
+  figure is the mean over images; images without labelled or without predicted relations are
+  left out (they are counted, not averaged).
+* Mean recall@K: per predicate, the mean over images where it is labelled of that image's
+  recall of it; then the mean over every predicate of the set, 0 for one never labelled.
+
+Each figure is also split into relations that involve the robot and those that do not.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .model import ImageAnnotation
+from .predictions import PredictionSet
+
+KS = (20, 50, 100)
+NOGC_TOP = 100  # SGB keeps the 100 best (pair, predicate) candidates without the constraint
+MODES = ("sgdet", "sgcls", "predcls")
+SUBSETS = ("all", "robot", "other")
+
+
+def box_iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(len(a), len(b)) IoU of xyxy boxes with SGB's +1 pixel convention."""
+    a, b = np.asarray(a, dtype=np.float64).reshape(-1, 4), np.asarray(b, np.float64).reshape(-1, 4)
+    area_a = (a[:, 2] - a[:, 0] + 1) * (a[:, 3] - a[:, 1] + 1)
+    area_b = (b[:, 2] - b[:, 0] + 1) * (b[:, 3] - b[:, 1] + 1)
+    lt = np.maximum(a[:, None, :2], b[None, :, :2])
+    rb = np.minimum(a[:, None, 2:], b[None, :, 2:])
+    wh = np.clip(rb - lt + 1, 0, None)
+    inter = wh[..., 0] * wh[..., 1]
+    return inter / (area_a[:, None] + area_b[None, :] - inter)
+
+
+@dataclass
+class GroundTruth:
+    boxes: np.ndarray  # (N, 4)
+    labels: np.ndarray  # (N,) class ids
+    rels: np.ndarray  # (G, 3) subject index, object index, predicate id
+
+
+@dataclass
+class Predicted:
+    boxes: np.ndarray  # (M, 4) frame pixels
+    labels: np.ndarray  # (M,) class ids
+    scores: np.ndarray  # (M,)
+    pairs: np.ndarray  # (R, 2)
+    rel_labels: np.ndarray  # (R,) predicate ids
+    rel_scores: np.ndarray  # (R,)
+    rel_all: np.ndarray | None  # (R, P) scores per predicate id, NaN where not given
+
+
+def image_hits(gt: GroundTruth, pred: Predicted, mode: str = "sgdet", iou: float = 0.5,
+               n_predicates: int | None = None) -> dict[str, dict[int, np.ndarray]]:
+    """For "gc" and "nogc", K -> (G,) bool: which labelled triples the top K match."""
+    pb, pl = pred.boxes, pred.labels
+    if mode != "sgdet" and len(pb) and len(gt.boxes):
+        overlap = box_iou(pb, gt.boxes)
+        best, good = overlap.argmax(1), overlap.max(1) >= iou
+        pb = pb.copy()
+        pb[good] = gt.boxes[best[good]]
+        if mode == "predcls":
+            pl = pl.copy()
+            pl[good] = gt.labels[best[good]]
+    gs, go, gp = gt.rels[:, 0], gt.rels[:, 1], gt.rels[:, 2]
+    ps, po = pred.pairs[:, 0], pred.pairs[:, 1]
+    overlap = box_iou(gt.boxes, pb)
+    pair_ok = ((gt.labels[gs][:, None] == pl[ps][None, :])
+               & (gt.labels[go][:, None] == pl[po][None, :])
+               & (overlap[gs][:, ps] >= iou) & (overlap[go][:, po] >= iou))  # (G, R)
+    if pred.rel_all is not None:
+        filled = np.where(np.isnan(pred.rel_all), -np.inf, pred.rel_all)
+        best_pred, best_score = filled.argmax(1), filled.max(1)
+    else:
+        best_pred, best_score = pred.rel_labels, pred.rel_scores
+    triple = best_score * pred.scores[ps] * pred.scores[po]
+    order = np.argsort(-triple, kind="stable")[:max(KS)]
+    gc = pair_ok[:, order] & (gp[:, None] == best_pred[order][None, :])
+    obj = np.ones(len(pl)) if mode == "predcls" else pred.scores
+    per_pair = obj[ps] * obj[po]
+    if pred.rel_all is not None:
+        cand = per_pair[:, None] * pred.rel_all
+    else:
+        width = n_predicates or (int(pred.rel_labels.max()) + 1 if len(pred.rel_labels) else 1)
+        cand = np.full((len(ps), width), np.nan)
+        cand[np.arange(len(ps)), pred.rel_labels] = per_pair * pred.rel_scores
+    flat = cand.ravel()
+    valid = np.flatnonzero(~np.isnan(flat))
+    top = valid[np.argsort(-flat[valid], kind="stable")[:NOGC_TOP]]
+    rows, preds = np.divmod(top, cand.shape[1])
+    nogc = pair_ok[:, rows] & (gp[:, None] == preds[None, :])
+    return {"gc": {k: gc[:, :k].any(1) for k in KS},
+            "nogc": {k: nogc[:, :k].any(1) for k in KS}}
+
+
+@dataclass
+class ImageResult:
+    name: str
+    predicates: np.ndarray  # (G,) labelled predicate ids
+    robot: np.ndarray  # (G,) bool: the triple involves the robot
+    hits: dict[str, dict[int, np.ndarray]]
+
+    def recall(self, kind: str = "gc", k: int = 50) -> float:
+        return float(self.hits[kind][k].mean())
+
+
+@dataclass
+class Figures:
+    """One subset's figures; None where no image contributed."""
+
+    images: int
+    relations: int
+    recall: dict[str, dict[int, float | None]]  # "gc"/"nogc" -> K -> R@K
+    mean_recall: dict[str, dict[int, float | None]]  # over every predicate of the set
+    mean_recall_present: dict[str, dict[int, float | None]]  # over labelled predicates only
+    per_predicate: dict[str, dict[str, dict[int, float | None]]]  # kind -> predicate -> K
+
+    def to_json(self) -> dict:
+        def keyed(d: dict[int, float | None]) -> dict[str, float | None]:
+            return {f"@{k}": v for k, v in d.items()}
+
+        return {"images": self.images, "relations": self.relations,
+                **{f"{name}_{kind}": keyed(table[kind])
+                   for name, table in (("recall", self.recall), ("mean_recall", self.mean_recall),
+                                       ("mean_recall_present", self.mean_recall_present))
+                   for kind in ("gc", "nogc")},
+                "per_predicate": {kind: {p: keyed(v) for p, v in per.items()}
+                                  for kind, per in self.per_predicate.items()}}
+
+
+def figures(results: list[ImageResult], predicates: list[str], subset: str = "all") -> Figures:
+    """Averages as SGB takes them, over the relations of ``subset`` ("all", "robot", "other")."""
+    recall: dict[str, dict[int, float | None]] = {}
+    mean: dict[str, dict[int, float | None]] = {}
+    present: dict[str, dict[int, float | None]] = {}
+    per: dict[str, dict[str, dict[int, float | None]]] = {}
+    masks = [r.robot if subset == "robot" else ~r.robot if subset == "other"
+             else np.ones(len(r.robot), dtype=bool) for r in results]
+    used = [(r, m) for r, m in zip(results, masks, strict=True) if m.any()]
+    for kind in ("gc", "nogc"):
+        recall[kind], mean[kind], present[kind] = {}, {}, {}
+        per[kind] = {p: {} for p in predicates}
+        for k in KS:
+            rec = [float(r.hits[kind][k][m].mean()) for r, m in used]
+            recall[kind][k] = float(np.mean(rec)) if rec else None
+            collect: dict[int, list[float]] = {}
+            for r, m in used:
+                hit, labels = r.hits[kind][k][m], r.predicates[m]
+                for p in np.unique(labels):
+                    sel = labels == p
+                    collect.setdefault(int(p), []).append(float(hit[sel].mean()))
+            values = []
+            for i, p in enumerate(predicates):
+                got = collect.get(i)
+                per[kind][p][k] = float(np.mean(got)) if got else None
+                values.append(per[kind][p][k])
+            shown = [v for v in values if v is not None]
+            mean[kind][k] = (sum(shown) / len(values)) if values and used else None
+            present[kind][k] = float(np.mean(shown)) if shown else None
+    return Figures(len(used), int(sum(m.sum() for _r, m in used)), recall, mean, present, per)
+
+
+@dataclass
+class Evaluation:
+    mode: str
+    iou: float
+    predicates: list[str]  # the set mean recall averages over
+    results: list[ImageResult] = field(default_factory=list)
+    labelled: int = 0  # frames with an annotation
+    no_labelled_relations: int = 0
+    no_predicted_relations: int = 0  # with labelled relations, but none predicted
+    not_predicted: int = 0  # of those, the predictions do not name the frame at all
+
+    def figures(self, subset: str = "all") -> Figures:
+        return figures(self.results, self.predicates, subset)
+
+    def to_json(self) -> dict:
+        return {"mode": self.mode, "iou": self.iou,
+                "images": {"labelled": self.labelled, "evaluated": len(self.results),
+                           "no_labelled_relations": self.no_labelled_relations,
+                           "no_predicted_relations": self.no_predicted_relations,
+                           "not_in_predictions": self.not_predicted},
+                "predicates": self.predicates,
+                **{s: self.figures(s).to_json() for s in SUBSETS}}
+
+
+class Vocabulary:
+    """Names -> ids shared by labels and predictions (the prediction file's order first, so
+    its score vectors' columns are the first predicate ids)."""
+
+    def __init__(self, names: Iterable[str] = ()) -> None:
+        self.ids: dict[str, int] = {}
+        for n in names:
+            self.id(n)
+
+    def id(self, name: str) -> int:
+        return self.ids.setdefault(name, len(self.ids))
+
+    def names(self) -> list[str]:
+        return list(self.ids)
+
+
+def ground_truth(ann: ImageAnnotation, classes: Vocabulary, predicates: Vocabulary
+                 ) -> tuple[GroundTruth, list[int]]:
+    """The annotation as SGB's arrays, and the box ids in row order."""
+    ids = list(ann.boxes)
+    row = {bid: i for i, bid in enumerate(ids)}
+    boxes = np.array([ann.boxes[b].rect for b in ids], dtype=np.float64).reshape(-1, 4)
+    labels = np.array([classes.id(ann.boxes[b].label) for b in ids], dtype=np.int64)
+    rels = np.array([(row[r.subject_id], row[r.object_id], predicates.id(r.predicate))
+                     for r in ann.relations.values()], dtype=np.int64).reshape(-1, 3)
+    return GroundTruth(boxes, labels, rels), ids
+
+
+def evaluate(frames: Iterable[tuple[str, ImageAnnotation]], preds: PredictionSet,
+             predicate_set: list[str], mode: str = "sgdet", iou: float = 0.5,
+             robot_label: str = "robot manipulator") -> Evaluation:
+    """Score ``preds`` against the labelled ``frames`` (name, annotation)."""
+    if mode not in MODES:
+        raise ValueError(f"mode must be one of {MODES}")
+    classes, predicates = Vocabulary(preds.classes), Vocabulary(preds.predicates)
+    for p in predicate_set:
+        predicates.id(p)
+    n_file_predicates = len(preds.predicates)
+    ev = Evaluation(mode, iou, list(predicate_set))
+    for name, ann in frames:
+        ev.labelled += 1
+        if not ann.relations:
+            ev.no_labelled_relations += 1
+            continue
+        gt, _ids = ground_truth(ann, classes, predicates)
+        raw = preds.images.get(name)
+        if raw is None or not len(raw.rel_pairs):
+            ev.no_predicted_relations += 1
+            ev.not_predicted += raw is None
+            continue
+        pred = Predicted(preds.frame_boxes(raw, ann.width, ann.height), raw.box_labels,
+                         raw.box_scores, raw.rel_pairs, raw.rel_labels, raw.rel_scores,
+                         raw.rel_all)
+        hits = image_hits(gt, pred, mode, iou, max(n_file_predicates, 1))
+        robot_id = classes.ids.get(robot_label, -1)
+        robot = (gt.labels[gt.rels[:, 0]] == robot_id) | (gt.labels[gt.rels[:, 1]] == robot_id)
+        ev.results.append(ImageResult(name, gt.rels[:, 2], robot, hits))
+    known = set(ev.predicates)
+    ev.predicates += [p for p in predicates.names() if p not in known
+                      and any((r.predicates == predicates.ids[p]).any() for r in ev.results)]
+    # Figures index predicates by id; keep the set's order but look ids up by name.
+    order = [predicates.ids[p] for p in ev.predicates]
+    remap = np.full(len(predicates.ids), -1, dtype=np.int64)
+    remap[order] = np.arange(len(order))
+    for r in ev.results:
+        r.predicates = remap[r.predicates]
+    return ev
