@@ -251,22 +251,26 @@ def read_ours(doc: dict[str, Any], path: str) -> RawFile:
                     raise AnnotationFileError(path, f"{rw}: 'scores' needs the file's "
                                                     "'predicates' list (their order)")
                 v = _array(vec, path, f"{rw} scores", (n_vector,), float)
-                vectors.append(v)
                 if pred is None:
                     pred = predicates.names[int(np.argmax(v))]
                 if sc is None:
                     sc = float(v[predicates.index[pred]]) if pred in predicates.index else None
-            elif vectors:
-                raise AnnotationFileError(path, f"{rw}: no 'scores' while others have them")
+            else:
+                v = None
+            vectors.append(v)
             pairs.append([s, o])
             rel_labels.append(predicates.id(pred, path, f"{rw} predicate"))
             rel_scores.append(_score(sc, path, f"{rw} score"))
         pair_arr = _array(pairs, path, f"{where} relation ends", (-1, 2), int)
         _index(pair_arr, len(boxes), path, f"{where} relation ends")
         all_scores = None
-        if vectors:
+        if any(v is not None for v in vectors):  # a row without: only its own predicate
             all_scores = np.full((len(pairs), len(predicates.names)), np.nan)
-            all_scores[:, :n_vector] = np.asarray(vectors)
+            for row, v in enumerate(vectors):
+                if v is not None:
+                    all_scores[row, :n_vector] = v
+                else:
+                    all_scores[row, rel_labels[row]] = rel_scores[row]
         images.append(RawImage(name, boxes, np.asarray(labels, dtype=np.int64),
                                np.asarray(scores, dtype=np.float64), pair_arr,
                                np.asarray(rel_labels, dtype=np.int64),
