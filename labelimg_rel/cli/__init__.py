@@ -53,6 +53,8 @@ def _gui_parser() -> argparse.ArgumentParser:
     p.add_argument("--poses", help="robot pose file or ROS bag to sync with the images")
     p.add_argument("--topic", help="ROS bag: the pose topic (asked for when the bag has several)")
     p.add_argument("--frame", help="ROS bag tf: the child frame to follow")
+    p.add_argument("--predictions", help="a model's predictions to review (SGB "
+                                         "custom_prediction.json or labelimg-rel JSON)")
     p.add_argument("--demo", action="store_true",
                    help="build the sample dataset in your user data folder and open it")
     return p
@@ -197,6 +199,7 @@ def _run_gui(argv: Sequence[str]) -> int:
         existing_dir(a.save_dir or a.save_dir_pos, "save dir")
     existing_file(a.classes or a.class_file, "class file")
     existing_file(a.predicates, "--predicates")
+    existing_file(a.predictions, "--predictions")
     _check_window_poses(a)
     from ..gui.app import run_app
 
@@ -208,6 +211,7 @@ def _run_gui(argv: Sequence[str]) -> int:
         poses_file=a.poses,
         demo=a.demo,
         pose_pick={k: v for k, v in (("topic", a.topic), ("frame", a.frame)) if v},
+        predictions=a.predictions,
     )
 
 

@@ -67,6 +67,7 @@ class Actions:
     # Added by the features that own them (camera overlay, calibration, carry-forward).
     camera: QAction | None = None
     calibrate: QAction | None = None
+    load_predictions: QAction | None = None
     carry: QAction | None = None
     menus: dict[str, QMenu] = field(default_factory=dict)  # "file", "edit", "view"
     toolbar: QToolBar | None = None

@@ -46,7 +46,8 @@ def ensure_demo() -> dict[str, str]:
 def create_window(image_dir: str | None = None, classes_file: str | None = None,
                   predicates_file: str | None = None, save_dir: str | None = None,
                   demo: bool = False, poses_file: str | None = None,
-                  pose_pick: dict[str, str] | None = None) -> MainWindow:
+                  pose_pick: dict[str, str] | None = None,
+                  predictions: str | None = None) -> MainWindow:
     """The window on ``image_dir`` (default: the folder open at the last exit). A folder opened
     without ``save_dir``/``poses_file`` gets the ones last used with THAT folder (its record in
     the settings), never another folder's."""
@@ -62,6 +63,8 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
         window.open_dir(image_dir, save_dir, poses_file, pose_pick)
     elif poses_file:
         window.load_poses(poses_file, pose_pick)
+    if predictions:
+        window.predictions.load(predictions)
     if demo:
         window.demo_note = f"Demo dataset in {os.path.dirname(os.path.abspath(image_dir))}"
         window.statusBar().showMessage(window.demo_note, 15000)
@@ -71,7 +74,7 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
 def run_app(image_dir: str | None = None, classes_file: str | None = None,
             predicates_file: str | None = None, save_dir: str | None = None,
             poses_file: str | None = None, demo: bool = False,
-            pose_pick: dict[str, str] | None = None) -> int:
+            pose_pick: dict[str, str] | None = None, predictions: str | None = None) -> int:
     missing = no_display()
     if missing and QApplication.instance() is None:
         print(f"labelimg-rel: {missing}", file=sys.stderr)
@@ -81,7 +84,7 @@ def run_app(image_dir: str | None = None, classes_file: str | None = None,
     app.setApplicationName(APPLICATION)
     try:
         window = create_window(image_dir, classes_file, predicates_file, save_dir, demo,
-                               poses_file, pose_pick)
+                               poses_file, pose_pick, predictions)
     except (OSError, AnnotationFileError) as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
         return 2

@@ -33,6 +33,7 @@ from .panels.issues_panel import IssuesPanel
 from .panels.matrix_dock import attach_matrix
 from .panels.objects_panel import ObjectsPanel
 from .panels.pose_panel import PosePanel
+from .panels.predictions_dock import install as install_predictions
 from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
 from .session import Session
@@ -87,6 +88,7 @@ class MainWindow(QMainWindow):
         self.carry = install_carry(self)
         self.camera = install_camera(self)
         self.calibration = install_calibration(self)
+        self.predictions = install_predictions(self)
         self.flow = CanvasFlow(self)
         self._connect()
         apply_default_geometry(self, predicates_dock, files_dock)
@@ -128,7 +130,7 @@ class MainWindow(QMainWindow):
         self.view.number_pressed.connect(self.editor.relate_picked_number)
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
-        self.view.enter_pressed.connect(self.carry.enter)
+        self.view.enter_pressed.connect(self.predictions.enter)  # then carried boxes, then G's
         self.scene.pending_clicked.connect(self.editor.accept_pending)
         self.issues_panel.issue_selected.connect(self._issue_selected)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
