@@ -69,7 +69,8 @@ def disagreements(ann: ImageAnnotation, frame: FramePrediction, box_threshold: f
         key = (s, frame.predicates[r], o)
         best[key] = max(best.get(key, 0.0), float(frame.rel_scores[r]))
     rows = [Disagreement("missing", f"possible missing label: {_name(ann, s)} {p} "
-                                    f"{_name(ann, o)} (model {sc:.2f})", sc, (s, o), triple=(s, p, o))
+                                    f"{_name(ann, o)} (model {sc:.2f})", sc, (s, o),
+                         triple=(s, p, o))
             for (s, p, o), sc in best.items() if sc >= rel_threshold and (s, p, o) not in labelled]
     rows.sort(key=lambda d: -(d.score or 0.0))
     low = []

@@ -6,11 +6,11 @@ from __future__ import annotations
 
 import json
 
+from conftest import make_image
+from gui_helpers import click, key, to_view
 from PyQt5.QtCore import QEvent, QPointF, Qt
 from PyQt5.QtGui import QMouseEvent
 from PyQt5.QtWidgets import QApplication
-from conftest import make_image
-from gui_helpers import click, key, to_view
 
 from labelimg_rel.formats.voc import read_voc
 from labelimg_rel.gui.canvas.predicted_items import PredictedBoxItem, PredictedRelationItem

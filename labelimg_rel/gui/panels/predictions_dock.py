@@ -305,9 +305,10 @@ class PredictionsPanel(QWidget):
                                         f"{len(rels)} relations")
 
     def accept_item(self, item: PredictedBoxItem | PredictedRelationItem) -> bool:
+        f = self.frame
         if isinstance(item, PredictedBoxItem):
-            return self.accept([item.index], [], f"Accept predicted {self.frame.labels[item.index]}")
-        return self.accept([], [item.index], f"Accept predicted {self.frame.predicates[item.index]}")
+            return self.accept([item.index], [], f"Accept predicted {f.labels[item.index]}")
+        return self.accept([], [item.index], f"Accept predicted {f.predicates[item.index]}")
 
     def reject_item(self, item: PredictedBoxItem | PredictedRelationItem) -> None:
         (self.rejected_boxes if isinstance(item, PredictedBoxItem)
