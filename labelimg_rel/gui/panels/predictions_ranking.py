@@ -91,7 +91,7 @@ class Ranking:
                                 else ""))
 
     def next_frame(self) -> None:
-        """N with ranking on: the next frame down the list (from the top when off it)."""
+        """N with ranking on: the next frame down the list (from the top after the last)."""
         w = self.panel.w
         if not self.order:
             self.run()
@@ -100,7 +100,8 @@ class Ranking:
             w.statusBar().showMessage("No frame disagrees with the predictions", 4000)
             return
         after = names.index(w.current) + 1 if w.current in names else 0
-        if after >= len(names):
-            w.statusBar().showMessage("Last frame with disagreements reached", 4000)
+        rest = [n for n in names[after:] + names[:after] if n != w.current]  # wraps around
+        if not rest:
+            w.statusBar().showMessage("No other frame disagrees with the predictions", 4000)
             return
-        w.open_image(names[after])
+        w.open_image(rest[0])
