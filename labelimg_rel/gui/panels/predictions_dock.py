@@ -60,6 +60,8 @@ class PredictionsPanel(QWidget):
         self.hovered: PredictedBoxItem | PredictedRelationItem | None = None
         self.rows: list[Disagreement] = []
         self._applying = False  # our own accept is being pushed: redraw once, after it
+        self._view: QObject | None = None  # set by install(): the canvas whose events we see
+        self._viewport: QObject | None = None
         self.ranking = Ranking(self)
         self.source = QLabel("No predictions loaded (File → Load Predictions…)")
         self.source.setWordWrap(True)
@@ -329,8 +331,12 @@ class PredictionsPanel(QWidget):
 
     # ---- the canvas's mouse and Del ---------------------------------------------------------
     def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
+        # Only with pending items, and by identity: while the window is torn down its view's
+        # wrapper is gone before the viewport stops sending events.
+        if not self.items:
+            return False
         kind = event.type()
-        if obj is self.w.view.viewport() and self.items:
+        if obj is self._viewport:
             if kind == QEvent.MouseMove:
                 self.hovered = item_at(self.w.scene, self.w.view.mapToScene(event.pos()))
             elif kind == QEvent.MouseButtonPress and event.button() == Qt.LeftButton:
@@ -338,7 +344,7 @@ class PredictionsPanel(QWidget):
                 if item is not None:
                     self.accept_item(item)
                     return True
-        elif obj is self.w.view and self.hovered is not None and \
+        elif obj is self._view and self.hovered is not None and \
                 kind in (QEvent.ShortcutOverride, QEvent.KeyPress) and \
                 event.key() == Qt.Key_Delete:
             event.accept()
@@ -401,8 +407,9 @@ def install(w: MainWindow) -> PredictionsPanel:
     w.acts.menu("file").insertAction(w.acts.save, action)
     w.acts.load_predictions = action
     w.view.escape_pressed.connect(panel.reject_all)
-    w.view.viewport().installEventFilter(panel)
-    w.view.installEventFilter(panel)
+    panel._view, panel._viewport = w.view, w.view.viewport()
+    panel._viewport.installEventFilter(panel)
+    panel._view.installEventFilter(panel)
     w.acts.next_issue.triggered.disconnect()
     w.acts.next_issue.triggered.connect(
         lambda: panel.ranking.next_frame() if panel.n_follows.isChecked() else w.next_with_issues())

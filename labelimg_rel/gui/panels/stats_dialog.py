@@ -47,7 +47,8 @@ if TYPE_CHECKING:
 MAX_BARS, MAX_TRIPLES, MAX_BINS = 30, 15, 16
 COLOURS = {"classes": QColor(70, 130, 180), "predicates": QColor(60, 160, 90),
            "triples": QColor(200, 120, 40), "boxes": QColor(120, 110, 180),
-           "relations": QColor(150, 110, 150)}
+           "relations": QColor(150, 110, 150), "recall_all": QColor(130, 50, 200),
+           "recall_robot": QColor(170, 90, 60)}
 BAR_H, GAP, PAD = 16, 4, 8
 
 
@@ -61,6 +62,28 @@ class ChartSection:
     bars: list[tuple[str, int]]
     note: str = ""
     marks: dict[int, str] = field(default_factory=dict)
+    unit: str = ""  # after each bar's number ("%" for recall)
+
+
+def recall_sections(window: MainWindow) -> list[ChartSection]:
+    """The loaded predictions' SGB figures (from the Predictions dock's last scoring): recall
+    per predicate as bars, over all relations and over those involving the robot."""
+    ranking = getattr(getattr(window, "predictions", None), "ranking", None)
+    ev = ranking.evaluation if ranking is not None else None
+    if ev is None:
+        return []
+    from .predictions_ranking import headline
+
+    out = []
+    for subset, title in (("all", "all relations"), ("robot", "relations involving the robot")):
+        f = ev.figures(subset)
+        per = f.per_predicate["gc"]
+        bars = [(p, int(round(100 * per[p][50]))) for p in ev.predicates
+                if per[p][50] is not None]
+        out.append(ChartSection(f"recall_{subset}", f"Model recall@50 per predicate, {title} "
+                                          f"({f.relations} in {f.images} frames)", bars,
+                                headline(ev) if subset == "all" else "", unit="%"))
+    return out
 
 
 def long_tail_text(st: DatasetStats) -> str:
@@ -185,11 +208,12 @@ class BarChart(QWidget):
             return
         label_w = self.label_width()
         x0 = PAD + label_w
-        count_w = PAD + max([metrics.horizontalAdvance(f"{n}  ") for _l, n in self.section.bars]
+        count_w = PAD + max([metrics.horizontalAdvance(f"{n}{self.section.unit}  ")
+                             for _l, n in self.section.bars]
                             + [metrics.horizontalAdvance(f"{m} above")
                                for m in self.section.marks.values()])
         span = max(10, self.width() - x0 - count_w)
-        top = max(n for _l, n in self.section.bars) or 1
+        top = 100 if self.section.unit == "%" else max(n for _l, n in self.section.bars) or 1
         text_dy = (BAR_H + metrics.ascent() - metrics.descent()) // 2
         for i, (label, count) in enumerate(self.section.bars):
             painter.setPen(Qt.black)
@@ -197,7 +221,7 @@ class BarChart(QWidget):
                              metrics.elidedText(label, Qt.ElideMiddle, label_w - 6))
             length = max(1, span * count // top)
             painter.fillRect(x0, y, length, BAR_H, self.colour)
-            painter.drawText(x0 + length + 4, y + text_dy, str(count))
+            painter.drawText(x0 + length + 4, y + text_dy, f"{count}{self.section.unit}")
             if i in self.section.marks:
                 painter.setPen(QPen(QColor(200, 40, 40), 1, Qt.DashLine))
                 mark_y = y + BAR_H + GAP // 2
@@ -364,7 +388,7 @@ class StatsDialog(QDialog):
         self.summary.setText(summary_text(st))
         self.summary.setToolTip("\n".join(["Unreadable:"] + st.unreadable[:30])
                                 if st.unreadable else "")
-        self.sections = chart_model(st)
+        self.sections = chart_model(st) + recall_sections(self.w)
         for chart in self.charts:
             chart.deleteLater()
         self.charts = [BarChart(s, COLOURS[s.key]) for s in self.sections]
