@@ -54,13 +54,15 @@ class PredictedBoxItem(QGraphicsRectItem):
 
 
 class PredictedRelationItem(QGraphicsLineItem):
-    def __init__(self, index: int, text: str, score: float, line: QLineF) -> None:
+    def __init__(self, index: int, predicate: str, text: str, score: float,
+                 line: QLineF) -> None:
         super().__init__(line)
         self.index = index
         self.setPen(_pen(2))
         self.setZValue(Z_PREDICTED)
         self.setAcceptHoverEvents(True)
-        _tag(f"{text} {score:.2f} ?", self, line.center())
+        # 40 % along from the subject: A -> B and B -> A share a line but not a tag
+        _tag(f"{predicate} {score:.2f} ?", self, line.pointAt(0.4))  # the triple on hover
         self.setToolTip(f"Predicted {text} (score {score:.3f}): click to accept (with its "
                         "boxes), Del to reject")
 

@@ -70,6 +70,7 @@ class PredictionsPanel(QWidget):
         self.counts = QLabel("")
         self.counts.setWordWrap(True)
         self.list = QListWidget()
+        self.list.setWordWrap(True)
         self.list.itemClicked.connect(self._row_clicked)
         self.rank_button = QPushButton("Score and rank frames")
         self.rank_button.setToolTip("Score the model on every labelled frame (SGB's recall) and "
@@ -225,7 +226,7 @@ class PredictionsPanel(QWidget):
             line = QLineF((s[0] + s[2]) / 2, (s[1] + s[3]) / 2, (o[0] + o[2]) / 2,
                           (o[1] + o[3]) / 2)
             text = f"{f.labels[f.pairs[r][0]]} {f.predicates[r]} {f.labels[f.pairs[r][1]]}"
-            item = PredictedRelationItem(r, text, float(f.rel_scores[r]), line)
+            item = PredictedRelationItem(r, f.predicates[r], text, float(f.rel_scores[r]), line)
             self.w.scene.addItem(item)
             self.items.append(item)
         self._update_counts()
@@ -242,10 +243,10 @@ class PredictionsPanel(QWidget):
         if self.frame is None:
             self.counts.setText("No predictions for this frame." if self.preds else "")
         elif self.pending_mode:
-            self.counts.setText(f"Pending: {n_boxes} boxes, {n_rels} relations of "
-                                f"{len(self.frame.boxes)} / {len(self.frame.pairs)} predicted. "
-                                "Enter accepts all, click one, Del rejects the one under the "
-                                "pointer, Esc rejects all.")
+            self.counts.setText(f"Pending: {n_boxes} of {len(self.frame.boxes)} boxes, {n_rels} "
+                                f"of {len(self.frame.pairs)} relations")
+            self.counts.setToolTip("Enter accepts all shown, a click accepts one, Del rejects "
+                                   "the one under the pointer, Esc rejects all")
         else:
             self.counts.setText(f"{len(self.rows)} disagreement(s) with the labels")
 

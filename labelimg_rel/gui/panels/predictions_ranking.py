@@ -41,6 +41,7 @@ class Ranking:
         self.summary.setWordWrap(True)
         self.summary.setTextInteractionFlags(Qt.TextSelectableByMouse)
         self.list = QListWidget()
+        self.list.hide()  # until frames are ranked
         self.list.itemClicked.connect(
             lambda item: self.panel.w.open_image(item.data(Qt.UserRole)))
 
@@ -48,6 +49,7 @@ class Ranking:
         self.order, self.evaluation = [], None
         self.summary.setText("")
         self.list.clear()
+        self.list.hide()
 
     def run(self) -> None:
         """Read every labelled frame the predictions name (the open one as edited)."""
@@ -82,6 +84,7 @@ class Ranking:
         finally:
             QApplication.restoreOverrideCursor()
         self.list.clear()
+        self.list.show()
         for name, n in self.order:
             item = QListWidgetItem(f"{n:4d}  {name}")
             item.setData(Qt.UserRole, name)
