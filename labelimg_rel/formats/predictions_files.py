@@ -339,6 +339,12 @@ def read_ours(doc: dict[str, Any], path: str) -> RawFile:
 
 
 # ---- COCO detection results -----------------------------------------------------------------
+def _coco_id(raw: Any, path: str, what: str) -> int | str:
+    if isinstance(raw, bool) or not isinstance(raw, (int, str)):
+        raise AnnotationFileError(path, f"{what}: expected a number or a name, got {short(raw)}")
+    return raw
+
+
 def read_coco(results: list[Any], path: str, coco_path: str | None) -> RawFile:
     """``[{image_id, category_id, bbox: [x, y, w, h], score}]`` (frame pixels) with the COCO file
     whose ``images`` (id, file_name) and ``categories`` (id, name) they refer to. Box only."""
@@ -352,15 +358,20 @@ def read_coco(results: list[Any], path: str, coco_path: str | None) -> RawFile:
                                              "'categories'")
     files, cats = {}, {}
     for im in coco["images"]:
-        files[_field(im, "id", coco_path, "image")] = _field(im, "file_name", coco_path, "image")
+        name = _field(im, "file_name", coco_path, "image")
+        if not isinstance(name, str):
+            raise AnnotationFileError(coco_path, f"image file_name: expected a name, got "
+                                                 f"{short(name)}")
+        files[_coco_id(_field(im, "id", coco_path, "image"), coco_path, "image id")] = name
     for c in coco["categories"]:
-        cats[_field(c, "id", coco_path, "category")] = _field(c, "name", coco_path, "category")
+        cats[_coco_id(_field(c, "id", coco_path, "category"), coco_path, "category id")] = \
+            _field(c, "name", coco_path, "category")
     classes = _Vocab()
     per_image: dict[Any, tuple[list, list, list]] = {}
     for i, det in enumerate(results):
         where = f"result {i}"
-        image_id, cat = _field(det, "image_id", path, where), _field(det, "category_id", path,
-                                                                     where)
+        image_id = _coco_id(_field(det, "image_id", path, where), path, f"{where} image_id")
+        cat = _coco_id(_field(det, "category_id", path, where), path, f"{where} category_id")
         if image_id not in files:
             raise AnnotationFileError(path, f"{where}: image_id {short(image_id)} is not in "
                                             f"{coco_path}")
