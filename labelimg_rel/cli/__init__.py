@@ -31,6 +31,7 @@ from .common import (
     existing_file,
     refuse_existing,
 )
+from .eval import cmd_eval
 from .poses import cmd_poses
 from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
@@ -54,6 +55,8 @@ def _gui_parser() -> argparse.ArgumentParser:
     p.add_argument("--poses", help="robot pose file or ROS bag to sync with the images")
     p.add_argument("--topic", help="ROS bag: the pose topic (asked for when the bag has several)")
     p.add_argument("--frame", help="ROS bag tf: the child frame to follow")
+    p.add_argument("--predictions", help="a model's predictions to review (SGB "
+                                         "custom_prediction.json or labelimg-rel JSON)")
     p.add_argument("--demo", action="store_true",
                    help="build the sample dataset in your user data folder and open it")
     return p
@@ -188,6 +191,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "propagate": cmd_propagate,
     "extract": cmd_extract,
     "calibrate": cmd_calibrate,
+    "eval": cmd_eval,
 }
 
 
@@ -199,6 +203,7 @@ def _run_gui(argv: Sequence[str]) -> int:
         existing_dir(a.save_dir or a.save_dir_pos, "save dir")
     existing_file(a.classes or a.class_file, "class file")
     existing_file(a.predicates, "--predicates")
+    existing_file(a.predictions, "--predictions")
     _check_window_poses(a)
     from ..gui.app import run_app
 
@@ -210,6 +215,7 @@ def _run_gui(argv: Sequence[str]) -> int:
         poses_file=a.poses,
         demo=a.demo,
         pose_pick={k: v for k, v in (("topic", a.topic), ("frame", a.frame)) if v},
+        predictions=a.predictions,
     )
 
 
