@@ -14,7 +14,6 @@ import shutil
 import stat
 import tempfile
 import time
-from collections.abc import Callable
 
 from .atomic import STALE_TMP_S, new_dir_mode, refuse_read_only
 from .errors import AnnotationFileError
@@ -40,8 +39,8 @@ def sweep_stale_partials(out_dir: str) -> None:
 
 
 class StagedFolder:
-    """``with StagedFolder(out) as stage: stage.write("a.xml", writer)``; on a clean exit the
-    files are moved into ``out`` (created if missing), on an error nothing is left."""
+    """``with StagedFolder(out) as stage: write_voc(ann, stage.path("a.xml"))``; on a clean
+    exit the files are moved into ``out`` (created if missing), on an error nothing is left."""
 
     def __init__(self, out_dir: str) -> None:
         self.out_dir = os.path.abspath(out_dir)
@@ -66,9 +65,6 @@ class StagedFolder:
         os.makedirs(os.path.dirname(full), exist_ok=True)
         self.files.append(rel)
         return full
-
-    def write(self, rel: str, writer: Callable[[str], None]) -> None:
-        writer(self.path(rel))
 
     def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
                  tb: object) -> None:

@@ -181,7 +181,7 @@ def cmd_import(argv: Sequence[str]) -> int:
     report.relations = sum(len(ann.relations) for ann in targets.values())
     with StagedFolder(a.out) as stage:  # all or nothing: a failed run can be run again
         for target, ann in targets.items():
-            stage.write(os.path.basename(target), lambda path, ann=ann: write_voc(ann, path))
+            write_voc(ann, stage.path(os.path.basename(target)))
     for line in report.skipped_images:
         print(f"skipped: {line}")
     for line in report.dangling:
