@@ -545,12 +545,21 @@ def sparse_huge_folder(root: Path) -> Path:
     return folder
 
 
-def big_png(width: int, height: int) -> bytes:
-    """A real, decodable grey PNG of ``width`` x ``height`` (a few hundred kB: flat pixels).
-    9500 x 9500 is above Pillow's warning limit, 13400 x 13400 above its error limit; both
-    are within the project's own limit (16384 x 16384)."""
+def big_png(width: int, height: int, mode: str = "L") -> bytes:
+    """A real, decodable PNG of ``width`` x ``height`` (a few hundred kB: flat pixels; mode
+    "1" decodes fastest). 13400 x 13400 is above Pillow's own error limit (2 x 89.5 M pixels)
+    and within the project's (16384 x 16384)."""
     buf = io.BytesIO()
-    Image.new("L", (width, height), 128).save(buf, "PNG", compress_level=1)
+    Image.new(mode, (width, height), 1 if mode == "1" else 128).save(buf, "PNG",
+                                                                     compress_level=1)
+    return buf.getvalue()
+
+
+def big_jpeg(width: int, height: int) -> bytes:
+    """A flat grey JPEG of ``width`` x ``height``: readers that decode it DCT-scaled (draft
+    mode) touch a 64th of its pixels."""
+    buf = io.BytesIO()
+    Image.new("L", (width, height), 128).save(buf, "JPEG", quality=20)
     return buf.getvalue()
 
 

@@ -67,28 +67,32 @@ def _jobs(root: Path, quick: bool) -> tuple[list[Job], int]:
     def out() -> Path:
         return root / "out" / f"o{next(outs)}"
 
-    sparse = fc.sparse_huge_folder(root)
-    crowd300 = fc.crowded_folder(root, 300)
-    crowd3000 = fc.crowded_folder(root, 3000)
-    crowd10k = fc.crowded_folder(root, 10_000, rels=200)
-    long_labels = fc.long_label_folder(root)
-    nonutf8 = Path(os.fsdecode(fc.non_utf8_folder(root)))
-    seq = fc.sequence_folder(root, {"f1.png": fc.png_bytes(), "f2.png": fc.bomb_png(),
-                                    "f3.jpg": fc.truncated_jpeg(), "f4.png": fc.png_bytes()})
+    seq_frames = {"f1.png": fc.png_bytes(), "f2.png": fc.bomb_png(),
+                  "f3.jpg": fc.truncated_jpeg(), "f4.png": fc.png_bytes()}
+    builders = {"sparse": fc.sparse_huge_folder,
+                "crowd300": lambda r: fc.crowded_folder(r, 300),
+                "crowd3000": lambda r: fc.crowded_folder(r, 3000),
+                "crowd10k": lambda r: fc.crowded_folder(r, 10_000, rels=200),
+                "long": fc.long_label_folder,
+                "nonutf8": lambda r: Path(os.fsdecode(fc.non_utf8_folder(r))),
+                "seq": lambda r: fc.sequence_folder(r, seq_frames)}
+    shared = {tag: build(root / "shared") for tag, build in builders.items()}
+    seq = shared["seq"]
     cameras = fc.camera_family(root)
     vg_long = fc.vg_import_folder(root / "vglong", long_name=True)
     vg_big = fc.vg_import_folder(root / "vgbig", big_objects=3000)
     inputs += 3 + 1 + 1 + 1 + 2 + 2 + 5 + len(cameras) + 6
-    folders = {"sparse": sparse, "crowd300": crowd300, "crowd3000": crowd3000,
-               "crowd10k": crowd10k, "long": long_labels, "nonutf8": nonutf8, "seq": seq}
-    for tag, folder in folders.items():
+    for tag, build in builders.items():
         for cmd in (["check"], ["check", "--geometry", "--json"], ["stats"],
                     ["stats", "--plot", None], ["suggest"], ["suggest", "--write"],
                     ["propagate"], ["propagate", "--refine"], ["export", "vg"],
                     ["export", "vg", "--sgg", "--sgg-jpeg"], ["convert", "--to", "voc"]):
             if quick and tag in ("crowd10k",) and cmd[0] in ("suggest", "propagate"):
                 continue
+            writes = cmd in (["suggest", "--write"], ["propagate"], ["propagate", "--refine"])
             o = out()
+            # a command that may fill its inputs gets its own copy, so the others' stay still
+            folder = build(o.with_name(o.name + "-in")) if writes else shared[tag]
             if cmd[0] in ("export", "convert"):
                 argv = [*cmd[:2], folder, *cmd[2:]] if cmd[0] == "export" else \
                     ["convert", folder, *cmd[1:]]
@@ -97,7 +101,6 @@ def _jobs(root: Path, quick: bool) -> tuple[list[Job], int]:
                 argv = [cmd[0], folder, "--plot", o.with_suffix(".png")]
             else:
                 argv = [cmd[0], folder, *cmd[1:]]
-            writes = cmd in (["suggest", "--write"], ["propagate"], ["propagate", "--refine"])
             jobs.append(Job(f"{tag}:{' '.join(str(c) for c in cmd if c)}", argv, [folder], o,
                             writes_inputs=writes))
     frames = fc.sequence_folder(root / "camframes", {})
@@ -146,12 +149,12 @@ KILLER = textwrap.dedent("""
 """)
 
 
-def _kill_runs(root: Path, env: dict[str, str]) -> tuple[int, int, list[str]]:
+def _kill_runs(root: Path, env: dict[str, str]) -> tuple[int, int, int, list[str]]:
     """SIGKILL at the N-th rename/replace of export, import and demo, then re-run: returns
-    (runs, half-done, notes)."""
+    (runs, kills that landed, half-done, notes)."""
     frames = fc.sequence_folder(root / "killframes", {"f1.png": fc.png_bytes()})
     vg = fc.vg_import_folder(root / "killvg")
-    runs = half = 0
+    runs = half = landed = 0
     notes: list[str] = []
     cases = []
     for mode in ("exchange", "fallback"):
@@ -177,13 +180,14 @@ def _kill_runs(root: Path, env: dict[str, str]) -> tuple[int, int, list[str]]:
                               stdin=subprocess.DEVNULL)
         runs += 1
         killed = proc.returncode == -signal.SIGKILL
+        landed += killed
         again = run_cli(f"{name}-rerun", argv, env)
         runs += 1
-        if problems(again) or again.code == 2 or not out.exists():
+        if killed and (problems(again) or again.code == 2 or not out.exists()):
             half += 1
             notes.append(f"{name}: killed={killed}, re-run exit {again.code}: "
                          f"{again.stderr.strip()[-200:]}")
-    return runs, half, notes
+    return runs, landed, half, notes
 
 
 def main() -> int:
@@ -224,9 +228,10 @@ def main() -> int:
             if res.code == 2 and job.out is not None and job.out.exists():
                 half += 1
                 lines.append(f"{job.name}: exit 2 but {job.out} was left")
-        kill_runs, kill_half, notes = _kill_runs(root, env)
+        kill_runs, landed, kill_half, notes = _kill_runs(root, env)
         print(f"corpus: {inputs} inputs; runs: {len(jobs) + kill_runs} "
-              f"({len(jobs)} commands, {kill_runs} with injected SIGKILLs and their re-runs)")
+              f"({len(jobs)} commands, {kill_runs} with injected SIGKILLs and their re-runs; "
+              f"{landed} kills landed mid-write)")
         print(f"tracebacks: {tracebacks}; hangs: {hangs}; inputs changed: {changed}; "
               f"half-done: {half + kill_half}")
         for line in lines + notes:

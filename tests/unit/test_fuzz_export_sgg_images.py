@@ -40,7 +40,7 @@ def test_sgg_jpeg_export_skips_and_lists_an_undecodable_image(tmp_path):
 def test_sgg_jpeg_converts_a_frame_above_pillows_own_pixel_limit(tmp_path):
     folder = tmp_path / "frames"
     folder.mkdir()
-    (folder / "big.png").write_bytes(big_png(13400, 13400))
+    (folder / "big.png").write_bytes(big_png(13400, 13400, mode="1"))
     _label(folder, "big", 13400, 13400)
     res = run_cli("export", ["export", "vg", folder, "--sgg", "--sgg-jpeg", "-o",
                              tmp_path / "out"], cli_env(tmp_path), timeout=60)

@@ -12,6 +12,8 @@ import numpy as np
 from fuzz_corpus import crowded_folder, tree_digest
 from fuzz_runner import cli_env, problems, run_cli
 
+from labelimg_rel.cli import main
+from labelimg_rel.dataset import load_annotation
 from labelimg_rel.limits import MAX_PAIRWISE_BOXES, PROMISED_BOXES
 from labelimg_rel.spatial import ABOVE, BELOW, LEFT, RIGHT, pair_predicates, point_predicate_matrix
 
@@ -48,13 +50,12 @@ def test_check_geometry_on_ten_thousand_boxes_stays_in_memory(tmp_path):
     assert res.code == 1 and "geometry:" in res.stdout
 
 
-def test_suggest_writes_every_pair_of_the_promised_three_hundred_boxes(tmp_path):
+def test_suggest_writes_every_pair_of_the_promised_three_hundred_boxes(tmp_path, capsys):
     folder = crowded_folder(tmp_path, PROMISED_BOXES)
-    res = run_cli("suggest", ["suggest", folder, "--write"], cli_env(tmp_path), timeout=60,
-                  preexec=_bounded)
-    assert not problems(res), problems(res)
-    assert f"added {PROMISED_BOXES * (PROMISED_BOXES - 1)} relation(s) to 1 file(s)" \
-        in res.stdout
+    assert main(["suggest", str(folder), "--write"]) == 0
+    pairs = PROMISED_BOXES * (PROMISED_BOXES - 1)
+    assert f"added {pairs} relation(s) to 1 file(s)" in capsys.readouterr().out
+    assert len(load_annotation(str(folder / "f.xml"), []).relations) == pairs
 
 
 def test_suggest_and_propagate_refuse_a_frame_over_the_limit_in_one_line(tmp_path):

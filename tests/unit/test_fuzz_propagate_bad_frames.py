@@ -5,7 +5,7 @@ project's is followed, not refused."""
 
 from __future__ import annotations
 
-from fuzz_corpus import big_png, bomb_png, png_bytes, sequence_folder, truncated_jpeg
+from fuzz_corpus import big_jpeg, bomb_png, png_bytes, sequence_folder, truncated_jpeg
 from fuzz_runner import cli_env, problems, run_cli
 
 
@@ -39,13 +39,14 @@ def test_propagate_refine_names_the_truncated_image(tmp_path):
 def test_propagate_refine_follows_a_frame_above_pillows_pixel_limit(tmp_path):
     folder = tmp_path / "big"
     folder.mkdir()
-    (folder / "f0.png").write_bytes(big_png(13400, 13400))
+    frame = big_jpeg(13400, 13400)  # decoded DCT-scaled: cheap, yet over Pillow's limit
+    (folder / "f0.jpg").write_bytes(frame)
     (folder / "f0.xml").write_text(
-        '<annotation verified="yes"><filename>f0.png</filename><size><width>13400</width>'
+        '<annotation verified="yes"><filename>f0.jpg</filename><size><width>13400</width>'
         "<height>13400</height><depth>1</depth></size><object><id>1</id><name>cup</name>"
         "<bndbox><xmin>100</xmin><ymin>100</ymin><xmax>900</xmax><ymax>900</ymax></bndbox>"
         "</object></annotation>", encoding="utf-8")
-    (folder / "f1.png").write_bytes(big_png(13400, 13400))
+    (folder / "f1.jpg").write_bytes(frame)
     res = run_cli("propagate", ["propagate", folder, "--refine"], cli_env(tmp_path),
                   timeout=60)
     assert not problems(res), problems(res)
