@@ -742,3 +742,43 @@ def stale_temps(folder: Path, age_s: float = 120.0) -> dict[str, Path]:
     os.utime(files["stale"], (old, old))
     os.utime(files["foreign"], (old, old))
     return files
+
+
+def cyclic_vg_folder(root: Path) -> Path:
+    """A VG folder whose ids loop and repeat: relationships in a cycle (1 -> 2 -> 3 -> 1) and
+    onto themselves, an object id used by two images, an image listed twice in image_data and
+    in scene_graphs, and a relationship whose subject is the relationship's own id."""
+    folder = root / "vg_cyclic"
+    info = [{"image_id": k, "width": 64, "height": 48, "file_name": f"c{k}.png"}
+            for k in (1, 2)] + [{"image_id": 1, "width": 64, "height": 48,
+                                 "file_name": "again.png"}]
+    objs = [{"object_id": k, "x": 5 * k, "y": 5, "w": 4, "h": 4, "names": [f"o{k}"],
+             "synsets": []} for k in (1, 2, 3)]
+    cycle = [{"relationship_id": 10 + k, "predicate": "next to", "subject_id": k,
+              "object_id": k % 3 + 1} for k in (1, 2, 3)]
+    loops = [{"relationship_id": 20, "predicate": "on", "subject_id": 2, "object_id": 2},
+             {"relationship_id": 1, "predicate": "near", "subject_id": 1, "object_id": 1}]
+    graphs = [{"image_id": 1, "objects": objs, "relationships": cycle + loops},
+              {"image_id": 2, "objects": objs[:1], "relationships": cycle},
+              {"image_id": 1, "objects": objs, "relationships": cycle}]
+    _write(folder / "image_data.json", json.dumps(info).encode())
+    _write(folder / "scene_graphs.json", json.dumps(graphs).encode())
+    return folder
+
+
+def without_root_override():
+    """A child-process setup under which folder and file modes bind root too: drops
+    CAP_DAC_OVERRIDE and CAP_DAC_READ_SEARCH from the bounding set before exec (Linux), so a
+    read-only folder is read-only for the command as it is for a user. None elsewhere."""
+    import ctypes
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return None
+    libc = ctypes.CDLL(None, use_errno=True)
+
+    def setup() -> None:
+        for cap in (1, 2):  # CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH
+            libc.prctl(24, cap, 0, 0, 0)  # PR_CAPBSET_DROP
+
+    return setup

@@ -160,8 +160,9 @@ def _cmd_convert(argv: Sequence[str]) -> int:
     print(f"converted {ok} file(s) to {a.to} in {a.out}: {boxes} boxes, {rels} relations, "
           f"{len(flagged)} flagged{detail}, {bad} unreadable"
           + (f", {unwritten} not written" if unwritten else ""))
-    if (bad or unwritten) and not ok:
-        return EXIT_BAD_INPUT
+    if (bad or unwritten) and not ok:  # a failure: the last line says so, as every exit 2
+        raise CliError(f"{a.out}: nothing converted ({bad} unreadable, {unwritten} not "
+                       "written)")
     return EXIT_FOUND if bad or unwritten else EXIT_OK
 
 
