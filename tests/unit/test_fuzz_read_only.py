@@ -47,7 +47,7 @@ def test_suggest_write_and_propagate_list_a_read_only_file_and_go_on(tmp_path):
 
 @pytest.mark.skipif(without_root_override() is None and os.geteuid() == 0,
                     reason="root writes into read-only folders")
-@pytest.mark.parametrize("command", ["import", "demo", "export", "extract-like"])
+@pytest.mark.parametrize("command", ["import", "demo", "export", "convert"])
 def test_a_read_only_output_folder_is_one_line_and_nothing_written(tmp_path, command):
     parent = tmp_path / "locked"
     parent.mkdir()
@@ -58,7 +58,7 @@ def test_a_read_only_output_folder_is_one_line_and_nothing_written(tmp_path, com
     argv = {"import": ["import", "vg", vg_import_folder(tmp_path), "-o", parent / "out"],
             "demo": ["demo", parent / "out", "-n", "1", "--width", "64", "--height", "64"],
             "export": ["export", "vg", frames, "-o", parent / "out"],
-            "extract-like": ["convert", frames, "--to", "voc", "-o", parent / "out"]}[command]
+            "convert": ["convert", frames, "--to", "voc", "-o", parent / "out"]}[command]
     os.chmod(parent, 0o555)
     try:
         res = run_cli(command, argv, cli_env(tmp_path), preexec=without_root_override())
