@@ -58,6 +58,14 @@ def compare(actual: np.ndarray, reference: np.ndarray) -> Difference:
     return Difference(count, count / off.size, int(squares[y, x]), (int(x), int(y)))
 
 
+def difference_image(actual: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """The reference, faded, with the pixels that differ beyond PIXEL_TOL in red."""
+    off = np.abs(actual.astype(np.int16) - reference.astype(np.int16)).max(axis=2) > PIXEL_TOL
+    out = (reference.astype(np.uint16) // 3 + 150).astype(np.uint8)
+    out[off] = (255, 0, 0)
+    return out
+
+
 def load_png(path: str) -> np.ndarray:
     with Image.open(path) as image:
         return np.asarray(image.convert("RGB")).copy()

@@ -9,7 +9,14 @@ import numpy as np
 import pytest
 from PyQt5.QtCore import QT_VERSION_STR
 from PyQt5.QtWidgets import QGraphicsView
-from snapshot_compare import MAX_CLUSTER, PIXEL_TOL, compare, load_png, save_png
+from snapshot_compare import (
+    MAX_CLUSTER,
+    PIXEL_TOL,
+    compare,
+    difference_image,
+    load_png,
+    save_png,
+)
 from snapshot_scenes import (
     REFS,
     SCENES,
@@ -54,8 +61,14 @@ def test_the_canvas_matches_its_reference(name, make_window, tmp_path):
             json.dump({"font": font_signature(), "qt": QT_VERSION_STR, "size": SIZE}, f)
         return
     _skip_on_another_font()
-    diff = compare(pixels, _reference(name))
-    assert diff.ok, f"{name}: {diff} (python -m tests.e2e.snapshots --update if intended)"
+    reference = _reference(name)
+    diff = compare(pixels, reference)
+    if not diff.ok:  # what it looks like now, and where it differs (red), to look at
+        save_png(pixels, str(tmp_path / f"{name}-actual.png"))
+        if pixels.shape == reference.shape:
+            save_png(difference_image(pixels, reference), str(tmp_path / f"{name}-diff.png"))
+    assert diff.ok, (f"{name}: {diff}; see {tmp_path}/{name}-actual.png and -diff.png "
+                     "(python -m tests.e2e.snapshots --update if intended)")
 
 
 def test_rendering_noise_passes_the_comparison():
