@@ -1,10 +1,12 @@
 """A click on a predicate plate selects that plate's relation, whatever runs underneath it."""
 
 from conftest import make_image
-from gui_helpers import click, click_box
+from gui_helpers import click, click_box, to_view
 from PyQt5.QtCore import QPointF, Qt
+from PyQt5.QtTest import QTest
 
 from labelimg_rel.formats.voc import write_voc
+from labelimg_rel.gui.canvas.arrows import RelationItem
 from labelimg_rel.model import ImageAnnotation
 
 
@@ -60,3 +62,36 @@ def test_ctrl_click_on_plates_adds_and_removes_their_relations(make_window, tmp_
     assert sorted(window.scene.selected_relation_ids()) == [1, 2]
     click(window, p.x(), p.y(), modifiers=Qt.ControlModifier)
     assert window.scene.selected_relation_ids() == [2]
+
+
+def test_a_plate_shown_on_hover_stays_while_the_mouse_moves_onto_it_and_a_click_selects_it(
+        make_window, tmp_path):
+    from snapshot_scenes import SCENES, Scenes
+
+    window = SCENES["dense_10_boxes"](Scenes(make_window, tmp_path))  # 90 arrows, some hidden
+    scene, vp = window.scene, window.view.viewport()
+    scene.ensure_layout()
+    hidden = [a for a in scene.arrows.values() if a.laid_out and a.placed is None]
+    tried = 0
+    for arrow in hidden:
+        line = arrow.line()
+        on_line = [line.pointAt(t) for t in (0.2, 0.3, 0.45, 0.55, 0.7, 0.8)]
+        spot = next((p for p in on_line if _top_arrow(scene, p) is arrow), None)
+        if spot is None:
+            continue  # no point of it is clear of other arrows
+        QTest.mouseMove(vp, to_view(window, spot.x(), spot.y()))
+        if not arrow.hovered:
+            continue  # the pixel it rounds to is another arrow's
+        plate = arrow.anchor_rect().center()  # where its plate shows now
+        QTest.mouseMove(vp, to_view(window, plate.x(), plate.y()))
+        assert arrow.hovered, f"the plate of #{arrow.relation_id} vanished under the mouse"
+        click(window, plate.x(), plate.y())
+        assert scene.selected_relation_ids() == [arrow.relation_id]
+        click(window, 5, 535)
+        tried += 1
+    assert tried >= 10
+
+
+def _top_arrow(scene, p):
+    arrows = [i for i in scene.items(p) if isinstance(i, RelationItem)]
+    return arrows[0] if arrows else None

@@ -218,6 +218,9 @@ class RelationItem(QGraphicsObject):
         if self.laid_out and self.placed is None:
             self.prepareGeometryChange()
             self._update_bounds()
+            # Above the other arrows while hovered, so the mouse can move onto the plate this
+            # shows without another arrow there taking the hover (and the plate vanishing).
+            self.setZValue(Z_ARROW + (0.1 if value else 0.0))
         self.changed()
 
     def itemChange(self, change: QGraphicsItem.GraphicsItemChange, value):  # noqa: N802, ANN001, ANN201
