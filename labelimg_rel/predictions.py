@@ -9,7 +9,10 @@ longer at most 1000), are mapped to each frame's pixels from the frame's real si
 
 from __future__ import annotations
 
+import gc
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,6 +35,19 @@ def sgb_input_size(width: int, height: int, min_size: int = SGB_MIN_SIZE,
     if width < height:
         return size, int(size * height / width)
     return int(size * width / height), size
+
+
+@contextmanager
+def gc_paused() -> Iterator[None]:
+    """No cyclic garbage collection while millions of parsed numbers are alive: the
+    collector's passes over them tripled the time to read a 70 MB prediction file."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 def _norm(name: str) -> str:
@@ -132,8 +148,9 @@ def load_predictions(path: str, folder_images: list[str], labels: LabelSet,
                      companion: str | None = None, min_size: int = SGB_MIN_SIZE,
                      max_size: int = SGB_MAX_SIZE) -> PredictionSet:
     """Read ``path`` (any supported format) for a folder holding ``folder_images``."""
-    raw = read_prediction_file(path, companion)
-    return prediction_set(raw, path, folder_images, labels, min_size, max_size)
+    with gc_paused():
+        raw = read_prediction_file(path, companion)
+        return prediction_set(raw, path, folder_images, labels, min_size, max_size)
 
 
 def prediction_set(raw: RawFile, path: str, folder_images: list[str], labels: LabelSet,

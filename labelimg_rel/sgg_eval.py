@@ -81,9 +81,10 @@ def image_hits(gt: GroundTruth, pred: Predicted, mode: str = "sgdet", iou: float
     gs, go, gp = gt.rels[:, 0], gt.rels[:, 1], gt.rels[:, 2]
     ps, po = pred.pairs[:, 0], pred.pairs[:, 1]
     overlap = box_iou(gt.boxes, pb)
-    pair_ok = ((gt.labels[gs][:, None] == pl[ps][None, :])
-               & (gt.labels[go][:, None] == pl[po][None, :])
-               & (overlap[gs][:, ps] >= iou) & (overlap[go][:, po] >= iou))  # (G, R)
+    good = overlap >= iou
+    same = gt.labels[:, None] == pl[None, :]
+    ok_box = good & same  # (N_gt, N_pred): a labelled box found by a predicted one
+    pair_ok = ok_box[gs[:, None], ps[None, :]] & ok_box[go[:, None], po[None, :]]  # (G, R)
     if pred.rel_all is not None:
         filled = np.where(np.isnan(pred.rel_all), -np.inf, pred.rel_all)
         best_pred, best_score = filled.argmax(1), filled.max(1)
@@ -145,35 +146,49 @@ class Figures:
 
 
 def figures(results: list[ImageResult], predicates: list[str], subset: str = "all") -> Figures:
-    """Averages as SGB takes them, over the relations of ``subset`` ("all", "robot", "other")."""
-    recall: dict[str, dict[int, float | None]] = {}
-    mean: dict[str, dict[int, float | None]] = {}
-    present: dict[str, dict[int, float | None]] = {}
-    per: dict[str, dict[str, dict[int, float | None]]] = {}
-    masks = [r.robot if subset == "robot" else ~r.robot if subset == "other"
-             else np.ones(len(r.robot), dtype=bool) for r in results]
-    used = [(r, m) for r, m in zip(results, masks, strict=True) if m.any()]
+    """Averages as SGB takes them, over the relations of ``subset`` ("all", "robot", "other");
+    all images at once (per-image and per-(image, predicate) sums by bincount)."""
+    recall: dict[str, dict[int, float | None]] = {"gc": {}, "nogc": {}}
+    mean: dict[str, dict[int, float | None]] = {"gc": {}, "nogc": {}}
+    present: dict[str, dict[int, float | None]] = {"gc": {}, "nogc": {}}
+    per: dict[str, dict[str, dict[int, float | None]]] = {
+        kind: {p: {} for p in predicates} for kind in ("gc", "nogc")}
+    n_images, n_pred = len(results), max(len(predicates), 1)
+    if results:
+        img = np.repeat(np.arange(n_images), [len(r.robot) for r in results])
+        pred = np.concatenate([r.predicates for r in results])
+        robot = np.concatenate([r.robot for r in results])
+        keep = robot if subset == "robot" else ~robot if subset == "other" \
+            else np.ones(len(robot), dtype=bool)
+        img, pred = img[keep], pred[keep]
+    else:
+        keep = img = pred = np.zeros(0, dtype=np.int64)
+    count = np.bincount(img, minlength=n_images)
+    used = count > 0
+    cell = img * n_pred + pred
+    cell_count = np.bincount(cell, minlength=n_images * n_pred).reshape(n_images, n_pred)
+    cell_used = cell_count > 0
+    images_per_pred = cell_used.sum(0)
     for kind in ("gc", "nogc"):
-        recall[kind], mean[kind], present[kind] = {}, {}, {}
-        per[kind] = {p: {} for p in predicates}
         for k in KS:
-            rec = [float(r.hits[kind][k][m].mean()) for r, m in used]
-            recall[kind][k] = float(np.mean(rec)) if rec else None
-            collect: dict[int, list[float]] = {}
-            for r, m in used:
-                hit, labels = r.hits[kind][k][m], r.predicates[m]
-                for p in np.unique(labels):
-                    sel = labels == p
-                    collect.setdefault(int(p), []).append(float(hit[sel].mean()))
+            hit = np.concatenate([r.hits[kind][k] for r in results])[keep] if results \
+                else np.zeros(0)
+            hits = np.bincount(img, weights=hit, minlength=n_images)
+            recall[kind][k] = float((hits[used] / count[used]).mean()) if used.any() else None
+            cell_hits = np.bincount(cell, weights=hit,
+                                    minlength=n_images * n_pred).reshape(n_images, n_pred)
+            ratio = np.divide(cell_hits, cell_count, out=np.zeros(cell_count.shape),
+                              where=cell_used)
+            by_pred = ratio.sum(0)
             values = []
             for i, p in enumerate(predicates):
-                got = collect.get(i)
-                per[kind][p][k] = float(np.mean(got)) if got else None
-                values.append(per[kind][p][k])
+                v = float(by_pred[i] / images_per_pred[i]) if images_per_pred[i] else None
+                per[kind][p][k] = v
+                values.append(v)
             shown = [v for v in values if v is not None]
-            mean[kind][k] = (sum(shown) / len(values)) if values and used else None
+            mean[kind][k] = (sum(shown) / len(values)) if values and used.any() else None
             present[kind][k] = float(np.mean(shown)) if shown else None
-    return Figures(len(used), int(sum(m.sum() for _r, m in used)), recall, mean, present, per)
+    return Figures(int(used.sum()), int(count.sum()), recall, mean, present, per)
 
 
 @dataclass
@@ -187,8 +202,15 @@ class Evaluation:
     no_predicted_relations: int = 0  # with labelled relations, but none predicted
     not_predicted: int = 0  # of those, the predictions do not name the frame at all
 
+    _cache: dict[tuple[str, int], Figures] = field(default_factory=dict, repr=False,
+                                                   compare=False)
+
     def figures(self, subset: str = "all") -> Figures:
-        return figures(self.results, self.predicates, subset)
+        """Computed once per subset (the report, JSON and the window all ask)."""
+        key = (subset, len(self.results))
+        if key not in self._cache:
+            self._cache[key] = figures(self.results, self.predicates, subset)
+        return self._cache[key]
 
     def to_json(self) -> dict:
         return {"mode": self.mode, "iou": self.iou,

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..effector import DEFAULT_ROBOT_LABEL
 from ..errors import AnnotationFileError
-from ..predictions import PredictionSet, load_predictions
+from ..predictions import PredictionSet, gc_paused, load_predictions
 from ..sgg_eval import KS, MODES, SUBSETS, Evaluation, Figures, evaluate
 from .common import EXIT_FOUND, EXIT_OK, CliError, existing_file, open_dataset
 from .review import add_effector_options, dataset_labels, dataset_parser, effector_from_args
@@ -125,18 +125,19 @@ def cmd_eval(argv: Sequence[str]) -> int:
                              a.sgb_min_size, a.sgb_max_size)
     pixel = effector_from_args(a, dataset.images)
     frames, unreadable, sizes = [], [], {}
-    for name in dataset.images:
-        try:
-            ann, _path = dataset.load(name, remember=False)
-        except AnnotationFileError as exc:
-            unreadable.append(str(exc))
-            continue
-        if ann is not None:
-            labels.absorb(ann)
-            frames.append((name, ann))
-            sizes[name] = (ann.width, ann.height)
-    ev = evaluate(frames, preds, labels.predicates, a.mode, a.iou,
-                  a.robot_label or DEFAULT_ROBOT_LABEL)
+    with gc_paused():  # tens of thousands of small objects kept: no collector passes
+        for name in dataset.images:
+            try:
+                ann, _path = dataset.load(name, remember=False)
+            except AnnotationFileError as exc:
+                unreadable.append(str(exc))
+                continue
+            if ann is not None:
+                labels.absorb(ann)
+                frames.append((name, ann))
+                sizes[name] = (ann.width, ann.height)
+        ev = evaluate(frames, preds, labels.predicates, a.mode, a.iou,
+                      a.robot_label or DEFAULT_ROBOT_LABEL)
     effector = effector_distances(ev, preds, sizes, pixel, a.robot_label) if pixel else None
     if a.json:
         out = ev.to_json()
