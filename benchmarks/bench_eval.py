@@ -95,9 +95,9 @@ def build(folder: str, n: int, rels: int, seed: int = 3) -> str:
 
 def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
     from labelimg_rel.cli import main
-    from labelimg_rel.dataset import Dataset
+    from labelimg_rel.dataset import Dataset, load_batch
     from labelimg_rel.paths import load_label_set
-    from labelimg_rel.predictions import load_predictions
+    from labelimg_rel.predictions import gc_paused, load_predictions
     from labelimg_rel.sgg_eval import evaluate
 
     images = os.path.join(folder, "images")
@@ -108,13 +108,16 @@ def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
     result = json.loads(out.getvalue())
     labels = load_label_set()
     dataset = Dataset(images)
-    t0 = time.perf_counter()
-    preds = load_predictions(pred_path, dataset.images, labels)
-    t1 = time.perf_counter()
-    frames = [(n, dataset.load(n, remember=False)[0]) for n in dataset.images]
-    t2 = time.perf_counter()
-    evaluate(frames, preds, labels.predicates)
-    t3 = time.perf_counter()
+    with gc_paused():  # the phases as the command runs them
+        t0 = time.perf_counter()
+        preds = load_predictions(pred_path, dataset.images, labels)
+        t1 = time.perf_counter()
+        frames = list(zip(dataset.images, (r for r, _e in load_batch(dataset.images, vg=True,
+                                                                      dataset=dataset)),
+                          strict=True))
+        t2 = time.perf_counter()
+        evaluate(frames, preds, labels.predicates)
+        t3 = time.perf_counter()
     return {"eval_s": round(total, 3), "exit": code, "read_predictions_s": round(t1 - t0, 3),
             "read_labels_s": round(t2 - t1, 3), "score_s": round(t3 - t2, 3),
             "R@50": round(result["all"]["recall_gc"]["@50"], 4),

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .formats.vg import VGRecord
 from .model import ImageAnnotation
 from .predictions import PredictionSet
 
@@ -64,11 +65,23 @@ class Predicted:
     rel_labels: np.ndarray  # (R,) predicate ids
     rel_scores: np.ndarray  # (R,)
     rel_all: np.ndarray | None  # (R, P) scores per predicate id, NaN where not given
+    complete: bool = False  # rel_all has no NaN (SGB's output): no masking needed
 
 
-def image_hits(gt: GroundTruth, pred: Predicted, mode: str = "sgdet", iou: float = 0.5,
-               n_predicates: int | None = None) -> dict[str, dict[int, np.ndarray]]:
-    """For "gc" and "nogc", K -> (G,) bool: which labelled triples the top K match."""
+NEVER = np.iinfo(np.int64).max  # the rank of a labelled triple no prediction matches
+
+
+def _first(match: np.ndarray) -> np.ndarray:
+    """(G,) the rank of the first prediction matching each labelled triple, or NEVER."""
+    if not match.shape[1]:
+        return np.full(match.shape[0], NEVER, dtype=np.int64)
+    return np.where(match.any(1), match.argmax(1), NEVER)
+
+
+def image_ranks(gt: GroundTruth, pred: Predicted, mode: str = "sgdet", iou: float = 0.5,
+                n_predicates: int | None = None) -> dict[str, np.ndarray]:
+    """For "gc" and "nogc", (G,): the rank of the first top-ranked prediction that matches
+    each labelled triple (NEVER if none does); it is recalled at K when its rank is < K."""
     pb, pl = pred.boxes, pred.labels
     if mode != "sgdet" and len(pb) and len(gt.boxes):
         overlap = box_iou(pb, gt.boxes)
@@ -86,8 +99,10 @@ def image_hits(gt: GroundTruth, pred: Predicted, mode: str = "sgdet", iou: float
     ok_box = good & same  # (N_gt, N_pred): a labelled box found by a predicted one
     pair_ok = ok_box[gs[:, None], ps[None, :]] & ok_box[go[:, None], po[None, :]]  # (G, R)
     if pred.rel_all is not None:
-        filled = np.where(np.isnan(pred.rel_all), -np.inf, pred.rel_all)
-        best_pred, best_score = filled.argmax(1), filled.max(1)
+        filled = pred.rel_all if pred.complete else \
+            np.where(np.isnan(pred.rel_all), -np.inf, pred.rel_all)
+        best_pred = filled.argmax(1)
+        best_score = filled[np.arange(len(best_pred)), best_pred]
     else:
         best_pred, best_score = pred.rel_labels, pred.rel_scores
     triple = best_score * pred.scores[ps] * pred.scores[po]
@@ -102,12 +117,21 @@ def image_hits(gt: GroundTruth, pred: Predicted, mode: str = "sgdet", iou: float
         cand = np.full((len(ps), width), np.nan)
         cand[np.arange(len(ps)), pred.rel_labels] = per_pair * pred.rel_scores
     flat = cand.ravel()
-    valid = np.flatnonzero(~np.isnan(flat))
-    top = valid[np.argsort(-flat[valid], kind="stable")[:NOGC_TOP]]
+    if pred.rel_all is not None and pred.complete:
+        top = np.argsort(-flat, kind="stable")[:NOGC_TOP]
+    else:
+        valid = np.flatnonzero(~np.isnan(flat))
+        top = valid[np.argsort(-flat[valid], kind="stable")[:NOGC_TOP]]
     rows, preds = np.divmod(top, cand.shape[1])
     nogc = pair_ok[:, rows] & (gp[:, None] == preds[None, :])
-    return {"gc": {k: gc[:, :k].any(1) for k in KS},
-            "nogc": {k: nogc[:, :k].any(1) for k in KS}}
+    return {"gc": _first(gc), "nogc": _first(nogc)}
+
+
+def image_hits(gt: GroundTruth, pred: Predicted, mode: str = "sgdet", iou: float = 0.5,
+               n_predicates: int | None = None) -> dict[str, dict[int, np.ndarray]]:
+    """For "gc" and "nogc", K -> (G,) bool: which labelled triples the top K match."""
+    ranks = image_ranks(gt, pred, mode, iou, n_predicates)
+    return {kind: {k: r < k for k in KS} for kind, r in ranks.items()}
 
 
 @dataclass
@@ -115,10 +139,10 @@ class ImageResult:
     name: str
     predicates: np.ndarray  # (G,) labelled predicate ids
     robot: np.ndarray  # (G,) bool: the triple involves the robot
-    hits: dict[str, dict[int, np.ndarray]]
+    ranks: dict[str, np.ndarray]  # "gc"/"nogc" -> (G,) rank of the first match (image_ranks)
 
     def recall(self, kind: str = "gc", k: int = 50) -> float:
-        return float(self.hits[kind][k].mean())
+        return float((self.ranks[kind] < k).mean())
 
 
 @dataclass
@@ -170,9 +194,10 @@ def figures(results: list[ImageResult], predicates: list[str], subset: str = "al
     cell_used = cell_count > 0
     images_per_pred = cell_used.sum(0)
     for kind in ("gc", "nogc"):
+        ranks = np.concatenate([r.ranks[kind] for r in results])[keep] if results \
+            else np.zeros(0, dtype=np.int64)
         for k in KS:
-            hit = np.concatenate([r.hits[kind][k] for r in results])[keep] if results \
-                else np.zeros(0)
+            hit = (ranks < k).astype(np.float64)
             hits = np.bincount(img, weights=hit, minlength=n_images)
             recall[kind][k] = float((hits[used] / count[used]).mean()) if used.any() else None
             cell_hits = np.bincount(cell, weights=hit,
@@ -238,35 +263,45 @@ class Vocabulary:
         return list(self.ids)
 
 
-def ground_truth(ann: ImageAnnotation, classes: Vocabulary, predicates: Vocabulary
-                 ) -> tuple[GroundTruth, list[int]]:
-    """The annotation as SGB's arrays, and the box ids in row order."""
+def ground_truth(ann: ImageAnnotation | VGRecord, classes: Vocabulary, predicates: Vocabulary
+                 ) -> GroundTruth:
+    """The labels as SGB's arrays: from an annotation, or from the VG record the export's fast
+    VOC reading gives (4x quicker on 10,000 files; the same boxes and relations)."""
+    if isinstance(ann, VGRecord):
+        boxes = np.array([(x, y, x + w, y + h) for x, y, w, h in ann.boxes],
+                         dtype=np.float64).reshape(-1, 4)
+        labels = np.array([classes.id(lab) for lab in ann.labels], dtype=np.int64)
+        rels = np.array([(s, o, predicates.id(p)) for (s, o), p in
+                         zip(ann.pairs, ann.predicates, strict=True)],
+                        dtype=np.int64).reshape(-1, 3)
+        return GroundTruth(boxes, labels, rels)
     ids = list(ann.boxes)
     row = {bid: i for i, bid in enumerate(ids)}
     boxes = np.array([ann.boxes[b].rect for b in ids], dtype=np.float64).reshape(-1, 4)
     labels = np.array([classes.id(ann.boxes[b].label) for b in ids], dtype=np.int64)
     rels = np.array([(row[r.subject_id], row[r.object_id], predicates.id(r.predicate))
                      for r in ann.relations.values()], dtype=np.int64).reshape(-1, 3)
-    return GroundTruth(boxes, labels, rels), ids
+    return GroundTruth(boxes, labels, rels)
 
 
-def evaluate(frames: Iterable[tuple[str, ImageAnnotation]], preds: PredictionSet,
+def evaluate(frames: Iterable[tuple[str, ImageAnnotation | VGRecord]], preds: PredictionSet,
              predicate_set: list[str], mode: str = "sgdet", iou: float = 0.5,
              robot_label: str = "robot manipulator") -> Evaluation:
-    """Score ``preds`` against the labelled ``frames`` (name, annotation)."""
+    """Score ``preds`` against the labelled ``frames`` (name, annotation or VG record)."""
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}")
     classes, predicates = Vocabulary(preds.classes), Vocabulary(preds.predicates)
     for p in predicate_set:
         predicates.id(p)
     n_file_predicates = len(preds.predicates)
+    complete = preds.fmt == "sgb"  # its reader checked every score is a finite number
     ev = Evaluation(mode, iou, list(predicate_set))
     for name, ann in frames:
         ev.labelled += 1
-        if not ann.relations:
+        if not (ann.pairs if isinstance(ann, VGRecord) else ann.relations):
             ev.no_labelled_relations += 1
             continue
-        gt, _ids = ground_truth(ann, classes, predicates)
+        gt = ground_truth(ann, classes, predicates)
         raw = preds.images.get(name)
         if raw is None or not len(raw.rel_pairs):
             ev.no_predicted_relations += 1
@@ -274,11 +309,11 @@ def evaluate(frames: Iterable[tuple[str, ImageAnnotation]], preds: PredictionSet
             continue
         pred = Predicted(preds.frame_boxes(raw, ann.width, ann.height), raw.box_labels,
                          raw.box_scores, raw.rel_pairs, raw.rel_labels, raw.rel_scores,
-                         raw.rel_all)
-        hits = image_hits(gt, pred, mode, iou, max(n_file_predicates, 1))
+                         raw.rel_all, complete)
+        ranks = image_ranks(gt, pred, mode, iou, max(n_file_predicates, 1))
         robot_id = classes.ids.get(robot_label, -1)
         robot = (gt.labels[gt.rels[:, 0]] == robot_id) | (gt.labels[gt.rels[:, 1]] == robot_id)
-        ev.results.append(ImageResult(name, gt.rels[:, 2], robot, hits))
+        ev.results.append(ImageResult(name, gt.rels[:, 2], robot, ranks))
     known = set(ev.predicates)
     ev.predicates += [p for p in predicates.names() if p not in known
                       and any((r.predicates == predicates.ids[p]).any() for r in ev.results)]

@@ -13,8 +13,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..dataset import load_batch
 from ..effector import DEFAULT_ROBOT_LABEL
-from ..errors import AnnotationFileError
 from ..predictions import PredictionSet, gc_paused, load_predictions
 from ..sgg_eval import KS, MODES, SUBSETS, Evaluation, Figures, evaluate
 from .common import EXIT_FOUND, EXIT_OK, CliError, existing_file, open_dataset
@@ -126,16 +126,20 @@ def cmd_eval(argv: Sequence[str]) -> int:
     pixel = effector_from_args(a, dataset.images)
     frames, unreadable, sizes = [], [], {}
     with gc_paused():  # tens of thousands of small objects kept: no collector passes
-        for name in dataset.images:
-            try:
-                ann, _path = dataset.load(name, remember=False)
-            except AnnotationFileError as exc:
-                unreadable.append(str(exc))
-                continue
-            if ann is not None:
-                labels.absorb(ann)
-                frames.append((name, ann))
-                sizes[name] = (ann.width, ann.height)
+        # The export's fast reading: boxes and relations straight from the tree, with the
+        # reader's verdicts (a file it refuses is refused here too).
+        for name, (rec, error) in zip(dataset.images,
+                                      load_batch(dataset.images, vg=True, dataset=dataset),
+                                      strict=True):
+            if error is not None:
+                unreadable.append(error)
+            elif rec is not None:
+                for label in rec.labels:
+                    labels.add_class(label)
+                for predicate in rec.predicates:
+                    labels.add_predicate(predicate)
+                frames.append((name, rec))
+                sizes[name] = (rec.width, rec.height)
         ev = evaluate(frames, preds, labels.predicates, a.mode, a.iou,
                       a.robot_label or DEFAULT_ROBOT_LABEL)
     effector = effector_distances(ev, preds, sizes, pixel, a.robot_label) if pixel else None

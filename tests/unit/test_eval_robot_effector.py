@@ -48,3 +48,22 @@ def test_eval_reports_robot_boxes_against_the_projected_end_effector(demo_data, 
     moved = run(demo_data, write_predictions(demo_data, tmp_path / "q.json", shift=2000),
                 capsys)["effector"]
     assert moved["inside"] == 0 and moved["to_box_px"]["median"] > 100
+
+
+def test_eval_command_reading_equals_scoring_the_annotations(demo_data, tmp_path, capsys):
+    """The command reads labels the export's fast way; the figures equal scoring the full
+    annotations (as the window does)."""
+    from labelimg_rel.paths import load_label_set
+    from labelimg_rel.predictions import load_predictions
+    from labelimg_rel.sgg_eval import evaluate
+
+    preds_path = write_predictions(demo_data, tmp_path / "p.json", shift=7)
+    got = run(demo_data, preds_path, capsys)
+    ds = Dataset(demo_data["images"], demo_data["labels"])
+    labels = load_label_set()
+    frames = [(n, a) for n in ds.images if (a := ds.load(n, remember=False)[0]) is not None]
+    for _n, a in frames:
+        labels.absorb(a)
+    want = evaluate(frames, load_predictions(preds_path, ds.images, labels), labels.predicates)
+    for subset in ("all", "robot", "other"):
+        assert got[subset] == json.loads(json.dumps(want.to_json()[subset]))
