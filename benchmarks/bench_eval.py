@@ -7,7 +7,8 @@ containers and the robot, 12 relations each; the image files themselves are tiny
 custom_prediction.json for them: 20 boxes in SGB's resized input and R relations each, with
 all predicate scores, as its custom output writes them. Times `labelimg-rel eval` (in this
 process: reading the predictions, reading the labels, scoring) and loading the prediction file
-into the window's Predictions dock. Prints one JSON line with the load average.
+into the window's Predictions dock. Prints one JSON line with wall and CPU seconds (the CPU
+figure is what the wall time is on an idle machine) and the load average.
 """
 
 from __future__ import annotations
@@ -101,10 +102,10 @@ def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
     from labelimg_rel.sgg_eval import evaluate
 
     images = os.path.join(folder, "images")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     with contextlib.redirect_stdout(io.StringIO()) as out:
         code = main(["eval", images, "--predictions", pred_path, "--json"])
-    total = time.perf_counter() - t0
+    total, cpu = time.perf_counter() - t0, time.process_time() - c0
     result = json.loads(out.getvalue())
     labels = load_label_set()
     dataset = Dataset(images)
@@ -118,7 +119,7 @@ def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
         t2 = time.perf_counter()
         evaluate(frames, preds, labels.predicates)
         t3 = time.perf_counter()
-    return {"eval_s": round(total, 3), "exit": code, "read_predictions_s": round(t1 - t0, 3),
+    return {"eval_s": round(total, 3), "eval_cpu_s": round(cpu, 3), "exit": code, "read_predictions_s": round(t1 - t0, 3),
             "read_labels_s": round(t2 - t1, 3), "score_s": round(t3 - t2, 3),
             "R@50": round(result["all"]["recall_gc"]["@50"], 4),
             "images_scored": result["images"]["evaluated"]}
@@ -140,14 +141,14 @@ def bench_dock(folder: str, pred_path: str) -> dict[str, float]:
     window.open_dir(os.path.join(folder, "images"))
     window.files_panel.model.finish_scan()
     app.processEvents()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     ok = window.predictions.load(pred_path)
     app.processEvents()
-    took = time.perf_counter() - t0
+    took, cpu = time.perf_counter() - t0, time.process_time() - c0
     window.doc.mark_saved()
     window.close()
     window.loader.shutdown()
-    return {"dock_load_s": round(took, 3), "dock_ok": ok}
+    return {"dock_load_s": round(took, 3), "dock_load_cpu_s": round(cpu, 3), "dock_ok": ok}
 
 
 def main() -> None:

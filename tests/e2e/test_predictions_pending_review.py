@@ -111,3 +111,14 @@ def test_esc_rejects_all_pending_predictions_and_nothing_is_written(make_window,
     key(window, Qt.Key_Return)
     assert window.doc.ann.boxes == {} and not window.doc.is_dirty()
     assert not (tmp_path / "images" / "a.xml").exists()
+
+
+def test_opening_another_folder_drops_the_predictions(make_window, tmp_path):
+    make_image(tmp_path / "images" / "a.jpg", (W, H))
+    make_image(tmp_path / "other" / "a.jpg", (W, H))  # same name, another frame
+    window = make_window(tmp_path / "images")
+    window.predictions.load(write_sgb(tmp_path))
+    assert pending(window)[0]
+    window.open_dir(str(tmp_path / "other"))
+    assert window.current == "a.jpg" and pending(window) == ([], [])
+    assert window.predictions.preds is None

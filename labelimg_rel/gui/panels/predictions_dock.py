@@ -50,6 +50,7 @@ class PredictionsPanel(QWidget):
         super().__init__()
         self.w = w
         self.preds: PredictionSet | None = None
+        self.folder: str | None = None  # the image folder the predictions were loaded for
         self.frame: FramePrediction | None = None
         self.pending_mode = False  # the frame had no labels when opened
         self.accepted: dict[int, int] = {}  # predicted box index -> box id made from it
@@ -142,7 +143,7 @@ class PredictionsPanel(QWidget):
         except AnnotationFileError as exc:
             self.w.report_error("Cannot load predictions", str(exc))
             return False
-        self.preds = preds
+        self.preds, self.folder = preds, self.w.dataset.image_dir
         self.ranking.clear()
         self.source.setText(f"{os.path.basename(path)}: {preds.summary()}")
         self.source.setToolTip("\n".join(["Named in the predictions, not in the folder:"]
@@ -158,6 +159,11 @@ class PredictionsPanel(QWidget):
         """A new frame (or new predictions): pending items or the disagreement list anew."""
         self._clear_items()
         self.accepted, self.made, self.rejected_boxes, self.rejected_rels = {}, {}, set(), set()
+        dataset = self.w.dataset
+        if self.preds is not None and (dataset is None or dataset.image_dir != self.folder):
+            self.preds = None  # another folder: its frames are not the ones predicted
+            self.ranking.clear()
+            self.source.setText("Predictions unloaded: another folder was opened")
         ann, name = self.w.doc.ann, self.w.current
         self.frame = None
         if self.preds is not None and ann is not None and name is not None:
