@@ -148,7 +148,8 @@ def bench_dock(folder: str, pred_path: str) -> dict[str, float]:
     window.doc.mark_saved()
     window.close()
     window.loader.shutdown()
-    return {"dock_load_s": round(took, 3), "dock_load_cpu_s": round(cpu, 3), "dock_ok": ok}
+    return {"dock_load_s": round(took, 3), "dock_load_cpu_s": round(cpu, 3),
+            "dock_ok": ok}
 
 
 def main() -> None:
