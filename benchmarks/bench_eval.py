@@ -119,7 +119,8 @@ def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
         t2 = time.perf_counter()
         evaluate(frames, preds, labels.predicates)
         t3 = time.perf_counter()
-    return {"eval_s": round(total, 3), "eval_cpu_s": round(cpu, 3), "exit": code, "read_predictions_s": round(t1 - t0, 3),
+    return {"eval_s": round(total, 3), "eval_cpu_s": round(cpu, 3), "exit": code,
+            "read_predictions_s": round(t1 - t0, 3),
             "read_labels_s": round(t2 - t1, 3), "score_s": round(t3 - t2, 3),
             "R@50": round(result["all"]["recall_gc"]["@50"], 4),
             "images_scored": result["images"]["evaluated"]}
