@@ -500,6 +500,8 @@ def tree_digest(root: Path, exclude: tuple[Path, ...] = ()) -> dict[str, str]:
         dirs[:] = [d for d in dirs if os.path.abspath(os.path.join(folder, d)) not in skip]
         for name in files + [d for d in dirs if os.path.islink(os.path.join(folder, d))]:
             path = os.path.join(folder, name)
+            if os.path.abspath(path) in skip:
+                continue
             st = os.lstat(path)
             rel = os.path.relpath(path, root)
             if stat.S_ISLNK(st.st_mode):
@@ -509,4 +511,124 @@ def tree_digest(root: Path, exclude: tuple[Path, ...] = ()) -> dict[str, str]:
                     out[rel] = hashlib.sha256(fh.read()).hexdigest()
             else:
                 out[rel] = f"special:{stat.S_IFMT(st.st_mode)}"
+    return out
+
+
+def non_utf8_folder(root: Path) -> bytes:
+    """An image folder whose own name and whose file names hold bytes that are not UTF-8 (as
+    a Latin-1 system writes them); returns its path as bytes."""
+    folder = os.path.join(os.fsencode(root), b"frames\xff\xfe")
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, b"caf\xe9.png"), "wb") as fh:
+        fh.write(png_bytes())
+    with open(os.path.join(folder, b"caf\xe9.xml"), "wb") as fh:
+        fh.write(voc([(1, "cup", 2, 2, 20, 20), (2, "bowl\u00e9", 30, 10, 60, 40)]).encode())
+    return folder
+
+
+SPARSE_SIZE = 3 * 1024**3  # 3 GiB, sparse: no disk used, but every reader sees its size
+
+
+def sparse_huge_folder(root: Path) -> Path:
+    """Two frames, the first with a 3 GiB sparse annotation file (``.xml``), the second with
+    a 3 GiB sparse reference ``.json`` beside a good VOC file of a third frame."""
+    folder = root / "sparse"
+    folder.mkdir(parents=True, exist_ok=True)
+    for stem in ("a", "b", "c"):
+        _write(folder / f"{stem}.png", png_bytes())
+    for name in ("a.xml", "b.json"):
+        with open(folder / name, "wb") as fh:
+            fh.truncate(SPARSE_SIZE)
+    _write(folder / "c.xml", voc().encode())
+    return folder
+
+
+def big_png(width: int, height: int) -> bytes:
+    """A real, decodable grey PNG of ``width`` x ``height`` (a few hundred kB: flat pixels).
+    9500 x 9500 is above Pillow's warning limit, 13400 x 13400 above its error limit; both
+    are within the project's own limit (16384 x 16384)."""
+    buf = io.BytesIO()
+    Image.new("L", (width, height), 128).save(buf, "PNG", compress_level=1)
+    return buf.getvalue()
+
+
+def truncated_jpeg(size: tuple[int, int] = (64, 48)) -> bytes:
+    """A JPEG cut in its entropy-coded data: the header reads, the decode fails."""
+    buf = io.BytesIO()
+    Image.effect_noise(size, 60).convert("RGB").save(buf, "JPEG", quality=90)
+    data = buf.getvalue()
+    return data[:len(data) * 2 // 3]
+
+
+def sequence_folder(root: Path, frames: dict[str, bytes]) -> Path:
+    """A sequence: ``f0.png`` labelled (three boxes, verified) and then ``frames`` (name ->
+    image bytes), unlabelled, in name order."""
+    folder = root / "seq"
+    good = png_bytes((64, 48))
+    _write(folder / "f0.png", good)
+    _write(folder / "f0.xml", voc([(1, "cup", 2, 2, 20, 20), (2, "bowl", 30, 10, 60, 40),
+                                   (3, "spoon", 5, 25, 25, 45)], [],
+                                  attrs=' verified="yes"').encode())
+    for name, data in frames.items():
+        _write(folder / name, data)
+    return folder
+
+
+def crowded_folder(root: Path, n: int, rels: int = 0, name: str = "crowd") -> Path:
+    """One 640x480 frame with ``n`` boxes (crowded_voc) and, when ``rels``, that many
+    'left of' relations between box k and box k+1 (some contradict the layout)."""
+    folder = root / f"{name}{n}"
+    _write(folder / "f.png", png_bytes((640, 480)))
+    text = crowded_voc(n)
+    if rels:
+        extra = "".join(f"<relation><id>{k + 1}</id><subject_id>{k + 1}</subject_id>"
+                        f"<predicate>left of</predicate><object_id>{k + 2}</object_id>"
+                        "</relation>" for k in range(min(rels, n - 1)))
+        text = text.replace("</annotation>", extra + "</annotation>")
+    _write(folder / "f.xml", text.encode())
+    return folder
+
+
+TEN_MB_LABEL = "c" * (10 * 1024 * 1024)  # over libxml2's 10,000,000-byte text node limit
+
+
+def long_label_folder(root: Path) -> Path:
+    """Frames whose labels are far too long: ``a`` a reference JSON with a 10 MiB label (and a
+    second box, so suggest has a pair), ``b`` a VOC file with a 1.2 M-character predicate and
+    label (readable; Pillow refuses to draw text over 1 M characters)."""
+    folder = root / "long"
+    for stem in ("a", "b"):
+        _write(folder / f"{stem}.png", png_bytes())
+    _write(folder / "a.json", json.dumps(ref_json(
+        [{"label": TEN_MB_LABEL, "coordinates": {"x": 12, "y": 12, "width": 10, "height": 10}},
+         {"label": "bowl", "coordinates": {"x": 45, "y": 25, "width": 20, "height": 20}}],
+        [], image="a.png")).encode())
+    long = "p" * 1_200_000
+    _write(folder / "b.xml", voc([(1, long, 2, 2, 20, 20), (2, "bowl", 30, 10, 60, 40)],
+                                 [(1, 1, long, 2)]).encode())
+    return folder
+
+
+def camera_family(root: Path) -> dict[str, Path]:
+    """Camera files that are not cameras, by case name."""
+    folder = root / "cameras"
+    head = "image_width: 64\nimage_height: 48\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: ["
+    cases = {
+        "unclosed_lines.yaml": (head + "1,\n" * 200_000).encode(),  # the 73 s hang
+        "unclosed_line.yaml": (head + "1," * 60_000).encode(),
+        "deep.yaml": (head + "[" * 50_000).encode(),
+        "binary.yaml": b"\x00\xff" * 500,
+        "latin1.yaml": "camera_matrix: caf\xe9\n".encode("latin-1"),
+        "huge_values.json": json.dumps({"format": "labelimg-rel-camera", "version": 1,
+                                        "P": [[1e308, 0, 0, 0], [0, 1e308, 0, 0],
+                                              [0, 0, 1, 0]]}).encode(),
+        "empty.yaml": b"",
+    }
+    out = {}
+    for name, data in cases.items():
+        _write(folder / name, data)
+        out[name] = folder / name
+    if hasattr(os, "mkfifo"):
+        os.mkfifo(folder / "fifo.yaml")
+        out["fifo.yaml"] = folder / "fifo.yaml"
     return out
