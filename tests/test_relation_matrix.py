@@ -259,10 +259,10 @@ def test_stacked_predicates_and_box_edits_keep_the_matrix_in_step(make_window, d
     steps = window.doc.undo_stack.count()
     mkey(window, panel, Qt.Key_3)  # 'above' is already there: nothing to do
     assert window.doc.undo_stack.count() == steps
-    seen = answer_next_dialog(keys=(Qt.Key_Escape,))  # "Also change the inverse?" No
+    mirror = cell(panel, 2, 1)
     mkey(window, panel, Qt.Key_4)  # several: the first (lowest id) changes
-    assert seen == ["Inverse relation"]
     assert cell(panel, 1, 2) == "below\nabove"
+    assert cell(panel, 2, 1) == mirror  # inverse completion is off: no question, no mirror
     assert_agree(window, panel)
     window.doc.push(RelabelBox(window.doc, 2, "blue bowl"))
     assert panel.model.headerData(1, Qt.Horizontal) == "blue bowl\n#2"

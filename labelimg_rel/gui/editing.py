@@ -349,29 +349,42 @@ class EditController(QObject):
         if 1 <= n <= len(self.labels.predicates):
             self.relate_picked(self.labels.predicates[n - 1])
 
-    def set_predicate(self, relation_id: int, predicate: str) -> None:
+    def set_predicate(self, relation_id: int, predicate: str, inverse: bool | None = None
+                      ) -> list[int]:
+        """Change one relation's predicate; its inverse relation (B -> A) follows as one undo
+        step: asked when ``inverse`` is None (the canvas), at once when True (the matrix with
+        inverse completion on: the mirror cell is created if it is empty), never when False.
+        Returns the ids of the relations changed or made (empty: nothing done)."""
         ann = self.doc.ann
         if ann is None or ann.relation(relation_id).predicate == predicate:
-            return
+            return []
         rel = ann.relation(relation_id)
         try:
             ann.check_relation(rel.subject_id, predicate, rel.object_id, ignore_id=rel.id)
         except ModelError as exc:
             self.message.emit(f"Not changed: {exc}")
-            return
+            return []
         if self.labels.add_predicate(predicate):
             self.labels_changed.emit()
-        commands = [cmd.SetPredicate(self.doc, relation_id, predicate)]
+        commands: list[QUndoCommand] = [cmd.SetPredicate(self.doc, relation_id, predicate)]
         inverse_id, new_inverse = self._inverse_of(relation_id), self.labels.inverses.get(predicate)
-        if inverse_id is not None and new_inverse is not None:
+        if inverse_id is not None and new_inverse is not None and inverse is not False:
             inv_rel = ann.relation(inverse_id)
             self._avoid_boxes([rel.subject_id, rel.object_id])
             if ann.find_relation(inv_rel.subject_id, new_inverse, inv_rel.object_id) is None and \
-                    self.confirm(f"Also change the inverse relation #{inverse_id} "
-                                 f"('{inv_rel.predicate}') to '{new_inverse}'?"):
+                    (inverse or self.confirm(f"Also change the inverse relation #{inverse_id} "
+                                             f"('{inv_rel.predicate}') to '{new_inverse}'?")):
                 commands.append(cmd.SetPredicate(self.doc, inverse_id, new_inverse))
-        self.apply(commands[0].text() + (" and its inverse" if len(commands) > 1 else ""),
-                   commands)
+        elif inverse and new_inverse is not None and not any(
+                (r.subject_id, r.object_id) == (rel.object_id, rel.subject_id)
+                for r in ann.relations.values()):
+            commands.append(cmd.AddRelation(self.doc, rel.object_id, new_inverse,
+                                            rel.subject_id))
+        if not self.apply(commands[0].text() + (" and its inverse" if len(commands) > 1 else ""),
+                          commands):
+            return []
+        return [relation_id] + [inverse_id if isinstance(c, cmd.SetPredicate) else c.relation_id
+                                for c in commands[1:]]
 
     def reverse(self, relation_ids: list[int]) -> None:
         ann = self.doc.ann

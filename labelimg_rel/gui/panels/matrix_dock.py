@@ -26,6 +26,9 @@ def attach_matrix(w: MainWindow, beside: QDockWidget) -> QDockWidget:
     panel.relations_selected.connect(w._panel_selection_changed)
     panel.pair_selected.connect(lambda s, o: w.scene.set_picks([s, o]))
     panel.message.connect(lambda text: w.statusBar().showMessage(text, 4000))
+    # Enter and Esc mean in the matrix what they mean on the canvas (one meaning, stated there).
+    panel.view.enter_pressed.connect(w.view.enter_pressed)
+    panel.view.escape_pressed.connect(w.view.escape_pressed)
     w.scene.selectionChanged.connect(
         lambda: panel.follow_relations(w.scene.selected_relation_ids()))
     return dock

@@ -256,17 +256,20 @@ class _CellDelegate(QStyledItemDelegate):
 
 class _MatrixView(QTableView):
     """The table; takes digits and Delete before the window's shortcuts (Delete deletes the
-    canvas selection there) would see them."""
+    canvas selection there) would see them, and Enter/Esc, which the window gives the meaning
+    they have on the canvas (accept / discard what is pending)."""
 
     number_pressed = pyqtSignal(int)
     delete_pressed = pyqtSignal()
+    enter_pressed = pyqtSignal()
+    escape_pressed = pyqtSignal()
 
     @staticmethod
     def _ours(event: QKeyEvent) -> bool:
         if event.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier):
             return False
-        return Qt.Key_1 <= event.key() <= Qt.Key_9 or \
-            event.key() in (Qt.Key_Delete, Qt.Key_Backspace)
+        return Qt.Key_1 <= event.key() <= Qt.Key_9 or event.key() in (
+            Qt.Key_Delete, Qt.Key_Backspace, Qt.Key_Return, Qt.Key_Enter, Qt.Key_Escape)
 
     def sizeHint(self) -> QSize:  # noqa: N802
         """As tall as its rows, so no empty grid sits between the last row and the legend."""
@@ -287,6 +290,10 @@ class _MatrixView(QTableView):
         if self._ours(event):
             if event.key() in (Qt.Key_Delete, Qt.Key_Backspace):
                 self.delete_pressed.emit()
+            elif event.key() in (Qt.Key_Return, Qt.Key_Enter):
+                self.enter_pressed.emit()
+            elif event.key() == Qt.Key_Escape:
+                self.escape_pressed.emit()
             else:
                 self.number_pressed.emit(event.key() - Qt.Key_0)
             event.accept()
@@ -419,8 +426,9 @@ class RelationMatrixPanel(QWidget):
     # ---- edits ----------------------------------------------------------------------------
     def set_number(self, n: int) -> None:
         """Digit n: the n-th predicate for the current cell. Empty cell: create (with inverse
-        completion); one relation: change it; several: change the lowest id, unless the
-        predicate is already there."""
+        completion); one relation: change it, and with inverse completion its mirror cell too,
+        without a question (the status bar says what changed); several: change the lowest id,
+        unless the predicate is already there."""
         index = self.view.currentIndex()
         pair = self.model.pair(index)
         if pair is None or self.doc.ann is None:
@@ -436,8 +444,21 @@ class RelationMatrixPanel(QWidget):
         if not rels:
             self.editor.create_relation(pair[0], pair[1], predicate)
         elif all(r.predicate != predicate for r in rels):
-            self.editor.set_predicate(rels[0].id, predicate)
+            old = rels[0].predicate
+            changed = self.editor.set_predicate(rels[0].id, predicate,
+                                                inverse=self.editor.inverse_completion)
+            if changed:
+                self.message.emit(self._changed_text(changed, old))
         self._announce(self.view.currentIndex())  # canvas and table select the new relation
+
+    def _changed_text(self, changed: list[int], old: str) -> str:
+        """'#3 left of → above; mirror #7 now below': what one digit did."""
+        rels = self.doc.ann.relations
+        text = f"#{changed[0]} {old} → {rels[changed[0]].predicate}"
+        for rid in changed[1:]:
+            if rid in rels:
+                text += f"; mirror #{rid} now {rels[rid].predicate}"
+        return text
 
     def delete_current(self) -> None:
         """Delete/Backspace: remove the cell's relation(s); the editor offers the inverse."""
