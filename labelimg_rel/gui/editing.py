@@ -352,8 +352,9 @@ class EditController(QObject):
     def set_predicate(self, relation_id: int, predicate: str, inverse: bool | None = None
                       ) -> list[int]:
         """Change one relation's predicate; its inverse relation (B -> A) follows as one undo
-        step: asked when ``inverse`` is None (the canvas), at once when True (the matrix with
-        inverse completion on: the mirror cell is created if it is empty), never when False.
+        step: when ``inverse`` is None (the canvas), asked with inverse completion on, left
+        alone with it off; at once when True (the matrix with inverse completion on: the mirror
+        cell is created if it is empty); never when False.
         Returns the ids of the relations changed or made (empty: nothing done)."""
         ann = self.doc.ann
         if ann is None or ann.relation(relation_id).predicate == predicate:
@@ -366,6 +367,8 @@ class EditController(QObject):
             return []
         if self.labels.add_predicate(predicate):
             self.labels_changed.emit()
+        if inverse is None and not self.inverse_completion:
+            inverse = False
         commands: list[QUndoCommand] = [cmd.SetPredicate(self.doc, relation_id, predicate)]
         inverse_id, new_inverse = self._inverse_of(relation_id), self.labels.inverses.get(predicate)
         if inverse_id is not None and new_inverse is not None and inverse is not False:

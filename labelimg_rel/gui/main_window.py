@@ -112,7 +112,7 @@ class MainWindow(QMainWindow):
 
     def _connect(self) -> None:
         self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
-        self.doc.edited.connect(self._after_edit)
+        self.doc.edited.connect(lambda: self._after_edit(edited=True))
         self.doc.reset.connect(self._after_edit)
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
         self.doc.verified_changed.connect(lambda _v: self._update_overlay())
@@ -412,7 +412,9 @@ class MainWindow(QMainWindow):
             self.statusBar().showMessage("Editing allowed: saving will replace the unreadable "
                                          "file", 6000)
 
-    def _after_edit(self) -> None:
+    def _after_edit(self, edited: bool = False) -> None:
+        """Every view follows the document after an edit, an undo or a redo (``edited``) as
+        after a load: the table, the issues, the Predicates header, the file list's counts."""
         self.relations_panel.refresh()
         if self.doc.ann is not None:
             issues = review(self.doc.ann, self.labels, geometry=self.review_options.geometry,
@@ -420,8 +422,9 @@ class MainWindow(QMainWindow):
             self.issues_panel.set_issues(issues)
             self.matrix_panel.model.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
-            if self.doc.is_dirty():
+            if edited or self.doc.is_dirty():  # an undo back to the saved state too
                 self.flow.update_file_counts(issues)
+        self._update_pair()
         self._update_overlay()
         self._update_title()
 
