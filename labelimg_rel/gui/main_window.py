@@ -259,12 +259,25 @@ class MainWindow(QMainWindow):
         self.statusBar().showMessage(f"{name}: image does not decode ({reason})", 8000)
 
     def step(self, delta: int) -> None:
+        """D/A; at either end of the list (or of what the filter shows) the status bar says so
+        instead of nothing happening."""
         if self.current is None:
             return
         target = self.files_panel.neighbour(self.current, delta)
+        if target is None:
+            self.statusBar().showMessage(self._no_step_text(delta), 5000)
+            return
         previous = (self.doc.ann, self.current)
-        if target is not None and self.open_image(target, delta) and delta == 1:
+        if self.open_image(target, delta) and delta == 1:
             self.carry.offer(*previous)
+
+    def _no_step_text(self, delta: int) -> str:
+        shown, total = len(self.files_panel.visible_names()), len(self.files_panel.model.names)
+        end = "last" if delta > 0 else "first"
+        if shown < total:
+            return (f"No {'next' if delta > 0 else 'previous'} image: the file filter shows "
+                    f"{shown} of {total} (clear it to step through all)")
+        return f"This is the {end} image"
 
     def choose_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Open image folder",
@@ -389,8 +402,12 @@ class MainWindow(QMainWindow):
         target = self.files_panel.next_with_issues(self.current)
         if target is None:
             self.statusBar().showMessage("No other image has issues", 4000)
-        else:
-            self.open_image(target)
+            return
+        row_of = self.files_panel.model.row_of
+        wrapped = row_of(target) < row_of(self.current)
+        if self.open_image(target) and wrapped:
+            self.statusBar().showMessage(f"Wrapped from the last image to the first: {target} "
+                                         "is the next with issues", 6000)
 
     def _issue_selected(self, relation_ids: list[int], box_ids: list[int]) -> None:
         self.scene.select_only(box_ids=[] if relation_ids else box_ids,

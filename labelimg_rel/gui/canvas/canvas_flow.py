@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QEvent, QObject, QRect, Qt, QTimer
 from PyQt5.QtGui import QKeyEvent
-from PyQt5.QtWidgets import QAbstractButton, QComboBox, QLabel, QLineEdit, QWidget
+from PyQt5.QtWidgets import QAbstractButton, QAction, QComboBox, QLabel, QLineEdit, QWidget
 
 from ...dataset import FileInfo, Status
 
@@ -39,11 +39,16 @@ class CanvasFlow(QObject):
                 elif isinstance(child, QLineEdit):
                     child.setFocusPolicy(Qt.ClickFocus)  # never reached by focus hand-over
                     child.installEventFilter(self)
+                    for act in child.findChildren(QAction, "_q_qlineeditclearaction"):
+                        act.triggered.connect(self.canvas_focus)  # its clear (x) button
         rp = w.relations_panel
         for signal in (rp.predicate_clicked, rp.create_clicked, rp.reverse_clicked,
                        rp.delete_clicked):
             signal.connect(self.canvas_focus)
-        w.files_panel.activated.connect(self.canvas_focus)
+        # A click in the file list keeps the keys there (digits find a file by name and never
+        # reach the canvas's predicate keys); Enter opens the file and gives them back, Esc too.
+        w.files_panel.view.activated.connect(self.canvas_focus)
+        w.files_panel.view.installEventFilter(self)
         w.objects_panel.box_clicked.connect(self.canvas_focus)
         # Plates with no room show only on hover: say how many, or the user never knows.
         self.plates_label = QLabel()
@@ -66,6 +71,11 @@ class CanvasFlow(QObject):
         QTimer.singleShot(0, lambda: self.w.view.setFocus(Qt.OtherFocusReason))
 
     def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
+        if obj is self.w.files_panel.view and event.type() == QEvent.KeyPress:
+            if event.key() == Qt.Key_Escape:
+                self.w.view.setFocus(Qt.OtherFocusReason)
+                return True
+            return False
         if isinstance(obj, QLineEdit) and event.type() == QEvent.KeyPress:
             key_event: QKeyEvent = event
             if key_event.key() in (Qt.Key_Escape, Qt.Key_Return, Qt.Key_Enter):
