@@ -153,6 +153,7 @@ class MainWindow(QMainWindow):
         its topic/frame; ``pose_pick`` names them)."""
         if not self.maybe_save():
             return False
+        self.session.remember_image()  # the folder being left reopens on this image
         save_dir, note = self.session.save_dir_for(image_dir, save_dir)
         try:
             dataset = self.session.dataset_for(image_dir, save_dir)
@@ -166,8 +167,9 @@ class MainWindow(QMainWindow):
         note = self.session.opened(dataset, poses, pose_pick) or note
         self.pose_panel.set_images(dataset.images)
         self.camera.autoload()
-        if dataset.images:
-            self.open_image(dataset.images[0])
+        first = self.session.first_image(dataset)
+        if first is not None:
+            self.open_image(first)
         if note or not dataset.images:
             self.statusBar().showMessage(note or f"No images in {image_dir}", 10000)
         return True
@@ -339,6 +341,7 @@ class MainWindow(QMainWindow):
         if not self.maybe_save(ask=not self.acts.autosave.isChecked()):
             event.ignore()
             return
+        self.session.remember_image()
         self.prefs.save_window(self.saveGeometry(), self.saveState())
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.

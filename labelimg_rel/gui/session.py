@@ -145,6 +145,20 @@ class Session:
         self.show()
         return note
 
+    def first_image(self, dataset: Dataset) -> str | None:
+        """The image to show on opening ``dataset``: the one open when the folder was last
+        left (relaunch goes on where the user was), else the first."""
+        last = self.w.prefs.folder(dataset.image_dir).last_image
+        if last and last in dataset.images:  # once per folder opened
+            return last
+        return dataset.images[0] if dataset.images else None
+
+    def remember_image(self) -> None:
+        """Note the open image for its folder (on leaving the folder and on close)."""
+        dataset, name = self.w.dataset, self.w.current
+        if dataset is not None and name:
+            self.w.prefs.remember_folder(dataset.image_dir, last_image=name)
+
     def poses_loaded(self, path: str, pick: dict[str, str] | None = None) -> None:
         self.poses_path = os.path.abspath(path)
         self.pose_pick = dict(pick or {})
