@@ -293,7 +293,9 @@ class MainWindow(QMainWindow):
             track = self.pose_panel.load_asking(path, self.dataset.images if self.dataset else [],
                                                 pick)
         except AnnotationFileError as exc:
+            self.pose_panel.load_failed(path, exc.reason)
             self.report_error("Cannot load robot poses", str(exc))
+            self._update_overlay()
             return False
         if track is None:
             return False
@@ -466,6 +468,8 @@ class MainWindow(QMainWindow):
                          f"(Δt {pose.dt_ms:+.1f} ms)")
         elif self.pose_panel.track is not None:
             lines.append("robot  no pose within tolerance")
+        elif self.pose_panel.load_error:
+            lines.append(f"robot  no poses loaded: {self.pose_panel.load_error}")
         camera_line = self.camera.overlay_line()
         if camera_line:
             lines.append(camera_line)

@@ -130,6 +130,8 @@ class CameraOverlay:
         point = self.effector_for_current()
         if self.camera is None:
             return None
+        if point is None and self.w.pose_panel.track is None:
+            return "camera  no projected end effector (no poses loaded)"
         if point is None:
             return "camera  no projected end effector (no pose within tolerance)"
         return f"camera  end effector at ({point[0]:.0f}, {point[1]:.0f}) px"

@@ -37,6 +37,9 @@ class PosePanel(QWidget):
         super().__init__()
         self.session = session or PoseSession()
         self.picked: dict[str, str] = {}  # the bag topic/frame of the last load ({} for a file)
+        # Why the last pose file asked for is not loaded (None: loaded, or none asked for): the
+        # canvas says "no poses loaded" with it, never "no pose within tolerance".
+        self.load_error: str | None = None
         self.values = {k: QLabel("–") for k in ("x", "y", "z", "stamp", "dt", "source",
                                                    "summary")}
         self.values["source"].setWordWrap(True)
@@ -80,8 +83,17 @@ class PosePanel(QWidget):
         self.session.names = list(names)
         self.session.set_images(names)  # the stamps of the images, then one sync with the track
         self.session.set_track(track)
+        self.load_error = None
         self._show_summary()
         return track
+
+    def load_failed(self, path: str, reason: str) -> None:
+        """``path`` was asked for and could not be loaded: nothing is matched, and the dock
+        says why."""
+        if self.session.track is None:
+            self.load_error = reason
+            self.values["source"].setText(f"no poses loaded: {reason}")
+            self.values["source"].setToolTip(path)
 
     def load_asking(self, path: str, names: list[str],
                     picked: dict[str, str] | None = None) -> PoseTrack | None:
@@ -110,6 +122,7 @@ class PosePanel(QWidget):
     def unload(self) -> None:
         """Forget the pose file (it belongs to another folder): nothing is matched any more."""
         self.session.set_track(None)
+        self.load_error = None
         for label in self.values.values():
             label.setText("–")
             label.setToolTip("")
