@@ -3,7 +3,9 @@
 Fast paths for all-day use: the remembered choice is preselected (Enter accepts it), digits 1-9
 pick the N-th entry at once, typing filters the list, and a new name typed in full is accepted
 (unknown labels and predicates are kept, never refused). The dialog opens beside the box it is
-about (or the cursor), never over it: the user must see what they are naming.
+about (or the cursor), never over it: the user must see what they are naming. It stays inside
+the canvas, so it never covers the docks being read (the Predicates dock beside the canvas), and
+it is moved before it is shown as well, so a window manager cannot centre it first.
 """
 
 from __future__ import annotations
@@ -17,12 +19,13 @@ from PyQt5.QtWidgets import (
     QLineEdit,
     QListWidget,
     QListWidgetItem,
+    QMainWindow,
     QMessageBox,
     QVBoxLayout,
     QWidget,
 )
 
-PLACEHOLDER = "type to filter, 1-9 to pick, Enter to accept"
+PLACEHOLDER = "type to filter · 1-9 picks · Enter"
 MARGIN = 12  # screen pixels between the dialog and what it must not cover
 
 
@@ -86,7 +89,7 @@ class ChoiceDialog(QDialog):
 
     def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
         super().showEvent(event)
-        move_beside(self, self.avoid)
+        move_beside(self, self.avoid, canvas_area(self.parentWidget()))
 
     def _filter(self, text: str) -> None:
         needle = text.strip().lower()
@@ -141,13 +144,32 @@ class ChoiceDialog(QDialog):
         self.accept()
 
 
-def move_beside(dialog: QWidget, avoid: QRect | None) -> None:
-    """Move a just-shown dialog next to ``avoid`` (screen pixels), else next to the cursor."""
+def canvas_area(parent: QWidget | None) -> QRect | None:
+    """The window's central widget (the canvas) in global pixels: where a picker may go."""
+    window = parent.window() if parent is not None else None
+    central = window.centralWidget() if isinstance(window, QMainWindow) else None
+    if central is None or not central.isVisible():
+        return None
+    return QRect(central.mapToGlobal(QPoint(0, 0)), central.size())
+
+
+def move_beside(dialog: QWidget, avoid: QRect | None, within: QRect | None = None) -> None:
+    """Move a dialog next to ``avoid`` (screen pixels), else next to the cursor: inside
+    ``within`` (the canvas) where it fits there without covering ``avoid``, else anywhere on
+    the screen (a box matters more than a dock)."""
     screen = QGuiApplication.screenAt(QCursor.pos()) or QGuiApplication.primaryScreen()
     area = screen.availableGeometry() if screen is not None else QRect(0, 0, 1366, 768)
     size = dialog.frameGeometry().size()
+    wh = (size.width(), size.height())
     avoid = avoid or QRect(QCursor.pos() - QPoint(8, 8), QCursor.pos() + QPoint(8, 8))
-    dialog.move(place_beside((size.width(), size.height()), avoid, area))
+    if within is not None:
+        inside = within.intersected(area)
+        if inside.width() >= wh[0] and inside.height() >= wh[1]:
+            spot = place_beside(wh, avoid, inside)
+            if not QRect(spot, size).intersects(avoid):
+                dialog.move(spot)
+                return
+    dialog.move(place_beside(wh, avoid, area))
 
 
 class _BesideBox(QMessageBox):
@@ -157,7 +179,7 @@ class _BesideBox(QMessageBox):
 
     def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
         super().showEvent(event)
-        move_beside(self, self.avoid)
+        move_beside(self, self.avoid, canvas_area(self.parentWidget()))
 
 
 def ask_yes_no(parent: QWidget | None, title: str, question: str,
@@ -178,6 +200,8 @@ def ask_choice(parent: QWidget | None, title: str, items: list[str], current: st
                hint: str = "", avoid: QRect | None = None) -> str | None:
     """The picked or typed text, or None; the dialog stays clear of ``avoid`` (screen)."""
     dlg = ChoiceDialog(parent, title, items, current, hint, avoid)
+    dlg.adjustSize()
+    move_beside(dlg, avoid, canvas_area(parent))  # before the window manager places it
     accepted = dlg.exec_() == QDialog.Accepted
     dlg.deleteLater()
     return dlg.result_text if accepted else None
