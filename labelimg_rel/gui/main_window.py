@@ -86,6 +86,7 @@ class MainWindow(QMainWindow):
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         self.carry = install_carry(self)
         self.camera = install_camera(self)
+        self.camera.changed.append(self.session.show)  # the status bar names the camera file
         self.calibration = install_calibration(self)
         self.flow = CanvasFlow(self)
         self._connect()

@@ -16,8 +16,9 @@ from __future__ import annotations
 import os
 from typing import TYPE_CHECKING
 
-from PyQt5.QtCore import Qt
-from PyQt5.QtWidgets import QLabel
+from PyQt5.QtCore import QSize, Qt
+from PyQt5.QtGui import QResizeEvent
+from PyQt5.QtWidgets import QLabel, QSizePolicy
 
 from ..dataset import SAVE_FORMATS, Dataset, FileStamp
 from ..errors import AnnotationFileError
@@ -30,12 +31,23 @@ FORMAT_NAMES = {"voc": "VOC + relations (.xml)", "reference": "reference JSON (.
 
 
 class SessionLabel(QLabel):
-    """Image dir, save dir and pose file, their ends shown (elided on the left), and the save
-    format when it is not VOC; the full paths are in the tooltip."""
+    """Image dir, save dir, pose file and camera file, their ends shown (elided on the left to
+    the room the label is given), and the save format when it is not VOC; the full paths are
+    in the tooltip. The status bar narrows it while a message needs the room (window_layout):
+    paths are elided, messages never."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._parts: list[tuple[str, str]] = []
+        self._suffix = ""
+        self.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Preferred)
+        self.setMinimumWidth(0)
 
     def show_session(self, image_dir: str | None, save_dir: str | None,
-                     poses: str | None, save_format: str = "voc") -> None:
+                     poses: str | None, save_format: str = "voc",
+                     camera: str | None = None) -> None:
         if image_dir is None:
+            self._parts, self._suffix = [], ""
             self.setText("No folder open")
             self.setToolTip("")
             return
@@ -43,14 +55,46 @@ class SessionLabel(QLabel):
         parts = [("Images", os.path.abspath(image_dir)),
                  ("Save", "beside the images" if same else os.path.abspath(save_dir)),
                  ("Poses", os.path.abspath(poses) if poses else "none")]
-        metrics = self.fontMetrics()
-        text = "   ".join(f"{title}: {metrics.elidedText(value, Qt.ElideLeft, PART_WIDTH)}"
-                          for title, value in parts)
-        if save_format != "voc":  # VOC is the default and needs no word
-            text += "   Format: JSON"
-        self.setText(text)
+        if camera:
+            parts.append(("Camera", os.path.abspath(camera)))
+        self._parts = parts
+        self._suffix = "   Format: JSON" if save_format != "voc" else ""  # VOC needs no word
+        self._elide()
         self.setToolTip("\n".join(f"{title}: {value}" for title, value in parts)
                         + f"\nSave format: {FORMAT_NAMES.get(save_format, save_format)}")
+
+    def _text(self, part_width: int) -> str:
+        metrics = self.fontMetrics()
+        shown = []
+        for title, value in self._parts:
+            if title == "Camera":  # the file's name says which camera: keep it whole
+                value = os.path.basename(value)
+            shown.append(f"{title}: {metrics.elidedText(value, Qt.ElideLeft, part_width)}")
+        return "   ".join(shown) + self._suffix
+
+    def full_width(self) -> int:
+        """The width it takes with each path at its usual PART_WIDTH."""
+        return self.fontMetrics().horizontalAdvance(self._text(PART_WIDTH)) + 8 \
+            if self._parts else super().sizeHint().width()
+
+    def sizeHint(self) -> QSize:  # noqa: N802
+        hint = super().sizeHint()
+        return QSize(self.full_width(), hint.height()) if self._parts else hint
+
+    def _elide(self) -> None:
+        """Each path gets an equal share of the width the label has (PART_WIDTH at most)."""
+        if not self._parts:
+            return
+        room = self.width() if self.isVisible() and self.width() > 0 else self.full_width()
+        fixed = self.fontMetrics().horizontalAdvance(self._text(0)) + 8
+        part = max(12, min(PART_WIDTH, (room - fixed) // len(self._parts)))
+        text = self._text(part)
+        if text != self.text():
+            self.setText(text)
+
+    def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802
+        super().resizeEvent(event)
+        self._elide()
 
 
 class Session:
@@ -192,9 +236,10 @@ class Session:
         """Refresh the status-bar label and the format toggle from the open dataset."""
         dataset = self.w.dataset
         save_format = dataset.save_format if dataset else "voc"
+        camera = getattr(self.w, "camera", None)  # built after the session
         self.label.show_session(dataset.image_dir if dataset else None,
                                 dataset.save_dir if dataset else None, self.poses_path,
-                                save_format)
+                                save_format, camera.path if camera is not None else None)
         acts = getattr(self.w, "acts", None)  # built after the session
         if acts is not None:
             toggle = acts.reference_format

@@ -6,6 +6,7 @@ of its box centre (the arm's box centre is not where it acts)."""
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -22,14 +23,17 @@ if TYPE_CHECKING:
 
 CAMERA_FILE = "camera.json"
 MARKER_COLOUR = QColor(0, 220, 255)
+CLICK_COLOUR = QColor(255, 60, 200)  # a calibration click: apart from the projection's cyan
 
 
 class EffectorMarker(QGraphicsItem):
     """A cross and a circle whose radius is the camera's calibration error (at least 8 px on
-    screen), drawn above boxes and arrows."""
+    screen), drawn above boxes and arrows; in ``colour`` (a calibration click's marker is
+    magenta, so the click and the fitted projection can be told apart)."""
 
-    def __init__(self) -> None:
+    def __init__(self, colour: QColor = MARKER_COLOUR) -> None:
         super().__init__()
+        self.colour = colour
         self.radius_px = 8.0
         self.setFlag(QGraphicsItem.ItemIgnoresTransformations)
         self.setZValue(1000)
@@ -42,7 +46,7 @@ class EffectorMarker(QGraphicsItem):
     def paint(self, painter: QPainter, _option: QStyleOptionGraphicsItem,
               _widget: QWidget | None = None) -> None:
         r = self.radius_px
-        for colour, width in ((QColor(0, 0, 0, 200), 5), (MARKER_COLOUR, 2)):  # a halo first
+        for colour, width in ((QColor(0, 0, 0, 200), 5), (self.colour, 2)):  # a halo first
             pen = QPen(colour, width)
             painter.setPen(pen)
             painter.drawEllipse(QPointF(0, 0), r, r)
@@ -60,6 +64,7 @@ class CameraOverlay:
         w.scene.addItem(self.marker)
         self.action = QAction("Load &Camera…", w)
         self.action.triggered.connect(self.choose)
+        self.changed: list[Callable[[], None]] = []  # called when the camera (file) changes
         w.editor.effector = self.effector_for_current
 
     # ---- loading --------------------------------------------------------------------------
@@ -84,13 +89,19 @@ class CameraOverlay:
                     self.w.statusBar().showMessage(f"Camera not loaded: {exc}", 8000)
                 break
         self.update()
+        self._changed()
 
     def load(self, path: str) -> Camera:
         self.camera, self.path = load_camera(path), path
         rms = _calibration_rms(path)
         self.marker.radius_px = max(8.0, rms or 0.0)
         self.update()
+        self._changed()
         return self.camera
+
+    def _changed(self) -> None:
+        for callback in self.changed:
+            callback()
 
     def choose(self) -> None:
         start = self.path or (self.candidates() or [""])[0]

@@ -29,7 +29,8 @@ from ...camera import MIN_POINTS, CalibrationError, CalibrationResult, estimate_
 from ...errors import AnnotationFileError
 from ...formats.camera_file import save_camera
 from ...sync import stamps_for_images
-from ..canvas.camera_overlay import CAMERA_FILE
+from ..canvas.camera_overlay import CAMERA_FILE, CLICK_COLOUR, EffectorMarker
+from ..window_layout import scrolled
 
 if TYPE_CHECKING:
     from ..main_window import MainWindow
@@ -59,6 +60,13 @@ class CalibrationPanel(QWidget):
         self.w = w
         self.clicks: dict[str, tuple[float, float]] = {}  # image -> end-effector pixel
         self.result: CalibrationResult | None = None
+        self.active = False  # calibrating: canvas clicks are end-effector clicks
+        # Where the open frame was clicked, on the canvas (the frame's own click only).
+        self.click_marker = EffectorMarker(CLICK_COLOUR)
+        self.click_marker.radius_px = 5.0
+        self.click_marker.hide()
+        w.scene.addItem(self.click_marker)
+        w.doc.reset.connect(self.show_click)
         self.hint = QLabel("Click the end effector in frames with a pose (suggested below).")
         self.hint.setWordWrap(True)
         self.status = QLabel("No fit yet")
@@ -110,6 +118,21 @@ class CalibrationPanel(QWidget):
             self.clicks.pop(item.data(Qt.UserRole), None)
         self.refit()
 
+    def show_click(self) -> None:
+        """The marker sits on the open frame's click while calibrating, else it is hidden."""
+        point = self.clicks.get(self.w.current) if self.active and self.w.current else None
+        if point is None:
+            self.click_marker.hide()
+            return
+        self.click_marker.setPos(*point)
+        self.click_marker.show()
+
+    def _tick_suggested(self) -> None:
+        """Suggested frames already clicked are ticked (the user sees what is left)."""
+        for row in range(self.suggested.count()):
+            item = self.suggested.item(row)
+            item.setCheckState(Qt.Checked if item.text() in self.clicks else Qt.Unchecked)
+
     # ---- fitting --------------------------------------------------------------------------
     def refit(self) -> None:
         names = [n for n in self.w.dataset.images if n in self.clicks] if self.w.dataset else []
@@ -131,13 +154,17 @@ class CalibrationPanel(QWidget):
         self.points.clear()
         for i, name in enumerate(names):
             u, v = self.clicks[name]
-            text = f"{name}  ({u:.0f}, {v:.0f})"
+            verdict = ""  # first, so a narrow dock elides the file name, not the verdict
             if self.result is not None:
                 r = self.result.residuals_px[i]
-                text += f"  {r:.1f} px" + ("" if self.result.inliers[i] else "  outlier")
-            item = QListWidgetItem(text)
+                verdict = f"{r:.1f} px" + ("" if self.result.inliers[i] else " outlier") + "  "
+            item = QListWidgetItem(f"{verdict}{name}  ({u:.0f}, {v:.0f})")
+            item.setToolTip(f"{name}: clicked at ({u:.1f}, {v:.1f})"
+                            + (f", {verdict.strip()}" if verdict else ""))
             item.setData(Qt.UserRole, name)
             self.points.addItem(item)
+        self._tick_suggested()
+        self.show_click()
 
     def estimate_offset(self) -> float | None:
         """Search the clock offset minimising the reprojection error of the clicks (the track
@@ -171,7 +198,10 @@ class CalibrationPanel(QWidget):
             self.hint.setText("Load the robot poses first (File → Load Robot Poses…).")
             return
         for name in spread_frames(session.names, np.asarray(session.result.xyz)):
-            self.suggested.addItem(name)
+            item = QListWidgetItem(name)
+            item.setFlags(Qt.ItemIsEnabled | Qt.ItemIsSelectable)  # ticked by clicks, not by hand
+            self.suggested.addItem(item)
+        self._tick_suggested()
 
     def save(self) -> str | None:
         if self.result is None or self.w.dataset is None:
@@ -205,7 +235,7 @@ def install(w: MainWindow) -> CalibrationPanel:
     panel = CalibrationPanel(w)
     dock = QDockWidget("Calibration", w)
     dock.setObjectName("calibration_dock")
-    dock.setWidget(panel)
+    dock.setWidget(scrolled(panel))  # its lists never grow the window past the screen
     w.addDockWidget(Qt.RightDockWidgetArea, dock)
     w.tabifyDockWidget(w.pose_dock, dock)
     dock.hide()
@@ -213,6 +243,8 @@ def install(w: MainWindow) -> CalibrationPanel:
 
     def toggled(on: bool) -> None:
         viewport = w.view.viewport()
+        panel.active = on
+        panel.show_click()
         if on:
             dock.show()
             dock.raise_()
