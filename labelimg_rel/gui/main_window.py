@@ -37,7 +37,7 @@ from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
 from .session import Session
 from .settings import Preferences
-from .window_layout import apply_default_geometry, arrange_docks, scrolled
+from .window_layout import FittingStatusBar, apply_default_geometry, arrange_docks, scrolled
 
 APP_TITLE = "LabelImg-Rel"
 POSE_FILE_FILTER = ("Pose files and ROS bags (*.csv *.txt *.tum *.bag *.db3 *.mcap "
@@ -80,17 +80,20 @@ class MainWindow(QMainWindow):
         self.matrix_dock = attach_matrix(self, predicates_dock)
         self.saver = SaveFlow(self)
         self.session = Session(self)
+        self.setStatusBar(FittingStatusBar(self))
         self.zoom_label = QLabel()
         self.statusBar().addPermanentWidget(self.session.label)
         self.statusBar().addPermanentWidget(self.zoom_label)
+        self.statusBar().elastic = self.session.label  # paths give way to messages
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         self.carry = install_carry(self)
         self.camera = install_camera(self)
         self.camera.changed.append(self.session.show)  # the status bar names the camera file
         self.calibration = install_calibration(self)
+        files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
         self.flow = CanvasFlow(self)
         self._connect()
-        apply_default_geometry(self, predicates_dock, files_dock)
+        apply_default_geometry(self)
         geometry = self.prefs.geometry()
         if geometry is not None:
             self.restoreGeometry(geometry)

@@ -40,8 +40,8 @@ class SessionLabel(QLabel):
         super().__init__()
         self._parts: list[tuple[str, str]] = []
         self._suffix = ""
-        self.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Preferred)
-        self.setMinimumWidth(0)
+        self.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Preferred)
+        self.setMinimumWidth(1)  # it may shrink to nothing: its text follows its width
 
     def show_session(self, image_dir: str | None, save_dir: str | None,
                      poses: str | None, save_format: str = "voc",
@@ -87,8 +87,8 @@ class SessionLabel(QLabel):
             return
         room = self.width() if self.isVisible() and self.width() > 0 else self.full_width()
         fixed = self.fontMetrics().horizontalAdvance(self._text(0)) + 8
-        part = max(12, min(PART_WIDTH, (room - fixed) // len(self._parts)))
-        text = self._text(part)
+        part = min(PART_WIDTH, (room - fixed) // len(self._parts))
+        text = self._text(part) if part >= 24 else ""  # squeezed by a message: make way
         if text != self.text():
             self.setText(text)
 

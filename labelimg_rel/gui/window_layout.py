@@ -12,8 +12,17 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QRect, QSize, Qt
-from PyQt5.QtGui import QIcon
-from PyQt5.QtWidgets import QApplication, QDockWidget, QFrame, QScrollArea, QStyle, QWidget
+from PyQt5.QtGui import QIcon, QResizeEvent
+from PyQt5.QtWidgets import (
+    QApplication,
+    QDockWidget,
+    QFrame,
+    QLabel,
+    QScrollArea,
+    QStatusBar,
+    QStyle,
+    QWidget,
+)
 
 if TYPE_CHECKING:
     from .actions import Actions
@@ -22,6 +31,7 @@ if TYPE_CHECKING:
 MAX_SIZE = QSize(1400, 900)
 FRAME_ALLOWANCE = QSize(16, 48)  # title bar and borders the window manager adds
 DOCK_SHARE, DOCK_MIN, DOCK_MAX = 0.27, 260, 380
+PREDICATES_SHARE = 0.42  # of the window's height; the tabs below (Files: 8 rows) the rest
 
 _PKG = Path(__file__).resolve().parent.parent
 
@@ -81,15 +91,69 @@ def arrange_docks(w: MainWindow, predicates: QDockWidget, tabbed: list[QDockWidg
     tabbed[0].raise_()
 
 
-def apply_default_geometry(w: MainWindow, predicates: QDockWidget, below: QDockWidget) -> None:
-    screen = w.screen() if hasattr(w, "screen") else None
-    screen = screen or QApplication.primaryScreen()
-    available = screen.availableGeometry() if screen is not None else QRect(0, 0, 1366, 768)
+def apply_default_geometry(w: MainWindow, available: QRect | None = None) -> None:
+    """The first size on the screen (``available``: its area, default the window's screen's),
+    the dock column's width, and the Predicates dock over the tabs below it."""
+    if available is None:
+        screen = w.screen() if hasattr(w, "screen") else None
+        screen = screen or QApplication.primaryScreen()
+        available = screen.availableGeometry() if screen is not None else QRect(0, 0, 1366, 768)
     size = default_window_size(available)
     w.resize(size)
+    predicates = w.findChild(QDockWidget, "predicates_dock")
+    below = w.findChild(QDockWidget, "files_dock")
+    if predicates is None or below is None:
+        return
     w.resizeDocks([predicates], [dock_width(size.width())], Qt.Horizontal)
-    w.resizeDocks([predicates, below], [int(round(size.height() * 0.6)),
-                                        int(round(size.height() * 0.3))], Qt.Vertical)
+    w.resizeDocks([predicates, below], [int(round(size.height() * PREDICATES_SHARE)),
+                                        int(round(size.height() * (0.9 - PREDICATES_SHARE)))],
+                  Qt.Vertical)
+
+
+QWIDGETSIZE_MAX = (1 << 24) - 1
+
+
+class FittingStatusBar(QStatusBar):
+    """A status message is shown whole: while one is up, ``elastic`` (the session label, which
+    elides its paths to the width it gets) is narrowed to leave the message its room, and gets
+    it back when the message goes. Without this a 1366 px bar drew the message under the
+    permanent labels ("Saved …/1650…xmImages: …"). Only a message wider than the whole bar is
+    shortened, in the middle (where its path is), with the full text in the tooltip."""
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.elastic: QWidget | None = None
+        self.messageChanged.connect(lambda _text: self.fit())
+
+    def showMessage(self, text: str, timeout: int = 0) -> None:  # noqa: N802
+        room = self._room_for_message(with_elastic=False)
+        shown = text
+        if self.fontMetrics().horizontalAdvance(text) > room:
+            shown = self.fontMetrics().elidedText(text, Qt.ElideMiddle, room)
+        self.setToolTip(text if shown != text else "")
+        super().showMessage(shown, timeout)
+
+    def _room_for_message(self, with_elastic: bool) -> int:
+        others = sum(w.sizeHint().width() + 8 for w in
+                     self.findChildren(QLabel, options=Qt.FindDirectChildrenOnly)
+                     if w.isVisible() and (with_elastic or w is not self.elastic))
+        return max(40, self.width() - others - 36)  # margins and the size grip
+
+    def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802
+        super().resizeEvent(event)
+        self.fit()
+
+    def fit(self) -> None:
+        if self.elastic is None:
+            return
+        message = self.currentMessage()
+        if not message:
+            self.elastic.setMaximumWidth(QWIDGETSIZE_MAX)
+            self.setToolTip("")
+            return
+        need = self.fontMetrics().horizontalAdvance(message) + 24
+        room = self._room_for_message(with_elastic=False) + 12 - need
+        self.elastic.setMaximumWidth(max(1, min(room, QWIDGETSIZE_MAX)))
 
 
 def style_toolbar(acts: Actions) -> None:

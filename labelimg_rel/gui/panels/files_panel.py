@@ -253,6 +253,8 @@ class FilesPanel(QWidget):
         self.view.clicked.connect(self._activated)
         self.progress = QLabel()
         layout = QVBoxLayout(self)
+        layout.setContentsMargins(3, 3, 3, 3)  # rows, not margins, at 1366x768
+        layout.setSpacing(3)
         layout.addWidget(self.filter)
         layout.addWidget(self.view, 1)
         layout.addWidget(self.progress)

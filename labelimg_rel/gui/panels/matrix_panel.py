@@ -8,7 +8,7 @@ is one undoable command with the canvas's inverse completion.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 from PyQt5.QtCore import QAbstractTableModel, QEvent, QModelIndex, QSize, Qt, pyqtSignal
 from PyQt5.QtGui import QColor, QKeyEvent, QPainter, QPen, QShowEvent
@@ -38,6 +38,9 @@ DIAGONAL_BG, DIAGONAL_FG = QColor(222, 222, 222), QColor(150, 150, 150)
 CURRENT_PEN = QColor(0, 120, 255)  # the canvas's selection blue
 SHORT_LABEL = 10  # header labels longer than this are shortened (the tooltip has the full one)
 RESIZE_LIMIT = 30  # above this many boxes, fixed column widths: measuring N*N cells is slow
+# From this many boxes the matrix is compact, so ten columns fit the dock column at 1366x768:
+# headers "#id", cells the predicate's number (its key, as in the legend), tooltips in full.
+COMPACT_FROM = 7
 HINT = "Rows → columns. 1-9 set predicate, Del remove, arrows move"
 
 
@@ -61,6 +64,7 @@ class RelationMatrixModel(QAbstractTableModel):
         self._cells: dict[Pair, set[int]] = {}  # (subject, object) -> relation ids
         self._cell_of: dict[int, Pair] = {}  # relation id -> its cell, for removals
         self._issues: dict[int, list[str]] = {}  # relation id -> issue messages
+        self.predicates: Callable[[], list[str]] = list  # the numbered set (the legend's)
         self.suggestions.observe(self._suggestions_changed)
         doc.reset.connect(self._new_image)
         doc.box_changed.connect(self._box_changed)
@@ -170,6 +174,17 @@ class RelationMatrixModel(QAbstractTableModel):
             return QModelIndex()
         return self.index(self._pos[subject_id], self._pos[object_id])
 
+    @property
+    def compact(self) -> bool:
+        return len(self.ids) >= COMPACT_FROM
+
+    def _short(self, predicate: str) -> str:
+        """A predicate as the compact matrix shows it: its number key, else its initials."""
+        predicates = self.predicates()
+        if predicate in predicates[:9]:
+            return str(predicates.index(predicate) + 1)
+        return "".join(word[0] for word in predicate.split()) or predicate
+
     # ---- Qt model interface ---------------------------------------------------------------
     def rowCount(self, parent: QModelIndex = QModelIndex()) -> int:  # noqa: N802, B008
         return 0 if parent.isValid() else len(self.ids)
@@ -183,6 +198,8 @@ class RelationMatrixModel(QAbstractTableModel):
         box = ann.boxes.get(self.ids[section]) if ann and 0 <= section < len(self.ids) else None
         if box is None:
             return None
+        if role == Qt.DisplayRole and self.compact:
+            return f"#{box.id}"
         if role == Qt.DisplayRole:  # columns on two lines: narrow enough for 4 in a dock
             sep = "\n" if orientation == Qt.Horizontal else " "
             return f"{short_label(box.label)}{sep}#{box.id}"
@@ -210,9 +227,10 @@ class RelationMatrixModel(QAbstractTableModel):
                 if r in ann.relations]
         pending = None if rels else self.suggestions.predicate(*pair)
         if role == Qt.DisplayRole:
+            name = self._short if self.compact else str
             if rels:
-                return "\n".join(r.predicate for r in rels)
-            return f"{pending} ?" if pending else ""
+                return "\n".join(name(r.predicate) for r in rels)
+            return f"{name(pending)} ?" if pending else ""
         if role == Qt.BackgroundRole:
             if any(r.id in self._issues or r.flag for r in rels):
                 return ISSUE_BG
@@ -315,6 +333,7 @@ class RelationMatrixPanel(QWidget):
         self.doc, self.editor = doc, editor
         self.labels = labels if labels is not None else editor.labels
         self.model = RelationMatrixModel(doc, editor.suggestions)
+        self.model.predicates = lambda: self.labels.predicates
         self.view = _MatrixView()
         self.view.setModel(self.model)
         self.view.setItemDelegate(_CellDelegate(self.view))
@@ -359,6 +378,11 @@ class RelationMatrixPanel(QWidget):
         on_screen = force or not self.visibleRegion().isEmpty()
         if self.isVisible() and on_screen and len(self.model.ids) <= RESIZE_LIMIT:
             self.view.resizeColumnsToContents()
+            n, room = len(self.model.ids), self.view.viewport().width()
+            if self.model.compact and self.view.horizontalHeader().length() > room:
+                width = max(self.view.horizontalHeader().minimumSectionSize(), room // n)
+                for column in range(n):  # equal columns: every one on screen
+                    self.view.setColumnWidth(column, width)
             self.view.resizeRowsToContents()
             self.view.updateGeometry()
 

@@ -15,6 +15,7 @@ from PyQt5.QtWidgets import (
     QCheckBox,
     QDoubleSpinBox,
     QFormLayout,
+    QHBoxLayout,
     QInputDialog,
     QLabel,
     QProgressDialog,
@@ -52,14 +53,19 @@ class PosePanel(QWidget):
         self.offset.setRange(-1e7, 1e7)
         self.offset.setSuffix(" ms")
         self.interpolate = QCheckBox("Interpolate between poses")
+        # Six rows: the dock shares its tab area with the file list at 1366x768, and its last
+        # row (interpolation) must be on screen without scrolling.
         form = QFormLayout(self)
-        for label, key in (("x (m)", "x"), ("y (m)", "y"), ("z (m)", "z"),
-                           ("Pose stamp (ns)", "stamp"), ("Time gap", "dt"), ("File", "source"),
-                           ("Matched", "summary")):
-            form.addRow(label, self.values[key])
-        form.addRow("Tolerance", self.tolerance)
-        form.addRow("Clock offset", self.offset)
+        form.addRow("Position (m)", _row(self.values["x"], self.values["y"], self.values["z"]))
+        form.addRow("Pose stamp", _row(self.values["stamp"], self.values["dt"]))
+        form.addRow("File", self.values["source"])
+        form.addRow("Matched", self.values["summary"])
+        form.addRow("Tolerance", _row(self.tolerance, QLabel("Clock offset"), self.offset))
         form.addRow(self.interpolate)
+        for key in ("x", "y", "z", "stamp", "dt"):
+            self.values[key].setToolTip({"x": "x (m)", "y": "y (m)", "z": "z (m)",
+                                         "stamp": "pose stamp (ns)",
+                                         "dt": "time gap to the image"}[key])
         self.tolerance.valueChanged.connect(self._settings_changed)
         self.offset.valueChanged.connect(self._settings_changed)
         self.interpolate.toggled.connect(self._settings_changed)
@@ -173,6 +179,17 @@ class PosePanel(QWidget):
         self.values["stamp"].setText(str(pos.stamp_ns))
         self.values["dt"].setText(f"{pos.dt_ms:+.1f} ms")
         return pos
+
+
+def _row(*widgets: QWidget) -> QWidget:
+    """Several values on one form row."""
+    row = QWidget()
+    layout = QHBoxLayout(row)
+    layout.setContentsMargins(0, 0, 0, 0)
+    for widget in widgets:
+        layout.addWidget(widget)
+    layout.addStretch(1)
+    return row
 
 
 class _BagProgress:

@@ -169,18 +169,24 @@ class RelationsPanel(QWidget):
             b.setFocusPolicy(Qt.NoFocus)
         self.filter.setFocusPolicy(Qt.NoFocus)
         self.count_label = QLabel()
+        # Two rows of buttons, not four: the Files tabs below need the height at 1366x768.
+        top = QHBoxLayout()
+        top.addWidget(self.create_button)
+        top.addStretch(1)
+        top.addWidget(self.filter)
         row = QHBoxLayout()
         row.addWidget(reverse)
         row.addWidget(delete)
         row.addStretch(1)
-        row.addWidget(self.filter)
+        row.addWidget(self.count_label)
         layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.setSpacing(4)
         layout.addWidget(self.pair_label)
         layout.addLayout(self.button_grid)
-        layout.addWidget(self.create_button)
+        layout.addLayout(top)
         layout.addWidget(self.table, 1)
         layout.addLayout(row)
-        layout.addWidget(self.count_label)
         self.set_predicates(predicates)
 
     def set_predicates(self, predicates: list[str]) -> None:
@@ -229,7 +235,9 @@ class RelationsPanel(QWidget):
         self.select_ids(selected, emit=False)
         ann = self.model.doc.ann
         n = len(ann.relations) if ann else 0
-        self.count_label.setText(f"{n} relation(s), {len(self.model.ids)} shown")
+        shown = len(self.model.ids)
+        self.count_label.setText(f"{n} relation{'s' if n != 1 else ''}"
+                                 + (f", {shown} shown" if shown != n else ""))
 
     def selected_ids(self) -> list[int]:
         rows = sorted({i.row() for i in self.table.selectionModel().selectedRows()})
