@@ -39,7 +39,8 @@ class ChoiceNeeded(AnnotationFileError):
     the CLI prints the reason, the window offers ``choices`` for the ``option``."""
 
     def __init__(self, path: str | os.PathLike[str], reason: str, option: str,
-                 choices: list[str]) -> None:
+                 choices: list[str], tree: dict[str, str] | None = None) -> None:
         super().__init__(path, reason)
         self.option = option
         self.choices = choices
+        self.tree = tree or {}  # for tf frames: child -> parent, so a picker can show the tree

@@ -75,7 +75,7 @@ def _no_picker(monkeypatch):
     def refuse(*_args, **_kwargs):
         raise AssertionError("the topic picker opened")
 
-    monkeypatch.setattr(pose_panel.QInputDialog, "getItem", refuse)
+    monkeypatch.setattr(pose_panel, "ask_bag_pick", refuse)
 
 
 def test_the_picked_topic_is_remembered_with_the_folder(make_window, tmp_path, monkeypatch):

@@ -456,7 +456,8 @@ def _load_tf(bag: Bag, info: TopicInfo, frame: str | None, relative_to: str | No
             ordered = sorted(candidates, key=lambda c: (-candidates[c][0], c))
             raise ChoiceNeeded(bag.path, f"{info.topic} has {len(candidates)} child frames; "
                                          f"name one with --frame (and optionally "
-                                         f"--relative-to): {listing}", "frame", ordered)
+                                         f"--relative-to): {listing}", "frame", ordered,
+                               tf.tree())
         frame = next(iter(candidates))
     chain = locate(tf.edges(), frame_name(frame),
                    frame_name(relative_to) if relative_to is not None else None)

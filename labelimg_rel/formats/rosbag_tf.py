@@ -82,6 +82,14 @@ class TfCollector:
                             s.static and (old[1] if old else True))
         return out
 
+    def tree(self) -> dict[str, str]:
+        """child frame -> parent frame, as the transforms name them (the first parent where a
+        frame has several): what a picker shows of the tree."""
+        out: dict[str, str] = {}
+        for s in sorted(self._series.values(), key=lambda s: (s.child, s.parent)):
+            out.setdefault(s.child, s.parent)
+        return out
+
     def edges(self) -> dict[str, Edge]:
         """child -> edge; TfError when a frame has two parents (the tree is ambiguous)."""
         parents: dict[str, set[str]] = {}

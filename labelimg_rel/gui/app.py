@@ -46,12 +46,16 @@ def ensure_demo() -> dict[str, str]:
 def create_window(image_dir: str | None = None, classes_file: str | None = None,
                   predicates_file: str | None = None, save_dir: str | None = None,
                   demo: bool = False, poses_file: str | None = None,
-                  pose_pick: dict[str, str] | None = None) -> MainWindow:
+                  pose_pick: dict[str, str] | None = None, show: bool = False) -> MainWindow:
     """The window on ``image_dir`` (default: the folder open at the last exit). A folder opened
     without ``save_dir``/``poses_file`` gets the ones last used with THAT folder (its record in
-    the settings), never another folder's."""
+    the settings), never another folder's. ``show``: the window is on screen before the folder
+    opens, so a question it asks (which bag topic?) comes up over it, not over a blank screen."""
     labels = load_label_set(classes_file, predicates_file)
     window = MainWindow(labels)
+    if show:
+        window.show()
+        QApplication.processEvents()
     if demo:
         paths = ensure_demo()
         image_dir, save_dir = paths["images"], save_dir or paths["labels"]
@@ -81,7 +85,7 @@ def run_app(image_dir: str | None = None, classes_file: str | None = None,
     app.setApplicationName(APPLICATION)
     try:
         window = create_window(image_dir, classes_file, predicates_file, save_dir, demo,
-                               poses_file, pose_pick)
+                               poses_file, pose_pick, show=True)
     except (OSError, AnnotationFileError) as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
         return 2

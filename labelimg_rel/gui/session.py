@@ -179,7 +179,8 @@ class Session:
             if remembered and os.path.exists(remembered):  # a ROS 2 bag is a folder
                 poses = remembered
                 pick = {k: v for k, v in (("topic", record.pose_topic),
-                                          ("frame", record.pose_frame)) if v}
+                                          ("frame", record.pose_frame),
+                                          ("reference", record.pose_reference)) if v}
             elif remembered:
                 note = f"The remembered pose file {remembered} is gone: no poses loaded"
         if poses is not None:
@@ -211,7 +212,8 @@ class Session:
         if dataset is not None:
             self.w.prefs.remember_folder(dataset.image_dir, poses=self.poses_path,
                                          pose_topic=self.pose_pick.get("topic", ""),
-                                         pose_frame=self.pose_pick.get("frame", ""))
+                                         pose_frame=self.pose_pick.get("frame", ""),
+                                         pose_reference=self.pose_pick.get("reference", ""))
         self.show()
 
     def drop_poses(self) -> None:

@@ -27,11 +27,12 @@ class FolderRecord:
     save_format: str = ""  # "voc", "reference"; "" = never chosen (VOC)
     pose_topic: str = ""  # within a ROS bag: the topic and tf child frame picked for it
     pose_frame: str = ""
+    pose_reference: str = ""  # the frame a tf frame's position is given in ("" = the root)
     last_image: str = ""  # the image open when the folder was left: a relaunch reopens it
 
 
 FOLDER_KEYS = ("save_dir", "poses", "export_dir", "save_format", "pose_topic", "pose_frame",
-               "last_image")
+               "pose_reference", "last_image")
 
 
 def folder_group(image_dir: str) -> str:

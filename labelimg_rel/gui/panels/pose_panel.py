@@ -16,7 +16,6 @@ from PyQt5.QtWidgets import (
     QDoubleSpinBox,
     QFormLayout,
     QHBoxLayout,
-    QInputDialog,
     QLabel,
     QProgressDialog,
     QWidget,
@@ -29,6 +28,7 @@ from ...formats.rosbag_io import ReadCancelled
 from ...model import RobotPosition
 from ...pose_session import PoseSession
 from ...sync import DEFAULT_TOLERANCE_MS, SyncResult
+from .bag_picker import ask_bag_pick
 
 
 class PosePanel(QWidget):
@@ -80,12 +80,14 @@ class PosePanel(QWidget):
         return self.session.result
 
     def load(self, path: str, names: list[str], topic: str | None = None,
-             frame: str | None = None) -> PoseTrack:
-        """A pose file or ROS bag (``topic``/``frame`` pick within a bag). Raises
+             frame: str | None = None, reference: str | None = None) -> PoseTrack:
+        """A pose file or ROS bag (``topic``/``frame`` pick within a bag, ``reference`` the
+        frame a tf frame's position is given in). Raises
         AnnotationFileError for files that cannot be used, ChoiceNeeded when a bag holds
         several pose topics or tf child frames and none was named."""
         with _BagProgress(self.window(), path) as progress:
-            track = load_pose_source(path, topic=topic, frame=frame, progress=progress)
+            track = load_pose_source(path, topic=topic, frame=frame, relative_to=reference,
+                                     progress=progress)
         self.session.names = list(names)
         self.session.set_images(names)  # the stamps of the images, then one sync with the track
         self.session.set_track(track)
@@ -109,7 +111,8 @@ class PosePanel(QWidget):
         picked = dict(picked or {})
         while True:
             try:
-                track = self.load(path, names, picked.get("topic"), picked.get("frame"))
+                track = self.load(path, names, picked.get("topic"), picked.get("frame"),
+                                  picked.get("reference"))
                 self.picked = picked
                 return track
             except ReadCancelled:
@@ -117,13 +120,10 @@ class PosePanel(QWidget):
             except ChoiceNeeded as exc:
                 if exc.option in picked:
                     raise
-                what = "pose topic" if exc.option == "topic" else "tf child frame to follow"
-                choice, ok = QInputDialog.getItem(self.window(), f"Choose the {what}",
-                                                  exc.reason.split(":")[0] + ":",
-                                                  exc.choices, 0, False)
-                if not ok:
+                choice = ask_bag_pick(self.window(), path, exc)
+                if choice is None:
                     return None
-                picked[exc.option] = choice
+                picked.update(choice)
 
     def unload(self) -> None:
         """Forget the pose file (it belongs to another folder): nothing is matched any more."""
