@@ -37,7 +37,13 @@ from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
 from .session import Session
 from .settings import Preferences
-from .window_layout import FittingStatusBar, apply_default_geometry, arrange_docks, scrolled
+from .window_layout import (
+    FittingStatusBar,
+    apply_default_geometry,
+    arrange_docks,
+    scrolled,
+    whole_tab_titles,
+)
 
 APP_TITLE = "LabelImg-Rel"
 POSE_FILE_FILTER = ("Pose files and ROS bags (*.csv *.txt *.tum *.bag *.db3 *.mcap "
@@ -91,6 +97,8 @@ class MainWindow(QMainWindow):
         self.camera.changed.append(self.session.show)  # the status bar names the camera file
         self.calibration = install_calibration(self)
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
+        for dock in self.findChildren(QDockWidget):
+            dock.visibilityChanged.connect(lambda _on: whole_tab_titles(self))
         self.flow = CanvasFlow(self)
         self._connect()
         apply_default_geometry(self)

@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from PyQt5.QtCore import QRect, QSize, Qt
+from PyQt5.QtCore import QEvent, QRect, QSize, Qt
 from PyQt5.QtGui import QIcon, QResizeEvent
 from PyQt5.QtWidgets import (
     QApplication,
@@ -21,6 +21,7 @@ from PyQt5.QtWidgets import (
     QScrollArea,
     QStatusBar,
     QStyle,
+    QTabBar,
     QWidget,
 )
 
@@ -110,6 +111,15 @@ def apply_default_geometry(w: MainWindow, available: QRect | None = None) -> Non
                   Qt.Vertical)
 
 
+def whole_tab_titles(w: MainWindow) -> None:
+    """Dock tabs keep their titles whole and scroll when there are more than fit ("Fi…",
+    "Obje…", "Calibrat…" told the user nothing); Qt makes these tab bars as docks move, so
+    this runs whenever a dock is shown or hidden."""
+    for bar in w.findChildren(QTabBar, options=Qt.FindDirectChildrenOnly):
+        bar.setElideMode(Qt.ElideNone)
+        bar.setUsesScrollButtons(True)
+
+
 QWIDGETSIZE_MAX = (1 << 24) - 1
 
 
@@ -143,6 +153,13 @@ class FittingStatusBar(QStatusBar):
         super().resizeEvent(event)
         self.fit()
 
+    def event(self, event: QEvent) -> bool:
+        """A permanent label shown, hidden or changed after the message: fit again."""
+        done = super().event(event)
+        if event.type() == QEvent.LayoutRequest:
+            self.fit()
+        return done
+
     def fit(self) -> None:
         if self.elastic is None:
             return
@@ -157,7 +174,7 @@ class FittingStatusBar(QStatusBar):
 
 
 def style_toolbar(acts: Actions) -> None:
-    """Icons with short text under them, like a desktop app's main toolbar."""
+    """Icons with short text beside them, like a desktop app's main toolbar."""
     texts = [
         (acts.open_dir, "Open", None, QStyle.SP_DirOpenIcon),
         (acts.prev_image, "Prev", None, QStyle.SP_ArrowBack),
@@ -177,5 +194,7 @@ def style_toolbar(acts: Actions) -> None:
         shortcut = act.shortcut().toString()
         if shortcut:
             act.setToolTip(f"{act.text().replace('&', '')} ({shortcut})")
-    acts.toolbar.setToolButtonStyle(Qt.ToolButtonTextUnderIcon)
+    # Text beside the icons: the toolbar has the width, and the 28 px it saves in height go to
+    # the docks (the relation table's rows) on a 768 px screen.
+    acts.toolbar.setToolButtonStyle(Qt.ToolButtonTextBesideIcon)
     acts.toolbar.setIconSize(QSize(22, 22))

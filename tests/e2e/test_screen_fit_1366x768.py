@@ -134,3 +134,21 @@ def test_matrix_shows_all_ten_columns(make_window, tmp_path):
     assert view.horizontalHeader().length() <= view.viewport().width(), \
         (view.horizontalHeader().length(), view.viewport().width())
     assert view.columnViewportPosition(9) + view.columnWidth(9) <= view.viewport().width()
+
+
+def test_dock_tabs_keep_their_titles_whole_while_calibrating(make_window, demo_data):
+    from PyQt5.QtWidgets import QTabBar
+
+    window = make_window(demo_data["images"], demo_data["labels"])
+    window.load_poses(demo_data["poses"])
+    _laptop(window)
+    window.acts.calibrate.trigger()  # a fifth tab below the Predicates dock
+    _settle()
+    bars = [b for b in window.findChildren(QTabBar, options=Qt.FindDirectChildrenOnly)
+            if b.isVisible() and b.count() >= 5]
+    assert bars
+    for bar in bars:  # whole titles, scrolled when more than fit (the style's default elides)
+        assert bar.elideMode() == Qt.ElideNone and bar.usesScrollButtons()
+        for i in range(bar.count()):
+            text = bar.tabText(i)
+            assert bar.tabRect(i).width() >= bar.fontMetrics().horizontalAdvance(text), text

@@ -53,14 +53,15 @@ class PosePanel(QWidget):
         self.offset.setRange(-1e7, 1e7)
         self.offset.setSuffix(" ms")
         self.interpolate = QCheckBox("Interpolate between poses")
-        # Six rows: the dock shares its tab area with the file list at 1366x768, and its last
+        # Seven rows: the dock shares its tab area with the file list at 1366x768, and its last
         # row (interpolation) must be on screen without scrolling.
         form = QFormLayout(self)
         form.addRow("Position (m)", _row(self.values["x"], self.values["y"], self.values["z"]))
         form.addRow("Pose stamp", _row(self.values["stamp"], self.values["dt"]))
         form.addRow("File", self.values["source"])
         form.addRow("Matched", self.values["summary"])
-        form.addRow("Tolerance", _row(self.tolerance, QLabel("Clock offset"), self.offset))
+        form.addRow("Tolerance", self.tolerance)
+        form.addRow("Clock offset", self.offset)
         form.addRow(self.interpolate)
         for key in ("x", "y", "z", "stamp", "dt"):
             self.values[key].setToolTip({"x": "x (m)", "y": "y (m)", "z": "z (m)",

@@ -147,6 +147,8 @@ class RelationsPanel(QWidget):
                                    | QAbstractItemView.EditKeyPressed)
         self.table.setItemDelegateForColumn(2, PredicateDelegate(predicates, self.table))
         self.table.verticalHeader().hide()
+        # Rows as tall as their text: more relations in sight in a 768 px screen's dock.
+        self.table.verticalHeader().setDefaultSectionSize(self.table.fontMetrics().height() + 8)
         header = self.table.horizontalHeader()
         for col, mode in enumerate((QHeaderView.ResizeToContents, QHeaderView.Stretch,
                                     QHeaderView.ResizeToContents, QHeaderView.Stretch)):
