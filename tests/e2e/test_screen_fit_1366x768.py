@@ -64,12 +64,13 @@ def test_status_bar_shows_a_message_whole_beside_the_paths(make_window, demo_dat
     window.load_poses(demo_data["poses"])
     _laptop(window)
     bar = window.statusBar()
-    window.flow.plates_label.setText("8 plates hidden")
-    window.flow.plates_label.show()
     for message in (f"Saved /home/annotator/datasets/run_0412/labels/{window.current[:-4]}.xml",
                     "12 suggestion(s): Enter accepts all, click one to accept, Shift+click to "
                     "change, Esc discards"):
         bar.showMessage(message, 10000)
+        _settle()
+        window.flow.plates_label.setText("8 plates hidden")  # a label that comes after it
+        window.flow.plates_label.show()
         _settle()
         assert bar.currentMessage() == message  # whole: the paths gave way
         labels = [w for w in bar.findChildren(QLabel, options=Qt.FindDirectChildrenOnly)
