@@ -75,3 +75,33 @@ def test_with_inverse_completion_off_only_the_cell_changes(make_window, demo_dat
     assert ann.relations[rel.id].predicate == "above"
     assert ann.relations[mirror.id].predicate == "right of"
     assert window.doc.undo_stack.count() == 1
+
+
+def test_an_empty_mirror_cell_gets_the_inverse_in_the_same_step(make_window, tmp_path):
+    from labelimg_rel.formats.voc import write_voc
+    from labelimg_rel.model import ImageAnnotation
+    from tests.conftest import make_image
+
+    make_image(tmp_path / "img" / "a.png", (600, 400))
+    ann = ImageAnnotation(filename="a.png", width=600, height=400)
+    ann.add_box("red container", (40, 150, 140, 250))
+    ann.add_box("orange container", (300, 150, 400, 250))
+    ann.add_relation(1, "left of", 2)  # no inverse: the mirror cell is empty
+    write_voc(ann, tmp_path / "img" / "a.xml")
+    window = make_window(tmp_path / "img")
+    window.acts.matrix.trigger()
+    panel = window.matrix_panel
+    panel.select_pair(1, 2)
+    seen, timer = _watch_for_dialogs()
+    try:
+        key(window, Qt.Key_3, widget=panel.view)
+    finally:
+        timer.stop()
+    assert seen == []
+    keys = sorted(r.key for r in window.doc.ann.relations.values())
+    assert keys == [(1, "above", 2), (2, "below", 1)]
+    assert panel.model.index_of(2, 1).data() == "below"
+    assert window.doc.undo_stack.count() == 1
+    assert "mirror" in window.statusBar().currentMessage()
+    key(window, Qt.Key_Z, Qt.ControlModifier, widget=panel.view)
+    assert sorted(r.key for r in window.doc.ann.relations.values()) == [(1, "left of", 2)]
