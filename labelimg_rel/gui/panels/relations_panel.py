@@ -147,6 +147,8 @@ class RelationsPanel(QWidget):
                                    | QAbstractItemView.EditKeyPressed)
         self.table.setItemDelegateForColumn(2, PredicateDelegate(predicates, self.table))
         self.table.verticalHeader().hide()
+        # Rows as tall as their text: more relations in sight in a 768 px screen's dock.
+        self.table.verticalHeader().setDefaultSectionSize(self.table.fontMetrics().height() + 8)
         header = self.table.horizontalHeader()
         for col, mode in enumerate((QHeaderView.ResizeToContents, QHeaderView.Stretch,
                                     QHeaderView.ResizeToContents, QHeaderView.Stretch)):
@@ -154,6 +156,9 @@ class RelationsPanel(QWidget):
         self.table.selectionModel().selectionChanged.connect(self._emit_selection)
         self.filter = QComboBox()
         self.filter.addItems([FILTER_ALL, FILTER_SELECTED, FILTER_NONE])
+        # Narrow enough for the dock column at 1366x768 (the canvas keeps the width).
+        self.filter.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.filter.setMinimumContentsLength(6)
         self.filter.currentTextChanged.connect(self._set_filter)
         self.filter.setToolTip("Which relations the table lists; a selected box switches it to "
                                "that box's relations until nothing is selected")
@@ -166,18 +171,24 @@ class RelationsPanel(QWidget):
             b.setFocusPolicy(Qt.NoFocus)
         self.filter.setFocusPolicy(Qt.NoFocus)
         self.count_label = QLabel()
+        # Two rows of buttons, not four: the Files tabs below need the height at 1366x768.
+        top = QHBoxLayout()
+        top.addWidget(self.create_button)
+        top.addStretch(1)
+        top.addWidget(self.filter)
         row = QHBoxLayout()
         row.addWidget(reverse)
         row.addWidget(delete)
         row.addStretch(1)
-        row.addWidget(self.filter)
+        row.addWidget(self.count_label)
         layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.setSpacing(4)
         layout.addWidget(self.pair_label)
         layout.addLayout(self.button_grid)
-        layout.addWidget(self.create_button)
+        layout.addLayout(top)
         layout.addWidget(self.table, 1)
         layout.addLayout(row)
-        layout.addWidget(self.count_label)
         self.set_predicates(predicates)
 
     def set_predicates(self, predicates: list[str]) -> None:
@@ -226,7 +237,9 @@ class RelationsPanel(QWidget):
         self.select_ids(selected, emit=False)
         ann = self.model.doc.ann
         n = len(ann.relations) if ann else 0
-        self.count_label.setText(f"{n} relation(s), {len(self.model.ids)} shown")
+        shown = len(self.model.ids)
+        self.count_label.setText(f"{n} relation{'s' if n != 1 else ''}"
+                                 + (f", {shown} shown" if shown != n else ""))
 
     def selected_ids(self) -> list[int]:
         rows = sorted({i.row() for i in self.table.selectionModel().selectedRows()})
