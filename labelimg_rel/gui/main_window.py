@@ -39,7 +39,13 @@ from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
 from .session import Session
 from .settings import Preferences
-from .window_layout import apply_default_geometry, arrange_docks, scrolled
+from .window_layout import (
+    FittingStatusBar,
+    apply_default_geometry,
+    arrange_docks,
+    scrolled,
+    whole_tab_titles,
+)
 
 APP_TITLE = "LabelImg-Rel"
 POSE_FILE_FILTER = ("Pose files and ROS bags (*.csv *.txt *.tum *.bag *.db3 *.mcap "
@@ -82,17 +88,23 @@ class MainWindow(QMainWindow):
         self.matrix_dock = attach_matrix(self, predicates_dock)
         self.saver = SaveFlow(self)
         self.session = Session(self)
+        self.setStatusBar(FittingStatusBar(self))
         self.zoom_label = QLabel()
         self.statusBar().addPermanentWidget(self.session.label)
         self.statusBar().addPermanentWidget(self.zoom_label)
+        self.statusBar().elastic = self.session.label  # paths give way to messages
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         self.carry = install_carry(self)
         self.camera = install_camera(self)
+        self.camera.changed.append(self.session.show)  # the status bar names the camera file
         self.calibration = install_calibration(self)
         self.predictions = install_predictions(self)
+        files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
+        for dock in self.findChildren(QDockWidget):
+            dock.visibilityChanged.connect(lambda _on: whole_tab_titles(self))
         self.flow = CanvasFlow(self)
         self._connect()
-        apply_default_geometry(self, predicates_dock, files_dock)
+        apply_default_geometry(self)
         geometry = self.prefs.geometry()
         if geometry is not None:
             self.restoreGeometry(geometry)
@@ -115,7 +127,7 @@ class MainWindow(QMainWindow):
 
     def _connect(self) -> None:
         self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
-        self.doc.edited.connect(self._after_edit)
+        self.doc.edited.connect(lambda: self._after_edit(edited=True))
         self.doc.reset.connect(self._after_edit)
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
         self.doc.verified_changed.connect(lambda _v: self._update_overlay())
@@ -156,6 +168,7 @@ class MainWindow(QMainWindow):
         its topic/frame; ``pose_pick`` names them)."""
         if not self.maybe_save():
             return False
+        self.session.remember_image()  # the folder being left reopens on this image
         save_dir, note = self.session.save_dir_for(image_dir, save_dir)
         try:
             dataset = self.session.dataset_for(image_dir, save_dir)
@@ -170,8 +183,9 @@ class MainWindow(QMainWindow):
         note = self.session.opened(dataset, poses, pose_pick) or note
         self.pose_panel.set_images(dataset.images)
         self.camera.autoload()
-        if dataset.images:
-            self.open_image(dataset.images[0])
+        first = self.session.first_image(dataset)
+        if first is not None:
+            self.open_image(first)
         if note or not dataset.images:
             self.statusBar().showMessage(note or f"No images in {image_dir}", 10000)
         return True
@@ -263,12 +277,25 @@ class MainWindow(QMainWindow):
         self.statusBar().showMessage(f"{name}: image does not decode ({reason})", 8000)
 
     def step(self, delta: int) -> None:
+        """D/A; at either end of the list (or of what the filter shows) the status bar says so
+        instead of nothing happening."""
         if self.current is None:
             return
         target = self.files_panel.neighbour(self.current, delta)
+        if target is None:
+            self.statusBar().showMessage(self._no_step_text(delta), 5000)
+            return
         previous = (self.doc.ann, self.current)
-        if target is not None and self.open_image(target, delta) and delta == 1:
+        if self.open_image(target, delta) and delta == 1:
             self.carry.offer(*previous)
+
+    def _no_step_text(self, delta: int) -> str:
+        shown, total = len(self.files_panel.visible_names()), len(self.files_panel.model.names)
+        end = "last" if delta > 0 else "first"
+        if shown < total:
+            return (f"No {'next' if delta > 0 else 'previous'} image: the file filter shows "
+                    f"{shown} of {total} (clear it to step through all)")
+        return f"This is the {end} image"
 
     def choose_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Open image folder",
@@ -282,7 +309,9 @@ class MainWindow(QMainWindow):
             track = self.pose_panel.load_asking(path, self.dataset.images if self.dataset else [],
                                                 pick)
         except AnnotationFileError as exc:
+            self.pose_panel.load_failed(path, exc.reason)
             self.report_error("Cannot load robot poses", str(exc))
+            self._update_overlay()
             return False
         if track is None:
             return False
@@ -330,6 +359,7 @@ class MainWindow(QMainWindow):
         if not self.maybe_save(ask=not self.acts.autosave.isChecked()):
             event.ignore()
             return
+        self.session.remember_image()
         self.prefs.save_window(self.saveGeometry(), self.saveState())
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.
@@ -393,8 +423,12 @@ class MainWindow(QMainWindow):
         target = self.files_panel.next_with_issues(self.current)
         if target is None:
             self.statusBar().showMessage("No other image has issues", 4000)
-        else:
-            self.open_image(target)
+            return
+        row_of = self.files_panel.model.row_of
+        wrapped = row_of(target) < row_of(self.current)
+        if self.open_image(target) and wrapped:
+            self.statusBar().showMessage(f"Wrapped from the last image to the first: {target} "
+                                         "is the next with issues", 6000)
 
     def _issue_selected(self, relation_ids: list[int], box_ids: list[int]) -> None:
         self.scene.select_only(box_ids=[] if relation_ids else box_ids,
@@ -416,7 +450,9 @@ class MainWindow(QMainWindow):
             self.statusBar().showMessage("Editing allowed: saving will replace the unreadable "
                                          "file", 6000)
 
-    def _after_edit(self) -> None:
+    def _after_edit(self, edited: bool = False) -> None:
+        """Every view follows the document after an edit, an undo or a redo (``edited``) as
+        after a load: the table, the issues, the Predicates header, the file list's counts."""
         self.relations_panel.refresh()
         if self.doc.ann is not None:
             issues = review(self.doc.ann, self.labels, geometry=self.review_options.geometry,
@@ -424,8 +460,9 @@ class MainWindow(QMainWindow):
             self.issues_panel.set_issues(issues)
             self.matrix_panel.model.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
-            if self.doc.is_dirty():
+            if edited or self.doc.is_dirty():  # an undo back to the saved state too
                 self.flow.update_file_counts(issues)
+        self._update_pair()
         self._update_overlay()
         self._update_title()
 
@@ -447,6 +484,8 @@ class MainWindow(QMainWindow):
                          f"(Δt {pose.dt_ms:+.1f} ms)")
         elif self.pose_panel.track is not None:
             lines.append("robot  no pose within tolerance")
+        elif self.pose_panel.load_error:
+            lines.append(f"robot  no poses loaded: {self.pose_panel.load_error}")
         camera_line = self.camera.overlay_line()
         if camera_line:
             lines.append(camera_line)
