@@ -98,9 +98,10 @@ class MainWindow(QMainWindow):
         self.camera.changed.append(self.session.show)  # the status bar names the camera file
         self.calibration = install_calibration(self)
         self.predictions = install_predictions(self)
+        # Tall panels scroll in their dock: none may push the window past a 768 px screen.
+        self.predictions_dock.setWidget(scrolled(self.predictions_dock.widget()))
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
-        for dock in self.findChildren(QDockWidget):
-            dock.visibilityChanged.connect(lambda _on: whole_tab_titles(self))
+        whole_tab_titles(self)
         self.flow = CanvasFlow(self)
         self._connect()
         apply_default_geometry(self)
@@ -281,19 +282,11 @@ class MainWindow(QMainWindow):
             return
         target = self.files_panel.neighbour(self.current, delta)
         if target is None:
-            self.statusBar().showMessage(self._no_step_text(delta), 5000)
+            self.statusBar().showMessage(self.files_panel.no_neighbour_text(delta), 5000)
             return
         previous = (self.doc.ann, self.current)
         if self.open_image(target, delta) and delta == 1:
             self.carry.offer(*previous)
-
-    def _no_step_text(self, delta: int) -> str:
-        shown, total = len(self.files_panel.visible_names()), len(self.files_panel.model.names)
-        end = "last" if delta > 0 else "first"
-        if shown < total:
-            return (f"No {'next' if delta > 0 else 'previous'} image: the file filter shows "
-                    f"{shown} of {total} (clear it to step through all)")
-        return f"This is the {end} image"
 
     def choose_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Open image folder",
@@ -476,14 +469,9 @@ class MainWindow(QMainWindow):
             return
         lines = [f"{self.current}  {ann.width}x{ann.height}"]
         colour = QColor(0, 0, 0, 170)
-        pose = self.pose_panel.show_image(self.current)
-        if pose is not None:
-            lines.append(f"robot  x {pose.x:.3f}  y {pose.y:.3f}  z {pose.z:.3f}  "
-                         f"(Δt {pose.dt_ms:+.1f} ms)")
-        elif self.pose_panel.track is not None:
-            lines.append("robot  no pose within tolerance")
-        elif self.pose_panel.load_error:
-            lines.append(f"robot  no poses loaded: {self.pose_panel.load_error}")
+        robot_line = self.pose_panel.overlay_line(self.current)
+        if robot_line:
+            lines.append(robot_line)
         camera_line = self.camera.overlay_line()
         if camera_line:
             lines.append(camera_line)
@@ -496,27 +484,8 @@ class MainWindow(QMainWindow):
         self.view.set_overlay(lines, colour)
 
     def _update_pair(self) -> None:
-        ann, pair = self.doc.ann, self.scene.pair()
-        rels = self.scene.selected_relation_ids()
-        if ann is not None and len(rels) == 1 and rels[0] in ann.relations:
-            rel = ann.relations[rels[0]]
-            s, o = ann.boxes[rel.subject_id], ann.boxes[rel.object_id]
-            self.relations_panel.set_pair_text(
-                f"#{rel.id}: {s.label} #{s.id}  {rel.predicate}  {o.label} #{o.id}\n"
-                "A predicate button or 1-9 changes it.", True)
-            return
-        if ann is None or not self.scene.picks or \
-                any(b not in ann.boxes for b in self.scene.picks):  # a box is being removed
-            self.relations_panel.set_pair_text("Click a subject box, then an object box.", False)
-            return
-        s = ann.boxes[self.scene.picks[0]]
-        if pair is None:
-            self.relations_panel.set_pair_text(f"Subject: {s.label} #{s.id} — now click the "
-                                               "object box", False)
-            return
-        o = ann.boxes[pair[1]]
-        self.relations_panel.set_pair_text(f"{s.label} #{s.id}  →  {o.label} #{o.id}\n"
-                                           "Pick a predicate (button or 1-9).", True)
+        self.relations_panel.show_pair(self.doc.ann, self.scene.picks, self.scene.pair(),
+                                       self.scene.selected_relation_ids())
 
     def _scene_selection_changed(self) -> None:
         boxes, rels = self.scene.selected_box_ids(), self.scene.selected_relation_ids()

@@ -114,10 +114,16 @@ def apply_default_geometry(w: MainWindow, available: QRect | None = None) -> Non
 def whole_tab_titles(w: MainWindow) -> None:
     """Dock tabs keep their titles whole and scroll when there are more than fit ("Fi…",
     "Obje…", "Calibrat…" told the user nothing); Qt makes these tab bars as docks move, so
-    this runs whenever a dock is shown or hidden."""
-    for bar in w.findChildren(QTabBar, options=Qt.FindDirectChildrenOnly):
-        bar.setElideMode(Qt.ElideNone)
-        bar.setUsesScrollButtons(True)
+    this is done again whenever a dock is shown or hidden."""
+
+    def apply() -> None:
+        for bar in w.findChildren(QTabBar, options=Qt.FindDirectChildrenOnly):
+            bar.setElideMode(Qt.ElideNone)
+            bar.setUsesScrollButtons(True)
+
+    for dock in w.findChildren(QDockWidget):
+        dock.visibilityChanged.connect(lambda _on: apply())
+    apply()
 
 
 QWIDGETSIZE_MAX = (1 << 24) - 1

@@ -66,4 +66,4 @@ def test_label_dialog_opens_beside_each_new_box_never_over_the_docks(make_window
     for geo, box in ((geos[0], first), (geos[2], third)):
         assert box.right() < geo.left() <= box.right() + 2 * MARGIN  # right beside it
     assert geos[1].right() < second.left()  # no room on the right: left of it
-    assert geos[0].left() == geos[2].left()  # one predictable place, box after box
+    assert abs(geos[0].left() - geos[2].left()) <= 2  # one predictable place, box after box

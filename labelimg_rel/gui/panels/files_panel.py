@@ -288,6 +288,14 @@ class FilesPanel(QWidget):
             return self.proxy.data(self.proxy.index(target, 0), Qt.UserRole)
         return None
 
+    def no_neighbour_text(self, delta: int) -> str:
+        """What D (delta 1) / A (-1) say where there is no next / previous visible file."""
+        shown, total = self.proxy.rowCount(), len(self.model.names)
+        if shown < total:
+            return (f"No {'next' if delta > 0 else 'previous'} image: the file filter shows "
+                    f"{shown} of {total} (clear it to step through all)")
+        return f"This is the {'last' if delta > 0 else 'first'} image"
+
     def next_with_issues(self, name: str) -> str | None:
         """The next visible file after ``name`` (wrapping) whose review found issues."""
         names = self.visible_names()

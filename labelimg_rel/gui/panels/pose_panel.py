@@ -166,6 +166,19 @@ class PosePanel(QWidget):
     def position_for(self, name: str) -> RobotPosition | None:
         return self.session.position_for(name)
 
+    def overlay_line(self, name: str | None) -> str | None:
+        """The canvas corner's robot line for image ``name`` (shown in the dock too): its pose,
+        "no pose within tolerance" (a track missed it), or "no poses loaded" and why."""
+        pose = self.show_image(name)
+        if pose is not None:
+            return (f"robot  x {pose.x:.3f}  y {pose.y:.3f}  z {pose.z:.3f}  "
+                    f"(Δt {pose.dt_ms:+.1f} ms)")
+        if self.track is not None:
+            return "robot  no pose within tolerance"
+        if self.load_error:
+            return f"robot  no poses loaded: {self.load_error}"
+        return None
+
     def show_image(self, name: str | None) -> RobotPosition | None:
         pos = self.position_for(name) if name else None
         if pos is None:

@@ -22,6 +22,7 @@ from PyQt5.QtWidgets import (
     QWidget,
 )
 
+from ...model import ImageAnnotation
 from ..document import AnnotationDocument
 
 FILTER_ALL, FILTER_SELECTED, FILTER_NONE = "All relations", "Selected box only", "None"
@@ -203,6 +204,28 @@ class RelationsPanel(QWidget):
             b.clicked.connect(lambda _checked=False, p=pred: self.predicate_clicked.emit(p))
             self.button_grid.addWidget(b, i // 2, i % 2)
             self.predicate_buttons.append(b)
+
+    def show_pair(self, ann: ImageAnnotation | None, picks: list[int],
+                  pair: tuple[int, int] | None, selected: list[int]) -> None:
+        """The header says what a predicate button or 1-9 would do now, from the document as
+        it is (called after every edit, undo and redo too, so it never names an old
+        predicate)."""
+        if ann is not None and len(selected) == 1 and selected[0] in ann.relations:
+            rel = ann.relations[selected[0]]
+            s, o = ann.boxes[rel.subject_id], ann.boxes[rel.object_id]
+            self.set_pair_text(f"#{rel.id}: {s.label} #{s.id}  {rel.predicate}  {o.label} "
+                               f"#{o.id}\nA predicate button or 1-9 changes it.", True)
+            return
+        if ann is None or not picks or any(b not in ann.boxes for b in picks):  # one going
+            self.set_pair_text("Click a subject box, then an object box.", False)
+            return
+        s = ann.boxes[picks[0]]
+        if pair is None:
+            self.set_pair_text(f"Subject: {s.label} #{s.id} — now click the object box", False)
+            return
+        o = ann.boxes[pair[1]]
+        self.set_pair_text(f"{s.label} #{s.id}  →  {o.label} #{o.id}\n"
+                           "Pick a predicate (button or 1-9).", True)
 
     def set_pair_text(self, text: str, ready: bool) -> None:
         self.pair_label.setText(text)
