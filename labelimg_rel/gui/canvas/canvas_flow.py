@@ -3,8 +3,10 @@
 Found by trying the window as a new user would: a click on a dock's button used to move the
 keyboard focus into a text field, so the next D or W was typed into the file filter. Here the
 docks' buttons never take focus, a panel that was used by mouse hands the focus back to the
-canvas, text fields give it back on Enter or Esc, and stale status messages are replaced as soon
-as what they describe is over. Also: the file list's counts follow edits before any save.
+canvas (except the file list, where typing finds a file: Enter or Esc hand it back), text fields
+give it back on Enter or Esc (the filter's clear button too), and stale status messages are
+replaced as soon as what they describe is over. Also: the file list's counts follow edits
+before any save.
 """
 
 from __future__ import annotations
