@@ -191,6 +191,8 @@ def ask_yes_no(parent: QWidget | None, title: str, question: str,
     box.setIcon(QMessageBox.Question)
     box.setStandardButtons(QMessageBox.Yes | QMessageBox.No)
     box.setDefaultButton(QMessageBox.Yes)
+    box.adjustSize()
+    move_beside(box, avoid, canvas_area(parent))  # before the window manager places it
     answer = box.exec_()
     box.deleteLater()
     return answer == QMessageBox.Yes
