@@ -2,6 +2,8 @@
 first, and the question comes up inside it, in the window's words (no --frame), with the tree
 of frames shown and a choice of the frame the position is given in."""
 
+import time
+
 import numpy as np
 import pytest
 from PyQt5.QtCore import Qt, QTimer
@@ -50,11 +52,13 @@ def _tree_paths(tree: QTreeWidget) -> set[tuple[str, ...]]:
 
 def _pick(seen: dict, frame: str, reference: str) -> None:
     """As a user: read the dialog, click the frame in the tree, choose the reference, OK."""
+    deadline = time.monotonic() + 10  # a dialog that never came is not answered later
 
     def act() -> None:
         dlg = QApplication.activeModalWidget()
         if not isinstance(dlg, BagPickDialog):
-            QTimer.singleShot(10, act)
+            if time.monotonic() < deadline:
+                QTimer.singleShot(10, act)
             return
         main = dlg.parentWidget()
         seen.update(title=dlg.windowTitle(), parent=main, parent_shown=main.isVisible(),
@@ -116,11 +120,13 @@ def test_the_topic_picker_lists_topics_with_their_type_and_count(make_window, tm
     make_image(tmp_path / "img" / f"{T0}.png", (64, 48))
     window = make_window(tmp_path / "img")
     seen: dict = {}
+    deadline = time.monotonic() + 10
 
     def act() -> None:
         dlg = QApplication.activeModalWidget()
         if not isinstance(dlg, BagPickDialog):
-            QTimer.singleShot(10, act)
+            if time.monotonic() < deadline:
+                QTimer.singleShot(10, act)
             return
         seen["text"] = " ".join(lab.text() for lab in dlg.findChildren(QLabel))
         seen["rows"] = [dlg.topics.item(i).text() for i in range(dlg.topics.count())]

@@ -1,6 +1,8 @@
 """The label dialog opens at one predictable place beside the new box (right of it when there is
 room on the canvas, else left), never over the box and never over the docks."""
 
+import time
+
 from gui_helpers import drag, key
 from PyQt5.QtCore import QPointF, QRect, Qt, QTimer
 from PyQt5.QtTest import QTest
@@ -11,10 +13,13 @@ from tests.conftest import make_image
 
 
 def _measure_and_answer(result: dict, label: str) -> None:
+    deadline = time.monotonic() + 10  # a dialog that never came is not answered later
+
     def act() -> None:
         dlg = QApplication.activeModalWidget()
         if dlg is None or not dlg.isVisible():
-            QTimer.singleShot(10, act)
+            if time.monotonic() < deadline:
+                QTimer.singleShot(10, act)
             return
         QTest.qWait(10)
         result.setdefault("geometry", []).append(dlg.frameGeometry())
