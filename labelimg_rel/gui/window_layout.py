@@ -133,8 +133,9 @@ class FittingStatusBar(QStatusBar):
     """A status message is shown whole: while one is up, ``elastic`` (the session label, which
     elides its paths to the width it gets) is narrowed to leave the message its room, and gets
     it back when the message goes. Without this a 1366 px bar drew the message under the
-    permanent labels ("Saved …/1650…xmImages: …"). Only a message wider than the whole bar is
-    shortened, in the middle (where its path is), with the full text in the tooltip."""
+    permanent labels ("Saved …/1650…xmImages: …"). Only a message wider than the bar less the
+    labels that do not give way (zoom, hidden plates) is shortened, in the middle (where its
+    path is), with the full text in the tooltip."""
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -142,17 +143,18 @@ class FittingStatusBar(QStatusBar):
         self.messageChanged.connect(lambda _text: self.fit())
 
     def showMessage(self, text: str, timeout: int = 0) -> None:  # noqa: N802
-        room = self._room_for_message(with_elastic=False)
+        room = self._room_for_message()
         shown = text
         if self.fontMetrics().horizontalAdvance(text) > room:
             shown = self.fontMetrics().elidedText(text, Qt.ElideMiddle, room)
         self.setToolTip(text if shown != text else "")
         super().showMessage(shown, timeout)
 
-    def _room_for_message(self, with_elastic: bool) -> int:
+    def _room_for_message(self) -> int:
+        """The bar's width less the permanent labels that do not give way."""
         others = sum(w.sizeHint().width() + 8 for w in
                      self.findChildren(QLabel, options=Qt.FindDirectChildrenOnly)
-                     if w.isVisible() and (with_elastic or w is not self.elastic))
+                     if w.isVisible() and w is not self.elastic)
         return max(40, self.width() - others - 36)  # margins and the size grip
 
     def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802
@@ -175,7 +177,7 @@ class FittingStatusBar(QStatusBar):
             self.setToolTip("")
             return
         need = self.fontMetrics().horizontalAdvance(message) + 24
-        room = self._room_for_message(with_elastic=False) + 12 - need
+        room = self._room_for_message() + 12 - need
         self.elastic.setMaximumWidth(max(1, min(room, QWIDGETSIZE_MAX)))
 
 
