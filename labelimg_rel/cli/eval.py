@@ -108,8 +108,8 @@ def cmd_eval(argv: Sequence[str]) -> int:
     p.add_argument("--coco", help="the COCO file naming the images and categories of COCO "
                                   "detection results")
     p.add_argument("--mode", choices=MODES, default="sgdet",
-                   help="sgdet: predicted boxes must overlap by IoU; sgcls: the model was given the "
-                        "labelled boxes; predcls: boxes and their labels (default sgdet)")
+                   help="sgdet: predicted boxes must overlap by IoU; sgcls: the model was given "
+                        "the labelled boxes; predcls: boxes and their labels (default sgdet)")
     p.add_argument("--iou", type=float, default=0.5, help="box IoU to match (default 0.5)")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.add_argument("--per-image", action="store_true", help="list frames, worst first")
