@@ -13,12 +13,12 @@ of the train split, which leaves a small dataset no training images; and with
 from __future__ import annotations
 
 import errno
+import io
 import os
 import shutil
 
-from PIL import Image
-
-from .atomic import new_file_mode
+from .atomic import atomic_write_bytes, new_file_mode
+from .images import open_image
 
 SGB_DROPPED_IDS = frozenset({1592, 1722, 4616, 4617})
 IMAGES_DIR = "images"
@@ -34,6 +34,18 @@ def next_image_id(previous: int) -> int:
     while image_id in SGB_DROPPED_IDS:
         image_id += 1
     return image_id
+
+
+def is_jpeg_name(path: str) -> bool:
+    return os.path.splitext(path)[1].lower() in (".jpg", ".jpeg")
+
+
+def check_convertible(src: str) -> None:
+    """AnnotationFileError naming ``src`` when ``--sgg-jpeg`` could not convert it: checked
+    while the export is read, so such an image is skipped and listed like any unreadable one
+    (the h5 rows and the image ids are assigned after)."""
+    with open_image(src) as img:
+        img.load()
 
 
 def place_image(src: str, dst: str) -> str:
@@ -67,9 +79,11 @@ def write_images(folder: str, images: list[tuple[int, str]], convert: bool) -> t
         if ext in (".jpg", ".jpeg"):
             how = place_image(src, os.path.join(folder, f"{image_id}.jpg"))
         elif convert:
-            with Image.open(src) as img:
-                img.convert("RGB").save(os.path.join(folder, f"{image_id}.jpg"), quality=95)
-            os.chmod(os.path.join(folder, f"{image_id}.jpg"), new_file_mode())
+            with open_image(src) as img:
+                rgb = img.convert("RGB")
+            jpeg = io.BytesIO()  # Pillow's own file writes ignored a full disk (a cut JPEG)
+            rgb.save(jpeg, "JPEG", quality=95)
+            atomic_write_bytes(os.path.join(folder, f"{image_id}.jpg"), jpeg.getvalue())
             how = "converted"
         else:
             how = place_image(src, os.path.join(folder, f"{image_id}{ext}"))

@@ -16,10 +16,12 @@ import os
 import random
 import stat
 import struct
+import time
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 from PIL import Image
 
 SEED = 20240611
@@ -500,6 +502,8 @@ def tree_digest(root: Path, exclude: tuple[Path, ...] = ()) -> dict[str, str]:
         dirs[:] = [d for d in dirs if os.path.abspath(os.path.join(folder, d)) not in skip]
         for name in files + [d for d in dirs if os.path.islink(os.path.join(folder, d))]:
             path = os.path.join(folder, name)
+            if os.path.abspath(path) in skip:
+                continue
             st = os.lstat(path)
             rel = os.path.relpath(path, root)
             if stat.S_ISLNK(st.st_mode):
@@ -510,3 +514,271 @@ def tree_digest(root: Path, exclude: tuple[Path, ...] = ()) -> dict[str, str]:
             else:
                 out[rel] = f"special:{stat.S_IFMT(st.st_mode)}"
     return out
+
+
+def non_utf8_folder(root: Path) -> bytes:
+    """An image folder whose own name and whose file names hold bytes that are not UTF-8 (as
+    a Latin-1 system writes them); returns its path as bytes."""
+    folder = os.path.join(os.fsencode(root), b"frames\xff\xfe")
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, b"caf\xe9.png"), "wb") as fh:
+        fh.write(png_bytes())
+    with open(os.path.join(folder, b"caf\xe9.xml"), "wb") as fh:
+        fh.write(voc([(1, "cup", 2, 2, 20, 20), (2, "bowl\u00e9", 30, 10, 60, 40)]).encode())
+    return folder
+
+
+SPARSE_SIZE = 3 * 1024**3  # 3 GiB, sparse: no disk used, but every reader sees its size
+
+
+def sparse_huge_folder(root: Path) -> Path:
+    """Two frames, the first with a 3 GiB sparse annotation file (``.xml``), the second with
+    a 3 GiB sparse reference ``.json`` beside a good VOC file of a third frame."""
+    folder = root / "sparse"
+    folder.mkdir(parents=True, exist_ok=True)
+    for stem in ("a", "b", "c"):
+        _write(folder / f"{stem}.png", png_bytes())
+    for name in ("a.xml", "b.json"):
+        with open(folder / name, "wb") as fh:
+            fh.truncate(SPARSE_SIZE)
+    _write(folder / "c.xml", voc().encode())
+    return folder
+
+
+def big_png(width: int, height: int, mode: str = "L") -> bytes:
+    """A real, decodable PNG of ``width`` x ``height`` (a few hundred kB: flat pixels; mode
+    "1" decodes fastest). 13400 x 13400 is above Pillow's own error limit (2 x 89.5 M pixels)
+    and within the project's (16384 x 16384)."""
+    buf = io.BytesIO()
+    Image.new(mode, (width, height), 1 if mode == "1" else 128).save(buf, "PNG",
+                                                                     compress_level=1)
+    return buf.getvalue()
+
+
+def big_jpeg(width: int, height: int) -> bytes:
+    """A flat grey JPEG of ``width`` x ``height``: readers that decode it DCT-scaled (draft
+    mode) touch a 64th of its pixels."""
+    buf = io.BytesIO()
+    Image.new("L", (width, height), 128).save(buf, "JPEG", quality=20)
+    return buf.getvalue()
+
+
+def truncated_jpeg(size: tuple[int, int] = (64, 48)) -> bytes:
+    """A JPEG cut in its entropy-coded data: the header reads, the decode fails."""
+    buf = io.BytesIO()
+    Image.effect_noise(size, 60).convert("RGB").save(buf, "JPEG", quality=90)
+    data = buf.getvalue()
+    return data[:len(data) * 2 // 3]
+
+
+def sequence_folder(root: Path, frames: dict[str, bytes]) -> Path:
+    """A sequence: ``f0.png`` labelled (three boxes, verified) and then ``frames`` (name ->
+    image bytes), unlabelled, in name order."""
+    folder = root / "seq"
+    good = png_bytes((64, 48))
+    _write(folder / "f0.png", good)
+    _write(folder / "f0.xml", voc([(1, "cup", 2, 2, 20, 20), (2, "bowl", 30, 10, 60, 40),
+                                   (3, "spoon", 5, 25, 25, 45)], [],
+                                  attrs=' verified="yes"').encode())
+    for name, data in frames.items():
+        _write(folder / name, data)
+    return folder
+
+
+def crowded_folder(root: Path, n: int, rels: int = 0, name: str = "crowd") -> Path:
+    """One 640x480 frame with ``n`` boxes (crowded_voc) and, when ``rels``, that many
+    'left of' relations between box k and box k+1 (some contradict the layout)."""
+    folder = root / f"{name}{n}"
+    _write(folder / "f.png", png_bytes((640, 480)))
+    text = crowded_voc(n)
+    if rels:
+        extra = "".join(f"<relation><id>{k + 1}</id><subject_id>{k + 1}</subject_id>"
+                        f"<predicate>left of</predicate><object_id>{k + 2}</object_id>"
+                        "</relation>" for k in range(min(rels, n - 1)))
+        text = text.replace("</annotation>", extra + "</annotation>")
+    _write(folder / "f.xml", text.encode())
+    return folder
+
+
+TEN_MB_LABEL = "c" * (10 * 1024 * 1024)  # over libxml2's 10,000,000-byte text node limit
+
+
+def long_label_folder(root: Path) -> Path:
+    """Frames whose labels are far too long: ``a`` a reference JSON with a 10 MiB label (and a
+    second box, so suggest has a pair), ``b`` a VOC file with a 1.2 M-character predicate and
+    label (readable; Pillow refuses to draw text over 1 M characters)."""
+    folder = root / "long"
+    for stem in ("a", "b"):
+        _write(folder / f"{stem}.png", png_bytes())
+    _write(folder / "a.json", json.dumps(ref_json(
+        [{"label": TEN_MB_LABEL, "coordinates": {"x": 12, "y": 12, "width": 10, "height": 10}},
+         {"label": "bowl", "coordinates": {"x": 45, "y": 25, "width": 20, "height": 20}}],
+        [], image="a.png")).encode())
+    long = "p" * 1_200_000
+    _write(folder / "b.xml", voc([(1, long, 2, 2, 20, 20), (2, "bowl", 30, 10, 60, 40)],
+                                 [(1, 1, long, 2)]).encode())
+    return folder
+
+
+def camera_family(root: Path) -> dict[str, Path]:
+    """Camera files that are not cameras, by case name."""
+    folder = root / "cameras"
+    head = "image_width: 64\nimage_height: 48\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: ["
+    cases = {
+        "unclosed_lines.yaml": (head + "1,\n" * 200_000).encode(),  # the 73 s hang
+        "unclosed_line.yaml": (head + "1," * 60_000).encode(),
+        "deep.yaml": (head + "[" * 50_000).encode(),
+        "binary.yaml": b"\x00\xff" * 500,
+        "latin1.yaml": "camera_matrix: caf\xe9\n".encode("latin-1"),
+        "huge_values.json": json.dumps({"format": "labelimg-rel-camera", "version": 1,
+                                        "P": [[1e308, 0, 0, 0], [0, 1e308, 0, 0],
+                                              [0, 0, 1, 0]]}).encode(),
+        "empty.yaml": b"",
+    }
+    out = {}
+    for name, data in cases.items():
+        _write(folder / name, data)
+        out[name] = folder / name
+    if hasattr(os, "mkfifo"):
+        os.mkfifo(folder / "fifo.yaml")
+        out["fifo.yaml"] = folder / "fifo.yaml"
+    return out
+
+
+def truncated_bags(root: Path) -> dict[str, Path]:
+    """ROS 2 recordings written with rosbags' own writer (2000 PoseStamped, 5 JPEG frames),
+    then damaged: a ``.mcap`` cut to 8 bytes, a ``.db3`` missing its last 100 bytes, each also
+    cut in half, and a recording folder whose ``metadata.yaml`` names a cut ``.db3``. Needs
+    the [ros] extra (rosbags)."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    ts = get_typestore(Stores.ROS2_HUMBLE)
+    t = ts.types
+    whole: dict[str, Path] = {}
+    for kind, plugin in (("mcap", StoragePlugin.MCAP), ("db3", StoragePlugin.SQLITE3)):
+        folder = root / f"rec_{kind}"
+        writer = Writer(folder, version=9, storage_plugin=plugin)
+        writer.open()
+        poses = writer.add_connection("/pose", "geometry_msgs/msg/PoseStamped", typestore=ts)
+        images = writer.add_connection("/cam", "sensor_msgs/msg/CompressedImage", typestore=ts)
+        jpeg = io.BytesIO()
+        Image.new("RGB", (32, 24), (90, 120, 150)).save(jpeg, "JPEG")
+        for k in range(2000):
+            ns = T0 + k * 20_000_000
+            header = t["std_msgs/msg/Header"](
+                stamp=t["builtin_interfaces/msg/Time"](sec=ns // 10**9, nanosec=ns % 10**9),
+                frame_id="base_link")
+            pose = t["geometry_msgs/msg/Pose"](
+                position=t["geometry_msgs/msg/Point"](x=0.5, y=0.1, z=0.3 + k * 1e-3),
+                orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0))
+            msg = t["geometry_msgs/msg/PoseStamped"](header=header, pose=pose)
+            writer.write(poses, ns, ts.serialize_cdr(msg, msg.__msgtype__))
+            if k % 400 == 0:
+                img = t["sensor_msgs/msg/CompressedImage"](
+                    header=header, format="jpeg",
+                    data=np.frombuffer(jpeg.getvalue(), dtype=np.uint8))
+                writer.write(images, ns, ts.serialize_cdr(img, img.__msgtype__))
+        writer.close()
+        whole[kind] = next(folder.glob(f"*.{kind}"))
+    out: dict[str, Path] = {}
+    for kind, path in whole.items():
+        data = path.read_bytes()
+        cuts = {"mcap": {"8": data[:8], "half": data[:len(data) // 2]},
+                "db3": {"tail": data[:-100], "half": data[:len(data) // 2]}}[kind]
+        for cut, part in cuts.items():
+            out[f"{kind}_{cut}"] = root / f"cut_{cut}.{kind}"
+            _write(out[f"{kind}_{cut}"], part)
+    folder = root / "rec_db3"
+    db3 = whole["db3"]
+    db3.write_bytes(db3.read_bytes()[:-100])
+    out["folder_db3_tail"] = folder
+    return out
+
+
+def vg_import_folder(root: Path, long_name: bool = False, big_objects: int = 0) -> Path:
+    """A VG folder of three images; with ``long_name`` the second one's file_name has 300
+    characters (longer than a file system's 255-byte names), with ``big_objects`` the third
+    holds that many objects (a large annotation file, for a write that runs out of space)."""
+    folder = root / "vg_in"
+    info, graphs = [], []
+    for k in (1, 2, 3):
+        name = ("n" * 296 + ".png") if long_name and k == 2 else f"img{k}.png"
+        info.append({"image_id": k, "width": 640, "height": 480, "file_name": name})
+        count = big_objects if k == 3 and big_objects else 2
+        objects = [{"object_id": k * 100_000 + j, "x": j % 600, "y": 10, "w": 20, "h": 20,
+                    "names": ["cup" if j % 2 else "bowl"], "synsets": []} for j in range(count)]
+        rels = [{"relationship_id": k, "predicate": "left of",
+                 "subject_id": objects[0]["object_id"], "object_id": objects[1]["object_id"]}]
+        graphs.append({"image_id": k, "objects": objects, "relationships": rels})
+    _write(folder / "image_data.json", json.dumps(info).encode())
+    _write(folder / "scene_graphs.json", json.dumps(graphs).encode())
+    return folder
+
+
+def fsize_limit(max_bytes: int):
+    """A child-process setup that makes every file larger than ``max_bytes`` fail to write
+    (EFBIG, as a full disk fails with ENOSPC): RLIMIT_FSIZE, with SIGXFSZ ignored so the
+    write returns an error instead of killing the process."""
+    import resource
+    import signal
+
+    def setup() -> None:
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (max_bytes, max_bytes))
+
+    return setup
+
+
+def stale_temps(folder: Path, age_s: float = 120.0) -> dict[str, Path]:
+    """Leftovers of killed writes in ``folder``: our own temp file (``.NAME.XXXXXXXX.tmp``)
+    ``age_s`` old, the same one a second old, and a foreign file that only looks alike."""
+    folder.mkdir(parents=True, exist_ok=True)
+    files = {"stale": folder / ".a.xml.k3j9x0qz.tmp", "young": folder / ".b.xml.p0q9r8s7.tmp",
+             "foreign": folder / ".notes.tmp"}
+    for path in files.values():
+        path.write_bytes(b"<annotation>")
+    old = time.time() - age_s
+    os.utime(files["stale"], (old, old))
+    os.utime(files["foreign"], (old, old))
+    return files
+
+
+def cyclic_vg_folder(root: Path) -> Path:
+    """A VG folder whose ids loop and repeat: relationships in a cycle (1 -> 2 -> 3 -> 1) and
+    onto themselves, an object id used by two images, an image listed twice in image_data and
+    in scene_graphs, and a relationship whose subject is the relationship's own id."""
+    folder = root / "vg_cyclic"
+    info = [{"image_id": k, "width": 64, "height": 48, "file_name": f"c{k}.png"}
+            for k in (1, 2)] + [{"image_id": 1, "width": 64, "height": 48,
+                                 "file_name": "again.png"}]
+    objs = [{"object_id": k, "x": 5 * k, "y": 5, "w": 4, "h": 4, "names": [f"o{k}"],
+             "synsets": []} for k in (1, 2, 3)]
+    cycle = [{"relationship_id": 10 + k, "predicate": "next to", "subject_id": k,
+              "object_id": k % 3 + 1} for k in (1, 2, 3)]
+    loops = [{"relationship_id": 20, "predicate": "on", "subject_id": 2, "object_id": 2},
+             {"relationship_id": 1, "predicate": "near", "subject_id": 1, "object_id": 1}]
+    graphs = [{"image_id": 1, "objects": objs, "relationships": cycle + loops},
+              {"image_id": 2, "objects": objs[:1], "relationships": cycle},
+              {"image_id": 1, "objects": objs, "relationships": cycle}]
+    _write(folder / "image_data.json", json.dumps(info).encode())
+    _write(folder / "scene_graphs.json", json.dumps(graphs).encode())
+    return folder
+
+
+def without_root_override():
+    """A child-process setup under which folder and file modes bind root too: drops
+    CAP_DAC_OVERRIDE and CAP_DAC_READ_SEARCH from the bounding set before exec (Linux), so a
+    read-only folder is read-only for the command as it is for a user. None elsewhere."""
+    import ctypes
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return None
+    libc = ctypes.CDLL(None, use_errno=True)
+
+    def setup() -> None:
+        for cap in (1, 2):  # CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH
+            libc.prctl(24, cap, 0, 0, 0)  # PR_CAPBSET_DROP
+
+    return setup

@@ -7,11 +7,13 @@ command), 2 bad arguments or unreadable input (one line on stderr says why).
 from __future__ import annotations
 
 import argparse
+import codecs
 import difflib
 import os
 import sys
 from collections.abc import Callable, Sequence
 
+from ..atomic import sweep_folders
 from ..dataset import load_annotation, natural_key
 from ..errors import AnnotationFileError
 from ..formats.createml_rel import is_resolved_flag, write_createml_rel
@@ -30,6 +32,7 @@ from .common import (
     existing_file,
     refuse_existing,
 )
+from .eval import cmd_eval
 from .poses import cmd_poses
 from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
@@ -53,6 +56,8 @@ def _gui_parser() -> argparse.ArgumentParser:
     p.add_argument("--poses", help="robot pose file or ROS bag to sync with the images")
     p.add_argument("--topic", help="ROS bag: the pose topic (asked for when the bag has several)")
     p.add_argument("--frame", help="ROS bag tf: the child frame to follow")
+    p.add_argument("--predictions", help="a model's predictions to review (SGB "
+                                         "custom_prediction.json or labelimg-rel JSON)")
     p.add_argument("--demo", action="store_true",
                    help="build the sample dataset in your user data folder and open it")
     return p
@@ -123,19 +128,26 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         else:
             targets[path] = target
     refuse_existing(list(targets.values()), a.overwrite)
-    ok = bad = boxes = rels = 0
+    ok = bad = unwritten = boxes = rels = 0
     flagged: list[str] = []
     counts = FlagCounts()
+    sweep_folders(a.out)
     for path in collisions:
         print(f"error: {path}: another source file has the same name; skipped", file=sys.stderr)
         bad += 1
     for path, target in targets.items():
         try:
             ann = load_annotation(path, image_dirs)
-            _write_converted(ann, a.to, target)
         except AnnotationFileError as exc:
             print(f"error: {exc}", file=sys.stderr)
             bad += 1
+            continue
+        try:
+            _write_converted(ann, a.to, target)
+        except AnnotationFileError as exc:  # our write failed, not the source's read
+            print(f"not written: {exc} (converted from {path}; fix the output folder and run "
+                  "again)", file=sys.stderr)
+            unwritten += 1
             continue
         ok += 1
         boxes += len(ann.boxes)
@@ -146,10 +158,12 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         print(line)
     detail = f" ({counts.summary()})" if counts.total else ""
     print(f"converted {ok} file(s) to {a.to} in {a.out}: {boxes} boxes, {rels} relations, "
-          f"{len(flagged)} flagged{detail}, {bad} unreadable")
-    if bad and not ok:
-        return EXIT_BAD_INPUT
-    return EXIT_FOUND if bad else EXIT_OK
+          f"{len(flagged)} flagged{detail}, {bad} unreadable"
+          + (f", {unwritten} not written" if unwritten else ""))
+    if (bad or unwritten) and not ok:  # a failure: the last line says so, as every exit 2
+        raise CliError(f"{a.out}: nothing converted ({bad} unreadable, {unwritten} not "
+                       "written)")
+    return EXIT_FOUND if bad or unwritten else EXIT_OK
 
 
 def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:
@@ -187,6 +201,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "propagate": cmd_propagate,
     "extract": cmd_extract,
     "calibrate": cmd_calibrate,
+    "eval": cmd_eval,
 }
 
 
@@ -198,6 +213,7 @@ def _run_gui(argv: Sequence[str]) -> int:
         existing_dir(a.save_dir or a.save_dir_pos, "save dir")
     existing_file(a.classes or a.class_file, "class file")
     existing_file(a.predicates, "--predicates")
+    existing_file(a.predictions, "--predictions")
     _check_window_poses(a)
     from ..gui.app import run_app
 
@@ -209,6 +225,7 @@ def _run_gui(argv: Sequence[str]) -> int:
         poses_file=a.poses,
         demo=a.demo,
         pose_pick={k: v for k, v in (("topic", a.topic), ("frame", a.frame)) if v},
+        predictions=a.predictions,
     )
 
 
@@ -224,6 +241,26 @@ def _check_window_poses(a: argparse.Namespace) -> None:
             raise CliError("--topic and --frame pick within a ROS bag given with --poses")
 
 
+def _replace_unencodable(exc: UnicodeError) -> tuple[str | bytes, int]:
+    """A file name that is not valid UTF-8 (kept by Python as lone surrogates) prints as
+    replacement characters instead of aborting the command; the name itself stays usable.
+    (The UTF-8 encoder takes only ASCII text or bytes back from a handler.)"""
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    mark = "\ufffd".encode(exc.encoding, "replace") if exc.encoding else b"?"
+    return mark * (exc.end - exc.start), exc.end
+
+
+codecs.register_error("labelimg-rel-replace", _replace_unencodable)
+
+
+def _tolerant_output() -> None:
+    """stdout/stderr never raise on a name they cannot encode (``PYTHONIOENCODING=utf-8`` is
+    strict, and so is a pipe under the C locale)."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None and getattr(stream, "errors", "") == "strict":
+            reconfigure(errors="labelimg-rel-replace")
 def _refuse_unknown_command(args: Sequence[str]) -> None:
     """A first word that is neither a command nor an existing path (nor path-like) is a typo of a
     command, not an image folder: say so, with the nearest command and the list."""
@@ -249,6 +286,7 @@ def _silence_stdout() -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
+    _tolerant_output()
     try:
         if args and args[0] in COMMANDS:
             return COMMANDS[args[0]](args[1:])

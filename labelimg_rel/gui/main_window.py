@@ -12,6 +12,7 @@ from PyQt5.QtCore import Qt, pyqtSignal
 from PyQt5.QtGui import QCloseEvent, QColor, QPixmap
 from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QUndoView
 
+from ..atomic import sweep_folders
 from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
@@ -33,11 +34,18 @@ from .panels.issues_panel import IssuesPanel
 from .panels.matrix_dock import attach_matrix
 from .panels.objects_panel import ObjectsPanel
 from .panels.pose_panel import PosePanel
+from .panels.predictions_dock import install as install_predictions
 from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
 from .session import Session
 from .settings import Preferences
-from .window_layout import apply_default_geometry, arrange_docks, scrolled
+from .window_layout import (
+    FittingStatusBar,
+    apply_default_geometry,
+    arrange_docks,
+    scrolled,
+    whole_tab_titles,
+)
 
 APP_TITLE = "LabelImg-Rel"
 POSE_FILE_FILTER = ("Pose files and ROS bags (*.csv *.txt *.tum *.bag *.db3 *.mcap "
@@ -80,16 +88,24 @@ class MainWindow(QMainWindow):
         self.matrix_dock = attach_matrix(self, predicates_dock)
         self.saver = SaveFlow(self)
         self.session = Session(self)
+        self.setStatusBar(FittingStatusBar(self))
         self.zoom_label = QLabel()
         self.statusBar().addPermanentWidget(self.session.label)
         self.statusBar().addPermanentWidget(self.zoom_label)
+        self.statusBar().elastic = self.session.label  # paths give way to messages
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         self.carry = install_carry(self)
         self.camera = install_camera(self)
+        self.camera.changed.append(self.session.show)  # the status bar names the camera file
         self.calibration = install_calibration(self)
+        self.predictions = install_predictions(self)
+        # Tall panels scroll in their dock: none may push the window past a 768 px screen.
+        self.predictions_dock.setWidget(scrolled(self.predictions_dock.widget()))
+        files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
+        whole_tab_titles(self)
         self.flow = CanvasFlow(self)
         self._connect()
-        apply_default_geometry(self, predicates_dock, files_dock)
+        apply_default_geometry(self)
         geometry = self.prefs.geometry()
         if geometry is not None:
             self.restoreGeometry(geometry)
@@ -112,7 +128,7 @@ class MainWindow(QMainWindow):
 
     def _connect(self) -> None:
         self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
-        self.doc.edited.connect(self._after_edit)
+        self.doc.edited.connect(lambda: self._after_edit(edited=True))
         self.doc.reset.connect(self._after_edit)
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
         self.doc.verified_changed.connect(lambda _v: self._update_overlay())
@@ -128,7 +144,7 @@ class MainWindow(QMainWindow):
         self.view.number_pressed.connect(self.editor.relate_picked_number)
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
-        self.view.enter_pressed.connect(self.carry.enter)
+        self.view.enter_pressed.connect(self.predictions.enter)  # then carried boxes, then G's
         self.scene.pending_clicked.connect(self.editor.accept_pending)
         self.issues_panel.issue_selected.connect(self._issue_selected)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
@@ -153,6 +169,7 @@ class MainWindow(QMainWindow):
         its topic/frame; ``pose_pick`` names them)."""
         if not self.maybe_save():
             return False
+        self.session.remember_image()  # the folder being left reopens on this image
         save_dir, note = self.session.save_dir_for(image_dir, save_dir)
         try:
             dataset = self.session.dataset_for(image_dir, save_dir)
@@ -160,14 +177,16 @@ class MainWindow(QMainWindow):
             self.report_error("Cannot open folder", str(exc))
             return False
         self.dataset = dataset
+        sweep_folders(dataset.image_dir, dataset.save_dir)  # our stale temps, once a session
         self.doc.unload()  # the previous folder's image is not this folder's
         self.loader.clear()
         self.files_panel.model.set_dataset(dataset)
         note = self.session.opened(dataset, poses, pose_pick) or note
         self.pose_panel.set_images(dataset.images)
         self.camera.autoload()
-        if dataset.images:
-            self.open_image(dataset.images[0])
+        first = self.session.first_image(dataset)
+        if first is not None:
+            self.open_image(first)
         if note or not dataset.images:
             self.statusBar().showMessage(note or f"No images in {image_dir}", 10000)
         return True
@@ -259,11 +278,16 @@ class MainWindow(QMainWindow):
         self.statusBar().showMessage(f"{name}: image does not decode ({reason})", 8000)
 
     def step(self, delta: int) -> None:
+        """D/A; at either end of the list (or of what the filter shows) the status bar says so
+        instead of nothing happening."""
         if self.current is None:
             return
         target = self.files_panel.neighbour(self.current, delta)
+        if target is None:
+            self.statusBar().showMessage(self.files_panel.no_neighbour_text(delta), 5000)
+            return
         previous = (self.doc.ann, self.current)
-        if target is not None and self.open_image(target, delta) and delta == 1:
+        if self.open_image(target, delta) and delta == 1:
             self.carry.offer(*previous)
 
     def choose_dir(self) -> None:
@@ -278,7 +302,9 @@ class MainWindow(QMainWindow):
             track = self.pose_panel.load_asking(path, self.dataset.images if self.dataset else [],
                                                 pick)
         except AnnotationFileError as exc:
+            self.pose_panel.load_failed(path, exc.reason)
             self.report_error("Cannot load robot poses", str(exc))
+            self._update_overlay()
             return False
         if track is None:
             return False
@@ -326,6 +352,7 @@ class MainWindow(QMainWindow):
         if not self.maybe_save(ask=not self.acts.autosave.isChecked()):
             event.ignore()
             return
+        self.session.remember_image()
         self.prefs.save_window(self.saveGeometry(), self.saveState())
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.
@@ -389,8 +416,12 @@ class MainWindow(QMainWindow):
         target = self.files_panel.next_with_issues(self.current)
         if target is None:
             self.statusBar().showMessage("No other image has issues", 4000)
-        else:
-            self.open_image(target)
+            return
+        row_of = self.files_panel.model.row_of
+        wrapped = row_of(target) < row_of(self.current)
+        if self.open_image(target) and wrapped:
+            self.statusBar().showMessage(f"Wrapped from the last image to the first: {target} "
+                                         "is the next with issues", 6000)
 
     def _issue_selected(self, relation_ids: list[int], box_ids: list[int]) -> None:
         self.scene.select_only(box_ids=[] if relation_ids else box_ids,
@@ -412,7 +443,9 @@ class MainWindow(QMainWindow):
             self.statusBar().showMessage("Editing allowed: saving will replace the unreadable "
                                          "file", 6000)
 
-    def _after_edit(self) -> None:
+    def _after_edit(self, edited: bool = False) -> None:
+        """Every view follows the document after an edit, an undo or a redo (``edited``) as
+        after a load: the table, the issues, the Predicates header, the file list's counts."""
         self.relations_panel.refresh()
         if self.doc.ann is not None:
             issues = review(self.doc.ann, self.labels, geometry=self.review_options.geometry,
@@ -420,8 +453,9 @@ class MainWindow(QMainWindow):
             self.issues_panel.set_issues(issues)
             self.matrix_panel.model.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
-            if self.doc.is_dirty():
+            if edited or self.doc.is_dirty():  # an undo back to the saved state too
                 self.flow.update_file_counts(issues)
+        self._update_pair()
         self._update_overlay()
         self._update_title()
 
@@ -437,12 +471,9 @@ class MainWindow(QMainWindow):
             return
         lines = [f"{self.current}  {ann.width}x{ann.height}"]
         colour = QColor(0, 0, 0, 170)
-        pose = self.pose_panel.show_image(self.current)
-        if pose is not None:
-            lines.append(f"robot  x {pose.x:.3f}  y {pose.y:.3f}  z {pose.z:.3f}  "
-                         f"(Δt {pose.dt_ms:+.1f} ms)")
-        elif self.pose_panel.track is not None:
-            lines.append("robot  no pose within tolerance")
+        robot_line = self.pose_panel.overlay_line(self.current)
+        if robot_line:
+            lines.append(robot_line)
         camera_line = self.camera.overlay_line()
         if camera_line:
             lines.append(camera_line)
@@ -455,27 +486,8 @@ class MainWindow(QMainWindow):
         self.view.set_overlay(lines, colour)
 
     def _update_pair(self) -> None:
-        ann, pair = self.doc.ann, self.scene.pair()
-        rels = self.scene.selected_relation_ids()
-        if ann is not None and len(rels) == 1 and rels[0] in ann.relations:
-            rel = ann.relations[rels[0]]
-            s, o = ann.boxes[rel.subject_id], ann.boxes[rel.object_id]
-            self.relations_panel.set_pair_text(
-                f"#{rel.id}: {s.label} #{s.id}  {rel.predicate}  {o.label} #{o.id}\n"
-                "A predicate button or 1-9 changes it.", True)
-            return
-        if ann is None or not self.scene.picks or \
-                any(b not in ann.boxes for b in self.scene.picks):  # a box is being removed
-            self.relations_panel.set_pair_text("Click a subject box, then an object box.", False)
-            return
-        s = ann.boxes[self.scene.picks[0]]
-        if pair is None:
-            self.relations_panel.set_pair_text(f"Subject: {s.label} #{s.id} — now click the "
-                                               "object box", False)
-            return
-        o = ann.boxes[pair[1]]
-        self.relations_panel.set_pair_text(f"{s.label} #{s.id}  →  {o.label} #{o.id}\n"
-                                           "Pick a predicate (button or 1-9).", True)
+        self.relations_panel.show_pair(self.doc.ann, self.scene.picks, self.scene.pair(),
+                                       self.scene.selected_relation_ids())
 
     def _scene_selection_changed(self) -> None:
         boxes, rels = self.scene.selected_box_ids(), self.scene.selected_relation_ids()

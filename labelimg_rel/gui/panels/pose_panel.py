@@ -15,7 +15,7 @@ from PyQt5.QtWidgets import (
     QCheckBox,
     QDoubleSpinBox,
     QFormLayout,
-    QInputDialog,
+    QHBoxLayout,
     QLabel,
     QProgressDialog,
     QWidget,
@@ -28,6 +28,7 @@ from ...formats.rosbag_io import ReadCancelled
 from ...model import RobotPosition
 from ...pose_session import PoseSession
 from ...sync import DEFAULT_TOLERANCE_MS, SyncResult
+from .bag_picker import ask_bag_pick
 
 
 class PosePanel(QWidget):
@@ -37,6 +38,9 @@ class PosePanel(QWidget):
         super().__init__()
         self.session = session or PoseSession()
         self.picked: dict[str, str] = {}  # the bag topic/frame of the last load ({} for a file)
+        # Why the last pose file asked for is not loaded (None: loaded, or none asked for): the
+        # canvas says "no poses loaded" with it, never "no pose within tolerance".
+        self.load_error: str | None = None
         self.values = {k: QLabel("–") for k in ("x", "y", "z", "stamp", "dt", "source",
                                                    "summary")}
         self.values["source"].setWordWrap(True)
@@ -49,14 +53,20 @@ class PosePanel(QWidget):
         self.offset.setRange(-1e7, 1e7)
         self.offset.setSuffix(" ms")
         self.interpolate = QCheckBox("Interpolate between poses")
+        # Seven rows: the dock shares its tab area with the file list at 1366x768, and its last
+        # row (interpolation) must be on screen without scrolling.
         form = QFormLayout(self)
-        for label, key in (("x (m)", "x"), ("y (m)", "y"), ("z (m)", "z"),
-                           ("Pose stamp (ns)", "stamp"), ("Time gap", "dt"), ("File", "source"),
-                           ("Matched", "summary")):
-            form.addRow(label, self.values[key])
+        form.addRow("Position (m)", _row(self.values["x"], self.values["y"], self.values["z"]))
+        form.addRow("Pose stamp", _row(self.values["stamp"], self.values["dt"]))
+        form.addRow("File", self.values["source"])
+        form.addRow("Matched", self.values["summary"])
         form.addRow("Tolerance", self.tolerance)
         form.addRow("Clock offset", self.offset)
         form.addRow(self.interpolate)
+        for key in ("x", "y", "z", "stamp", "dt"):
+            self.values[key].setToolTip({"x": "x (m)", "y": "y (m)", "z": "z (m)",
+                                         "stamp": "pose stamp (ns)",
+                                         "dt": "time gap to the image"}[key])
         self.tolerance.valueChanged.connect(self._settings_changed)
         self.offset.valueChanged.connect(self._settings_changed)
         self.interpolate.toggled.connect(self._settings_changed)
@@ -71,17 +81,28 @@ class PosePanel(QWidget):
         return self.session.result
 
     def load(self, path: str, names: list[str], topic: str | None = None,
-             frame: str | None = None) -> PoseTrack:
-        """A pose file or ROS bag (``topic``/``frame`` pick within a bag). Raises
+             frame: str | None = None, reference: str | None = None) -> PoseTrack:
+        """A pose file or ROS bag (``topic``/``frame`` pick within a bag, ``reference`` the
+        frame a tf frame's position is given in). Raises
         AnnotationFileError for files that cannot be used, ChoiceNeeded when a bag holds
         several pose topics or tf child frames and none was named."""
         with _BagProgress(self.window(), path) as progress:
-            track = load_pose_source(path, topic=topic, frame=frame, progress=progress)
+            track = load_pose_source(path, topic=topic, frame=frame, relative_to=reference,
+                                     progress=progress)
         self.session.names = list(names)
         self.session.set_images(names)  # the stamps of the images, then one sync with the track
         self.session.set_track(track)
+        self.load_error = None
         self._show_summary()
         return track
+
+    def load_failed(self, path: str, reason: str) -> None:
+        """``path`` was asked for and could not be loaded: nothing is matched, and the dock
+        says why."""
+        if self.session.track is None:
+            self.load_error = reason
+            self.values["source"].setText(f"no poses loaded: {reason}")
+            self.values["source"].setToolTip(path)
 
     def load_asking(self, path: str, names: list[str],
                     picked: dict[str, str] | None = None) -> PoseTrack | None:
@@ -91,7 +112,8 @@ class PosePanel(QWidget):
         picked = dict(picked or {})
         while True:
             try:
-                track = self.load(path, names, picked.get("topic"), picked.get("frame"))
+                track = self.load(path, names, picked.get("topic"), picked.get("frame"),
+                                  picked.get("reference"))
                 self.picked = picked
                 return track
             except ReadCancelled:
@@ -99,17 +121,15 @@ class PosePanel(QWidget):
             except ChoiceNeeded as exc:
                 if exc.option in picked:
                     raise
-                what = "pose topic" if exc.option == "topic" else "tf child frame to follow"
-                choice, ok = QInputDialog.getItem(self.window(), f"Choose the {what}",
-                                                  exc.reason.split(":")[0] + ":",
-                                                  exc.choices, 0, False)
-                if not ok:
+                choice = ask_bag_pick(self.window(), path, exc)
+                if choice is None:
                     return None
-                picked[exc.option] = choice
+                picked.update(choice)
 
     def unload(self) -> None:
         """Forget the pose file (it belongs to another folder): nothing is matched any more."""
         self.session.set_track(None)
+        self.load_error = None
         for label in self.values.values():
             label.setText("–")
             label.setToolTip("")
@@ -146,6 +166,19 @@ class PosePanel(QWidget):
     def position_for(self, name: str) -> RobotPosition | None:
         return self.session.position_for(name)
 
+    def overlay_line(self, name: str | None) -> str | None:
+        """The canvas corner's robot line for image ``name`` (shown in the dock too): its pose,
+        "no pose within tolerance" (a track missed it), or "no poses loaded" and why."""
+        pose = self.show_image(name)
+        if pose is not None:
+            return (f"robot  x {pose.x:.3f}  y {pose.y:.3f}  z {pose.z:.3f}  "
+                    f"(Δt {pose.dt_ms:+.1f} ms)")
+        if self.track is not None:
+            return "robot  no pose within tolerance"
+        if self.load_error:
+            return f"robot  no poses loaded: {self.load_error}"
+        return None
+
     def show_image(self, name: str | None) -> RobotPosition | None:
         pos = self.position_for(name) if name else None
         if pos is None:
@@ -160,6 +193,17 @@ class PosePanel(QWidget):
         self.values["stamp"].setText(str(pos.stamp_ns))
         self.values["dt"].setText(f"{pos.dt_ms:+.1f} ms")
         return pos
+
+
+def _row(*widgets: QWidget) -> QWidget:
+    """Several values on one form row."""
+    row = QWidget()
+    layout = QHBoxLayout(row)
+    layout.setContentsMargins(0, 0, 0, 0)
+    for widget in widgets:
+        layout.addWidget(widget)
+    layout.addStretch(1)
+    return row
 
 
 class _BagProgress:
