@@ -75,13 +75,26 @@ def make_window(qtbot, isolated_settings):
     from labelimg_rel.paths import load_label_set
 
     windows = []
+    from PyQt5.QtCore import QTimer
+    from PyQt5.QtWidgets import QApplication
+
+    def cancel_dialog() -> None:
+        dialog = QApplication.activeModalWidget()
+        if dialog is not None:
+            dialog.reject()
+
+    guard = QTimer()
+    guard.timeout.connect(cancel_dialog)
 
     def build(image_dir=None, save_dir=None, autosave=None):
         window = MainWindow(load_label_set())
         windows.append(window)
         if autosave is not None:
             window.acts.autosave.setChecked(autosave)
-        qtbot.addWidget(window)
+        # pytest-qt closes the window before this fixture's teardown: a question asked on
+        # that close must be answered too, or the run hangs in its modal loop (no per-test
+        # timeout can interrupt Qt's C++ loop).
+        qtbot.addWidget(window, before_close_func=lambda _w: guard.start(50))
         window.resize(1200, 800)
         window.show()
         window.activateWindow()
@@ -96,26 +109,21 @@ def make_window(qtbot, isolated_settings):
 
     yield build
     from PyQt5 import sip
-    from PyQt5.QtCore import QTimer
-    from PyQt5.QtWidgets import QApplication
 
-    def cancel_dialog() -> None:
-        dialog = QApplication.activeModalWidget()
-        if dialog is not None:
-            dialog.reject()
-
-    guard = QTimer()
-    guard.timeout.connect(cancel_dialog)
     guard.start(50)
     try:
         for window in windows:
             if sip.isdeleted(window):
                 continue
+            loader = window.loader
             window.close()
-            if window.isVisible():  # the question was cancelled: drop the edits, close
-                window.doc.mark_saved()
+            if not sip.isdeleted(window) and window.isVisible():  # the question was cancelled
+                window.doc.mark_saved()  # drop the edits, close
                 window.close()
-            window.loader.shutdown()
+            try:
+                loader.shutdown()
+            except RuntimeError:  # deleted with its window already (pytest-qt's own close)
+                pass
     finally:
         guard.stop()
 
