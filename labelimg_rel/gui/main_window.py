@@ -23,6 +23,7 @@ from .canvas.canvas_flow import CanvasFlow
 from .canvas.carry import install as install_carry
 from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
+from .disk_follow import install as install_disk_follow
 from .document import AnnotationDocument
 from .editing import EditController
 from .export_dialog import ask_and_export, export_to
@@ -85,6 +86,7 @@ class MainWindow(QMainWindow):
         self.statusBar().addPermanentWidget(self.zoom_label)
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         self.carry = install_carry(self)
+        self.disk = install_disk_follow(self)  # the file list and image follow the disk
         self.camera = install_camera(self)
         self.calibration = install_calibration(self)
         self.flow = CanvasFlow(self)
@@ -330,6 +332,7 @@ class MainWindow(QMainWindow):
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.
         self.files_panel.model.stop_scan()
+        self.disk.watch.stop()
         self.loader.shutdown()
         for obj in (self.doc, self.doc.undo_stack, self.scene, self.loader):
             obj.blockSignals(True)

@@ -1,0 +1,160 @@
+"""The window follows the disk: label files written by others show up while the folder is open.
+
+Another annotator's window, ``labelimg-rel propagate`` or ``suggest --write``, a training script
+or LabelImg may write the folder's label files at any time. The file list (status, counts, issue
+counts, hence N) is re-read for every file that appeared, changed or vanished. The open image:
+with no unsaved edits it is reloaded (the status bar says so); with edits, they are kept and the
+next save asks whose version wins (the dataset's stamp still names what was loaded).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import TYPE_CHECKING
+
+from PyQt5.QtCore import QObject, Qt, QTimer
+from PyQt5.QtWidgets import QApplication
+
+from ..dataset import FileStamp
+from ..errors import AnnotationFileError
+from .folder_watch import FolderWatch
+
+if TYPE_CHECKING:
+    from ..dataset import Dataset
+    from .main_window import MainWindow
+
+ROWS_PER_TICK = 40  # file-list rows re-read per event-loop turn: a folder-wide rewrite
+RETRY_MS = 200  # the open image waits while a dialog is open or a mouse button is held
+
+
+def _stamp(path: str | None) -> FileStamp | None:
+    try:
+        return FileStamp.of(path) if path else None
+    except AnnotationFileError:
+        return None  # not a regular file: the load or the save says so
+
+
+def _same(a: FileStamp | None, b: FileStamp | None) -> bool:
+    return a is b or (a is not None and a.same_content(b))
+
+
+class DiskFollow(QObject):
+    def __init__(self, w: MainWindow) -> None:
+        super().__init__(w)
+        self.w = w
+        self.watch = FolderWatch(self)
+        self.watch.changed.connect(self.files_changed)
+        self._by_stem: dict[str, list[str]] = {}
+        self._queue: list[str] = []
+        self._drain = QTimer(self)
+        self._drain.setInterval(0)
+        self._drain.timeout.connect(self._drain_some)
+        self._retry = QTimer(self)
+        self._retry.setSingleShot(True)
+        self._retry.timeout.connect(self.check_current)
+        self._source: str | None = None
+        self._source_stamp: FileStamp | None = None
+        self.reloads = 0  # the open image was reloaded from disk this many times
+        w.files_panel.model.modelReset.connect(self._dataset_changed)
+        w.doc.reset.connect(self._image_opened)
+
+    @property
+    def dataset(self) -> Dataset | None:
+        return self.w.dataset
+
+    def _dataset_changed(self) -> None:
+        ds = self.w.files_panel.model.dataset
+        self._queue.clear()
+        if ds is None:
+            self.watch.stop()
+            self._by_stem = {}
+            return
+        by_stem: dict[str, list[str]] = {}
+        for name in ds.images:
+            by_stem.setdefault(os.path.splitext(name)[0], []).append(name)
+        self._by_stem = by_stem
+        self.watch.watch([ds.image_dir, ds.save_dir])
+
+    def _image_opened(self) -> None:
+        """Remember the file the open image was read from, and watch its names."""
+        doc, ds = self.w.doc, self.dataset
+        self._source = doc.source_path
+        self._source_stamp = _stamp(doc.source_path)
+        if ds is not None and doc.name:
+            self.watch.watch_files([ds.save_path(doc.name)]
+                                   + ([doc.source_path] if doc.source_path else []))
+
+    # ---- reacting ---------------------------------------------------------------------------
+    def files_changed(self, stems: set[str]) -> None:
+        ds = self.dataset
+        if ds is None:
+            return
+        ds.refresh()  # the cached listing predates these files
+        current = self.w.current
+        for stem in stems:
+            for name in self._by_stem.get(stem, ()):
+                if name == current:
+                    self.check_current()
+                elif name not in self._queue:
+                    self._queue.append(name)
+        if self._queue and not self._drain.isActive():
+            self._drain.start()
+
+    def _drain_some(self) -> None:
+        ds, model = self.dataset, self.w.files_panel.model
+        chunk, self._queue = self._queue[:ROWS_PER_TICK], self._queue[ROWS_PER_TICK:]
+        if ds is not None:
+            for name in chunk:
+                if name != self.w.current or not self.w.doc.is_dirty():
+                    model.set_info(name, ds.info(name, self.w.labels))
+        if not self._queue:
+            self._drain.stop()
+
+    def changed_since_opened(self) -> bool:
+        """The open image's files are not what the window read or last saved."""
+        w, ds = self.w, self.dataset
+        name = w.current
+        if ds is None or name is None:
+            return False
+        try:
+            if ds.changed_on_disk(name):
+                return True
+        except AnnotationFileError:
+            return True
+        if ds.annotation_path(name) != w.doc.source_path:
+            return True  # a file appeared that now wins, or the one read is gone
+        if w.doc.source_path in (None, ds.save_path(name)) or w.doc.source_path != self._source:
+            return False  # read from (or saved to) the save target: its stamp above covers it
+        return not _same(self._source_stamp, _stamp(w.doc.source_path))
+
+    def check_current(self) -> None:
+        """Reload the open image if it changed on disk and has no unsaved edits; with edits,
+        keep them and say that the save will ask."""
+        w = self.w
+        if w.current is None or self.dataset is None:
+            return
+        if QApplication.activeModalWidget() is not None or w.scene.drawing or \
+                QApplication.mouseButtons() != Qt.NoButton:
+            self._retry.start(RETRY_MS)  # not in the middle of a question or a drag
+            return
+        if not self.changed_since_opened():
+            return
+        shown = os.path.basename(w.doc.source_path or self.dataset.save_path(w.current))
+        if w.doc.is_dirty():
+            w.statusBar().showMessage(
+                f"{shown} changed on disk (another program or annotator): your edits are kept; "
+                "saving will ask whose version wins", 10000)
+            self._source_stamp = _stamp(w.doc.source_path)  # said once per change
+            return
+        self.reloads += 1
+        w.reload_current()
+        shown = os.path.basename(w.doc.source_path or shown)
+        w.statusBar().showMessage(f"{shown} changed on disk (another program or annotator): "
+                                  "reloaded", 8000)
+        if w.current is not None and w.current not in self._queue:
+            self._queue.append(w.current)  # its file-list row follows the file too
+            self._drain.start()
+
+
+def install(w: MainWindow) -> DiskFollow:
+    return DiskFollow(w)

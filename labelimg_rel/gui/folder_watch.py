@@ -1,0 +1,120 @@
+"""Which annotation files of the open folder appeared, changed or vanished, as they do.
+
+The window used to read the folder once: a label file another program wrote afterwards was
+never seen, and the next save replaced it. Here the image and save dirs are watched with a
+QFileSystemWatcher (a rename into the folder, as every atomic writer does, is seen at once), the
+open image's own files are watched too (an in-place rewrite, as LabelImg does, changes no
+directory entry), and a periodic re-stat of the folder's annotation files catches what a watch
+cannot report (in-place rewrites of other files, network and FUSE mounts where inotify is
+silent). Checks are debounced but never postponed indefinitely: a writer rewriting a file every
+millisecond still gets one check per ``DEBOUNCE_MS``.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+
+from PyQt5.QtCore import QFileSystemWatcher, QObject, QTimer, pyqtSignal
+
+ANNOTATION_EXTS = (".xml", ".json")
+DEBOUNCE_MS = 100
+POLL_MS = 700  # the re-stat fallback: a change nobody reported is seen within a second
+
+Snapshot = dict[str, tuple[int, int, int]]  # path -> (mtime_ns, size, inode)
+
+
+def annotation_snapshot(folders: Iterable[str]) -> Snapshot:
+    """Stat of every annotation-looking file (not hidden: our temp files start with a dot)."""
+    out: Snapshot = {}
+    for folder in folders:
+        try:
+            with os.scandir(folder) as it:
+                for entry in it:
+                    name = entry.name
+                    if name.startswith(".") or not name.lower().endswith(ANNOTATION_EXTS):
+                        continue
+                    try:
+                        st = entry.stat()
+                    except OSError:
+                        continue  # vanished between listing and stat: absent
+                    out[entry.path] = (st.st_mtime_ns, st.st_size, st.st_ino)
+        except OSError:
+            continue  # the folder itself is gone or unreadable: its files count as absent
+    return out
+
+
+class FolderWatch(QObject):
+    """Emits ``changed`` with the stems (file names without extension) whose annotation files
+    differ from the last check."""
+
+    changed = pyqtSignal(set)
+
+    def __init__(self, parent: QObject | None = None, poll_ms: int = POLL_MS) -> None:
+        super().__init__(parent)
+        self.folders: list[str] = []
+        self.snapshot: Snapshot = {}
+        self.watching = False  # the folders themselves are watched (else only the poll works)
+        self._watcher = QFileSystemWatcher(self)
+        self._watcher.directoryChanged.connect(self.poke)
+        self._watcher.fileChanged.connect(self.poke)
+        self._debounce = QTimer(self)
+        self._debounce.setSingleShot(True)
+        self._debounce.timeout.connect(self.check)
+        self._poll = QTimer(self)
+        self._poll.timeout.connect(self.check)
+        self._poll_ms = poll_ms
+        self._files: list[str] = []
+
+    def watch(self, folders: Iterable[str]) -> None:
+        """Follow ``folders`` (none: stop); the first snapshot is taken now, silently."""
+        self.stop()
+        self.folders = list(dict.fromkeys(os.path.abspath(f) for f in folders))
+        if not self.folders:
+            return
+        self._watcher.addPaths(self.folders)
+        self.watching = self._watched_all()
+        self.snapshot = annotation_snapshot(self.folders)
+        self._poll.start(self._poll_ms)
+
+    def _watched_all(self) -> bool:
+        watched = set(self._watcher.directories())
+        return all(f in watched for f in self.folders)
+
+    def watch_files(self, paths: Iterable[str]) -> None:
+        """Also watch these files (the open image's): an in-place rewrite is seen at once."""
+        if self._files:
+            self._watcher.removePaths(self._files)
+        self._files = [p for p in dict.fromkeys(paths) if os.path.exists(p)]
+        if self._files:
+            self._watcher.addPaths(self._files)
+
+    def stop(self) -> None:
+        self._poll.stop()
+        self._debounce.stop()
+        for paths in (self._watcher.directories(), self._watcher.files()):
+            if paths:
+                self._watcher.removePaths(paths)
+        self.folders, self.snapshot, self._files, self.watching = [], {}, [], False
+
+    def poke(self, _path: str = "") -> None:
+        """Something moved: check soon (a burst of events gives one check, not a backlog)."""
+        if not self._debounce.isActive():
+            self._debounce.start(DEBOUNCE_MS)
+
+    def check(self) -> set[str]:
+        """Re-stat now; emits and returns the stems that appeared, changed or vanished."""
+        if not self.folders:
+            return set()
+        if self._files:  # a replaced file is a new inode: the watch must follow the name
+            missing = [p for p in self._files if p not in self._watcher.files()
+                       and os.path.exists(p)]
+            if missing:
+                self._watcher.addPaths(missing)
+        now = annotation_snapshot(self.folders)
+        before, self.snapshot = self.snapshot, now
+        paths = {p for p in now.keys() | before.keys() if now.get(p) != before.get(p)}
+        stems = {os.path.splitext(os.path.basename(p))[0] for p in paths}
+        if stems:
+            self.changed.emit(stems)
+        return stems
