@@ -81,7 +81,7 @@ def build_actions(w: MainWindow) -> Actions:
     def a(*args, **kwargs) -> QAction:  # noqa: ANN002, ANN003
         return _action(w, *args, **kwargs)
 
-    stack = w.doc.undo_stack
+    stack = w.doc.undo_group  # the open image's stack, whichever it is
     undo = stack.createUndoAction(w, "&Undo")
     undo.setShortcut(QKeySequence("Ctrl+Z"))
     redo = stack.createRedoAction(w, "&Redo")

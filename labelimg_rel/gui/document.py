@@ -3,14 +3,34 @@
 Views never change the model directly: they build a command from ``commands.py`` and ``push`` it,
 so every edit is undoable and marks the image dirty (the undo stack's clean state *is* the saved
 state, so there is no separate dirty flag to forget).
+
+Each image has its own undo stack, and the stacks of the images left are kept (the last
+``KEEP_STACKS``): reopening an image gives its undo history back, as long as its file on disk is
+still the version the stack ends at (the stamp ``load`` is given equals the one kept). Edits
+that were left unsaved (discarded) are undone first, so the stack comes back at the saved state
+with those edits on redo.
 """
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 from PyQt5.QtCore import QObject, pyqtSignal
-from PyQt5.QtWidgets import QUndoCommand, QUndoStack
+from PyQt5.QtWidgets import QUndoCommand, QUndoGroup, QUndoStack
 
 from ..model import ImageAnnotation
+
+KEEP_STACKS = 50
+UNKNOWN = object()  # no stamp given: the file's version is not known, nothing is kept
+
+
+def same_version(a: object, b: object) -> bool:
+    """Two file stamps (None: no file) name the same bytes."""
+    if a is UNKNOWN or b is UNKNOWN:
+        return False
+    if a is None or b is None:
+        return a is b
+    return a.same_content(b)  # type: ignore[attr-defined]
 
 
 class AnnotationDocument(QObject):
@@ -29,9 +49,47 @@ class AnnotationDocument(QObject):
         self.name: str = ""
         self.source_path: str | None = None
         self.read_only_reason: str | None = None
-        self.undo_stack = QUndoStack(self)
+        self.stamp: object = UNKNOWN  # the file's version the undo stack's clean state is
+        self.undo_group = QUndoGroup(self)  # undo actions and views follow the open image's
+        self._stack = self._new_stack()
+        self._kept: OrderedDict[str, tuple[ImageAnnotation, QUndoStack, object]] = OrderedDict()
         self._loading = False
-        self.undo_stack.indexChanged.connect(self._index_changed)
+        self.undo_group.indexChanged.connect(self._index_changed)
+
+    @property
+    def undo_stack(self) -> QUndoStack:
+        return self._stack
+
+    def _new_stack(self) -> QUndoStack:
+        stack = QUndoStack(self)
+        self.undo_group.addStack(stack)
+        self.undo_group.setActiveStack(stack)
+        return stack
+
+    def _drop(self, stack: QUndoStack) -> None:
+        self.undo_group.removeStack(stack)
+        stack.deleteLater()
+
+    def _keep_current(self) -> bool:
+        """Set the open image's undo stack aside for a return to it; False: nothing worth it."""
+        stack = self._stack
+        if self.ann is None or not self.name or self.read_only or self.stamp is UNKNOWN \
+                or stack.count() == 0:
+            return False
+        if not stack.isClean():
+            if stack.cleanIndex() < 0:
+                return False  # the saved state was undone past or merged away
+            stack.setIndex(stack.cleanIndex())  # the unsaved edits were dropped: on redo
+        self._kept[self.name] = (self.ann, stack, self.stamp)
+        self._kept.move_to_end(self.name)
+        while len(self._kept) > KEEP_STACKS:
+            self._drop(self._kept.popitem(last=False)[1][1])
+        self._stack = self._new_stack()
+        return True
+
+    def kept_names(self) -> list[str]:
+        """Images whose undo history is kept for a return (oldest first)."""
+        return list(self._kept)
 
     def _index_changed(self, _index: int) -> None:
         if not self._loading:  # load() announces itself once, through reset
@@ -42,25 +100,41 @@ class AnnotationDocument(QObject):
         return self.read_only_reason is not None
 
     def load(self, ann: ImageAnnotation, name: str, source_path: str | None,
-             read_only_reason: str | None = None) -> None:
-        self.ann = ann
-        self.name = name
-        self.source_path = source_path
+             read_only_reason: str | None = None, stamp: object = UNKNOWN) -> bool:
+        """Show ``ann`` (``stamp``: the version of the file it was read from). True when the
+        image's kept undo history came back instead (``ann`` then is the kept model, which
+        the file still holds)."""
         self._loading = True
+        restored = False
         try:
-            self.undo_stack.clear()
+            if not self._keep_current():
+                self._stack.clear()
+            kept = self._kept.pop(name, None)
+            if kept is not None:
+                if read_only_reason is None and same_version(kept[2], stamp):
+                    self._drop(self._stack)
+                    ann, self._stack, restored = kept[0], kept[1], True
+                else:
+                    self._drop(kept[1])  # the file changed since: that history is of another
+            self.ann, self.name, self.source_path, self.stamp = ann, name, source_path, stamp
+            self.undo_group.setActiveStack(self._stack)
         finally:
             self._loading = False
         self.read_only_reason = read_only_reason
         self.reset.emit()
         self.read_only_changed.emit(self.read_only)
+        return restored
 
     def unload(self) -> None:
         """No image is open (another folder was opened): the views show nothing."""
         self.ann, self.name, self.source_path, self.read_only_reason = None, "", None, None
+        self.stamp = UNKNOWN
         self._loading = True
         try:
             self.undo_stack.clear()
+            for _ann, stack, _stamp in self._kept.values():  # names of the folder left
+                self._drop(stack)
+            self._kept.clear()
         finally:
             self._loading = False
         self.reset.emit()
@@ -74,7 +148,10 @@ class AnnotationDocument(QObject):
     def is_dirty(self) -> bool:
         return not self.undo_stack.isClean()
 
-    def mark_saved(self) -> None:
+    def mark_saved(self, stamp: object = UNKNOWN) -> None:
+        """The model is what the file holds now (``stamp``: its version; unknown when the
+        edits went elsewhere or were dropped, so the history is not kept for a return)."""
+        self.stamp = stamp
         self.undo_stack.setClean()
 
     def push(self, command: QUndoCommand) -> bool:

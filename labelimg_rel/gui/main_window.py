@@ -24,7 +24,7 @@ from .canvas.carry import install as install_carry
 from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
 from .disk_follow import install as install_disk_follow
-from .document import AnnotationDocument
+from .document import UNKNOWN, AnnotationDocument
 from .editing import EditController
 from .export_dialog import ask_and_export, export_to
 from .image_loader import ImageLoader, header_size, view_target
@@ -66,7 +66,7 @@ class MainWindow(QMainWindow):
         self.relations_panel = RelationsPanel(self.doc, labels.predicates)
         self.objects_panel = ObjectsPanel(self.doc, self.visibility)
         self.files_panel = FilesPanel(labels)
-        self.undo_view = QUndoView(self.doc.undo_stack)
+        self.undo_view = QUndoView(self.doc.undo_group)
         self.pose_panel = PosePanel()
         self.issues_panel = IssuesPanel()
         predicates_dock = self._dock("Predicates", self.relations_panel)
@@ -113,7 +113,7 @@ class MainWindow(QMainWindow):
         return dock
 
     def _connect(self) -> None:
-        self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
+        self.doc.undo_group.cleanChanged.connect(lambda _clean: self._update_title())
         self.doc.edited.connect(self._after_edit)
         self.doc.reset.connect(self._after_edit)
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
@@ -222,15 +222,17 @@ class MainWindow(QMainWindow):
             self.relations_panel.set_predicates(self.labels.predicates)
         self.view.keep_until_painted(self.scene.pixmap_item.pixmap())
         self.scene.set_image_size(size.width(), size.height())
-        self.doc.load(ann, name, source, read_only)  # from here on it is the current image
+        restored = self.doc.load(ann, name, source, read_only,  # now the current image
+                                 self.dataset.stamps.get(name, UNKNOWN))
         if image is not None:
             self._image_loaded(name, image)
         self.files_panel.show_current(name)
         self.view.refit()
         self._prefetch(name, direction)
         flagged = flag_message(ann)
-        if flagged:
-            self.statusBar().showMessage(flagged, 8000)
+        if flagged or restored:
+            self.statusBar().showMessage(
+                flagged or f"{name}: its undo history is back (Ctrl+Z)", 8000)
         return True
 
     def reload_current(self) -> None:

@@ -103,7 +103,7 @@ class SaveFlow:
     def _saved(self, path: str) -> None:
         w = self.w
         w.doc.source_path = path
-        w.doc.mark_saved()
+        w.doc.mark_saved(w.dataset.stamps.get(w.current))
         w.files_panel.model.set_info(w.current, file_info(w.doc.ann, path, w.labels))
         w.statusBar().showMessage(f"Saved {path}", 3000)
         losses = w.dataset.new_warnings(w.current, w.doc.ann)
