@@ -54,10 +54,12 @@ class CarryForward:
     # ---- offering -------------------------------------------------------------------------
     def offer(self, previous: ImageAnnotation | None, previous_name: str | None) -> None:
         """After stepping forward: offer ``previous``'s boxes if this frame has no labels."""
-        ann, doc = self.w.doc.ann, self.w.doc
+        ann, doc, ds = self.w.doc.ann, self.w.doc, self.w.dataset
         if not self.enabled() or previous is None or ann is None or doc.read_only \
                 or doc.source_path is not None or ann.boxes or not previous.boxes:
             return
+        if ds is not None and self.w.current and ds.annotation_path(self.w.current):
+            return  # a file appeared since the frame was read: never offered over a file
         self.source = previous_name
         self.boxes = [(b.label, b.rect) for b in previous.boxes.values()]
         self._follow_the_robot(previous_name)
