@@ -30,6 +30,15 @@ class RefusedError(AnnotationFileError):
     """A write we will not do (it would replace or delete what the user did not ask us to)."""
 
 
+class NoEntryError(AnnotationFileError):
+    """A reference JSON file holds no entry for this image (only other images'): the image has
+    no annotation there. ``entries`` names the images it does hold."""
+
+    def __init__(self, path: str | os.PathLike[str], reason: str, entries: list[str]) -> None:
+        super().__init__(path, reason)
+        self.entries = entries
+
+
 class ConflictError(AnnotationFileError):
     """The file changed on disk since it was opened: saving would lose someone else's edits."""
 

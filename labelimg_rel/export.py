@@ -26,7 +26,8 @@ import numpy as np
 from . import export_sgb
 from .atomic import STALE_TMP_S, make_dirs, new_dir_mode, new_file_mode, refuse_read_only
 from .camera import Camera
-from .dataset import Dataset, init_worker_process, load_batch
+from .dataset import Dataset
+from .dataset_workers import init_worker_process, load_batch, worker_initargs
 from .errors import AnnotationFileError, RefusedError
 from .export_sgb import next_image_id
 from .formats import sgg_h5
@@ -144,6 +145,7 @@ class ExportSummary:
     label_to_idx: dict[str, int] = field(default_factory=dict)
     predicate_to_idx: dict[str, int] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)  # what the user should know, not problems
+    duplicates: int = 0  # repeated identical relations, exported once (each in notes)
 
 
 Progress = Callable[[int, int], bool]  # (done, total) -> keep going?
@@ -165,7 +167,7 @@ def _load_parallel(dataset: Dataset, names: list[str]):  # noqa: ANN202 - genera
     pool = ProcessPoolExecutor(max_workers=workers,
                                mp_context=multiprocessing.get_context("spawn"),
                                initializer=init_worker_process,
-                               initargs=(dataset.image_dir, dataset.save_dir, None))
+                               initargs=worker_initargs(dataset, None))
     load = partial(load_batch, vg=True)
     front, back = 0, len(chunks)  # chunks[:front] handed out, chunks[back:] read here
     futures: dict[int, Future] = {}
@@ -215,9 +217,13 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
     image_url = os.path.relpath(os.path.abspath(dataset.image_dir), out_dir).replace(os.sep, "/")
     loaded = _loaded(dataset)
     try:
-        for i, (name, (rec, error)) in enumerate(zip(dataset.images, loaded, strict=True)):
+        for i, (name, (rec, error, notes)) in enumerate(zip(dataset.images, loaded,
+                                                             strict=True)):
             if progress is not None and i % 50 == 0 and not progress(i, total):
                 raise ExportCancelled()
+            if notes:
+                summary.notes.extend(notes)
+                summary.duplicates += sum("kept once" in n for n in notes)
             try:
                 if error is not None:
                     raise AnnotationFileError(name, error)

@@ -33,10 +33,23 @@ class Box:
     pose: str = "Unspecified"
     # Serialized XML of child elements we do not interpret, written back on save.
     extra_xml: list[str] = field(default_factory=list)
+    # A reference file's centre coordinates as read (x, y, width, height: fractions kept) and
+    # the whole-pixel rect they gave: written back as read while the box keeps that rect.
+    read_centre: tuple[float, float, float, float] | None = field(
+        default=None, compare=False, repr=False)
+    read_rect: tuple[int, int, int, int] | None = field(default=None, compare=False, repr=False)
 
     @property
     def rect(self) -> tuple[int, int, int, int]:
         return (self.xmin, self.ymin, self.xmax, self.ymax)
+
+    def exact_centre(self) -> tuple[float, float, float, float] | None:
+        """The coordinates as read from a reference file, while the box is unchanged."""
+        return self.read_centre if self.read_rect == self.rect else None
+
+    def rounded_from_file(self) -> bool:
+        """True when the file gave fractional coordinates that this box holds rounded."""
+        return self.read_centre is not None and any(v != int(v) for v in self.read_centre)
 
     @property
     def width(self) -> int:

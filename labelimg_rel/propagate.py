@@ -175,6 +175,8 @@ class PropagateReport:
     skipped_existing: int = 0
     before_first: int = 0
     unreadable: list[str] = field(default_factory=list)
+    unwritten: list[str] = field(default_factory=list)  # lost to another writer, or failed
+    unwritten_names: set[str] = field(default_factory=set)
 
     @property
     def flagged_boxes(self) -> int:
@@ -210,7 +212,11 @@ def propagate(dataset: Dataset, robot_label: str = "robot manipulator",
             carried = carry(source[1], source[0], dataset.new_annotation(name), name,
                             robot_label, effector_px, shifts, relations, labels)
             if write:
-                dataset.save(name, carried.ann)
+                try:  # a file that appeared meanwhile is a conflict: theirs stays
+                    dataset.save(name, carried.ann)
+                except AnnotationFileError as exc:
+                    report.unwritten.append(str(exc))
+                    report.unwritten_names.add(name)
             report.filled.append(carried)
         if until is not None and name == until:
             break

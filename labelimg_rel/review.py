@@ -20,7 +20,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from .effector import DEFAULT_ROBOT_LABEL, reference_points
-from .formats.createml_rel import is_resolved_flag
+from .label_resolution import is_resolved_flag
 from .model import ImageAnnotation, LabelSet
 from .spatial import SpatialNames, point_predicate_matrix, spatial_names
 

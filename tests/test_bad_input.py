@@ -69,7 +69,8 @@ BAD_JSON = {
     "nan coordinate": (json.dumps([{"image": "a.jpg", "annotations": [{"label": "cup",
                        "coordinates": {"x": "nan", "y": 1, "width": 2, "height": 2}}]}]),
                        "not finite"),
-    "missing image": (json.dumps([{"image": "nothere.jpg", "annotations": []}]), "not found"),
+    "only another image's entry": (json.dumps([{"image": "nothere.jpg", "annotations": []}]),
+                                   "holds no entry for 'a.\\*'.*'nothere.jpg'"),
 }
 
 

@@ -200,6 +200,8 @@ def test_suggest_write_changes_only_well_formed_files(tmp_path):
     changed = sorted(k for k in before.keys() | after.keys() if before.get(k) != after.get(k))
     pristine = build(tmp_path / "pristine")
     for rel in changed:
+        if "/.labelimg-rel/" in f"/{rel}":
+            continue  # the write lock and the history of what was written
         assert rel.endswith(".xml"), f"{rel} changed"
         original = pristine.root / rel
         if original.exists():

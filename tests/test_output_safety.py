@@ -121,7 +121,8 @@ def test_import_names_never_escape_the_output_folder(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["import", "vg", str(vg), "-o", str(out)]) == 1
     printed = capsys.readouterr().out
-    assert sorted(os.listdir(out)) == ["abs.xml", "escape.xml", "ok.xml"]
+    assert sorted(n for n in os.listdir(out) if n != ".labelimg-rel") == [
+        "abs.xml", "escape.xml", "ok.xml"]
     assert "'..'" in printed and "1 images skipped" in printed
     assert read_voc(out / "escape.xml").filename == "escape.jpg"
     assert not (tmp_path / "escape.xml").exists() and not (tmp_path / "abs.xml").exists()
@@ -160,7 +161,7 @@ def test_convert_refuses_to_replace_and_reports_name_collisions(demo_data, tmp_p
                                              "predicates": []}]))
     assert main(["convert", str(src), "--to", "createml-rel", "-o", str(tmp_path / "j")]) == 1
     assert "same name" in capsys.readouterr().err
-    assert os.listdir(tmp_path / "j") == ["a.json"]
+    assert [n for n in os.listdir(tmp_path / "j") if n != ".labelimg-rel"] == ["a.json"]
 
 
 def test_demo_refuses_a_non_empty_folder(tmp_path, capsys):

@@ -85,7 +85,7 @@ def make_sequence(tmp_path, drift: int = 0, occlude_frame: int | None = None):
 
 def tree(folder) -> dict[str, str]:
     return {n: hashlib.sha256((folder / n).read_bytes()).hexdigest()
-            for n in sorted(os.listdir(folder))}
+            for n in sorted(os.listdir(folder)) if not n.startswith(".")}  # not the history
 
 
 def test_camera_moves_the_robot_and_relations_follow_the_effector(tmp_path, capsys):

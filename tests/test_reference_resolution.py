@@ -14,8 +14,8 @@ import random
 
 import pytest
 
+from labelimg_rel import label_resolution
 from labelimg_rel.cli import main
-from labelimg_rel.formats import createml_rel
 from labelimg_rel.formats.createml_rel import (
     is_resolved_flag,
     parse_createml_rel,
@@ -246,13 +246,13 @@ def test_random_files_never_get_more_contradictions_than_they_must():
 
 
 def test_large_groups_fall_back_without_hanging(monkeypatch):
-    monkeypatch.setattr(createml_rel, "SEARCH_STEPS", 300)
+    monkeypatch.setattr(label_resolution, "SEARCH_STEPS", 300)
     rng = random.Random(2)
     truth = frame(rng, ["red"] * 8, keep=0.5)
     ann = read_back(truth)
     assert len(ann.relations) + len(ann.unresolved) == len(truth.relations)
     assert conflicts(ann) == 0
-    monkeypatch.setattr(createml_rel, "SEARCH_CELLS", 10)
+    monkeypatch.setattr(label_resolution, "SEARCH_CELLS", 10)
     ann = read_back(truth)
     assert all("too many candidates" in r.flag for r in ann.relations.values())
 

@@ -80,7 +80,7 @@ def test_voc_to_vg_to_import_gives_the_same_boxes_and_relations(demo_data, tmp_p
     main(["export", "vg", demo_data["images"], "--save-dir", demo_data["labels"], "-o", str(out)])
     assert main(["import", "vg", str(out), "-o", str(back)]) == 0
     ds = Dataset(demo_data["images"], demo_data["labels"])
-    for name in os.listdir(back):
+    for name in sorted(n for n in os.listdir(back) if not n.startswith(".")):  # not the history
         original, _ = ds.load(name.replace(".xml", ".jpg"))
         again = read_voc(back / name)
         assert again.boxes == original.boxes

@@ -12,10 +12,12 @@ import sys
 from collections.abc import Callable, Sequence
 
 from ..dataset import load_annotation, natural_key
+from ..dataset_saving import write_annotation
 from ..errors import AnnotationFileError
-from ..formats.createml_rel import is_resolved_flag, write_createml_rel
-from ..formats.voc import write_voc
+from ..label_resolution import is_resolved_flag
+from ..locked_write import UNCHECKED
 from ..model import ImageAnnotation
+from ..reference_entries import rounding_notes
 from ..review import FlagCounts
 from .bags import cmd_extract
 from .calibrate import cmd_calibrate
@@ -29,6 +31,7 @@ from .common import (
     existing_file,
     refuse_existing,
 )
+from .history import cmd_history
 from .poses import cmd_poses
 from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
@@ -129,11 +132,15 @@ def _cmd_convert(argv: Sequence[str]) -> int:
     for path, target in targets.items():
         try:
             ann = load_annotation(path, image_dirs)
-            _write_converted(ann, a.to, target)
+            # Without --overwrite the target must still not exist when it is written.
+            write_annotation(target, ann, "convert", UNCHECKED if a.overwrite else None,
+                             whole_file=True)
         except AnnotationFileError as exc:
             print(f"error: {exc}", file=sys.stderr)
             bad += 1
             continue
+        for note in rounding_notes(ann, "voc") if a.to == "voc" else []:
+            print(f"note: {target}: {note}")
         ok += 1
         boxes += len(ann.boxes)
         rels += len(ann.relations)
@@ -165,13 +172,6 @@ def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:
     return out
 
 
-def _write_converted(ann: ImageAnnotation, fmt: str, target: str) -> None:
-    if fmt == "voc":
-        write_voc(ann, target)
-    else:
-        write_createml_rel([ann], target)
-
-
 COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "demo": _cmd_demo,
     "convert": _cmd_convert,
@@ -184,6 +184,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "propagate": cmd_propagate,
     "extract": cmd_extract,
     "calibrate": cmd_calibrate,
+    "history": cmd_history,
 }
 
 

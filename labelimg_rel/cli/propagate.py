@@ -29,6 +29,7 @@ def cmd_propagate(argv: Sequence[str]) -> int:
     a = p.parse_args(argv)
     labels = dataset_labels(a)
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
+    dataset.writer = "propagate"
     if a.until is not None and a.until not in dataset.images:
         raise CliError(f"--until {a.until}: no such image in {a.image_dir}")
     pixel = effector_from_args(a, dataset.images)
@@ -40,9 +41,13 @@ def cmd_propagate(argv: Sequence[str]) -> int:
                   " matched poorly and stayed where they were")
     for line in report.unreadable:
         print(f"skipped: {line}")
+    for line in report.unwritten:
+        print(f"not written: {line}")
     verb = "would fill" if a.dry_run else "filled"
+    written = [c for c in report.filled if c.ann.filename not in report.unwritten_names]
     moved = sum(c.moved_robot for c in report.filled)
-    print(f"{verb} {len(report.filled)} frame(s); {report.flagged_boxes} box(es) flagged; "
+    print(f"{verb} {len(written)} frame(s); {report.flagged_boxes} box(es) flagged; "
           f"robot box moved by pose in {moved}; {report.skipped_existing} frame(s) with a file "
           f"left untouched; {report.before_first} before the first labelled frame")
-    return EXIT_FOUND if report.flagged_boxes or report.unreadable else EXIT_OK
+    return EXIT_FOUND if report.flagged_boxes or report.unreadable or report.unwritten \
+        else EXIT_OK

@@ -14,6 +14,7 @@ from ..errors import AnnotationFileError
 from ..formats.camera_file import load_camera
 from ..model import LabelSet
 from ..paths import load_label_set
+from ..relations_lost import find_relations_lost
 from ..review import Issue, label_set_notes, review
 from ..spatial import suggestion_note
 from ..sync import DEFAULT_TOLERANCE_MS
@@ -85,10 +86,19 @@ def check_dataset(dataset: Dataset, labels: LabelSet, geometry: bool = False,
         except AnnotationFileError as exc:
             out.append((name, exc.path, [Issue("unreadable", exc.reason)]))
             continue
-        if ann is not None:
-            out.append((name, path, review(ann, labels, problems, geometry,
-                                           pixel(name) if pixel is not None else None,
-                                           robot_label)))
+        if ann is None:
+            if problems:  # a reference JSON holding only other images' entries
+                out.append((name, path, [Issue(kind, message) for kind, message in problems]))
+            continue
+        issues = review(ann, labels, problems, geometry,
+                        pixel(name) if pixel is not None else None, robot_label)
+        lost = find_relations_lost(ann, path, None, [dataset.image_dir], name) \
+            if path is not None else None
+        if lost is not None:
+            issues.append(Issue("relations_lost", lost.message(),
+                                box_ids=[m.current_id for m in lost.matches
+                                         if m.previous_id is not None]))
+        out.append((name, path, issues))
     return out
 
 
@@ -144,6 +154,7 @@ def cmd_suggest(argv: Sequence[str]) -> int:
     if note is not None:
         print(f"note: {note}")
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
+    dataset.writer = "suggest"
     pixel = effector_from_args(a, dataset.images)
     added = files = unreadable = unwritten = 0
     for name in dataset.images:

@@ -13,11 +13,13 @@ import json
 import os
 from collections.abc import Sequence
 
-from ..errors import RefusedError
+from ..dataset import SAVE_FORMATS
+from ..dataset_saving import write_annotation
+from ..errors import AnnotationFileError, RefusedError
 from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
 from ..formats.camera_file import load_camera
 from ..formats.vg import read_vg
-from ..formats.voc import write_voc
+from ..locked_write import UNCHECKED
 from ..model import ImageAnnotation
 from ..paths import load_label_set
 from ..sync import DEFAULT_TOLERANCE_MS
@@ -44,6 +46,9 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("image_dir")
     v.add_argument("-o", "--out", required=True)
     v.add_argument("--save-dir", help="annotation folder (default: beside the images)")
+    v.add_argument("--format", choices=SAVE_FORMATS, default="voc",
+                   help="the folder's save format: which file is read when an image has both "
+                        "an .xml and a .json (as the window reads it)")
     v.add_argument("--only-verified", action="store_true")
     v.add_argument("--include-unlabelled", action="store_true")
     v.add_argument("--sgg", action="store_true", help=f"also write {H5_NAME} and {DICTS_NAME}")
@@ -70,7 +75,7 @@ def cmd_export(argv: Sequence[str]) -> int:
     if not 0.0 <= a.test_fraction <= 1.0:  # also refuses nan
         raise CliError("--test-fraction must be between 0 and 1")
     check_times(a.tolerance_ms, a.offset_ms)
-    dataset = open_dataset(a.image_dir, a.save_dir)
+    dataset = open_dataset(a.image_dir, a.save_dir, a.format)
     labels = load_label_set(existing_file(a.classes, "--classes"),
                             existing_file(a.predicates, "--predicates"))
     poses = load_pose_arg(a.poses, a) if a.poses else None
@@ -135,8 +140,15 @@ def cmd_import(argv: Sequence[str]) -> int:
     report.images = len(targets)
     report.boxes = sum(len(ann.boxes) for ann in targets.values())
     report.relations = sum(len(ann.relations) for ann in targets.values())
+    unwritten = []
     for target, ann in targets.items():
-        write_voc(ann, target)
+        try:  # without --overwrite the target must still not exist when it is written
+            write_annotation(target, ann, "import", UNCHECKED if a.overwrite else None)
+        except AnnotationFileError as exc:
+            unwritten.append(str(exc))
+    for line in unwritten:
+        print(f"not written: {line}")
+    report.images -= len(unwritten)
     for line in report.skipped_images:
         print(f"skipped: {line}")
     for line in report.dangling:
@@ -144,4 +156,4 @@ def cmd_import(argv: Sequence[str]) -> int:
     print(f"imported {report.images} image(s), {report.boxes} boxes, {report.relations} "
           f"relations into {a.out}; {len(report.skipped_images)} images skipped, "
           f"{len(report.dangling)} relationships to missing objects dropped")
-    return EXIT_FOUND if report.problems else EXIT_OK
+    return EXIT_FOUND if report.problems or unwritten else EXIT_OK

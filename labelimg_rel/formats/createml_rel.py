@@ -1,31 +1,29 @@
 """The reference LabelImg-Rel per-image JSON (3DRF-Pos labels): read, and write for round trips.
 
-That format names boxes by *label* and stores box centres. Labels are resolved to box ids here,
-deterministically. When a label names several boxes, a relation with a spatial predicate goes to
-the box pair whose layout agrees with it (see ``_plan_group``), any other to the last such box (as
-the reference tool's canvas did); either way the relation carries a flag: ``resolved by
-geometry: ...`` when every best-agreeing assignment puts it on that pair, ``ambiguous: ...``
-(with how many candidates the geometry fits) otherwise. A relation that still cannot be placed is
-kept as unresolved, never dropped.
+That format names boxes by *label* and stores box centres, often fractional. Which box a label
+means is decided in ``labelimg_rel.label_resolution`` (core logic, not format). A box's centre
+coordinates are kept as read (``Box.read_centre``) and written back unchanged while the user
+leaves the box alone; our model holds whole pixels, so only a box the user changed is written
+in whole pixels.
+
+A file may hold several entries (the reference tool appends to one file). An entry is used only
+for the image its ``image`` names: a file with no entry for the image is no annotation of it
+(NoEntryError, naming the entries it holds), never another image's boxes.
 """
 
 from __future__ import annotations
 
-import bisect
-import itertools
 import json
 import os
-from collections import Counter
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..atomic import atomic_write_text
-from ..errors import AnnotationFileError
+from ..errors import AnnotationFileError, NoEntryError
 from ..images import image_size
-from ..model import ImageAnnotation, UnresolvedRelation
-from ..spatial import DEFAULT_INVERSES, geometric_meaning, predicate_matrix
+from ..label_resolution import RESOLVED_PREFIX, is_resolved_flag, resolve_relations
+from ..model import ImageAnnotation
 from .common import (
-    MAX_ID,
     bad_text,
     check_text,
     coordinate,
@@ -33,6 +31,10 @@ from .common import (
     read_file_bytes,
     short,
 )
+
+__all__ = ["RESOLVED_PREFIX", "is_resolved_flag", "parse_createml_rel", "read_createml_rel",
+           "read_createml_rel_single", "parse_createml_rel_single", "to_createml_rel",
+           "write_createml_rel", "entry_index"]
 
 SizeLookup = Callable[[str], tuple[int, int]]
 
@@ -50,11 +52,6 @@ def _size_finder(path: str, image_dirs: Sequence[str]) -> SizeLookup:
                   "(the reference format stores none)")
     return find
 
-
-RESOLVED_PREFIX = "resolved by geometry"
-SEARCH_STEPS = 60_000  # candidate evaluations per frame; beyond: the best found so far
-SEARCH_CELLS = 200_000  # triples x candidate pairs per label pair beyond which: the last-box rule
-SEARCH_DEPTH = 400  # relations per label pair beyond which: the last-box rule (recursion depth)
 
 
 def parse_createml_rel(
@@ -105,7 +102,10 @@ def _parse_entry(entry: Any, path: str, index: int, size_of: SizeLookup,
         if rect[0] < -1 or rect[1] < -1 or rect[2] > width + 1 or rect[3] > height + 1:
             raise AnnotationFileError(path, f"{what} ({label!r}) lies outside the "
                                             f"{width}x{height} image")
-        ann.add_box(label, rect)
+        box = ann.add_box(label, rect)
+        raw = tuple(c.get(k) for k in ("x", "y", "width", "height"))
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw):
+            box.read_centre, box.read_rect = raw, box.rect  # type: ignore[assignment]
     preds = entry.get("predicates", [])
     if not isinstance(preds, list):
         raise AnnotationFileError(path, f"{where}: \"predicates\" is not a list")
@@ -121,268 +121,8 @@ def _parse_entry(entry: Any, path: str, index: int, size_of: SizeLookup,
             why = bad_text(value)
             if why is not None:
                 raise AnnotationFileError(path, f"{what}: \"{key}\" {why}")
-    _resolve_relations(ann, preds, geometry)
+    resolve_relations(ann, preds, geometry)
     return ann
-
-
-# ---- label -> box resolution -----------------------------------------------------------------
-
-class _Triple:
-    """One relation of the file: labels, predicate, and the box pairs it may name."""
-
-    __slots__ = ("index", "item", "subj", "obj", "pred", "canon", "subjects", "objects",
-                 "n_cands", "cands", "agree")
-
-    def __init__(self, index: int, item: dict[str, Any], by_label: dict[str, list[int]]) -> None:
-        self.index, self.item = index, item
-        self.subj = item.get("subject_label", "").strip()
-        self.obj = item.get("object_label", "").strip()
-        self.pred = item.get("predicate", "").strip()
-        self.canon = geometric_meaning(self.pred) if self.pred else None
-        self.subjects = by_label.get(self.subj, [])
-        self.objects = by_label.get(self.obj, [])
-        self.n_cands = len(self.subjects) * len(self.objects) - (
-            len(self.subjects) if self.subj == self.obj else 0)
-        self.cands: list[tuple[int, int]] = []  # filled for the relations that are planned
-        self.agree: list[bool] = []
-
-    @property
-    def identity(self) -> tuple[str, str, str]:
-        return (self.subj, self.pred, self.obj)
-
-    def candidates(self) -> Iterator[tuple[int, int]]:
-        """Every (subject, object) box pair, the reference canvas's preference first: the last
-        subject box, then the last object box; self pairs left out."""
-        return ((s, o) for s in reversed(self.subjects) for o in reversed(self.objects)
-                if s != o)
-
-
-# triple index -> (subject id, object id, flag), or the reason it cannot be placed
-Plan = dict[int, "tuple[int, int, str] | str"]
-NO_PAIR_LEFT = "no distinct box pair left for these labels (self or duplicate relation)"
-
-
-def _resolve_relations(ann: ImageAnnotation, preds: list[dict[str, Any]], geometry: bool) -> None:
-    """Add the file's relations in file order; repeated labels are planned per label pair."""
-    by_label: dict[str, list[int]] = {}
-    for box in ann.boxes.values():
-        by_label.setdefault(box.label, []).append(box.id)
-    triples = [_Triple(i, item, by_label) for i, item in enumerate(preds)]
-    plan: Plan = {}
-    if geometry:
-        groups: dict[frozenset[str], list[_Triple]] = {}
-        for t in triples:
-            if t.canon is not None and t.n_cands > 1:
-                groups.setdefault(frozenset((t.subj, t.obj)), []).append(t)
-        geo: Any = None
-        pos: dict[int, int] = {}
-        budget = [SEARCH_STEPS]
-        for group in groups.values():
-            if len(group) > SEARCH_DEPTH or sum(t.n_cands for t in group) > SEARCH_CELLS:
-                continue
-            if geo is None:
-                pos = {bid: i for i, bid in enumerate(ann.boxes)}
-                geo = predicate_matrix(list(ann.boxes.values()))
-            for t in group:
-                t.cands = list(t.candidates())
-                t.agree = [geo[pos[s], pos[o]] == t.canon for s, o in t.cands]
-            plan.update(_plan_group(group, by_label, budget))
-    cursor: dict[tuple[str, str, str], int] = {}  # identical relations skip taken pairs
-    for t in triples:
-        planned = plan.get(t.index)
-        if isinstance(planned, str):
-            ann.unresolved.append(UnresolvedRelation(t.subj, t.pred, t.obj, planned))
-        elif planned is not None:
-            s, o, flag = planned
-            ann.add_relation(s, t.pred, o, relation_id=_relation_id(t.item.get("ID"), ann),
-                             flag=flag)
-        else:
-            _last_box_rule(ann, t, by_label, geometry, cursor)
-
-
-def _counts(t: _Triple, by_label: dict[str, list[int]]) -> str:
-    return ", ".join(f"{len(by_label[lab])} boxes labelled {lab!r}"
-                     for lab in dict.fromkeys((t.subj, t.obj)) if len(by_label[lab]) > 1)
-
-
-def _last_box_rule(ann: ImageAnnotation, t: _Triple, by_label: dict[str, list[int]],
-                   geometry: bool, cursor: dict[tuple[str, str, str], int]) -> None:
-    """The reference canvas's rule: the last box of each label; then, in reverse document
-    order, the first pair that makes a valid, new relation. Only an identical relation of the
-    file can have taken a pair, so each identical one resumes where the previous stopped."""
-    def unresolved(reason: str) -> None:
-        ann.unresolved.append(UnresolvedRelation(t.subj, t.pred, t.obj, reason))
-
-    if not t.pred:
-        return unresolved("no predicate")
-    missing = [lab for lab in dict.fromkeys((t.subj, t.obj)) if not by_label.get(lab)]
-    if missing:
-        return unresolved("no box labelled " + " or ".join(repr(m) for m in missing))
-    start = cursor.get(t.identity, 0)
-    for k, (s, o) in enumerate(itertools.islice(t.candidates(), start, None), start):
-        if ann.find_relation(s, t.pred, o) is None:
-            cursor[t.identity] = k + 1
-            flag = None
-            if t.n_cands > 1 or len(t.subjects) > 1 or len(t.objects) > 1:
-                why = ("" if not geometry else "; no geometric meaning" if t.canon is None
-                       else "; too many candidates to compare the layout")
-                flag = f"ambiguous: {_counts(t, by_label)}{why}; resolved to #{s} -> #{o}"
-            ann.add_relation(s, t.pred, o, relation_id=_relation_id(t.item.get("ID"), ann),
-                             flag=flag)
-            return None
-    cursor[t.identity] = t.n_cands
-    return unresolved(NO_PAIR_LEFT)
-
-
-def _plan_group(group: list[_Triple], by_label: dict[str, list[int]], budget: list[int]
-                ) -> Plan:
-    """Box pairs for the spatial relations of one label pair, chosen together.
-
-    Exhaustive depth-first search over the assignments (each relation to one of its candidate
-    pairs, or unplaced), minimising lexicographically: relations left unplaced, contradictions
-    created (A p B with A inverse(p) B, or with B p A), relations whose predicate disagrees with
-    the layout, and pairs used twice; ties go to the reference tool's last-box preference in file
-    order. A duplicate <s, p, o> is never made, and identical relations of the file take their
-    pairs in increasing candidate order (they are interchangeable: this keeps the search from
-    trying each permutation). The best first descent is the greedy choice, so when the frame's
-    step budget runs out the best assignment found so far is used. A relation is ``resolved``
-    when it agrees with the layout and every best assignment contains it (known from a complete
-    search, or when r identical relations have exactly r agreeing pairs and the best
-    assignment disagrees nowhere); otherwise ``ambiguous``. Unplaced only when no assignment
-    places them all.
-    """
-    first: dict[tuple[str, str, str], int] = {}
-    for t in group:
-        first.setdefault(t.identity, t.index)
-    order = sorted(group, key=lambda t: (sum(t.agree) or t.n_cands + 1, first[t.identity],
-                                         t.index))
-    twin = [k > 0 and order[k - 1].identity == t.identity for k, t in enumerate(order)]
-    # Disagreements the remaining relations cannot avoid: a run of r identical relations takes
-    # r distinct pairs in increasing order, so at most as many agree as agreeing pairs are left.
-    fits = [[c for c, ok in enumerate(t.agree) if ok] for t in order]
-    run_left = [1] * len(order)  # relations from k to the end of its run
-    for k in range(len(order) - 2, -1, -1):
-        if twin[k + 1]:
-            run_left[k] = run_left[k + 1] + 1
-    floor = [0] * (len(order) + 1)  # from the start of the next run on
-    for k in range(len(order) - 1, -1, -1):
-        floor[k] = floor[k + 1] + (max(0, run_left[k] - len(fits[k])) if not twin[k] else 0)
-    next_run = [0] * len(order)
-    for k in range(len(order) - 1, -1, -1):
-        next_run[k] = k + 1 if k + 1 == len(order) or not twin[k + 1] else next_run[k + 1]
-    raw: dict[tuple[int, int], set[str]] = {}
-    canon: dict[tuple[int, int], dict[str, int]] = {}
-    choice: list[int] = [-1] * len(order)  # candidate index, -1 unplaced
-    best: list[Any] = [None, None, None, set()]  # cost, rank key, choice, in every best
-    cut = [False]  # the budget stopped the search: "every best assignment" is unknown
-    by_file = sorted(range(len(order)), key=lambda k: order[k].index)
-
-    def step(t: _Triple, c: int) -> tuple[int, int, int, int] | None:
-        pair = t.cands[c]
-        if t.pred in raw.get(pair, ()):
-            return None
-        meaning = t.canon or ""  # the search only places spatial triples
-        here, back = canon.get(pair, {}), canon.get((pair[1], pair[0]), {})
-        contra = here.get(DEFAULT_INVERSES[meaning], 0) + back.get(meaning, 0)
-        return (0, contra, 0 if t.agree[c] else 1, 1 if pair in raw else 0)
-
-    def place(t: _Triple, c: int, sign: int) -> None:
-        pair = t.cands[c]
-        meaning = t.canon or ""
-        counts = canon.setdefault(pair, {})
-        counts[meaning] = counts.get(meaning, 0) + sign
-        if sign > 0:
-            raw.setdefault(pair, set()).add(t.pred)
-            return
-        raw[pair].discard(t.pred)
-        if not raw[pair]:
-            del raw[pair]
-        if not counts[meaning]:
-            del counts[meaning]
-            if not counts:
-                del canon[pair]
-
-    def leaf(cost: tuple[int, ...]) -> None:
-        budget[0] -= len(order)
-        rank = tuple(choice[k] if choice[k] >= 0 else order[k].n_cands for k in by_file)
-        if best[0] is None or cost < best[0]:
-            best[:] = [cost, rank, list(choice), {
-                (order[k].cands[c], order[k].pred) for k, c in enumerate(choice) if c >= 0}]
-        elif cost == best[0]:
-            if best[3]:
-                best[3] &= {(order[k].cands[c], order[k].pred)
-                            for k, c in enumerate(choice) if c >= 0}
-            if rank < best[1]:
-                best[1], best[2] = rank, list(choice)
-
-    def search(k: int, cost: tuple[int, int, int, int]) -> None:
-        if k == len(order):
-            return leaf(cost)
-        t = order[k]
-        after = choice[k - 1] if twin[k] else -1
-        if best[0] is not None:
-            if budget[0] <= 0:
-                cut[0] = True
-                return None
-            unavoidable = max(0, run_left[k] - (len(fits[k]) - bisect.bisect_right(fits[k], after)))
-            if (cost[0], cost[1], cost[2] + unavoidable + floor[next_run[k]], cost[3]) > best[0]:
-                return None
-        if twin[k] and after < 0:  # the identical relation before is unplaced: so is this one
-            options = []
-        else:
-            options = [(inc, c) for c in range(after + 1, len(t.cands))
-                       if (inc := step(t, c)) is not None]
-            budget[0] -= len(t.cands) - after
-            options.sort()
-        options.append(((1, 0, 0, 0), -1))
-        for inc, c in options:
-            choice[k] = c
-            if c >= 0:
-                place(t, c, 1)
-            search(k + 1, (cost[0] + inc[0], cost[1] + inc[1], cost[2] + inc[2],
-                           cost[3] + inc[3]))
-            if c >= 0:
-                place(t, c, -1)
-        choice[k] = -1
-        return None
-
-    search(0, (0, 0, 0, 0))
-    common = best[3] if not cut[0] else set()
-    # Without the whole search: a class of r identical relations with exactly r agreeing pairs
-    # is forced when the best assignment has no disagreement (then no best one has any).
-    size = Counter(t.identity for t in order)
-    forced = best[0][:3] == (0, 0, 0)
-    plan: Plan = {}
-    for k, t in enumerate(order):
-        c = best[2][k]
-        if c < 0:
-            plan[t.index] = NO_PAIR_LEFT
-            continue
-        s, o = t.cands[c]
-        confidence = f"geometry agrees with {len(fits[k])} of {t.n_cands} candidates"
-        sure = t.agree[c] and ((t.cands[c], t.pred) in common
-                               or forced and size[t.identity] == len(fits[k]))
-        plan[t.index] = (s, o, f"{RESOLVED_PREFIX}: {_counts(t, by_label)}; {confidence}"
-                         if sure else
-                         f"ambiguous: {_counts(t, by_label)}; {confidence}; resolved to "
-                         f"#{s} -> #{o}")
-    return plan
-
-
-def _relation_id(raw: Any, ann: ImageAnnotation) -> int | None:
-    """The file's ID when usable; otherwise (text, out of 1..MAX_ID, taken) a new one."""
-    if isinstance(raw, bool) or not isinstance(raw, (int, str)) or len(str(raw)) > 12:
-        return None
-    try:
-        rid = int(raw)
-    except ValueError:
-        return None
-    return rid if 0 < rid <= MAX_ID and rid not in ann.relations else None
-
-
-def is_resolved_flag(flag: str | None) -> bool:
-    """A flag the geometric resolution set on a relation it is sure of."""
-    return flag is not None and flag.startswith(RESOLVED_PREFIX)
 
 
 def read_createml_rel(
@@ -392,30 +132,54 @@ def read_createml_rel(
     return parse_createml_rel(read_file_bytes(path), path, _size_finder(path, image_dirs))
 
 
-def read_createml_rel_single(
-    path: str | os.PathLike[str], image_dirs: Sequence[str] = (), geometry: bool = True
-) -> ImageAnnotation:
-    """The entry for the image whose stem matches the file (or the first entry). Only that
-    entry is parsed and needs its image: the reference tool appends every image it saves to one
-    file, so the other entries' images may be elsewhere or gone."""
-    path = os.fspath(path)
-    entries = _entry_list(read_file_bytes(path), path)
-    if not entries:
-        raise AnnotationFileError(path, "the list names no image")
+def entry_index(entries: Sequence[Any], path: str, image_name: str | None = None) -> int:
+    """The index of the entry for ``image_name`` (its ``image`` names it: the same file name,
+    else the same stem), or without a name, of the image with the file's stem. NoEntryError
+    when no entry names it."""
     stem = os.path.splitext(os.path.basename(path))[0]
-    index = next((i for i, e in enumerate(entries)
-                  if isinstance(e, dict) and isinstance(e.get("image"), str)
-                  and os.path.splitext(os.path.basename(e["image"]))[0] == stem), 0)
+    names = [os.path.basename(e["image"]) if isinstance(e, dict) and isinstance(e.get("image"),
+                                                                                 str) else None
+             for e in entries]
+    if image_name is not None:
+        for i, name in enumerate(names):
+            if name == image_name:
+                return i
+        stem = os.path.splitext(image_name)[0]
+    for i, name in enumerate(names):
+        if name is not None and os.path.splitext(name)[0] == stem:
+            return i
+    held = [n for n in names if n is not None]
+    listed = ", ".join(repr(n) for n in held[:5]) + (f" and {len(held) - 5} more"
+                                                     if len(held) > 5 else "")
+    raise NoEntryError(path, f"holds no entry for {image_name or stem + '.*'!r} (its entries "
+                             f"name {listed or 'no image'}); read as no annotation", held)
+
+
+def parse_createml_rel_single(data: bytes, path: str, image_dirs: Sequence[str] = (),
+                              geometry: bool = True, image_name: str | None = None
+                              ) -> ImageAnnotation:
+    """The entry for ``image_name`` (see ``entry_index``). Only that entry is parsed and needs
+    its image: the other entries' images may be elsewhere or gone."""
+    entries = _entry_list(data, path)
+    index = entry_index(entries, path, image_name)
     return _parse_entry(entries[index], path, index + 1, _size_finder(path, image_dirs),
                         geometry)
+
+
+def read_createml_rel_single(
+    path: str | os.PathLike[str], image_dirs: Sequence[str] = (), geometry: bool = True,
+    image_name: str | None = None
+) -> ImageAnnotation:
+    """``parse_createml_rel_single`` of the file at ``path``."""
+    path = os.fspath(path)
+    return parse_createml_rel_single(read_file_bytes(path), path, image_dirs, geometry,
+                                     image_name)
 
 
 def to_createml_rel(anns: Sequence[ImageAnnotation]) -> list[dict[str, Any]]:
     out = []
     for ann in anns:
-        boxes = [{"label": b.label, "coordinates": {
-            "x": (b.xmin + b.xmax) / 2, "y": (b.ymin + b.ymax) / 2,
-            "width": b.width, "height": b.height}} for b in ann.boxes.values()]
+        boxes = [{"label": b.label, "coordinates": _centre(b)} for b in ann.boxes.values()]
         preds = [{"ID": str(r.id), "subject_label": ann.boxes[r.subject_id].label,
                   "object_label": ann.boxes[r.object_id].label, "predicate": r.predicate}
                  for r in ann.relations.values()]
@@ -425,6 +189,15 @@ def to_createml_rel(anns: Sequence[ImageAnnotation]) -> list[dict[str, Any]]:
                           "object_label": un.object_label, "predicate": un.predicate})
         out.append({"image": ann.filename, "annotations": boxes, "predicates": preds})
     return out
+
+
+def _centre(box: Any) -> dict[str, float]:
+    """The box's centre form: as read from its file while unchanged, else from its pixels."""
+    exact = box.exact_centre()
+    if exact is not None:
+        return dict(zip(("x", "y", "width", "height"), exact, strict=True))
+    return {"x": (box.xmin + box.xmax) / 2, "y": (box.ymin + box.ymax) / 2,
+            "width": box.width, "height": box.height}
 
 
 def write_createml_rel(anns: Sequence[ImageAnnotation], path: str | os.PathLike[str]) -> None:

@@ -304,6 +304,12 @@ def _add_relations(ann: ImageAnnotation, relations: list[etree._Element], path: 
         except ModelError as exc:
             if problems is None:
                 raise AnnotationFileError(path, f"{what}: {exc}") from None
+            if exc.kind == "duplicate":  # the model holds it once: nothing of it is lost
+                s, o = ann.boxes[subj], ann.boxes[obj_id]
+                problems.append(("duplicate", f"{what} (id {raw_id or '?'}): duplicate relation "
+                                 f"<{s.label} #{s.id}, {predicate}, {o.label} #{o.id}> kept "
+                                 "once"))
+                continue
             problems.append((exc.kind, f"{what} (id {raw_id or '?'}): {exc}"))
 
 

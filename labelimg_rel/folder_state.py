@@ -1,0 +1,126 @@
+"""A save folder's own state: the ``.labelimg-rel`` folder, its write lock, and file stamps.
+
+The lowest layer of check-and-replace (``locked_write.py``) and the history
+(``history_store.py``): ``folder_lock(folder)`` is the exclusive advisory lock
+(``fcntl.flock`` on ``<folder>/.labelimg-rel/lock``) every writer of ours holds from its stamp
+check to its rename; ``FileStamp`` says which bytes a reader saw. Where ``fcntl`` does not
+exist (Windows) the lock only orders this process's threads.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import stat
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import Final
+
+from .atomic import make_dirs
+from .errors import AnnotationFileError
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - Windows
+    fcntl = None  # type: ignore[assignment]
+
+STATE_DIR = ".labelimg-rel"  # per save dir: lock, history, settings
+LOCK_NAME = "lock"
+
+
+class _Unchecked:
+    """Replace whatever is on disk (the user chose to); the replaced bytes still go to history."""
+
+    def __repr__(self) -> str:
+        return "UNCHECKED"
+
+
+UNCHECKED: Final = _Unchecked()
+
+
+@dataclass(frozen=True)
+class FileStamp:
+    """What a file was when we read it, so a save can tell whether someone else changed it.
+    Two stamps name the same version when size and SHA-256 agree (mtime alone lies: a
+    rewrite within the clock's resolution keeps it)."""
+
+    mtime_ns: int
+    size: int
+    sha256: str
+
+    @classmethod
+    def of(cls, path: str) -> FileStamp | None:
+        """The file's stamp, or None when there is no file."""
+        found = read_current(path)
+        return None if found is None else found[1]
+
+    @classmethod
+    def of_bytes(cls, data: bytes, mtime_ns: int = 0) -> FileStamp:
+        return cls(mtime_ns, len(data), hashlib.sha256(data).hexdigest())
+
+    def same_content(self, other: FileStamp | None) -> bool:
+        return other is not None and (self.size, self.sha256) == (other.size, other.sha256)
+
+
+def read_current(path: str) -> tuple[bytes, FileStamp] | None:
+    """The file's bytes and their stamp, read once (so the stamp is of exactly these bytes),
+    or None when there is no file. A FIFO or folder is refused without blocking."""
+    try:
+        st = os.stat(path)
+        if not stat.S_ISREG(st.st_mode):  # a FIFO would block the open forever
+            raise AnnotationFileError(path, "is not a regular file")
+        with open(path, "rb") as fh:
+            data = fh.read()
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
+    return data, FileStamp.of_bytes(data, st.st_mtime_ns)
+
+
+def state_dir(folder: str) -> str:
+    """The folder's ``.labelimg-rel`` (lock, history, settings); not created here."""
+    return os.path.join(os.path.abspath(folder), STATE_DIR)
+
+
+_thread_locks: dict[str, threading.RLock] = {}
+_held: threading.local = threading.local()
+_guard = threading.Lock()
+
+
+@contextmanager
+def folder_lock(folder: str) -> Iterator[None]:
+    """Hold the folder's write lock: other processes (flock) and other threads of this one
+    wait. Re-entrant within one thread (flock is per open file, so a nested take would
+    deadlock against itself)."""
+    key = state_dir(folder)
+    with _guard:
+        rlock = _thread_locks.setdefault(key, threading.RLock())
+    with rlock:
+        depth: dict[str, int] = getattr(_held, "depth", None) or {}
+        _held.depth = depth
+        if depth.get(key):
+            depth[key] += 1
+            try:
+                yield
+            finally:
+                depth[key] -= 1
+            return
+        make_dirs(key)
+        try:
+            fd = os.open(os.path.join(key, LOCK_NAME), os.O_RDWR | os.O_CREAT, 0o666)
+        except OSError as exc:
+            raise AnnotationFileError(key, f"cannot open the write lock: "
+                                           f"{exc.strerror or exc}") from exc
+        try:
+            if fcntl is not None:
+                fcntl.flock(fd, fcntl.LOCK_EX)
+            depth[key] = 1
+            try:
+                yield
+            finally:
+                depth[key] = 0
+        finally:
+            os.close(fd)  # closing releases the flock

@@ -1,0 +1,297 @@
+"""Where the history lives and how it is written, listed and pruned (see ``history.py``).
+
+Runs under the folder's write lock (``folder_state.folder_lock``), taken by
+``locked_write.replace_annotation``, which calls ``keep_replaced`` before its rename and
+``record_written`` after it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+from dataclasses import dataclass
+from datetime import datetime, timezone
+
+from .annotation_bytes import content_counts
+from .atomic import atomic_write_text, make_dirs
+from .errors import AnnotationFileError
+from .folder_state import folder_lock, state_dir
+
+HISTORY_DIR = "history"
+SETTINGS_NAME = "history.json"
+SIZE_NAME = ".size"  # the folder history's total bytes, kept up to date under the lock
+DEFAULT_VERSIONS = 50
+DEFAULT_BYTES = 200 * 1024 * 1024
+ENV_VERSIONS, ENV_MB = "LABELIMG_REL_HISTORY_VERSIONS", "LABELIMG_REL_HISTORY_MB"
+OUTSIDE = "outside"  # bytes on disk that none of our writers wrote
+_TIME = "%Y%m%dT%H%M%S%fZ"
+_NAME = re.compile(r"^(\d+)_(\d{8}T\d{12}Z)_([a-z]+)_b(\d+|-)_r(\d+|-)_([0-9a-f]{12})\.(\w+)$")
+
+
+@dataclass(frozen=True)
+class HistoryLimits:
+    max_versions: int = DEFAULT_VERSIONS  # per annotation file; 0: no history
+    max_bytes: int = DEFAULT_BYTES  # the folder's whole history
+
+
+@dataclass(frozen=True)
+class Version:
+    """One kept version of an annotation file."""
+
+    index: int  # the version's number: restore(path, index)
+    time: datetime  # UTC, when it was written (or found, for ``outside``)
+    writer: str
+    boxes: int | None  # None: the bytes could not be read as an annotation
+    relations: int | None
+    sha: str  # first 12 hex digits of SHA-256
+    path: str  # the kept file
+    size: int
+
+    def describe(self) -> str:
+        def n(v: int | None) -> str:
+            return "?" if v is None else str(v)
+        local = self.time.astimezone().strftime("%Y-%m-%d %H:%M:%S")
+        return f"#{self.index} {local} {self.writer}: {n(self.boxes)} boxes, " \
+               f"{n(self.relations)} relations"
+
+
+def history_root(folder: str) -> str:
+    return os.path.join(state_dir(folder), HISTORY_DIR)
+
+
+def _split(path: str) -> tuple[str, str, str]:
+    """(folder, stem, extension without dot) of an annotation file."""
+    path = os.path.abspath(path)
+    stem, ext = os.path.splitext(os.path.basename(path))
+    return os.path.dirname(path), stem, ext.lstrip(".").lower()
+
+
+def _stem_dir(path: str) -> str:
+    folder, stem, _ = _split(path)
+    return os.path.join(history_root(folder), stem)
+
+
+# ---- limits ----------------------------------------------------------------------------------
+
+def limits_for(folder: str) -> HistoryLimits:
+    """The folder's limits: environment, then the folder's history.json, then the defaults."""
+    limits = HistoryLimits()
+    try:
+        with open(os.path.join(state_dir(folder), SETTINGS_NAME), encoding="utf-8") as fh:
+            raw = json.load(fh)
+        if isinstance(raw, dict):
+            versions, mb = raw.get("max_versions"), raw.get("max_mb")
+            limits = HistoryLimits(
+                versions if isinstance(versions, int) and versions >= 0 else limits.max_versions,
+                int(mb * 1024 * 1024) if isinstance(mb, (int, float)) and mb >= 0
+                else limits.max_bytes)
+    except (OSError, ValueError):
+        pass
+    env_v, env_mb = os.environ.get(ENV_VERSIONS), os.environ.get(ENV_MB)
+    try:
+        if env_v:
+            limits = HistoryLimits(max(0, int(env_v)), limits.max_bytes)
+        if env_mb:
+            limits = HistoryLimits(limits.max_versions, max(0, int(float(env_mb) * 1024 * 1024)))
+    except ValueError:
+        pass  # a malformed variable: the folder's limits stand
+    return limits
+
+
+def set_limits(folder: str, limits: HistoryLimits) -> None:
+    """Store the folder's limits (every writer of ours honours them) and prune to them now."""
+    if limits.max_versions < 0 or limits.max_bytes < 0:
+        raise ValueError("history limits must not be negative")
+    make_dirs(state_dir(folder))
+    with folder_lock(folder):
+        atomic_write_text(os.path.join(state_dir(folder), SETTINGS_NAME), json.dumps(
+            {"max_versions": limits.max_versions,
+             "max_mb": round(limits.max_bytes / (1024 * 1024), 3)}) + "\n")
+        root = history_root(folder)
+        if os.path.isdir(root):
+            for stem in os.listdir(root):
+                if os.path.isdir(os.path.join(root, stem)):
+                    _prune_count(os.path.join(root, stem), limits.max_versions)
+            _prune_size(root, limits.max_bytes)
+
+
+# ---- reading ---------------------------------------------------------------------------------
+
+def _parse_name(folder: str, name: str) -> Version | None:
+    m = _NAME.match(name)
+    if m is None:
+        return None
+    try:
+        when = datetime.strptime(m.group(2), _TIME).replace(tzinfo=timezone.utc)
+        size = os.stat(os.path.join(folder, name)).st_size
+    except (ValueError, OSError):
+        return None
+    boxes, rels = (None if g == "-" else int(g) for g in (m.group(4), m.group(5)))
+    return Version(int(m.group(1)), when, m.group(3), boxes, rels, m.group(6),
+                   os.path.join(folder, name), size)
+
+
+def _all_versions(stem_dir: str) -> list[Version]:
+    """Every version in a stem's folder (any extension), newest first."""
+    try:
+        names = os.listdir(stem_dir)
+    except OSError:
+        return []
+    found = [v for v in (_parse_name(stem_dir, n) for n in names) if v is not None]
+    return sorted(found, key=lambda v: v.index, reverse=True)
+
+
+def versions(path: str) -> list[Version]:
+    """The kept versions of annotation file ``path``, newest first (its extension only: a.xml
+    and a.json of one image have separate histories)."""
+    _, _, ext = _split(path)
+    return [v for v in _all_versions(_stem_dir(path)) if v.path.lower().endswith("." + ext)]
+
+
+def version(path: str, index: int) -> Version:
+    for v in versions(path):
+        if v.index == index:
+            return v
+    raise AnnotationFileError(path, f"has no kept version #{index} (see `labelimg-rel "
+                                    f"history {path}`)")
+
+
+def read_version(path: str, index: int) -> bytes:
+    v = version(path, index)
+    try:
+        with open(v.path, "rb") as fh:
+            return fh.read()
+    except OSError as exc:
+        raise AnnotationFileError(v.path, f"cannot read: {exc.strerror or exc}") from exc
+
+
+# ---- writing (under the folder lock, from replace_annotation) --------------------------------
+
+def _store(path: str, data: bytes, writer: str, counts: tuple[int, int] | None,
+           limits: HistoryLimits) -> None:
+    folder, _, ext = _split(path)
+    stem_dir = _stem_dir(path)
+    existing = _all_versions(stem_dir)
+    mine = [v for v in existing if v.path.lower().endswith("." + ext)]
+    sha = hashlib.sha256(data).hexdigest()[:12]
+    if mine and mine[0].sha == sha:
+        return  # already the newest kept version
+    root = history_root(folder)
+    total = _read_total(root) + len(data)
+    make_dirs(stem_dir)
+    index = existing[0].index + 1 if existing else 1
+    when = datetime.now(timezone.utc).strftime(_TIME)
+    b, r = ("-", "-") if counts is None else (str(counts[0]), str(counts[1]))
+    name = f"{index}_{when}_{writer}_b{b}_r{r}_{sha}.{ext or 'txt'}"
+    target = os.path.join(stem_dir, name)
+    try:
+        with open(target, "xb") as fh:  # a new name: nothing to replace, no temp file needed
+            fh.write(data)
+    except OSError as exc:
+        raise AnnotationFileError(target, f"cannot keep the version in the history: "
+                                          f"{exc.strerror or exc}") from exc
+    total -= _prune_count(stem_dir, limits.max_versions, ext)
+    if total > limits.max_bytes:
+        _prune_size(root, limits.max_bytes)
+    else:
+        _write_total(root, total)
+
+
+def keep_replaced(path: str, old: bytes) -> None:
+    """Keep the bytes a writer is about to replace, unless they are the newest kept version.
+    Raises AnnotationFileError when they cannot be kept (the write is then refused)."""
+    limits = limits_for(os.path.dirname(os.path.abspath(path)))
+    if limits.max_versions <= 0:
+        return
+    _store(path, old, OUTSIDE, content_counts(old, path), limits)
+
+
+def record_written(path: str, new: bytes, writer: str,
+                   counts: tuple[int, int] | None = None) -> None:
+    """Keep what a writer of ours just wrote. The file is already written: a history that
+    cannot take it does not undo that (its next write keeps the bytes as ``outside``)."""
+    limits = limits_for(os.path.dirname(os.path.abspath(path)))
+    if limits.max_versions <= 0:
+        return
+    try:
+        _store(path, new, writer, counts if counts is not None else content_counts(new, path),
+               limits)
+    except AnnotationFileError:
+        pass
+
+
+def _prune_count(stem_dir: str, max_versions: int, ext: str | None = None) -> int:
+    """Drop the oldest versions beyond ``max_versions`` (per extension; the newest stays);
+    returns the bytes freed."""
+    freed = 0
+    by_ext: dict[str, list[Version]] = {}
+    for v in _all_versions(stem_dir):
+        by_ext.setdefault(os.path.splitext(v.path)[1].lower(), []).append(v)
+    for key, group in by_ext.items():
+        if ext is not None and key != "." + ext:
+            continue
+        for v in group[max(1, max_versions):]:
+            _unlink(v.path)
+            freed += v.size
+    return freed
+
+
+def _prune_size(root: str, max_bytes: int) -> None:
+    """Drop the folder's oldest versions until the history fits ``max_bytes``; each file's
+    newest version stays."""
+    everything: list[Version] = []
+    newest: set[str] = set()
+    try:
+        stems = os.listdir(root)
+    except OSError:
+        return
+    for stem in stems:
+        found = _all_versions(os.path.join(root, stem))
+        everything += found
+        seen: set[str] = set()
+        for v in found:  # newest first
+            ext = os.path.splitext(v.path)[1].lower()
+            if ext not in seen:
+                seen.add(ext)
+                newest.add(v.path)
+    total = sum(v.size for v in everything)
+    for v in sorted(everything, key=lambda v: (v.time, v.index)):
+        if total <= max_bytes:
+            break
+        if v.path in newest:
+            continue
+        _unlink(v.path)
+        total -= v.size
+    _write_total(root, total)
+
+
+def _unlink(path: str) -> None:
+    try:
+        os.unlink(path)
+    except OSError:
+        pass
+
+
+def _read_total(root: str) -> int:
+    try:
+        with open(os.path.join(root, SIZE_NAME), encoding="ascii") as fh:
+            return int(fh.read().strip())
+    except (OSError, ValueError):
+        total = 0
+        try:
+            for stem in os.listdir(root):
+                total += sum(v.size for v in _all_versions(os.path.join(root, stem)))
+        except OSError:
+            pass
+        return total
+
+
+def _write_total(root: str, total: int) -> None:
+    try:
+        make_dirs(root)
+        with open(os.path.join(root, SIZE_NAME), "w", encoding="ascii") as fh:
+            fh.write(f"{total}\n")
+    except (OSError, AnnotationFileError):
+        pass  # recounted from the files next time
