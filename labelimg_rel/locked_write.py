@@ -28,7 +28,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 
-from .atomic import atomic_write_bytes
+from .atomic import atomic_write_bytes, refuse_read_only
 from .errors import ConflictError
 from .folder_state import (
     STATE_DIR,
@@ -83,6 +83,7 @@ def replace_annotation(path: str | os.PathLike[str],
                 why = "changed on disk since it was read (another program or annotator saved it)"
             raise ConflictError(path, f"{why}; not overwritten")
         new = data(old_bytes) if callable(data) else data
+        refuse_read_only(path)  # before the history keeps anything of a write that cannot be
         if old_bytes is not None and old_bytes != new:
             keep_replaced(path, old_bytes)
         atomic_write_bytes(path, new)

@@ -21,13 +21,17 @@ from tests.gui_helpers import Answers, key
 
 
 def snapshot(root) -> dict[str, object]:
-    """Every file's bytes and mode, every folder, under ``root``."""
+    """Every file's bytes and mode, every folder, under ``root`` (but the write lock a save
+    takes: ``.labelimg-rel/lock``; the history of what was saved is compared)."""
     out: dict[str, object] = {}
     for folder, dirs, files in os.walk(root):
         for d in dirs:
-            out[os.path.relpath(os.path.join(folder, d), root)] = "dir"
+            if d != ".labelimg-rel":
+                out[os.path.relpath(os.path.join(folder, d), root)] = "dir"
         for f in files:
             path = os.path.join(folder, f)
+            if f == "lock" and os.path.basename(folder) == ".labelimg-rel":
+                continue
             with open(path, "rb") as fh:
                 out[os.path.relpath(path, root)] = (fh.read(), stat.S_IMODE(os.stat(path).st_mode))
     return out

@@ -34,7 +34,7 @@ def test_verify_autosave_on_next_and_reopen_identical(make_window, demo_data):
     assert window.isWindowModified()
     key(window, Qt.Key_D)  # autosave is on by default
     saved = os.path.join(labels, name.replace(".jpg", ".xml"))
-    assert set(os.listdir(labels)) == before | {os.path.basename(saved)}
+    assert set(os.listdir(labels)) == before | {os.path.basename(saved), ".labelimg-rel"}
     ann = read_voc(saved)
     assert ann.verified and len(ann.boxes) == 4 and len(ann.relations) == 12
     # The reference file it came from is never touched.

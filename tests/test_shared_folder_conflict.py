@@ -117,7 +117,7 @@ def test_close_asks_and_save_mine_as_keeps_both(make_window, tmp_path):
     b.close()
     assert answers.done and not b.isVisible()
     assert target.read_bytes() == theirs and labels_in(copy) == ["yellow container"]
-    assert sorted(os.listdir(target.parent)) == ["a.png", "a.xml", "b.png"]
+    assert sorted(os.listdir(target.parent)) == [".labelimg-rel", "a.png", "a.xml", "b.png"]
 
 
 def test_save_mine_as_in_a_reference_folder_writes_reference_json(make_window, tmp_path):

@@ -179,6 +179,7 @@ def cmd_suggest(argv: Sequence[str]) -> int:
                 print(f"not written: {exc}")
                 unwritten += 1
                 continue
+            print(f"wrote: {dataset.save_path(name)}: +{len(missing)} relation(s)")
             for warning in dataset.new_warnings(name, ann):
                 print(f"note: {dataset.save_path(name)}: {warning}")
         added += len(missing)
