@@ -151,13 +151,12 @@ class DatasetFiles:
         target = self.save_path(name)
         found = read_current(target)
         if found is not None:
-            path: str | None = target
-            data = found[0]
+            path, data = target, found[0]
         else:
-            path = next((p for p in self.candidates(name)[1:] if os.path.lexists(p)), None)
-            if path is None:
+            other = next((p for p in self.candidates(name)[1:] if os.path.lexists(p)), None)
+            if other is None:
                 return None, None, None
-            data = read_file_bytes(path)
+            path, data = other, read_file_bytes(other)
         stamp = None if found is None else found[1]
         try:
             ann = parse_annotation_bytes(data, path, [self.image_dir], name, problems)

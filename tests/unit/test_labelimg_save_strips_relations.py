@@ -88,10 +88,11 @@ def test_relations_removed_in_our_own_window_are_not_reported_as_lost(labelled, 
     assert "no relations were lost" in capsys.readouterr().out
 
 
-def test_a_box_labimg_users_relabelled_loses_only_its_own_relations(labelled, capsys):
+def test_a_box_relabelled_in_labelimg_loses_only_its_own_relations(labelled, capsys):
     folder, _ = labelled
     xml = str(folder / "a.xml")
-    text = (folder / "a.xml").read_text().replace("<name>orange container</name>", "<name>plate</name>")
+    text = (folder / "a.xml").read_text().replace("<name>orange container</name>",
+                                                  "<name>plate</name>")
     (folder / "a.xml").write_text(text)
     _labelimg_verify_and_save(xml, str(folder / "a.png"))
     capsys.readouterr()
