@@ -94,6 +94,9 @@ def cmd_export(argv: Sequence[str]) -> int:
         print(f"skipped: {line}")
     for line in summary.notes:
         print(f"note: {line}")
+    if summary.duplicates:
+        print(f"{summary.duplicates} repeated identical relation(s) exported once; their frames "
+              "are in the export (`labelimg-rel check` lists them)")
     print(f"exported {summary.images} image(s), {summary.boxes} objects, {summary.relations} "
           f"relationships to {summary.out_dir}")
     if summary.excluded_unlabelled or summary.excluded_unverified:
