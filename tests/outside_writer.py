@@ -5,13 +5,14 @@ window, a script or LabelImg.
     python outside_writer.py write FILE.xml IMAGE W H BOXES RELATIONS [LABEL]
     python outside_writer.py inplace FILE.xml IMAGE W H BOXES RELATIONS [LABEL]
     python outside_writer.py delete FILE
-    python outside_writer.py race FILE.xml IMAGE W H SECONDS EVERY_MS LOG
+    python outside_writer.py race FILE.xml IMAGE W H SECONDS EVERY_MS BURST PAUSE_MS LOG
 
 ``write`` replaces atomically (temp file + rename, as most tools do); ``inplace`` rewrites the
 file in place, as LabelImg does. ``race`` rewrites the file through our locked writer every
-EVERY_MS for SECONDS: version k holds one box labelled ``r<k>``; before each write it appends to
-LOG what it is about to replace (the labels of that file), so a test can tell whether a save of
-the window replaced a version it had never seen.
+EVERY_MS for SECONDS, in bursts of BURST writes with PAUSE_MS between bursts (so a save finds
+both a busy and a quiet file): version k holds one box labelled ``r<k>``; under the lock,
+before each write, it appends to LOG what it is about to replace (the labels of that file), so
+a test can tell whether a save of the window replaced a version it had never seen.
 """
 
 from __future__ import annotations
@@ -63,7 +64,8 @@ def main(argv: list[str]) -> int:
     if verb == "race":
         from labelimg_rel.locked_write import UNCHECKED, replace_annotation
 
-        seconds, every, log = float(argv[5]), float(argv[6]) / 1000, argv[7]
+        seconds, every, burst = float(argv[5]), float(argv[6]) / 1000, int(argv[7])
+        pause, log = float(argv[8]) / 1000, argv[9]
         end, k = time.monotonic() + seconds, 0
         with open(log, "a", encoding="utf-8") as out:
             while time.monotonic() < end:
@@ -78,7 +80,7 @@ def main(argv: list[str]) -> int:
                     return to_voc_bytes(ann)
 
                 replace_annotation(path, replace, UNCHECKED, "outside")
-                time.sleep(every)
+                time.sleep(pause if k % burst == 0 else every)
         return 0
     raise SystemExit(f"unknown verb {verb!r}")
 

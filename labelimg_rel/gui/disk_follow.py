@@ -95,7 +95,7 @@ class DiskFollow(QObject):
             for name in self._by_stem.get(stem, ()):
                 if name == current:
                     self.check_current()
-                elif name not in self._queue:
+                if name not in self._queue:  # the open image's row too, unless edited
                     self._queue.append(name)
         if self._queue and not self._drain.isActive():
             self._drain.start()
@@ -149,12 +149,9 @@ class DiskFollow(QObject):
         self.reloads += 1
         w.reload_current()
         shown = os.path.basename(w.doc.source_path or shown)
-        w.statusBar().showMessage(f"{shown} changed on disk (another program or annotator): "
-                                  "reloaded", 8000)
+        lost = w.repairs.lost_message()  # what the other tool dropped, if it did
+        w.statusBar().showMessage(lost or f"{shown} changed on disk (another program or "
+                                          "annotator): reloaded", 15000)
         if w.current is not None and w.current not in self._queue:
             self._queue.append(w.current)  # its file-list row follows the file too
             self._drain.start()
-
-
-def install(w: MainWindow) -> DiskFollow:
-    return DiskFollow(w)

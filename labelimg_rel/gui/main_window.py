@@ -23,7 +23,6 @@ from .canvas.canvas_flow import CanvasFlow
 from .canvas.carry import install as install_carry
 from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
-from .disk_follow import install as install_disk_follow
 from .document import UNKNOWN, AnnotationDocument
 from .editing import EditController
 from .export_dialog import ask_and_export, export_to
@@ -38,6 +37,7 @@ from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
 from .session import Session
 from .settings import Preferences
+from .shared_folder import install as install_shared_folder
 from .window_layout import apply_default_geometry, arrange_docks, scrolled
 
 APP_TITLE = "LabelImg-Rel"
@@ -86,7 +86,7 @@ class MainWindow(QMainWindow):
         self.statusBar().addPermanentWidget(self.zoom_label)
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         self.carry = install_carry(self)
-        self.disk = install_disk_follow(self)  # the file list and image follow the disk
+        install_shared_folder(self)  # .disk follows the folder, .repairs, .versions
         self.camera = install_camera(self)
         self.calibration = install_calibration(self)
         self.flow = CanvasFlow(self)
@@ -205,7 +205,7 @@ class MainWindow(QMainWindow):
                              self.statusBar()), hold=image is None)
         read_only = None
         try:
-            ann, source = self.dataset.load(name)
+            ann, source = self.repairs.load(name)  # fresh from disk
         except AnnotationFileError as exc:
             ann, source, read_only = None, exc.path, exc.reason
             self.report_error("Unreadable annotation file",

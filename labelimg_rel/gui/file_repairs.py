@@ -1,0 +1,165 @@
+"""Repairs of the open image's file that the window offers as one undo step each.
+
+* Relations another tool stripped: LabelImg's save (and other VOC tools) rewrites our file
+  without ``<relation>``, ``<id>`` and ``<robot_position>``. When the file's history holds a
+  version with relations on boxes that are still there, the status bar and the Issues dock say
+  so, and Fix puts them back onto the matching boxes (label + IoU, reported per box).
+* Repeated identical relations (a script, a merge): the image opens with each relation once
+  instead of refusing the whole file; Fix makes that the edit, so the next save writes each once.
+
+Nothing here writes a file: the fix changes the document, the user saves it as any edit.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import TYPE_CHECKING
+
+from PyQt5.QtCore import QObject, Qt
+from PyQt5.QtWidgets import QMessageBox
+
+from ..errors import AnnotationFileError
+from ..model import ImageAnnotation
+from ..relations_lost import RelationsLost, find_relations_lost, restore_relations
+from ..review import Issue
+from .restore_commands import ForgetRepeats, ReplaceAnnotation
+
+if TYPE_CHECKING:
+    from .main_window import MainWindow
+
+LOST, REPEATED = "relations_lost", "duplicate relation"
+
+
+class FileRepairs(QObject):
+    def __init__(self, w: MainWindow) -> None:
+        super().__init__(w)
+        self.w = w
+        self.lost: RelationsLost | None = None
+        self.repeats: list[str] = []  # the open file's repeated relations (kept once); live
+        self._loaded: tuple[str, list[str]] | None = None  # what load() found, for reset
+        self.last_report: list[str] = []  # per box, after the last restore (also shown)
+        self.report_box: QMessageBox | None = None
+        w.doc.reset.connect(self._opened)
+        w.doc.edited.connect(self._show)
+        w.issues_panel.fix_requested.connect(self.fix)
+
+    # ---- reading ----------------------------------------------------------------------------
+    def load(self, name: str) -> tuple[ImageAnnotation | None, str | None]:
+        """The dataset's reading of ``name``; a VOC file whose only fault is a repeated
+        identical relation opens with each relation once (noted) instead of read-only."""
+        ds = self.w.dataset
+        assert ds is not None
+        repeats: list[str] = []
+        self._loaded = (name, repeats)  # also when the file turns out unreadable
+        try:
+            ann, source = ds.load(name)
+        except AnnotationFileError as strict:
+            problems: list[tuple[str, str]] = []
+            try:
+                ann, source = ds.load(name, problems)
+            except AnnotationFileError:
+                raise strict from None
+            if not problems or any(kind != "duplicate" for kind, _ in problems):
+                raise strict from None
+            repeats += [message for _kind, message in problems]
+        return ann, source
+
+    def _opened(self) -> None:
+        """After a load (or a whole-model undo step): what the file lost, what it repeats."""
+        doc, ds = self.w.doc, self.w.dataset
+        if self._loaded is not None:  # the image was just read
+            name, repeats = self._loaded
+            self._loaded = None
+            self.repeats[:] = repeats if name == doc.name else []
+        elif not doc.name:
+            self.repeats.clear()
+        # else: a whole-model undo step on the same image; its notes stay
+        self.lost = None
+        ann, path = doc.ann, doc.source_path
+        if ann is not None and path and ds is not None and not ann.relations \
+                and not doc.read_only:
+            self.lost = find_relations_lost(ann, path, image_dirs=[ds.image_dir],
+                                            image_name=doc.name)
+            if self.lost is not None:
+                self.w.statusBar().showMessage(self.lost_message(), 15000)
+        self._show()
+
+    def lost_message(self) -> str:
+        """The status bar's line about stripped relations ("" when none were)."""
+        return self.lost_short() if self.lost is not None else ""
+
+    def _lost_text(self) -> str:
+        lost = self.lost
+        assert lost is not None
+        n = len(lost.restorable)
+        name = os.path.basename(self.w.doc.source_path or "")
+        more = f" ({lost.unplaceable} more name boxes no longer there)" if lost.unplaceable \
+            else ""
+        return (f"{name} was saved by another tool without relations: {n} relation"
+                f"{'s' if n != 1 else ''} can be restored{more} from version "
+                f"#{lost.version.index} ({lost.version.writer})")
+
+    def lost_short(self) -> str:
+        """The same, short enough for the status bar beside the session paths."""
+        assert self.lost is not None
+        n = len(self.lost.restorable)
+        return (f"{os.path.basename(self.w.doc.source_path or '')} was saved by another tool "
+                f"without relations: {n} relation{'s' if n != 1 else ''} can be restored "
+                "(Issues dock: Fix)")
+
+    def _show(self) -> None:
+        issues = []
+        if self.lost is not None:
+            issues.append(Issue(LOST, self._lost_text() + ". Fix restores them."))
+        if self.repeats:
+            n = len(self.repeats)
+            issues.append(Issue(REPEATED, f"the file repeats {n} identical relation"
+                                f"{'s' if n != 1 else ''}, shown once: "
+                                + "; ".join(self.repeats[:3])
+                                + (" …" if n > 3 else "") + ". Fix writes each once."))
+        texts = {LOST: "Fix: restore the lost relations", REPEATED: "Fix: keep each relation once"}
+        self.w.issues_panel.set_file_issues(
+            issues, texts[issues[0].kind] if len(issues) == 1 else "Fix the selected issue")
+
+    # ---- fixing -----------------------------------------------------------------------------
+    def fix(self, kind: str) -> bool:
+        doc = self.w.doc
+        if doc.ann is None or doc.read_only:
+            self.w.statusBar().showMessage("This image is read-only", 4000)
+            return False
+        if kind == LOST and self.lost is not None:
+            return self.restore_lost()
+        if kind == REPEATED and self.repeats:
+            n = len(self.repeats)
+            doc.push(ForgetRepeats(doc, self.repeats, self.repeats))
+            self.w.statusBar().showMessage(f"{n} repeated relation(s) kept once: Ctrl+S writes "
+                                           "the file so (Ctrl+Z undoes)", 8000)
+            return True
+        return False
+
+    def restore_lost(self) -> bool:
+        doc, lost = self.w.doc, self.lost
+        assert doc.ann is not None and lost is not None
+        restored = restore_relations(doc.ann, lost)
+        n = len(lost.restorable)
+        doc.push(ReplaceAnnotation(doc, restored, f"Restore {n} relations lost to another tool"))
+        matched = sum(m.previous_id is not None for m in lost.matches)
+        self.last_report = [m.describe() for m in lost.matches]
+        summary = (f"Restored {n} relation(s) onto {matched} of {len(lost.matches)} boxes "
+                   f"from version #{lost.version.index}: Ctrl+S writes them, Ctrl+Z undoes")
+        self.w.statusBar().showMessage(summary, 15000)
+        self._report(summary)
+        return True
+
+    def _report(self, summary: str) -> None:
+        """The per-box matching, in a box that does not take the keys from the canvas."""
+        if self.report_box is not None:
+            self.report_box.close()
+        box = self.report_box = QMessageBox(QMessageBox.Information, "Relations restored",
+                                            summary, QMessageBox.Ok, self.w)
+        box.setInformativeText("\n".join(f"• {line}" for line in self.last_report))
+        box.setAttribute(Qt.WA_DeleteOnClose)
+        box.setAttribute(Qt.WA_ShowWithoutActivating)
+        box.setWindowModality(Qt.NonModal)
+        box.finished.connect(lambda _r: setattr(self, "report_box", None))
+        box.show()

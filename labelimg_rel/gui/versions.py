@@ -1,0 +1,99 @@
+"""The open image's kept versions (the folder's history, ``labelimg_rel/history.py``) in a dock
+beside the undo history, and restoring one as an undo step on the document, never as a silent
+file write: the user sees it, can undo it, and saves it like any edit (a conflict still asks).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import TYPE_CHECKING
+
+from PyQt5.QtCore import QObject
+from PyQt5.QtGui import QKeySequence
+from PyQt5.QtWidgets import QAction, QDockWidget
+
+from ..errors import AnnotationFileError
+from ..history import Version, parse_version, versions
+from .panels.versions_panel import VersionsPanel
+from .restore_commands import ReplaceAnnotation
+
+if TYPE_CHECKING:
+    from .main_window import MainWindow
+
+SHORTCUT = "Ctrl+H"
+
+
+class FileVersions(QObject):
+    def __init__(self, w: MainWindow) -> None:
+        super().__init__(w)
+        self.w = w
+        self.panel = VersionsPanel()
+        self.dock = QDockWidget("Versions", w)
+        self.dock.setObjectName("versions_dock")
+        self.dock.setWidget(self.panel)
+        w.tabifyDockWidget(w.history_dock, self.dock)
+        w.history_dock.raise_()
+        self.action = QAction("File &Versions…", w)
+        self.action.setShortcut(QKeySequence(SHORTCUT))
+        self.action.setToolTip("Every kept version of this image's file; restore one as an "
+                               "undo step")
+        self.action.triggered.connect(self.show)
+        w.addAction(self.action)
+        self.panel.restore_requested.connect(self.restore)
+        self.dock.visibilityChanged.connect(lambda shown: shown and self.refresh())
+        w.doc.reset.connect(self.refresh)
+        w.doc.undo_group.cleanChanged.connect(lambda _clean: self.refresh())  # a save kept one
+
+    def paths(self) -> list[str]:
+        """The files whose versions are listed: the one the image was read from, and the
+        save target (they differ when a reference JSON is saved as VOC, say)."""
+        doc, ds = self.w.doc, self.w.dataset
+        if ds is None or not doc.name:
+            return []
+        return list(dict.fromkeys(p for p in (doc.source_path, ds.save_path(doc.name)) if p))
+
+    def found(self) -> list[tuple[str, Version]]:
+        pairs = [(path, v) for path in self.paths() for v in versions(path)]
+        return sorted(pairs, key=lambda pv: (pv[1].time, pv[1].index), reverse=True)
+
+    def refresh(self) -> None:
+        if not self.dock.isVisible():
+            return  # read when shown: no listing on every image switch for a hidden dock
+        paths = self.paths()
+        if not paths:
+            self.panel.clear()
+            return
+        self.panel.show_versions(", ".join(os.path.basename(p) for p in paths), self.found())
+
+    def show(self) -> None:
+        self.dock.show()
+        self.dock.raise_()
+        self.refresh()
+
+    def restore(self, path: str, index: int) -> bool:
+        """Version ``index`` of ``path`` into the document, as one undo step."""
+        w, doc, ds = self.w, self.w.doc, self.w.dataset
+        if doc.ann is None or ds is None:
+            return False
+        if doc.read_only:
+            w.statusBar().showMessage("This image is read-only", 4000)
+            return False
+        try:
+            ann = parse_version(path, index, [ds.image_dir], doc.name)
+        except AnnotationFileError as exc:
+            w.report_error("Cannot restore that version", str(exc))
+            return False
+        writer = next((v.writer for v in versions(path) if v.index == index), "?")
+        doc.push(ReplaceAnnotation(doc, ann, f"Restore version #{index} ({writer})"))
+        w.statusBar().showMessage(
+            f"Version #{index} of {os.path.basename(path)} restored: {len(ann.boxes)} boxes, "
+            f"{len(ann.relations)} relations (Ctrl+Z undoes it, Ctrl+S writes it)", 10000)
+        return True
+
+
+def install(w: MainWindow) -> FileVersions:
+    """The dock (tabbed with the undo history), its Edit-menu entry and View toggle."""
+    versions_ = FileVersions(w)
+    w.acts.menu("edit").addAction(versions_.action)
+    w.acts.menu("view").addAction(versions_.dock.toggleViewAction())
+    return versions_
