@@ -8,11 +8,17 @@ directory entry), and a periodic re-stat of the folder's annotation files catche
 cannot report (in-place rewrites of other files, network and FUSE mounts where inotify is
 silent). Checks are debounced but never postponed indefinitely: a writer rewriting a file every
 millisecond still gets one check per ``DEBOUNCE_MS``.
+
+A check stats every annotation file of the folder (10,000 files: about 0.2 s on a loaded
+laptop), so it runs in a thread, one at a time, and the re-stat's period grows to five times
+what a check takes: the window never waits for it.
 """
 
 from __future__ import annotations
 
 import os
+import threading
+import time
 from collections.abc import Iterable
 
 from PyQt5.QtCore import QFileSystemWatcher, QObject, QTimer, pyqtSignal
@@ -49,6 +55,7 @@ class FolderWatch(QObject):
     differ from the last check."""
 
     changed = pyqtSignal(set)
+    _scanned = pyqtSignal(object)  # (generation, snapshot, seconds), from the scan thread
 
     def __init__(self, parent: QObject | None = None, poll_ms: int = POLL_MS) -> None:
         super().__init__(parent)
@@ -65,6 +72,9 @@ class FolderWatch(QObject):
         self._poll.timeout.connect(self.check)
         self._poll_ms = poll_ms
         self._files: list[str] = []
+        self._generation = 0  # bumped by watch/stop: a late scan of an old folder is dropped
+        self._busy = self._again = False
+        self._scanned.connect(self._got)
 
     def watch(self, folders: Iterable[str]) -> None:
         """Follow ``folders`` (none: stop); the first snapshot is taken now, silently."""
@@ -90,6 +100,8 @@ class FolderWatch(QObject):
             self._watcher.addPaths(self._files)
 
     def stop(self) -> None:
+        self._generation += 1
+        self._busy = self._again = False
         self._poll.stop()
         self._debounce.stop()
         for paths in (self._watcher.directories(), self._watcher.files()):
@@ -102,16 +114,48 @@ class FolderWatch(QObject):
         if not self._debounce.isActive():
             self._debounce.start(DEBOUNCE_MS)
 
-    def check(self) -> set[str]:
-        """Re-stat now; emits and returns the stems that appeared, changed or vanished."""
+    def check(self) -> None:
+        """Re-stat soon, in a thread; ``changed`` follows if anything did."""
         if not self.folders:
-            return set()
+            return
+        if self._busy:
+            self._again = True  # one more when this one is done: a change during it counts
+            return
+        self._busy = True
+        folders, generation = list(self.folders), self._generation
+
+        def scan() -> None:
+            start = time.perf_counter()
+            snapshot = annotation_snapshot(folders)
+            try:
+                self._scanned.emit((generation, snapshot, time.perf_counter() - start))
+            except RuntimeError:
+                pass  # the window was closed meanwhile: nobody to tell
+
+        threading.Thread(target=scan, name="folder-watch", daemon=True).start()
+
+    def _got(self, payload: tuple[int, Snapshot, float]) -> None:
+        generation, snapshot, seconds = payload
+        if generation != self._generation:
+            return
+        self._busy = False
+        self._poll.setInterval(max(self._poll_ms, int(seconds * 5000)))
+        self._apply(snapshot)
+        if self._again:
+            self._again = False
+            self.check()
+
+    def check_now(self) -> set[str]:
+        """Re-stat here and now; emits and returns the stems that appeared, changed or
+        vanished (tests, and callers that must know before going on)."""
+        return self._apply(annotation_snapshot(self.folders)) if self.folders else set()
+
+    def _apply(self, now: Snapshot) -> set[str]:
         if self._files:  # a replaced file is a new inode: the watch must follow the name
-            missing = [p for p in self._files if p not in self._watcher.files()
-                       and os.path.exists(p)]
+            watched = set(self._watcher.files())
+            missing = [p for p in self._files if p not in watched and os.path.exists(p)]
             if missing:
                 self._watcher.addPaths(missing)
-        now = annotation_snapshot(self.folders)
         before, self.snapshot = self.snapshot, now
         paths = {p for p in now.keys() | before.keys() if now.get(p) != before.get(p)}
         stems = {os.path.splitext(os.path.basename(p))[0] for p in paths}

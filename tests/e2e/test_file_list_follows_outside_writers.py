@@ -12,7 +12,7 @@ from gui_helpers import key
 from PyQt5.QtCore import Qt
 
 from labelimg_rel.dataset import Status
-from labelimg_rel.formats.voc import write_voc
+from labelimg_rel.formats.voc import read_voc, write_voc
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 WRITER = os.path.join(HERE, "outside_writer.py")
@@ -108,3 +108,15 @@ def test_where_the_folder_cannot_be_watched_the_periodic_restat_still_follows(
     watch._watcher.removePaths(watch._watcher.directories())  # as on a mount inotify ignores
     write_file(folder / "frame_0002.xml", NAMES[1], 2, 2)
     qtbot.waitUntil(lambda: info(window, NAMES[1]).boxes == 2, timeout=FOLLOW_MS)
+
+
+def test_opening_a_frame_reads_its_file_even_before_the_watch_saw_it(make_window, tmp_path):
+    folder = folder_with_files(tmp_path)
+    window = make_window(folder, autosave=True)
+    window.disk.watch.stop()  # as if the file came a moment ago, before any check ran
+    write_file(folder / "frame_0002.xml", NAMES[1], 4, 12)
+    key(window, Qt.Key_D)
+    assert (len(window.doc.ann.boxes), len(window.doc.ann.relations)) == (4, 12)
+    assert not window.carry.pending
+    key(window, Qt.Key_D)  # leaving (autosave) writes nothing over it
+    assert len(read_voc(folder / "frame_0002.xml").relations) == 12

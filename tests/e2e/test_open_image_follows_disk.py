@@ -15,6 +15,8 @@ from test_file_list_follows_outside_writers import (
     write_file,
 )
 
+from labelimg_rel.formats.voc import read_voc
+
 
 def labels(window) -> list[str]:
     return sorted(b.label for b in window.doc.ann.boxes.values())
@@ -86,9 +88,26 @@ def test_the_windows_own_save_is_not_taken_for_a_change(make_window, tmp_path, q
     draw_box(window, "yel", (150, 100), (250, 200))
     key(window, Qt.Key_S, Qt.ControlModifier)
     qtbot.wait(400)  # longer than the debounce: the watch has seen our own write
-    window.disk.watch.check()
+    window.disk.watch.check_now()
     assert window.disk.reloads == 0 and "changed on disk" not in \
         window.statusBar().currentMessage()
     draw_box(window, "ora", (20, 150), (90, 220))
     key(window, Qt.Key_S, Qt.ControlModifier)  # no question: nobody else wrote
     assert not window.doc.is_dirty()
+
+
+def test_a_file_created_under_unsaved_edits_asks_before_the_autosave(make_window, tmp_path,
+                                                                     qtbot):
+    folder = folder_with_files(tmp_path)
+    window = make_window(folder, autosave=True)
+    window.open_image(NAMES[1])  # unlabelled
+    draw_box(window, "yel", (150, 100), (250, 200))
+    target = folder / "frame_0002.xml"
+    write_file(target, NAMES[1], 4, 12)
+    qtbot.waitUntil(lambda: "edits are kept" in window.statusBar().currentMessage(),
+                    timeout=FOLLOW_MS)
+    answers = Answers("cancel")
+    key(window, Qt.Key_D)
+    assert answers.done and answers.seen[0][0] == "File changed on disk"
+    assert window.current == NAMES[1] and len(read_voc(target).relations) == 12
+    window.doc.mark_saved()
