@@ -6,6 +6,7 @@
   so, and Fix puts them back onto the matching boxes (label + IoU, reported per box).
 * Repeated identical relations (a script, a merge): the image opens with each relation once
   instead of refusing the whole file; Fix makes that the edit, so the next save writes each once.
+* A reference JSON that holds only other images' entries: said (no fix; the image has no labels).
 
 Nothing here writes a file: the fix changes the document, the user saves it as any edit.
 """
@@ -27,7 +28,7 @@ from .restore_commands import ForgetRepeats, ReplaceAnnotation
 if TYPE_CHECKING:
     from .main_window import MainWindow
 
-LOST, REPEATED = "relations_lost", "duplicate relation"
+LOST, REPEATED, NO_ENTRY = "relations_lost", "duplicate relation", "no_entry"
 
 
 class FileRepairs(QObject):
@@ -109,6 +110,11 @@ class FileRepairs(QObject):
 
     def _show(self) -> None:
         issues = []
+        ds, doc = self.w.dataset, self.w.doc
+        note = ds.notes.get(doc.name) if ds is not None and doc.name else None
+        if note and doc.source_path:  # a reference JSON holding only other images' entries
+            issues.append(Issue(NO_ENTRY, f"{os.path.basename(doc.source_path)} {note}: "
+                                          "this image opens unlabelled"))
         if self.lost is not None:
             issues.append(Issue(LOST, self._lost_text() + ". Fix restores them."))
         if self.repeats:
@@ -118,8 +124,10 @@ class FileRepairs(QObject):
                                 + "; ".join(self.repeats[:3])
                                 + (" …" if n > 3 else "") + ". Fix writes each once."))
         texts = {LOST: "Fix: restore the lost relations", REPEATED: "Fix: keep each relation once"}
+        fixable = [i for i in issues if i.kind in texts]
         self.w.issues_panel.set_file_issues(
-            issues, texts[issues[0].kind] if len(issues) == 1 else "Fix the selected issue")
+            issues, "" if not fixable else texts[fixable[0].kind] if len(fixable) == 1
+            else "Fix the selected issue")
 
     # ---- fixing -----------------------------------------------------------------------------
     def fix(self, kind: str) -> bool:
@@ -127,6 +135,8 @@ class FileRepairs(QObject):
         if doc.ann is None or doc.read_only:
             self.w.statusBar().showMessage("This image is read-only", 4000)
             return False
+        if kind not in (LOST, REPEATED):  # an issue without a fix was selected: the first fix
+            kind = LOST if self.lost is not None else REPEATED
         if kind == LOST and self.lost is not None:
             return self.restore_lost()
         if kind == REPEATED and self.repeats:

@@ -36,12 +36,13 @@ class IssuesPanel(QWidget):
         self.list.currentRowChanged.connect(self._selected)
         self.list.itemDoubleClicked.connect(lambda _item: self._fix_clicked())
 
-    def set_file_issues(self, issues: list[Issue], fix_text: str = "Fix") -> None:
-        """Issues of the file itself, shown first; ``fix_text`` names what Fix does."""
+    def set_file_issues(self, issues: list[Issue], fix_text: str = "") -> None:
+        """Issues of the file itself, shown first; ``fix_text`` names what Fix does ("": none
+        of them has a fix)."""
         self.file_issues = list(issues)
         self.set_issues(self.review_issues)
         self.fix_button.setText(fix_text)
-        self.fix_button.setVisible(bool(self.file_issues))
+        self.fix_button.setVisible(bool(self.file_issues) and bool(fix_text))
 
     def _fix_clicked(self) -> None:
         row = self.list.currentRow()
