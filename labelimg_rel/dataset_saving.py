@@ -14,7 +14,7 @@ import os
 
 from .dataset_listing import DatasetFiles
 from .errors import AnnotationFileError, RefusedError
-from .formats.voc import to_voc_bytes
+from .formats.voc import voc_file_bytes
 from .locked_write import UNCHECKED, FileStamp, _Unchecked, replace_annotation
 from .model import ImageAnnotation
 from .reference_entries import reference_bytes, reference_losses, rounding_notes
@@ -32,11 +32,7 @@ def write_annotation(path: str, ann: ImageAnnotation, writer: str,
         return replace_annotation(
             path, lambda old: reference_bytes(None if whole_file else old, ann, path),
             expected, writer, counts)
-    try:
-        data = to_voc_bytes(ann)
-    except ValueError as exc:  # lxml: "All strings must be XML compatible"
-        raise AnnotationFileError(path, f"cannot be written: {exc}") from None
-    return replace_annotation(path, data, expected, writer, counts)
+    return replace_annotation(path, voc_file_bytes(ann, path), expected, writer, counts)
 
 
 class Dataset(DatasetFiles):

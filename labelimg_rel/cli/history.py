@@ -22,7 +22,12 @@ from .common import EXIT_FOUND, EXIT_OK, CliError, Parser, existing_dir
 
 
 def cmd_history(argv: Sequence[str]) -> int:
-    p = Parser(prog="labelimg-rel history", description=__doc__)
+    p = Parser(prog="labelimg-rel history",
+               description="The kept versions of an annotation file, newest first (exit 1 "
+                           "when another tool stripped its relations). --restore N writes "
+                           "version N back; --restore-relations puts back the relations, ids "
+                           "and robot position another tool (LabelImg) dropped, onto the "
+                           "matching boxes. With a folder, --keep/--max-mb set its bounds.")
     p.add_argument("path", metavar="FILE", help="an annotation file (.xml or .json), or with "
                                                 "--keep/--max-mb its folder")
     act = p.add_mutually_exclusive_group()

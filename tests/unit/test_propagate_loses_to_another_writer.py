@@ -31,7 +31,9 @@ def test_a_file_written_while_propagate_runs_is_left_alone_and_reported(tmp_path
 
     dataset.new_annotation = colleague_saves_f1_meanwhile  # type: ignore[method-assign]
     report = propagate(dataset)
-    assert len(report.unwritten) == 1 and "f1.xml" in report.unwritten[0]
-    assert "created by another program" in report.unwritten[0]
+    assert len(report.unreadable) == 1 and "f1.xml" in report.unreadable[0]
+    assert "created by another program" in report.unreadable[0]
+    assert "f1.png not filled" in report.unreadable[0]
+    assert [c.ann.filename for c in report.filled] == ["f2.png"]
     assert [b.label for b in read_voc(images / "f1.xml").boxes.values()] == ["yellow container"]
     assert len(read_voc(images / "f2.xml").boxes) == 2  # the next frame is filled as before
