@@ -78,7 +78,8 @@ def replace_annotation(path: str | os.PathLike[str],
             if now is None:
                 why = "was deleted since it was read"
             elif expected is None:
-                why = "was created by another program or annotator since the image was opened"
+                why = ("was created by another program or annotator since this writer found "
+                       "no file there")
             else:
                 why = "changed on disk since it was read (another program or annotator saved it)"
             raise ConflictError(path, f"{why}; not overwritten")
