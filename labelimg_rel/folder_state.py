@@ -20,6 +20,7 @@ from typing import Final
 
 from .atomic import make_dirs
 from .errors import AnnotationFileError
+from .limits import MAX_ANNOTATION_BYTES, size_text
 
 try:
     import fcntl
@@ -71,8 +72,12 @@ def read_current(path: str) -> tuple[bytes, FileStamp] | None:
         st = os.stat(path)
         if not stat.S_ISREG(st.st_mode):  # a FIFO would block the open forever
             raise AnnotationFileError(path, "is not a regular file")
+        if st.st_size > MAX_ANNOTATION_BYTES:  # refused by the readers too: never read
+            raise AnnotationFileError(path, f"is {size_text(st.st_size)}, larger than the "
+                                            f"{size_text(MAX_ANNOTATION_BYTES)} an "
+                                            "annotation file may be; not read")
         with open(path, "rb") as fh:
-            data = fh.read()
+            data = fh.read(MAX_ANNOTATION_BYTES + 1)
     except FileNotFoundError:
         return None
     except OSError as exc:

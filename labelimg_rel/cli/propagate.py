@@ -41,13 +41,9 @@ def cmd_propagate(argv: Sequence[str]) -> int:
                   " matched poorly and stayed where they were")
     for line in report.unreadable:
         print(f"skipped: {line}")
-    for line in report.unwritten:
-        print(f"not written: {line}")
     verb = "would fill" if a.dry_run else "filled"
-    written = [c for c in report.filled if c.ann.filename not in report.unwritten_names]
     moved = sum(c.moved_robot for c in report.filled)
-    print(f"{verb} {len(written)} frame(s); {report.flagged_boxes} box(es) flagged; "
+    print(f"{verb} {len(report.filled)} frame(s); {report.flagged_boxes} box(es) flagged; "
           f"robot box moved by pose in {moved}; {report.skipped_existing} frame(s) with a file "
           f"left untouched; {report.before_first} before the first labelled frame")
-    return EXIT_FOUND if report.flagged_boxes or report.unreadable or report.unwritten \
-        else EXIT_OK
+    return EXIT_FOUND if report.flagged_boxes or report.unreadable else EXIT_OK

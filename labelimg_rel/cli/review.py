@@ -12,18 +12,20 @@ from ..dataset import SAVE_FORMATS, Dataset
 from ..effector import DEFAULT_ROBOT_LABEL, EffectorPixel, effector_pixels, suggest_with_effector
 from ..errors import AnnotationFileError
 from ..formats.camera_file import load_camera
+from ..limits import pairwise_refusal
 from ..model import LabelSet
 from ..paths import load_label_set
 from ..relations_lost import find_relations_lost
 from ..review import Issue, label_set_notes, review
 from ..spatial import suggestion_note
-from ..sync import DEFAULT_TOLERANCE_MS
 from .common import (
     EXIT_FOUND,
     EXIT_OK,
     CliError,
     Parser,
     add_pose_source_options,
+    add_sync_options,
+    check_max_gap,
     existing_file,
     load_pose_arg,
     open_dataset,
@@ -32,7 +34,7 @@ from .common import (
 
 def dataset_parser(prog: str, description: str) -> Parser:
     p = Parser(prog=prog, description=description)
-    p.add_argument("image_dir")
+    p.add_argument("image_dir", help="folder of images (annotations beside them or --save-dir)")
     p.add_argument("--save-dir", help="annotation folder (default: beside the images)")
     p.add_argument("--classes", help="predefined classes file")
     p.add_argument("--predicates", help="predefined predicates file")
@@ -46,10 +48,9 @@ def add_effector_options(p: argparse.ArgumentParser) -> None:
                                    "follow the pose)")
     add_pose_source_options(p)
     p.add_argument("--camera", help="camera.json or camera_info + transform")
-    p.add_argument("--robot-label", default=DEFAULT_ROBOT_LABEL)
-    p.add_argument("--tolerance-ms", type=float, default=DEFAULT_TOLERANCE_MS)
-    p.add_argument("--offset-ms", type=float, default=0.0)
-    p.add_argument("--interpolate", action="store_true")
+    p.add_argument("--robot-label", default=DEFAULT_ROBOT_LABEL,
+                   help="the class of the robot's box (default '%(default)s')")
+    add_sync_options(p)
 
 
 def effector_from_args(a: argparse.Namespace, names: list[str]) -> EffectorPixel | None:
@@ -60,9 +61,11 @@ def effector_from_args(a: argparse.Namespace, names: list[str]) -> EffectorPixel
                        "projected end effector)")
     if not (0 < a.tolerance_ms < math.inf) or not math.isfinite(a.offset_ms):
         raise CliError("--tolerance-ms must be a positive number and --offset-ms finite")
+    check_max_gap(a.max_gap_ms)
     camera = load_camera(existing_file(a.camera, "--camera"))
     track = load_pose_arg(a.poses, a)
-    return effector_pixels(names, track, camera, a.tolerance_ms, a.offset_ms, a.interpolate)
+    return effector_pixels(names, track, camera, a.tolerance_ms, a.offset_ms, a.interpolate,
+                           a.max_gap_ms)
 
 
 def dataset_labels(a: argparse.Namespace) -> LabelSet:
@@ -106,7 +109,7 @@ def cmd_check(argv: Sequence[str]) -> int:
     p = dataset_parser("labelimg-rel check", "List every consistency issue; exit 1 if any.")
     p.add_argument("--geometry", action="store_true",
                    help="also flag predicates that disagree with the box layout")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print the issues as JSON")
     add_effector_options(p)
     a = p.parse_args(argv)
     labels = dataset_labels(a)
@@ -156,7 +159,7 @@ def cmd_suggest(argv: Sequence[str]) -> int:
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
     dataset.writer = "suggest"
     pixel = effector_from_args(a, dataset.images)
-    added = files = unreadable = unwritten = 0
+    added = files = unreadable = unwritten = crowded = 0
     for name in dataset.images:
         try:
             ann, _path = dataset.load(name)
@@ -165,6 +168,11 @@ def cmd_suggest(argv: Sequence[str]) -> int:
             unreadable += 1
             continue
         if ann is None or not ann.boxes:
+            continue
+        too_many = pairwise_refusal(len(ann.boxes))
+        if too_many is not None:
+            print(f"skipped: {dataset.save_path(name)}: {too_many}")
+            crowded += 1
             continue
         missing = suggest_with_effector(ann, a.robot_label,
                                         pixel(name) if pixel is not None else None, labels)
@@ -186,5 +194,6 @@ def cmd_suggest(argv: Sequence[str]) -> int:
         files += 1
     verb = "added" if a.write else "would add"
     print(f"{verb} {added} relation(s) to {files} file(s); {unreadable} unreadable skipped"
+          + (f"; {crowded} with too many boxes skipped" if crowded else "")
           + (f"; {unwritten} file(s) not written" if a.write else ""))
-    return EXIT_FOUND if unreadable or unwritten else EXIT_OK
+    return EXIT_FOUND if unreadable or unwritten or crowded else EXIT_OK
