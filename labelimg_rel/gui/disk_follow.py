@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from .main_window import MainWindow
 
 ROWS_PER_TICK = 40  # file-list rows re-read per event-loop turn: a folder-wide rewrite
-RETRY_MS = 200  # the open image waits while a dialog is open or a mouse button is held
+RETRY_MS = 200  # the open image waits while a dialog or menu is open or a button is held
 
 
 def _stamp(path: str | None) -> FileStamp | None:
@@ -134,6 +134,7 @@ class DiskFollow(QObject):
         if w.current is None or self.dataset is None:
             return
         if QApplication.activeModalWidget() is not None or w.scene.drawing or \
+                QApplication.activePopupWidget() is not None or \
                 QApplication.mouseButtons() != Qt.NoButton:
             self._retry.start(RETRY_MS)  # not in the middle of a question or a drag
             return
