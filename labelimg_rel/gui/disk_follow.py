@@ -44,6 +44,7 @@ class DiskFollow(QObject):
         self.w = w
         self.watch = FolderWatch(self)
         self.watch.changed.connect(self.files_changed)
+        self.watch.images_changed.connect(self.images_changed)
         self._by_stem: dict[str, list[str]] = {}
         self._queue: list[str] = []
         self._drain = QTimer(self)
@@ -99,6 +100,20 @@ class DiskFollow(QObject):
                     self._queue.append(name)
         if self._queue and not self._drain.isActive():
             self._drain.start()
+
+    def images_changed(self, added: set[str], removed: set[str]) -> None:
+        """Images copied in or deleted since the folder was opened: the list is the one read
+        then, so say what differs and how to see it (no row silently stands for nothing)."""
+        parts = []
+        if added:
+            parts.append(f"{len(added)} image{'s' if len(added) != 1 else ''} added")
+        if removed:
+            gone = "" if self.w.current not in removed else f", {self.w.current} among them"
+            parts.append(f"{len(removed)} removed{gone}")
+        if parts:
+            self.w.statusBar().showMessage(
+                f"The image folder changed since it was opened: {' and '.join(parts)}; "
+                "File → Open Dir (Ctrl+U) lists it anew", 15000)
 
     def _drain_some(self) -> None:
         ds, model = self.dataset, self.w.files_panel.model

@@ -23,6 +23,8 @@ from collections.abc import Iterable
 
 from PyQt5.QtCore import QFileSystemWatcher, QObject, QTimer, pyqtSignal
 
+from ..images import is_image_name
+
 ANNOTATION_EXTS = (".xml", ".json")
 DEBOUNCE_MS = 100
 POLL_MS = 700  # the re-stat fallback: a change nobody reported is seen within a second
@@ -30,15 +32,20 @@ POLL_MS = 700  # the re-stat fallback: a change nobody reported is seen within a
 Snapshot = dict[str, tuple[int, int, int]]  # path -> (mtime_ns, size, inode)
 
 
-def annotation_snapshot(folders: Iterable[str]) -> Snapshot:
-    """Stat of every annotation-looking file (not hidden: our temp files start with a dot)."""
+def annotation_snapshot(folders: Iterable[str], images: set[str] | None = None) -> Snapshot:
+    """Stat of every annotation-looking file (not hidden: our temp files start with a dot);
+    ``images`` collects the image file names met on the way (one listing for both)."""
     out: Snapshot = {}
     for folder in folders:
         try:
             with os.scandir(folder) as it:
                 for entry in it:
                     name = entry.name
-                    if name.startswith(".") or not name.lower().endswith(ANNOTATION_EXTS):
+                    if name.startswith("."):
+                        continue
+                    if not name.lower().endswith(ANNOTATION_EXTS):
+                        if images is not None and is_image_name(name):
+                            images.add(name)
                         continue
                     try:
                         st = entry.stat()
@@ -55,6 +62,7 @@ class FolderWatch(QObject):
     differ from the last check."""
 
     changed = pyqtSignal(set)
+    images_changed = pyqtSignal(set, set)  # image names added, removed since watch()
     _scanned = pyqtSignal(object)  # (generation, snapshot, seconds), from the scan thread
 
     def __init__(self, parent: QObject | None = None, poll_ms: int = POLL_MS) -> None:
@@ -74,6 +82,8 @@ class FolderWatch(QObject):
         self._files: list[str] = []
         self._generation = 0  # bumped by watch/stop: a late scan of an old folder is dropped
         self._busy = self._again = False
+        self.images: set[str] = set()
+        self._images_seen: set[str] = set()
         self._scanned.connect(self._got)
 
     def watch(self, folders: Iterable[str]) -> None:
@@ -84,7 +94,9 @@ class FolderWatch(QObject):
             return
         self._watcher.addPaths(self.folders)
         self.watching = self._watched_all()
-        self.snapshot = annotation_snapshot(self.folders)
+        self.images: set[str] = set()  # of the first folder (the image dir), as first listed
+        self.snapshot = self._snapshot(self.folders, self.images)
+        self._images_seen = set(self.images)
         self._poll.start(self._poll_ms)
 
     def _watched_all(self) -> bool:
@@ -126,21 +138,28 @@ class FolderWatch(QObject):
 
         def scan() -> None:
             start = time.perf_counter()
-            snapshot = annotation_snapshot(folders)
+            images: set[str] = set()
+            snapshot = self._snapshot(folders, images)
             try:
-                self._scanned.emit((generation, snapshot, time.perf_counter() - start))
+                self._scanned.emit((generation, snapshot, images, time.perf_counter() - start))
             except RuntimeError:
                 pass  # the window was closed meanwhile: nobody to tell
 
         threading.Thread(target=scan, name="folder-watch", daemon=True).start()
 
-    def _got(self, payload: tuple[int, Snapshot, float]) -> None:
-        generation, snapshot, seconds = payload
+    @staticmethod
+    def _snapshot(folders: list[str], images: set[str]) -> Snapshot:
+        """The first folder's images go to ``images``; the others' (a save dir) do not."""
+        first = annotation_snapshot(folders[:1], images)
+        return {**first, **annotation_snapshot(folders[1:])}
+
+    def _got(self, payload: tuple[int, Snapshot, set[str], float]) -> None:
+        generation, snapshot, images, seconds = payload
         if generation != self._generation:
             return
         self._busy = False
         self._poll.setInterval(max(self._poll_ms, int(seconds * 5000)))
-        self._apply(snapshot)
+        self._apply(snapshot, images)
         if self._again:
             self._again = False
             self.check()
@@ -148,9 +167,12 @@ class FolderWatch(QObject):
     def check_now(self) -> set[str]:
         """Re-stat here and now; emits and returns the stems that appeared, changed or
         vanished (tests, and callers that must know before going on)."""
-        return self._apply(annotation_snapshot(self.folders)) if self.folders else set()
+        if not self.folders:
+            return set()
+        images: set[str] = set()
+        return self._apply(self._snapshot(self.folders, images), images)
 
-    def _apply(self, now: Snapshot) -> set[str]:
+    def _apply(self, now: Snapshot, images: set[str]) -> set[str]:
         if self._files:  # a replaced file is a new inode: the watch must follow the name
             watched = set(self._watcher.files())
             missing = [p for p in self._files if p not in watched and os.path.exists(p)]
@@ -161,4 +183,7 @@ class FolderWatch(QObject):
         stems = {os.path.splitext(os.path.basename(p))[0] for p in paths}
         if stems:
             self.changed.emit(stems)
+        if images != self._images_seen:
+            self._images_seen = images
+            self.images_changed.emit(images - self.images, self.images - images)
         return stems

@@ -120,3 +120,15 @@ def test_opening_a_frame_reads_its_file_even_before_the_watch_saw_it(make_window
     assert not window.carry.pending
     key(window, Qt.Key_D)  # leaving (autosave) writes nothing over it
     assert len(read_voc(folder / "frame_0002.xml").relations) == 12
+
+
+def test_images_copied_in_or_deleted_are_said_in_the_status_bar(make_window, tmp_path, qtbot):
+    from conftest import make_image
+
+    folder = folder_with_files(tmp_path)
+    window = make_window(folder)
+    make_image(folder / "frame_0009.png", SIZE)
+    os.unlink(folder / NAMES[0])  # the open one
+    bar = window.statusBar()
+    qtbot.waitUntil(lambda: "image folder changed" in bar.currentMessage(), timeout=FOLLOW_MS)
+    assert "1 image added and 1 removed, frame_0001.png among them" in bar.currentMessage()
