@@ -26,6 +26,7 @@ from PyQt5.QtGui import QColor
 from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
 
 from ...dataset import Dataset, FileInfo, Status, init_worker_process, review_batch
+from ...dataset_workers import worker_initargs
 from ...model import LabelSet
 
 PROPAGATED_COLOUR = QColor(190, 120, 0)  # carried by `propagate`, not yet looked at
@@ -73,7 +74,7 @@ class _StatusWorker(QObject):
             pool = ProcessPoolExecutor(
                 max_workers=1, mp_context=multiprocessing.get_context("spawn"),
                 initializer=init_worker_process,
-                initargs=(self.dataset.image_dir, self.dataset.save_dir, self.labels))
+                initargs=worker_initargs(self.dataset, self.labels))  # its save format too
             jobs = [(start, pool.submit(review_batch, chunk)) for start, chunk in self._chunks()]
             for start, job in jobs:
                 while not self.stopped:
