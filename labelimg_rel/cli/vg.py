@@ -174,18 +174,18 @@ def cmd_import(argv: Sequence[str]) -> int:
             ann.filename = base
             targets[target] = ann
     refuse_existing(list(targets), a.overwrite)
-    report.images = len(targets)
-    report.boxes = sum(len(ann.boxes) for ann in targets.values())
-    report.relations = sum(len(ann.relations) for ann in targets.values())
     unwritten = []
-    for target, ann in targets.items():
+    for target, ann in list(targets.items()):
         try:  # without --overwrite the target must still not exist when it is written
             write_annotation(target, ann, "import", UNCHECKED if a.overwrite else None)
         except AnnotationFileError as exc:
             unwritten.append(str(exc))
+            del targets[target]
+    report.images = len(targets)
+    report.boxes = sum(len(ann.boxes) for ann in targets.values())
+    report.relations = sum(len(ann.relations) for ann in targets.values())
     for line in unwritten:
         print(f"not written: {line}")
-    report.images -= len(unwritten)
     for line in report.skipped_images:
         print(f"skipped: {line}")
     for line in report.dangling:
