@@ -90,6 +90,41 @@ def state_dir(folder: str) -> str:
     return os.path.join(os.path.abspath(folder), STATE_DIR)
 
 
+def make_dir_like(path: str, model: str) -> None:
+    """Create folder ``path`` (and its parents) with the permissions of folder ``model``: in a
+    save dir teammates share through a group, they can write the lock and the history too."""
+    if os.path.isdir(path):
+        return
+    make_dirs(path)
+    try:
+        os.chmod(path, stat.S_IMODE(os.stat(model).st_mode))
+    except OSError:
+        pass  # not ours to change (created by a teammate meanwhile): it stays as it is
+
+
+def _open_lock(key: str) -> int:
+    """The lock file's descriptor; read-only when a teammate's lock file is not ours to write
+    (flock needs no write access)."""
+    path = os.path.join(key, LOCK_NAME)
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+    except PermissionError:
+        try:
+            return os.open(path, os.O_RDONLY)
+        except OSError as exc:
+            raise AnnotationFileError(key, f"cannot open the write lock: "
+                                           f"{exc.strerror or exc}") from exc
+    except OSError as exc:
+        raise AnnotationFileError(key, f"cannot open the write lock: "
+                                       f"{exc.strerror or exc}") from exc
+    try:
+        if os.fstat(fd).st_size == 0:  # new: as writable for the group as the folder is
+            os.fchmod(fd, 0o666 & stat.S_IMODE(os.stat(key).st_mode))
+    except OSError:
+        pass
+    return fd
+
+
 _thread_locks: dict[str, threading.RLock] = {}
 _held: threading.local = threading.local()
 _guard = threading.Lock()
@@ -113,12 +148,8 @@ def folder_lock(folder: str) -> Iterator[None]:
             finally:
                 depth[key] -= 1
             return
-        make_dirs(key)
-        try:
-            fd = os.open(os.path.join(key, LOCK_NAME), os.O_RDWR | os.O_CREAT, 0o666)
-        except OSError as exc:
-            raise AnnotationFileError(key, f"cannot open the write lock: "
-                                           f"{exc.strerror or exc}") from exc
+        make_dir_like(key, os.path.dirname(key))
+        fd = _open_lock(key)
         try:
             if fcntl is not None:
                 fcntl.flock(fd, fcntl.LOCK_EX)

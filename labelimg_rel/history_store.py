@@ -9,15 +9,16 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import os
 import re
 from dataclasses import dataclass
 from datetime import datetime, timezone
 
 from .annotation_bytes import content_counts
-from .atomic import atomic_write_text, make_dirs
+from .atomic import atomic_write_text
 from .errors import AnnotationFileError
-from .folder_state import folder_lock, state_dir
+from .folder_state import folder_lock, make_dir_like, state_dir
 
 HISTORY_DIR = "history"
 SETTINGS_NAME = "history.json"
@@ -27,6 +28,7 @@ DEFAULT_BYTES = 200 * 1024 * 1024
 ENV_VERSIONS, ENV_MB = "LABELIMG_REL_HISTORY_VERSIONS", "LABELIMG_REL_HISTORY_MB"
 OUTSIDE = "outside"  # bytes on disk that none of our writers wrote
 _TIME = "%Y%m%dT%H%M%S%fZ"
+_log = logging.getLogger(__name__)
 _NAME = re.compile(r"^(\d+)_(\d{8}T\d{12}Z)_([a-z]+)_b(\d+|-)_r(\d+|-)_([0-9a-f]{12})\.(\w+)$")
 
 
@@ -104,7 +106,7 @@ def set_limits(folder: str, limits: HistoryLimits) -> None:
     """Store the folder's limits (every writer of ours honours them) and prune to them now."""
     if limits.max_versions < 0 or limits.max_bytes < 0:
         raise ValueError("history limits must not be negative")
-    make_dirs(state_dir(folder))
+    make_dir_like(state_dir(folder), folder)
     with folder_lock(folder):
         atomic_write_text(os.path.join(state_dir(folder), SETTINGS_NAME), json.dumps(
             {"max_versions": limits.max_versions,
@@ -180,7 +182,8 @@ def _store(path: str, data: bytes, writer: str, counts: tuple[int, int] | None,
         return  # already the newest kept version
     root = history_root(folder)
     total = _read_total(root) + len(data)
-    make_dirs(stem_dir)
+    make_dir_like(root, state_dir(folder))
+    make_dir_like(stem_dir, root)
     index = existing[0].index + 1 if existing else 1
     when = datetime.now(timezone.utc).strftime(_TIME)
     b, r = ("-", "-") if counts is None else (str(counts[0]), str(counts[1]))
@@ -201,25 +204,29 @@ def _store(path: str, data: bytes, writer: str, counts: tuple[int, int] | None,
 
 def keep_replaced(path: str, old: bytes) -> None:
     """Keep the bytes a writer is about to replace, unless they are the newest kept version.
-    Raises AnnotationFileError when they cannot be kept (the write is then refused)."""
+    A history the writer cannot write (a teammate's folder without group write, a full disk)
+    does not block the save the user asked for: it is logged as a warning."""
     limits = limits_for(os.path.dirname(os.path.abspath(path)))
     if limits.max_versions <= 0:
         return
-    _store(path, old, OUTSIDE, content_counts(old, path), limits)
+    try:
+        _store(path, old, OUTSIDE, content_counts(old, path), limits)
+    except (AnnotationFileError, OSError) as exc:
+        _log.warning("history: the version %s replaces is not kept: %s", path, exc)
 
 
 def record_written(path: str, new: bytes, writer: str,
                    counts: tuple[int, int] | None = None) -> None:
-    """Keep what a writer of ours just wrote. The file is already written: a history that
-    cannot take it does not undo that (its next write keeps the bytes as ``outside``)."""
+    """Keep what a writer of ours just wrote (a history that cannot take it is logged; its
+    next write keeps these bytes as ``outside``)."""
     limits = limits_for(os.path.dirname(os.path.abspath(path)))
     if limits.max_versions <= 0:
         return
     try:
         _store(path, new, writer, counts if counts is not None else content_counts(new, path),
                limits)
-    except AnnotationFileError:
-        pass
+    except (AnnotationFileError, OSError) as exc:
+        _log.warning("history: %s is not kept: %s", path, exc)
 
 
 def _prune_count(stem_dir: str, max_versions: int, ext: str | None = None) -> int:
@@ -290,7 +297,7 @@ def _read_total(root: str) -> int:
 
 def _write_total(root: str, total: int) -> None:
     try:
-        make_dirs(root)
+        make_dir_like(root, os.path.dirname(root))
         with open(os.path.join(root, SIZE_NAME), "w", encoding="ascii") as fh:
             fh.write(f"{total}\n")
     except (OSError, AnnotationFileError):

@@ -63,9 +63,9 @@ def replace_annotation(path: str | os.PathLike[str],
     including a file that exists now but did not when it was read; AnnotationFileError /
     RefusedError as ``atomic_write_bytes`` does. The replaced bytes (when the history does not
     already hold them) and the new ones go to the folder's history, as written by ``writer``
-    (``counts``: the new version's boxes and relations, else counted from ``data``). The
-    replaced bytes are kept before they are replaced: when the history cannot keep them, the
-    write is refused. Returns the new file's stamp.
+    (``counts``: the new version's boxes and relations, else counted from ``data``); the
+    replaced bytes are kept before they are replaced (a history that cannot be written is
+    logged, not fatal). Returns the new file's stamp.
     """
     path = os.fspath(path)
     if os.path.islink(path):  # the link stays a link; its target is the file replaced
