@@ -46,7 +46,8 @@ class DiskFollow(QObject):
         self.watch.changed.connect(self.files_changed)
         self.watch.images_changed.connect(self.images_changed)
         self._by_stem: dict[str, list[str]] = {}
-        self._queue: list[str] = []
+        self._queue: list[str] = []  # file-list rows to re-read, in order, each once
+        self._queued: set[str] = set()
         self._drain = QTimer(self)
         self._drain.setInterval(0)
         self._drain.timeout.connect(self._drain_some)
@@ -66,6 +67,7 @@ class DiskFollow(QObject):
     def _dataset_changed(self) -> None:
         ds = self.w.files_panel.model.dataset
         self._queue.clear()
+        self._queued.clear()
         if ds is None:
             self.watch.stop()
             self._by_stem = {}
@@ -96,8 +98,7 @@ class DiskFollow(QObject):
             for name in self._by_stem.get(stem, ()):
                 if name == current:
                     self.check_current()
-                if name not in self._queue:  # the open image's row too, unless edited
-                    self._queue.append(name)
+                self._enqueue(name)  # the open image's row too, unless edited
         if self._queue and not self._drain.isActive():
             self._drain.start()
 
@@ -115,9 +116,15 @@ class DiskFollow(QObject):
                 f"The image folder changed since it was opened: {' and '.join(parts)}; "
                 "File → Open Dir (Ctrl+U) lists it anew", 15000)
 
+    def _enqueue(self, name: str) -> None:
+        if name not in self._queued:
+            self._queued.add(name)
+            self._queue.append(name)
+
     def _drain_some(self) -> None:
         ds, model = self.dataset, self.w.files_panel.model
         chunk, self._queue = self._queue[:ROWS_PER_TICK], self._queue[ROWS_PER_TICK:]
+        self._queued.difference_update(chunk)
         if ds is not None:
             for name in chunk:
                 if name != self.w.current or not self.w.doc.is_dirty():
@@ -168,6 +175,6 @@ class DiskFollow(QObject):
         lost = w.repairs.lost_message()  # what the other tool dropped, if it did
         w.statusBar().showMessage(lost or f"{shown} changed on disk (another program or "
                                           "annotator): reloaded", 15000)
-        if w.current is not None and w.current not in self._queue:
-            self._queue.append(w.current)  # its file-list row follows the file too
+        if w.current is not None:
+            self._enqueue(w.current)  # its file-list row follows the file too
             self._drain.start()
