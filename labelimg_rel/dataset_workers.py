@@ -22,7 +22,8 @@ from .model import ImageAnnotation, LabelSet
 
 _CHILD_DATASET: tuple[DatasetFiles, LabelSet | None] | None = None
 
-Loaded = tuple["ImageAnnotation | VGRecord | None", "str | None", "tuple[str, ...]"]
+# (annotation or record or None, error or None, notes), per image
+Loaded = tuple[ImageAnnotation | VGRecord | None, str | None, tuple[str, ...]]
 
 
 def worker_initargs(dataset: DatasetFiles, labels: LabelSet | None

@@ -59,6 +59,11 @@ def test_labelimg_save_is_reported_and_relations_come_back_on_the_same_boxes(lab
     assert ("relations_lost: saved by another tool without relations: 4 relations can be "
             "restored") in out
 
+    assert main(["history", xml]) == 1  # the table, and what the last line says was lost
+    assert capsys.readouterr().out.splitlines()[-1].endswith(
+        "4 relations can be restored from version #1 (window); `labelimg-rel history FILE "
+        "--restore-relations`")
+
     assert main(["history", xml, "--restore-relations"]) == 0
     out = capsys.readouterr().out
     assert "box #1 'red container' = kept #1 (IoU 0.99)" in out  # LabelImg moved 0 -> 1
