@@ -196,8 +196,8 @@ def _store(path: str, data: bytes, writer: str, counts: tuple[int, int] | None,
         raise AnnotationFileError(target, f"cannot keep the version in the history: "
                                           f"{exc.strerror or exc}") from exc
     total -= _prune_count(stem_dir, limits.max_versions, ext)
-    if total > limits.max_bytes:
-        _prune_size(root, limits.max_bytes)
+    if total > limits.max_bytes:  # down to 90 %: the next full scan is many writes away
+        _prune_size(root, limits.max_bytes * 9 // 10)
     else:
         _write_total(root, total)
 
@@ -247,7 +247,8 @@ def _prune_count(stem_dir: str, max_versions: int, ext: str | None = None) -> in
 
 def _prune_size(root: str, max_bytes: int) -> None:
     """Drop the folder's oldest versions until the history fits ``max_bytes``; each file's
-    newest version stays."""
+    newest version stays. A scan of the whole history: the writers call it only when the
+    running total (``.size``) passes the bound."""
     everything: list[Version] = []
     newest: set[str] = set()
     try:

@@ -143,3 +143,19 @@ def test_history_keep_sets_the_folders_bound_for_every_writer(folders, capsys):
         dataset.save("f0.png", _ann("f0.png", boxes=k + 1), force=True)
     assert len(versions(str(labels / "f0.xml"))) == 2
     capsys.readouterr()
+
+
+def test_writers_keep_the_folders_history_within_its_size_bound(folders):
+    images, labels = folders
+    dataset = Dataset(images, labels)
+    dataset.save("f0.png", _ann("f0.png", boxes=3))
+    size = versions(str(labels / "f0.xml"))[0].size
+    set_limits(str(labels), HistoryLimits(max_versions=100, max_bytes=size * 4))
+    for k in range(12):
+        name = f"f{k % 3}.png"
+        dataset.load(name)
+        dataset.save(name, _ann(name, boxes=3 + k % 2))
+    kept = [v for n in ("f0", "f1", "f2") for v in versions(str(labels / f"{n}.xml"))]
+    assert sum(v.size for v in kept) <= size * 4 + 3 * 40  # a few bytes more per box count
+    assert len(kept) >= 3 and all(versions(str(labels / f"{n}.xml"))  # each keeps its newest
+                                  for n in ("f0", "f1", "f2"))
