@@ -18,9 +18,10 @@ API:
   images' entries of the file as it is at that moment.
 - ``folder_lock(folder)``: the lock itself, for code that must hold it over several steps.
 
-Where ``fcntl`` does not exist (Windows) the lock is a no-op: the check then still refuses what
-it sees changed, only the race window is back. Locks on NFS work where the kernel supports
-flock over NFS (Linux since 2.6.12).
+Where ``fcntl`` does not exist (Windows) the lock only orders this process's threads: the
+check still refuses what it sees changed, only the race between processes is back. Locks on NFS
+work where the kernel supports flock over NFS (Linux since 2.6.12). Other tools (LabelImg,
+scripts) do not take the lock; what our writers replace of theirs is kept in the history.
 """
 
 from __future__ import annotations
