@@ -68,6 +68,9 @@ def replace_annotation(path: str | os.PathLike[str],
     replaced bytes are kept before they are replaced (a history that cannot be written is
     logged, not fatal). Returns the new file's stamp.
     """
+    if not writer.isascii() or not writer.isalpha() or not writer.islower():
+        raise ValueError(f"writer must be a lower-case word (the history's names carry it), "
+                         f"not {writer!r}")
     path = os.fspath(path)
     if os.path.islink(path):  # the link stays a link; its target is the file replaced
         path = os.path.realpath(path)
