@@ -18,9 +18,10 @@ API:
   images' entries of the file as it is at that moment.
 - ``folder_lock(folder)``: the lock itself, for code that must hold it over several steps.
 
-Where ``fcntl`` does not exist (Windows) the lock is a no-op: the check then still refuses what
-it sees changed, only the race window is back. Locks on NFS work where the kernel supports
-flock over NFS (Linux since 2.6.12).
+Where ``fcntl`` does not exist (Windows) the lock only orders this process's threads: the
+check still refuses what it sees changed, only the race between processes is back. Locks on NFS
+work where the kernel supports flock over NFS (Linux since 2.6.12). Other tools (LabelImg,
+scripts) do not take the lock; what our writers replace of theirs is kept in the history.
 """
 
 from __future__ import annotations
@@ -67,6 +68,9 @@ def replace_annotation(path: str | os.PathLike[str],
     replaced bytes are kept before they are replaced (a history that cannot be written is
     logged, not fatal). Returns the new file's stamp.
     """
+    if not writer.isascii() or not writer.isalpha() or not writer.islower():
+        raise ValueError(f"writer must be a lower-case word (the history's names carry it), "
+                         f"not {writer!r}")
     path = os.fspath(path)
     if os.path.islink(path):  # the link stays a link; its target is the file replaced
         path = os.path.realpath(path)
