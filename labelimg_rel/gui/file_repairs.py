@@ -72,6 +72,11 @@ class FileRepairs(QObject):
             name, repeats = self._loaded
             self._loaded = None
             self.repeats[:] = repeats if name == doc.name else []
+            if self.repeats:
+                n = len(self.repeats)
+                self.w.statusBar().showMessage(
+                    f"{os.path.basename(doc.source_path or '')} repeats {n} identical "
+                    f"relation{'s' if n != 1 else ''}: shown once (Issues dock: Fix)", 10000)
         elif not doc.name:
             self.repeats.clear()
         # else: a whole-model undo step on the same image; its notes stay

@@ -30,6 +30,7 @@ def test_a_repeated_relation_is_shown_once_and_fixed_with_one_action(make_window
     panel = window.issues_panel
     assert panel.issues[0].kind == "duplicate relation" and panel.fix_button.isVisible()
     assert "kept once" in panel.issues[0].message
+    assert "a.xml repeats 1 identical relation: shown once" in window.statusBar().currentMessage()
     qtbot.mouseClick(panel.fix_button, Qt.LeftButton)
     assert window.doc.is_dirty() and window.doc.undo_stack.count() == 1
     assert not panel.fix_button.isVisible()
