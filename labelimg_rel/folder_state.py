@@ -67,21 +67,30 @@ class FileStamp:
 
 def read_current(path: str) -> tuple[bytes, FileStamp] | None:
     """The file's bytes and their stamp, read once (so the stamp is of exactly these bytes),
-    or None when there is no file. A FIFO or folder is refused without blocking."""
+    or None when there is no file. Opened non-blocking and checked on the descriptor, so a
+    FIFO or device put there is refused without waiting; an oversized file is never read."""
     try:
-        st = os.stat(path)
-        if not stat.S_ISREG(st.st_mode):  # a FIFO would block the open forever
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        why = "is a directory, expected a file" if os.path.isdir(path) else \
+            f"cannot read: {exc.strerror or exc}"
+        raise AnnotationFileError(path, why) from exc
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
             raise AnnotationFileError(path, "is not a regular file")
         if st.st_size > MAX_ANNOTATION_BYTES:  # refused by the readers too: never read
             raise AnnotationFileError(path, f"is {size_text(st.st_size)}, larger than the "
                                             f"{size_text(MAX_ANNOTATION_BYTES)} an "
                                             "annotation file may be; not read")
-        with open(path, "rb") as fh:
+        with os.fdopen(os.dup(fd), "rb") as fh:
             data = fh.read(MAX_ANNOTATION_BYTES + 1)
-    except FileNotFoundError:
-        return None
     except OSError as exc:
         raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
+    finally:
+        os.close(fd)
     return data, FileStamp.of_bytes(data, st.st_mtime_ns)
 
 
