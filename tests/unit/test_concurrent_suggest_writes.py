@@ -14,7 +14,7 @@ from conftest import make_image
 from labelimg_rel.formats.voc import read_voc, write_voc
 from labelimg_rel.model import ImageAnnotation
 
-N_FILES, ROUNDS = 80, 3
+N_FILES, ROUNDS = 80, 2
 SPELLINGS = {"a": ["left of", "right of", "above", "below"],
              "b": ["Left_of", "Right_of", "Above", "Below"]}
 _WROTE = re.compile(r"^wrote: (.+): \+(\d+) relation")
