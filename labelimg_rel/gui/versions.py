@@ -5,6 +5,7 @@ file write: the user sees it, can undo it, and saves it like any edit (a conflic
 
 from __future__ import annotations
 
+import hashlib
 import os
 from typing import TYPE_CHECKING
 
@@ -63,7 +64,21 @@ class FileVersions(QObject):
         if not paths:
             self.panel.clear()
             return
-        self.panel.show_versions(", ".join(os.path.basename(p) for p in paths), self.found())
+        found = self.found()
+        self.panel.show_versions(", ".join(os.path.basename(p) for p in paths), found)
+        newest = {path: v for path, v in reversed(found)}  # each file's newest kept version
+        if any(not self._on_disk_is(path, v) for path, v in newest.items()):
+            self.panel.note.setText(self.panel.note.text() + ". The file on disk now is none "
+                                    "of them (another program wrote it); it is kept before a "
+                                    "writer of ours replaces it")
+
+    @staticmethod
+    def _on_disk_is(path: str, version: Version) -> bool:
+        try:
+            with open(path, "rb") as fh:
+                return hashlib.sha256(fh.read()).hexdigest()[:len(version.sha)] == version.sha
+        except OSError:
+            return True  # no file: nothing unkept to speak of
 
     def show(self) -> None:
         self.dock.show()

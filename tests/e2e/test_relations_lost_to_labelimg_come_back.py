@@ -61,6 +61,8 @@ def test_relations_labelimg_stripped_come_back_with_one_action(make_window, tmp_
     assert "saved by another tool without relations: 5 relations can be restored" in message
     panel = window.issues_panel
     assert panel.issues[0].kind == "relations_lost" and panel.fix_button.isVisible()
+    window.versions.show()  # LabelImg's bytes are not among the kept versions, and it says so
+    assert "file on disk now is none of them" in window.versions.panel.note.text()
 
     steps = window.doc.undo_stack.count()
     qtbot.mouseClick(panel.fix_button, Qt.LeftButton)
