@@ -13,15 +13,17 @@ import json
 import os
 from collections.abc import Sequence
 
+from ..atomic import sweep_folders
 from ..dataset import SAVE_FORMATS
-from ..dataset_saving import write_annotation
-from ..errors import AnnotationFileError, RefusedError
+from ..errors import RefusedError
 from ..export import DEFAULT_TEST_FRACTION, DICTS_NAME, H5_NAME, ExportOptions, export_vg
 from ..formats.camera_file import load_camera
+from ..formats.common import short
 from ..formats.vg import read_vg
-from ..locked_write import UNCHECKED
+from ..formats.voc import write_voc
 from ..model import ImageAnnotation
 from ..paths import load_label_set
+from ..staged_writes import StagedFolder
 from .common import (
     EXIT_FOUND,
     EXIT_OK,
@@ -33,6 +35,7 @@ from .common import (
     existing_dir,
     existing_file,
     load_pose_arg,
+    name_max,
     open_dataset,
     output_name,
     refuse_existing,
@@ -161,31 +164,39 @@ def cmd_import(argv: Sequence[str]) -> int:
         raise CliError(f"{a.vg_dir}: no images in the VG files")
     if os.path.exists(a.out) and not os.path.isdir(a.out):
         raise CliError(f"{a.out}: is a file, expected a folder")
+    sweep_folders(a.out)
     targets: dict[str, ImageAnnotation] = {}
+    longest = name_max(a.out)
     for ann in anns:
         base = output_name(ann.filename)
         target = os.path.join(a.out, os.path.splitext(base)[0] + ".xml") if base else None
         if target is None:
             report.skipped_images.append(f"{ann.filename!r}: file name is not a plain name "
                                          "inside the output folder")
+        elif len(os.fsencode(os.path.basename(target))) > longest:
+            report.skipped_images.append(f"{short(ann.filename)}: its annotation file name "
+                                         f"would be longer than the {longest} bytes the file "
+                                         "system allows")
         elif target in targets:
             report.skipped_images.append(f"{ann.filename!r}: a second image named {base}")
         elif base is not None:
             ann.filename = base
             targets[target] = ann
     refuse_existing(list(targets), a.overwrite)
-    unwritten = []
-    for target, ann in list(targets.items()):
-        try:  # without --overwrite the target must still not exist when it is written
-            write_annotation(target, ann, "import", UNCHECKED if a.overwrite else None)
-        except AnnotationFileError as exc:
-            unwritten.append(str(exc))
-            del targets[target]
     report.images = len(targets)
     report.boxes = sum(len(ann.boxes) for ann in targets.values())
     report.relations = sum(len(ann.relations) for ann in targets.values())
-    for line in unwritten:
-        print(f"not written: {line}")
+    # All or nothing, and the move into place is one locked step with the check: a file
+    # another writer created meanwhile is not replaced (listed, exit 1) unless --overwrite.
+    with StagedFolder(a.out, writer="import", replace=a.overwrite) as stage:
+        for target, ann in targets.items():
+            write_voc(ann, stage.path(os.path.basename(target)))
+    for exc in stage.conflicts:
+        print(f"not written: {exc}")
+        lost = targets.pop(os.path.join(a.out, os.path.basename(exc.path)))
+        report.images -= 1
+        report.boxes -= len(lost.boxes)
+        report.relations -= len(lost.relations)
     for line in report.skipped_images:
         print(f"skipped: {line}")
     for line in report.dangling:
@@ -193,4 +204,4 @@ def cmd_import(argv: Sequence[str]) -> int:
     print(f"imported {report.images} image(s), {report.boxes} boxes, {report.relations} "
           f"relations into {a.out}; {len(report.skipped_images)} images skipped, "
           f"{len(report.dangling)} relationships to missing objects dropped")
-    return EXIT_FOUND if report.problems or unwritten else EXIT_OK
+    return EXIT_FOUND if report.problems or stage.conflicts else EXIT_OK
