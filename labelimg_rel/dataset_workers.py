@@ -12,18 +12,20 @@ dropped, the frame stays, and a note says ``duplicate relation ... kept once``.
 
 from __future__ import annotations
 
+from typing import Any
+
 from .dataset_listing import DatasetFiles, FileInfo
 from .errors import AnnotationFileError
 from .formats.common import read_file_bytes
 from .formats.vg import VGRecord, vg_record
 from .formats.vg_from_voc import voc_vg_record
 from .formats.voc import parse_voc
-from .model import ImageAnnotation, LabelSet
+from .model import LabelSet
 
 _CHILD_DATASET: tuple[DatasetFiles, LabelSet | None] | None = None
 
-# (annotation or record or None, error or None, notes), per image
-Loaded = tuple[ImageAnnotation | VGRecord | None, str | None, tuple[str, ...]]
+# (the ImageAnnotation, or with ``vg`` the VGRecord, or None; error or None; notes), per image
+Loaded = tuple[Any, str | None, tuple[str, ...]]
 
 
 def worker_initargs(dataset: DatasetFiles, labels: LabelSet | None

@@ -13,6 +13,7 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 
+from ..atomic import sweep_folders
 from ..dataset import load_annotation, natural_key
 from ..dataset_saving import write_annotation
 from ..errors import AnnotationFileError
@@ -130,21 +131,26 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         else:
             targets[path] = target
     refuse_existing(list(targets.values()), a.overwrite)
-    ok = bad = boxes = rels = 0
+    ok = bad = unwritten = boxes = rels = 0
     flagged: list[str] = []
     counts = FlagCounts()
+    sweep_folders(a.out)
     for path in collisions:
         print(f"error: {path}: another source file has the same name; skipped", file=sys.stderr)
         bad += 1
     for path, target in targets.items():
         try:
             ann = load_annotation(path, image_dirs)
-            # Without --overwrite the target must still not exist when it is written.
-            write_annotation(target, ann, "convert", UNCHECKED if a.overwrite else None,
-                             whole_file=True)
         except AnnotationFileError as exc:
             print(f"error: {exc}", file=sys.stderr)
             bad += 1
+            continue
+        try:
+            _write_converted(ann, target, a.overwrite)
+        except AnnotationFileError as exc:  # our write failed or lost, not the source's read
+            print(f"not written: {exc} (converted from {path}; fix the output folder and run "
+                  "again)", file=sys.stderr)
+            unwritten += 1
             continue
         for note in rounding_notes(ann, "voc") if a.to == "voc" else []:
             print(f"note: {target}: {note}")
@@ -157,10 +163,12 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         print(line)
     detail = f" ({counts.summary()})" if counts.total else ""
     print(f"converted {ok} file(s) to {a.to} in {a.out}: {boxes} boxes, {rels} relations, "
-          f"{len(flagged)} flagged{detail}, {bad} unreadable")
-    if bad and not ok:
-        return EXIT_BAD_INPUT
-    return EXIT_FOUND if bad else EXIT_OK
+          f"{len(flagged)} flagged{detail}, {bad} unreadable"
+          + (f", {unwritten} not written" if unwritten else ""))
+    if (bad or unwritten) and not ok:  # a failure: the last line says so, as every exit 2
+        raise CliError(f"{a.out}: nothing converted ({bad} unreadable, {unwritten} not "
+                       "written)")
+    return EXIT_FOUND if bad or unwritten else EXIT_OK
 
 
 def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:
@@ -177,6 +185,12 @@ def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:
         out.append(f"flagged {path}: unresolved: <{un.subject_label}, {un.predicate}, "
                    f"{un.object_label}>: {un.reason}")
     return out
+
+
+def _write_converted(ann: ImageAnnotation, target: str, overwrite: bool) -> None:
+    """The converted file, in the format its extension names, through the locked writer: without
+    --overwrite the target must still not exist when it is written."""
+    write_annotation(target, ann, "convert", UNCHECKED if overwrite else None, whole_file=True)
 
 
 COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
