@@ -113,8 +113,8 @@ class DiskFollow(QObject):
             parts.append(f"{len(removed)} removed{gone}")
         if parts:
             self.w.statusBar().showMessage(
-                f"The image folder changed since it was opened: {' and '.join(parts)}; "
-                "File → Open Dir (Ctrl+U) lists it anew", 15000)
+                f"Image folder changed since opened: {' and '.join(parts)}; Ctrl+U lists it "
+                "anew", 15000)
 
     def _enqueue(self, name: str) -> None:
         if name not in self._queued:
@@ -164,9 +164,8 @@ class DiskFollow(QObject):
             return
         shown = os.path.basename(w.doc.source_path or self.dataset.save_path(w.current))
         if w.doc.is_dirty():
-            w.statusBar().showMessage(
-                f"{shown} changed on disk (another program or annotator): your edits are kept; "
-                "saving will ask whose version wins", 10000)
+            w.statusBar().showMessage(f"{shown} changed on disk: your edits are kept, the "
+                                      "save will ask whose version wins", 10000)
             self._source_stamp = _stamp(w.doc.source_path)  # said once per change
             return
         self.reloads += 1

@@ -130,5 +130,5 @@ def test_images_copied_in_or_deleted_are_said_in_the_status_bar(make_window, tmp
     make_image(folder / "frame_0009.png", SIZE)
     os.unlink(folder / NAMES[0])  # the open one
     bar = window.statusBar()
-    qtbot.waitUntil(lambda: "image folder changed" in bar.currentMessage(), timeout=FOLLOW_MS)
+    qtbot.waitUntil(lambda: "Image folder changed" in bar.currentMessage(), timeout=FOLLOW_MS)
     assert "1 image added and 1 removed, frame_0001.png among them" in bar.currentMessage()
