@@ -1,9 +1,10 @@
 """Pose loading and sync speed: python benchmarks/bench_poses.py [--rows N] [--values V] ...
 
 Writes a `rostopic echo -p` PoseStamped CSV and a TUM trajectory of N rows each at 100 Hz (reused
-if present), loads each R times (numpy column reader; the median is reported) and each once more
-with the streaming reader alone (which must give the same bits), and syncs M image stamps at
-5 Hz with jitter. ``--values realistic`` (the default) writes what real tools write: rostopic's
+if present), loads each R times with load_poses (pandas' C parser where installed; the median is
+reported) and each once more with the streaming reader alone (which must give the same bits),
+times the libraries alone on the same files (pandas, pyarrow where installed, np.loadtxt: the
+``*_rows_per_s`` baselines), and syncs M image stamps at 5 Hz with jitter. ``--values realistic`` (the default) writes what real tools write: rostopic's
 Python repr floats (16-17 significant digits) of a seeded random-walk position and random unit
 quaternions, and a TUM file as evo writes it (numpy.savetxt's '%.18e' for every number, stamps
 included, no header); ``--values fixed`` writes '%.6f'-style values, the easy case of a
@@ -110,6 +111,64 @@ def timed_load(path: str, streaming: bool = False, repeat: int = 1):  # noqa: AN
         poses._load_fast = saved
 
 
+def _best(fn, repeat: int) -> float:  # noqa: ANN001 - a callable of no argument
+    """Median seconds of ``repeat`` calls of ``fn``."""
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def baselines(csv_path: str, tum_path: str, rows: int, repeat: int) -> dict[str, object]:
+    """Rows/s of the libraries themselves on the same files, reading the columns we read:
+    pandas' C parser (stamps as int64 for rostopic, as text for TUM, values round-trip
+    exact), pyarrow's CSV reader where installed, and np.loadtxt (float stamps: not exact,
+    a speed reference only). A library that is missing gives None."""
+    out: dict[str, object] = {}
+    try:
+        import pandas as pd
+    except ImportError:
+        pd = None
+    if pd is not None:
+        out["pandas_rows_per_s"] = round(rows / _best(lambda: pd.read_csv(
+            csv_path, usecols=[2, 4, 5, 6], dtype={2: "int64"}, engine="c",
+            float_precision="round_trip", header=0), repeat))
+        out["pandas_tum_rows_per_s"] = round(rows / _best(lambda: pd.read_csv(
+            tum_path, sep=" ", header=None, usecols=[0, 1, 2, 3], dtype={0: str},
+            engine="c", float_precision="round_trip", comment="#"), repeat))
+    try:
+        from pyarrow import csv as pa_csv
+    except ImportError:
+        pa_csv = None
+    if pa_csv is not None:
+        import pyarrow as pa
+
+        def arrow_csv() -> None:
+            pa_csv.read_csv(csv_path, convert_options=pa_csv.ConvertOptions(
+                include_columns=["field.header.stamp", "field.pose.position.x",
+                                 "field.pose.position.y", "field.pose.position.z"]))
+
+        def arrow_tum() -> None:
+            pa_csv.read_csv(tum_path, read_options=pa_csv.ReadOptions(
+                autogenerate_column_names=True, skip_rows=0),
+                parse_options=pa_csv.ParseOptions(delimiter=" "),
+                convert_options=pa_csv.ConvertOptions(
+                    include_columns=["f0", "f1", "f2", "f3"],
+                    column_types={"f0": pa.string()}))
+
+        out["pyarrow_rows_per_s"] = round(rows / _best(arrow_csv, repeat))
+        out["pyarrow_tum_rows_per_s"] = round(rows / _best(arrow_tum, repeat))
+    else:
+        out["pyarrow_rows_per_s"] = out["pyarrow_tum_rows_per_s"] = None
+    out["loadtxt_rows_per_s"] = round(rows / _best(lambda: np.loadtxt(
+        csv_path, delimiter=",", skiprows=1, usecols=(2, 4, 5, 6)), 1))
+    out["loadtxt_tum_rows_per_s"] = round(rows / _best(lambda: np.loadtxt(
+        tum_path, usecols=(0, 1, 2, 3)), 1))
+    return out
+
+
 def peak_mb(path: str, streaming: bool = False) -> float:
     """The most one load had allocated at once, in MB (the track it returns included)."""
     tracemalloc.start()
@@ -146,6 +205,7 @@ def run(rows: int, images: int, folder: str, repeat: int = 3,
     del slow_track
     peaks = {"fast_load_peak_mb": peak_mb(path), "tum_load_peak_mb": peak_mb(tum),
              "streaming_load_peak_mb": peak_mb(path, streaming=True)}
+    libraries = baselines(path, tum, len(track), repeat)
     rng = np.random.default_rng(0)
     period = (int(track.stamps_ns[-1]) - T0) // images  # spread the frames over the recording
     stamps = T0 + np.arange(images, dtype=np.int64) * period + \
@@ -165,7 +225,7 @@ def run(rows: int, images: int, folder: str, repeat: int = 3,
             "streaming_rows_per_s": round(len(track) / stream_s),
             "tum_streaming_rows_per_s": round(len(tum_track) / tum_stream_s),
             "load_avg_1m": round(load_avg, 2), "load_avg_1m_end": round(os.getloadavg()[0], 2),
-            **peaks,
+            **libraries, **peaks,
             "max_rss_mb_fast_loads": round(rss_fast, 1), "sync_ms": round(sync_s * 1e3, 2),
             "sync_interpolate_ms": round(interp_s * 1e3, 2),
             "matched": int(res.matched.sum()),

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .formats.poses import PoseTrack
+from .pose_track import PoseTrack
 from .sync import sync
 
 FORMAT = "labelimg-rel-camera"

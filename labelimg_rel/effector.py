@@ -9,8 +9,8 @@ from collections.abc import Callable
 import numpy as np
 
 from .camera import Camera
-from .formats.poses import PoseTrack
 from .model import ImageAnnotation, LabelSet
+from .pose_track import PoseTrack
 from .spatial import in_set, pairs_from_matrix, point_predicate_matrix, spatial_names
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 

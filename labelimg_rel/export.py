@@ -31,10 +31,10 @@ from .errors import AnnotationFileError, RefusedError
 from .export_sgb import next_image_id
 from .formats import sgg_h5
 from .formats.fast_json import json_text
-from .formats.poses import PoseTrack
 from .formats.vg import VG_FILES, VGRecord, build_vg, vg_record
 from .model import LabelSet
 from .pose_session import PoseSession
+from .pose_track import PoseTrack
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 
 H5_NAME, DICTS_NAME = "VG-SGG-with-attri.h5", "VG-SGG-dicts-with-attri.json"

@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .formats.poses import PoseTrack
 from .model import RobotPosition
+from .pose_track import PoseTrack
 from .sync import DEFAULT_TOLERANCE_MS, SyncResult, sync_images
 
 

@@ -11,8 +11,8 @@ from typing import Any
 
 from .dataset import Dataset
 from .errors import AnnotationFileError
-from .formats.poses import PoseTrack
 from .model import LabelSet
+from .pose_track import PoseTrack
 from .review import review
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .formats.poses import PoseTrack
 from .model import RobotPosition
+from .pose_track import PoseTrack
 
 DEFAULT_TOLERANCE_MS = 20.0
 

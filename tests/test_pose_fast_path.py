@@ -1,14 +1,16 @@
-"""The numpy column reader gives exactly what the streaming reader gives, on every file: the
-same stamps (exact int64), the same bits of every coordinate, the same report and frame id, or
-the same refusal. Common layouts take the fast path; anything irregular falls back."""
+"""The pandas reader gives exactly what the streaming reader gives, on every file: the same
+stamps (exact int64), the same bits of every coordinate, the same report and frame id, or the
+same refusal. Common layouts take the fast path; anything irregular falls back, and so does
+every file when pandas is not installed."""
 
 import random
+import sys
 
 import numpy as np
 import pytest
 
 from labelimg_rel.errors import AnnotationFileError
-from labelimg_rel.formats import pose_columns, poses
+from labelimg_rel.formats import poses
 from labelimg_rel.formats.poses import load_poses
 from tests.fuzz_corpus import pose_family
 from tests.test_pose_loading import layouts
@@ -133,21 +135,47 @@ def test_fast_path_equals_streaming_reader_on_the_fuzz_corpus(tmp_path, monkeypa
                                   "ros2_secs_nsecs", "layout_rostopic-odometry", "layout_euroc",
                                   "rostopic_spaces", "rostopic_sci"])
 def test_common_layouts_take_the_fast_path(tmp_path, monkeypatch, name):
+    pytest.importorskip("pandas")
     path = tmp_path / "p.csv"
     path.write_text(variants()[name])
     monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
     assert len(load_poses(path)) > 0
 
 
-def test_blocks_split_mid_file_and_limits(tmp_path, monkeypatch):
+def test_the_row_limit_is_kept_on_the_fast_path(tmp_path, monkeypatch):
+    pytest.importorskip("pandas")
     rng = random.Random(3)
     path = tmp_path / "p.csv"
     path.write_text(rostopic(rng, 3000))
-    monkeypatch.setattr(pose_columns, "BLOCK", 1000)  # many blocks, lines cut at block ends
     fast, slow = outcome(path, monkeypatch, True), outcome(path, monkeypatch, False)
     assert fast == slow and fast[6] == 3000
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
+    assert len(load_poses(path, max_rows=3000)) == 3000
     with pytest.raises(AnnotationFileError, match="more than 2,999 pose rows"):
         load_poses(path, max_rows=2999)
+
+
+@pytest.mark.parametrize("name", ["rostopic", "tum", "rostopic_bad_row"])
+def test_without_pandas_the_streaming_reader_reads_every_file(tmp_path, monkeypatch, name):
+    path = tmp_path / "p.csv"
+    path.write_text(variants()[name])
+    with_pandas = outcome(path, monkeypatch, True)
+    monkeypatch.setitem(sys.modules, "pandas", None)  # import pandas now raises ImportError
+    used = []
+    real = poses._load_stream
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: used.append(1) or real(*a))
+    assert outcome(path, monkeypatch, True) == with_pandas and used == [1]
+
+
+def test_a_nul_byte_past_the_first_block_goes_to_the_streaming_reader(tmp_path, monkeypatch):
+    lines = rostopic(random.Random(5), 4000).splitlines(keepends=True)
+    path = tmp_path / "p.csv"
+    path.write_bytes("".join(lines[:3000]).encode() + lines[3000]
+                     .replace("base_link,", "base_link,1\x00")
+                     .encode() + "".join(lines[3001:]).encode())
+    got = outcome(path, monkeypatch, True)
+    assert got == outcome(path, monkeypatch, False)
+    assert got[7] == 1 and got[8] == [3001]  # skipped, with its line number
 
 
 def test_exact_stamps_beyond_float_precision(tmp_path):

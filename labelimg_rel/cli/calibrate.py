@@ -25,8 +25,8 @@ from ..dataset import list_images
 from ..errors import AnnotationFileError
 from ..formats.camera_file import save_camera
 from ..formats.image_stamps import load_image_stamps
-from ..formats.poses import PoseTrack
 from ..images import image_size
+from ..pose_track import PoseTrack
 from ..sync import DEFAULT_TOLERANCE_MS, stamps_for_images, sync
 from .common import (
     EXIT_BAD_INPUT,

@@ -10,8 +10,8 @@ import time
 from typing import NoReturn, overload
 
 from ..dataset import Dataset
-from ..formats.poses import PoseTrack
 from ..images import IMAGE_EXTENSIONS
+from ..pose_track import PoseTrack
 
 EXIT_OK, EXIT_FOUND, EXIT_BAD_INPUT = 0, 1, 2
 

@@ -8,7 +8,8 @@ import stat
 from collections.abc import Callable
 
 from ..errors import AnnotationFileError
-from .poses import PoseTrack, load_poses
+from ..pose_track import PoseTrack
+from .poses import load_poses
 
 BAG_SUFFIXES = (".bag", ".db3", ".mcap")
 ROS1_MAGIC = b"#ROSBAG V2.0\n"

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import AnnotationFileError, ChoiceNeeded
-from .poses import LoadReport, PoseTrack
+from ..pose_track import LoadReport, PoseTrack
 from .rosbag_images import ExtractReport, extract_images
 from .rosbag_io import (
     Bag,

@@ -23,10 +23,10 @@ from PyQt5.QtWidgets import (
 
 from ...errors import ChoiceNeeded
 from ...formats.pose_sources import is_bag, load_pose_source
-from ...formats.poses import PoseTrack
 from ...formats.rosbag_io import ReadCancelled
 from ...model import RobotPosition
 from ...pose_session import PoseSession
+from ...pose_track import PoseTrack
 from ...sync import DEFAULT_TOLERANCE_MS, SyncResult
 
 

@@ -1,0 +1,177 @@
+"""The fast pose table reader: pandas' C parser (the ``[fast]`` extra) reads the needed columns.
+
+Values are read by pandas as float64 (bit for bit what Python's float() gives: checked against
+the streaming reader in the tests). Stamps are read as int64 where they are integers that no
+float64 could have given (exact), else as text, turned into int64 nanoseconds with integer
+arithmetic on the digits (never through a float), unusual spellings through the streaming
+reader's own converter. A file that is not plain (a quote or comment mark, a row pandas splits
+otherwise, a value it refuses, a non-finite value) gives None, and so does every file without
+pandas: the streaming reader then reads it, skipping and counting bad rows by line number.
+"""
+
+from __future__ import annotations
+
+import codecs
+import csv
+import io
+import os
+from typing import Any
+
+import numpy as np
+
+from ..pose_track import LoadReport, PoseTrack
+from ._pose_layout import ISO, NS, Plan, converter, plan_columns, read_header, unit_from_magnitude
+from ._pose_stream import too_many, track
+from ._stamp_digits import text_stamps
+from .common import INT64_MAX
+
+_HEAD = 1 << 16  # bytes read to find the header and the first row
+_SCAN = 1 << 24  # bytes a block when looking for quotes and comment marks
+_INT = frozenset(b"0123456789-")
+
+
+def load_fast(fh: io.BufferedReader, path: str, prefer: str, max_rows: int) -> PoseTrack | None:
+    """The track read by pandas, or None when pandas is missing or the file is not plain."""
+    try:
+        import pandas as pd
+    except ImportError:
+        return None
+    head = fh.read(_HEAD)
+    bom = 3 if head.startswith(codecs.BOM_UTF8) else 0
+    cut = head.rfind(b"\n")
+    if cut < 0 or not head[bom:cut].isascii() or b"\r" in head[:cut]:
+        return None
+    lines = [line + "\n" for line in head[bom:cut].decode("ascii").split("\n")]
+    try:
+        h = read_header(iter(lines))
+        plan = plan_columns(h.names, prefer)
+    except ValueError:
+        return None  # the streaming reader gives the reason
+    skip = h.lines if h.has_header else h.lines - 1
+    first = next((ln for ln in lines[skip:] if ln.strip()), None)
+    if first is None:
+        return None
+    cells = next(csv.reader([first], delimiter=h.delim, skipinitialspace=True)) if h.delim \
+        else first.split()
+    if len(cells) <= max(*plan.xyz_cols, *plan.stamp_cols):
+        return None
+    start = bom + sum(map(len, lines[:skip]))
+    if _has_marks(fh, start):
+        return None
+    units: list[str | None] = list(plan.stamp_units)
+    if units[0] is None:  # as the streaming reader: the unit from the first row's magnitude
+        text = cells[plan.stamp_cols[0]].strip()
+        units[0] = "iso" if ISO.match(text) else unit_from_magnitude(text)
+    as_int = [units[k] != "iso" and bool(cells[c].strip()) and set(cells[c].strip().encode())
+              <= _INT for k, c in enumerate(plan.stamp_cols)]
+    try:
+        frame = _read(pd, fh, start, h.delim, plan, as_int, max_rows)
+        if frame is not None and any(as_int):
+            exact = [whole and _not_through_float(frame[c].to_numpy(dtype=np.int64))
+                     for c, whole in zip(plan.stamp_cols, as_int, strict=True)]
+            if exact != as_int:  # read those columns again, as text
+                as_int = exact
+                frame = _read(pd, fh, start, h.delim, plan, as_int, max_rows)
+    except (ValueError, OverflowError, UnicodeDecodeError, csv.Error,
+            pd.errors.ParserError, pd.errors.EmptyDataError):
+        return None
+    if frame is None:
+        return None
+    if len(frame) > max_rows:
+        raise ValueError(too_many(max_rows))
+    try:
+        st = _stamps(frame, plan, units, as_int)
+    except ValueError:
+        return None  # a stamp the streaming reader skips as a bad row
+    xyz = np.empty((len(frame), 3))
+    for k, c in enumerate(plan.xyz_cols):
+        xyz[:, k] = frame[c].to_numpy(dtype=np.float64)
+    if st is None or not np.isfinite(xyz).all():
+        return None
+    frame_id = _first_text(frame[plan.frame_col]) if plan.frame_col is not None else None
+    return track(st, xyz, frame_id, plan, units, path, LoadReport())
+
+
+def _has_marks(fh: io.BufferedReader, start: int) -> bool:
+    """Whether the rows hold a quote or a comment mark: the csv module joins the lines of a
+    quoted field and the streaming reader drops comment rows, where pandas would read them as
+    plain text of a column it does not read."""
+    fh.seek(start)
+    while block := fh.read(_SCAN):
+        if b'"' in block or b"#" in block:
+            return True
+    return False
+
+
+def _not_through_float(values: np.ndarray) -> bool:
+    """Whether an int64 column cannot have come through float64: pandas reads a column it
+    cannot read as integers as floats and casts them back when all are whole numbers (a
+    rounded 19-digit stamp, or a text the stamp parser reads otherwise). A column holding a
+    value no double equals was read as integers; one whose values all are doubles must be
+    read again as text."""
+    with np.errstate(invalid="ignore"):
+        return bool((values.astype(np.float64).astype(np.int64) != values).any())
+
+
+def _read(pd: Any, fh: io.BufferedReader, start: int, delim: str | None, plan: Plan,
+          as_int: list[bool], max_rows: int) -> Any:
+    """The needed columns as pandas reads them from ``start`` (the rows hold no quote or
+    comment mark); stamp columns as int64 where ``as_int`` says so, else as text."""
+    fh.seek(start)
+    dtypes: dict[int, object] = {c: np.float64 for c in plan.xyz_cols}
+    if plan.frame_col is not None:
+        dtypes[plan.frame_col] = object
+    for c, whole in zip(plan.stamp_cols, as_int, strict=True):
+        dtypes[c] = np.int64 if whole else object
+    options: dict[str, object] = {}
+    if int(pd.__version__.split(".")[0]) < 3:  # pandas 3's default parser rounds correctly
+        options["float_precision"] = "round_trip"
+    size = os.fstat(fh.fileno()).st_size - start
+    if size > max_rows * 16:  # could hold more rows than allowed (16 bytes: a short row)
+        options["nrows"] = max_rows + 1  # (pandas is slower when told a row limit)
+    # No quote or comment mark, so quoting and leading spaces need no option: the fields
+    # are split as the csv module splits them (the number parsers skip leading spaces).
+    frame = pd.read_csv(fh, sep=delim if delim else r"\s+", header=None, usecols=sorted(dtypes),
+                        dtype=dtypes, engine="c", na_filter=False, **options)
+    return frame if len(frame) else None
+
+
+def _stamps(frame: Any, plan: Plan, units: list[str | None],
+            as_int: list[bool]) -> np.ndarray | None:
+    """int64 nanoseconds of every row as the streaming reader's converters give them; None
+    where a sum leaves int64 (a bad row there); ValueError for a stamp that is no stamp."""
+    total = None
+    for c, unit, whole in zip(plan.stamp_cols, units, as_int, strict=True):
+        unit = unit or "s"
+        if whole:
+            ns = _scaled(frame[c].to_numpy(dtype=np.int64), NS[unit])
+        else:
+            ns = text_stamps(frame[c].to_numpy(dtype=object), unit, converter(unit))
+        if ns is None:
+            return None
+        if total is None:
+            total = ns
+        else:
+            s = total + ns
+            if (((total > 0) & (ns > 0) & (s < 0)) | ((total < 0) & (ns < 0) & (s >= 0))).any():
+                return None
+            total = s
+    return total
+
+
+def _scaled(values: np.ndarray, scale: int) -> np.ndarray | None:
+    """values * scale in int64; None where that leaves int64 (a bad row for in_int64)."""
+    if scale == 1:
+        return values
+    limit = INT64_MAX // scale
+    if ((values > limit) | (values < -limit)).any():
+        return None
+    return values * scale
+
+
+def _first_text(column: Any) -> str | None:
+    """The first field that is not blank, stripped (the frame id), or None."""
+    for value in column.tolist():
+        if isinstance(value, str) and value.strip():
+            return value.strip()
+    return None
