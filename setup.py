@@ -32,7 +32,11 @@ setup(
         "labelimg_rel.data": ["*.txt"],
         "labelimg_rel.resources": ["*.png", "*.svg", "*.txt"],
     },
-    install_requires=["PyQt5>=5.15", "lxml>=4.9", "numpy>=1.24", "Pillow>=9.0"],
+    # ruamel.yaml reads ROS and OpenCV camera YAML: pure Python with no dependencies (its C
+    # speedup is optional) and already pulled in by rosbags, so a camera_info file opens
+    # without an extra.
+    install_requires=["PyQt5>=5.15", "lxml>=4.9", "numpy>=1.24", "Pillow>=9.0",
+                      "ruamel.yaml>=0.17"],
     extras_require={
         "test": ["pytest>=7", "pytest-qt>=4.2", "pytest-timeout>=2.1", "ruff>=0.4",
                  "mypy>=1.8"],

@@ -2,17 +2,18 @@
 
 Writes a `rostopic echo -p` PoseStamped CSV and a TUM trajectory of N rows each at 100 Hz (reused
 if present), loads each R times with load_poses (pandas' C parser where installed; the median is
-reported) and each once more with the streaming reader alone (which must give the same bits),
-times the libraries alone on the same files (pandas, pyarrow where installed, np.loadtxt: the
-``*_rows_per_s`` baselines), and syncs M image stamps at 5 Hz with jitter. ``--values realistic`` (the default) writes what real tools write: rostopic's
-Python repr floats (16-17 significant digits) of a seeded random-walk position and random unit
-quaternions, and a TUM file as evo writes it (numpy.savetxt's '%.18e' for every number, stamps
-included, no header); ``--values fixed`` writes '%.6f'-style values, the easy case of a
-fixed-format writer, so both figures can be quoted. Files are read once before timing (warm
-page cache). Prints one JSON line with the figures and the load averages (1 min) at start and
-end. Memory: ``*_peak_mb`` is the most one load had allocated at once (tracemalloc, which numpy
-reports to; an untimed extra load), max_rss_mb_fast_loads the process's peak RSS after the fast
-loads (the interpreter, numpy and both tracks included), max_rss_mb the peak at the end.
+reported) and each once more with the streaming reader alone (which must give the same bits), times
+the libraries alone on the same files (pandas, pyarrow where installed, np.loadtxt: the
+``*_rows_per_s`` baselines), and syncs M image stamps at 5 Hz with jitter. ``--values realistic``
+(the default) writes what real tools write: rostopic's Python repr floats (16-17 significant
+digits) of a seeded random-walk position and random unit quaternions, and a TUM file as evo writes
+it (numpy.savetxt's '%.18e' for every number, stamps included, no header); ``--values fixed``
+writes '%.6f'-style values, the easy case of a fixed-format writer, so both figures can be quoted.
+Files are read once before timing (warm page cache). Prints one JSON line with the figures and the
+load averages (1 min) at start and end. Memory: ``*_peak_mb`` is the most one load had allocated at
+once (tracemalloc, which numpy reports to; an untimed extra load), max_rss_mb_fast_loads the
+process's peak RSS after the fast loads (the interpreter, numpy and both tracks included),
+max_rss_mb the peak at the end.
 """
 
 from __future__ import annotations

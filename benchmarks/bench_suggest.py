@@ -16,10 +16,10 @@ import os
 import shutil
 import tempfile
 
+from labelimg_rel.camera_io import load_camera
 from labelimg_rel.dataset import list_images
 from labelimg_rel.demo import write_demo
 from labelimg_rel.effector import EffectorPixel, effector_pixels, suggest_with_effector
-from labelimg_rel.formats.camera_file import load_camera
 from labelimg_rel.formats.poses import load_poses
 from labelimg_rel.formats.voc import read_voc
 from labelimg_rel.model import ImageAnnotation

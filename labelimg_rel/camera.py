@@ -6,7 +6,7 @@ only once we know how base coordinates map to pixels. The map is estimated by DL
 a Least-Median-of-Squares search over 6-point samples so a few wrong clicks do not pull it, and
 Levenberg-Marquardt refinement of the reprojection error. A known camera (ROS ``camera_info``
 intrinsics plus a camera-from-base transform) can be loaded instead; reading and writing camera
-files is ``formats/camera_file.py``.
+files is ``camera_io.py`` (the documents themselves: ``formats/camera_file.py``).
 """
 
 from __future__ import annotations

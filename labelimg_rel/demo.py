@@ -27,8 +27,8 @@ from PIL import Image, ImageDraw
 
 from .atomic import atomic_write_text, make_dirs
 from .camera import Camera
+from .camera_io import save_camera
 from .errors import RefusedError
-from .formats.camera_file import save_camera
 from .formats.createml_rel import write_createml_rel
 from .formats.voc import write_voc
 from .model import ImageAnnotation, RobotPosition

@@ -9,8 +9,8 @@ from PIL import Image
 
 from labelimg_rel import cli
 from labelimg_rel.camera import Camera
+from labelimg_rel.camera_io import load_camera
 from labelimg_rel.cli.calibrate import cmd_calibrate
-from labelimg_rel.formats.camera_file import load_camera
 
 CENTRE = np.array([0.5, 0.0, 0.3])
 MS = 1_000_000

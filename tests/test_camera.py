@@ -3,6 +3,7 @@ point sets; known cameras load from camera.json and ROS camera_info; the clock o
 
 import json
 import os
+import sys
 
 import numpy as np
 import pytest
@@ -14,9 +15,10 @@ from labelimg_rel.camera import (
     estimate_offset,
     fit_dlt,
 )
+from labelimg_rel.camera_io import load_camera, save_camera
 from labelimg_rel.errors import AnnotationFileError, RefusedError
-from labelimg_rel.formats.camera_file import load_camera, parse_yaml, save_camera
-from labelimg_rel.formats.poses import LoadReport, PoseTrack
+from labelimg_rel.formats.camera_file import parse_yaml
+from labelimg_rel.pose_track import LoadReport, PoseTrack
 
 CENTRE = np.array([0.5, 0.0, 0.3])  # the middle of the workspace, robot base frame (m)
 K_TRUE = np.array([[1000.0, 0.0, 960.0], [0.0, 1000.0, 540.0], [0.0, 0.0, 1.0]])
@@ -243,12 +245,15 @@ def test_save_and_load_round_trip(tmp_path):
     ("a.json", "{\"format\": \"labelimg-rel-camera\", \"version\": 9, \"P\": []}", "version"),
     ("a.json", "{\"K\": [1,0,1,0,1,1,0,0,1], \"D\": [0.1], \"distortion_model\": \"weird\"}",
      "not supported"),
-    ("a.yaml", "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 2\n", "unclosed"),
-    ("a.yaml", "camera_matrix: |\n  text\n", "unsupported YAML"),
-    ("a.yaml", "just words\n", "unsupported YAML"),
+    ("a.yaml", "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 2\n", "not valid YAML: line 5"),
+    ("a.yaml", "camera_matrix: |\n  text\n", "camera_matrix: not a list of numbers"),
+    ("a.yaml", "just words\n", "mapping"),
     ("a.yaml", "", "empty file"),
     ("a.yaml", "- 1\n- 2\n", "mapping"),
-    ("a.yaml", "K:\n\t- 1\n", "tab"),
+    ("a.yaml", "K:\n\t- 1\n", "not valid YAML: line 2"),
+    ("a.yaml", "K: 1\nK: 2\n", "not valid YAML: line 2"),
+    ("a.yaml", "a: &x [1, 2]\nb: [*x, *x]\n", "line 2: YAML aliases"),
+    ("a.yaml", "K: !!python/object:os.system [ls]\n", "not valid YAML: line 1"),
 ])
 def test_malformed_camera_files_give_one_line_reasons(tmp_path, name, text, reason):
     with pytest.raises(AnnotationFileError, match=reason) as info:
@@ -258,14 +263,48 @@ def test_malformed_camera_files_give_one_line_reasons(tmp_path, name, text, reas
         load_camera(tmp_path / "missing.json")
 
 
-def test_yaml_subset_as_ros_and_opencv_write_it():
+def test_yaml_as_ros_and_opencv_write_it():
     doc = parse_yaml("%YAML:1.0\n---\nK: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
                      "   data: [ 1., 0., 2.,\n      0., 1., 3., 0., 0., 1. ]\n"
-                     "name: 'cam # 1'\nflags: {a: 1, b: [true, null]}\nD:\n- 0.1\n- -2e-3\n"
-                     "---\nignored: 1\n")
-    assert doc["K"]["data"] == [1.0, 0.0, 2.0, 0.0, 1.0, 3.0, 0.0, 0.0, 1.0]
-    assert doc["flags"] == {"a": 1, "b": [True, None]} and doc["D"] == [0.1, -0.002]
+                     "name: 'cam # 1'  # the camera's name\nflags: {a: 1, b: [true, null]}\n"
+                     "D:\n- 0.1\n- -2e-3\n- 1e-05\n---\nignored: 1\n")
+    assert doc["K"] == {"rows": 3, "cols": 3, "dt": "d",
+                        "data": [1.0, 0.0, 2.0, 0.0, 1.0, 3.0, 0.0, 0.0, 1.0]}
+    assert doc["name"] == "cam # 1"  # a '#' inside quotes is no comment
+    assert doc["flags"] == {"a": 1, "b": [True, None]} and doc["D"] == [0.1, -0.002, 1e-05]
     assert "ignored" not in doc
+
+
+def test_yaml_quoted_commas_and_marks_stay_in_their_strings():
+    doc = parse_yaml('names: ["a, b", 2, \'c]d\', "e: f"]\nmodel: "plumb_bob"  # ROS\n')
+    assert doc == {"names": ["a, b", 2, "c]d", "e: f"], "model": "plumb_bob"}
+
+
+def test_opencv_calibration_file_loads_as_a_camera(tmp_path):
+    """An OpenCV FileStorage YAML (cv::FileStorage writes %YAML:1.0 and !!opencv-matrix) with
+    a camera-from-base transform gives the same projection as the camera itself."""
+    cam = true_camera()
+    T = ", ".join(f"{v:.12g}" for v in _T_camera_base(cam).ravel())
+    K = ", ".join(f"{v:.12g}" for v in K_TRUE.ravel())
+    text = (f"%YAML:1.0\n---\nimage_width: 1920\nimage_height: 1080\n"
+            f"camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ {K} ]\n"
+            f"distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+            f"   data: [ 0., 0., 0., 0., 0. ]\nT_camera_base: !!opencv-matrix\n   rows: 4\n"
+            f"   cols: 4\n   dt: d\n   data: [ {T} ]\n")
+    loaded = load_camera(_write(tmp_path / "calib.yml", text))
+    X = CENTRE + np.random.default_rng(1).uniform(-0.3, 0.3, (20, 3))
+    np.testing.assert_allclose(loaded.project(X), cam.project(X), atol=1e-6)
+    assert loaded.image_size == (1920, 1080)
+
+
+def test_camera_yaml_without_its_library_says_what_to_install(tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "ruamel.yaml", None)  # import now raises ImportError
+    with pytest.raises(AnnotationFileError, match="needs ruamel.yaml") as info:
+        load_camera(_write(tmp_path / "ost.yaml", ROS_YAML.replace("{T}", "1")))
+    assert "\n" not in str(info.value) and "ost.yaml" in str(info.value)
+    cam = true_camera()
+    doc = {"K": K_TRUE.tolist(), "T_camera_base": _T_camera_base(cam).tolist()}
+    assert load_camera(_write(tmp_path / "c.json", json.dumps(doc))).image_size is None
 
 
 def moving_track(period_ms=10, seconds=12.0):

@@ -6,8 +6,8 @@ import json
 import h5py
 import numpy as np
 
+from labelimg_rel.camera_io import load_camera
 from labelimg_rel.cli import main
-from labelimg_rel.formats.camera_file import load_camera
 
 
 def test_robot_pixel_is_the_projected_position(demo_data, tmp_path):

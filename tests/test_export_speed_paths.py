@@ -16,11 +16,11 @@ import pytest
 from lxml import etree
 
 from labelimg_rel import export
+from labelimg_rel.camera_io import load_camera
 from labelimg_rel.dataset import Dataset
 from labelimg_rel.errors import AnnotationFileError
 from labelimg_rel.export import ExportOptions, export_vg
 from labelimg_rel.formats import fast_json, vg
-from labelimg_rel.formats.camera_file import load_camera
 from labelimg_rel.formats.fast_json import float_json, json_text
 from labelimg_rel.formats.vg import vg_record
 from labelimg_rel.formats.vg_from_voc import _plain_record, voc_vg_record

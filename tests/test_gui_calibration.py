@@ -8,8 +8,8 @@ import os
 import numpy as np
 from PyQt5.QtCore import Qt
 
+from labelimg_rel.camera_io import load_camera
 from labelimg_rel.demo import START_NS, _effector_xyz, demo_camera, write_demo
-from labelimg_rel.formats.camera_file import load_camera
 from tests.gui_helpers import click
 
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from labelimg_rel.cli import main
 from labelimg_rel.formats.image_stamps import load_image_stamps, stamp_from_name
-from labelimg_rel.formats.poses import LoadReport, PoseTrack
+from labelimg_rel.pose_track import LoadReport, PoseTrack
 from labelimg_rel.sync import sync
 
 MS = 1_000_000

@@ -9,8 +9,8 @@ import pytest
 from PIL import Image, ImageDraw
 
 from labelimg_rel.camera import Camera
+from labelimg_rel.camera_io import save_camera
 from labelimg_rel.cli import main
-from labelimg_rel.formats.camera_file import save_camera
 from labelimg_rel.formats.voc import read_voc, write_voc
 from labelimg_rel.model import ImageAnnotation
 from labelimg_rel.propagate import propagated_note

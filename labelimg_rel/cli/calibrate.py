@@ -21,9 +21,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..camera import CalibrationError, CalibrationResult, estimate_offset, fit_dlt
+from ..camera_io import save_camera
 from ..dataset import list_images
 from ..errors import AnnotationFileError
-from ..formats.camera_file import save_camera
 from ..formats.image_stamps import load_image_stamps
 from ..images import image_size
 from ..pose_track import PoseTrack

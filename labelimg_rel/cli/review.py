@@ -8,10 +8,10 @@ import math
 from collections import Counter
 from collections.abc import Sequence
 
+from ..camera_io import load_camera
 from ..dataset import SAVE_FORMATS, Dataset
 from ..effector import DEFAULT_ROBOT_LABEL, EffectorPixel, effector_pixels, suggest_with_effector
 from ..errors import AnnotationFileError
-from ..formats.camera_file import load_camera
 from ..model import LabelSet
 from ..paths import load_label_set
 from ..review import Issue, label_set_notes, review

@@ -13,9 +13,9 @@ import json
 import os
 from collections.abc import Sequence
 
+from ..camera_io import load_camera
 from ..errors import RefusedError
 from ..export import DICTS_NAME, H5_NAME, ExportOptions, export_vg
-from ..formats.camera_file import load_camera
 from ..formats.vg import read_vg
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation

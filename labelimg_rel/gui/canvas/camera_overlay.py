@@ -14,8 +14,8 @@ from PyQt5.QtGui import QColor, QPainter, QPen
 from PyQt5.QtWidgets import QAction, QFileDialog, QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 from ...camera import Camera
+from ...camera_io import load_camera
 from ...errors import AnnotationFileError
-from ...formats.camera_file import load_camera
 
 if TYPE_CHECKING:
     from ..main_window import MainWindow

@@ -26,8 +26,8 @@ from PyQt5.QtWidgets import (
 )
 
 from ...camera import MIN_POINTS, CalibrationError, CalibrationResult, estimate_offset, fit_dlt
+from ...camera_io import save_camera
 from ...errors import AnnotationFileError
-from ...formats.camera_file import save_camera
 from ...sync import stamps_for_images
 from ..canvas.camera_overlay import CAMERA_FILE
 
