@@ -89,16 +89,19 @@ def test_with_a_relation_selected_a_predicate_changes_it(make_window, tmp_path):
     assert len(window.doc.ann.relations) == 1
 
 
-def test_escape_during_a_box_drag_cancels_it(make_window, tmp_path):
-    window = _window(make_window, tmp_path)
-    seen = []
+def _drag_a_box(window, qtbot, escape: bool) -> list[str]:
+    """W, drag from (300, 20) to (380, 90), Esc first when ``escape``, release: the titles of
+    the modal dialogs that came (each rejected), watched from the release until the canvas has
+    painted the result and half a second more (the label question comes within the release)."""
+    seen: list[str] = []
     key(window, Qt.Key_W)
     vp = window.view.viewport()
     p0, p1 = to_view(window, 300, 20), to_view(window, 380, 90)
     QTest.mousePress(vp, Qt.LeftButton, Qt.NoModifier, p0)
     QApplication.sendEvent(vp, QMouseEvent(QEvent.MouseMove, QPointF(p1), Qt.LeftButton,
                                            Qt.LeftButton, Qt.NoModifier))
-    QTest.keyClick(window.view, Qt.Key_Escape)
+    if escape:
+        QTest.keyClick(window.view, Qt.Key_Escape)
 
     def watch() -> None:
         dlg = QApplication.activeModalWidget()
@@ -110,9 +113,24 @@ def test_escape_during_a_box_drag_cancels_it(make_window, tmp_path):
     timer.timeout.connect(watch)
     timer.start(5)
     QTest.mouseRelease(vp, Qt.LeftButton, Qt.NoModifier, p1)
-    QTest.qWait(50)
+    painted: list[int] = []
+    window.view.after_paint(lambda: painted.append(1))
+    window.view.viewport().update()
+    qtbot.waitUntil(lambda: bool(painted), timeout=10_000)
+    QTest.qWait(500)
     timer.stop()
+    return seen
+
+
+def test_escape_during_a_box_drag_cancels_it(make_window, tmp_path, qtbot):
+    window = _window(make_window, tmp_path)
+    # The watch is long enough to see the label question when the drag is not cancelled...
+    assert len(_drag_a_box(window, qtbot, escape=False)) == 1
+    assert len(window.doc.ann.boxes) == 3  # (the question was dismissed: no box)
+    # ... and with Esc no question comes at all.
+    seen = _drag_a_box(window, qtbot, escape=True)
     assert seen == [] and len(window.doc.ann.boxes) == 3
+    vp = window.view.viewport()
     assert not window.scene.drawing
     assert window.statusBar().currentMessage() != "Drag a box on the image (Esc cancels)"
     # Esc while moving a box puts it back and pushes nothing.

@@ -50,12 +50,17 @@ def _moved_robot(demo_data) -> str:
 def test_check_with_poses_and_camera(demo_data, capsys):
     args = ["check", demo_data["images"], "--save-dir", demo_data["labels"], "--poses",
             demo_data["poses"], "--camera", demo_data["camera"], "--interpolate"]
-    main(args)
-    assert "pose_mismatch" not in capsys.readouterr().out  # the demo's boxes hold the effector
+    # The demo holds one deliberate inverse conflict (exit 1 for it alone); its boxes hold the
+    # effector, so no pose_mismatch is among the issues.
+    assert main(args) == 1
+    out = capsys.readouterr().out
+    assert "pose_mismatch" not in out and "1 issue(s) in 1 of 5 annotated file(s)" in out
     name = _moved_robot(demo_data)
     assert main(args) == 1
-    lines = [ln for ln in capsys.readouterr().out.splitlines() if "pose_mismatch" in ln]
+    out = capsys.readouterr().out
+    lines = [ln for ln in out.splitlines() if "pose_mismatch" in ln]
     assert len(lines) == 1 and name in lines[0]
+    assert "2 issue(s) in 1 of 5 annotated file(s)" in out  # the same file as the conflict
 
 
 def test_the_issues_dock_lists_it(make_window, demo_data):

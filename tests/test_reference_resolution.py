@@ -102,15 +102,20 @@ def measure(truths: list[ImageAnnotation], geometry: bool) -> dict[str, int]:
                        for e in (r.subject_id, r.object_id)))}
 
 
-def test_the_test_set_is_what_the_issue_measured():
+def test_the_measured_set_reads_back_whole_with_its_repeated_labels_flagged():
+    """The measured set through the reference writer and reader: its 80 boxes and 240
+    relations all come back, none contradicting another, and exactly the 10 frames that repeat
+    a label (7 twice, 3 three times) carry resolution flags."""
     truths = duplicated_set()
-    assert sum(len(t.boxes) for t in truths) == 80
-    assert sum(len(t.relations) for t in truths) == 240
-    repeated = [t for t in truths if len({b.label for b in t.boxes.values()}) < 4]
-    assert len(repeated) == 10
-    assert sorted(4 - len({b.label for b in t.boxes.values()}) for t in repeated) == \
-        [1] * 7 + [2] * 3
-    assert all(conflicts(t) == 0 for t in truths)
+    anns = [read_back(t) for t in truths]
+    assert sum(len(a.boxes) for a in anns) == 80
+    assert sum(len(a.relations) for a in anns) == 240 and not any(a.unresolved for a in anns)
+    assert all(conflicts(a) == 0 for a in anns)
+    flagged = [k for k, a in enumerate(anns)
+               if any(is_resolved_flag(r.flag) for r in a.relations.values())]
+    assert flagged == list(range(10))
+    repeats = [4 - len({b.label for b in a.boxes.values()}) for a in anns[:10]]
+    assert repeats == [1] * 7 + [2] * 3
 
 
 def test_geometry_picks_the_intended_boxes_on_the_fully_related_set():
