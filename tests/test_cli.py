@@ -24,7 +24,7 @@ def test_demo_then_convert_round_trip(tmp_path, capsys):
     assert main(["convert", str(demo / "labels"), "--to", "voc", "-o", str(tmp_path / "v"),
                  "--images", str(demo / "images")]) == 0
     assert "converted 5 file(s)" in capsys.readouterr().out
-    assert main(["convert", str(tmp_path / "v"), "--to", "createml-rel", "-o",
+    assert main(["convert", str(tmp_path / "v"), "--to", "reference", "-o",
                  str(tmp_path / "j")]) == 0
     for name in labels:
         if name.endswith(".json"):

@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 
 from ..dataset import load_annotation, natural_key
 from ..errors import AnnotationFileError
+from ..format_names import REFERENCE, VOC, canonical_format
 from ..formats.createml_rel import is_resolved_flag, write_createml_rel
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation
@@ -96,7 +97,9 @@ def _cmd_convert(argv: Sequence[str]) -> int:
                             "listed), 2 when none could be read or the output would replace "
                             "existing files without --overwrite.")
     p.add_argument("src_dir")
-    p.add_argument("--to", required=True, choices=("voc", "createml-rel"))
+    p.add_argument("--to", required=True, choices=(VOC, REFERENCE), type=canonical_format,
+                   help="voc: VOC + relations .xml; reference: the reference tool's .json "
+                        "(createml-rel is accepted too)")
     p.add_argument("-o", "--out", required=True, help="output folder")
     p.add_argument("--images", help="image folder (the reference format needs image sizes)")
     p.add_argument("--overwrite", action="store_true",

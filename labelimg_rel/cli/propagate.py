@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ..dataset import SAVE_FORMATS
+from ..format_names import canonical_format
 from ..propagate import propagate
 from .common import EXIT_FOUND, EXIT_OK, CliError, open_dataset
 from .review import add_effector_options, dataset_labels, dataset_parser, effector_from_args
@@ -23,7 +24,7 @@ def cmd_propagate(argv: Sequence[str]) -> int:
     p.add_argument("--until", metavar="NAME", help="stop after this image")
     p.add_argument("--relations", choices=("suggest", "copy"), default="suggest",
                    help="suggest from the layout (default) or copy the source frame's")
-    p.add_argument("--format", choices=SAVE_FORMATS, default="voc",
+    p.add_argument("--format", choices=SAVE_FORMATS, default="voc", type=canonical_format,
                    help="save as VOC + relations (default) or in the reference tool's JSON")
     p.add_argument("--dry-run", action="store_true", help="report, write nothing")
     a = p.parse_args(argv)

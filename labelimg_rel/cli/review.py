@@ -12,6 +12,7 @@ from ..camera_io import load_camera
 from ..dataset import SAVE_FORMATS, Dataset
 from ..effector import DEFAULT_ROBOT_LABEL, EffectorPixel, effector_pixels, suggest_with_effector
 from ..errors import AnnotationFileError
+from ..format_names import canonical_format
 from ..model import LabelSet
 from ..paths import load_label_set
 from ..review import Issue, label_set_notes, review
@@ -135,7 +136,7 @@ def cmd_suggest(argv: Sequence[str]) -> int:
                         "predicate the set lacks get none. Existing relations are never "
                         "changed.")
     p.add_argument("--write", action="store_true", help="write the files (default: dry run)")
-    p.add_argument("--format", choices=SAVE_FORMATS, default="voc",
+    p.add_argument("--format", choices=SAVE_FORMATS, default="voc", type=canonical_format,
                    help="save as VOC + relations (default) or in the reference tool's JSON")
     add_effector_options(p)
     a = p.parse_args(argv)

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 from PyQt5.QtCore import QByteArray, QSettings
 
+from ..format_names import canonical_format
+
 ORGANIZATION, APPLICATION = "LabelImg-Rel", "labelimg-rel"
 
 
@@ -70,6 +72,7 @@ class Preferences:
         """The record of ``image_dir`` (empty when the folder was never opened)."""
         group = folder_group(image_dir)
         values = {k: str(self.qs.value(f"{group}/{k}", "") or "") for k in FOLDER_KEYS}
+        values["save_format"] = canonical_format(values["save_format"])  # an older spelling
         return FolderRecord(os.path.abspath(image_dir), **values)
 
     def remember_folder(self, image_dir: str, **values: str) -> None:
