@@ -4,13 +4,14 @@ same refusal. Common layouts take the fast path; anything irregular falls back, 
 every file when pandas is not installed."""
 
 import random
+import subprocess
 import sys
 
 import numpy as np
 import pytest
 
 from labelimg_rel.errors import AnnotationFileError
-from labelimg_rel.formats import poses
+from labelimg_rel.formats import _pose_pandas, poses
 from labelimg_rel.formats.poses import load_poses
 from tests.fuzz_corpus import pose_family
 from tests.test_pose_loading import layouts
@@ -20,6 +21,13 @@ ROSTOPIC = ("%time,field.header.seq,field.header.stamp,field.header.frame_id,"
             "field.pose.position.x,field.pose.position.y,field.pose.position.z,"
             "field.pose.orientation.x,field.pose.orientation.y,field.pose.orientation.z,"
             "field.pose.orientation.w\n")
+
+
+@pytest.fixture(autouse=True)
+def pandas_for_every_size(monkeypatch):
+    """The fast reader takes small files too here (it leaves files under 16 MB to the streaming
+    reader, which is quicker than importing pandas for them)."""
+    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", 0)
 
 
 def outcome(path, monkeypatch, fast: bool, **kw):
@@ -183,3 +191,24 @@ def test_exact_stamps_beyond_float_precision(tmp_path):
     path.write_text("# timestamp tx ty tz qx qy qz qw\n"
                     "1650000000.123456789 1 2 3 0 0 0 1\n1650000000.123456791 1 2 3 0 0 0 1\n")
     assert load_poses(path).stamps_ns.tolist() == [1650000000123456789, 1650000000123456791]
+
+
+def test_a_small_file_is_read_without_importing_pandas(tmp_path, monkeypatch):
+    pytest.importorskip("pandas")
+    path = tmp_path / "p.csv"
+    path.write_text(variants()["rostopic"])
+    code = ("import sys; from labelimg_rel.formats.poses import load_poses; "
+            f"t = load_poses({str(path)!r}); print(len(t), 'pandas' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["300", "False"]
+    size = path.stat().st_size
+    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", size + 1)
+    used = []
+    real = poses._load_stream
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: used.append(1) or real(*a))
+    load_poses(path)
+    assert used == [1]
+    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", size)  # from that size on: pandas
+    load_poses(path)
+    assert used == [1]

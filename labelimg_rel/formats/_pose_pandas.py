@@ -5,8 +5,9 @@ the streaming reader in the tests). Stamps are read as int64 where they are inte
 float64 could have given (exact), else as text, turned into int64 nanoseconds with integer
 arithmetic on the digits (never through a float), unusual spellings through the streaming
 reader's own converter. A file that is not plain (a quote or comment mark, a row pandas splits
-otherwise, a value it refuses, a non-finite value) gives None, and so does every file without
-pandas: the streaming reader then reads it, skipping and counting bad rows by line number.
+otherwise, a value it refuses, a non-finite value) gives None, and so does a file under
+MIN_BYTES or any file without pandas: the streaming reader then reads it, skipping and counting
+bad rows by line number.
 """
 
 from __future__ import annotations
@@ -25,13 +26,22 @@ from ._pose_stream import too_many, track
 from ._stamp_digits import text_stamps
 from .common import INT64_MAX
 
+# Importing pandas takes about as long as the streaming reader takes for 16 MB (~90 000 rostopic
+# rows): smaller files, the many a command or the window opens, are read without it.
+MIN_BYTES = 16 << 20
 _HEAD = 1 << 16  # bytes read to find the header and the first row
 _SCAN = 1 << 24  # bytes a block when looking for quotes and comment marks
 _INT = frozenset(b"0123456789-")
 
 
 def load_fast(fh: io.BufferedReader, path: str, prefer: str, max_rows: int) -> PoseTrack | None:
-    """The track read by pandas, or None when pandas is missing or the file is not plain."""
+    """The track read by pandas, or None when the file is small, pandas is missing or the file
+    is not plain."""
+    try:
+        if os.fstat(fh.fileno()).st_size < MIN_BYTES:
+            return None
+    except (AttributeError, OSError, ValueError):
+        return None
     try:
         import pandas as pd
     except ImportError:

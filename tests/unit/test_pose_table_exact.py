@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from labelimg_rel.errors import AnnotationFileError
-from labelimg_rel.formats import poses
+from labelimg_rel.formats import _pose_pandas, poses
 from labelimg_rel.formats._pose_layout import INT64_MAX, NS, converter
 from labelimg_rel.formats._stamp_digits import text_stamps
 from labelimg_rel.formats.poses import load_poses
@@ -22,6 +22,13 @@ from labelimg_rel.formats.poses import load_poses
 HEAD = "timestamp,x,y,z\n"
 T0 = 1_650_000_000_000_000_000
 PRINTABLE = [chr(c) for c in range(32, 127)]
+
+
+@pytest.fixture(autouse=True)
+def pandas_for_every_size(monkeypatch):
+    """The fast reader takes small files too here (it leaves files under 16 MB to the streaming
+    reader, which is quicker than importing pandas for them)."""
+    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", 0)
 
 
 def bits(values) -> list[int]:
