@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import AnnotationFileError, ChoiceNeeded
-from ..pose_track import LoadReport, PoseTrack
+from ..pose_track import LoadReport, PoseTrack, sorted_track
 from .rosbag_images import ExtractReport, extract_images
 from .rosbag_io import (
     Bag,
@@ -235,7 +235,7 @@ class _Columns:
 
 def _track(path: str, st: np.ndarray, xyz: np.ndarray, layout: str, source: str,
            frame_id: str | None, report: BagLoadReport) -> PoseTrack:
-    """Sorted, unique, finite: the same rules as poses.load_poses (copies only when needed)."""
+    """Finite rows, then sorted and unique: the same rules as poses.load_poses."""
     finite = np.isfinite(xyz).all(axis=1)
     if not finite.all():
         report.skipped += int(np.count_nonzero(~finite))
@@ -243,20 +243,7 @@ def _track(path: str, st: np.ndarray, xyz: np.ndarray, layout: str, source: str,
     del finite
     if not len(st):
         raise AnnotationFileError(path, f"no usable poses ({report.summary()})")
-    report.unsorted = int(np.count_nonzero(np.diff(st) < 0))
-    if report.unsorted:
-        order = np.argsort(st, kind="stable")
-        st, xyz = st[order], xyz[order]
-        del order
-    keep = np.concatenate(([True], np.diff(st) != 0))
-    report.duplicates = int(np.count_nonzero(~keep))
-    if report.duplicates:
-        st, xyz = st[keep], xyz[keep]
-    del keep
-    report.rows = len(st)
-    return PoseTrack(np.ascontiguousarray(st, dtype=np.int64),
-                     np.ascontiguousarray(xyz, dtype=np.float64), layout, source, path,
-                     frame_id, report)
+    return sorted_track(st, xyz, layout, source, path, frame_id, report)
 
 
 def _getter(where: str) -> Callable[[Any], tuple[float, float, float]]:
