@@ -15,6 +15,7 @@ from __future__ import annotations
 import codecs
 import csv
 import io
+import mmap
 import os
 from typing import Any
 
@@ -66,6 +67,9 @@ def load_fast(fh: io.BufferedReader, path: str, prefer: str, max_rows: int) -> P
     if len(cells) <= max(*plan.xyz_cols, *plan.stamp_cols):
         return None
     start = bom + sum(map(len, lines[:skip]))
+    frame_id = None  # the first row's frame id is the track's (the streaming reader's rule)
+    if plan.frame_col is not None and plan.frame_col < len(cells):
+        frame_id = cells[plan.frame_col].strip() or None
     if _has_marks(fh, start):
         return None
     units: list[str | None] = list(plan.stamp_units)
@@ -75,13 +79,14 @@ def load_fast(fh: io.BufferedReader, path: str, prefer: str, max_rows: int) -> P
     as_int = [units[k] != "iso" and bool(cells[c].strip()) and set(cells[c].strip().encode())
               <= _INT for k, c in enumerate(plan.stamp_cols)]
     try:
-        frame = _read(pd, fh, start, h.delim, plan, as_int, max_rows)
+        frame = _read(pd, fh, start, h.delim, plan, as_int, frame_id is None, max_rows)
         if frame is not None and any(as_int):
             exact = [whole and _not_through_float(frame[c].to_numpy(dtype=np.int64))
                      for c, whole in zip(plan.stamp_cols, as_int, strict=True)]
             if exact != as_int:  # read those columns again, as text
                 as_int = exact
-                frame = _read(pd, fh, start, h.delim, plan, as_int, max_rows)
+                frame = _read(pd, fh, start, h.delim, plan, as_int, frame_id is None,
+                              max_rows)
     except (ValueError, OverflowError, UnicodeDecodeError, csv.Error,
             pd.errors.ParserError, pd.errors.EmptyDataError):
         return None
@@ -98,7 +103,8 @@ def load_fast(fh: io.BufferedReader, path: str, prefer: str, max_rows: int) -> P
         xyz[:, k] = frame[c].to_numpy(dtype=np.float64)
     if st is None or not np.isfinite(xyz).all():
         return None
-    frame_id = _first_text(frame[plan.frame_col]) if plan.frame_col is not None else None
+    if plan.frame_col is not None and frame_id is None:
+        frame_id = _first_text(frame[plan.frame_col])
     return track(st, xyz, frame_id, plan, units, path, LoadReport())
 
 
@@ -106,11 +112,15 @@ def _has_marks(fh: io.BufferedReader, start: int) -> bool:
     """Whether the rows hold a quote or a comment mark: the csv module joins the lines of a
     quoted field and the streaming reader drops comment rows, where pandas would read them as
     plain text of a column it does not read."""
-    fh.seek(start)
-    while block := fh.read(_SCAN):
-        if b'"' in block or b"#" in block:
-            return True
-    return False
+    try:
+        with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as view:
+            return view.find(b'"', start) >= 0 or view.find(b"#", start) >= 0
+    except (OSError, ValueError):  # not a mappable file: read it
+        fh.seek(start)
+        while block := fh.read(_SCAN):
+            if b'"' in block or b"#" in block:
+                return True
+        return False
 
 
 def _not_through_float(values: np.ndarray) -> bool:
@@ -124,12 +134,13 @@ def _not_through_float(values: np.ndarray) -> bool:
 
 
 def _read(pd: Any, fh: io.BufferedReader, start: int, delim: str | None, plan: Plan,
-          as_int: list[bool], max_rows: int) -> Any:
+          as_int: list[bool], frames: bool, max_rows: int) -> Any:
     """The needed columns as pandas reads them from ``start`` (the rows hold no quote or
-    comment mark); stamp columns as int64 where ``as_int`` says so, else as text."""
+    comment mark); stamp columns as int64 where ``as_int`` says so, else as text; the frame
+    column with ``frames``."""
     fh.seek(start)
     dtypes: dict[int, object] = {c: np.float64 for c in plan.xyz_cols}
-    if plan.frame_col is not None:
+    if plan.frame_col is not None and frames:
         dtypes[plan.frame_col] = object
     for c, whole in zip(plan.stamp_cols, as_int, strict=True):
         dtypes[c] = np.int64 if whole else object
