@@ -19,6 +19,8 @@ from .camera import (
 from .errors import AnnotationFileError
 from .formats.camera_file import read_camera_doc, write_camera_doc
 
+MAX_CAMERA_VALUE = 1e12  # pixels, metres: anything larger overflows the projection
+
 
 def load_camera(path: str | os.PathLike[str]) -> Camera:
     """Our camera.json, or ROS camera_info (JSON, or YAML as ROS and OpenCV write it) with a
@@ -51,6 +53,10 @@ def _mat(value: object, shape: tuple[int, int], key: str) -> np.ndarray:
         a = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         raise ValueError(f"{key}: not a list of numbers") from None
+    if a.size == shape[0] * shape[1] and np.isfinite(a).all() \
+            and np.abs(a).max() > MAX_CAMERA_VALUE:
+        raise ValueError(f"{key}: holds {np.abs(a).max():.3g}, beyond any camera (at most "
+                         f"{MAX_CAMERA_VALUE:g})")
     if a.size != shape[0] * shape[1] or a.ndim not in (1, 2) or not np.isfinite(a).all():
         raise ValueError(f"{key}: expected {shape[0]}x{shape[1]} finite numbers, got "
                          f"{a.size} value(s)")

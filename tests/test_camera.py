@@ -252,8 +252,11 @@ def test_save_and_load_round_trip(tmp_path):
     ("a.yaml", "- 1\n- 2\n", "mapping"),
     ("a.yaml", "K:\n\t- 1\n", "not valid YAML: line 2"),
     ("a.yaml", "K: 1\nK: 2\n", "not valid YAML: line 2"),
-    ("a.yaml", "a: &x [1, 2]\nb: [*x, *x]\n", "line 2: YAML aliases"),
+    ("a.yaml", "a: &x [1, 2]\nb: [*x, *x]\n", "line 1: a YAML anchor that an alias repeats"),
     ("a.yaml", "K: !!python/object:os.system [ls]\n", "not valid YAML: line 1"),
+    ("a.yaml", "K: " + "[" * 17 + "]" * 17 + "\n", "nested more than 16 deep"),
+    ("a.yaml", "K: [" + "1, " * 5000 + "1]\n", "more than 4,096 values"),
+    ("a.yaml", "name: 'a [[[[[[[[[[[[[[[[[[ b' # [[[[[[[[[[[[[[[[[[[\n", "no intrinsics"),
 ])
 def test_malformed_camera_files_give_one_line_reasons(tmp_path, name, text, reason):
     with pytest.raises(AnnotationFileError, match=reason) as info:

@@ -7,6 +7,8 @@ command), 2 bad arguments or unreadable input (one line on stderr says why).
 from __future__ import annotations
 
 import argparse
+import codecs
+import difflib
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -30,6 +32,7 @@ from .common import (
     existing_file,
     refuse_existing,
 )
+from .eval import cmd_eval
 from .poses import cmd_poses
 from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
@@ -53,6 +56,8 @@ def _gui_parser() -> argparse.ArgumentParser:
     p.add_argument("--poses", help="robot pose file or ROS bag to sync with the images")
     p.add_argument("--topic", help="ROS bag: the pose topic (asked for when the bag has several)")
     p.add_argument("--frame", help="ROS bag tf: the child frame to follow")
+    p.add_argument("--predictions", help="a model's predictions to review (SGB "
+                                         "custom_prediction.json or labelimg-rel JSON)")
     p.add_argument("--demo", action="store_true",
                    help="build the sample dataset in your user data folder and open it")
     return p
@@ -62,8 +67,9 @@ def _cmd_demo(argv: Sequence[str]) -> int:
     p = Parser(prog="labelimg-rel demo", description="Write the sample robot-feeding dataset.")
     p.add_argument("out", help="output folder")
     p.add_argument("-n", type=int, default=12, help="number of frames (default 12)")
-    p.add_argument("--width", type=int, default=1920)
-    p.add_argument("--height", type=int, default=1080)
+    p.add_argument("--width", type=int, default=1920, help="frame width in pixels (default 1920)")
+    p.add_argument("--height", type=int, default=1080,
+                   help="frame height in pixels (default 1080)")
     a = p.parse_args(argv)
     if not (1 <= a.n <= 100_000 and 64 <= a.width <= 8192 and 64 <= a.height <= 8192):
         raise CliError("need 1 <= -n <= 100000 and a frame from 64x64 to 8192x8192")
@@ -96,7 +102,7 @@ def _cmd_convert(argv: Sequence[str]) -> int:
                             "Exit 0 when all converted, 1 when some were skipped (each "
                             "listed), 2 when none could be read or the output would replace "
                             "existing files without --overwrite.")
-    p.add_argument("src_dir")
+    p.add_argument("src_dir", help="folder of .xml / .json annotation files")
     p.add_argument("--to", required=True, choices=(VOC, REFERENCE), type=canonical_format,
                    help="voc: VOC + relations .xml; reference: the reference tool's .json "
                         "(createml-rel is accepted too)")
@@ -187,6 +193,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "propagate": cmd_propagate,
     "extract": cmd_extract,
     "calibrate": cmd_calibrate,
+    "eval": cmd_eval,
 }
 
 
@@ -198,6 +205,7 @@ def _run_gui(argv: Sequence[str]) -> int:
         existing_dir(a.save_dir or a.save_dir_pos, "save dir")
     existing_file(a.classes or a.class_file, "class file")
     existing_file(a.predicates, "--predicates")
+    existing_file(a.predictions, "--predictions")
     _check_window_poses(a)
     from ..gui.app import run_app
 
@@ -209,6 +217,7 @@ def _run_gui(argv: Sequence[str]) -> int:
         poses_file=a.poses,
         demo=a.demo,
         pose_pick={k: v for k, v in (("topic", a.topic), ("frame", a.frame)) if v},
+        predictions=a.predictions,
     )
 
 
@@ -224,11 +233,56 @@ def _check_window_poses(a: argparse.Namespace) -> None:
             raise CliError("--topic and --frame pick within a ROS bag given with --poses")
 
 
+def _replace_unencodable(exc: UnicodeError) -> tuple[str | bytes, int]:
+    """A file name that is not valid UTF-8 (kept by Python as lone surrogates) prints as
+    replacement characters instead of aborting the command; the name itself stays usable.
+    (The UTF-8 encoder takes only ASCII text or bytes back from a handler.)"""
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    mark = "\ufffd".encode(exc.encoding, "replace") if exc.encoding else b"?"
+    return mark * (exc.end - exc.start), exc.end
+
+
+codecs.register_error("labelimg-rel-replace", _replace_unencodable)
+
+
+def _tolerant_output() -> None:
+    """stdout/stderr never raise on a name they cannot encode (``PYTHONIOENCODING=utf-8`` is
+    strict, and so is a pipe under the C locale)."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None and getattr(stream, "errors", "") == "strict":
+            reconfigure(errors="labelimg-rel-replace")
+def _refuse_unknown_command(args: Sequence[str]) -> None:
+    """A first word that is neither a command nor an existing path (nor path-like) is a typo of a
+    command, not an image folder: say so, with the nearest command and the list."""
+    word = args[0] if args else ""
+    if not word or word.startswith("-") or os.path.exists(word) or "/" in word \
+            or os.sep in word:
+        return
+    close = difflib.get_close_matches(word, COMMANDS, n=1, cutoff=0.6)
+    hint = f" (did you mean {close[0]}?)" if close else ""
+    raise CliError(f"unknown command {word!r}{hint}; commands: {', '.join(sorted(COMMANDS))}"
+                   " (or an image folder to open in the window)")
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush into the closed pipe does not
+    print 'Exception ignored … BrokenPipeError' (the recipe of Python's signal docs)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # a stdout without a file descriptor
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
+    _tolerant_output()
     try:
         if args and args[0] in COMMANDS:
             return COMMANDS[args[0]](args[1:])
+        _refuse_unknown_command(args)
         return _run_gui(args)
     except CliError as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
@@ -236,6 +290,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except AnnotationFileError as exc:
         print(f"labelimg-rel: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # `| head` stopped reading: nothing to say, to anyone
+        _silence_stdout()
+        return EXIT_FOUND
     except OSError as exc:  # what the core did not already name: still one line, no traceback
         where = f"{exc.filename}: " if exc.filename else ""
         print(f"labelimg-rel: {where}{exc.strerror or exc}", file=sys.stderr)

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import AnnotationFileError
 from ..pose_track import LoadReport, PoseTrack
 from ._pose_layout import ISO, NS, Plan, converter, plan_columns, read_header, unit_from_magnitude
 from ._pose_stream import too_many, track
@@ -92,8 +93,8 @@ def load_fast(fh: io.BufferedReader, path: str, prefer: str, max_rows: int) -> P
         return None
     if frame is None:
         return None
-    if len(frame) > max_rows:
-        raise ValueError(too_many(max_rows))
+    if len(frame) > max_rows:  # the streaming reader's refusal, without reading it all again
+        raise AnnotationFileError(path, too_many(max_rows))
     try:
         st = _stamps(frame, plan, units, as_int)
     except ValueError:

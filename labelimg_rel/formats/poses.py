@@ -55,7 +55,10 @@ def load_poses(path: str | os.PathLike[str], stamp: str = "header",
                                             "BAG -p TOPIC > poses.csv`)")
         fh.seek(0)
         try:
-            track = _load_fast(fh, path, stamp, max_rows)
+            try:
+                track = _load_fast(fh, path, stamp, max_rows)
+            except ValueError:  # anything the fast reader did not expect: the streaming
+                track = None  # reader below reads the file, or names the bad row
             if track is not None:
                 return track
             fh.seek(0)

@@ -10,9 +10,11 @@ from labelimg_rel import pose_track
 from labelimg_rel.formats import poses
 
 PKG = Path(labelimg_rel.__file__).resolve().parent
-# What a format module may import from the core: errors, atomic writes, the data types it
-# builds, image sizes, and the label resolution the reference reader applies.
-ALLOWED = {"errors", "atomic", "model", "images", "pose_track", "label_resolution", "spatial"}
+# What a format module may import from the core: errors, atomic writes, the size limits of
+# files, the data types it builds, image sizes, and the label resolution the reference reader
+# applies (in spatial until it moves to its own core module).
+ALLOWED = {"errors", "atomic", "limits", "model", "images", "pose_track", "label_resolution",
+           "spatial"}
 
 
 def core_imports(path: Path) -> set[str]:
@@ -40,7 +42,7 @@ def test_format_modules_import_no_domain_module():
 
 
 def test_the_camera_file_reader_knows_no_camera_model():
-    assert core_imports(PKG / "formats" / "camera_file.py") <= {"errors", "atomic"}
+    assert core_imports(PKG / "formats" / "camera_file.py") <= {"errors", "atomic", "limits"}
 
 
 def test_pose_track_is_a_core_type_still_named_by_the_reader():

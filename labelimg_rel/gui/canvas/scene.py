@@ -82,6 +82,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self.boxes: dict[int, BoxItem] = {}
         self.view_scale = 1.0
         self.arrows: dict[int, RelationItem] = {}
+        self._gap, self._head = 10.0, 14.0  # arrow lane gap and head length, set per image
         # Arrow indices, so moving one box re-lays out only its own arrows (O(its relations)).
         self._by_pair: dict[frozenset[int], set[int]] = {}
         self._by_box: dict[int, set[frozenset[int]]] = {}
@@ -113,6 +114,10 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         for arrow in self._all_arrows():
             arrow.zoom_changed()
         self.schedule_layout()
+
+    def arrow_metrics(self) -> tuple[float, float]:
+        """(lane gap, head length) of this image's arrows, in scene units."""
+        return self._gap, self._head
 
     def _all_arrows(self) -> list[RelationItem]:
         return [*self.arrows.values(), *self.pending_items.values()]
@@ -435,11 +440,23 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
                 self.pending_clicked.emit(s, o, bool(event.modifiers() & Qt.ShiftModifier))
                 event.accept()
                 return
+            if isinstance(top, RelationItem):
+                self._select_arrow(top, bool(event.modifiers() & Qt.ControlModifier))
+                event.accept()
+                return
             if isinstance(top, BoxItem):
                 self.pick(top.box_id)
             elif top is None:
                 self.clear_picks()
         super().mousePressEvent(event)
+
+    def _select_arrow(self, arrow: RelationItem, toggle: bool) -> None:
+        """Select the arrow the click chose (its plate first): Qt's own press handler would
+        select whatever item is stacked on top there, e.g. a long arrow under the plate."""
+        if toggle:
+            arrow.setSelected(not arrow.isSelected())
+        elif not arrow.isSelected() or len(self.selectedItems()) > 1:
+            self.select_only(relation_ids=[arrow.relation_id])
 
     def mouseMoveEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
         if self._draw_item is not None and self._draw_origin is not None:
