@@ -48,3 +48,15 @@ def test_the_camera_file_reader_knows_no_camera_model():
 def test_pose_track_is_a_core_type_still_named_by_the_reader():
     assert poses.PoseTrack is pose_track.PoseTrack
     assert pose_track.PoseTrack.__module__ == "labelimg_rel.pose_track"
+
+
+def test_the_pose_table_helpers_are_private_to_formats():
+    """Pose tables have one entry point (formats.poses.load_poses); the readers behind it are
+    used by nothing outside formats/."""
+    for path in PKG.rglob("*.py"):
+        if "formats" in path.relative_to(PKG).parts:
+            continue
+        text = path.read_text(encoding="utf-8")
+        assert "formats._pose" not in text and "formats._stamp" not in text, path
+    assert {p.name for p in (PKG / "formats").glob("pose*.py")} == {"poses.py",
+                                                                    "pose_sources.py"}
