@@ -151,9 +151,12 @@ def baselines(csv_path: str, tum_path: str, rows: int, repeat: int) -> dict[str,
                 include_columns=["field.header.stamp", "field.pose.position.x",
                                  "field.pose.position.y", "field.pose.position.z"]))
 
+        with open(tum_path, "rb") as fh:
+            comment = fh.read(1) == b"#"  # the fixed files' header comment
+
         def arrow_tum() -> None:
             pa_csv.read_csv(tum_path, read_options=pa_csv.ReadOptions(
-                autogenerate_column_names=True, skip_rows=0),
+                autogenerate_column_names=True, skip_rows=int(comment)),
                 parse_options=pa_csv.ParseOptions(delimiter=" "),
                 convert_options=pa_csv.ConvertOptions(
                     include_columns=["f0", "f1", "f2", "f3"],
