@@ -212,3 +212,23 @@ def test_a_small_file_is_read_without_importing_pandas(tmp_path, monkeypatch):
     monkeypatch.setattr(_pose_pandas, "MIN_BYTES", size)  # from that size on: pandas
     load_poses(path)
     assert used == [1]
+
+
+@pytest.mark.parametrize("name", ["rostopic", "rostopic_late_frame", "rostopic_empty_frame",
+                                  "tum", "ros2_secs_nsecs", "rostopic_float_stamp_late"])
+def test_chunked_reads_equal_the_streaming_reader(tmp_path, monkeypatch, name):
+    """Files read a chunk at a time give the same track; a chunk whose integer stamps pandas
+    read through float64 (one stamp spelled '...0.0' there) is read again as text."""
+    monkeypatch.setattr(_pose_pandas, "CHUNK_ROWS", 64)
+    if name == "rostopic_float_stamp_late":
+        lines = variants()["rostopic"].splitlines(keepends=True)
+        stamp = lines[250].split(",")[2]
+        text = "".join(lines[:250]) + lines[250].replace(f",{stamp},", f",{stamp}.0,") + \
+            "".join(lines[251:])
+    else:
+        text = variants()[name]
+    path = tmp_path / "p.csv"
+    path.write_text(text)
+    assert outcome(path, monkeypatch, True) == outcome(path, monkeypatch, False)
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
+    assert len(load_poses(path)) > 0

@@ -31,6 +31,7 @@ from .common import INT64_MAX
 # Importing pandas takes about as long as the streaming reader takes for 16 MB (~90 000 rostopic
 # rows): smaller files, the many a command or the window opens, are read without it.
 MIN_BYTES = 16 << 20
+CHUNK_ROWS = 1 << 20  # rows pandas reads at a time: bounded memory for any file size
 _HEAD = 1 << 16  # bytes read to find the header and the first row
 _SCAN = 1 << 24  # bytes a block when looking for quotes and comment marks
 _INT = frozenset(b"0123456789-")
@@ -80,33 +81,64 @@ def load_fast(fh: io.BufferedReader, path: str, prefer: str, max_rows: int) -> P
     as_int = [units[k] != "iso" and bool(cells[c].strip()) and set(cells[c].strip().encode())
               <= _INT for k, c in enumerate(plan.stamp_cols)]
     try:
-        frame = _read(pd, fh, start, h.delim, plan, as_int, frame_id is None, max_rows)
-        if frame is not None and any(as_int):
-            exact = [whole and _not_through_float(frame[c].to_numpy(dtype=np.int64))
-                     for c, whole in zip(plan.stamp_cols, as_int, strict=True)]
-            if exact != as_int:  # read those columns again, as text
-                as_int = exact
-                frame = _read(pd, fh, start, h.delim, plan, as_int, frame_id is None,
-                              max_rows)
+        try:
+            got = _read_rows(pd, fh, start, h.delim, plan, units, as_int, frame_id, max_rows,
+                             path)
+        except _Ambiguous as exc:  # read those stamp columns again, as text
+            as_int = [whole and c not in exc.cols
+                      for c, whole in zip(plan.stamp_cols, as_int, strict=True)]
+            got = _read_rows(pd, fh, start, h.delim, plan, units, as_int, frame_id, max_rows,
+                             path)
     except (ValueError, OverflowError, UnicodeDecodeError, csv.Error,
             pd.errors.ParserError, pd.errors.EmptyDataError):
+        return None  # a value or stamp pandas or the converter refuses: a bad row there
+    if got is None:
         return None
-    if frame is None:
-        return None
-    if len(frame) > max_rows:  # the streaming reader's refusal, without reading it all again
-        raise AnnotationFileError(path, too_many(max_rows))
-    try:
-        st = _stamps(frame, plan, units, as_int)
-    except ValueError:
-        return None  # a stamp the streaming reader skips as a bad row
-    xyz = np.empty((len(frame), 3))
-    for k, c in enumerate(plan.xyz_cols):
-        xyz[:, k] = frame[c].to_numpy(dtype=np.float64)
-    if st is None or not np.isfinite(xyz).all():
-        return None
-    if plan.frame_col is not None and frame_id is None:
-        frame_id = _first_text(frame[plan.frame_col])
+    st, xyz, frame_id = got
     return track(st, xyz, frame_id, plan, units, path, LoadReport())
+
+
+class _Ambiguous(Exception):
+    """Integer stamp columns that pandas may have read through float64."""
+
+    def __init__(self, cols: set[int]) -> None:
+        super().__init__(sorted(cols))
+        self.cols = cols
+
+
+def _read_rows(pd: Any, fh: io.BufferedReader, start: int, delim: str | None, plan: Plan,
+               units: list[str | None], as_int: list[bool], frame_id: str | None,
+               max_rows: int, path: str) -> tuple[np.ndarray, np.ndarray, str | None] | None:
+    """(stamps, xyz, frame id) of the rows from ``start``, read CHUNK_ROWS at a time (so text
+    stamps never hold the whole file as Python strings); None where the streaming reader must
+    read the file."""
+    stamps: list[np.ndarray] = []
+    coords: list[np.ndarray] = []
+    rows = 0
+    with _reader(pd, fh, start, delim, plan, as_int, frame_id is None) as reader:
+        for frame in reader:
+            rows += len(frame)
+            if rows > max_rows:  # the streaming reader's refusal, without reading on
+                raise AnnotationFileError(path, too_many(max_rows))
+            odd = {c for c, whole in zip(plan.stamp_cols, as_int, strict=True)
+                   if whole and not _not_through_float(frame[c].to_numpy(dtype=np.int64))}
+            if odd:
+                raise _Ambiguous(odd)
+            st = _stamps(frame, plan, units, as_int)
+            xyz = np.empty((len(frame), 3))
+            for k, c in enumerate(plan.xyz_cols):
+                xyz[:, k] = frame[c].to_numpy(dtype=np.float64)
+            if st is None or not np.isfinite(xyz).all():
+                return None
+            if plan.frame_col is not None and frame_id is None:
+                frame_id = _first_text(frame[plan.frame_col])
+            stamps.append(st)
+            coords.append(xyz)
+    if not rows:
+        return None
+    if len(stamps) == 1:
+        return stamps[0], coords[0], frame_id
+    return np.concatenate(stamps), np.concatenate(coords), frame_id
 
 
 def _has_marks(fh: io.BufferedReader, start: int) -> bool:
@@ -134,9 +166,9 @@ def _not_through_float(values: np.ndarray) -> bool:
         return bool((values.astype(np.float64).astype(np.int64) != values).any())
 
 
-def _read(pd: Any, fh: io.BufferedReader, start: int, delim: str | None, plan: Plan,
-          as_int: list[bool], frames: bool, max_rows: int) -> Any:
-    """The needed columns as pandas reads them from ``start`` (the rows hold no quote or
+def _reader(pd: Any, fh: io.BufferedReader, start: int, delim: str | None, plan: Plan,
+            as_int: list[bool], frames: bool) -> Any:
+    """pandas' chunked reader of the needed columns from ``start`` (the rows hold no quote or
     comment mark); stamp columns as int64 where ``as_int`` says so, else as text; the frame
     column with ``frames``."""
     fh.seek(start)
@@ -148,14 +180,11 @@ def _read(pd: Any, fh: io.BufferedReader, start: int, delim: str | None, plan: P
     options: dict[str, object] = {}
     if int(pd.__version__.split(".")[0]) < 3:  # pandas 3's default parser rounds correctly
         options["float_precision"] = "round_trip"
-    size = os.fstat(fh.fileno()).st_size - start
-    if size > max_rows * 16:  # could hold more rows than allowed (16 bytes: a short row)
-        options["nrows"] = max_rows + 1  # (pandas is slower when told a row limit)
     # No quote or comment mark, so quoting and leading spaces need no option: the fields
     # are split as the csv module splits them (the number parsers skip leading spaces).
-    frame = pd.read_csv(fh, sep=delim if delim else r"\s+", header=None, usecols=sorted(dtypes),
-                        dtype=dtypes, engine="c", na_filter=False, **options)
-    return frame if len(frame) else None
+    return pd.read_csv(fh, sep=delim if delim else r"\s+", header=None, usecols=sorted(dtypes),
+                       dtype=dtypes, engine="c", na_filter=False, chunksize=CHUNK_ROWS,
+                       **options)
 
 
 def _stamps(frame: Any, plan: Plan, units: list[str | None],
