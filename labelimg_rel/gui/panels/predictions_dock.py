@@ -35,6 +35,7 @@ from ...prediction_review import Disagreement, disagreements
 from ...predictions import FramePrediction, PredictionSet, load_predictions
 from .. import commands as cmd
 from ..canvas.predicted_items import PredictedBoxItem, PredictedRelationItem, item_at
+from ..window_layout import scrolled
 from .predictions_ranking import Ranking
 
 if TYPE_CHECKING:
@@ -50,6 +51,7 @@ class PredictionsPanel(QWidget):
         super().__init__()
         self.w = w
         self.preds: PredictionSet | None = None
+        self.folder: str | None = None  # the image folder the predictions were loaded for
         self.frame: FramePrediction | None = None
         self.pending_mode = False  # the frame had no labels when opened
         self.accepted: dict[int, int] = {}  # predicted box index -> box id made from it
@@ -142,7 +144,7 @@ class PredictionsPanel(QWidget):
         except AnnotationFileError as exc:
             self.w.report_error("Cannot load predictions", str(exc))
             return False
-        self.preds = preds
+        self.preds, self.folder = preds, self.w.dataset.image_dir
         self.ranking.clear()
         self.source.setText(f"{os.path.basename(path)}: {preds.summary()}")
         self.source.setToolTip("\n".join(["Named in the predictions, not in the folder:"]
@@ -158,6 +160,11 @@ class PredictionsPanel(QWidget):
         """A new frame (or new predictions): pending items or the disagreement list anew."""
         self._clear_items()
         self.accepted, self.made, self.rejected_boxes, self.rejected_rels = {}, {}, set(), set()
+        dataset = self.w.dataset
+        if self.preds is not None and (dataset is None or dataset.image_dir != self.folder):
+            self.preds = None  # another folder: its frames are not the ones predicted
+            self.ranking.clear()
+            self.source.setText("Predictions unloaded: another folder was opened")
         ann, name = self.w.doc.ann, self.w.current
         self.frame = None
         if self.preds is not None and ann is not None and name is not None:
@@ -396,7 +403,7 @@ def install(w: MainWindow) -> PredictionsPanel:
     panel = PredictionsPanel(w)
     dock = QDockWidget("Predictions", w)
     dock.setObjectName("predictions_dock")
-    dock.setWidget(panel)
+    dock.setWidget(scrolled(panel))  # its two lists never grow the window past the screen
     w.addDockWidget(Qt.RightDockWidgetArea, dock)
     w.tabifyDockWidget(w.issues_dock, dock)
     dock.hide()

@@ -22,6 +22,7 @@ from PyQt5.QtWidgets import (
     QWidget,
 )
 
+from ...model import ImageAnnotation
 from ..document import AnnotationDocument
 
 FILTER_ALL, FILTER_SELECTED, FILTER_NONE = "All relations", "Selected box only", "None"
@@ -147,6 +148,8 @@ class RelationsPanel(QWidget):
                                    | QAbstractItemView.EditKeyPressed)
         self.table.setItemDelegateForColumn(2, PredicateDelegate(predicates, self.table))
         self.table.verticalHeader().hide()
+        # Rows as tall as their text: more relations in sight in a 768 px screen's dock.
+        self.table.verticalHeader().setDefaultSectionSize(self.table.fontMetrics().height() + 8)
         header = self.table.horizontalHeader()
         for col, mode in enumerate((QHeaderView.ResizeToContents, QHeaderView.Stretch,
                                     QHeaderView.ResizeToContents, QHeaderView.Stretch)):
@@ -154,6 +157,9 @@ class RelationsPanel(QWidget):
         self.table.selectionModel().selectionChanged.connect(self._emit_selection)
         self.filter = QComboBox()
         self.filter.addItems([FILTER_ALL, FILTER_SELECTED, FILTER_NONE])
+        # Narrow enough for the dock column at 1366x768 (the canvas keeps the width).
+        self.filter.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.filter.setMinimumContentsLength(6)
         self.filter.currentTextChanged.connect(self._set_filter)
         self.filter.setToolTip("Which relations the table lists; a selected box switches it to "
                                "that box's relations until nothing is selected")
@@ -166,18 +172,24 @@ class RelationsPanel(QWidget):
             b.setFocusPolicy(Qt.NoFocus)
         self.filter.setFocusPolicy(Qt.NoFocus)
         self.count_label = QLabel()
+        # Two rows of buttons, not four: the Files tabs below need the height at 1366x768.
+        top = QHBoxLayout()
+        top.addWidget(self.create_button)
+        top.addStretch(1)
+        top.addWidget(self.filter)
         row = QHBoxLayout()
         row.addWidget(reverse)
         row.addWidget(delete)
         row.addStretch(1)
-        row.addWidget(self.filter)
+        row.addWidget(self.count_label)
         layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.setSpacing(4)
         layout.addWidget(self.pair_label)
         layout.addLayout(self.button_grid)
-        layout.addWidget(self.create_button)
+        layout.addLayout(top)
         layout.addWidget(self.table, 1)
         layout.addLayout(row)
-        layout.addWidget(self.count_label)
         self.set_predicates(predicates)
 
     def set_predicates(self, predicates: list[str]) -> None:
@@ -192,6 +204,28 @@ class RelationsPanel(QWidget):
             b.clicked.connect(lambda _checked=False, p=pred: self.predicate_clicked.emit(p))
             self.button_grid.addWidget(b, i // 2, i % 2)
             self.predicate_buttons.append(b)
+
+    def show_pair(self, ann: ImageAnnotation | None, picks: list[int],
+                  pair: tuple[int, int] | None, selected: list[int]) -> None:
+        """The header says what a predicate button or 1-9 would do now, from the document as
+        it is (called after every edit, undo and redo too, so it never names an old
+        predicate)."""
+        if ann is not None and len(selected) == 1 and selected[0] in ann.relations:
+            rel = ann.relations[selected[0]]
+            s, o = ann.boxes[rel.subject_id], ann.boxes[rel.object_id]
+            self.set_pair_text(f"#{rel.id}: {s.label} #{s.id}  {rel.predicate}  {o.label} "
+                               f"#{o.id}\nA predicate button or 1-9 changes it.", True)
+            return
+        if ann is None or not picks or any(b not in ann.boxes for b in picks):  # one going
+            self.set_pair_text("Click a subject box, then an object box.", False)
+            return
+        s = ann.boxes[picks[0]]
+        if pair is None:
+            self.set_pair_text(f"Subject: {s.label} #{s.id} — now click the object box", False)
+            return
+        o = ann.boxes[pair[1]]
+        self.set_pair_text(f"{s.label} #{s.id}  →  {o.label} #{o.id}\n"
+                           "Pick a predicate (button or 1-9).", True)
 
     def set_pair_text(self, text: str, ready: bool) -> None:
         self.pair_label.setText(text)
@@ -226,7 +260,9 @@ class RelationsPanel(QWidget):
         self.select_ids(selected, emit=False)
         ann = self.model.doc.ann
         n = len(ann.relations) if ann else 0
-        self.count_label.setText(f"{n} relation(s), {len(self.model.ids)} shown")
+        shown = len(self.model.ids)
+        self.count_label.setText(f"{n} relation{'s' if n != 1 else ''}"
+                                 + (f", {shown} shown" if shown != n else ""))
 
     def selected_ids(self) -> list[int]:
         rows = sorted({i.row() for i in self.table.selectionModel().selectedRows()})
