@@ -14,10 +14,11 @@ import os
 from collections.abc import Sequence
 
 from ..atomic import sweep_folders
+from ..camera_io import load_camera
 from ..dataset import SAVE_FORMATS
 from ..errors import RefusedError
 from ..export import DEFAULT_TEST_FRACTION, DICTS_NAME, H5_NAME, ExportOptions, export_vg
-from ..formats.camera_file import load_camera
+from ..format_names import canonical_format
 from ..formats.common import short
 from ..formats.vg import read_vg
 from ..formats.voc import write_voc
@@ -71,7 +72,7 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("-o", "--out", required=True,
                    help="export folder: new, empty, or a previous export (replaced whole)")
     v.add_argument("--save-dir", help="annotation folder (default: beside the images)")
-    v.add_argument("--format", choices=SAVE_FORMATS, default="voc",
+    v.add_argument("--format", choices=SAVE_FORMATS, default="voc", type=canonical_format,
                    help="the folder's save format: which file is read when an image has both "
                         "an .xml and a .json (as the window reads it)")
     v.add_argument("--only-verified", action="store_true",

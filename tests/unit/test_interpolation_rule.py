@@ -12,8 +12,8 @@ from PIL import Image
 
 from labelimg_rel.camera import Camera
 from labelimg_rel.cli import main
-from labelimg_rel.formats.poses import LoadReport, PoseTrack
 from labelimg_rel.pose_session import PoseSession
+from labelimg_rel.pose_track import LoadReport, PoseTrack
 from labelimg_rel.sync import sync
 
 MS = 1_000_000
