@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 # tests/unit and tests/e2e import the shared helpers (gui_helpers, fuzz_corpus) by bare name.
@@ -19,6 +20,9 @@ def make_image(path, size=(640, 480), colour=(90, 120, 150)) -> str:
     os.makedirs(os.path.dirname(str(path)), exist_ok=True)
     Image.new("RGB", size, colour).save(str(path))
     return str(path)
+
+
+STUCK_DIALOG_S = 30.0  # longer than any test waits to answer a question it expects
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
@@ -71,22 +75,67 @@ def make_window(qtbot, isolated_settings):
     not leave a modal dialog blocking the run, nor have teardown write through one), then shuts
     its image loader down (workers awaited with the GIL released) before Qt destroys it:
     destroying a busy thread pool can deadlock."""
+    from PyQt5 import sip
+    from PyQt5.QtCore import QTimer
+    from PyQt5.QtWidgets import QApplication
+
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
     windows = []
+    stuck: list[str] = []
+    seen: dict[int, float] = {}  # id of the modal dialog on screen -> when it was first seen
+
+    def watchdog() -> None:
+        """A question nobody answers would hang the run: pytest-timeout's signal cannot
+        interrupt Qt's modal loop. After STUCK_DIALOG_S the dialog is cancelled and the test
+        fails at teardown."""
+        dialog = QApplication.activeModalWidget()
+        if dialog is None:
+            seen.clear()
+            return
+        first = seen.setdefault(id(dialog), time.monotonic())
+        if time.monotonic() - first > STUCK_DIALOG_S:
+            stuck.append(f"{type(dialog).__name__} {dialog.windowTitle()!r}")
+            seen.pop(id(dialog))
+            dialog.reject()
+
+    dog = QTimer()
+    dog.timeout.connect(watchdog)
+    dog.start(500)
+
+    def cancel_dialog() -> None:
+        dialog = QApplication.activeModalWidget()
+        if dialog is not None:
+            dialog.reject()
+
+    def close_quietly(window) -> None:
+        """Run by pytest-qt before it closes the window (which comes before fixture teardown):
+        every question answered Cancel, the edits dropped, the loader's workers awaited."""
+        if sip.isdeleted(window) or getattr(window, "_closed_by_fixture", False):
+            return
+        window._closed_by_fixture = True
+        guard = QTimer()
+        guard.timeout.connect(cancel_dialog)
+        guard.start(50)
+        try:
+            window.close()
+            if window.isVisible():  # the question was cancelled: drop the edits, close
+                window.doc.mark_saved()
+                window.close()
+            window.loader.shutdown()
+        finally:
+            guard.stop()
 
     def build(image_dir=None, save_dir=None, autosave=None):
         window = MainWindow(load_label_set())
         windows.append(window)
         if autosave is not None:
             window.acts.autosave.setChecked(autosave)
-        qtbot.addWidget(window)
+        qtbot.addWidget(window, before_close_func=close_quietly)
         window.resize(1200, 800)
         window.show()
         window.activateWindow()
-        from PyQt5.QtWidgets import QApplication
-
         qtbot.waitUntil(lambda: QApplication.activeWindow() is window)
         if image_dir is not None:
             window.open_dir(str(image_dir), str(save_dir) if save_dir else None)
@@ -95,29 +144,14 @@ def make_window(qtbot, isolated_settings):
         return window
 
     yield build
-    from PyQt5 import sip
-    from PyQt5.QtCore import QTimer
-    from PyQt5.QtWidgets import QApplication
-
-    def cancel_dialog() -> None:
-        dialog = QApplication.activeModalWidget()
-        if dialog is not None:
-            dialog.reject()
-
-    guard = QTimer()
-    guard.timeout.connect(cancel_dialog)
-    guard.start(50)
     try:
         for window in windows:
-            if sip.isdeleted(window):
-                continue
-            window.close()
-            if window.isVisible():  # the question was cancelled: drop the edits, close
-                window.doc.mark_saved()
-                window.close()
-            window.loader.shutdown()
+            close_quietly(window)
     finally:
-        guard.stop()
+        dog.stop()
+    if stuck:
+        pytest.fail(f"a dialog waited {STUCK_DIALOG_S:.0f} s for an answer and was cancelled: "
+                    + "; ".join(stuck))
 
 
 @pytest.fixture

@@ -140,6 +140,7 @@ class FittingStatusBar(QStatusBar):
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.elastic: QWidget | None = None
+        self._full = ""  # the message as said; what is drawn may be shortened
         self.messageChanged.connect(lambda _text: self.fit())
 
     def showMessage(self, text: str, timeout: int = 0) -> None:  # noqa: N802
@@ -148,7 +149,12 @@ class FittingStatusBar(QStatusBar):
         if self.fontMetrics().horizontalAdvance(text) > room:
             shown = self.fontMetrics().elidedText(text, Qt.ElideMiddle, room)
         self.setToolTip(text if shown != text else "")
+        self._full = text
         super().showMessage(shown, timeout)
+
+    def currentMessage(self) -> str:  # noqa: N802
+        """The message whole, also while the bar draws it shortened."""
+        return self._full if super().currentMessage() else ""
 
     def _room_for_message(self) -> int:
         """The bar's width less the permanent labels that do not give way."""
@@ -171,7 +177,7 @@ class FittingStatusBar(QStatusBar):
     def fit(self) -> None:
         if self.elastic is None:
             return
-        message = self.currentMessage()
+        message = super().currentMessage()
         if not message:
             self.elastic.setMaximumWidth(QWIDGETSIZE_MAX)
             self.setToolTip("")
