@@ -10,7 +10,8 @@ from labelimg_rel.cli import main
 
 def _convert(demo, out, to: str) -> dict[str, bytes]:
     assert main(["convert", str(demo / "voc"), "--to", to, "-o", str(out)]) == 0
-    return {n: (out / n).read_bytes() for n in sorted(os.listdir(out))}
+    # (.labelimg-rel/ beside them holds the history of what was written.)
+    return {n: (out / n).read_bytes() for n in sorted(os.listdir(out)) if not n.startswith(".")}
 
 
 def test_convert_to_reference_and_its_old_spellings_write_the_same_files(tmp_path, capsys):
