@@ -113,7 +113,7 @@ def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
         t0 = time.perf_counter()
         preds = load_predictions(pred_path, dataset.images, labels)
         t1 = time.perf_counter()
-        frames = list(zip(dataset.images, (r for r, _e in load_batch(dataset.images, vg=True,
+        frames = list(zip(dataset.images, (r for r, _e, _n in load_batch(dataset.images, vg=True,
                                                                       dataset=dataset)),
                           strict=True))
         t2 = time.perf_counter()

@@ -30,9 +30,9 @@ from PIL import Image, ImageDraw
 
 from .atomic import atomic_write_bytes, atomic_write_text, make_dirs, new_dir_mode
 from .camera import Camera
+from .camera_io import save_camera
 from .errors import AnnotationFileError, RefusedError
 from .folder_swap import replace_folder
-from .formats.camera_file import save_camera
 from .formats.createml_rel import write_createml_rel
 from .formats.voc import write_voc
 from .model import ImageAnnotation, RobotPosition

@@ -9,8 +9,8 @@ from collections.abc import Callable
 import numpy as np
 
 from .camera import Camera
-from .formats.poses import PoseTrack
 from .model import ImageAnnotation, LabelSet
+from .pose_track import PoseTrack
 from .spatial import pairs_from_codes, point_predicate_codes, spatial_names
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 

@@ -26,16 +26,17 @@ import numpy as np
 from . import export_sgb
 from .atomic import STALE_TMP_S, make_dirs, new_dir_mode, new_file_mode, refuse_read_only
 from .camera import Camera
-from .dataset import Dataset, init_worker_process, load_batch
+from .dataset import Dataset
+from .dataset_workers import init_worker_process, load_batch, worker_initargs
 from .errors import AnnotationFileError, RefusedError
 from .export_sgb import next_image_id
 from .folder_swap import recover_interrupted_swap, replace_folder
 from .formats import sgg_h5
 from .formats.fast_json import json_text
-from .formats.poses import PoseTrack
 from .formats.vg import VG_FILES, VGRecord, build_vg, vg_record
 from .model import LabelSet
 from .pose_session import PoseSession
+from .pose_track import PoseTrack
 from .sync import DEFAULT_TOLERANCE_MS, sync_images
 
 H5_NAME, DICTS_NAME = "VG-SGG-with-attri.h5", "VG-SGG-dicts-with-attri.json"
@@ -154,6 +155,7 @@ class ExportSummary:
     label_to_idx: dict[str, int] = field(default_factory=dict)
     predicate_to_idx: dict[str, int] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)  # what the user should know, not problems
+    duplicates: int = 0  # repeated identical relations, exported once (each in notes)
 
 
 Progress = Callable[[int, int], bool]  # (done, total) -> keep going?
@@ -175,7 +177,7 @@ def _load_parallel(dataset: Dataset, names: list[str]):  # noqa: ANN202 - genera
     pool = ProcessPoolExecutor(max_workers=workers,
                                mp_context=multiprocessing.get_context("spawn"),
                                initializer=init_worker_process,
-                               initargs=(dataset.image_dir, dataset.save_dir, None))
+                               initargs=worker_initargs(dataset, None))
     load = partial(load_batch, vg=True)
     front, back = 0, len(chunks)  # chunks[:front] handed out, chunks[back:] read here
     futures: dict[int, Future] = {}
@@ -225,9 +227,13 @@ def _collect(dataset: Dataset, out_dir: str, opts: ExportOptions, summary: Expor
     image_url = os.path.relpath(os.path.abspath(dataset.image_dir), out_dir).replace(os.sep, "/")
     loaded = _loaded(dataset)
     try:
-        for i, (name, (rec, error)) in enumerate(zip(dataset.images, loaded, strict=True)):
+        for i, (name, (rec, error, notes)) in enumerate(zip(dataset.images, loaded,
+                                                             strict=True)):
             if progress is not None and i % 50 == 0 and not progress(i, total):
                 raise ExportCancelled()
+            if notes:
+                summary.notes.extend(notes)
+                summary.duplicates += sum("kept once" in n for n in notes)
             try:
                 if error is not None:
                     raise AnnotationFileError(name, error)

@@ -16,7 +16,9 @@ import tempfile
 import time
 
 from .atomic import STALE_TMP_S, new_dir_mode, refuse_read_only
-from .errors import AnnotationFileError
+from .errors import AnnotationFileError, ConflictError
+from .folder_state import folder_lock, read_current
+from .history_store import keep_replaced, record_written
 
 
 def partial_prefix(out_dir: str) -> str:
@@ -42,10 +44,15 @@ class StagedFolder:
     """``with StagedFolder(out) as stage: write_voc(ann, stage.path("a.xml"))``; on a clean
     exit the files are moved into ``out`` (created if missing), on an error nothing is left."""
 
-    def __init__(self, out_dir: str) -> None:
+    def __init__(self, out_dir: str, writer: str | None = None, replace: bool = True) -> None:
         self.out_dir = os.path.abspath(out_dir)
         self.files: list[str] = []  # relative paths, in write order
         self.tmp = ""
+        # With a writer the move into place is one locked step with the check (``replace``
+        # False: a file that appeared meanwhile is not replaced but listed in ``conflicts``)
+        # and every file is kept in the folder's history, as any writer of ours does.
+        self.writer, self.replace = writer, replace
+        self.conflicts: list[ConflictError] = []
 
     def __enter__(self) -> StagedFolder:
         parent = os.path.dirname(self.out_dir)
@@ -79,14 +86,47 @@ class StagedFolder:
             refuse_read_only(os.path.join(self.out_dir, rel))
         try:
             os.makedirs(self.out_dir, exist_ok=True)
+        except OSError as exc:
+            raise AnnotationFileError(exc.filename or self.out_dir,
+                                      f"cannot write: {exc.strerror or exc}") from exc
+        if self.writer is None:
+            self._move()
+            return
+        with folder_lock(self.out_dir):
+            self._move()
+
+    def _move(self) -> None:
+        try:
             for rel in self.files:
                 src, dst = os.path.join(self.tmp, rel), os.path.join(self.out_dir, rel)
+                if self.writer is not None and not self._checked(src, dst):
+                    continue
                 os.makedirs(os.path.dirname(dst), exist_ok=True)
                 try:
                     os.chmod(src, stat.S_IMODE(os.stat(dst).st_mode))  # a replaced file's mode
                 except FileNotFoundError:
                     pass
+                data = self._bytes(src) if self.writer is not None else None
                 os.replace(src, dst)
+                if data is not None and self.writer is not None:
+                    record_written(dst, data, self.writer)
         except OSError as exc:
             raise AnnotationFileError(exc.filename or self.out_dir,
                                       f"cannot write: {exc.strerror or exc}") from exc
+
+    def _checked(self, src: str, dst: str) -> bool:
+        """Under the lock: may ``src`` replace ``dst``? What it replaces is kept first."""
+        found = read_current(dst)
+        if found is not None and not self.replace:
+            self.conflicts.append(ConflictError(dst, "was created by another program or "
+                                                     "annotator since this writer found no "
+                                                     "file there; not overwritten"))
+            return False
+        if found is not None and found[0] != self._bytes(src):
+            keep_replaced(dst, found[0])
+        return True
+
+    @staticmethod
+    def _bytes(path: str) -> bytes:
+        with open(path, "rb") as fh:
+            return fh.read()

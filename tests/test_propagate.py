@@ -9,8 +9,8 @@ import pytest
 from PIL import Image, ImageDraw
 
 from labelimg_rel.camera import Camera
+from labelimg_rel.camera_io import save_camera
 from labelimg_rel.cli import main
-from labelimg_rel.formats.camera_file import save_camera
 from labelimg_rel.formats.voc import read_voc, write_voc
 from labelimg_rel.model import ImageAnnotation
 from labelimg_rel.propagate import propagated_note
@@ -85,7 +85,7 @@ def make_sequence(tmp_path, drift: int = 0, occlude_frame: int | None = None):
 
 def tree(folder) -> dict[str, str]:
     return {n: hashlib.sha256((folder / n).read_bytes()).hexdigest()
-            for n in sorted(os.listdir(folder))}
+            for n in sorted(os.listdir(folder)) if not n.startswith(".")}  # not the history
 
 
 def test_camera_moves_the_robot_and_relations_follow_the_effector(tmp_path, capsys):

@@ -14,8 +14,8 @@ import random
 
 import pytest
 
+from labelimg_rel import label_resolution
 from labelimg_rel.cli import main
-from labelimg_rel.formats import createml_rel
 from labelimg_rel.formats.createml_rel import (
     is_resolved_flag,
     parse_createml_rel,
@@ -102,15 +102,20 @@ def measure(truths: list[ImageAnnotation], geometry: bool) -> dict[str, int]:
                        for e in (r.subject_id, r.object_id)))}
 
 
-def test_the_test_set_is_what_the_issue_measured():
+def test_the_measured_set_reads_back_whole_with_its_repeated_labels_flagged():
+    """The measured set through the reference writer and reader: its 80 boxes and 240
+    relations all come back, none contradicting another, and exactly the 10 frames that repeat
+    a label (7 twice, 3 three times) carry resolution flags."""
     truths = duplicated_set()
-    assert sum(len(t.boxes) for t in truths) == 80
-    assert sum(len(t.relations) for t in truths) == 240
-    repeated = [t for t in truths if len({b.label for b in t.boxes.values()}) < 4]
-    assert len(repeated) == 10
-    assert sorted(4 - len({b.label for b in t.boxes.values()}) for t in repeated) == \
-        [1] * 7 + [2] * 3
-    assert all(conflicts(t) == 0 for t in truths)
+    anns = [read_back(t) for t in truths]
+    assert sum(len(a.boxes) for a in anns) == 80
+    assert sum(len(a.relations) for a in anns) == 240 and not any(a.unresolved for a in anns)
+    assert all(conflicts(a) == 0 for a in anns)
+    flagged = [k for k, a in enumerate(anns)
+               if any(is_resolved_flag(r.flag) for r in a.relations.values())]
+    assert flagged == list(range(10))
+    repeats = [4 - len({b.label for b in a.boxes.values()}) for a in anns[:10]]
+    assert repeats == [1] * 7 + [2] * 3
 
 
 def test_geometry_picks_the_intended_boxes_on_the_fully_related_set():
@@ -246,13 +251,13 @@ def test_random_files_never_get_more_contradictions_than_they_must():
 
 
 def test_large_groups_fall_back_without_hanging(monkeypatch):
-    monkeypatch.setattr(createml_rel, "SEARCH_STEPS", 300)
+    monkeypatch.setattr(label_resolution, "SEARCH_STEPS", 300)
     rng = random.Random(2)
     truth = frame(rng, ["red"] * 8, keep=0.5)
     ann = read_back(truth)
     assert len(ann.relations) + len(ann.unresolved) == len(truth.relations)
     assert conflicts(ann) == 0
-    monkeypatch.setattr(createml_rel, "SEARCH_CELLS", 10)
+    monkeypatch.setattr(label_resolution, "SEARCH_CELLS", 10)
     ann = read_back(truth)
     assert all("too many candidates" in r.flag for r in ann.relations.values())
 

@@ -15,10 +15,13 @@ from collections.abc import Callable, Sequence
 
 from ..atomic import sweep_folders
 from ..dataset import load_annotation, natural_key
+from ..dataset_saving import write_annotation
 from ..errors import AnnotationFileError
-from ..formats.createml_rel import is_resolved_flag, write_createml_rel
-from ..formats.voc import write_voc
+from ..format_names import REFERENCE, VOC, canonical_format
+from ..label_resolution import is_resolved_flag
+from ..locked_write import UNCHECKED
 from ..model import ImageAnnotation
+from ..reference_entries import rounding_notes
 from ..review import FlagCounts
 from .bags import cmd_extract
 from .calibrate import cmd_calibrate
@@ -33,6 +36,7 @@ from .common import (
     refuse_existing,
 )
 from .eval import cmd_eval
+from .history import cmd_history
 from .poses import cmd_poses
 from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
@@ -103,8 +107,9 @@ def _cmd_convert(argv: Sequence[str]) -> int:
                             "listed), 2 when none could be read or the output would replace "
                             "existing files without --overwrite.")
     p.add_argument("src_dir", help="folder of .xml / .json annotation files")
-    p.add_argument("--to", required=True, choices=("voc", "createml-rel"),
-                   help="voc: VOC + relations .xml; createml-rel: the reference tool's .json")
+    p.add_argument("--to", required=True, choices=(VOC, REFERENCE), type=canonical_format,
+                   help="voc: VOC + relations .xml; reference: the reference tool's .json "
+                        "(createml-rel is accepted too)")
     p.add_argument("-o", "--out", required=True, help="output folder")
     p.add_argument("--images", help="image folder (the reference format needs image sizes)")
     p.add_argument("--overwrite", action="store_true",
@@ -143,12 +148,14 @@ def _cmd_convert(argv: Sequence[str]) -> int:
             bad += 1
             continue
         try:
-            _write_converted(ann, a.to, target)
-        except AnnotationFileError as exc:  # our write failed, not the source's read
+            _write_converted(ann, target, a.overwrite)
+        except AnnotationFileError as exc:  # our write failed or lost, not the source's read
             print(f"not written: {exc} (converted from {path}; fix the output folder and run "
                   "again)", file=sys.stderr)
             unwritten += 1
             continue
+        for note in rounding_notes(ann, "voc") if a.to == "voc" else []:
+            print(f"note: {target}: {note}")
         ok += 1
         boxes += len(ann.boxes)
         rels += len(ann.relations)
@@ -182,11 +189,10 @@ def describe_flags(path: str, ann: ImageAnnotation) -> list[str]:
     return out
 
 
-def _write_converted(ann: ImageAnnotation, fmt: str, target: str) -> None:
-    if fmt == "voc":
-        write_voc(ann, target)
-    else:
-        write_createml_rel([ann], target)
+def _write_converted(ann: ImageAnnotation, target: str, overwrite: bool) -> None:
+    """The converted file, in the format its extension names, through the locked writer: without
+    --overwrite the target must still not exist when it is written."""
+    write_annotation(target, ann, "convert", UNCHECKED if overwrite else None, whole_file=True)
 
 
 COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
@@ -202,6 +208,7 @@ COMMANDS: dict[str, Callable[[Sequence[str]], int]] = {
     "extract": cmd_extract,
     "calibrate": cmd_calibrate,
     "eval": cmd_eval,
+    "history": cmd_history,
 }
 
 

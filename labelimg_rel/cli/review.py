@@ -8,13 +8,15 @@ import math
 from collections import Counter
 from collections.abc import Sequence
 
+from ..camera_io import load_camera
 from ..dataset import SAVE_FORMATS, Dataset
 from ..effector import DEFAULT_ROBOT_LABEL, EffectorPixel, effector_pixels, suggest_with_effector
 from ..errors import AnnotationFileError
-from ..formats.camera_file import load_camera
+from ..format_names import canonical_format
 from ..limits import pairwise_refusal
 from ..model import LabelSet
 from ..paths import load_label_set
+from ..relations_lost import find_relations_lost
 from ..review import Issue, label_set_notes, review
 from ..spatial import suggestion_note
 from .common import (
@@ -88,10 +90,19 @@ def check_dataset(dataset: Dataset, labels: LabelSet, geometry: bool = False,
         except AnnotationFileError as exc:
             out.append((name, exc.path, [Issue("unreadable", exc.reason)]))
             continue
-        if ann is not None:
-            out.append((name, path, review(ann, labels, problems, geometry,
-                                           pixel(name) if pixel is not None else None,
-                                           robot_label)))
+        if ann is None:
+            if problems:  # a reference JSON holding only other images' entries
+                out.append((name, path, [Issue(kind, message) for kind, message in problems]))
+            continue
+        issues = review(ann, labels, problems, geometry,
+                        pixel(name) if pixel is not None else None, robot_label)
+        lost = find_relations_lost(ann, path, None, [dataset.image_dir], name) \
+            if path is not None else None
+        if lost is not None:
+            issues.append(Issue("relations_lost", lost.message(),
+                                box_ids=[m.current_id for m in lost.matches
+                                         if m.previous_id is not None]))
+        out.append((name, path, issues))
     return out
 
 
@@ -138,7 +149,7 @@ def cmd_suggest(argv: Sequence[str]) -> int:
                         "predicate the set lacks get none. Existing relations are never "
                         "changed.")
     p.add_argument("--write", action="store_true", help="write the files (default: dry run)")
-    p.add_argument("--format", choices=SAVE_FORMATS, default="voc",
+    p.add_argument("--format", choices=SAVE_FORMATS, default="voc", type=canonical_format,
                    help="save as VOC + relations (default) or in the reference tool's JSON")
     add_effector_options(p)
     a = p.parse_args(argv)
@@ -147,6 +158,7 @@ def cmd_suggest(argv: Sequence[str]) -> int:
     if note is not None:
         print(f"note: {note}")
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
+    dataset.writer = "suggest"
     pixel = effector_from_args(a, dataset.images)
     added = files = unreadable = unwritten = crowded = 0
     for name in dataset.images:
@@ -176,6 +188,7 @@ def cmd_suggest(argv: Sequence[str]) -> int:
                 print(f"not written: {exc}")
                 unwritten += 1
                 continue
+            print(f"wrote: {dataset.save_path(name)}: +{len(missing)} relation(s)")
             for warning in dataset.new_warnings(name, ann):
                 print(f"note: {dataset.save_path(name)}: {warning}")
         added += len(missing)

@@ -14,9 +14,11 @@ import os
 from collections.abc import Sequence
 
 from ..atomic import sweep_folders
+from ..camera_io import load_camera
+from ..dataset import SAVE_FORMATS
 from ..errors import RefusedError
 from ..export import DEFAULT_TEST_FRACTION, DICTS_NAME, H5_NAME, ExportOptions, export_vg
-from ..formats.camera_file import load_camera
+from ..format_names import canonical_format
 from ..formats.common import short
 from ..formats.vg import read_vg
 from ..formats.voc import write_voc
@@ -70,6 +72,9 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("-o", "--out", required=True,
                    help="export folder: new, empty, or a previous export (replaced whole)")
     v.add_argument("--save-dir", help="annotation folder (default: beside the images)")
+    v.add_argument("--format", choices=SAVE_FORMATS, default="voc", type=canonical_format,
+                   help="the folder's save format: which file is read when an image has both "
+                        "an .xml and a .json (as the window reads it)")
     v.add_argument("--only-verified", action="store_true",
                    help="export only images marked verified (Space in the window)")
     v.add_argument("--include-unlabelled", action="store_true",
@@ -100,7 +105,7 @@ def cmd_export(argv: Sequence[str]) -> int:
     check_max_gap(a.max_gap_ms)
     if a.sgg:
         require_h5py()
-    dataset = open_dataset(a.image_dir, a.save_dir)
+    dataset = open_dataset(a.image_dir, a.save_dir, a.format)
     labels = load_label_set(existing_file(a.classes, "--classes"),
                             existing_file(a.predicates, "--predicates"))
     poses = load_pose_arg(a.poses, a) if a.poses else None
@@ -120,6 +125,9 @@ def cmd_export(argv: Sequence[str]) -> int:
         print(f"skipped: {line}")
     for line in summary.notes:
         print(f"note: {line}")
+    if summary.duplicates:
+        print(f"{summary.duplicates} repeated identical relation(s) exported once; their frames "
+              "are in the export (`labelimg-rel check` lists them)")
     print(f"exported {summary.images} image(s), {summary.boxes} objects, {summary.relations} "
           f"relationships to {summary.out_dir}")
     if summary.excluded_unlabelled or summary.excluded_unverified:
@@ -179,9 +187,17 @@ def cmd_import(argv: Sequence[str]) -> int:
     report.images = len(targets)
     report.boxes = sum(len(ann.boxes) for ann in targets.values())
     report.relations = sum(len(ann.relations) for ann in targets.values())
-    with StagedFolder(a.out) as stage:  # all or nothing: a failed run can be run again
+    # All or nothing, and the move into place is one locked step with the check: a file
+    # another writer created meanwhile is not replaced (listed, exit 1) unless --overwrite.
+    with StagedFolder(a.out, writer="import", replace=a.overwrite) as stage:
         for target, ann in targets.items():
             write_voc(ann, stage.path(os.path.basename(target)))
+    for exc in stage.conflicts:
+        print(f"not written: {exc}")
+        lost = targets.pop(os.path.join(a.out, os.path.basename(exc.path)))
+        report.images -= 1
+        report.boxes -= len(lost.boxes)
+        report.relations -= len(lost.relations)
     for line in report.skipped_images:
         print(f"skipped: {line}")
     for line in report.dangling:
@@ -189,4 +205,4 @@ def cmd_import(argv: Sequence[str]) -> int:
     print(f"imported {report.images} image(s), {report.boxes} boxes, {report.relations} "
           f"relations into {a.out}; {len(report.skipped_images)} images skipped, "
           f"{len(report.dangling)} relationships to missing objects dropped")
-    return EXIT_FOUND if report.problems else EXIT_OK
+    return EXIT_FOUND if report.problems or stage.conflicts else EXIT_OK

@@ -308,6 +308,12 @@ def _add_relations(ann: ImageAnnotation, relations: list[etree._Element], path: 
         except ModelError as exc:
             if problems is None:
                 raise AnnotationFileError(path, f"{what}: {exc}") from None
+            if exc.kind == "duplicate":  # the model holds it once: nothing of it is lost
+                s, o = ann.boxes[subj], ann.boxes[obj_id]
+                problems.append(("duplicate", f"{what} (id {raw_id or '?'}): duplicate relation "
+                                 f"<{s.label} #{s.id}, {predicate}, {o.label} #{o.id}> kept "
+                                 "once"))
+                continue
             problems.append((exc.kind, f"{what} (id {raw_id or '?'}): {exc}"))
 
 
@@ -430,7 +436,12 @@ def _overlong_text(ann: ImageAnnotation) -> str | None:
 def write_voc(ann: ImageAnnotation, path: str | os.PathLike[str]) -> None:
     """Refuses (AnnotationFileError) what the reader would refuse rather than writing it: text
     that XML 1.0 cannot hold, a text over libxml2's limit, a file over the size limit."""
-    path = os.fspath(path)
+    atomic_write_bytes(path, voc_file_bytes(ann, os.fspath(path)))
+
+
+def voc_file_bytes(ann: ImageAnnotation, path: str) -> bytes:
+    """The file's bytes, or AnnotationFileError (naming ``path``) for what the reader would
+    refuse (see write_voc); every writer of VOC files goes through here."""
     why = _overlong_text(ann)
     if why is not None:
         raise AnnotationFileError(path, f"cannot be written: {why}; shorten it")
@@ -443,4 +454,4 @@ def write_voc(ann: ImageAnnotation, path: str | os.PathLike[str]) -> None:
                                         f"{size_text(len(data))}, more than the "
                                         f"{size_text(MAX_ANNOTATION_BYTES)} an annotation file "
                                         "may be")
-    atomic_write_bytes(path, data)
+    return data

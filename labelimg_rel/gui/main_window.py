@@ -24,7 +24,7 @@ from .canvas.canvas_flow import CanvasFlow
 from .canvas.carry import install as install_carry
 from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
-from .document import AnnotationDocument
+from .document import UNKNOWN, AnnotationDocument
 from .editing import EditController
 from .export_dialog import ask_and_export, export_to
 from .image_loader import ImageLoader, header_size, view_target
@@ -39,6 +39,7 @@ from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
 from .session import Session
 from .settings import Preferences
+from .shared_folder import install as install_shared_folder
 from .window_layout import (
     FittingStatusBar,
     apply_default_geometry,
@@ -73,7 +74,7 @@ class MainWindow(QMainWindow):
         self.relations_panel = RelationsPanel(self.doc, labels.predicates)
         self.objects_panel = ObjectsPanel(self.doc, self.visibility)
         self.files_panel = FilesPanel(labels)
-        self.undo_view = QUndoView(self.doc.undo_stack)
+        self.undo_view = QUndoView(self.doc.undo_group)
         self.pose_panel = PosePanel()
         self.issues_panel = IssuesPanel()
         predicates_dock = self._dock("Predicates", self.relations_panel)
@@ -95,6 +96,7 @@ class MainWindow(QMainWindow):
         self.statusBar().elastic = self.session.label  # paths give way to messages
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         self.carry = install_carry(self)
+        install_shared_folder(self)  # .disk follows the folder, .repairs, .versions
         self.camera = install_camera(self)
         self.camera.changed.append(self.session.show)  # the status bar names the camera file
         self.calibration = install_calibration(self)
@@ -127,7 +129,7 @@ class MainWindow(QMainWindow):
         return dock
 
     def _connect(self) -> None:
-        self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
+        self.doc.undo_group.cleanChanged.connect(lambda _clean: self._update_title())
         self.doc.edited.connect(lambda: self._after_edit(edited=True))
         self.doc.reset.connect(self._after_edit)
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
@@ -222,7 +224,7 @@ class MainWindow(QMainWindow):
                              self.statusBar()), hold=image is None)
         read_only = None
         try:
-            ann, source = self.dataset.load(name)
+            ann, source = self.repairs.load(name)  # fresh from disk
         except AnnotationFileError as exc:
             ann, source, read_only = None, exc.path, exc.reason
             self.report_error("Unreadable annotation file",
@@ -239,15 +241,17 @@ class MainWindow(QMainWindow):
             self.relations_panel.set_predicates(self.labels.predicates)
         self.view.keep_until_painted(self.scene.pixmap_item.pixmap())
         self.scene.set_image_size(size.width(), size.height())
-        self.doc.load(ann, name, source, read_only)  # from here on it is the current image
+        restored = self.doc.load(ann, name, source, read_only,  # now the current image
+                                 self.dataset.stamps.get(name, UNKNOWN))
         if image is not None:
             self._image_loaded(name, image)
         self.files_panel.show_current(name)
         self.view.refit()
         self._prefetch(name, direction)
         flagged = flag_message(ann)
-        if flagged:
-            self.statusBar().showMessage(flagged, 8000)
+        if flagged or restored:
+            self.statusBar().showMessage(
+                flagged or f"{name}: its undo history is back (Ctrl+Z)", 8000)
         return True
 
     def reload_current(self) -> None:
@@ -357,6 +361,7 @@ class MainWindow(QMainWindow):
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.
         self.files_panel.model.stop_scan()
+        self.disk.watch.stop()
         self.loader.shutdown()
         for obj in (self.doc, self.doc.undo_stack, self.scene, self.loader):
             obj.blockSignals(True)

@@ -3,6 +3,7 @@ documented size limit) by every command, instead of being read into memory for a
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -43,6 +44,8 @@ def test_huge_sparse_annotation_files_are_refused_at_once(tmp_path, name):
     after = _digest(folder)
     if name == "suggest-write":  # the one readable file is filled in, as it should be
         before.pop("c.xml"), after.pop("c.xml")
+        after = {k: v for k, v in after.items()  # and its write lock and history
+                 if not k.startswith(".labelimg-rel" + os.sep)}
     assert after == before
 
 

@@ -22,7 +22,7 @@ def test_propagated_robot_boxes_stay_on_the_arm(tmp_path, capsys):
     labelled = set(os.listdir(demo["labels"]))
     assert main(["propagate", demo["images"], "--save-dir", demo["labels"], "--poses",
                  demo["poses"], "--camera", demo["camera"], "--interpolate"]) == 0
-    filled = sorted(set(os.listdir(demo["labels"])) - labelled)
+    filled = sorted(set(os.listdir(demo["labels"])) - labelled - {".labelimg-rel"})
     assert len(filled) == 2  # frames 3 and 7
     for name in filled:
         carried = _robot(os.path.join(demo["labels"], name))
