@@ -12,9 +12,8 @@ from labelimg_rel.formats import poses
 PKG = Path(labelimg_rel.__file__).resolve().parent
 # What a format module may import from the core: errors, atomic writes, the size limits of
 # files, the data types it builds, image sizes, and the label resolution the reference reader
-# applies (in spatial until it moves to its own core module).
-ALLOWED = {"errors", "atomic", "limits", "model", "images", "pose_track", "label_resolution",
-           "spatial"}
+# applies.
+ALLOWED = {"errors", "atomic", "limits", "model", "images", "pose_track", "label_resolution"}
 
 
 def core_imports(path: Path) -> set[str]:
