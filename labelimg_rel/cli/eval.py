@@ -15,6 +15,7 @@ import numpy as np
 
 from ..dataset import load_batch
 from ..effector import DEFAULT_ROBOT_LABEL
+from ..formats.vg import VGRecord
 from ..predictions import PredictionSet, gc_paused, load_predictions
 from ..sgg_eval import KS, MODES, SUBSETS, Evaluation, Figures, evaluate
 from .common import EXIT_FOUND, EXIT_OK, CliError, existing_file, open_dataset
@@ -135,7 +136,7 @@ def cmd_eval(argv: Sequence[str]) -> int:
                                       strict=True):
             if error is not None:
                 unreadable.append(error)
-            elif rec is not None:
+            elif isinstance(rec, VGRecord):
                 for label in rec.labels:
                     labels.add_class(label)
                 for predicate in rec.predicates:

@@ -35,6 +35,7 @@ from ...prediction_review import Disagreement, disagreements
 from ...predictions import FramePrediction, PredictionSet, load_predictions
 from .. import commands as cmd
 from ..canvas.predicted_items import PredictedBoxItem, PredictedRelationItem, item_at
+from ..window_layout import scrolled
 from .predictions_ranking import Ranking
 
 if TYPE_CHECKING:
@@ -402,7 +403,7 @@ def install(w: MainWindow) -> PredictionsPanel:
     panel = PredictionsPanel(w)
     dock = QDockWidget("Predictions", w)
     dock.setObjectName("predictions_dock")
-    dock.setWidget(panel)
+    dock.setWidget(scrolled(panel))  # its lists must not push a laptop-sized window taller
     w.addDockWidget(Qt.RightDockWidgetArea, dock)
     w.tabifyDockWidget(w.issues_dock, dock)
     dock.hide()
