@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import AnnotationFileError
+from ..limits import MAX_VG_FILE_BYTES
 from .common import load_json_bytes, read_file_bytes, short
 
 _orjson: Any
@@ -55,7 +56,9 @@ class RawFile:
 
 
 def parse_json(path: str) -> Any:
-    data = read_file_bytes(path)
+    """A prediction file is a whole dataset's output (SGB's for 10,000 frames is 71 MB): the
+    limit is the one for Visual Genome files, not the per-image annotation limit."""
+    data = read_file_bytes(path, MAX_VG_FILE_BYTES)
     if _orjson is not None:
         try:
             return _orjson.loads(data[3:] if data.startswith(b"\xef\xbb\xbf") else data)

@@ -149,3 +149,17 @@ def test_sgb_predictions_without_their_info_file_say_what_is_missing(folder):
     os.remove(folder / "custom_data_info.json")
     with pytest.raises(AnnotationFileError, match="custom_data_info.json"):
         load_predictions(path, sorted(SIZES), LABELS)
+
+
+def test_a_prediction_file_over_the_annotation_size_limit_is_read(folder):
+    """A dataset's predictions outgrow the 64 MiB limit of one annotation file."""
+    from labelimg_rel.limits import MAX_ANNOTATION_BYTES
+
+    path = folder / "big.json"
+    doc = json.dumps({"format": "labelimg-rel-predictions", "version": 1, "images": [
+        {"file": "vga.jpg", "boxes": [{"label": "spoon", "box": [1, 2, 3, 4], "score": 0.5}],
+         "relations": []}]})
+    with open(path, "w") as f:
+        f.write(doc[:-1] + " " * (MAX_ANNOTATION_BYTES + 1024) + doc[-1])
+    preds = load_predictions(str(path), sorted(SIZES), LABELS)
+    assert len(preds) == 1 and preds.unknown_classes == ["spoon"]
