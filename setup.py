@@ -32,13 +32,19 @@ setup(
         "labelimg_rel.data": ["*.txt"],
         "labelimg_rel.resources": ["*.png", "*.svg", "*.txt"],
     },
-    install_requires=["PyQt5>=5.15", "lxml>=4.9", "numpy>=1.24", "Pillow>=9.0"],
+    # ruamel.yaml reads ROS and OpenCV camera YAML: pure Python with no dependencies (its C
+    # speedup is optional) and already pulled in by rosbags, so a camera_info file opens
+    # without an extra.
+    install_requires=["PyQt5>=5.15", "lxml>=4.9", "numpy>=1.24", "Pillow>=9.0",
+                      "ruamel.yaml>=0.17"],
     extras_require={
-        "test": ["pytest>=7", "pytest-qt>=4.2", "pytest-timeout>=2.1", "ruff>=0.4",
-                 "mypy>=1.8"],
+        "test": ["pytest>=7", "pytest-qt>=4.2", "pytest-timeout>=2.1", "pytest-xdist>=3.0",
+                 "ruff>=0.4", "mypy>=1.8"],
         "sgg": ["h5py>=3.0"],
         "ros": ["rosbags>=0.11,<0.12"],
-        "fast": ["simplejpeg>=1.7", "orjson>=3.8"],
+        # Speed only: without them the same results come from Qt, the json module and the
+        # streaming pose reader.
+        "fast": ["simplejpeg>=1.7", "orjson>=3.8", "pandas>=2.0"],
         # Real third-party tools the interop tests read and write with (LabelImg's VOC
         # reader/writer, evo's TUM trajectories, the Visual Genome driver); tests skip
         # without them.

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .formats.poses import PoseTrack
 from .model import RobotPosition
+from .pose_track import PoseTrack
 
 DEFAULT_TOLERANCE_MS = 20.0
 MAX_GAP_PERIODS = 3.0  # the default --max-gap-ms, in median pose periods

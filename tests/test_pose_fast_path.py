@@ -1,14 +1,17 @@
-"""The numpy column reader gives exactly what the streaming reader gives, on every file: the
-same stamps (exact int64), the same bits of every coordinate, the same report and frame id, or
-the same refusal. Common layouts take the fast path; anything irregular falls back."""
+"""The pandas reader gives exactly what the streaming reader gives, on every file: the same
+stamps (exact int64), the same bits of every coordinate, the same report and frame id, or the
+same refusal. Common layouts take the fast path; anything irregular falls back, and so does
+every file when pandas is not installed."""
 
 import random
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 from labelimg_rel.errors import AnnotationFileError
-from labelimg_rel.formats import pose_columns, poses
+from labelimg_rel.formats import _pose_pandas, poses
 from labelimg_rel.formats.poses import load_poses
 from tests.fuzz_corpus import pose_family
 from tests.test_pose_loading import layouts
@@ -18,6 +21,13 @@ ROSTOPIC = ("%time,field.header.seq,field.header.stamp,field.header.frame_id,"
             "field.pose.position.x,field.pose.position.y,field.pose.position.z,"
             "field.pose.orientation.x,field.pose.orientation.y,field.pose.orientation.z,"
             "field.pose.orientation.w\n")
+
+
+@pytest.fixture(autouse=True)
+def pandas_for_every_size(monkeypatch):
+    """The fast reader takes small files too here (it leaves files under 16 MB to the streaming
+    reader, which is quicker than importing pandas for them)."""
+    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", 0)
 
 
 def outcome(path, monkeypatch, fast: bool, **kw):
@@ -133,21 +143,47 @@ def test_fast_path_equals_streaming_reader_on_the_fuzz_corpus(tmp_path, monkeypa
                                   "ros2_secs_nsecs", "layout_rostopic-odometry", "layout_euroc",
                                   "rostopic_spaces", "rostopic_sci"])
 def test_common_layouts_take_the_fast_path(tmp_path, monkeypatch, name):
+    pytest.importorskip("pandas")
     path = tmp_path / "p.csv"
     path.write_text(variants()[name])
     monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
     assert len(load_poses(path)) > 0
 
 
-def test_blocks_split_mid_file_and_limits(tmp_path, monkeypatch):
+def test_the_row_limit_is_kept_on_the_fast_path(tmp_path, monkeypatch):
+    pytest.importorskip("pandas")
     rng = random.Random(3)
     path = tmp_path / "p.csv"
     path.write_text(rostopic(rng, 3000))
-    monkeypatch.setattr(pose_columns, "BLOCK", 1000)  # many blocks, lines cut at block ends
     fast, slow = outcome(path, monkeypatch, True), outcome(path, monkeypatch, False)
     assert fast == slow and fast[6] == 3000
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
+    assert len(load_poses(path, max_rows=3000)) == 3000
     with pytest.raises(AnnotationFileError, match="more than 2,999 pose rows"):
         load_poses(path, max_rows=2999)
+
+
+@pytest.mark.parametrize("name", ["rostopic", "tum", "rostopic_bad_row"])
+def test_without_pandas_the_streaming_reader_reads_every_file(tmp_path, monkeypatch, name):
+    path = tmp_path / "p.csv"
+    path.write_text(variants()[name])
+    with_pandas = outcome(path, monkeypatch, True)
+    monkeypatch.setitem(sys.modules, "pandas", None)  # import pandas now raises ImportError
+    used = []
+    real = poses._load_stream
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: used.append(1) or real(*a))
+    assert outcome(path, monkeypatch, True) == with_pandas and used == [1]
+
+
+def test_a_nul_byte_past_the_first_block_goes_to_the_streaming_reader(tmp_path, monkeypatch):
+    lines = rostopic(random.Random(5), 4000).splitlines(keepends=True)
+    path = tmp_path / "p.csv"
+    path.write_bytes("".join(lines[:3000]).encode() + lines[3000]
+                     .replace("base_link,", "base_link,1\x00")
+                     .encode() + "".join(lines[3001:]).encode())
+    got = outcome(path, monkeypatch, True)
+    assert got == outcome(path, monkeypatch, False)
+    assert got[7] == 1 and got[8] == [3001]  # skipped, with its line number
 
 
 def test_exact_stamps_beyond_float_precision(tmp_path):
@@ -155,3 +191,44 @@ def test_exact_stamps_beyond_float_precision(tmp_path):
     path.write_text("# timestamp tx ty tz qx qy qz qw\n"
                     "1650000000.123456789 1 2 3 0 0 0 1\n1650000000.123456791 1 2 3 0 0 0 1\n")
     assert load_poses(path).stamps_ns.tolist() == [1650000000123456789, 1650000000123456791]
+
+
+def test_a_small_file_is_read_without_importing_pandas(tmp_path, monkeypatch):
+    pytest.importorskip("pandas")
+    path = tmp_path / "p.csv"
+    path.write_text(variants()["rostopic"])
+    code = ("import sys; from labelimg_rel.formats.poses import load_poses; "
+            f"t = load_poses({str(path)!r}); print(len(t), 'pandas' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["300", "False"]
+    size = path.stat().st_size
+    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", size + 1)
+    used = []
+    real = poses._load_stream
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: used.append(1) or real(*a))
+    load_poses(path)
+    assert used == [1]
+    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", size)  # from that size on: pandas
+    load_poses(path)
+    assert used == [1]
+
+
+@pytest.mark.parametrize("name", ["rostopic", "rostopic_late_frame", "rostopic_empty_frame",
+                                  "tum", "ros2_secs_nsecs", "rostopic_float_stamp_late"])
+def test_chunked_reads_equal_the_streaming_reader(tmp_path, monkeypatch, name):
+    """Files read a chunk at a time give the same track; a chunk whose integer stamps pandas
+    read through float64 (one stamp spelled '...0.0' there) is read again as text."""
+    monkeypatch.setattr(_pose_pandas, "CHUNK_ROWS", 64)
+    if name == "rostopic_float_stamp_late":
+        lines = variants()["rostopic"].splitlines(keepends=True)
+        stamp = lines[250].split(",")[2]
+        text = "".join(lines[:250]) + lines[250].replace(f",{stamp},", f",{stamp}.0,") + \
+            "".join(lines[251:])
+    else:
+        text = variants()[name]
+    path = tmp_path / "p.csv"
+    path.write_text(text)
+    assert outcome(path, monkeypatch, True) == outcome(path, monkeypatch, False)
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
+    assert len(load_poses(path)) > 0

@@ -12,8 +12,8 @@ from typing import NoReturn, overload
 
 from ..atomic import sweep_folders
 from ..dataset import Dataset
-from ..formats.poses import PoseTrack
 from ..images import IMAGE_EXTENSIONS
+from ..pose_track import PoseTrack
 from ..sync import DEFAULT_TOLERANCE_MS, MAX_GAP_PERIODS
 
 EXIT_OK, EXIT_FOUND, EXIT_BAD_INPUT = 0, 1, 2

@@ -131,7 +131,7 @@ def cmd_eval(argv: Sequence[str]) -> int:
     with gc_paused():  # tens of thousands of small objects kept: no collector passes
         # The export's fast reading: boxes and relations straight from the tree, with the
         # reader's verdicts (a file it refuses is refused here too).
-        for name, (rec, error) in zip(dataset.images,
+        for name, (rec, error, _notes) in zip(dataset.images,
                                       load_batch(dataset.images, vg=True, dataset=dataset),
                                       strict=True):
             if error is not None:

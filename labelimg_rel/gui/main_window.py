@@ -24,7 +24,7 @@ from .canvas.canvas_flow import CanvasFlow
 from .canvas.carry import install as install_carry
 from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
-from .document import AnnotationDocument
+from .document import UNKNOWN, AnnotationDocument
 from .editing import EditController
 from .export_dialog import ask_and_export, export_to
 from .image_loader import ImageLoader, header_size, view_target
@@ -39,6 +39,7 @@ from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
 from .session import Session
 from .settings import Preferences
+from .shared_folder import install as install_shared_folder
 from .window_layout import (
     FittingStatusBar,
     apply_default_geometry,
@@ -73,7 +74,7 @@ class MainWindow(QMainWindow):
         self.relations_panel = RelationsPanel(self.doc, labels.predicates)
         self.objects_panel = ObjectsPanel(self.doc, self.visibility)
         self.files_panel = FilesPanel(labels)
-        self.undo_view = QUndoView(self.doc.undo_stack)
+        self.undo_view = QUndoView(self.doc.undo_group)
         self.pose_panel = PosePanel()
         self.issues_panel = IssuesPanel()
         predicates_dock = self._dock("Predicates", self.relations_panel)
@@ -95,13 +96,15 @@ class MainWindow(QMainWindow):
         self.statusBar().elastic = self.session.label  # paths give way to messages
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         self.carry = install_carry(self)
+        install_shared_folder(self)  # .disk follows the folder, .repairs, .versions
         self.camera = install_camera(self)
         self.camera.changed.append(self.session.show)  # the status bar names the camera file
         self.calibration = install_calibration(self)
         self.predictions = install_predictions(self)
+        # Tall panels scroll in their dock: none may push the window past a 768 px screen.
+        self.predictions_dock.setWidget(scrolled(self.predictions_dock.widget()))
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
-        for dock in self.findChildren(QDockWidget):
-            dock.visibilityChanged.connect(lambda _on: whole_tab_titles(self))
+        whole_tab_titles(self)
         self.flow = CanvasFlow(self)
         self._connect()
         apply_default_geometry(self)
@@ -126,7 +129,7 @@ class MainWindow(QMainWindow):
         return dock
 
     def _connect(self) -> None:
-        self.doc.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
+        self.doc.undo_group.cleanChanged.connect(lambda _clean: self._update_title())
         self.doc.edited.connect(lambda: self._after_edit(edited=True))
         self.doc.reset.connect(self._after_edit)
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
@@ -221,7 +224,7 @@ class MainWindow(QMainWindow):
                              self.statusBar()), hold=image is None)
         read_only = None
         try:
-            ann, source = self.dataset.load(name)
+            ann, source = self.repairs.load(name)  # fresh from disk
         except AnnotationFileError as exc:
             ann, source, read_only = None, exc.path, exc.reason
             self.report_error("Unreadable annotation file",
@@ -238,15 +241,17 @@ class MainWindow(QMainWindow):
             self.relations_panel.set_predicates(self.labels.predicates)
         self.view.keep_until_painted(self.scene.pixmap_item.pixmap())
         self.scene.set_image_size(size.width(), size.height())
-        self.doc.load(ann, name, source, read_only)  # from here on it is the current image
+        restored = self.doc.load(ann, name, source, read_only,  # now the current image
+                                 self.dataset.stamps.get(name, UNKNOWN))
         if image is not None:
             self._image_loaded(name, image)
         self.files_panel.show_current(name)
         self.view.refit()
         self._prefetch(name, direction)
         flagged = flag_message(ann)
-        if flagged:
-            self.statusBar().showMessage(flagged, 8000)
+        if flagged or restored:
+            self.statusBar().showMessage(
+                flagged or f"{name}: its undo history is back (Ctrl+Z)", 8000)
         return True
 
     def reload_current(self) -> None:
@@ -283,19 +288,11 @@ class MainWindow(QMainWindow):
             return
         target = self.files_panel.neighbour(self.current, delta)
         if target is None:
-            self.statusBar().showMessage(self._no_step_text(delta), 5000)
+            self.statusBar().showMessage(self.files_panel.no_neighbour_text(delta), 5000)
             return
         previous = (self.doc.ann, self.current)
         if self.open_image(target, delta) and delta == 1:
             self.carry.offer(*previous)
-
-    def _no_step_text(self, delta: int) -> str:
-        shown, total = len(self.files_panel.visible_names()), len(self.files_panel.model.names)
-        end = "last" if delta > 0 else "first"
-        if shown < total:
-            return (f"No {'next' if delta > 0 else 'previous'} image: the file filter shows "
-                    f"{shown} of {total} (clear it to step through all)")
-        return f"This is the {end} image"
 
     def choose_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Open image folder",
@@ -364,6 +361,7 @@ class MainWindow(QMainWindow):
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.
         self.files_panel.model.stop_scan()
+        self.disk.watch.stop()
         self.loader.shutdown()
         for obj in (self.doc, self.doc.undo_stack, self.scene, self.loader):
             obj.blockSignals(True)
@@ -478,14 +476,9 @@ class MainWindow(QMainWindow):
             return
         lines = [f"{self.current}  {ann.width}x{ann.height}"]
         colour = QColor(0, 0, 0, 170)
-        pose = self.pose_panel.show_image(self.current)
-        if pose is not None:
-            lines.append(f"robot  x {pose.x:.3f}  y {pose.y:.3f}  z {pose.z:.3f}  "
-                         f"(Δt {pose.dt_ms:+.1f} ms)")
-        elif self.pose_panel.track is not None:
-            lines.append("robot  no pose within tolerance")
-        elif self.pose_panel.load_error:
-            lines.append(f"robot  no poses loaded: {self.pose_panel.load_error}")
+        robot_line = self.pose_panel.overlay_line(self.current)
+        if robot_line:
+            lines.append(robot_line)
         camera_line = self.camera.overlay_line()
         if camera_line:
             lines.append(camera_line)
@@ -498,27 +491,8 @@ class MainWindow(QMainWindow):
         self.view.set_overlay(lines, colour)
 
     def _update_pair(self) -> None:
-        ann, pair = self.doc.ann, self.scene.pair()
-        rels = self.scene.selected_relation_ids()
-        if ann is not None and len(rels) == 1 and rels[0] in ann.relations:
-            rel = ann.relations[rels[0]]
-            s, o = ann.boxes[rel.subject_id], ann.boxes[rel.object_id]
-            self.relations_panel.set_pair_text(
-                f"#{rel.id}: {s.label} #{s.id}  {rel.predicate}  {o.label} #{o.id}\n"
-                "A predicate button or 1-9 changes it.", True)
-            return
-        if ann is None or not self.scene.picks or \
-                any(b not in ann.boxes for b in self.scene.picks):  # a box is being removed
-            self.relations_panel.set_pair_text("Click a subject box, then an object box.", False)
-            return
-        s = ann.boxes[self.scene.picks[0]]
-        if pair is None:
-            self.relations_panel.set_pair_text(f"Subject: {s.label} #{s.id} — now click the "
-                                               "object box", False)
-            return
-        o = ann.boxes[pair[1]]
-        self.relations_panel.set_pair_text(f"{s.label} #{s.id}  →  {o.label} #{o.id}\n"
-                                           "Pick a predicate (button or 1-9).", True)
+        self.relations_panel.show_pair(self.doc.ann, self.scene.picks, self.scene.pair(),
+                                       self.scene.selected_relation_ids())
 
     def _scene_selection_changed(self) -> None:
         boxes, rels = self.scene.selected_box_ids(), self.scene.selected_relation_ids()

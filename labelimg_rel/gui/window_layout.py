@@ -114,10 +114,16 @@ def apply_default_geometry(w: MainWindow, available: QRect | None = None) -> Non
 def whole_tab_titles(w: MainWindow) -> None:
     """Dock tabs keep their titles whole and scroll when there are more than fit ("Fi…",
     "Obje…", "Calibrat…" told the user nothing); Qt makes these tab bars as docks move, so
-    this runs whenever a dock is shown or hidden."""
-    for bar in w.findChildren(QTabBar, options=Qt.FindDirectChildrenOnly):
-        bar.setElideMode(Qt.ElideNone)
-        bar.setUsesScrollButtons(True)
+    this is done again whenever a dock is shown or hidden."""
+
+    def apply() -> None:
+        for bar in w.findChildren(QTabBar, options=Qt.FindDirectChildrenOnly):
+            bar.setElideMode(Qt.ElideNone)
+            bar.setUsesScrollButtons(True)
+
+    for dock in w.findChildren(QDockWidget):
+        dock.visibilityChanged.connect(lambda _on: apply())
+    apply()
 
 
 QWIDGETSIZE_MAX = (1 << 24) - 1
@@ -127,26 +133,34 @@ class FittingStatusBar(QStatusBar):
     """A status message is shown whole: while one is up, ``elastic`` (the session label, which
     elides its paths to the width it gets) is narrowed to leave the message its room, and gets
     it back when the message goes. Without this a 1366 px bar drew the message under the
-    permanent labels ("Saved …/1650…xmImages: …"). Only a message wider than the whole bar is
-    shortened, in the middle (where its path is), with the full text in the tooltip."""
+    permanent labels ("Saved …/1650…xmImages: …"). Only a message wider than the bar less the
+    labels that do not give way (zoom, hidden plates) is shortened, in the middle (where its
+    path is), with the full text in the tooltip."""
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.elastic: QWidget | None = None
+        self._full = ""  # the message as said; what is drawn may be shortened
         self.messageChanged.connect(lambda _text: self.fit())
 
     def showMessage(self, text: str, timeout: int = 0) -> None:  # noqa: N802
-        room = self._room_for_message(with_elastic=False)
+        room = self._room_for_message()
         shown = text
         if self.fontMetrics().horizontalAdvance(text) > room:
             shown = self.fontMetrics().elidedText(text, Qt.ElideMiddle, room)
         self.setToolTip(text if shown != text else "")
+        self._full = text
         super().showMessage(shown, timeout)
 
-    def _room_for_message(self, with_elastic: bool) -> int:
+    def currentMessage(self) -> str:  # noqa: N802
+        """The message whole, also while the bar draws it shortened."""
+        return self._full if super().currentMessage() else ""
+
+    def _room_for_message(self) -> int:
+        """The bar's width less the permanent labels that do not give way."""
         others = sum(w.sizeHint().width() + 8 for w in
                      self.findChildren(QLabel, options=Qt.FindDirectChildrenOnly)
-                     if w.isVisible() and (with_elastic or w is not self.elastic))
+                     if w.isVisible() and w is not self.elastic)
         return max(40, self.width() - others - 36)  # margins and the size grip
 
     def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802
@@ -163,13 +177,13 @@ class FittingStatusBar(QStatusBar):
     def fit(self) -> None:
         if self.elastic is None:
             return
-        message = self.currentMessage()
+        message = super().currentMessage()
         if not message:
             self.elastic.setMaximumWidth(QWIDGETSIZE_MAX)
             self.setToolTip("")
             return
         need = self.fontMetrics().horizontalAdvance(message) + 24
-        room = self._room_for_message(with_elastic=False) + 12 - need
+        room = self._room_for_message() + 12 - need
         self.elastic.setMaximumWidth(max(1, min(room, QWIDGETSIZE_MAX)))
 
 

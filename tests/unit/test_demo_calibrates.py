@@ -7,8 +7,8 @@ import json
 
 import numpy as np
 
+from labelimg_rel.camera_io import load_camera
 from labelimg_rel.cli import main
-from labelimg_rel.formats.camera_file import load_camera
 from labelimg_rel.formats.voc import read_voc
 
 

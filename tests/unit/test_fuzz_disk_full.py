@@ -39,8 +39,8 @@ def test_import_on_a_full_disk_writes_nothing_and_can_be_run_again(tmp_path):
     assert tree_digest(out) == before  # not one of the three written
     again = run_cli("import", argv, cli_env(tmp_path))
     assert again.code == 0, again.stderr
-    assert sorted(p.name for p in out.iterdir()) == ["img1.xml", "img2.xml", "img3.xml",
-                                                     "mine.xml"]
+    assert sorted(p.name for p in out.iterdir()) == [".labelimg-rel", "img1.xml", "img2.xml",
+                                                     "img3.xml", "mine.xml"]  # + the history
 
 
 def test_import_skips_and_lists_a_name_too_long_for_the_file_system(tmp_path):
@@ -50,7 +50,7 @@ def test_import_skips_and_lists_a_name_too_long_for_the_file_system(tmp_path):
     assert not problems(res), problems(res)
     assert res.code == 1
     assert [ln for ln in res.stdout.splitlines() if "longer than the 255 bytes" in ln]
-    assert sorted(p.name for p in out.iterdir()) == ["img1.xml", "img3.xml"]
+    assert sorted(p.name for p in out.iterdir()) == [".labelimg-rel", "img1.xml", "img3.xml"]
 
 
 def test_convert_calls_its_own_write_failures_not_written(tmp_path):

@@ -26,6 +26,7 @@ from PyQt5.QtGui import QColor
 from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
 
 from ...dataset import Dataset, FileInfo, Status, init_worker_process, review_batch
+from ...dataset_workers import worker_initargs
 from ...model import LabelSet
 
 PROPAGATED_COLOUR = QColor(190, 120, 0)  # carried by `propagate`, not yet looked at
@@ -73,7 +74,7 @@ class _StatusWorker(QObject):
             pool = ProcessPoolExecutor(
                 max_workers=1, mp_context=multiprocessing.get_context("spawn"),
                 initializer=init_worker_process,
-                initargs=(self.dataset.image_dir, self.dataset.save_dir, self.labels))
+                initargs=worker_initargs(self.dataset, self.labels))  # its save format too
             jobs = [(start, pool.submit(review_batch, chunk)) for start, chunk in self._chunks()]
             for start, job in jobs:
                 while not self.stopped:
@@ -287,6 +288,14 @@ class FilesPanel(QWidget):
         if 0 <= target < self.proxy.rowCount():
             return self.proxy.data(self.proxy.index(target, 0), Qt.UserRole)
         return None
+
+    def no_neighbour_text(self, delta: int) -> str:
+        """What D (delta 1) / A (-1) say where there is no next / previous visible file."""
+        shown, total = self.proxy.rowCount(), len(self.model.names)
+        if shown < total:
+            return (f"No {'next' if delta > 0 else 'previous'} image: the file filter shows "
+                    f"{shown} of {total} (clear it to step through all)")
+        return f"This is the {'last' if delta > 0 else 'first'} image"
 
     def next_with_issues(self, name: str) -> str | None:
         """The next visible file after ``name`` (wrapping) whose review found issues."""

@@ -403,7 +403,7 @@ def install(w: MainWindow) -> PredictionsPanel:
     panel = PredictionsPanel(w)
     dock = QDockWidget("Predictions", w)
     dock.setObjectName("predictions_dock")
-    dock.setWidget(scrolled(panel))  # its lists must not push a laptop-sized window taller
+    dock.setWidget(scrolled(panel))  # its two lists never grow the window past the screen
     w.addDockWidget(Qt.RightDockWidgetArea, dock)
     w.tabifyDockWidget(w.issues_dock, dock)
     dock.hide()
