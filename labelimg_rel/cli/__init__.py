@@ -42,6 +42,7 @@ from .propagate import cmd_propagate
 from .review import cmd_check, cmd_suggest
 from .stats import cmd_stats
 from .vg import cmd_export, cmd_import
+from .yolo import YOLO, load_yolo, yolo_source, yolo_target
 
 
 def _gui_parser() -> argparse.ArgumentParser:
@@ -107,23 +108,30 @@ def _cmd_convert(argv: Sequence[str]) -> int:
                             "listed), 2 when none could be read or the output would replace "
                             "existing files without --overwrite.")
     p.add_argument("src_dir", help="folder of .xml / .json annotation files")
-    p.add_argument("--to", required=True, choices=(VOC, REFERENCE), type=canonical_format,
+    p.add_argument("--to", required=True, choices=(VOC, REFERENCE, YOLO), type=canonical_format,
                    help="voc: VOC + relations .xml; reference: the reference tool's .json "
-                        "(createml-rel is accepted too)")
+                        "(createml-rel is accepted too); yolo: LabelImg's .txt + classes.txt "
+                        "(boxes only: relations are not written, each file says how many)")
+    p.add_argument("--from", dest="source", choices=(YOLO,),
+                   help="yolo: read the folder's YOLO .txt files (default: .xml / .json)")
+    p.add_argument("--classes", help="class names, one a line: the YOLO class index order "
+                                     "(default: classes.txt of the YOLO folder)")
     p.add_argument("-o", "--out", required=True, help="output folder")
     p.add_argument("--images", help="image folder (the reference format needs image sizes)")
     p.add_argument("--overwrite", action="store_true",
                    help="replace files that already exist in the output folder")
     a = p.parse_args(argv)
-    files = annotation_files(a.src_dir)
+    yolo_in = yolo_source(a.src_dir, a.classes) if a.source == YOLO else None
+    files = yolo_in[0] if yolo_in else annotation_files(a.src_dir)
     if not files:
-        raise CliError(f"{a.src_dir}: no .xml or .json annotation files")
+        raise CliError(f"{a.src_dir}: no "
+                       + ("YOLO .txt" if yolo_in else ".xml or .json annotation") + " files")
     if os.path.realpath(a.out) == os.path.realpath(a.src_dir):
         raise CliError("output folder must differ from the source folder")
     if os.path.exists(a.out) and not os.path.isdir(a.out):
         raise CliError(f"{a.out}: is a file, expected a folder")
     image_dirs = [existing_dir(a.images, "--images")] if a.images else []
-    ext = ".xml" if a.to == "voc" else ".json"
+    ext = {VOC: ".xml", REFERENCE: ".json", YOLO: ".txt"}[a.to]
     targets: dict[str, str] = {}  # source -> output file; a.xml and a.json would collide
     collisions = []
     for path in sorted(files, key=lambda f: not f.lower().endswith(".xml")):  # VOC wins
@@ -132,7 +140,9 @@ def _cmd_convert(argv: Sequence[str]) -> int:
             collisions.append(path)
         else:
             targets[path] = target
-    refuse_existing(list(targets.values()), a.overwrite)
+    yolo_out = yolo_target(a, yolo_in[1] if yolo_in else None)
+    refuse_existing(list(targets.values()) + ([yolo_out.classes_path] if yolo_out else []),
+                    a.overwrite)
     ok = bad = unwritten = boxes = rels = 0
     flagged: list[str] = []
     counts = FlagCounts()
@@ -142,13 +152,17 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         bad += 1
     for path, target in targets.items():
         try:
-            ann = load_annotation(path, image_dirs)
+            ann = (load_yolo(path, yolo_in[1], image_dirs) if yolo_in
+                   else load_annotation(path, image_dirs))
         except AnnotationFileError as exc:
             print(f"error: {exc}", file=sys.stderr)
             bad += 1
             continue
         try:
-            _write_converted(ann, target, a.overwrite)
+            if yolo_out:
+                yolo_out.write(target, ann, a.overwrite)
+            else:
+                _write_converted(ann, target, a.overwrite)
         except AnnotationFileError as exc:  # our write failed or lost, not the source's read
             print(f"not written: {exc} (converted from {path}; fix the output folder and run "
                   "again)", file=sys.stderr)
@@ -161,6 +175,8 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         rels += len(ann.relations)
         flagged.extend(describe_flags(path, ann))
         counts.add(ann)
+    if yolo_out and ok:
+        yolo_out.finish()
     for line in flagged:
         print(line)
     detail = f" ({counts.summary()})" if counts.total else ""
