@@ -48,7 +48,8 @@ setup(
         # Real third-party tools the interop tests read and write with (LabelImg's VOC
         # reader/writer, evo's TUM trajectories, the Visual Genome driver); tests skip
         # without them.
-        "interop": ["labelImg==1.8.6", "evo>=1.28,<2", "visual_genome==1.1.1"],
+        "interop": ["labelImg==1.8.6", "evo>=1.28,<2", "visual_genome==1.1.1",
+                    "pycocotools>=2.0,<3"],
     },
     entry_points={"console_scripts": ["labelimg-rel=labelimg_rel.cli:main"]},
 )

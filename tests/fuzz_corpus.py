@@ -782,3 +782,41 @@ def without_root_override():
             libc.prctl(24, cap, 0, 0, 0)  # PR_CAPBSET_DROP
 
     return setup
+
+
+YOLO_GOOD = b"0 0.5 0.5 0.25 0.25\n1 0.2 0.3 0.1 0.1\n"
+
+
+def yolo_family(rng: random.Random) -> dict[str, bytes]:
+    """YOLO box files that are wrong for a folder of two classes (each must be refused)."""
+    out = {
+        "too_few_fields": b"0 0.5 0.5 0.25\n",
+        "segment_polygon": b"0 0.1 0.1 0.2 0.1 0.2 0.2\n",
+        "score_column": b"0 0.5 0.5 0.2 0.2 0.93\n",
+        "class_beyond_names": b"2 0.5 0.5 0.2 0.2\n",
+        "negative_class": b"-1 0.5 0.5 0.2 0.2\n",
+        "huge_class": str(BIG).encode() + b" 0.5 0.5 0.2 0.2\n",
+        "float_class": b"0.0 0.5 0.5 0.2 0.2\n",
+        "nan": b"0 nan 0.5 0.2 0.2\n",
+        "inf": b"0 0.5 inf 0.2 0.2\n",
+        "overflow": b"0 0.5 0.5 1e400 0.2\n",
+        "huge_digits": b"0 " + HUGE_DIGITS.encode() + b" 0.5 0.2 0.2\n",
+        "negative_size": b"0 0.5 0.5 -0.2 0.2\n",
+        "outside": b"0 3.5 3.5 0.2 0.2\n",
+        "no_area": b"0 0.5 0.5 0 0\n",
+        "words": b"cup 0.5 0.5 0.2 0.2\n",
+        "not_utf8": b"0 0.5 0.5 0.2 0.2\n\xff\xfe\n",
+        "nul": b"0 0.5\x00 0.5 0.2 0.2\n",
+        "superscript_digit": "\u00b2 0.5 0.5 0.2 0.2\n".encode(),
+    }
+    for i, data in enumerate(_truncations(rng, YOLO_GOOD, 3)):
+        if len(data.split(b"\n")[-1].split()) not in (0, 5):
+            out[f"truncated_{i}"] = data
+    return out
+
+
+def yolo_classes_family() -> dict[str, bytes]:
+    """classes.txt files that cannot name the class indices."""
+    return {"empty": b"", "blank_lines": b"\n\n", "hole": b"cup\n\nplate\n",
+            "duplicate": b"cup\ncup\n", "control": CTRL.encode() + b"\nplate\n",
+            "not_utf8": b"cup\n\xff\n"}

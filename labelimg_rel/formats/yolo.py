@@ -65,7 +65,8 @@ def parse_yolo(data: bytes, path: str, classes: Sequence[str], width: int, heigh
                                             f"found {len(fields)} (segments and scores are "
                                             "not boxes)")
         raw = fields[0]
-        if not raw.isdigit() or int(raw) >= min(len(classes), MAX_CLASSES):
+        if not (raw.isascii() and raw.isdigit() and len(raw) < 7) \
+                or int(raw) >= min(len(classes), MAX_CLASSES):
             raise AnnotationFileError(path, f"line {n}: class {raw[:20]!r} is not an index of "
                                             f"the {len(classes)} class names; add its name to "
                                             f"{CLASSES_FILE} or pass --classes")
