@@ -20,11 +20,12 @@ from ..errors import RefusedError
 from ..export import DEFAULT_TEST_FRACTION, DICTS_NAME, H5_NAME, ExportOptions, export_vg
 from ..format_names import canonical_format
 from ..formats.common import short
-from ..formats.vg import read_vg
+from ..formats.vg import ImportReport, read_vg
 from ..formats.voc import write_voc
 from ..model import ImageAnnotation
 from ..paths import load_label_set
 from ..staged_writes import StagedFolder
+from .coco import add_export_coco, add_import_coco, run_export_coco, run_import_coco
 from .common import (
     EXIT_FOUND,
     EXIT_OK,
@@ -98,7 +99,10 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("--overwrite", action="store_true",
                    help="write the export files into a folder that holds other files (only "
                         "the export's own files are replaced; nothing is deleted)")
+    add_export_coco(sub)
     a = p.parse_args(argv)
+    if getattr(a, "coco", False):  # "format" is taken: vg's --format shares the name
+        return run_export_coco(a)
     if not 0.0 <= a.test_fraction <= 1.0:  # also refuses nan
         raise CliError("--test-fraction must be between 0 and 1")
     check_times(a.tolerance_ms, a.offset_ms)
@@ -159,18 +163,28 @@ def cmd_import(argv: Sequence[str]) -> int:
     v.add_argument("-o", "--out", required=True, help="annotation folder to write")
     v.add_argument("--overwrite", action="store_true",
                    help="replace annotation files that already exist in the output folder")
+    add_import_coco(sub)
     a = p.parse_args(argv)
+    if getattr(a, "coco", False):
+        return run_import_coco(a, write_imported)
     anns, report = read_vg(existing_dir(a.vg_dir, "VG folder"))
     if not anns and not report.problems:
         raise CliError(f"{a.vg_dir}: no images in the VG files")
-    if os.path.exists(a.out) and not os.path.isdir(a.out):
-        raise CliError(f"{a.out}: is a file, expected a folder")
-    sweep_folders(a.out)
+    return write_imported(anns, report, a.out, a.overwrite)
+
+
+def write_imported(anns: list[ImageAnnotation], report: ImportReport, out: str,
+                   overwrite: bool, dropped: str = "relationships to missing objects") -> int:
+    """One VOC file per imported image, all or nothing, never replacing an existing file
+    without ``overwrite`` (shared by import vg and import coco)."""
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise CliError(f"{out}: is a file, expected a folder")
+    sweep_folders(out)
     targets: dict[str, ImageAnnotation] = {}
-    longest = name_max(a.out)
+    longest = name_max(out)
     for ann in anns:
         base = output_name(ann.filename)
-        target = os.path.join(a.out, os.path.splitext(base)[0] + ".xml") if base else None
+        target = os.path.join(out, os.path.splitext(base)[0] + ".xml") if base else None
         if target is None:
             report.skipped_images.append(f"{ann.filename!r}: file name is not a plain name "
                                          "inside the output folder")
@@ -183,18 +197,18 @@ def cmd_import(argv: Sequence[str]) -> int:
         elif base is not None:
             ann.filename = base
             targets[target] = ann
-    refuse_existing(list(targets), a.overwrite)
+    refuse_existing(list(targets), overwrite)
     report.images = len(targets)
     report.boxes = sum(len(ann.boxes) for ann in targets.values())
     report.relations = sum(len(ann.relations) for ann in targets.values())
     # All or nothing, and the move into place is one locked step with the check: a file
     # another writer created meanwhile is not replaced (listed, exit 1) unless --overwrite.
-    with StagedFolder(a.out, writer="import", replace=a.overwrite) as stage:
+    with StagedFolder(out, writer="import", replace=overwrite) as stage:
         for target, ann in targets.items():
             write_voc(ann, stage.path(os.path.basename(target)))
     for exc in stage.conflicts:
         print(f"not written: {exc}")
-        lost = targets.pop(os.path.join(a.out, os.path.basename(exc.path)))
+        lost = targets.pop(os.path.join(out, os.path.basename(exc.path)))
         report.images -= 1
         report.boxes -= len(lost.boxes)
         report.relations -= len(lost.relations)
@@ -203,6 +217,6 @@ def cmd_import(argv: Sequence[str]) -> int:
     for line in report.dangling:
         print(f"dangling: {line}")
     print(f"imported {report.images} image(s), {report.boxes} boxes, {report.relations} "
-          f"relations into {a.out}; {len(report.skipped_images)} images skipped, "
-          f"{len(report.dangling)} relationships to missing objects dropped")
+          f"relations into {out}; {len(report.skipped_images)} images skipped, "
+          f"{len(report.dangling)} {dropped} dropped")
     return EXIT_FOUND if report.problems or stage.conflicts else EXIT_OK
