@@ -820,3 +820,55 @@ def yolo_classes_family() -> dict[str, bytes]:
     return {"empty": b"", "blank_lines": b"\n\n", "hole": b"cup\n\nplate\n",
             "duplicate": b"cup\ncup\n", "control": CTRL.encode() + b"\nplate\n",
             "not_utf8": b"cup\n\xff\n"}
+
+
+def coco_doc(images: object = None, annotations: object = None, categories: object = None,
+             **extra: object) -> dict:
+    doc = {"images": [{"id": 1, "file_name": "a.png", "width": 64, "height": 48}]
+           if images is None else images,
+           "annotations": [{"id": 1, "image_id": 1, "category_id": 1, "bbox": [1, 2, 10, 20]}]
+           if annotations is None else annotations,
+           "categories": [{"id": 1, "name": "cup"}] if categories is None else categories}
+    doc.update(extra)
+    return doc
+
+
+def coco_family() -> dict[str, bytes]:
+    """COCO files that are no instances document at all: each must be refused whole."""
+    def enc(doc: object) -> bytes:
+        return json.dumps(doc).encode()
+    return {
+        "empty": b"", "garbage": b"\x00\xff{[", "truncated": enc(coco_doc())[:-7],
+        "a_list": b"[]", "no_images": enc({"annotations": [], "categories": []}),
+        "images_not_list": enc(coco_doc(images={"id": 1})),
+        "no_categories": enc({"images": [], "annotations": []}),
+        "category_not_object": enc(coco_doc(categories=["cup"])),
+        "category_control": enc(coco_doc(categories=[{"id": 1, "name": CTRL}])),
+        "category_surrogate": enc(coco_doc(categories=[{"id": 1, "name": SURROGATE}])),
+        "predicates_not_list": enc(coco_doc(predicates={"1": "on"})),
+        "deep": b"[" * 100_000 + b"]" * 100_000,
+        "huge_digits": b'{"images": [], "categories": [], "annotations": [' + HUGE_DIGITS.encode()
+                       + b"]}",
+        "not_utf8": b'{"images": "\xff"}',
+    }
+
+
+def coco_bad_items() -> dict[str, dict]:
+    """COCO files whose one image or annotation is wrong: skipped and named, the rest kept."""
+    good = {"id": 2, "image_id": 1, "category_id": 1, "bbox": [30, 2, 10, 20]}
+    return {
+        "nan_bbox": coco_doc(annotations=[good, {**good, "id": 3,
+                                                  "bbox": [float("nan"), 1, 2, 3]}]),
+        "huge_bbox": coco_doc(annotations=[good, {**good, "id": 3, "bbox": [BIG, 1, 2, 3]}]),
+        "short_bbox": coco_doc(annotations=[good, {**good, "id": 3, "bbox": [1, 2]}]),
+        "no_area": coco_doc(annotations=[good, {**good, "id": 3, "bbox": [1, 2, 0, 3]}]),
+        "unknown_category": coco_doc(annotations=[good, {**good, "id": 3, "category_id": 9}]),
+        "unknown_image": coco_doc(annotations=[good, {**good, "id": 3, "image_id": 9}]),
+        "duplicate_id": coco_doc(annotations=[good, {**good, "bbox": [1, 2, 3, 4]}]),
+        "dangling_relation": coco_doc(annotations=[good], predicates=[{"id": 1, "name": "on"}],
+                                      relationships=[{"id": 1, "image_id": 1, "subject_ann_id": 2,
+                                                      "predicate_id": 1, "object_ann_id": 77}]),
+        "bad_image": coco_doc(images=[{"id": 1, "file_name": "a.png", "width": 64, "height": 48},
+                                      {"id": 2, "file_name": "b.png", "width": -4, "height": 48}],
+                              annotations=[good]),
+    }

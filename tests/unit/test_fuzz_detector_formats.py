@@ -1,6 +1,7 @@
-"""Malformed files of the detector formats (YOLO) give one line naming the file, exit 2 from
+"""Malformed files of the detector formats (YOLO, COCO) give one line naming the file, exit 2 from
 the command, and change nothing: no output written, the sources untouched."""
 
+import json
 import random
 
 import pytest
@@ -8,6 +9,8 @@ from conftest import make_image
 from fuzz_corpus import (
     SEED,
     YOLO_GOOD,
+    coco_bad_items,
+    coco_family,
     mutate,
     tree_digest,
     yolo_classes_family,
@@ -16,6 +19,7 @@ from fuzz_corpus import (
 
 from labelimg_rel.cli import main
 from labelimg_rel.errors import AnnotationFileError
+from labelimg_rel.formats.voc import read_voc
 from labelimg_rel.formats.yolo import parse_classes, parse_yolo
 
 CLASSES = ["cup", "plate"]
@@ -69,3 +73,29 @@ def test_mutated_yolo_files_read_as_boxes_inside_the_image_or_fail_in_one_line()
         for box in ann.boxes.values():
             assert 0 <= box.xmin < box.xmax <= 64 and 0 <= box.ymin < box.ymax <= 48
             assert box.label in CLASSES
+
+
+@pytest.mark.parametrize("case", sorted(coco_family()))
+def test_a_file_that_is_no_coco_document_is_refused_in_one_line_and_nothing_is_written(
+        tmp_path, capsys, case):
+    src = tmp_path / "in.json"
+    src.write_bytes(coco_family()[case])
+    before = tree_digest(tmp_path)
+    out = tmp_path / "out"
+    assert main(["import", "coco", str(src), "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(src) in err[0], err
+    assert not out.exists() or not any(out.iterdir())
+    assert tree_digest(tmp_path, (out,)) == before
+
+
+@pytest.mark.parametrize("case", sorted(coco_bad_items()))
+def test_a_bad_coco_item_is_named_and_skipped_and_the_rest_imported(tmp_path, capsys, case):
+    src = tmp_path / "in.json"
+    src.write_text(json.dumps(coco_bad_items()[case]))
+    out = tmp_path / "out"
+    assert main(["import", "coco", str(src), "-o", str(out)]) == 1
+    said = capsys.readouterr().out.splitlines()
+    assert sum(line.startswith(("skipped: ", "dangling: ")) for line in said) == 1, said
+    assert [p.name for p in out.iterdir() if not p.name.startswith(".")] == ["a.xml"]
+    assert [b.rect for b in read_voc(out / "a.xml").boxes.values()] == [(30, 2, 40, 22)]
