@@ -8,21 +8,31 @@ import os
 from collections.abc import Sequence
 
 from .errors import AnnotationFileError, NoEntryError
-from .formats.common import read_file_bytes
+from .formats.common import load_json_bytes, read_file_bytes
 from .formats.createml_rel import entry_index, parse_createml_rel_single
+from .formats.labelme import is_labelme, parse_labelme
 from .formats.voc import parse_voc, parse_xml_bytes
 from .model import ImageAnnotation
 
 
 def parse_annotation_bytes(data: bytes, path: str, image_dirs: Sequence[str] = (),
                            image_name: str | None = None,
-                           problems: list[tuple[str, str]] | None = None) -> ImageAnnotation:
+                           problems: list[tuple[str, str]] | None = None,
+                           notes: list[str] | None = None) -> ImageAnnotation:
     """Any supported per-image file's bytes, chosen by ``path``'s extension (``problems``:
     lenient VOC). A reference JSON gives the entry naming ``image_name`` (else the file's
-    stem) or raises NoEntryError."""
+    stem) or raises NoEntryError; a JSON object with ``shapes`` is labelme's (what it holds
+    that is no box goes to ``notes``)."""
     ext = os.path.splitext(path)[1].lower()
     if ext == ".xml":
         return parse_voc(data, path, problems)
+    if ext == ".json" and data.lstrip(b"\xef\xbb\xbf \t\r\n")[:1] == b"{":
+        doc = load_json_bytes(data, path)
+        if is_labelme(doc):
+            ann, note = parse_labelme(doc, path)
+            if note and notes is not None:
+                notes.append(note)
+            return ann
     if ext == ".json":
         return parse_createml_rel_single(data, path, image_dirs, image_name=image_name)
     raise AnnotationFileError(path, f"unknown annotation file type {ext!r}")
@@ -30,14 +40,15 @@ def parse_annotation_bytes(data: bytes, path: str, image_dirs: Sequence[str] = (
 
 def load_annotation(path: str | os.PathLike[str], image_dirs: list[str] | None = None,
                     problems: list[tuple[str, str]] | None = None,
-                    image_name: str | None = None) -> ImageAnnotation:
+                    image_name: str | None = None,
+                    notes: list[str] | None = None) -> ImageAnnotation:
     """Read any supported per-image file, chosen by its extension (``problems``: lenient VOC)."""
     path = os.fspath(path)
     ext = os.path.splitext(path)[1].lower()
     if ext not in (".xml", ".json"):
         raise AnnotationFileError(path, f"unknown annotation file type {ext!r}")
     return parse_annotation_bytes(read_file_bytes(path), path, image_dirs or [], image_name,
-                                  problems)
+                                  problems, notes)
 
 
 def content_counts(data: bytes, path: str) -> tuple[int, int] | None:

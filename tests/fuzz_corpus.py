@@ -872,3 +872,28 @@ def coco_bad_items() -> dict[str, dict]:
                                       {"id": 2, "file_name": "b.png", "width": -4, "height": 48}],
                               annotations=[good]),
     }
+
+
+def labelme_family() -> dict[str, bytes]:
+    """labelme files that cannot be read (each refused whole, naming the file)."""
+    def doc(shapes: object = None, **over: object) -> bytes:
+        base = {"shapes": [{"label": "cup", "points": [[1, 2], [20, 30]],
+                            "shape_type": "rectangle"}] if shapes is None else shapes,
+                "imagePath": "a.png", "imageWidth": 64, "imageHeight": 48}
+        base.update(over)
+        return json.dumps(base).encode()
+
+    def one(**shape: object) -> bytes:
+        return doc([{"label": "cup", "points": [[1, 2], [20, 30]], "shape_type": "rectangle",
+                     **shape}])
+    return {
+        "shapes_not_list": doc({"a": 1}), "shape_not_object": doc(["cup"]),
+        "no_label": doc([{"points": [[1, 2], [3, 4]], "shape_type": "rectangle"}]),
+        "three_points": one(points=[[1, 2], [3, 4], [5, 6]]),
+        "nan_point": one(points=[[float("nan"), 2], [3, 4]]),
+        "huge_point": one(points=[[BIG, 2], [3, 4]]),
+        "text_point": one(points=[["a", 2], [3, 4]]),
+        "label_control": one(label=CTRL), "label_surrogate": one(label=SURROGATE),
+        "no_width": doc(imageWidth=None), "huge_height": doc(imageHeight=BIG),
+        "bool_width": doc(imageWidth=True),
+    }

@@ -152,8 +152,11 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         bad += 1
     for path, target in targets.items():
         try:
+            notes: list[str] = []
             ann = (load_yolo(path, yolo_in[1], image_dirs) if yolo_in
-                   else load_annotation(path, image_dirs))
+                   else load_annotation(path, image_dirs, notes=notes))
+            for note in notes:
+                print(f"note: {path}: {note}")
         except AnnotationFileError as exc:
             print(f"error: {exc}", file=sys.stderr)
             bad += 1

@@ -1,5 +1,6 @@
-"""Malformed files of the detector formats (YOLO, COCO) give one line naming the file, exit 2 from
-the command, and change nothing: no output written, the sources untouched."""
+"""Malformed files of the detector and tool formats (YOLO, COCO, labelme) give one line
+naming the file, exit 2 from the command, and change nothing: no output written, the sources
+untouched."""
 
 import json
 import random
@@ -11,6 +12,7 @@ from fuzz_corpus import (
     YOLO_GOOD,
     coco_bad_items,
     coco_family,
+    labelme_family,
     mutate,
     tree_digest,
     yolo_classes_family,
@@ -99,3 +101,18 @@ def test_a_bad_coco_item_is_named_and_skipped_and_the_rest_imported(tmp_path, ca
     assert sum(line.startswith(("skipped: ", "dangling: ")) for line in said) == 1, said
     assert [p.name for p in out.iterdir() if not p.name.startswith(".")] == ["a.xml"]
     assert [b.rect for b in read_voc(out / "a.xml").boxes.values()] == [(30, 2, 40, 22)]
+
+
+@pytest.mark.parametrize("case", sorted(labelme_family()))
+def test_a_malformed_labelme_file_is_refused_in_one_line_and_nothing_is_written(
+        tmp_path, capsys, case):
+    src = tmp_path / "labelme"
+    src.mkdir()
+    (src / "a.json").write_bytes(labelme_family()[case])
+    before = tree_digest(tmp_path)
+    out = tmp_path / "out"
+    assert main(["convert", str(src), "--to", "voc", "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[0].startswith(f"error: {src / 'a.json'}: ") and len(err) == 2, err
+    assert not out.exists() or not any(p for p in out.iterdir() if not p.name.startswith("."))
+    assert tree_digest(tmp_path, (out,)) == before
