@@ -12,6 +12,8 @@ from .formats.common import load_json_bytes, read_file_bytes
 from .formats.createml_rel import entry_index, parse_createml_rel_single
 from .formats.labelme import is_labelme, parse_labelme
 from .formats.voc import parse_voc, parse_xml_bytes
+from .formats.yolo import CLASSES_FILE, image_of, parse_yolo, read_classes
+from .images import image_size
 from .model import ImageAnnotation
 
 
@@ -33,9 +35,27 @@ def parse_annotation_bytes(data: bytes, path: str, image_dirs: Sequence[str] = (
             if note and notes is not None:
                 notes.append(note)
             return ann
+    if ext == ".txt":
+        return _parse_yolo_bytes(data, path, image_dirs, image_name)
     if ext == ".json":
         return parse_createml_rel_single(data, path, image_dirs, image_name=image_name)
     raise AnnotationFileError(path, f"unknown annotation file type {ext!r}")
+
+
+def _parse_yolo_bytes(data: bytes, path: str, image_dirs: Sequence[str],
+                      image_name: str | None) -> ImageAnnotation:
+    """A YOLO file read as LabelImg reads it: names from the ``classes.txt`` beside it, the
+    size from its image (``image_name`` in ``image_dirs``, else found by stem)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    classes = read_classes(os.path.join(folder, CLASSES_FILE))
+    image = next((os.path.join(d, image_name) for d in image_dirs
+                  if image_name and os.path.isfile(os.path.join(d, image_name))), None)
+    image = image or image_of(path, image_dirs)
+    width, height = image_size(image)
+    ann = parse_yolo(data, path, classes, width, height, os.path.basename(image))
+    ann.folder = os.path.basename(os.path.dirname(os.path.abspath(image)))
+    ann.path = os.path.abspath(image)
+    return ann
 
 
 def load_annotation(path: str | os.PathLike[str], image_dirs: list[str] | None = None,
@@ -45,7 +65,7 @@ def load_annotation(path: str | os.PathLike[str], image_dirs: list[str] | None =
     """Read any supported per-image file, chosen by its extension (``problems``: lenient VOC)."""
     path = os.fspath(path)
     ext = os.path.splitext(path)[1].lower()
-    if ext not in (".xml", ".json"):
+    if ext not in (".xml", ".json", ".txt"):
         raise AnnotationFileError(path, f"unknown annotation file type {ext!r}")
     return parse_annotation_bytes(read_file_bytes(path), path, image_dirs or [], image_name,
                                   problems, notes)

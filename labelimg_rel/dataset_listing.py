@@ -22,6 +22,7 @@ from .errors import AnnotationFileError, NoEntryError
 from .folder_state import FileStamp, read_current
 from .formats.common import read_file_bytes
 from .formats.voc import parse_xml_bytes
+from .formats.yolo import CLASSES_FILE
 from .images import image_size, is_image_name
 from .model import ImageAnnotation, LabelSet
 from .review import review
@@ -132,7 +133,11 @@ class DatasetFiles:
         stem = os.path.splitext(name)[0]
         dirs = list(dict.fromkeys((self.save_dir, self.image_dir)))
         exts = (".json", ".xml") if self.save_format == "reference" else (".xml", ".json")
-        return [os.path.join(folder, stem + ext) for ext in exts for folder in dirs]
+        # LabelImg's YOLO files last (read only when no VOC or reference file exists), and
+        # only in a folder with its classes.txt: a stray notes .txt is no annotation.
+        yolo = [os.path.join(folder, stem + ".txt") for folder in dirs
+                if os.path.isfile(os.path.join(folder, CLASSES_FILE))]
+        return [os.path.join(folder, stem + ext) for ext in exts for folder in dirs] + yolo
 
     def annotation_path(self, name: str) -> str | None:
         """The image's annotation file as the disk is now (one stat per candidate)."""

@@ -9,8 +9,8 @@ from collections.abc import Sequence
 from .atomic import atomic_write_text
 from .errors import AnnotationFileError
 from .formats.common import read_file_bytes
-from .formats.yolo import CLASSES_FILE, parse_yolo, read_classes, yolo_text
-from .images import IMAGE_EXTENSIONS, image_size
+from .formats.yolo import CLASSES_FILE, image_of, parse_yolo, read_classes, yolo_text
+from .images import image_size
 from .locked_write import FileStamp, _Unchecked, replace_annotation
 from .model import ImageAnnotation
 
@@ -30,20 +30,6 @@ def class_list(folder: str, classes_file: str | None = None) -> list[str]:
         raise AnnotationFileError(path, "not found: YOLO files name classes by index; give "
                                         "the names with --classes")
     return read_classes(path)
-
-
-def image_of(txt_path: str, image_dirs: Sequence[str]) -> str:
-    """The image a YOLO file labels: same stem, in ``image_dirs`` or beside the file."""
-    stem = os.path.splitext(os.path.basename(txt_path))[0]
-    dirs = list(dict.fromkeys([*image_dirs, os.path.dirname(os.path.abspath(txt_path))]))
-    for folder in dirs:
-        for ext in sorted(IMAGE_EXTENSIONS):
-            for cand in (stem + ext, stem + ext.upper()):
-                if os.path.isfile(os.path.join(folder, cand)):
-                    return os.path.join(folder, cand)
-    raise AnnotationFileError(txt_path, f"no image named {stem}.* in {', '.join(dirs)}; YOLO "
-                                        "stores no image size (give the image folder with "
-                                        "--images)")
 
 
 def load_yolo(path: str, classes: Sequence[str], image_dirs: Sequence[str] = (),

@@ -13,6 +13,7 @@ import os
 from collections.abc import Sequence
 
 from ..errors import AnnotationFileError
+from ..images import IMAGE_EXTENSIONS
 from ..model import ImageAnnotation
 from .common import check_text, finite_number, read_file_bytes
 
@@ -107,3 +108,17 @@ def yolo_losses(ann: ImageAnnotation) -> list[str]:
     if difficult:
         out.append(f"the difficult flag of {difficult} box(es)")
     return out
+
+
+def image_of(txt_path: str, image_dirs: Sequence[str]) -> str:
+    """The image a YOLO file labels: same stem, in ``image_dirs`` or beside the file."""
+    stem = os.path.splitext(os.path.basename(txt_path))[0]
+    dirs = list(dict.fromkeys([*image_dirs, os.path.dirname(os.path.abspath(txt_path))]))
+    for folder in dirs:
+        for ext in sorted(IMAGE_EXTENSIONS):
+            for cand in (stem + ext, stem + ext.upper()):
+                if os.path.isfile(os.path.join(folder, cand)):
+                    return os.path.join(folder, cand)
+    raise AnnotationFileError(txt_path, f"no image named {stem}.* in {', '.join(dirs)}; YOLO "
+                                        "stores no image size (give the image folder with "
+                                        "--images)")
