@@ -17,6 +17,7 @@ import csv
 import io
 import mmap
 import os
+import warnings
 from typing import Any
 
 import numpy as np
@@ -115,7 +116,11 @@ def _read_rows(pd: Any, fh: io.BufferedReader, start: int, delim: str | None, pl
     stamps: list[np.ndarray] = []
     coords: list[np.ndarray] = []
     rows = 0
-    with _reader(pd, fh, start, delim, plan, as_int, frame_id is None) as reader:
+    # pandas warns (RuntimeWarning on stderr) when a value overflows its cast; the rows are
+    # checked below and a bad one goes to the streaming reader, which names it.
+    with _reader(pd, fh, start, delim, plan, as_int, frame_id is None) as reader, \
+            warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
         for frame in reader:
             rows += len(frame)
             if rows > max_rows:  # the streaming reader's refusal, without reading on
