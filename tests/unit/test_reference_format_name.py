@@ -26,7 +26,7 @@ def test_convert_to_reference_and_its_old_spellings_write_the_same_files(tmp_pat
     capsys.readouterr()
     with pytest.raises(SystemExit):
         main(["convert", "--help"])
-    assert "{voc,reference}" in capsys.readouterr().out
+    assert "{voc,reference,yolo}" in capsys.readouterr().out  # the old spellings unlisted
     assert main(["convert", str(demo / "voc"), "--to", "createml", "-o", str(tmp_path / "x")]) \
         == 2
 
