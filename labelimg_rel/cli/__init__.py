@@ -17,6 +17,7 @@ from ..atomic import sweep_folders
 from ..dataset import load_annotation, natural_key
 from ..dataset_saving import write_annotation
 from ..errors import AnnotationFileError
+from ..format_names import REFERENCE, VOC, canonical_format
 from ..label_resolution import is_resolved_flag
 from ..locked_write import UNCHECKED
 from ..model import ImageAnnotation
@@ -106,8 +107,9 @@ def _cmd_convert(argv: Sequence[str]) -> int:
                             "listed), 2 when none could be read or the output would replace "
                             "existing files without --overwrite.")
     p.add_argument("src_dir", help="folder of .xml / .json annotation files")
-    p.add_argument("--to", required=True, choices=("voc", "createml-rel"),
-                   help="voc: VOC + relations .xml; createml-rel: the reference tool's .json")
+    p.add_argument("--to", required=True, choices=(VOC, REFERENCE), type=canonical_format,
+                   help="voc: VOC + relations .xml; reference: the reference tool's .json "
+                        "(createml-rel is accepted too)")
     p.add_argument("-o", "--out", required=True, help="output folder")
     p.add_argument("--images", help="image folder (the reference format needs image sizes)")
     p.add_argument("--overwrite", action="store_true",
