@@ -135,11 +135,13 @@ class FittingStatusBar(QStatusBar):
     it back when the message goes. Without this a 1366 px bar drew the message under the
     permanent labels ("Saved …/1650…xmImages: …"). Only a message wider than the bar less the
     labels that do not give way (zoom, hidden plates) is shortened, in the middle (where its
-    path is), with the full text in the tooltip."""
+    path is), on screen only: the full text is in the tooltip, and ``currentMessage`` is the
+    message as it was given (code that compares it with what it showed keeps working)."""
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.elastic: QWidget | None = None
+        self._given, self._shown = "", ""
         self.messageChanged.connect(lambda _text: self.fit())
 
     def showMessage(self, text: str, timeout: int = 0) -> None:  # noqa: N802
@@ -147,8 +149,17 @@ class FittingStatusBar(QStatusBar):
         shown = text
         if self.fontMetrics().horizontalAdvance(text) > room:
             shown = self.fontMetrics().elidedText(text, Qt.ElideMiddle, room)
+        self._given, self._shown = text, shown
         self.setToolTip(text if shown != text else "")
         super().showMessage(shown, timeout)
+
+    def shown_message(self) -> str:
+        """The message as it is drawn (shortened only when it cannot fit)."""
+        return super().currentMessage()
+
+    def currentMessage(self) -> str:  # noqa: N802
+        shown = super().currentMessage()
+        return self._given if shown and shown == self._shown else shown
 
     def _room_for_message(self) -> int:
         """The bar's width less the permanent labels that do not give way."""

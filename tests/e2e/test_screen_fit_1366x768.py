@@ -72,7 +72,7 @@ def test_status_bar_shows_a_message_whole_beside_the_paths(make_window, demo_dat
         window.flow.plates_label.setText("8 plates hidden")  # a label that comes after it
         window.flow.plates_label.show()
         _settle()
-        assert bar.currentMessage() == message  # whole: the paths gave way
+        assert bar.shown_message() == message  # whole: the paths gave way
         labels = [w for w in bar.findChildren(QLabel, options=Qt.FindDirectChildrenOnly)
                   if w.isVisible() and w.width() > 1]
         left = min(_global(w).left() for w in labels)
@@ -90,9 +90,10 @@ def test_status_bar_shows_a_message_whole_beside_the_paths(make_window, demo_dat
     huge = "Saved " + "/very/long/folder" * 40 + "/frame.xml (4 boxes)"
     bar.showMessage(huge, 10000)  # wider than the bar: shortened in the middle only
     _settle()
-    shown = bar.currentMessage()
+    shown = bar.shown_message()
+    assert shown != huge and bar.fontMetrics().horizontalAdvance(shown) < bar.width()
     assert shown.startswith("Saved /very") and shown.endswith("frame.xml (4 boxes)")
-    assert bar.toolTip() == huge
+    assert bar.toolTip() == huge and bar.currentMessage() == huge  # the message as given
 
 
 def test_robot_pose_dock_shows_its_last_row(make_window, demo_data):
