@@ -141,7 +141,7 @@ class FittingStatusBar(QStatusBar):
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.elastic: QWidget | None = None
-        self._given, self._shown = "", ""
+        self._full = ""  # the message as said; what is drawn may be shortened
         self.messageChanged.connect(lambda _text: self.fit())
 
     def showMessage(self, text: str, timeout: int = 0) -> None:  # noqa: N802
@@ -149,8 +149,8 @@ class FittingStatusBar(QStatusBar):
         shown = text
         if self.fontMetrics().horizontalAdvance(text) > room:
             shown = self.fontMetrics().elidedText(text, Qt.ElideMiddle, room)
-        self._given, self._shown = text, shown
         self.setToolTip(text if shown != text else "")
+        self._full = text
         super().showMessage(shown, timeout)
 
     def shown_message(self) -> str:
@@ -158,8 +158,8 @@ class FittingStatusBar(QStatusBar):
         return super().currentMessage()
 
     def currentMessage(self) -> str:  # noqa: N802
-        shown = super().currentMessage()
-        return self._given if shown and shown == self._shown else shown
+        """The message whole, also while the bar draws it shortened."""
+        return self._full if super().currentMessage() else ""
 
     def _room_for_message(self) -> int:
         """The bar's width less the permanent labels that do not give way."""
@@ -182,7 +182,7 @@ class FittingStatusBar(QStatusBar):
     def fit(self) -> None:
         if self.elastic is None:
             return
-        message = self.currentMessage()
+        message = super().currentMessage()
         if not message:
             self.elastic.setMaximumWidth(QWIDGETSIZE_MAX)
             self.setToolTip("")
