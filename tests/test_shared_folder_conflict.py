@@ -43,6 +43,8 @@ def labels_in(path) -> list[str]:
 
 def test_keep_mine_replaces_their_file_after_asking(make_window, tmp_path):
     a, b, target, theirs = a_saved_b_edited(make_window, tmp_path)
+    # A goes on editing (a clean A would simply follow the disk when B's save lands).
+    draw_box(a, "ora", (250, 20), (330, 80))
     answers = Answers("keep_mine")
     key(b, Qt.Key_S, Qt.ControlModifier)
     assert answers.done
@@ -50,7 +52,6 @@ def test_keep_mine_replaces_their_file_after_asking(make_window, tmp_path):
     assert title == "File changed on disk" and "changed by someone else" in text.splitlines()[0]
     assert labels_in(target) == ["yellow container"] and not b.doc.is_dirty()
     # A is now the one whose file changed underneath: A is asked too, and Cancel writes nothing.
-    draw_box(a, "ora", (250, 20), (330, 80))
     mine = target.read_bytes()
     answers = Answers("cancel")
     key(a, Qt.Key_S, Qt.ControlModifier)
