@@ -11,6 +11,10 @@ from __future__ import annotations
 
 PROMISED_BOXES = 300
 MAX_PAIRWISE_BOXES = 500  # 249,500 ordered pairs: a 35 MB annotation file when all are related
+# The window's G draws each suggestion as an arrow and Enter makes each an undoable relation:
+# 3,540 pairs (60 boxes) take seconds on 2 cores, 14,280 (120 boxes) half a minute. Beyond
+# this the window says so up front and names the command that relates any frame it promises.
+WINDOW_MAX_SUGGESTIONS = 3600
 # An annotation file (VOC XML or reference JSON) larger than this is refused before it is read:
 # 500 fully related boxes take about 35 MB; a corrupt or sparse file can claim gigabytes.
 MAX_ANNOTATION_BYTES = 64 * 1024 * 1024
@@ -26,6 +30,15 @@ def pairwise_refusal(n_boxes: int) -> str | None:
     return (f"{n_boxes:,} boxes, more than the {MAX_PAIRWISE_BOXES} for which relations are "
             f"suggested for every pair ({n_boxes * (n_boxes - 1):,} pairs); split the frame's "
             "boxes or relate them by hand")
+
+
+def window_suggestion_refusal(n_boxes: int, n_pairs: int) -> str | None:
+    """Why the window's G does not draw ``n_pairs`` suggestions, or None when it does."""
+    if n_pairs <= WINDOW_MAX_SUGGESTIONS:
+        return None
+    return (f"G on {n_boxes} boxes would draw {n_pairs:,} suggested arrows, more than the "
+            f"window draws at once ({WINDOW_MAX_SUGGESTIONS:,}); relate this frame with "
+            "'labelimg-rel suggest IMAGE_DIR --write' and review it in the Matrix (Ctrl+M)")
 
 
 def size_text(n_bytes: int) -> str:

@@ -13,6 +13,7 @@ from PyQt5.QtWidgets import QUndoCommand, QWidget
 
 from ..effector import suggest_with_effector
 from ..errors import ModelError
+from ..limits import window_suggestion_refusal
 from ..model import LabelSet
 from ..spatial import predicate_between, suggestion_note
 from ..view_state import Suggestions
@@ -275,6 +276,11 @@ class EditController(QObject):
     def suggest(self) -> int:
         ann = self.doc.ann
         if ann is None or not self.editable():
+            return 0
+        n = len(ann.boxes)
+        refusal = window_suggestion_refusal(n, n * (n - 1) - len(ann.related_pairs()))
+        if refusal:
+            self.message.emit(refusal)
             return 0
         triples = suggest_with_effector(ann, effector=self.effector() if self.effector else None,
                                         labels=self.labels)
