@@ -135,7 +135,8 @@ class FittingStatusBar(QStatusBar):
     it back when the message goes. Without this a 1366 px bar drew the message under the
     permanent labels ("Saved …/1650…xmImages: …"). Only a message wider than the bar less the
     labels that do not give way (zoom, hidden plates) is shortened, in the middle (where its
-    path is), with the full text in the tooltip."""
+    path is), on screen only: the full text is in the tooltip, and ``currentMessage`` is the
+    message as it was given (code that compares it with what it showed keeps working)."""
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -151,6 +152,10 @@ class FittingStatusBar(QStatusBar):
         self.setToolTip(text if shown != text else "")
         self._full = text
         super().showMessage(shown, timeout)
+
+    def shown_message(self) -> str:
+        """The message as it is drawn (shortened only when it cannot fit)."""
+        return super().currentMessage()
 
     def currentMessage(self) -> str:  # noqa: N802
         """The message whole, also while the bar draws it shortened."""
