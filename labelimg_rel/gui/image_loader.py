@@ -32,7 +32,17 @@ import threading
 from collections import OrderedDict
 from collections.abc import Iterable
 
-from PyQt5.QtCore import QCoreApplication, QObject, QRunnable, QSize, QThreadPool, pyqtSignal
+from PyQt5.QtCore import (
+    QBuffer,
+    QByteArray,
+    QCoreApplication,
+    QIODevice,
+    QObject,
+    QRunnable,
+    QSize,
+    QThreadPool,
+    pyqtSignal,
+)
 from PyQt5.QtGui import QImage, QImageIOHandler, QImageReader
 
 try:  # optional: libjpeg-turbo's decoder, about 25 % faster than Qt's on reduced decodes
@@ -86,10 +96,31 @@ def _oriented(reader: QImageReader, size: QSize) -> QSize:
     return size
 
 
+def open_reader(path: str) -> QImageReader:
+    """Qt's reader on ``path``. A name that is not valid UTF-8 (Python keeps its bytes as lone
+    surrogates, which a QString cannot carry) is read by Python into a buffer the reader
+    keeps, so such an image shows instead of being "unreadable"."""
+    try:
+        path.encode("utf-8")
+    except UnicodeEncodeError:
+        try:
+            with open(path, "rb") as fh:
+                data = fh.read()
+        except OSError:
+            return QImageReader(path)  # it says why it cannot read
+        buffer = QBuffer()
+        buffer.setData(QByteArray(data))
+        buffer.open(QIODevice.ReadOnly)
+        reader = QImageReader(buffer)
+        reader.keep_alive = buffer  # the device must outlive the reader
+        return reader
+    return QImageReader(path)
+
+
 def header_size(path: str) -> QSize:
     """Pixel size as shown (EXIF rotation applied) from the file header only (no decoding);
     invalid when unreadable."""
-    reader = QImageReader(path)
+    reader = open_reader(path)
     reader.setAutoTransform(True)
     size = reader.size()
     return _oriented(reader, size) if size.isValid() and reader.canRead() else QSize()
@@ -153,7 +184,7 @@ class _Decode(QRunnable):
         self._full()
 
     def _full(self) -> None:
-        reader = QImageReader(self.path)
+        reader = open_reader(self.path)
         reader.setAutoTransform(True)
         image = _turbo(self.path, reader, None)
         if image is None:
@@ -163,7 +194,7 @@ class _Decode(QRunnable):
 
     def _preview(self) -> bool:
         """Send a reduced decode, if the format has a cheap one; True if sent."""
-        reader = QImageReader(self.path)
+        reader = open_reader(self.path)
         reader.setAutoTransform(True)
         if bytes(reader.format()) != b"jpeg":
             return False
