@@ -26,6 +26,16 @@ if TYPE_CHECKING:
     from .canvas_layout import LayoutReport
 
 
+def _widgets_in(widget: QWidget) -> list[QWidget]:
+    """``widget.findChildren(QWidget)``, asked again once when PyQt reports an exception it left
+    pending while wrapping the children (seen intermittently in 1 of about 4 full test runs:
+    SystemError over "QBoxLayout(...): not enough arguments", cause not found yet)."""
+    try:
+        return widget.findChildren(QWidget)
+    except SystemError:
+        return widget.findChildren(QWidget)
+
+
 class CanvasFlow(QObject):
     """Owned by the window; wires the focus and message fixes once its widgets exist."""
 
@@ -34,7 +44,7 @@ class CanvasFlow(QObject):
         self.w = w
         for dock_widget in (w.relations_panel, w.files_panel, w.objects_panel, w.issues_panel,
                             w.pose_panel):
-            for child in dock_widget.findChildren(QWidget):
+            for child in _widgets_in(dock_widget):
                 if isinstance(child, (QAbstractButton, QComboBox)) and \
                         not (isinstance(child, QComboBox) and child.isEditable()):
                     child.setFocusPolicy(Qt.NoFocus)  # a click must not steal the keys
