@@ -148,6 +148,19 @@ def pair_predicates(c: np.ndarray, subjects: Sequence[int], objects: Sequence[in
     return _CODE_NAMES[_codes(c[s, 0] - c[o, 0], c[s, 1] - c[o, 1])].tolist()
 
 
+def _drop_pairs(keep: np.ndarray, ids: Sequence[int],
+                skip: set[tuple[int, int]] | frozenset) -> None:
+    """Clear the cells of ``keep`` (rows subjects, columns objects, in ``ids`` order) that
+    ``skip`` names: pairs that already have a relation."""
+    if not skip:
+        return
+    pos = {bid: i for i, bid in enumerate(ids)}
+    rows = [(pos[s], pos[o]) for s, o in skip if s in pos and o in pos]
+    if rows:
+        r, c = zip(*rows, strict=True)
+        keep[list(r), list(c)] = False
+
+
 def pairs_from_codes(codes: np.ndarray, ids: Sequence[int], names: SpatialNames,
                      skip: set[tuple[int, int]] | frozenset = frozenset()
                      ) -> list[tuple[int, str, int]]:
@@ -155,12 +168,7 @@ def pairs_from_codes(codes: np.ndarray, ids: Sequence[int], names: SpatialNames,
     predicate the set has, except the pairs in ``skip``."""
     spelled = np.array([""] + [names.spelling.get(p, "") for p in CODE_NAMES[1:]], dtype=object)
     keep = (spelled != "")[codes]
-    if skip:
-        pos = {bid: i for i, bid in enumerate(ids)}
-        rows = [(pos[s], pos[o]) for s, o in skip if s in pos and o in pos]
-        if rows:
-            r, c = zip(*rows, strict=True)
-            keep[list(r), list(c)] = False
+    _drop_pairs(keep, ids, skip)
     ii, jj = np.nonzero(keep)
     preds = spelled[codes[ii, jj]].tolist()
     return [(ids[i], p, ids[j]) for i, p, j in zip(ii.tolist(), preds, jj.tolist(), strict=True)]
@@ -185,12 +193,7 @@ def pairs_from_matrix(mat: np.ndarray, ids: Sequence[int],
                       ) -> list[tuple[int, str, int]]:
     """(subject id, predicate, object id) for every non-empty cell not in ``skip``."""
     keep = mat != ""
-    if skip:
-        pos = {bid: i for i, bid in enumerate(ids)}
-        rows = [(pos[s], pos[o]) for s, o in skip if s in pos and o in pos]
-        if rows:
-            r, c = zip(*rows, strict=True)
-            keep[list(r), list(c)] = False
+    _drop_pairs(keep, ids, skip)
     ii, jj = np.nonzero(keep)
     preds = mat[ii, jj].tolist()
     return [(ids[i], p, ids[j]) for i, p, j in zip(ii.tolist(), preds, jj.tolist(), strict=True)]
