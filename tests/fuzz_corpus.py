@@ -1,4 +1,4 @@
-"""A seeded corpus of malformed inputs for the fuzz test (tests/test_fuzz.py).
+"""A seeded corpus of malformed inputs for the fuzz test (tests/e2e/test_fuzz.py).
 
 Every family of the fuzz issue is here: numbers beyond int64/float range, deeply nested and
 huge-digit JSON, control characters and lone surrogates, odd digits (``²``), decompression-bomb

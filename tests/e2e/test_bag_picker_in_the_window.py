@@ -15,7 +15,7 @@ pytest.importorskip("rosbags")
 from labelimg_rel.gui.app import create_window
 from labelimg_rel.gui.panels.bag_picker import FRAME_TITLE, BagPickDialog
 from tests.conftest import make_image
-from tests.test_rosbag_poses import T0, BagWriter, trajectory
+from tests.unit.test_rosbag_poses import T0, BagWriter, trajectory
 
 PERIOD = 20_000_000
 WORLD_TO_BASE = (1.0, 2.0, 0.0)
@@ -113,7 +113,7 @@ def test_the_reference_frame_defaults_to_the_tree_root(make_window, tmp_path):
 
 
 def test_the_topic_picker_lists_topics_with_their_type_and_count(make_window, tmp_path):
-    from tests.test_gui_bag_poses import two_topic_bag
+    from tests.e2e.test_gui_bag_poses import two_topic_bag
 
     bag = tmp_path / "run.bag"
     two_topic_bag(bag)

@@ -19,7 +19,7 @@ from labelimg_rel.dataset import list_images
 from labelimg_rel.errors import AnnotationFileError
 from labelimg_rel.formats.rosbag import extract_images, load_bag_poses
 from labelimg_rel.sync import sync_images
-from tests.test_rosbag_poses import T0, BagWriter, bag_path, trajectory
+from tests.unit.test_rosbag_poses import T0, BagWriter, bag_path, trajectory
 
 RAW, COMP = "/camera/image_raw", "/camera/image/compressed"
 FRAME = 100_000_000  # 10 Hz

@@ -14,7 +14,7 @@ from labelimg_rel.errors import AnnotationFileError
 from labelimg_rel.formats import _pose_pandas, poses
 from labelimg_rel.formats.poses import load_poses
 from tests.fuzz_corpus import pose_family
-from tests.test_pose_loading import layouts
+from tests.unit.test_pose_loading import layouts
 
 T0 = 1_650_000_000_123_456_789
 ROSTOPIC = ("%time,field.header.seq,field.header.stamp,field.header.frame_id,"

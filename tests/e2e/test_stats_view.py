@@ -10,7 +10,7 @@ from PyQt5.QtWidgets import QApplication, QMessageBox
 from labelimg_rel.gui.panels.stats_dialog import StatsDialog, chart_model
 from labelimg_rel.stats import dataset_stats
 from tests.gui_helpers import Answers, key
-from tests.test_stats import _dataset as hand_counted_folder
+from tests.unit.test_stats import _dataset as hand_counted_folder
 
 
 def open_stats(window, qtbot) -> StatsDialog:

@@ -13,7 +13,7 @@ from PyQt5.QtWidgets import QApplication, QMessageBox
 
 from labelimg_rel.dataset import Dataset
 from tests.gui_helpers import Answers, draw_box, key
-from tests.test_reference_format_save import reader_view
+from tests.unit.test_reference_format_save import reader_view
 
 
 @pytest.fixture(autouse=True)

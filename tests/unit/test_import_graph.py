@@ -4,7 +4,7 @@ only and do not count), and nothing outside gui/ imports Qt: the core stays Qt-f
 import ast
 from pathlib import Path
 
-PKG = Path(__file__).resolve().parent.parent / "labelimg_rel"
+PKG = Path(__file__).resolve().parents[2] / "labelimg_rel"
 
 
 def module_name(path: Path) -> str:

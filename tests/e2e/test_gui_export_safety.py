@@ -9,8 +9,8 @@ from PyQt5.QtWidgets import QApplication, QMessageBox
 
 from labelimg_rel.export import ExportOptions
 from labelimg_rel.gui.export_dialog import ExportDialog
+from tests.e2e.test_close_when_save_fails import snapshot
 from tests.gui_helpers import Answers
-from tests.test_close_when_save_fails import snapshot
 
 
 def drive_export_dialog(window, steps) -> dict:

@@ -30,7 +30,7 @@ PERIOD = 20_000_000  # 50 Hz
 LATENCY = 3_000_017  # record time = header stamp + this
 N = 300
 KINDS = ["ros1", "sqlite3", "mcap"]
-BENCH = Path(__file__).resolve().parent.parent / "benchmarks"
+BENCH = Path(__file__).resolve().parents[2] / "benchmarks"
 
 
 def trajectory(i: np.ndarray) -> np.ndarray:

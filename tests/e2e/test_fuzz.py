@@ -271,7 +271,7 @@ WINDOW_SCRIPT = textwrap.dedent("""
     from PyQt5.QtWidgets import QApplication
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
-    sys.path.insert(0, sys.argv[2])
+    sys.path[:0] = [sys.argv[2], sys.argv[2] + '/e2e']  # the shared helpers, then this file
     from test_fuzz import exercise_window
     app = QApplication([])
     window = MainWindow(load_label_set())
@@ -315,7 +315,7 @@ def test_window_survives_ids_and_sizes_at_the_edge(tmp_path):
     before = tree_digest(folder)
     env = _env(tmp_path)
     proc = subprocess.run([sys.executable, "-c", WINDOW_SCRIPT, str(folder),
-                           str(Path(__file__).parent)], env=env, capture_output=True, text=True,
+                           str(Path(__file__).parents[1])], env=env, capture_output=True, text=True,
                           timeout=120, stdin=subprocess.DEVNULL)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "Traceback" not in proc.stderr, proc.stderr[-2000:]

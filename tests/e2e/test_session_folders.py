@@ -12,8 +12,8 @@ from labelimg_rel.formats.voc import read_voc, write_voc
 from labelimg_rel.gui.app import create_window
 from labelimg_rel.model import ImageAnnotation
 from tests.conftest import make_image
+from tests.e2e.test_close_when_save_fails import snapshot
 from tests.gui_helpers import Answers, draw_box, key
-from tests.test_close_when_save_fails import snapshot
 
 T0 = 1650000000000000000
 NAMES = [f"{T0}.png", f"{T0 + 100_000_000}.png"]

@@ -11,7 +11,7 @@ pytest.importorskip("rosbags")
 
 from labelimg_rel.cli import main
 from tests.conftest import make_image
-from tests.test_rosbag_poses import PERIOD, T0, N, bag_path, write_pose_bag
+from tests.unit.test_rosbag_poses import PERIOD, T0, N, bag_path, write_pose_bag
 
 
 @pytest.fixture

@@ -9,7 +9,7 @@ from PyQt5.QtWidgets import QAction
 
 from labelimg_rel.cli import COMMANDS, main
 
-README = (Path(__file__).resolve().parent.parent / "README.md").read_text(encoding="utf-8")
+README = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
 TWO_WORD = {"export", "import", "poses"}  # commands whose second word names the action
 
 

@@ -9,7 +9,7 @@ pytest.importorskip("rosbags")
 
 from tests.conftest import make_image
 from tests.gui_helpers import answer_next_dialog
-from tests.test_rosbag_poses import T0, BagWriter, trajectory
+from tests.unit.test_rosbag_poses import T0, BagWriter, trajectory
 
 
 def two_topic_bag(path):
