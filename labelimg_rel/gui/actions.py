@@ -1,24 +1,66 @@
-"""The window's actions, menus and toolbar: the keyboard map (README's key table) in one place."""
+"""The window's actions, menus and toolbar: the keyboard map (README's key table) in one place.
+
+Each key means one thing, stated here. Where a key's job depends on context, the context is
+explicit state the slot consults: Space asks the carried boxes whether any are pending before
+it verifies (:func:`space`); no feature reconnects a key at run time.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from PyQt5.QtCore import Qt
 from PyQt5.QtGui import QKeySequence
-from PyQt5.QtWidgets import QAction, QDockWidget, QMenu, QToolBar
+from PyQt5.QtWidgets import QAction, QDockWidget, QMainWindow, QMenu, QToolBar
 
-from .panels.matrix_dock import focus_matrix
-from .panels.stats_dialog import open_stats
-from .window_layout import style_toolbar
+from ..carried_boxes import CarriedBoxes
+from ..propagate import propagated_note
+from ..view_state import ReviewOptions
+from .canvas.carry import CarryForward
+from .canvas.scene import AnnotationScene
+from .canvas.view import CanvasView
+from .document import AnnotationDocument
+from .editing import EditController
+from .settings import Preferences
 
-if TYPE_CHECKING:
-    from .main_window import MainWindow
+
+class _SaveFormats(Protocol):
+    def set_save_format(self, save_format: str) -> bool: ...
 
 
-def _action(w: MainWindow, text: str, slot, shortcut: str | list[str] | None = None,  # noqa: ANN001
-            checkable: bool = False) -> QAction:
+class ActionHost(Protocol):
+    """What the table calls: the window's own commands and the parts it was built from."""
+
+    doc: AnnotationDocument
+    editor: EditController
+    scene: AnnotationScene
+    view: CanvasView
+    prefs: Preferences
+    review_options: ReviewOptions
+
+    @property
+    def session(self) -> _SaveFormats: ...
+
+    def choose_dir(self) -> None: ...
+    def choose_save_dir(self) -> None: ...
+    def choose_poses(self) -> None: ...
+    def export_dialog(self) -> None: ...
+    def save(self) -> bool: ...
+    def step(self, delta: int) -> None: ...
+    def set_autosave(self, on: bool) -> None: ...
+    def start_drawing(self) -> None: ...
+    def relabel_selected(self) -> None: ...
+    def reverse_selected(self) -> None: ...
+    def allow_overwrite(self) -> None: ...
+    def next_with_issues(self) -> None: ...
+    def set_inverse(self, on: bool) -> None: ...
+    def set_geometry(self, on: bool) -> None: ...
+
+
+def _action(w: QMainWindow, text: str, slot: Callable[..., object],
+            shortcut: str | list[str] | None = None, checkable: bool = False) -> QAction:
     act = QAction(text, w)
     if shortcut:
         keys = [shortcut] if isinstance(shortcut, str) else shortcut
@@ -27,6 +69,23 @@ def _action(w: MainWindow, text: str, slot, shortcut: str | list[str] | None = N
     act.triggered.connect(slot)
     w.addAction(act)
     return act
+
+
+def space(carried: CarriedBoxes, carry: CarryForward, doc: AnnotationDocument,
+          editor: EditController, step: Callable[[int], None]) -> None:
+    """Space. Carried boxes pending: accept them, verified, and step on (with part of them not
+    on screen: accept only, unverified, and stay; the status bar says why). A propagated,
+    unverified frame: verify and step on. Otherwise toggle verified, as in LabelImg."""
+    if carried.pending:
+        if carry.accept_seen():
+            step(1)
+        return
+    ann = doc.ann
+    if ann is not None and not ann.verified and propagated_note(ann) is not None:
+        editor.toggle_verified()
+        step(1)
+        return
+    editor.toggle_verified()
 
 
 @dataclass
@@ -64,7 +123,8 @@ class Actions:
     matrix: QAction
     stats: QAction
     reference_format: QAction
-    # Added by the features that own them (camera overlay, calibration, carry-forward).
+    # Offered by the features that own them (camera overlay, calibration, carry-forward) and
+    # placed by the window.
     camera: QAction | None = None
     calibrate: QAction | None = None
     load_predictions: QAction | None = None
@@ -76,16 +136,21 @@ class Actions:
         return self.menus[name]
 
 
-def build_actions(w: MainWindow) -> Actions:
-    """Create the window's actions, then its menus and toolbar."""
+def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
+                  carry: CarryForward, focus_matrix: Callable[[], object],
+                  open_stats: Callable[[], object], history_dock: QDockWidget,
+                  docks: list[QDockWidget]) -> Actions:
+    """Create the window's actions (on ``window``, calling ``w``'s commands), then its menus
+    (the View menu toggles ``docks``) and toolbar."""
 
-    def a(*args, **kwargs) -> QAction:  # noqa: ANN002, ANN003
-        return _action(w, *args, **kwargs)
+    def a(text: str, slot: Callable[..., object], shortcut: str | list[str] | None = None,
+          checkable: bool = False) -> QAction:
+        return _action(window, text, slot, shortcut, checkable)
 
     stack = w.doc.undo_group  # the open image's stack, whichever it is
-    undo = stack.createUndoAction(w, "&Undo")
+    undo = stack.createUndoAction(window, "&Undo")
     undo.setShortcut(QKeySequence("Ctrl+Z"))
-    redo = stack.createRedoAction(w, "&Redo")
+    redo = stack.createRedoAction(window, "&Redo")
     redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
     acts = Actions(
         undo=undo,
@@ -97,28 +162,29 @@ def build_actions(w: MainWindow) -> Actions:
         save=a("&Save", w.save, "Ctrl+S"),
         next_image=a("&Next Image", lambda: w.step(1), "D"),
         prev_image=a("&Previous Image", lambda: w.step(-1), "A"),
-        verify=a("&Verify Image", w.editor.toggle_verified, "Space"),
-        autosave=a("&Autosave on image change", w._set_autosave, checkable=True),
-        quit=a("&Quit", w.close, "Ctrl+Q"),
+        verify=a("&Verify Image", lambda: space(carried, carry, w.doc, w.editor, w.step),
+                 "Space"),
+        autosave=a("&Autosave on image change", w.set_autosave, checkable=True),
+        quit=a("&Quit", window.close, "Ctrl+Q"),
         draw=a("Create &Box", w.start_drawing, "W"),
         delete=a("&Delete", w.editor.delete_selected, "Delete"),
         duplicate=a("D&uplicate Box", w.editor.duplicate_selected, "Ctrl+D"),
-        relabel=a("Edit &Label", w._relabel_selected, "Ctrl+E"),
+        relabel=a("Edit &Label", w.relabel_selected, "Ctrl+E"),
         relate=a("Create &Predicate", lambda: w.editor.relate_picked(), "R"),
-        reverse=a("Re&verse Relation", w._reverse_selected, "Ctrl+R"),
-        overwrite=a("Allow &Overwriting Unreadable File", w._allow_overwrite),
+        reverse=a("Re&verse Relation", w.reverse_selected, "Ctrl+R"),
+        overwrite=a("Allow &Overwriting Unreadable File", w.allow_overwrite),
         suggest=a("&Suggest Relations", w.editor.suggest, "G"),
         next_issue=a("Next Image with &Issues", w.next_with_issues, "N"),
-        inverse=a("Create &Inverse Relations", w._set_inverse, checkable=True),
-        geometry=a("Check Predicates Against &Geometry", w._set_geometry, checkable=True),
+        inverse=a("Create &Inverse Relations", w.set_inverse, checkable=True),
+        geometry=a("Check Predicates Against &Geometry", w.set_geometry, checkable=True),
         zoom_in=a("Zoom &In", lambda: w.view.zoom_by(1.25), ["Ctrl++", "Ctrl+="]),
         zoom_out=a("Zoom &Out", lambda: w.view.zoom_by(0.8), "Ctrl+-"),
         fit=a("&Fit Window", w.view.fit_window, "Ctrl+F"),
         fit_width=a("Fit &Width", w.view.fit_width, "Ctrl+Shift+F"),
         focus=a("Only the &Focused Box's Relations", w.scene.set_focus_only, "F",
                 checkable=True),
-        matrix=a("Relation &Matrix", lambda: focus_matrix(w), "Ctrl+M"),
-        stats=a("Dataset &Statistics…", lambda: open_stats(w), "Ctrl+I"),
+        matrix=a("Relation &Matrix", focus_matrix, "Ctrl+M"),
+        stats=a("Dataset &Statistics…", open_stats, "Ctrl+I"),
         reference_format=a(
             "Save in &Reference JSON Format",
             lambda on: w.session.set_save_format("reference" if on else "voc"),
@@ -137,22 +203,25 @@ def build_actions(w: MainWindow) -> Actions:
         ("edit", "&Edit"): [acts.undo, acts.redo, None, acts.draw, acts.relabel,
                             acts.duplicate, acts.delete, None, acts.relate, acts.reverse,
                             acts.suggest, acts.inverse, None, acts.next_issue, acts.geometry,
-                            None, acts.overwrite, w.history_dock.toggleViewAction()],
+                            None, acts.overwrite, history_dock.toggleViewAction(),
+                            carry.action],
         ("view", "&View"): [acts.zoom_in, acts.zoom_out, acts.fit, acts.fit_width, None,
                             acts.focus, acts.matrix, acts.stats, None,
-                            *(dock.toggleViewAction() for dock in w.findChildren(QDockWidget))],
+                            *(dock.toggleViewAction() for dock in docks)],
     }
     for (name, title), entries in layout.items():
-        menu = acts.menus[name] = w.menuBar().addMenu(title)
+        menu = window.menuBar().addMenu(title)
+        assert menu is not None
+        acts.menus[name] = menu
         menu.setObjectName(name + "_menu")
         for act in entries:
             menu.addSeparator() if act is None else menu.addAction(act)
-    toolbar = acts.toolbar = w.addToolBar("Tools")
+    acts.carry = carry.action
+    toolbar = acts.toolbar = window.addToolBar("Tools")
     toolbar.setObjectName("tools_toolbar")
-    toolbar.setFocusPolicy(Qt.NoFocus)
+    toolbar.setFocusPolicy(Qt.FocusPolicy.NoFocus)
     for act in (acts.open_dir, acts.prev_image, acts.next_image, acts.save, None, acts.draw,
                 acts.relate, acts.suggest, acts.focus, None, acts.verify, acts.next_issue,
                 acts.fit):
         toolbar.addSeparator() if act is None else toolbar.addAction(act)
-    style_toolbar(acts)
     return acts

@@ -13,29 +13,35 @@ from PyQt5.QtGui import QCloseEvent, QColor, QPixmap
 from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QUndoView
 
 from ..atomic import sweep_folders
+from ..calibration_clicks import CalibrationClicks
+from ..camera_session import CameraSession
+from ..carried_boxes import CarriedBoxes
 from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
+from ..pose_session import PoseSession
 from ..review import flag_message, review
 from ..view_state import BoxVisibility, ReviewOptions, Suggestions
 from .actions import build_actions
-from .canvas.camera_overlay import install as install_camera
+from .canvas.camera_overlay import CameraOverlay
 from .canvas.canvas_flow import CanvasFlow
-from .canvas.carry import install as install_carry
+from .canvas.carry import CarryForward
 from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
 from .document import UNKNOWN, AnnotationDocument
 from .editing import EditController
 from .export_dialog import ask_and_export, export_to
 from .image_loader import ImageLoader, header_size, view_target
-from .panels.calibration import install as install_calibration
+from .panels.calibration import CalibrationPanel
 from .panels.files_panel import FilesPanel
 from .panels.issues_panel import IssuesPanel
-from .panels.matrix_dock import attach_matrix
+from .panels.matrix_dock import MatrixDock
 from .panels.objects_panel import ObjectsPanel
 from .panels.pose_panel import PosePanel
 from .panels.predictions_dock import install as install_predictions
 from .panels.relations_panel import RelationsPanel
+from .panels.stats_dialog import open_stats
+from .reporting import CallbackReporter
 from .save_flow import SaveFlow
 from .session import Session
 from .settings import Preferences
@@ -45,6 +51,7 @@ from .window_layout import (
     apply_default_geometry,
     arrange_docks,
     scrolled,
+    style_toolbar,
     whole_tab_titles,
 )
 
@@ -67,15 +74,23 @@ class MainWindow(QMainWindow):
         self.suggestions = Suggestions()
         self.visibility = BoxVisibility()
         self.review_options = ReviewOptions(geometry=self.prefs.flag("geometry_check", False))
+        # The models the components share (Qt-free): poses, camera, carried boxes, clicks.
+        self.poses = PoseSession()
+        self.camera_session = CameraSession(self.poses)
+        self.carried = CarriedBoxes()
+        self.calibration_clicks = CalibrationClicks(self.poses)
+        self.report = CallbackReporter(lambda text, ms: self.statusBar().showMessage(text, ms),
+                                       self.report_error)
         self.scene = AnnotationScene(self.doc, labels.classes, self.suggestions, self.visibility)
         self.view = CanvasView(self.scene)
         self.setCentralWidget(self.view)
         self.editor = EditController(self.doc, self.scene, labels, self, self.suggestions)
+        self.editor.effector = lambda: self.camera_session.effector_for(self.current)  # G
         self.relations_panel = RelationsPanel(self.doc, labels.predicates)
         self.objects_panel = ObjectsPanel(self.doc, self.visibility)
         self.files_panel = FilesPanel(labels)
         self.undo_view = QUndoView(self.doc.undo_group)
-        self.pose_panel = PosePanel()
+        self.pose_panel = PosePanel(self.poses)
         self.issues_panel = IssuesPanel()
         predicates_dock = self._dock("Predicates", self.relations_panel)
         files_dock = self._dock("Files", self.files_panel)
@@ -86,7 +101,14 @@ class MainWindow(QMainWindow):
         # One right-hand column: the canvas keeps most of a laptop screen's width.
         arrange_docks(self, predicates_dock, [files_dock, objects_dock, self.issues_dock,
                                               self.pose_dock], [self.history_dock])
-        self.matrix_dock = attach_matrix(self, predicates_dock)
+        self.matrix = MatrixDock(self.doc, self.editor, labels, self.scene, self.report, self)
+        self.matrix_panel, self.matrix_dock = self.matrix.panel, self.matrix.dock
+        self.tabifyDockWidget(predicates_dock, self.matrix_dock)
+        predicates_dock.raise_()
+        self.matrix.relations_selected.connect(self._panel_selection_changed)
+        # Enter and Esc mean in the matrix what they mean on the canvas.
+        self.matrix.enter_pressed.connect(self.view.enter_pressed)
+        self.matrix.escape_pressed.connect(self.view.escape_pressed)
         self.saver = SaveFlow(self)
         self.session = Session(self)
         self.setStatusBar(FittingStatusBar(self))
@@ -94,18 +116,37 @@ class MainWindow(QMainWindow):
         self.statusBar().addPermanentWidget(self.session.label)
         self.statusBar().addPermanentWidget(self.zoom_label)
         self.statusBar().elastic = self.session.label  # paths give way to messages
-        self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
-        self.carry = install_carry(self)
+        self.carry = CarryForward(self.carried, self.doc, self.editor, self.scene, self.view,
+                                  self.camera_session, labels, self.prefs, self.report, self)
+        self.acts = build_actions(  # not "actions": QWidget.actions() is Qt's
+            self, self, self.carried, self.carry, self.matrix.focus, lambda: open_stats(self),
+            self.history_dock, [predicates_dock, files_dock, objects_dock, self.issues_dock,
+                                self.pose_dock, self.history_dock, self.matrix_dock])
+        style_toolbar(self.acts)
         install_shared_folder(self)  # .disk follows the folder, .repairs, .versions
-        self.camera = install_camera(self)
-        self.camera.changed.append(self.session.show)  # the status bar names the camera file
-        self.calibration = install_calibration(self)
+        self.camera = CameraOverlay(self.camera_session, self.doc, self.scene, self.report, self)
+        self.pose_panel.synced.connect(self.camera.update)
+        self.camera_session.observe(self.session.show)  # the status bar names the camera file
+        self.calibration = CalibrationPanel(
+            self.calibration_clicks, self.camera_session, self.doc, self.scene, self.view,
+            self.report, self.open_image,
+            lambda: self.dataset.save_dir if self.dataset is not None else None,
+            self.pose_panel.use_offset, self)
+        self.calibration_dock = self.calibration.dock
+        self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.calibration_dock)
+        self.tabifyDockWidget(self.pose_dock, self.calibration_dock)
+        self.calibration_dock.hide()
+        self.acts.camera, self.acts.calibrate = self.camera.action, self.calibration.action
+        for act in (self.acts.camera, self.acts.calibrate):
+            self.acts.menu("file").insertAction(self.acts.save, act)
         self.predictions = install_predictions(self)
         # Tall panels scroll in their dock: none may push the window past a 768 px screen.
         self.predictions_dock.setWidget(scrolled(self.predictions_dock.widget()))
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
         whole_tab_titles(self)
-        self.flow = CanvasFlow(self)
+        self.flow = CanvasFlow(self.doc, self.scene, self.view, self.statusBar(),
+                               self.relations_panel, self.files_panel, self.objects_panel,
+                               [self.issues_panel, self.pose_panel], self)
         self._connect()
         apply_default_geometry(self)
         geometry = self.prefs.geometry()
@@ -185,7 +226,7 @@ class MainWindow(QMainWindow):
         self.files_panel.model.set_dataset(dataset)
         note = self.session.opened(dataset, poses, pose_pick) or note
         self.pose_panel.set_images(dataset.images)
-        self.camera.autoload()
+        self.camera.open_folder(dataset.save_dir, dataset.image_dir)
         first = self.session.first_image(dataset)
         if first is not None:
             self.open_image(first)
@@ -292,7 +333,7 @@ class MainWindow(QMainWindow):
             return
         previous = (self.doc.ann, self.current)
         if self.open_image(target, delta) and delta == 1:
-            self.carry.offer(*previous)
+            self.carry.offer(*previous, self.dataset)
 
     def choose_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Open image folder",
@@ -349,7 +390,7 @@ class MainWindow(QMainWindow):
         """Before leaving the image: autosave, or ask when autosave is off. False = stay."""
         return self.saver.before_leaving(ask)
 
-    def _set_autosave(self, on: bool) -> None:
+    def set_autosave(self, on: bool) -> None:
         self.prefs.autosave = on
 
     def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802
@@ -399,19 +440,19 @@ class MainWindow(QMainWindow):
             self.flow.clear_hint(DRAW_HINT)
             self.statusBar().showMessage("Cancelled", 2000)
             return
-        had_pending = bool(self.suggestions) or self.carry.pending
-        self.carry.discard()
+        had_pending = bool(self.suggestions) or self.carried.pending
+        self.carried.drop()
         self.scene.clear_picks()
         self.suggestions.clear()
         if had_pending:
             self.statusBar().showMessage("Suggestions discarded", 3000)
 
-    def _set_geometry(self, on: bool) -> None:
+    def set_geometry(self, on: bool) -> None:
         self.review_options.geometry = on
         self.prefs.set_flag("geometry_check", on)
         self._after_edit()
 
-    def _set_inverse(self, on: bool) -> None:
+    def set_inverse(self, on: bool) -> None:
         self.editor.inverse_completion = on
         self.prefs.set_flag("inverse_completion", on)
 
@@ -433,16 +474,16 @@ class MainWindow(QMainWindow):
                                relation_ids=relation_ids)
         self.relations_panel.select_ids(relation_ids, emit=False)
 
-    def _relabel_selected(self) -> None:
+    def relabel_selected(self) -> None:
         boxes = self.scene.selected_box_ids()
         if boxes:
             self.editor.relabel(boxes[0])
 
-    def _reverse_selected(self) -> None:
+    def reverse_selected(self) -> None:
         self.editor.reverse(self.scene.selected_relation_ids()
                             or self.relations_panel.selected_ids())
 
-    def _allow_overwrite(self) -> None:
+    def allow_overwrite(self) -> None:
         if self.doc.read_only:
             self.doc.allow_overwrite()
             self.statusBar().showMessage("Editing allowed: saving will replace the unreadable "
@@ -454,7 +495,7 @@ class MainWindow(QMainWindow):
         self.relations_panel.refresh()
         if self.doc.ann is not None:
             issues = review(self.doc.ann, self.labels, geometry=self.review_options.geometry,
-                            effector=self.camera.effector_for_current())
+                            effector=self.camera_session.effector_for(self.current))
             self.issues_panel.set_issues(issues)
             self.matrix_panel.model.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})

@@ -31,7 +31,7 @@ def test_carried_relations_are_drawn_before_space_and_space_adds_only_those(make
     window = _onto_unlabelled_frame(make_window, demo_data)
     name, carry = window.current, window.carry
     shown = carry.preview.shown_relations()
-    assert len(shown) == 12 == len(carry.relations)
+    assert len(shown) == 12 == len(window.carried.relations)
     # On the screen: every pending plate is painted, green, where the layout put it.
     pixels = on_screen(window.view.viewport())
     for arrow in carry.preview.arrows:

@@ -161,5 +161,5 @@ def test_the_inverse_question_leaves_the_pair_in_sight(make_window, demo_data):
         change()
         [(title, where)] = shown
         assert title == "Inverse relation"
-        assert not where.intersects(screen_rect_of(window, [1, 2]))
+        assert not where.intersects(screen_rect_of(window.scene, window.view, [1, 2]))
     assert [r.key for r in window.doc.ann.relations.values()] == [(2, "left of", 1)]

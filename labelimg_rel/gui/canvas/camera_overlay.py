@@ -6,22 +6,18 @@ of its box centre (the arm's box centre is not where it acts)."""
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
-from typing import TYPE_CHECKING
 
-import numpy as np
-from PyQt5.QtCore import QPointF, QRectF, Qt
+from PyQt5.QtCore import QObject, QPointF, QRectF, Qt
 from PyQt5.QtGui import QColor, QPainter, QPen
 from PyQt5.QtWidgets import QAction, QFileDialog, QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 from ...camera import Camera
-from ...camera_io import load_camera
+from ...camera_session import CameraSession
 from ...errors import AnnotationFileError
+from ..document import AnnotationDocument
+from ..reporting import Reporter
+from .scene import AnnotationScene
 
-if TYPE_CHECKING:
-    from ..main_window import MainWindow
-
-CAMERA_FILE = "camera.json"
 MARKER_COLOUR = QColor(0, 220, 255)
 CLICK_COLOUR = QColor(255, 60, 200)  # a calibration click: apart from the projection's cyan
 
@@ -35,9 +31,9 @@ class EffectorMarker(QGraphicsItem):
         super().__init__()
         self.colour = colour
         self.radius_px = 8.0
-        self.setFlag(QGraphicsItem.ItemIgnoresTransformations)
+        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
         self.setZValue(1000)
-        self.setAcceptedMouseButtons(Qt.NoButton)
+        self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
 
     def boundingRect(self) -> QRectF:  # noqa: N802 - Qt API
         r = self.radius_px + 12
@@ -54,82 +50,61 @@ class EffectorMarker(QGraphicsItem):
             painter.drawLine(QPointF(0, -r - 8), QPointF(0, r + 8))
 
 
-class CameraOverlay:
-    def __init__(self, w: MainWindow) -> None:
-        self.w = w
-        self.camera: Camera | None = None
-        self.path: str | None = None
+class CameraOverlay(QObject):
+    """Shows :class:`~labelimg_rel.camera_session.CameraSession`'s end effector on the canvas
+    and offers File → Load Camera… (:attr:`action`) for the window to place."""
+
+    def __init__(self, session: CameraSession, doc: AnnotationDocument, scene: AnnotationScene,
+                 report: Reporter, dialog_parent: QWidget | None = None) -> None:
+        super().__init__(dialog_parent)
+        self.session, self.doc, self.report = session, doc, report
+        self.dialog_parent = dialog_parent
         self.marker = EffectorMarker()
         self.marker.hide()
-        w.scene.addItem(self.marker)
-        self.action = QAction("Load &Camera…", w)
+        scene.addItem(self.marker)
+        self.action = QAction("Load &Camera…", self)
         self.action.triggered.connect(self.choose)
-        self.changed: list[Callable[[], None]] = []  # called when the camera (file) changes
-        w.editor.effector = self.effector_for_current
+        session.observe(self._session_changed)
+        doc.reset.connect(self.update)
+
+    # The camera in use and its file, as the status bar, the export and tests read them.
+    @property
+    def camera(self) -> Camera | None:
+        return self.session.camera
+
+    @property
+    def path(self) -> str | None:
+        return self.session.path
 
     # ---- loading --------------------------------------------------------------------------
-    def candidates(self) -> list[str]:
-        """Where a folder's camera.json is looked for: the save dir, the image folder, and the
-        folder above the images (the demo's layout)."""
-        ds = self.w.dataset
-        if ds is None:
-            return []
-        dirs = [ds.save_dir, ds.image_dir, os.path.dirname(os.path.abspath(ds.image_dir))]
-        return [os.path.join(d, CAMERA_FILE) for d in dict.fromkeys(dirs)]
-
-    def autoload(self) -> None:
-        """On opening a folder: its own camera.json if there is one, else none (a camera of
-        another folder never carries over)."""
-        self.camera = self.path = None
-        for path in self.candidates():
-            if os.path.isfile(path):
-                try:
-                    self.load(path)
-                except AnnotationFileError as exc:
-                    self.w.statusBar().showMessage(f"Camera not loaded: {exc}", 8000)
-                break
-        self.update()
-        self._changed()
-
-    def load(self, path: str) -> Camera:
-        self.camera, self.path = load_camera(path), path
-        rms = _calibration_rms(path)
-        self.marker.radius_px = max(8.0, rms or 0.0)
-        self.update()
-        self._changed()
-        return self.camera
-
-    def _changed(self) -> None:
-        for callback in self.changed:
-            callback()
+    def open_folder(self, save_dir: str, image_dir: str) -> None:
+        """On opening a folder: its own camera.json if there is one, else none."""
+        failure = self.session.open_folder(save_dir, image_dir)
+        if failure is not None:
+            self.report.message(f"Camera not loaded: {failure}", 8000)
 
     def choose(self) -> None:
-        start = self.path or (self.candidates() or [""])[0]
-        path, _ = QFileDialog.getOpenFileName(self.w, "Load camera", start,
+        start = self.session.path or (self.session.candidates or [""])[0]
+        path, _ = QFileDialog.getOpenFileName(self.dialog_parent, "Load camera", start,
                                               "Camera files (*.json *.yaml *.yml);;All files (*)")
         if path:
             try:
-                self.load(path)
+                self.session.load(path)
             except AnnotationFileError as exc:
-                self.w.report_error("Cannot load the camera", str(exc))
+                self.report.error("Cannot load the camera", str(exc))
                 return
-            self.w.statusBar().showMessage(f"Camera {os.path.basename(path)} loaded", 5000)
+            self.report.message(f"Camera {os.path.basename(path)} loaded", 5000)
 
     # ---- showing --------------------------------------------------------------------------
-    def effector_for_current(self) -> tuple[float, float] | None:
-        return self.effector_for(self.w.current)
+    def _session_changed(self) -> None:
+        self.marker.radius_px = max(8.0, self.session.rms_px or 0.0)
+        self.update()
 
-    def effector_for(self, name: str | None) -> tuple[float, float] | None:
-        """The end effector's pixel in image ``name``: its synced pose through the camera."""
-        if self.camera is None or name is None:
-            return None
-        pose = self.w.pose_panel.position_for(name)
-        if pose is None:
-            return None
-        uv = self.camera.project(np.array([[pose.x, pose.y, pose.z]]))[0]
-        return (float(uv[0]), float(uv[1])) if np.isfinite(uv).all() else None
+    def effector_for_current(self) -> tuple[float, float] | None:
+        return self.session.effector_for(self.doc.name or None)
 
     def update(self) -> None:
+        """Follow the open image, its synced pose and the camera."""
         point = self.effector_for_current()
         if point is None:
             self.marker.hide()
@@ -138,33 +113,4 @@ class CameraOverlay:
         self.marker.show()
 
     def overlay_line(self) -> str | None:
-        point = self.effector_for_current()
-        if self.camera is None:
-            return None
-        if point is None and self.w.pose_panel.track is None:
-            return "camera  no projected end effector (no poses loaded)"
-        if point is None:
-            return "camera  no projected end effector (no pose within tolerance)"
-        return f"camera  end effector at ({point[0]:.0f}, {point[1]:.0f}) px"
-
-
-def _calibration_rms(path: str) -> float | None:
-    import json
-
-    try:
-        with open(path, encoding="utf-8") as fh:
-            doc = json.load(fh)
-        rms = doc.get("calibration", {}).get("rms_px") if isinstance(doc, dict) else None
-        return float(rms) if isinstance(rms, (int, float)) else None
-    except (OSError, ValueError, AttributeError):
-        return None
-
-
-def install(w: MainWindow) -> CameraOverlay:
-    """The overlay, its File-menu action and its updates on image, pose and folder changes."""
-    overlay = CameraOverlay(w)
-    w.acts.menu("file").insertAction(w.acts.save, overlay.action)
-    w.acts.camera = overlay.action
-    w.pose_panel.synced.connect(overlay.update)
-    w.doc.reset.connect(overlay.update)
-    return overlay
+        return self.session.describe(self.doc.name or None)

@@ -12,18 +12,28 @@ before any save.
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QEvent, QObject, QRect, Qt, QTimer
 from PyQt5.QtGui import QKeyEvent
-from PyQt5.QtWidgets import QAbstractButton, QAction, QComboBox, QLabel, QLineEdit, QWidget
+from PyQt5.QtWidgets import (
+    QAbstractButton,
+    QAction,
+    QComboBox,
+    QLabel,
+    QLineEdit,
+    QStatusBar,
+    QWidget,
+)
 
 from ...dataset import FileInfo, Status
-
-if TYPE_CHECKING:
-    from ...review import Issue
-    from ..main_window import MainWindow
-    from .canvas_layout import LayoutReport
+from ...review import Issue
+from ..document import AnnotationDocument
+from ..panels.files_panel import FilesPanel
+from ..panels.objects_panel import ObjectsPanel
+from ..panels.relations_panel import RelationsPanel
+from .canvas_layout import LayoutReport
+from .scene import AnnotationScene
+from .view import CanvasView
 
 
 def _widgets_in(widget: QWidget) -> list[QWidget]:
@@ -37,38 +47,40 @@ def _widgets_in(widget: QWidget) -> list[QWidget]:
 
 
 class CanvasFlow(QObject):
-    """Owned by the window; wires the focus and message fixes once its widgets exist."""
+    """Wires the focus and message fixes over the widgets it is given, once they exist."""
 
-    def __init__(self, w: MainWindow) -> None:
-        super().__init__(w)
-        self.w = w
-        for dock_widget in (w.relations_panel, w.files_panel, w.objects_panel, w.issues_panel,
-                            w.pose_panel):
+    def __init__(self, doc: AnnotationDocument, scene: AnnotationScene, view: CanvasView,
+                 status_bar: QStatusBar, relations_panel: RelationsPanel,
+                 files_panel: FilesPanel, objects_panel: ObjectsPanel,
+                 other_panels: list[QWidget], parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.doc, self.view, self.bar, self.files_panel = doc, view, status_bar, files_panel
+        for dock_widget in (relations_panel, files_panel, objects_panel, *other_panels):
             for child in _widgets_in(dock_widget):
                 if isinstance(child, (QAbstractButton, QComboBox)) and \
                         not (isinstance(child, QComboBox) and child.isEditable()):
-                    child.setFocusPolicy(Qt.NoFocus)  # a click must not steal the keys
+                    child.setFocusPolicy(Qt.FocusPolicy.NoFocus)  # a click must not steal keys
                 elif isinstance(child, QLineEdit):
-                    child.setFocusPolicy(Qt.ClickFocus)  # never reached by focus hand-over
+                    child.setFocusPolicy(Qt.FocusPolicy.ClickFocus)  # never reached by hand-over
                     child.installEventFilter(self)
                     for act in child.findChildren(QAction, "_q_qlineeditclearaction"):
                         act.triggered.connect(self.canvas_focus)  # its clear (x) button
-        rp = w.relations_panel
+        rp = relations_panel
         for signal in (rp.predicate_clicked, rp.create_clicked, rp.reverse_clicked,
                        rp.delete_clicked):
             signal.connect(self.canvas_focus)
         # A click in the file list keeps the keys there (digits find a file by name and never
         # reach the canvas's predicate keys); Enter opens the file and gives them back, Esc too.
-        w.files_panel.view.activated.connect(self.canvas_focus)
-        w.files_panel.view.installEventFilter(self)
-        w.objects_panel.box_clicked.connect(self.canvas_focus)
+        files_panel.view.activated.connect(self.canvas_focus)
+        files_panel.view.installEventFilter(self)
+        objects_panel.box_clicked.connect(self.canvas_focus)
         # Plates with no room show only on hover: say how many, or the user never knows.
         self.plates_label = QLabel()
         self.plates_label.setObjectName("hidden_plates_label")
         self.plates_label.setContentsMargins(0, 0, 14, 0)  # apart from the session label
         self.plates_label.hide()
-        w.statusBar().insertPermanentWidget(0, self.plates_label)
-        w.scene.layout_changed.connect(self.show_hidden_plates)
+        status_bar.insertPermanentWidget(0, self.plates_label)
+        scene.layout_changed.connect(self.show_hidden_plates)
 
     def show_hidden_plates(self, report: LayoutReport) -> None:
         hidden = report.hidden_plates
@@ -80,36 +92,36 @@ class CanvasFlow(QObject):
 
     def canvas_focus(self, *_args: object) -> None:
         """Give the keys back to the canvas after the event that used a panel is done."""
-        QTimer.singleShot(0, lambda: self.w.view.setFocus(Qt.OtherFocusReason))
+        QTimer.singleShot(0, lambda: self.view.setFocus(Qt.FocusReason.OtherFocusReason))
 
     def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
-        if obj is self.w.files_panel.view and event.type() == QEvent.KeyPress:
-            if event.key() == Qt.Key_Escape:
-                self.w.view.setFocus(Qt.OtherFocusReason)
+        if not isinstance(event, QKeyEvent) or event.type() != QEvent.Type.KeyPress:
+            return super().eventFilter(obj, event)
+        if obj is self.files_panel.view:
+            if event.key() == Qt.Key.Key_Escape:
+                self.view.setFocus(Qt.FocusReason.OtherFocusReason)
                 return True
             return False
-        if isinstance(obj, QLineEdit) and event.type() == QEvent.KeyPress:
-            key_event: QKeyEvent = event
-            if key_event.key() in (Qt.Key_Escape, Qt.Key_Return, Qt.Key_Enter):
-                self.w.view.setFocus(Qt.OtherFocusReason)
-                return key_event.key() == Qt.Key_Escape
+        if isinstance(obj, QLineEdit):
+            if event.key() in (Qt.Key.Key_Escape, Qt.Key.Key_Return, Qt.Key.Key_Enter):
+                self.view.setFocus(Qt.FocusReason.OtherFocusReason)
+                return event.key() == Qt.Key.Key_Escape
         return super().eventFilter(obj, event)
 
     # ---- status messages ------------------------------------------------------------------
     def clear_hint(self, hint: str) -> None:
         """Drop a lasting hint once the step it describes is over (another message stays)."""
-        bar = self.w.statusBar()
-        if bar.currentMessage() == hint:
-            bar.clearMessage()
+        if self.bar.currentMessage() == hint:
+            self.bar.clearMessage()
 
     # ---- file list counts follow edits ----------------------------------------------------
     def update_file_counts(self, issues: list[Issue]) -> None:
         """The open image's row in the file list shows its current counts and issues."""
-        w, ann = self.w, self.w.doc.ann
-        if w.current is None or ann is None:
+        name, ann = self.doc.name or None, self.doc.ann
+        if name is None or ann is None:
             return
-        model = w.files_panel.model
-        old = model.infos.get(w.current)
+        model = self.files_panel.model
+        old = model.infos.get(name)
         flagged = sum(1 for r in ann.relations.values() if r.flag) + len(ann.unresolved)
         if old is None:
             status = Status.VERIFIED if ann.verified else Status.ANNOTATED
@@ -118,19 +130,20 @@ class CanvasFlow(QObject):
                                   flagged=flagged, issues=len(issues))
         if old.status == Status.NONE and not ann.is_empty():
             new.status = Status.ANNOTATED
-        if new != old or w.current not in model.infos:
-            model.set_info(w.current, new)
+        if new != old or name not in model.infos:
+            model.set_info(name, new)
 
 
-def screen_rect_of(w: MainWindow, box_ids: list[int]) -> QRect | None:
+def screen_rect_of(scene: AnnotationScene, view: CanvasView, box_ids: list[int]
+                   ) -> QRect | None:
     """Where ``box_ids`` are on the screen (global pixels): what a dialog must not cover."""
     rect = None
     for bid in box_ids:
-        item = w.scene.boxes.get(bid)
+        item = scene.boxes.get(bid)
         if item is None:
             continue
-        poly = w.view.mapFromScene(item.scene_rect_now())
+        poly = view.mapFromScene(item.scene_rect_now())
         r = poly.boundingRect()
-        r = QRect(w.view.viewport().mapToGlobal(r.topLeft()), r.size())
+        r = QRect(view.viewport().mapToGlobal(r.topLeft()), r.size())
         rect = r if rect is None else rect.united(r)
     return rect

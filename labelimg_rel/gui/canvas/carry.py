@@ -4,170 +4,147 @@ them as dashed pending arrows. Enter accepts them (one undo step); Space accepts
 verified and steps on, so a frame whose scene did not change costs one key; Esc discards.
 Nothing is written until accepted, and only what was drawn is: Space verifies a frame only when
 every carried box and predicate was on screen.
+
+The offer itself is the Qt-free :class:`~labelimg_rel.carried_boxes.CarriedBoxes`; this
+component plans it, draws it and turns an acceptance into undo commands. What Space and Enter
+mean is stated in the actions table, which asks the model whether anything is pending.
 """
 
 from __future__ import annotations
 
-import os
-import re
-from typing import TYPE_CHECKING
+from PyQt5.QtCore import QObject
+from PyQt5.QtWidgets import QAction, QUndoCommand
 
-from PyQt5.QtWidgets import QAction
-
-from ...effector import DEFAULT_ROBOT_LABEL, follow_effector, suggest_with_effector
-from ...model import ImageAnnotation
-from ...propagate import propagated_note
+from ...camera_session import CameraSession
+from ...carried_boxes import CarriedBoxes, carried_rects, looks_like_sequence, plan_relations
+from ...dataset import Dataset
+from ...model import ImageAnnotation, LabelSet
 from .. import commands as cmd
+from ..document import AnnotationDocument
+from ..editing import EditController
+from ..reporting import Reporter
+from ..settings import Preferences
 from .carry_preview import CarryPreview
+from .scene import AnnotationScene
+from .view import CanvasView
 
-if TYPE_CHECKING:
-    from ..main_window import MainWindow
-
-_FRAME_NAME = re.compile(r"\d+([._]\d+)?$")  # stamps (ns, secs.frac, secs_nsecs) or frame_0042
-
-
-def looks_like_sequence(names: list[str]) -> bool:
-    """Frame folders (names are stamps or numbered frames) get carry-forward by default."""
-    stems = [os.path.splitext(n)[0] for n in names[:50]]
-    return bool(stems) and sum(bool(_FRAME_NAME.search(s)) for s in stems) >= 0.9 * len(stems)
+__all__ = ["CarryForward", "looks_like_sequence"]
 
 
-class CarryForward:
-    def __init__(self, w: MainWindow) -> None:
-        self.w = w
-        self.boxes: list[tuple[str, tuple[int, int, int, int]]] = []
-        self.source: str | None = None
-        # The relations drawn between the carried boxes, by the ids the boxes get when added.
-        self.relations: list[tuple[int, str, int]] = []
-        self.preview = CarryPreview(w.scene, w.view)
-        self.action = QAction("Carry Labels &Forward to Unlabelled Frames", w, checkable=True)
-        self.action.setChecked(w.prefs.flag("carry_forward", True))
-        self.action.toggled.connect(lambda on: w.prefs.set_flag("carry_forward", on))
-        w.doc.reset.connect(self.discard)  # a new image: what was offered belongs to the old
-        for signal in (w.doc.box_changed, w.doc.box_removed, w.doc.relation_changed,
-                       w.doc.relation_removed):
+class CarryForward(QObject):
+    """Offers, draws and accepts the carried boxes of ``model``; offers the Edit-menu toggle
+    :attr:`action` for the window to place."""
+
+    def __init__(self, model: CarriedBoxes, doc: AnnotationDocument, editor: EditController,
+                 scene: AnnotationScene, view: CanvasView, camera: CameraSession,
+                 labels: LabelSet, prefs: Preferences, report: Reporter,
+                 parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.model, self.doc, self.editor, self.view = model, doc, editor, view
+        self.camera, self.labels, self.report = camera, labels, report
+        self.preview = CarryPreview(scene, view)
+        self.action = QAction("Carry Labels &Forward to Unlabelled Frames", self)
+        self.action.setCheckable(True)
+        self.action.setChecked(prefs.flag("carry_forward", True))
+        self.action.toggled.connect(lambda on: prefs.set_flag("carry_forward", on))
+        model.observe(self._redraw)
+        doc.reset.connect(model.drop)  # a new image: what was offered belongs to the old
+        for signal in (doc.box_changed, doc.box_removed, doc.relation_changed,
+                       doc.relation_removed):
             signal.connect(self._document_changed)
 
     @property
     def pending(self) -> bool:
-        return bool(self.boxes)
+        return self.model.pending
 
-    def enabled(self) -> bool:
-        ds = self.w.dataset
-        return self.action.isChecked() and ds is not None and looks_like_sequence(ds.images)
+    @property
+    def boxes(self) -> list[tuple[str, tuple[int, int, int, int]]]:
+        return self.model.boxes
+
+    def enabled(self, dataset: Dataset | None) -> bool:
+        return self.action.isChecked() and dataset is not None and \
+            looks_like_sequence(dataset.images)
 
     # ---- offering -------------------------------------------------------------------------
-    def offer(self, previous: ImageAnnotation | None, previous_name: str | None) -> None:
+    def offer(self, previous: ImageAnnotation | None, previous_name: str | None,
+              dataset: Dataset | None) -> None:
         """After stepping forward: offer ``previous``'s boxes if this frame has no labels."""
-        ann, doc, ds = self.w.doc.ann, self.w.doc, self.w.dataset
-        if not self.enabled() or previous is None or ann is None or doc.read_only \
+        doc, ann, name = self.doc, self.doc.ann, self.doc.name or None
+        if not self.enabled(dataset) or previous is None or ann is None or doc.read_only \
                 or doc.source_path is not None or ann.boxes or not previous.boxes:
             return
-        if ds is not None and self.w.current and ds.annotation_path(self.w.current):
+        if dataset is not None and name and dataset.annotation_path(name):
             return  # a file appeared since the frame was read: never offered over a file
-        self.source = previous_name
-        self.boxes = [(b.label, b.rect) for b in previous.boxes.values()]
-        self._follow_the_robot(previous_name)
-        self._plan()
-        self.w.statusBar().showMessage(f"{len(self.boxes)} boxes and {len(self.relations)} "
-                                       "relations carried: Space accept + next, Enter accept, "
-                                       "Esc discard", 8000)
-
-    def _plan(self) -> None:
-        """Suggest the relations between the carried boxes and draw both: what is drawn is
-        exactly what accepting adds. The boxes are added to a copy of the document: AddBox
-        gives the same ids on the document itself (same order, same next-id rule)."""
-        preview = self.w.doc.ann.copy()
-        index = {preview.add_box(label, rect).id: k for k, (label, rect) in enumerate(self.boxes)}
-        camera = getattr(self.w, "camera", None)
-        effector = camera.effector_for(self.w.current) if camera is not None else None
-        self.relations = [(s, p, o) for s, p, o in
-                          suggest_with_effector(preview, effector=effector, labels=self.w.labels)
-                          if s in index and o in index]
-        self.preview.show(self.boxes, [(index[s], p, index[o]) for s, p, o in self.relations])
+        boxes = carried_rects(previous, ann.width, ann.height,
+                              self.camera.effector_for(previous_name),
+                              self.camera.effector_for(name))
+        ids, relations = plan_relations(ann, boxes, self.camera.effector_for(name), self.labels)
+        self.model.set_offer(previous_name, boxes, ids, relations)
+        self.report.message(f"{len(boxes)} boxes and {len(relations)} relations carried: "
+                            "Space accept + next, Enter accept, Esc discard", 8000)
 
     def _document_changed(self, *_ids: object) -> None:
         """An edit while boxes are offered (a box drawn meanwhile): re-plan, so what is drawn
         stays what accepting would add."""
-        if self.pending and self.w.doc.ann is not None:
-            self._plan()
+        ann = self.doc.ann
+        if self.model.pending and ann is not None:
+            self.model.replan(*plan_relations(ann, self.model.boxes,
+                                              self.camera.effector_for(self.doc.name or None),
+                                              self.labels))
 
-    def _follow_the_robot(self, previous_name: str | None) -> None:
-        """With a camera and poses, the robot box follows its end effector between the two
-        frames (effector.follow_effector); without, it stays where it was."""
-        camera, ann = getattr(self.w, "camera", None), self.w.doc.ann
-        if camera is None or ann is None:
-            return
-        there, here = camera.effector_for(previous_name), camera.effector_for(self.w.current)
-        if there is None or here is None:
-            return
-        self.boxes = [(label, follow_effector(rect, there, here, ann.width, ann.height)
-                       if label == DEFAULT_ROBOT_LABEL else rect) for label, rect in self.boxes]
+    def _redraw(self) -> None:
+        offer = self.model.offer
+        if offer is None:
+            self.preview.clear()
+        else:
+            self.preview.show(list(offer.boxes), offer.indexed_relations())
 
     # ---- answers --------------------------------------------------------------------------
     def accept(self, verify: bool = False) -> bool:
         """The boxes and relations drawn (and the verified flag) as one undo step."""
-        doc = self.w.doc
-        if not self.pending or doc.ann is None or doc.read_only:
+        doc = self.doc
+        if not self.model.pending or doc.ann is None or doc.read_only:
             return False
-        boxes, relations, source = self.boxes, self.relations, self.source
-        self.discard()
-        commands = [cmd.AddBox(doc, label, rect) for label, rect in boxes]
-        commands += [cmd.AddRelation(doc, s, p, o) for s, p, o in relations]
+        offer = self.model.take()
+        assert offer is not None
+        commands: list[QUndoCommand] = [cmd.AddBox(doc, label, rect)
+                                            for label, rect in offer.boxes]
+        commands += [cmd.AddRelation(doc, s, p, o) for s, p, o in offer.relations]
         if verify:
             commands.append(cmd.SetVerified(doc, True))
-        if not self.w.editor.apply(f"Carry {len(boxes)} boxes from {source}", commands):
+        if not self.editor.apply(f"Carry {len(offer.boxes)} boxes from {offer.source}",
+                                 commands):
             return False
-        self.w.statusBar().showMessage(f"Accepted {len(boxes)} carried box(es) and "
-                                       f"{len(relations)} relation(s)"
-                                       + ("" if verify else ", not verified"), 4000)
+        self.report.message(f"Accepted {len(offer.boxes)} carried box(es) and "
+                            f"{len(offer.relations)} relation(s)"
+                            + ("" if verify else ", not verified"), 4000)
         return True
+
+    def accept_seen(self) -> bool:
+        """Space's part: accept; verified only when all of it was on screen. True when the
+        frame was verified (the caller steps on); else the status bar says what was unseen."""
+        unseen = self.unseen()
+        if not self.accept(verify=unseen is None):
+            return False
+        if unseen is not None:
+            self.report.message(f"Accepted, not verified: {unseen}", 8000)
+        return unseen is None
 
     def unseen(self) -> str | None:
         """Why the offer was not all on screen (a box outside the view, a plate with no
         room), or None: Space then accepts without marking the frame verified."""
-        view = self.w.view
+        view = self.view
         shown = view.mapToScene(view.viewport().rect()).boundingRect()
         outside = sum(1 for r in self.preview.box_rects() if not shown.contains(r))
         if outside:
             return f"{outside} carried box(es) outside the view (Ctrl+F fits)"
-        hidden = len(self.relations) - len(self.preview.shown_relations())
+        hidden = len(self.model.relations) - len(self.preview.shown_relations())
         return f"{hidden} carried predicate(s) had no room on screen" if hidden else None
 
     def discard(self) -> None:
-        self.boxes, self.relations, self.source = [], [], None
-        self.preview.clear()
+        self.model.drop()
 
-    # ---- keys -----------------------------------------------------------------------------
     def enter(self) -> None:
+        """Enter's part: accept the carried boxes, else the pending suggestions."""
         if not self.accept():
-            self.w.editor.accept_all_pending()
-
-    def space(self) -> None:
-        """Pending carry: accept, verify, next; with part of it not on screen, accept only
-        (unverified, the frame stays, the status bar says why). A propagated, unverified
-        frame: verify, next. Otherwise Space toggles verified, as in LabelImg."""
-        ann = self.w.doc.ann
-        if self.pending:
-            unseen = self.unseen()
-            if self.accept(verify=unseen is None):
-                if unseen is None:
-                    self.w.step(1)
-                else:
-                    self.w.statusBar().showMessage(f"Accepted, not verified: {unseen}", 8000)
-            return
-        if ann is not None and not ann.verified and propagated_note(ann) is not None:
-            self.w.editor.toggle_verified()
-            self.w.step(1)
-            return
-        self.w.editor.toggle_verified()
-
-
-def install(w: MainWindow) -> CarryForward:
-    """Create the controller, its Edit-menu toggle, and route Space and Enter through it."""
-    carry = CarryForward(w)
-    w.acts.menu("edit").addAction(carry.action)
-    w.acts.carry = carry.action
-    w.acts.verify.triggered.disconnect()
-    w.acts.verify.triggered.connect(carry.space)
-    return carry
+            self.editor.accept_all_pending()

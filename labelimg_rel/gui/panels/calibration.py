@@ -7,9 +7,8 @@ The dock suggests frames whose poses are far apart, so 6-8 clicks span the works
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
+from collections.abc import Callable
 
-import numpy as np
 from PyQt5.QtCore import QEvent, QObject, Qt
 from PyQt5.QtGui import QMouseEvent
 from PyQt5.QtWidgets import (
@@ -25,63 +24,54 @@ from PyQt5.QtWidgets import (
     QWidget,
 )
 
-from ...camera import MIN_POINTS, CalibrationError, CalibrationResult, estimate_offset, fit_dlt
+from ...calibration_clicks import CalibrationClicks
+from ...camera import CalibrationError, CalibrationResult
 from ...camera_io import save_camera
+from ...camera_session import CAMERA_FILE, CameraSession
 from ...errors import AnnotationFileError
-from ...sync import stamps_for_images
-from ..canvas.camera_overlay import CAMERA_FILE, CLICK_COLOUR, EffectorMarker
+from ..canvas.camera_overlay import CLICK_COLOUR, EffectorMarker
+from ..canvas.scene import AnnotationScene
+from ..canvas.view import CanvasView
+from ..document import AnnotationDocument
+from ..reporting import Reporter
 from ..window_layout import scrolled
-
-if TYPE_CHECKING:
-    from ..main_window import MainWindow
-
-SUGGESTED = 8
-
-
-def spread_frames(names: list[str], xyz: np.ndarray, k: int = SUGGESTED) -> list[str]:
-    """``k`` frames whose positions are far apart (farthest-point sampling): clicks there span
-    the workspace, which a camera fit needs (one line or plane of positions gives none)."""
-    ok = np.isfinite(xyz).all(axis=1)
-    pts, ids = xyz[ok], [n for n, good in zip(names, ok, strict=True) if good]
-    if not len(ids):
-        return []
-    chosen = [int(np.argmax(np.linalg.norm(pts - pts.mean(axis=0), axis=1)))]
-    dist = np.linalg.norm(pts - pts[chosen[0]], axis=1)
-    while len(chosen) < min(k, len(ids)):
-        nxt = int(np.argmax(dist))
-        chosen.append(nxt)
-        dist = np.minimum(dist, np.linalg.norm(pts - pts[nxt], axis=1))
-    return sorted((ids[i] for i in chosen), key=names.index)
 
 
 class CalibrationPanel(QWidget):
-    def __init__(self, w: MainWindow) -> None:
+    """The Calibration dock's contents over :class:`CalibrationClicks`; offers the dock
+    (:attr:`dock`) and the checkable File-menu action (:attr:`action`) for the window to place.
+    On, canvas clicks are end-effector clicks; off, the canvas edits again."""
+
+    def __init__(self, clicks: CalibrationClicks, camera: CameraSession,
+                 doc: AnnotationDocument, scene: AnnotationScene, view: CanvasView,
+                 report: Reporter, open_image: Callable[[str], object],
+                 save_dir: Callable[[], str | None], use_offset: Callable[[float], float],
+                 parent: QWidget | None = None) -> None:
         super().__init__()
-        self.w = w
-        self.clicks: dict[str, tuple[float, float]] = {}  # image -> end-effector pixel
-        self.result: CalibrationResult | None = None
+        self.model, self.camera, self.doc, self.view = clicks, camera, doc, view
+        self.report, self.save_dir, self.use_offset = report, save_dir, use_offset
         self.active = False  # calibrating: canvas clicks are end-effector clicks
         # Where the open frame was clicked, on the canvas (the frame's own click only).
         self.click_marker = EffectorMarker(CLICK_COLOUR)
         self.click_marker.radius_px = 5.0
         self.click_marker.hide()
-        w.scene.addItem(self.click_marker)
-        w.doc.reset.connect(self.show_click)
+        scene.addItem(self.click_marker)
+        doc.reset.connect(self.show_click)
         self.hint = QLabel("Click the end effector in frames with a pose (suggested below).")
         self.hint.setWordWrap(True)
-        self.status = QLabel("No fit yet")
+        self.status = QLabel(clicks.summary)
         self.points = QListWidget()
-        self.points.setFocusPolicy(Qt.NoFocus)
+        self.points.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.suggested = QListWidget()
-        self.suggested.setFocusPolicy(Qt.NoFocus)
-        self.suggested.itemActivated.connect(lambda item: w.open_image(item.text()))
-        self.suggested.itemClicked.connect(lambda item: w.open_image(item.text()))
+        self.suggested.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.suggested.itemActivated.connect(lambda item: open_image(item.text()))
+        self.suggested.itemClicked.connect(lambda item: open_image(item.text()))
         remove, save = QPushButton("Remove click"), QPushButton("Save camera.json")
         offset = QPushButton("Estimate clock offset")
         offset.setToolTip("The image-to-pose clock offset that best explains the clicks; "
                           "applied to the pose dock")
         for button in (remove, save, offset):
-            button.setFocusPolicy(Qt.NoFocus)
+            button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         remove.clicked.connect(self.remove_selected)
         save.clicked.connect(self.save)
         offset.clicked.connect(self.estimate_offset)
@@ -95,32 +85,64 @@ class CalibrationPanel(QWidget):
         layout.addWidget(offset)
         layout.addWidget(QLabel("Suggested frames (poses far apart)"))
         layout.addWidget(self.suggested)
+        clicks.observe(self._show_fit)
+        self.dock = QDockWidget("Calibration", parent)
+        self.dock.setObjectName("calibration_dock")
+        self.dock.setWidget(scrolled(self))  # its lists never grow the window past the screen
+        self.action = QAction("&Calibrate Camera (click the end effector)", self)
+        self.action.setCheckable(True)
+        self.action.toggled.connect(self.set_active)
+
+    # The clicks and the fit, as tests and scripts read them.
+    @property
+    def clicks(self) -> dict[str, tuple[float, float]]:
+        return self.model.clicks
+
+    @property
+    def result(self) -> CalibrationResult | None:
+        return self.model.result
+
+    def set_active(self, on: bool) -> None:
+        """Calibrating on: the dock shows with its suggested frames and canvas clicks are
+        end-effector clicks; off: the canvas edits again."""
+        viewport = self.view.viewport()
+        self.active = on
+        self.show_click()
+        if on:
+            self.dock.show()
+            self.dock.raise_()
+            self.suggest()
+            viewport.installEventFilter(self)
+            viewport.setCursor(Qt.CursorShape.CrossCursor)
+        else:
+            viewport.removeEventFilter(self)
+            viewport.unsetCursor()
 
     # ---- clicking -------------------------------------------------------------------------
     def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802 - Qt API
         """While calibrating, a left click on the canvas is an end-effector click."""
-        if event.type() == QEvent.MouseButtonPress and isinstance(event, QMouseEvent) \
-                and event.button() == Qt.LeftButton:
-            pos = self.w.view.mapToScene(event.pos())
-            self.add_click(self.w.current, pos.x(), pos.y())
+        if event.type() == QEvent.Type.MouseButtonPress and isinstance(event, QMouseEvent) \
+                and event.button() == Qt.MouseButton.LeftButton:
+            pos = self.view.mapToScene(event.pos())
+            self.add_click(self.doc.name or None, pos.x(), pos.y())
             return True
         return False
 
     def add_click(self, name: str | None, u: float, v: float) -> None:
-        if name is None or self.w.pose_panel.position_for(name) is None:
-            self.w.statusBar().showMessage("This frame has no synced pose: click another", 5000)
-            return
-        self.clicks[name] = (u, v)
-        self.refit()
+        if not self.model.add(name, u, v):
+            self.report.message("This frame has no synced pose: click another", 5000)
 
     def remove_selected(self) -> None:
-        for item in self.points.selectedItems():
-            self.clicks.pop(item.data(Qt.UserRole), None)
-        self.refit()
+        self.model.remove([item.data(Qt.ItemDataRole.UserRole)
+                           for item in self.points.selectedItems()])
+
+    def refit(self) -> None:
+        self.model.refit()
 
     def show_click(self) -> None:
         """The marker sits on the open frame's click while calibrating, else it is hidden."""
-        point = self.clicks.get(self.w.current) if self.active and self.w.current else None
+        name = self.doc.name
+        point = self.model.clicks.get(name) if self.active and name else None
         if point is None:
             self.click_marker.hide()
             return
@@ -131,37 +153,23 @@ class CalibrationPanel(QWidget):
         """Suggested frames already clicked are ticked (the user sees what is left)."""
         for row in range(self.suggested.count()):
             item = self.suggested.item(row)
-            item.setCheckState(Qt.Checked if item.text() in self.clicks else Qt.Unchecked)
+            if item is not None:
+                item.setCheckState(Qt.CheckState.Checked if item.text() in self.model.clicks
+                                   else Qt.CheckState.Unchecked)
 
-    # ---- fitting --------------------------------------------------------------------------
-    def refit(self) -> None:
-        names = [n for n in self.w.dataset.images if n in self.clicks] if self.w.dataset else []
-        poses = [self.w.pose_panel.position_for(n) for n in names]
-        keep = [i for i, p in enumerate(poses) if p is not None]
-        names = [names[i] for i in keep]
-        self.result = None
-        if len(names) >= MIN_POINTS:
-            xyz = np.array([[poses[i].x, poses[i].y, poses[i].z] for i in keep])
-            uv = np.array([self.clicks[n] for n in names])
-            try:
-                self.result = fit_dlt(xyz, uv)
-                self.status.setText(f"{self.result.n_inliers} of {len(names)} clicks agree: "
-                                    f"RMS {self.result.rms_px:.2f} px")
-            except CalibrationError as exc:
-                self.status.setText(f"No camera yet: {exc}")
-        else:
-            self.status.setText(f"{len(names)} click(s); {MIN_POINTS} or more are needed")
+    # ---- the fit --------------------------------------------------------------------------
+    def _show_fit(self) -> None:
+        model = self.model
+        self.status.setText(model.summary)
         self.points.clear()
-        for i, name in enumerate(names):
-            u, v = self.clicks[name]
-            verdict = ""  # first, so a narrow dock elides the file name, not the verdict
-            if self.result is not None:
-                r = self.result.residuals_px[i]
-                verdict = f"{r:.1f} px" + ("" if self.result.inliers[i] else " outlier") + "  "
-            item = QListWidgetItem(f"{verdict}{name}  ({u:.0f}, {v:.0f})")
+        for i, name in enumerate(model.fitted):
+            u, v = model.clicks[name]
+            verdict = model.verdict(i)  # first, so a narrow dock elides the name, not this
+            item = QListWidgetItem(f"{verdict}  {name}  ({u:.0f}, {v:.0f})" if verdict
+                                   else f"{name}  ({u:.0f}, {v:.0f})")
             item.setToolTip(f"{name}: clicked at ({u:.1f}, {v:.1f})"
-                            + (f", {verdict.strip()}" if verdict else ""))
-            item.setData(Qt.UserRole, name)
+                            + (f", {verdict}" if verdict else ""))
+            item.setData(Qt.ItemDataRole.UserRole, name)
             self.points.addItem(item)
         self._tick_suggested()
         self.show_click()
@@ -169,94 +177,56 @@ class CalibrationPanel(QWidget):
     def estimate_offset(self) -> float | None:
         """Search the clock offset minimising the reprojection error of the clicks (the track
         interpolated), and apply it to the pose dock, which re-syncs every image."""
-        session = self.w.pose_panel.session
-        names = [n for n in session.names if n in self.clicks]
-        if session.track is None or len(names) < MIN_POINTS:
-            self.status.setText(f"The offset needs a pose file and {MIN_POINTS} or more clicks")
+        blocker = self.model.offset_blocker()
+        if blocker is not None:
+            self.status.setText(blocker)
             return None
-        stamps, known = stamps_for_images(names)
-        names = [n for n, ok in zip(names, known, strict=True) if ok]
-        stamps = stamps[known]
         try:
-            found = estimate_offset(session.track, stamps,
-                                    np.array([self.clicks[n] for n in names]))
+            found = self.model.estimate_offset()
         except CalibrationError as exc:
             self.status.setText(f"No offset: {exc}")
             return None
-        panel = self.w.pose_panel
-        panel.interpolate.setChecked(True)
-        panel.offset.setValue(found.offset_ms)  # the clicks' stamps had no offset applied
-        self.refit()
-        self.status.setText(self.status.text() + f"; clock offset {panel.offset.value():+.1f} ms"
+        applied = self.use_offset(found.offset_ms)  # the clicks' stamps had no offset applied
+        self.model.refit()
+        self.status.setText(self.status.text() + f"; clock offset {applied:+.1f} ms"
                             f" applied (RMS {found.rms_px:.2f} px there)")
         return found.offset_ms
 
     def suggest(self) -> None:
-        session = self.w.pose_panel.session
         self.suggested.clear()
-        if session.result is None:
+        frames = self.model.suggested()
+        if frames is None:
             self.hint.setText("Load the robot poses first (File → Load Robot Poses…).")
             return
-        for name in spread_frames(session.names, np.asarray(session.result.xyz)):
+        for name in frames:
             item = QListWidgetItem(name)
-            item.setFlags(Qt.ItemIsEnabled | Qt.ItemIsSelectable)  # ticked by clicks, not by hand
+            # Ticked by clicks, not by hand.
+            item.setFlags(Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable)
             self.suggested.addItem(item)
         self._tick_suggested()
 
     def save(self) -> str | None:
-        if self.result is None or self.w.dataset is None:
-            self.w.statusBar().showMessage("Nothing to save: the fit needs 6 or more clicks",
-                                           5000)
+        result, save_dir = self.model.result, self.save_dir()
+        if result is None or save_dir is None:
+            self.report.message("Nothing to save: the fit needs 6 or more clicks", 5000)
             return None
-        path = os.path.join(self.w.dataset.save_dir, CAMERA_FILE)
+        path = os.path.join(save_dir, CAMERA_FILE)
         if os.path.lexists(path) and QMessageBox.question(
-                self.w, "Replace camera.json?",
+                self.window(), "Replace camera.json?",
                 f"{path} already holds a camera (maybe another calibration); replace it with "
-                f"this fit (RMS {self.result.rms_px:.2f} px)?",
-                QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
-            self.w.statusBar().showMessage(f"Not saved: {path} kept as it was", 6000)
+                f"this fit (RMS {result.rms_px:.2f} px)?",
+                QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
+                QMessageBox.StandardButton.No) != QMessageBox.StandardButton.Yes:
+            self.report.message(f"Not saved: {path} kept as it was", 6000)
             return None
-        ann = self.w.doc.ann
-        if ann is not None and self.result.camera.image_size is None:
-            self.result.camera.image_size = (ann.width, ann.height)  # the frames it was fit on
+        ann = self.doc.ann
+        if ann is not None and result.camera.image_size is None:
+            result.camera.image_size = (ann.width, ann.height)  # the frames it was fit on
         try:
-            save_camera(self.result.camera, path, self.result)
-            self.w.camera.load(path)
+            save_camera(result.camera, path, result)
+            self.camera.load(path)  # in use at once: the overlay follows the session
         except AnnotationFileError as exc:
-            self.w.report_error("Camera not saved", str(exc))
+            self.report.error("Camera not saved", str(exc))
             return None
-        self.w.statusBar().showMessage(f"Saved {path} (RMS {self.result.rms_px:.2f} px)", 6000)
+        self.report.message(f"Saved {path} (RMS {result.rms_px:.2f} px)", 6000)
         return path
-
-
-def install(w: MainWindow) -> CalibrationPanel:
-    """The Calibration dock (hidden) and its checkable File-menu action: on, canvas clicks
-    are end-effector clicks; off, the canvas edits again."""
-    panel = CalibrationPanel(w)
-    dock = QDockWidget("Calibration", w)
-    dock.setObjectName("calibration_dock")
-    dock.setWidget(scrolled(panel))  # its lists never grow the window past the screen
-    w.addDockWidget(Qt.RightDockWidgetArea, dock)
-    w.tabifyDockWidget(w.pose_dock, dock)
-    dock.hide()
-    action = QAction("&Calibrate Camera (click the end effector)", w, checkable=True)
-
-    def toggled(on: bool) -> None:
-        viewport = w.view.viewport()
-        panel.active = on
-        panel.show_click()
-        if on:
-            dock.show()
-            dock.raise_()
-            panel.suggest()
-            viewport.installEventFilter(panel)
-            viewport.setCursor(Qt.CrossCursor)
-        else:
-            viewport.removeEventFilter(panel)
-            viewport.unsetCursor()
-
-    action.toggled.connect(toggled)
-    w.acts.menu("file").insertAction(w.acts.save, action)
-    w.acts.calibrate = action
-    w.calibration_dock = dock
-    return panel

@@ -1,40 +1,42 @@
-"""The relation matrix in the window: a dock tabbed with the predicate panel, following the
-canvas selection, the review's issues and the pending suggestions; Ctrl+M puts the keyboard in
-it, so a frame's relations are reviewed and fixed without the mouse."""
+"""The relation matrix in the window: a dock for the window to tab with the predicate panel,
+following the canvas selection, the review's issues and the pending suggestions; Ctrl+M puts
+the keyboard in it, so a frame's relations are reviewed and fixed without the mouse."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from PyQt5.QtWidgets import QDockWidget, QWidget
 
-from PyQt5.QtWidgets import QDockWidget
-
+from ...model import LabelSet
+from ..canvas.scene import AnnotationScene
+from ..document import AnnotationDocument
+from ..editing import EditController
+from ..reporting import Reporter
 from .matrix_panel import RelationMatrixPanel
 
-if TYPE_CHECKING:
-    from ..main_window import MainWindow
 
+class MatrixDock:
+    """The panel and its dock. The window connects :attr:`relations_selected` (a cell's
+    relations) to its selection, and :attr:`enter_pressed`/:attr:`escape_pressed` to what
+    Enter and Esc mean on the canvas (one meaning, stated there)."""
 
-def attach_matrix(w: MainWindow, beside: QDockWidget) -> QDockWidget:
-    """Create ``w.matrix_panel`` and its dock, tabbed with ``beside``; returns the dock."""
-    panel = w.matrix_panel = RelationMatrixPanel(w.doc, w.editor, w.labels)
-    dock = QDockWidget("Matrix", w)
-    dock.setObjectName("relation_matrix_dock")
-    dock.setWidget(panel)
-    w.tabifyDockWidget(beside, dock)
-    beside.raise_()
-    dock.visibilityChanged.connect(panel.shown_on_screen)
-    panel.relations_selected.connect(w._panel_selection_changed)
-    panel.pair_selected.connect(lambda s, o: w.scene.set_picks([s, o]))
-    panel.message.connect(lambda text: w.statusBar().showMessage(text, 4000))
-    # Enter and Esc mean in the matrix what they mean on the canvas (one meaning, stated there).
-    panel.view.enter_pressed.connect(w.view.enter_pressed)
-    panel.view.escape_pressed.connect(w.view.escape_pressed)
-    w.scene.selectionChanged.connect(
-        lambda: panel.follow_relations(w.scene.selected_relation_ids()))
-    return dock
+    def __init__(self, doc: AnnotationDocument, editor: EditController, labels: LabelSet,
+                 scene: AnnotationScene, report: Reporter, parent: QWidget | None = None
+                 ) -> None:
+        self.panel = panel = RelationMatrixPanel(doc, editor, labels)
+        self.dock = QDockWidget("Matrix", parent)
+        self.dock.setObjectName("relation_matrix_dock")
+        self.dock.setWidget(panel)
+        self.dock.visibilityChanged.connect(panel.shown_on_screen)
+        panel.pair_selected.connect(lambda s, o: scene.set_picks([s, o]))
+        panel.message.connect(lambda text: report.message(text, 4000))
+        scene.selectionChanged.connect(
+            lambda: panel.follow_relations(scene.selected_relation_ids()))
+        self.relations_selected = panel.relations_selected
+        self.enter_pressed = panel.view.enter_pressed
+        self.escape_pressed = panel.view.escape_pressed
 
-
-def focus_matrix(w: MainWindow) -> None:
-    w.matrix_dock.show()
-    w.matrix_dock.raise_()
-    w.matrix_panel.view.setFocus()
+    def focus(self) -> None:
+        """Ctrl+M: the matrix in front, with the keyboard."""
+        self.dock.show()
+        self.dock.raise_()
+        self.panel.view.setFocus()

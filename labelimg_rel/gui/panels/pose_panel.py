@@ -135,6 +135,13 @@ class PosePanel(QWidget):
             label.setToolTip("")
         self.synced.emit()
 
+    def use_offset(self, offset_ms: float) -> float:
+        """Interpolate at ``offset_ms`` (calibration's estimate), which re-syncs every image;
+        returns the offset as the dock holds it (rounded to its step)."""
+        self.interpolate.setChecked(True)
+        self.offset.setValue(offset_ms)
+        return self.offset.value()
+
     def set_images(self, names: list[str]) -> None:
         self.session.set_images(names)
         self._show_summary()
