@@ -9,8 +9,8 @@ from collections.abc import Sequence
 
 from .errors import AnnotationFileError, NoEntryError
 from .formats.common import load_json_bytes, read_file_bytes
-from .formats.createml_rel import entry_index, parse_createml_rel_single
 from .formats.labelme import is_labelme, parse_labelme
+from .formats.reference import entry_index, parse_reference_single
 from .formats.voc import parse_voc, parse_xml_bytes
 from .formats.yolo import CLASSES_FILE, image_of, parse_yolo, read_classes
 from .images import image_size
@@ -38,7 +38,7 @@ def parse_annotation_bytes(data: bytes, path: str, image_dirs: Sequence[str] = (
     if ext == ".txt":
         return _parse_yolo_bytes(data, path, image_dirs, image_name)
     if ext == ".json":
-        return parse_createml_rel_single(data, path, image_dirs, image_name=image_name)
+        return parse_reference_single(data, path, image_dirs, image_name=image_name)
     raise AnnotationFileError(path, f"unknown annotation file type {ext!r}")
 
 

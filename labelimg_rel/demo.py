@@ -33,7 +33,7 @@ from .camera import Camera
 from .camera_io import save_camera
 from .errors import AnnotationFileError, RefusedError
 from .folder_swap import replace_folder
-from .formats.createml_rel import write_createml_rel
+from .formats.reference import write_reference
 from .formats.voc import write_voc
 from .model import ImageAnnotation, RobotPosition
 from .spatial import DEFAULT_INVERSES, centres, point_predicate_matrix
@@ -176,7 +176,7 @@ def _write_demo(work: str, out: str, n: int, width: int, height: int, seed: int)
         stem = str(stamp)
         write_voc(truth, os.path.join(paths["truth"], stem + ".xml"))
         if i % 4 == 0:
-            write_createml_rel([truth], os.path.join(paths["labels"], stem + ".json"))
+            write_reference([truth], os.path.join(paths["labels"], stem + ".json"))
         elif i % 4 in (1, 2):
             labelled = truth.copy()
             labelled.robot_position = None

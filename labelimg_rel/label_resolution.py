@@ -6,7 +6,7 @@ any other to the last such box (as the reference tool's canvas did); either way 
 carries a flag: ``resolved by geometry: ...`` when every best-agreeing assignment puts it on that
 pair, ``ambiguous: ...`` (with how many candidates the geometry fits) otherwise. A relation that
 still cannot be placed is kept as unresolved, never dropped. Core logic, no file format here:
-``formats/createml_rel.py`` reads the file and calls ``resolve_relations``.
+``formats/reference.py`` reads the file and calls ``resolve_relations``.
 """
 
 from __future__ import annotations

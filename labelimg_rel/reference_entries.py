@@ -13,7 +13,7 @@ import os
 from collections.abc import Sequence
 
 from .errors import AnnotationFileError
-from .formats.createml_rel import to_createml_rel
+from .formats.reference import to_reference
 from .locked_write import UNCHECKED, replace_annotation
 from .model import ImageAnnotation
 
@@ -31,7 +31,7 @@ def _entries_of(old: bytes | None) -> list[object]:
 def reference_bytes(old: bytes | None, ann: ImageAnnotation, path: str = "") -> bytes:
     """The file's new bytes: ``old``'s entries with this image's entry replaced or appended."""
     entries = _entries_of(old)
-    new = to_createml_rel([ann])[0]
+    new = to_reference([ann])[0]
     for i, entry in enumerate(entries):
         if isinstance(entry, dict) and isinstance(entry.get("image"), str) and \
                 os.path.basename(entry["image"]) == ann.filename:
@@ -59,7 +59,7 @@ def write_reference_entry(path: str, ann: ImageAnnotation, writer: str = "window
 def write_reference_copy(path: str, ann: ImageAnnotation, writer: str = "window") -> None:
     """A reference JSON holding this image alone: the user's version, kept apart from the
     dataset's file (the save dialog already asked before replacing ``path``)."""
-    replace_annotation(path, _encode(to_createml_rel([ann]), path), UNCHECKED, writer,
+    replace_annotation(path, _encode(to_reference([ann]), path), UNCHECKED, writer,
                        (len(ann.boxes), len(ann.relations)))
 
 

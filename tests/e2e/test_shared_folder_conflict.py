@@ -9,7 +9,7 @@ from pathlib import Path
 
 from PyQt5.QtCore import Qt
 
-from labelimg_rel.formats.createml_rel import read_createml_rel
+from labelimg_rel.formats.reference import read_reference
 from labelimg_rel.formats.voc import read_voc
 from tests.conftest import make_image
 from tests.gui_helpers import Answers, draw_box, key
@@ -138,6 +138,6 @@ def test_save_mine_as_in_a_reference_folder_writes_reference_json(make_window, t
     key(b, Qt.Key_S, Qt.ControlModifier)
     assert answers.done, answers.seen
     assert target.read_bytes() == theirs and not (folder / "a.xml").exists()
-    [entry] = read_createml_rel(copy, [str(folder)])
+    [entry] = read_reference(copy, [str(folder)])
     assert [x.label for x in entry.boxes.values()] == ["yellow container"]
     b.doc.mark_saved()

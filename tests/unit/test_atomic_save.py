@@ -6,13 +6,13 @@ import pytest
 
 from labelimg_rel import atomic
 from labelimg_rel.errors import AnnotationFileError
-from labelimg_rel.formats.createml_rel import write_createml_rel
+from labelimg_rel.formats.reference import write_reference
 from labelimg_rel.formats.voc import write_voc
 
 
 def _writers():
     return [("a.xml", lambda ann, p: write_voc(ann, p)),
-            ("a.json", lambda ann, p: write_createml_rel([ann], p))]
+            ("a.json", lambda ann, p: write_reference([ann], p))]
 
 
 @pytest.mark.parametrize("name,write", _writers())

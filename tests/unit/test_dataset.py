@@ -4,7 +4,7 @@ import json
 import os
 
 from labelimg_rel.dataset import Dataset, Status, list_images
-from labelimg_rel.formats.createml_rel import write_createml_rel
+from labelimg_rel.formats.reference import write_reference
 from labelimg_rel.formats.voc import write_voc
 from tests.conftest import make_image
 
@@ -36,7 +36,7 @@ def test_status_covers_none_labelled_verified_unreadable(tmp_path, two_cups):
 
 def test_our_voc_in_save_dir_shadows_reference_json_beside_the_image(tmp_path, two_cups):
     make_image(tmp_path / "img" / "a.jpg")
-    write_createml_rel([two_cups], tmp_path / "img" / "a.json")
+    write_reference([two_cups], tmp_path / "img" / "a.json")
     ds = Dataset(tmp_path / "img", tmp_path / "ann")
     ann, path = ds.load("a.jpg")
     assert path == str(tmp_path / "img" / "a.json") and len(ann.relations) == 2

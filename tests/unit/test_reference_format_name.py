@@ -54,3 +54,18 @@ def test_a_remembered_old_spelling_reads_as_reference(isolated_settings, tmp_pat
     assert [prefs.folder(str(tmp_path / k)).save_format for k in "abc"] == \
         ["reference", "reference", "voc"]
     assert prefs.folder(str(tmp_path / "never")).save_format == ""
+
+
+def test_the_old_module_name_reads_and_writes_the_same_files(tmp_path, two_cups):
+    """Scripts written against formats.createml_rel keep working after the rename."""
+    from conftest import make_image
+
+    from labelimg_rel.formats import createml_rel, reference
+
+    old, new = tmp_path / "old" / "a.json", tmp_path / "new" / "a.json"
+    createml_rel.write_createml_rel([two_cups], old)
+    reference.write_reference([two_cups], new)
+    assert old.read_bytes() == new.read_bytes()
+    images = [make_image(tmp_path / "img" / "a.jpg").rsplit("/", 1)[0]]
+    assert createml_rel.read_createml_rel_single(new, images).relations == \
+        reference.read_reference_single(old, images).relations

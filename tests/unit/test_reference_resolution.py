@@ -16,11 +16,11 @@ import pytest
 
 from labelimg_rel import label_resolution
 from labelimg_rel.cli import main
-from labelimg_rel.formats.createml_rel import (
+from labelimg_rel.formats.reference import (
     is_resolved_flag,
-    parse_createml_rel,
-    read_createml_rel_single,
-    to_createml_rel,
+    parse_reference,
+    read_reference_single,
+    to_reference,
 )
 from labelimg_rel.model import ImageAnnotation
 from labelimg_rel.paths import load_label_set
@@ -65,8 +65,8 @@ def duplicated_set(seed: int = 11, keep: float = 1.0) -> list[ImageAnnotation]:
 
 
 def read_back(truth: ImageAnnotation, geometry: bool = True) -> ImageAnnotation:
-    data = json.dumps(to_createml_rel([truth])).encode()
-    [ann] = parse_createml_rel(data, "f.json", lambda _name: (W, H), geometry=geometry)
+    data = json.dumps(to_reference([truth])).encode()
+    [ann] = parse_reference(data, "f.json", lambda _name: (W, H), geometry=geometry)
     return ann
 
 
@@ -146,7 +146,7 @@ def ref_entry(boxes, triples):
 
 
 def parse(doc, geometry=True):
-    [ann] = parse_createml_rel(json.dumps(doc).encode(), "f.json", lambda _n: (W, H),
+    [ann] = parse_reference(json.dumps(doc).encode(), "f.json", lambda _n: (W, H),
                                geometry=geometry)
     return ann
 
@@ -267,7 +267,7 @@ def test_only_the_used_entry_needs_its_image(tmp_path):
     doc = ref_entry([("cup", 100, 100)], []) + [dict(ref_entry([("cup", 5, 5)], [])[0],
                                                      image="gone.png")]
     (tmp_path / "f.json").write_text(json.dumps(doc[::-1]))
-    ann = read_createml_rel_single(tmp_path / "f.json")
+    ann = read_reference_single(tmp_path / "f.json")
     assert ann.filename == "f.png" and ann.boxes[1].rect == (90, 90, 110, 110)
 
 
@@ -277,7 +277,7 @@ def ref_folder(tmp_path):
     for k, truth in enumerate(duplicated_set()):
         truth.filename = f"f{k:02d}.png"
         make_image(images / truth.filename, (W, H))
-        (images / f"f{k:02d}.json").write_text(json.dumps(to_createml_rel([truth])))
+        (images / f"f{k:02d}.json").write_text(json.dumps(to_reference([truth])))
     return images
 
 
