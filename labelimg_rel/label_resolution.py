@@ -18,7 +18,7 @@ from collections.abc import Iterator
 from typing import Any
 
 from .model import MAX_ID, ImageAnnotation, UnresolvedRelation
-from .spatial import DEFAULT_INVERSES, geometric_meaning, predicate_matrix
+from .spatial import DEFAULT_INVERSES, centres, geometric_meaning, pair_predicates
 
 RESOLVED_PREFIX = "resolved by geometry"
 SEARCH_STEPS = 60_000  # candidate evaluations per frame; beyond: the best found so far
@@ -73,18 +73,20 @@ def resolve_relations(ann: ImageAnnotation, preds: list[dict[str, Any]], geometr
         for t in triples:
             if t.canon is not None and t.n_cands > 1:
                 groups.setdefault(frozenset((t.subj, t.obj)), []).append(t)
-        geo: Any = None
+        points: Any = None
         pos: dict[int, int] = {}
         budget = [SEARCH_STEPS]
         for group in groups.values():
             if len(group) > SEARCH_DEPTH or sum(t.n_cands for t in group) > SEARCH_CELLS:
                 continue
-            if geo is None:
+            if points is None:  # only the candidate pairs: no N x N matrix (10k boxes: 800 MB)
                 pos = {bid: i for i, bid in enumerate(ann.boxes)}
-                geo = predicate_matrix(list(ann.boxes.values()))
+                points = centres(list(ann.boxes.values()))
             for t in group:
                 t.cands = list(t.candidates())
-                t.agree = [geo[pos[s], pos[o]] == t.canon for s, o in t.cands]
+                meant = pair_predicates(points, [pos[s] for s, _ in t.cands],
+                                        [pos[o] for _, o in t.cands])
+                t.agree = [m == t.canon for m in meant]
             plan.update(_plan_group(group, by_label, budget))
     cursor: dict[tuple[str, str, str], int] = {}  # identical relations skip taken pairs
     for t in triples:
