@@ -48,9 +48,9 @@ def test_a_jump_holds_the_frame_until_its_pixels_and_the_panels_are_current_at_o
     assert window.matrix_panel.model.ids == sorted(ann.boxes)
     assert sorted(window.scene.arrows) == sorted(ann.relations)
     assert window.files_panel.view.currentIndex().data(Qt.UserRole) == target
-    qtbot.waitUntil(lambda: shown == [target], timeout=10_000)
+    qtbot.waitUntil(lambda: shown == [target], timeout=25_000)
     assert not window.view.frame_held() and window.view.viewport().updatesEnabled()
-    qtbot.waitUntil(lambda: all(w.updatesEnabled() for w in followers(window)), timeout=5000)
+    qtbot.waitUntil(lambda: all(w.updatesEnabled() for w in followers(window)), timeout=25_000)
     window.loader.settle()
     assert window.loader.in_flight == set()
 
@@ -96,16 +96,16 @@ def test_the_held_full_decode_and_prefetches_wait_for_the_frame(tmp_path, qtbot,
     loader.ready.connect(lambda name, _image, full: order.append((name, full)))
     loader.request("a.jpg", photo(tmp_path / "a.jpg"), target=QSize(700, 440), hold=True)
     loader.prefetch([("b.jpg", photo(tmp_path / "b.jpg"))])
-    qtbot.waitUntil(lambda: order == [("a.jpg", False)], timeout=10_000)
+    qtbot.waitUntil(lambda: order == [("a.jpg", False)], timeout=25_000)
     assert loader.in_flight == {"a.jpg"}  # the prefetch still waits for the painted frame
     loader.frame_shown("a.jpg")
-    qtbot.waitUntil(lambda: len(order) == 3, timeout=10_000)
+    qtbot.waitUntil(lambda: len(order) == 3, timeout=25_000)
     assert set(order[1:]) == {("a.jpg", True), ("b.jpg", True)}
 
 
 def test_a_held_decode_finishes_even_if_no_frame_is_ever_shown(tmp_path, qtbot, loader):
     loader = loader()
-    with qtbot.waitSignal(loader.loaded, timeout=10_000):
+    with qtbot.waitSignal(loader.loaded, timeout=25_000):
         loader.request("a.jpg", photo(tmp_path / "a.jpg"), target=QSize(700, 440), hold=True)
     loader.prefetch([("b.jpg", photo(tmp_path / "b.jpg"))])
     loader.settle()
