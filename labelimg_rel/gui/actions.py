@@ -66,7 +66,18 @@ def _action(w: QMainWindow, text: str, slot: Callable[..., object],
         keys = [shortcut] if isinstance(shortcut, str) else shortcut
         act.setShortcuts([QKeySequence(k) for k in keys])
     act.setCheckable(checkable)
-    act.triggered.connect(slot)
+    if checkable:  # the slot gets the new state; others get no argument
+
+        def toggled(on: bool) -> None:
+            slot(on)
+
+        act.triggered.connect(toggled)
+    else:
+
+        def run() -> None:
+            slot()
+
+        act.triggered.connect(run)
     w.addAction(act)
     return act
 
@@ -149,8 +160,9 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
 
     stack = w.doc.undo_group  # the open image's stack, whichever it is
     undo = stack.createUndoAction(window, "&Undo")
-    undo.setShortcut(QKeySequence("Ctrl+Z"))
     redo = stack.createRedoAction(window, "&Redo")
+    assert undo is not None and redo is not None
+    undo.setShortcut(QKeySequence("Ctrl+Z"))
     redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
     acts = Actions(
         undo=undo,
@@ -210,7 +222,9 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
                             *(dock.toggleViewAction() for dock in docks)],
     }
     for (name, title), entries in layout.items():
-        menu = window.menuBar().addMenu(title)
+        bar = window.menuBar()
+        assert bar is not None
+        menu = bar.addMenu(title)
         assert menu is not None
         acts.menus[name] = menu
         menu.setObjectName(name + "_menu")
@@ -218,6 +232,7 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
             menu.addSeparator() if act is None else menu.addAction(act)
     acts.carry = carry.action
     toolbar = acts.toolbar = window.addToolBar("Tools")
+    assert toolbar is not None
     toolbar.setObjectName("tools_toolbar")
     toolbar.setFocusPolicy(Qt.FocusPolicy.NoFocus)
     for act in (acts.open_dir, acts.prev_image, acts.next_image, acts.save, None, acts.draw,

@@ -39,8 +39,9 @@ class EffectorMarker(QGraphicsItem):
         r = self.radius_px + 12
         return QRectF(-r, -r, 2 * r, 2 * r)
 
-    def paint(self, painter: QPainter, _option: QStyleOptionGraphicsItem,
+    def paint(self, painter: QPainter | None, _option: QStyleOptionGraphicsItem | None,
               _widget: QWidget | None = None) -> None:
+        assert painter is not None
         r = self.radius_px
         for colour, width in ((QColor(0, 0, 0, 200), 5), (self.colour, 2)):  # a halo first
             pen = QPen(colour, width)

@@ -94,7 +94,7 @@ class CanvasFlow(QObject):
         """Give the keys back to the canvas after the event that used a panel is done."""
         QTimer.singleShot(0, lambda: self.view.setFocus(Qt.FocusReason.OtherFocusReason))
 
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
+    def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
         if not isinstance(event, QKeyEvent) or event.type() != QEvent.Type.KeyPress:
             return super().eventFilter(obj, event)
         if obj is self.files_panel.view:
@@ -142,8 +142,9 @@ def screen_rect_of(scene: AnnotationScene, view: CanvasView, box_ids: list[int]
         item = scene.boxes.get(bid)
         if item is None:
             continue
-        poly = view.mapFromScene(item.scene_rect_now())
-        r = poly.boundingRect()
-        r = QRect(view.viewport().mapToGlobal(r.topLeft()), r.size())
+        viewport = view.viewport()
+        assert viewport is not None
+        r = view.mapFromScene(item.scene_rect_now()).boundingRect()
+        r = QRect(viewport.mapToGlobal(r.topLeft()), r.size())
         rect = r if rect is None else rect.united(r)
     return rect

@@ -48,7 +48,7 @@ class CarryForward(QObject):
         self.action.setChecked(prefs.flag("carry_forward", True))
         self.action.toggled.connect(lambda on: prefs.set_flag("carry_forward", on))
         model.observe(self._redraw)
-        doc.reset.connect(model.drop)  # a new image: what was offered belongs to the old
+        doc.reset.connect(self.discard)  # a new image: what was offered belongs to the old
         for signal in (doc.box_changed, doc.box_removed, doc.relation_changed,
                        doc.relation_removed):
             signal.connect(self._document_changed)
@@ -133,8 +133,9 @@ class CarryForward(QObject):
     def unseen(self) -> str | None:
         """Why the offer was not all on screen (a box outside the view, a plate with no
         room), or None: Space then accepts without marking the frame verified."""
-        view = self.view
-        shown = view.mapToScene(view.viewport().rect()).boundingRect()
+        view, viewport = self.view, self.view.viewport()
+        assert viewport is not None
+        shown = view.mapToScene(viewport.rect()).boundingRect()
         outside = sum(1 for r in self.preview.box_rects() if not shown.contains(r))
         if outside:
             return f"{outside} carried box(es) outside the view (Ctrl+F fits)"

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from PyQt5.QtCore import QRectF, Qt
 from PyQt5.QtGui import QBrush, QColor, QFont, QPen, QTransform
-from PyQt5.QtWidgets import QGraphicsRectItem, QGraphicsSimpleTextItem
+from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QGraphicsSimpleTextItem
 
 from .arrows import PENDING, ArrowLayer, RelationItem
 from .canvas_layout import GAP_PX
@@ -42,7 +42,7 @@ class CarryPreview:
     def show(self, boxes: list[tuple[str, Rect]], relations: list[tuple[int, str, int]]) -> None:
         """Draw ``boxes`` and the ``relations`` between them (indices into ``boxes``)."""
         self.clear()
-        pen = QPen(PENDING, 2, Qt.DashLine)
+        pen = QPen(PENDING, 2, Qt.PenStyle.DashLine)
         pen.setCosmetic(True)
         for label, (x1, y1, x2, y2) in boxes:
             item = QGraphicsRectItem(QRectF(x1, y1, x2 - x1, y2 - y1))
@@ -52,13 +52,13 @@ class CarryPreview:
             text = QGraphicsSimpleTextItem(label + " ?", item)
             text.setFont(self._font)
             text.setBrush(QBrush(QColor(255, 255, 255)))
-            text.setFlag(QGraphicsSimpleTextItem.ItemIgnoresTransformations)
+            text.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
             text.setPos(x1, y1)
             text.setTransform(QTransform.fromTranslate(2, -LABEL_RISE_PX))
             plate = QGraphicsRectItem(text.boundingRect().adjusted(-2, -1, 2, 1), text)
             plate.setBrush(QBrush(PENDING))
-            plate.setPen(QPen(Qt.NoPen))
-            plate.setFlag(QGraphicsRectItem.ItemStacksBehindParent)
+            plate.setPen(QPen(Qt.PenStyle.NoPen))
+            plate.setFlag(QGraphicsItem.GraphicsItemFlag.ItemStacksBehindParent)
             self.scene.addItem(item)
             self.boxes.append(item)
         self._rects = [rect for _label, rect in boxes]
@@ -84,8 +84,9 @@ class CarryPreview:
 
     def clear(self) -> None:
         for item in [*self.boxes, self.layer]:
-            if item.scene() is not None:
-                item.scene().removeItem(item)
+            scene = item.scene()
+            if scene is not None:
+                scene.removeItem(item)
         self.boxes, self.arrows, self._rects = [], [], []
 
     def shown_relations(self) -> list[tuple[int, str, int]]:

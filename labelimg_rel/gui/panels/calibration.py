@@ -64,8 +64,9 @@ class CalibrationPanel(QWidget):
         self.points.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.suggested = QListWidget()
         self.suggested.setFocusPolicy(Qt.FocusPolicy.NoFocus)
-        self.suggested.itemActivated.connect(lambda item: open_image(item.text()))
-        self.suggested.itemClicked.connect(lambda item: open_image(item.text()))
+        self.open_image = open_image
+        self.suggested.itemActivated.connect(self._open_suggested)
+        self.suggested.itemClicked.connect(self._open_suggested)
         remove, save = QPushButton("Remove click"), QPushButton("Save camera.json")
         offset = QPushButton("Estimate clock offset")
         offset.setToolTip("The image-to-pose clock offset that best explains the clicks; "
@@ -73,8 +74,8 @@ class CalibrationPanel(QWidget):
         for button in (remove, save, offset):
             button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         remove.clicked.connect(self.remove_selected)
-        save.clicked.connect(self.save)
-        offset.clicked.connect(self.estimate_offset)
+        save.clicked.connect(self._save_clicked)
+        offset.clicked.connect(self._offset_clicked)
         buttons = QHBoxLayout()
         buttons.addWidget(remove)
         buttons.addWidget(save)
@@ -106,6 +107,7 @@ class CalibrationPanel(QWidget):
         """Calibrating on: the dock shows with its suggested frames and canvas clicks are
         end-effector clicks; off: the canvas edits again."""
         viewport = self.view.viewport()
+        assert viewport is not None
         self.active = on
         self.show_click()
         if on:
@@ -119,14 +121,23 @@ class CalibrationPanel(QWidget):
             viewport.unsetCursor()
 
     # ---- clicking -------------------------------------------------------------------------
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802 - Qt API
+    def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
         """While calibrating, a left click on the canvas is an end-effector click."""
-        if event.type() == QEvent.Type.MouseButtonPress and isinstance(event, QMouseEvent) \
+        if isinstance(event, QMouseEvent) and event.type() == QEvent.Type.MouseButtonPress \
                 and event.button() == Qt.MouseButton.LeftButton:
             pos = self.view.mapToScene(event.pos())
             self.add_click(self.doc.name or None, pos.x(), pos.y())
             return True
         return False
+
+    def _open_suggested(self, item: QListWidgetItem) -> None:
+        self.open_image(item.text())
+
+    def _save_clicked(self) -> None:
+        self.save()
+
+    def _offset_clicked(self) -> None:
+        self.estimate_offset()
 
     def add_click(self, name: str | None, u: float, v: float) -> None:
         if not self.model.add(name, u, v):
@@ -201,7 +212,7 @@ class CalibrationPanel(QWidget):
         for name in frames:
             item = QListWidgetItem(name)
             # Ticked by clicks, not by hand.
-            item.setFlags(Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable)
+            item.setFlags(Qt.ItemFlags(Qt.ItemFlag.ItemIsEnabled) | Qt.ItemFlag.ItemIsSelectable)
             self.suggested.addItem(item)
         self._tick_suggested()
 
@@ -211,12 +222,12 @@ class CalibrationPanel(QWidget):
             self.report.message("Nothing to save: the fit needs 6 or more clicks", 5000)
             return None
         path = os.path.join(save_dir, CAMERA_FILE)
+        yes, no = QMessageBox.StandardButton.Yes, QMessageBox.StandardButton.No
         if os.path.lexists(path) and QMessageBox.question(
                 self.window(), "Replace camera.json?",
                 f"{path} already holds a camera (maybe another calibration); replace it with "
                 f"this fit (RMS {result.rms_px:.2f} px)?",
-                QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
-                QMessageBox.StandardButton.No) != QMessageBox.StandardButton.Yes:
+                QMessageBox.StandardButtons(yes) | no, no) != yes:
             self.report.message(f"Not saved: {path} kept as it was", 6000)
             return None
         ann = self.doc.ann
