@@ -79,8 +79,7 @@ class MainWindow(QMainWindow):
         self.camera_session = CameraSession(self.poses)
         self.carried = CarriedBoxes()
         self.calibration_clicks = CalibrationClicks(self.poses)
-        self.report = CallbackReporter(lambda text, ms: self.statusBar().showMessage(text, ms),
-                                       self.report_error)
+        self.report = CallbackReporter(self.show_message, self.report_error)
         self.scene = AnnotationScene(self.doc, labels.classes, self.suggestions, self.visibility)
         self.view = CanvasView(self.scene)
         self.setCentralWidget(self.view)
@@ -144,7 +143,9 @@ class MainWindow(QMainWindow):
         self.predictions_dock.setWidget(scrolled(self.predictions_dock.widget()))
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
         whole_tab_titles(self)
-        self.flow = CanvasFlow(self.doc, self.scene, self.view, self.statusBar(),
+        status_bar = self.statusBar()
+        assert status_bar is not None
+        self.flow = CanvasFlow(self.doc, self.scene, self.view, status_bar,
                                self.relations_panel, self.files_panel, self.objects_panel,
                                [self.issues_panel, self.pose_panel], self)
         self._connect()
@@ -409,6 +410,12 @@ class MainWindow(QMainWindow):
         event.accept()
 
     # ---- reactions ------------------------------------------------------------------------
+    def show_message(self, text: str, timeout: int = 0) -> None:
+        """A status-bar message (what components are given to report with)."""
+        bar = self.statusBar()
+        if bar is not None:
+            bar.showMessage(text, timeout)
+
     def report_error(self, title: str, text: str) -> QMessageBox:
         """Errors are dialogs, never crashes; non-blocking so work and tests carry on."""
         box = QMessageBox(QMessageBox.Warning, title, text, QMessageBox.Ok, self)
