@@ -126,6 +126,7 @@ class MainWindow(QMainWindow):
         self.camera = CameraOverlay(self.camera_session, self.doc, self.scene, self.report, self)
         self.pose_panel.synced.connect(self.camera.update)
         self.camera_session.observe(self.session.show)  # the status bar names the camera file
+        self.camera_session.observe(self._after_edit)  # the overlay and review use the camera
         self.calibration = CalibrationPanel(
             self.calibration_clicks, self.camera_session, self.doc, self.scene, self.view,
             self.report, self.open_image,
