@@ -2,7 +2,8 @@
 
 Each key means one thing, stated here. Where a key's job depends on context, the context is
 explicit state the slot consults: Space asks the carried boxes whether any are pending before
-it verifies (:func:`space`); no feature reconnects a key at run time.
+it verifies (:func:`space`), Enter accepts the first kind of pending item it finds
+(:func:`enter`); no feature reconnects a key at run time.
 """
 
 from __future__ import annotations
@@ -80,6 +81,18 @@ def _action(w: QMainWindow, text: str, slot: Callable[..., object],
         act.triggered.connect(run)
     w.addAction(act)
     return act
+
+
+class _PendingPredictions(Protocol):
+    def accept_shown(self) -> bool: ...
+
+
+def enter(predictions: _PendingPredictions, carry: CarryForward,
+          editor: EditController) -> None:
+    """Enter (on the canvas or in the matrix) accepts what is pending, first found first: the
+    predictions on screen, else the carried boxes, else G's suggestions."""
+    if not predictions.accept_shown() and not carry.accept():
+        editor.accept_all_pending()
 
 
 def space(carried: CarriedBoxes, carry: CarryForward, doc: AnnotationDocument,

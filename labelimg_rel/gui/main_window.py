@@ -22,7 +22,7 @@ from ..model import ImageAnnotation, LabelSet
 from ..pose_session import PoseSession
 from ..review import flag_message, review
 from ..view_state import BoxVisibility, ReviewOptions, Suggestions
-from .actions import build_actions
+from .actions import build_actions, enter
 from .canvas.camera_overlay import CameraOverlay
 from .canvas.canvas_flow import CanvasFlow
 from .canvas.carry import CarryForward
@@ -189,7 +189,7 @@ class MainWindow(QMainWindow):
         self.view.number_pressed.connect(self.editor.relate_picked_number)
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
-        self.view.enter_pressed.connect(self.predictions.enter)  # then carried boxes, then G's
+        self.view.enter_pressed.connect(lambda: enter(self.predictions, self.carry, self.editor))
         self.scene.pending_clicked.connect(self.editor.accept_pending)
         self.issues_panel.issue_selected.connect(self._issue_selected)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))

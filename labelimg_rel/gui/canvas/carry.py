@@ -146,6 +146,7 @@ class CarryForward(QObject):
         self.model.drop()
 
     def enter(self) -> None:
-        """Enter's part: accept the carried boxes, else the pending suggestions."""
+        """Accept the carried boxes, else the pending suggestions (what Enter means is stated
+        in actions.enter; this stays for the predictions dock's own chain)."""
         if not self.accept():
             self.editor.accept_all_pending()
