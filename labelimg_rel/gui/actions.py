@@ -217,7 +217,6 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
     )
     acts.autosave.setChecked(w.prefs.autosave)
     acts.inverse.setChecked(w.prefs.flag("inverse_completion", True))
-    w.editor.inverse_completion = acts.inverse.isChecked()
     acts.geometry.setChecked(w.review_options.geometry)
     acts.reference_format.setToolTip("Save this image folder as <stem>.json for the reference "
                                      "tool (remembered per folder); off: VOC")

@@ -122,6 +122,7 @@ class MainWindow(QMainWindow):
             self.history_dock, [predicates_dock, files_dock, objects_dock, self.issues_dock,
                                 self.pose_dock, self.history_dock, self.matrix_dock])
         style_toolbar(self.acts)
+        self.editor.inverse_completion = self.acts.inverse.isChecked()
         install_shared_folder(self)  # .disk follows the folder, .repairs, .versions
         self.camera = CameraOverlay(self.camera_session, self.doc, self.scene, self.report, self)
         self.pose_panel.synced.connect(self.camera.update)
