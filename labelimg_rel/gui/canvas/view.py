@@ -51,7 +51,7 @@ class CanvasView(QGraphicsView):
         self.setTransformationAnchor(QGraphicsView.AnchorUnderMouse)
         self.setViewportUpdateMode(QGraphicsView.SmartViewportUpdate)
         self.setDragMode(QGraphicsView.NoDrag)
-        self.setFocusPolicy(Qt.StrongFocus)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.setBackgroundBrush(QColor(60, 60, 64))
         self.overlay_lines: list[str] = []
         self.overlay_colour = QColor(0, 0, 0, 170)
@@ -67,6 +67,18 @@ class CanvasView(QGraphicsView):
         self._after_paint: list[Callable[[], None]] = []
         self._after_paint_deadline = self._single_shot(self._flush_after_paint)
         self._kept: list[object] = []
+
+    def scene(self) -> AnnotationScene:
+        """The annotation scene given at construction (Qt's signature allows none)."""
+        scene = super().scene()
+        assert isinstance(scene, AnnotationScene)
+        return scene
+
+    def viewport(self) -> QWidget:
+        """The viewport widget, which a QGraphicsView always has."""
+        port = super().viewport()
+        assert port is not None
+        return port
 
     def _single_shot(self, slot: Callable[[], None]) -> QTimer:
         timer = QTimer(self)
@@ -132,7 +144,7 @@ class CanvasView(QGraphicsView):
             self.after_paint(self._kept.clear)
         self._kept.append(obj)
 
-    def paintEvent(self, event: QPaintEvent) -> None:  # noqa: N802
+    def paintEvent(self, event: QPaintEvent | None) -> None:  # noqa: N802
         super().paintEvent(event)
         if self._followers and not self._held:
             self._followers_quiet.start(FOLLOW_MS)
@@ -167,7 +179,7 @@ class CanvasView(QGraphicsView):
     def fit_window(self) -> None:
         rect = self.scene().sceneRect()
         if not rect.isEmpty():
-            self.fitInView(rect, Qt.KeepAspectRatio)
+            self.fitInView(rect, Qt.AspectRatioMode.KeepAspectRatio)
             self.fit_mode = "window"
             self._zoomed()
 
@@ -190,8 +202,9 @@ class CanvasView(QGraphicsView):
         super().resizeEvent(event)
         self.refit()
 
-    def wheelEvent(self, event: QWheelEvent) -> None:  # noqa: N802
-        if event.modifiers() & Qt.ControlModifier:
+    def wheelEvent(self, event: QWheelEvent | None) -> None:  # noqa: N802
+        assert event is not None
+        if event.modifiers() & Qt.KeyboardModifier.ControlModifier:
             steps = event.angleDelta().y() / 120.0
             self.zoom_by(ZOOM_STEP ** steps)
             event.accept()
@@ -199,48 +212,55 @@ class CanvasView(QGraphicsView):
         super().wheelEvent(event)
 
     # ---- pan with the middle button -------------------------------------------------------
-    def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802
-        if event.button() == Qt.MiddleButton:
+    def mousePressEvent(self, event: QMouseEvent | None) -> None:  # noqa: N802
+        assert event is not None
+        if event.button() == Qt.MouseButton.MiddleButton:
             self._pan_from = QPointF(event.pos())
-            self.viewport().setCursor(Qt.ClosedHandCursor)
+            self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
             event.accept()
             return
         super().mousePressEvent(event)
 
-    def mouseMoveEvent(self, event: QMouseEvent) -> None:  # noqa: N802
+    def mouseMoveEvent(self, event: QMouseEvent | None) -> None:  # noqa: N802
+        assert event is not None
         if self._pan_from is not None:
             delta = QPointF(event.pos()) - self._pan_from
             self._pan_from = QPointF(event.pos())
             h, v = self.horizontalScrollBar(), self.verticalScrollBar()
+            assert h is not None and v is not None  # a scroll area always has both
             h.setValue(h.value() - int(round(delta.x())))
             v.setValue(v.value() - int(round(delta.y())))
             return
         super().mouseMoveEvent(event)
 
-    def mouseReleaseEvent(self, event: QMouseEvent) -> None:  # noqa: N802
-        if self._pan_from is not None and event.button() == Qt.MiddleButton:
+    def mouseReleaseEvent(self, event: QMouseEvent | None) -> None:  # noqa: N802
+        assert event is not None
+        if self._pan_from is not None and event.button() == Qt.MouseButton.MiddleButton:
             self._pan_from = None
             self.viewport().unsetCursor()
             return
         super().mouseReleaseEvent(event)
 
     # ---- keys -----------------------------------------------------------------------------
-    def keyPressEvent(self, event: QKeyEvent) -> None:  # noqa: N802
+    def keyPressEvent(self, event: QKeyEvent | None) -> None:  # noqa: N802
+        assert event is not None
         key, mods = event.key(), event.modifiers()
-        arrows = {Qt.Key_Left: (-1, 0), Qt.Key_Right: (1, 0), Qt.Key_Up: (0, -1),
-                  Qt.Key_Down: (0, 1)}
-        if key in arrows and not (mods & Qt.ControlModifier):
-            step = 10 if mods & Qt.ShiftModifier else 1
+        arrows: dict[int, tuple[int, int]] = {
+            Qt.Key.Key_Left: (-1, 0), Qt.Key.Key_Right: (1, 0), Qt.Key.Key_Up: (0, -1),
+            Qt.Key.Key_Down: (0, 1)}
+        if key in arrows and not (mods & Qt.KeyboardModifier.ControlModifier):
+            step = 10 if mods & Qt.KeyboardModifier.ShiftModifier else 1
             dx, dy = arrows[key]
             self.nudge.emit(dx * step, dy * step)
             return
-        if Qt.Key_1 <= key <= Qt.Key_9 and not mods & (Qt.ControlModifier | Qt.AltModifier):
-            self.number_pressed.emit(key - Qt.Key_0)
+        chord = Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.AltModifier
+        if Qt.Key.Key_1 <= key <= Qt.Key.Key_9 and not mods & chord:
+            self.number_pressed.emit(key - Qt.Key.Key_0)
             return
-        if key == Qt.Key_Escape:
+        if key == Qt.Key.Key_Escape:
             self.escape_pressed.emit()
             return
-        if key in (Qt.Key_Return, Qt.Key_Enter):
+        if key in (Qt.Key.Key_Return, Qt.Key.Key_Enter):
             self.enter_pressed.emit()
             return
         super().keyPressEvent(event)
@@ -264,9 +284,10 @@ class CanvasView(QGraphicsView):
             self.overlay_colour = colour
         self.viewport().update()
 
-    def drawBackground(self, painter: QPainter, rect: QRectF) -> None:  # noqa: N802
+    def drawBackground(self, painter: QPainter | None, rect: QRectF) -> None:  # noqa: N802
         """The background around the image only: under an opaque image the fill would be
         painted over at once, and it is a third of a frame's pixels."""
+        assert painter is not None
         item = self.scene().pixmap_item
         pixmap = item.pixmap()
         if pixmap.isNull() or pixmap.hasAlphaChannel() or not item.isVisible():
@@ -310,7 +331,8 @@ class CanvasView(QGraphicsView):
             self.viewport().update(box)
             self.viewport().update(box.translated(dx, dy))
 
-    def drawForeground(self, painter: QPainter, rect: QRectF) -> None:  # noqa: N802
+    def drawForeground(self, painter: QPainter | None, rect: QRectF) -> None:  # noqa: N802
+        assert painter is not None
         if not self.overlay_lines:
             return
         box = QRectF(self._overlay_rect())
@@ -318,10 +340,10 @@ class CanvasView(QGraphicsView):
         painter.resetTransform()
         painter.setFont(self._font)
         fm = painter.fontMetrics()
-        painter.setPen(Qt.NoPen)
+        painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(self.overlay_colour)
         painter.drawRoundedRect(box, 4, 4)
-        painter.setPen(Qt.white)
+        painter.setPen(Qt.GlobalColor.white)
         for i, text in enumerate(self.overlay_lines):
             painter.drawText(QPointF(16, 8 + 5 + fm.ascent() + i * fm.height()), text)
         painter.restore()
