@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import zlib
+from collections.abc import Callable
 
 from PyQt5.QtCore import QPointF, QRectF, Qt
 from PyQt5.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QStaticText
@@ -68,9 +69,11 @@ class Plate:
         self._text = text
         layout = Plate._layouts.get(text)
         if layout is None:  # thousands of arrows share a handful of predicates
+            font = Plate._font
+            assert font is not None  # made by the first Plate()
             static = QStaticText(text)
-            static.prepare(font=Plate._font)
-            fm = QFontMetricsF(Plate._font)
+            static.prepare(font=font)
+            fm = QFontMetricsF(font)
             layout = (static, fm.horizontalAdvance(text) + 8, fm.height() + 2)
             if len(Plate._layouts) < 10_000:
                 Plate._layouts[text] = layout
@@ -100,16 +103,19 @@ class Plate:
         return self.pos
 
     def text_colour(self, fill: QColor | None = None) -> QColor:
-        return QColor(Qt.white) if (fill or self.colour).lightnessF() < 0.6 else QColor(Qt.black)
+        dark = (fill or self.colour).lightnessF() < 0.6
+        return QColor(Qt.GlobalColor.white if dark else Qt.GlobalColor.black)
 
     def _style(self, fill: QColor) -> tuple[QPen, QColor, QPen]:
         key = (fill.rgba(), self.outline.rgba() if self.outline is not None else None)
         style = Plate._styles.get(key)
         if style is None:
             ink = self.text_colour(fill)
-            halo = QColor(Qt.black) if ink == QColor(Qt.white) else QColor(Qt.white)
+            white = ink == QColor(Qt.GlobalColor.white)
+            halo = QColor(Qt.GlobalColor.black if white else Qt.GlobalColor.white)
             halo.setAlpha(170)
-            mark = QPen(ink, MARK_PEN_PX, Qt.SolidLine, Qt.RoundCap, Qt.RoundJoin)
+            mark = QPen(ink, MARK_PEN_PX, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap,
+                        Qt.PenJoinStyle.RoundJoin)
             style = (QPen(self.outline or halo, 2 if self.outline else 1), ink, mark)
             if len(Plate._styles) < 1000:
                 Plate._styles[key] = style
@@ -139,6 +145,7 @@ class Plate:
             painter.setPen(mark)
             painter.drawPolyline(self._mark())
         painter.setPen(ink)
+        assert Plate._font is not None  # made by the first Plate()
         painter.setFont(Plate._font)
         painter.drawStaticText(self._text_at, self._static)
 
@@ -152,8 +159,8 @@ class LabelTag(QGraphicsItem):
     def __init__(self, parent: QGraphicsItem | None = None, text: str = "",
                  colour: QColor | None = None) -> None:
         super().__init__(parent)
-        self.setFlag(QGraphicsItem.ItemIgnoresTransformations)
-        self.setAcceptedMouseButtons(Qt.NoButton)
+        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
+        self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
         self.setZValue(Z_TAG)
         self.plate = Plate(text, colour)
 
@@ -179,8 +186,9 @@ class LabelTag(QGraphicsItem):
     def boundingRect(self) -> QRectF:  # noqa: N802 - Qt's name
         return self.plate.rect
 
-    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
+    def paint(self, painter: QPainter | None, option: QStyleOptionGraphicsItem | None,
               widget: QWidget | None = None) -> None:
+        assert painter is not None
         self.plate.paint(painter)
 
 
@@ -195,8 +203,9 @@ class BoxItem(QGraphicsRectItem):
     def __init__(self, box_id: int, colour: QColor) -> None:
         super().__init__()
         self.box_id = box_id
-        self.setFlags(QGraphicsItem.ItemIsSelectable | QGraphicsItem.ItemIsMovable
-                      | QGraphicsItem.ItemSendsGeometryChanges)
+        flag = QGraphicsItem.GraphicsItemFlag
+        self.setFlags(QGraphicsItem.GraphicsItemFlags(flag.ItemIsSelectable)
+                      | flag.ItemIsMovable | flag.ItemSendsGeometryChanges)
         self.setZValue(Z_BOX)
         self.setAcceptHoverEvents(True)
         self.bounds = QRectF()  # the image rect, set by the scene
@@ -208,16 +217,19 @@ class BoxItem(QGraphicsRectItem):
         self.short = False  # the layout found room only for "#id"
         self.label_hidden = False  # the layout found no room at all: shown on hover
         self.hovered = False
-        self.on_hover = None  # set by the scene: called with (box id, entered)
+        # set by the scene: called with (box id, entered)
+        self.on_hover: Callable[[int, bool], None] | None = None
         self._resize_corner: int | None = None
         self._press_rect: tuple[int, int, int, int] | None = None
-        self.on_moved = None  # set by the scene: called live while dragging
-        self.on_edited = None  # set by the scene: called with the final rect on release
+        # set by the scene: called live while dragging, and with the final rect on release
+        self.on_moved: Callable[[int], None] | None = None
+        self.on_edited: Callable[[int, tuple[int, int, int, int], str], None] | None = None
         self.set_colour(colour)
 
     def set_cached(self, on: bool) -> None:
         """Paint the box and its label from cached pixmaps, or directly (CACHE_MIN_BOXES)."""
-        mode = QGraphicsItem.DeviceCoordinateCache if on else QGraphicsItem.NoCache
+        cache = QGraphicsItem.CacheMode
+        mode = cache.DeviceCoordinateCache if on else cache.NoCache
         if self.cacheMode() != mode:
             self.setCacheMode(mode)
             self.tag.setCacheMode(mode)
@@ -282,19 +294,20 @@ class BoxItem(QGraphicsRectItem):
         super().hoverLeaveEvent(event)
 
     # -- painting ---------------------------------------------------------------------------
-    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
+    def paint(self, painter: QPainter | None, option: QStyleOptionGraphicsItem | None,
               widget: QWidget | None = None) -> None:
+        assert painter is not None
         selected = self.isSelected() or bool(self.role)
         pen = QPen(self.colour, 3 if selected else 2)
         pen.setCosmetic(True)
         if self.role == "O":
-            pen.setStyle(Qt.DashLine)
+            pen.setStyle(Qt.PenStyle.DashLine)
         painter.setPen(pen)
         painter.setBrush(self.brush())
         painter.drawRect(self.rect())
         if self.isSelected():
             s = HANDLE_PX / self.view_scale
-            painter.setBrush(Qt.white)
+            painter.setBrush(Qt.GlobalColor.white)
             for c in self._corners():
                 painter.drawRect(QRectF(c.x() - s, c.y() - s, 2 * s, 2 * s))
 
@@ -323,29 +336,31 @@ class BoxItem(QGraphicsRectItem):
 
     # -- gestures ---------------------------------------------------------------------------
     def itemChange(self, change: QGraphicsItem.GraphicsItemChange, value):  # noqa: N802, ANN001, ANN201
-        if change == QGraphicsItem.ItemPositionChange and not self.bounds.isNull():
+        changed = QGraphicsItem.GraphicsItemChange
+        if change == changed.ItemPositionChange and not self.bounds.isNull():
             r = self.rect()
             x = min(max(value.x(), self.bounds.left()), self.bounds.right() - r.width())
             y = min(max(value.y(), self.bounds.top()), self.bounds.bottom() - r.height())
             return QPointF(round(x), round(y))
-        if change == QGraphicsItem.ItemPositionHasChanged:
+        if change == changed.ItemPositionHasChanged:
             self.tag.setPos(self.pos() + self._tag_offset)
             if self.on_moved:
                 self.on_moved(self.box_id)
-        elif change == QGraphicsItem.ItemSceneHasChanged:
-            if self.tag.scene() is not None and self.tag.scene() is not value:
-                self.tag.scene().removeItem(self.tag)
+        elif change == changed.ItemSceneHasChanged:
+            old = self.tag.scene()
+            if old is not None and old is not value:
+                old.removeItem(self.tag)
             if value is not None and self.tag.scene() is None:
                 value.addItem(self.tag)
                 self.tag.setPos(self.pos() + self._tag_offset)
-        elif change == QGraphicsItem.ItemVisibleHasChanged:
+        elif change == changed.ItemVisibleHasChanged:
             self._show_text()
         return super().itemChange(change, value)
 
     def mousePressEvent(self, event) -> None:  # noqa: N802, ANN001
         self._press_rect = self.model_rect_now()
-        self._resize_corner = self.corner_at(event.pos()) if event.button() == Qt.LeftButton \
-            else None
+        left = event.button() == Qt.MouseButton.LeftButton
+        self._resize_corner = self.corner_at(event.pos()) if left else None
         if self._resize_corner is None:
             super().mousePressEvent(event)
         else:
