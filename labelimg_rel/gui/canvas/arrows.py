@@ -20,6 +20,7 @@ Every arrow is drawn over a contrasting halo, so the warning colour reads on any
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable
 
 from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt
 from PyQt5.QtGui import QColor, QPainter, QPainterPath, QPainterPathStroker, QPen, QPolygonF
@@ -47,7 +48,8 @@ class RelationItem(QGraphicsObject):
         super().__init__()
         self.relation_id = relation_id
         self.layer = layer
-        self.setFlags(QGraphicsItem.ItemIsSelectable | QGraphicsItem.ItemHasNoContents)
+        self.setFlags(QGraphicsItem.GraphicsItemFlags(QGraphicsItem.GraphicsItemFlag.ItemIsSelectable)
+                      | QGraphicsItem.GraphicsItemFlag.ItemHasNoContents)
         self.setAcceptHoverEvents(True)
         self.setZValue(Z_ARROW)
         self.tag = Plate(centred=True, direction=True)  # the layer writes it; shape() covers it
@@ -203,7 +205,7 @@ class RelationItem(QGraphicsObject):
             self._shape.addRect(self.label_rect())  # clicking the label hits the arrow
         return self._shape
 
-    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
+    def paint(self, painter: QPainter | None, option: QStyleOptionGraphicsItem | None,
               widget: QWidget | None = None) -> None:
         """Never called (ItemHasNoContents): ArrowLayer paints."""
 
@@ -224,7 +226,7 @@ class RelationItem(QGraphicsObject):
         self.changed()
 
     def itemChange(self, change: QGraphicsItem.GraphicsItemChange, value):  # noqa: N802, ANN001, ANN201
-        if change == QGraphicsItem.ItemSelectedHasChanged and self.laid_out \
+        if change == QGraphicsItem.GraphicsItemChange.ItemSelectedHasChanged and self.laid_out \
                 and self.placed is None:
             self.prepareGeometryChange()  # a hidden plate shows (and is hit) while selected
             self._update_bounds()
@@ -234,12 +236,13 @@ class RelationItem(QGraphicsObject):
 class ArrowLayer(QGraphicsItem):
     """Paints every RelationItem of its scene from cached, style-grouped geometry."""
 
-    def __init__(self, items: callable, before_rebuild: callable | None = None) -> None:
+    def __init__(self, items: Callable[[], Iterable[RelationItem]],
+                 before_rebuild: Callable[[], object] | None = None) -> None:
         super().__init__()
         self.items = items  # items() -> iterable of arrows
         self.before_rebuild = before_rebuild  # the scene's plate layout, if it is stale
         self.setZValue(Z_ARROW + 0.5)
-        self.setAcceptedMouseButtons(Qt.NoButton)
+        self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
         self.setAcceptHoverEvents(False)
         self._dirty = True
         self.view_scale = 1.0
@@ -293,8 +296,9 @@ class ArrowLayer(QGraphicsItem):
                                                         and a.laid_out, a.isSelected()))
         self._dirty = False
 
-    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
+    def paint(self, painter: QPainter | None, option: QStyleOptionGraphicsItem | None,
               widget: QWidget | None = None) -> None:
+        assert painter is not None
         if self._dirty:
             self._rebuild()
         painter.save()
@@ -305,22 +309,22 @@ class ArrowLayer(QGraphicsItem):
             if not self._dense and colour.alpha() > DIM_ALPHA:
                 halo = QPen(_halo(colour), width + 3)
                 halo.setCosmetic(True)
-                halo.setJoinStyle(Qt.RoundJoin)
+                halo.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
                 painter.setPen(halo)
-                painter.setBrush(Qt.NoBrush)
-                painter.drawLines(lines)
+                painter.setBrush(Qt.BrushStyle.NoBrush)
+                painter.drawLines(lines)  # type: ignore[call-overload]  # PyQt5 takes a list
                 for head in heads:
                     painter.drawPolygon(head)
             pen = QPen(colour, width)
             pen.setCosmetic(True)
             if pending:
-                pen.setStyle(Qt.DashLine)
+                pen.setStyle(Qt.PenStyle.DashLine)
             painter.setPen(pen)
             if self._dense:  # lines already hold open chevron heads: one call
-                painter.drawLines(lines)
+                painter.drawLines(lines)  # type: ignore[call-overload]  # PyQt5 takes a list
                 continue
-            painter.drawLines(lines)
-            painter.setPen(Qt.NoPen)
+            painter.drawLines(lines)  # type: ignore[call-overload]  # PyQt5 takes a list
+            painter.setPen(Qt.PenStyle.NoPen)
             painter.setBrush(colour)
             for head in heads:
                 painter.drawConvexPolygon(head)
@@ -341,7 +345,7 @@ class ArrowLayer(QGraphicsItem):
             tag = arrow.tag
             at = world.map(tag.pos)
             painter.setOpacity(0.3 if arrow.role == "dim" else 1.0)
-            tag.outline = QColor(Qt.white) if arrow.role in ("out", "in") else None
+            tag.outline = QColor(Qt.GlobalColor.white) if arrow.role in ("out", "in") else None
             painter.translate(at)
             tag.paint(painter, arrow.plate_fill())
             painter.translate(-at)
@@ -350,7 +354,7 @@ class ArrowLayer(QGraphicsItem):
 
 def _halo(colour: QColor) -> QColor:
     """A contrasting underlay: light under dark or saturated colours, dark under light ones."""
-    halo = QColor(Qt.black) if colour.lightnessF() > 0.7 else QColor(Qt.white)
+    halo = QColor(Qt.GlobalColor.black if colour.lightnessF() > 0.7 else Qt.GlobalColor.white)
     halo.setAlpha(min(200, colour.alpha()))
     return halo
 
