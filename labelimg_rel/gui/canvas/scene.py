@@ -12,11 +12,12 @@ apart by direction and the rest dimmed; focus-only mode hides the rest.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, QTimer, pyqtSignal
 from PyQt5.QtGui import QColor, QPen, QPixmap, QTransform
 from PyQt5.QtWidgets import (
+    QGraphicsItem,
     QGraphicsLineItem,
     QGraphicsPixmapItem,
     QGraphicsRectItem,
@@ -27,7 +28,7 @@ from PyQt5.QtWidgets import (
 from ...view_state import BoxVisibility, Pair, Suggestions
 from ..document import AnnotationDocument
 from .arrows import ArrowLayer, RelationItem
-from .canvas_layout import LayoutReport
+from .canvas_layout import LayoutReport, layout_canvas
 from .items import BoxItem, label_colour
 from .scene_focus import CanvasFocus
 
@@ -36,7 +37,7 @@ MIN_BOX_PX = 3
 
 def _dashed_pen(colour: QColor) -> QPen:
     """The rubber band of a gesture in progress: 2 screen pixels at every zoom."""
-    pen = QPen(colour, 2, Qt.DashLine)
+    pen = QPen(colour, 2, Qt.PenStyle.DashLine)
     pen.setCosmetic(True)
     return pen
 
@@ -63,7 +64,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self.known_labels = known_labels
         self.pixmap_item = QGraphicsPixmapItem()
         self.pixmap_item.setZValue(-1)
-        self.pixmap_item.setTransformationMode(Qt.SmoothTransformation)
+        self.pixmap_item.setTransformationMode(Qt.TransformationMode.SmoothTransformation)
         self.addItem(self.pixmap_item)
         self.arrow_layer = ArrowLayer(self._all_arrows, self.ensure_layout)
         self.addItem(self.arrow_layer)
@@ -75,7 +76,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self._layout_timer = QTimer(self)
         self._layout_timer.setSingleShot(True)
         self._layout_timer.setInterval(0)
-        self._layout_timer.timeout.connect(self.ensure_layout)
+        self._layout_timer.timeout.connect(self._layout_due)
         self.focus_box: int | None = None
         self.focus_only = False
         self._hover_box: int | None = None
@@ -114,6 +115,12 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         for arrow in self._all_arrows():
             arrow.zoom_changed()
         self.schedule_layout()
+
+    def _layout_due(self) -> None:
+        self.ensure_layout()
+
+    def _layout_now(self) -> LayoutReport:
+        return layout_canvas(self)
 
     def arrow_metrics(self) -> tuple[float, float]:
         """(lane gap, head length) of this image's arrows, in scene units."""
@@ -179,6 +186,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
     # ---- document -> items ----------------------------------------------------------------
     def _on_box_changed(self, box_id: int, update_arrows: bool = True) -> None:
         ann = self.doc.ann
+        assert ann is not None  # the document signals box changes of a loaded image only
         box = ann.boxes[box_id]
         item = self.boxes.get(box_id)
         colour = label_colour(box.label, self.known_labels)
@@ -220,7 +228,9 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             item.gap, item.head = self._gap, self._head
             self.addItem(item)
             self.arrows[relation_id] = item
-        rel = self.doc.ann.relations[relation_id]
+        ann = self.doc.ann
+        assert ann is not None  # arrows exist for a loaded image only
+        rel = ann.relations[relation_id]
         self.schedule_layout()
         self._unindex(item)
         item.pair = (rel.subject_id, rel.object_id)
@@ -235,7 +245,9 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         return item
 
     def _on_relation_changed(self, relation_id: int) -> None:
-        rel = self.doc.ann.relations[relation_id]
+        ann = self.doc.ann
+        assert ann is not None  # the document signals relation changes of a loaded image only
+        rel = ann.relations[relation_id]
         self._ensure_arrow(relation_id)
         self._relayout_pair(rel.subject_id, rel.object_id)
 
@@ -269,6 +281,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
 
     def _relayout_pair(self, a: int, b: int) -> None:
         ann = self.doc.ann
+        assert ann is not None  # arrows exist for a loaded image only
         lanes: dict[tuple[int, int], int] = {}
         for rid in sorted(self._by_pair.get(frozenset((a, b)), ())):
             rel = ann.relations.get(rid)
@@ -355,6 +368,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             if bid in self.picks:
                 role = "S" if self.picks.index(bid) == 0 else "O"
             if role != item.role:
+                assert ann is not None  # boxes are shown for a loaded image only
                 item.role = role
                 item.set_text(ann.boxes[bid].label)
                 item.update()
@@ -400,7 +414,8 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         """The item a left click acts on: an arrow's label first, then whatever is on top (an
         arrow drawn over a box wins)."""
         hits = []
-        for item in self.items(pos):
+        for hit in self.items(pos):
+            item: QGraphicsItem | None = hit
             while item is not None and not isinstance(item, (BoxItem, RelationItem)):
                 item = item.parentItem()
             if item is not None:
@@ -414,10 +429,11 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         r = self.image_rect()
         return QPointF(min(max(p.x(), r.left()), r.right()), min(max(p.y(), r.top()), r.bottom()))
 
-    def mousePressEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
+    def mousePressEvent(self, event: QGraphicsSceneMouseEvent | None) -> None:  # noqa: N802
+        assert event is not None
         if self.doc.ann is None:
             return
-        if self.drawing and event.button() == Qt.LeftButton:
+        if self.drawing and event.button() == Qt.MouseButton.LeftButton:
             self._draw_origin = self._clamp(event.scenePos())
             self._draw_item = QGraphicsRectItem(QRectF(self._draw_origin, self._draw_origin))
             self._draw_item.setPen(_dashed_pen(QColor(0, 200, 0)))
@@ -425,7 +441,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             event.accept()
             return
         box = self._box_at(event.scenePos())
-        if event.button() == Qt.RightButton and box is not None:
+        if event.button() == Qt.MouseButton.RightButton and box is not None:
             self._drag_from = box.box_id
             c = box.scene_rect_now().center()
             self._drag_line = QGraphicsLineItem(QLineF(c, c))
@@ -433,15 +449,17 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             self.addItem(self._drag_line)
             event.accept()
             return
-        if event.button() == Qt.LeftButton:
+        if event.button() == Qt.MouseButton.LeftButton:
             top = self._top_item(event.scenePos())
             if isinstance(top, RelationItem) and top.pending:
                 s, o = top.pair
-                self.pending_clicked.emit(s, o, bool(event.modifiers() & Qt.ShiftModifier))
+                shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+                self.pending_clicked.emit(s, o, shift)
                 event.accept()
                 return
             if isinstance(top, RelationItem):
-                self._select_arrow(top, bool(event.modifiers() & Qt.ControlModifier))
+                ctrl = bool(event.modifiers() & Qt.KeyboardModifier.ControlModifier)
+                self._select_arrow(top, ctrl)
                 event.accept()
                 return
             if isinstance(top, BoxItem):
@@ -458,7 +476,8 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         elif not arrow.isSelected() or len(self.selectedItems()) > 1:
             self.select_only(relation_ids=[arrow.relation_id])
 
-    def mouseMoveEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
+    def mouseMoveEvent(self, event: QGraphicsSceneMouseEvent | None) -> None:  # noqa: N802
+        assert event is not None
         if self._draw_item is not None and self._draw_origin is not None:
             self._draw_item.setRect(QRectF(self._draw_origin,
                                            self._clamp(event.scenePos())).normalized())
@@ -469,7 +488,8 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             return
         super().mouseMoveEvent(event)
 
-    def mouseReleaseEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
+    def mouseReleaseEvent(self, event: QGraphicsSceneMouseEvent | None) -> None:  # noqa: N802
+        assert event is not None
         if self._draw_item is not None:
             r = self._draw_item.rect()
             self.removeItem(self._draw_item)
@@ -487,7 +507,8 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             return
         super().mouseReleaseEvent(event)
 
-    def mouseDoubleClickEvent(self, event: QGraphicsSceneMouseEvent) -> None:  # noqa: N802
+    def mouseDoubleClickEvent(self, event: QGraphicsSceneMouseEvent | None) -> None:  # noqa: N802
+        assert event is not None
         top = self._top_item(event.scenePos())
         if isinstance(top, RelationItem) and top.pending:
             self.pending_clicked.emit(*top.pair, True)
@@ -506,7 +527,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         return [i.relation_id for i in self.selectedItems()
                 if isinstance(i, RelationItem) and not i.pending]
 
-    def select_only(self, box_ids: list[int] = (), relation_ids: list[int] = ()) -> None:
+    def select_only(self, box_ids: Iterable[int] = (), relation_ids: Iterable[int] = ()) -> None:
         self.blockSignals(True)
         self.clearSelection()
         for bid in box_ids:

@@ -7,12 +7,40 @@ the focused box (the one selected, else the one under the mouse) restyles the ar
 
 from __future__ import annotations
 
-from .arrows import RelationItem
-from .canvas_layout import LayoutReport, layout_canvas
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+from PyQt5.QtCore import QTimer, pyqtBoundSignal
+
+from .arrows import ArrowLayer, RelationItem
+from .canvas_layout import LayoutReport
+from .items import BoxItem
 
 
 class CanvasFocus:
     """Layout scheduling and box focus for AnnotationScene."""
+
+    # Set by AnnotationScene, which this mixin serves (declared so both type-check).
+    arrow_layer: ArrowLayer
+    boxes: dict[int, BoxItem]
+    arrows: dict[int, RelationItem]
+    layout_report: LayoutReport
+    focus_box: int | None
+    focus_only: bool
+    _hover_box: int | None
+    _layout_dirty: bool
+    _layout_timer: QTimer
+
+    if TYPE_CHECKING:  # AnnotationScene's signals and methods
+        layout_changed: pyqtBoundSignal
+        focus_changed: pyqtBoundSignal
+
+        def _layout_now(self) -> LayoutReport: ...
+        def _all_arrows(self) -> list[RelationItem]: ...
+        def selected_box_ids(self) -> list[int]: ...
+        def selected_relation_ids(self) -> list[int]: ...
+        def select_only(self, box_ids: Iterable[int] = (),
+                        relation_ids: Iterable[int] = ()) -> None: ...
 
     # ---- label and plate layout -----------------------------------------------------------
     def schedule_layout(self) -> None:
@@ -27,7 +55,7 @@ class CanvasFocus:
         if self._layout_dirty:
             self._layout_dirty = False
             self._layout_timer.stop()
-            self.layout_report = layout_canvas(self)
+            self.layout_report = self._layout_now()
             self.arrow_layer.invalidate()
             self.layout_changed.emit(self.layout_report)
         return self.layout_report
