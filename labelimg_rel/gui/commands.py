@@ -57,7 +57,7 @@ class SetBoxRect(_DocCommand):
     def id(self) -> int:
         return self.MERGE_ID if self.mergeable else -1
 
-    def mergeWith(self, other: QUndoCommand) -> bool:  # noqa: N802 - Qt's name
+    def mergeWith(self, other: QUndoCommand | None) -> bool:  # noqa: N802 - Qt's name
         if not isinstance(other, SetBoxRect) or other.box_id != self.box_id or not other.mergeable:
             return False
         self.new = other.new
