@@ -14,6 +14,7 @@ with those edits on redo.
 from __future__ import annotations
 
 from collections import OrderedDict
+from collections.abc import Sequence
 
 from PyQt5.QtCore import QObject, pyqtSignal
 from PyQt5.QtWidgets import QUndoCommand, QUndoGroup, QUndoStack
@@ -160,7 +161,7 @@ class AnnotationDocument(QObject):
         self.undo_stack.push(command)
         return True
 
-    def push_all(self, text: str, commands: list[QUndoCommand]) -> bool:
+    def push_all(self, text: str, commands: Sequence[QUndoCommand]) -> bool:
         """Several commands as one undo step (one command is pushed as itself)."""
         if len(commands) == 1:
             return self.push(commands[0])

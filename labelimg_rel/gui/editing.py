@@ -6,7 +6,7 @@ thing whether it came from R, a predicate button, a number key or a right drag.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 from PyQt5.QtCore import QObject, QRect, QRectF, pyqtSignal
 from PyQt5.QtWidgets import QUndoCommand, QWidget
@@ -37,7 +37,7 @@ class NudgeBoxes(QUndoCommand):
     def id(self) -> int:
         return self.MERGE_ID
 
-    def mergeWith(self, other: QUndoCommand) -> bool:  # noqa: N802 - Qt's name
+    def mergeWith(self, other: QUndoCommand | None) -> bool:  # noqa: N802 - Qt's name
         if not isinstance(other, NudgeBoxes) or other.moves.keys() != self.moves.keys():
             return False
         for bid, (_old, new) in other.moves.items():
@@ -45,8 +45,10 @@ class NudgeBoxes(QUndoCommand):
         return True
 
     def _apply(self, which: int) -> None:
+        ann = self.doc.ann
+        assert ann is not None  # pushed on the open image's stack only
         for bid, rects in self.moves.items():
-            self.doc.ann.set_box_rect(bid, rects[which])
+            ann.set_box_rect(bid, rects[which])
             self.doc.box_changed.emit(bid)
 
     def redo(self) -> None:
@@ -95,13 +97,15 @@ class EditController(QObject):
 
     def _screen_rect(self, rects: list[QRectF]) -> QRect | None:
         """``rects`` (scene) in global screen pixels, united: the area a dialog must leave."""
-        views = self.scene.views()
+        views = self.scene.views() if self.scene is not None else []
         if not views or not rects:
             return None
         view, out = views[0], None
+        port = view.viewport()
+        assert port is not None  # a view always has its viewport
         for r in rects:
             b = view.mapFromScene(r).boundingRect()
-            g = QRect(view.viewport().mapToGlobal(b.topLeft()), b.size())
+            g = QRect(port.mapToGlobal(b.topLeft()), b.size())
             out = g if out is None else out.united(g)
         return out
 
@@ -111,18 +115,25 @@ class EditController(QObject):
         self.avoid = self._screen_rect([self.scene.boxes[b].scene_rect_now()
                                         for b in box_ids if b in self.scene.boxes])
 
+    def _canvas(self) -> AnnotationScene:
+        """The canvas, for the intents that act on its selection and picks (the window always
+        gives one; only the controller's own tests run without)."""
+        assert self.scene is not None
+        return self.scene
+
     def _ask_yes_no(self, question: str) -> bool:
         return ask_yes_no(self.parent_widget, "Inverse relation", question, self.avoid)
 
     def _inverse_of(self, relation_id: int) -> int | None:
         """The relation B -> A that is the inverse of A -> B, if there is one."""
         ann = self.doc.ann
+        assert ann is not None  # asked about a relation of the open image
         rel = ann.relation(relation_id)
         inv = self.labels.inverses.get(rel.predicate)
         found = ann.find_relation(rel.object_id, inv, rel.subject_id) if inv else None
         return found.id if found is not None else None
 
-    def apply(self, text: str, commands: list[QUndoCommand]) -> bool:
+    def apply(self, text: str, commands: Sequence[QUndoCommand]) -> bool:
         """The one way an edit reaches the document: refused (and said so, once) on a
         read-only image or without one; several commands become one undo step."""
         if not commands or not self.editable():
@@ -162,9 +173,9 @@ class EditController(QObject):
             self.message.emit("No box made (label dialog cancelled)")
             return None
         self._remember_label(label)
-        command = cmd.AddBox(self.doc, label, tuple(int(round(v)) for v in rect))
+        command = cmd.AddBox(self.doc, label, (round(x1), round(y1), round(x2), round(y2)))
         self._push(command)
-        self.scene.select_only([command.box_id] if command.box_id else [])
+        self._canvas().select_only([command.box_id] if command.box_id else [])
         if command.box_id:
             self.message.emit(f"Created box #{command.box_id} ({label})")
         return command.box_id
@@ -183,9 +194,10 @@ class EditController(QObject):
         ann = self.doc.ann
         if ann is None:
             return
-        boxes = self.scene.selected_box_ids()
+        canvas = self._canvas()
+        boxes = canvas.selected_box_ids()
         # Relations of deleted boxes go with their boxes (one undo step), not on their own.
-        rels = [r for r in self.scene.selected_relation_ids()
+        rels = [r for r in canvas.selected_relation_ids()
                 if {ann.relations[r].subject_id, ann.relations[r].object_id}.isdisjoint(boxes)]
         if rels:
             self.delete_relations(rels)
@@ -197,7 +209,7 @@ class EditController(QObject):
         if ann is None:
             return
         commands = []
-        for bid in self.scene.selected_box_ids():
+        for bid in self._canvas().selected_box_ids():
             box = ann.boxes[bid]
             d = DUPLICATE_OFFSET
             x1, y1, x2, y2 = box.rect
@@ -208,13 +220,13 @@ class EditController(QObject):
             return
         # Several boxes: one undo step, as the user made one gesture.
         if self.apply(f"Duplicate {len(commands)} boxes", commands):
-            self.scene.select_only([c.box_id for c in commands if c.box_id])
+            self._canvas().select_only([c.box_id for c in commands if c.box_id])
 
     def nudge_selected(self, dx: int, dy: int) -> None:
         ann = self.doc.ann
         if ann is None:
             return
-        boxes = self.scene.selected_box_ids()
+        boxes = self._canvas().selected_box_ids()
         # The whole selection moves by one step, so no box leaves the image and none lags.
         if not boxes:
             return
@@ -265,7 +277,7 @@ class EditController(QObject):
         self.last_predicate = predicate
         if self.labels.add_predicate(predicate):
             self.labels_changed.emit()
-        self.scene.clear_picks()
+        self._canvas().clear_picks()
         self.message.emit(f"Created #{commands[0].relation_id}: {ann.boxes[subject_id].label} "
                           f"{predicate} {ann.boxes[object_id].label}"
                           + (f" (+ inverse #{commands[1].relation_id})" if len(commands) > 1
@@ -298,7 +310,9 @@ class EditController(QObject):
         if predicate is None:
             return
         if change:
-            s, o = self.doc.ann.boxes[subject_id], self.doc.ann.boxes[object_id]
+            ann = self.doc.ann
+            assert ann is not None  # suggestions are cleared with the image
+            s, o = ann.boxes[subject_id], ann.boxes[object_id]
             self._avoid_boxes([subject_id, object_id])
             predicate = self.ask("Predicate", self.labels.predicates, predicate,
                                  f"{s.label} #{s.id}  →  {o.label} #{o.id}")
@@ -323,10 +337,11 @@ class EditController(QObject):
     def relate_picked(self, predicate: str | None = None) -> int | None:
         """Relate the picked pair; with a relation selected, change that one instead (a second
         relation between the same pair would contradict it)."""
-        selected = self.scene.selected_relation_ids()
+        canvas = self._canvas()
+        selected = canvas.selected_relation_ids()
         if selected and self.doc.ann is not None:
             return self.change_selected(selected, predicate)
-        pair = self.scene.pair()
+        pair = canvas.pair()
         if pair is None:
             self.message.emit("Pick a subject box, then an object box")
             return None
@@ -336,6 +351,8 @@ class EditController(QObject):
                         ) -> int | None:
         """Give the selected relations ``predicate`` (asked for, current one preselected)."""
         ann = self.doc.ann
+        if ann is None:
+            return None
         first = ann.relations.get(relation_ids[0])
         if first is None:
             return None
@@ -394,11 +411,17 @@ class EditController(QObject):
         if not self.apply(commands[0].text() + (" and its inverse" if len(commands) > 1 else ""),
                           commands):
             return []
-        return [relation_id] + [inverse_id if isinstance(c, cmd.SetPredicate) else c.relation_id
-                                for c in commands[1:]]
+        done = [relation_id]
+        for c in commands[1:]:  # the inverse changed (it has inverse_id), or the one made
+            made = c.relation_id if isinstance(c, cmd.AddRelation) else inverse_id
+            if made is not None:
+                done.append(made)
+        return done
 
     def reverse(self, relation_ids: list[int]) -> None:
         ann = self.doc.ann
+        if ann is None:
+            return
         for rid in relation_ids:
             rel = ann.relation(rid)
             try:
