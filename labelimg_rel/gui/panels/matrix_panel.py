@@ -10,12 +10,21 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 
-from PyQt5.QtCore import QAbstractTableModel, QEvent, QModelIndex, QSize, Qt, pyqtSignal
+from PyQt5.QtCore import (
+    QAbstractTableModel,
+    QEvent,
+    QItemSelectionModel,
+    QModelIndex,
+    QSize,
+    Qt,
+    pyqtSignal,
+)
 from PyQt5.QtGui import QColor, QKeyEvent, QPainter, QPen, QShowEvent
 from PyQt5.QtWidgets import (
     QAbstractItemView,
     QHeaderView,
     QLabel,
+    QScrollBar,
     QSizePolicy,
     QStyle,
     QStyledItemDelegate,
@@ -96,6 +105,8 @@ class RelationMatrixModel(QAbstractTableModel):
 
     def _unplace(self, rid: int) -> Pair | None:
         pair = self._cell_of.pop(rid, None)
+        if pair is None:
+            return None
         ids = self._cells.get(pair)
         if ids is not None:
             ids.discard(rid)
@@ -112,8 +123,8 @@ class RelationMatrixModel(QAbstractTableModel):
         if box_id not in self._pos:
             self.rebuild()
             return
-        self.headerDataChanged.emit(Qt.Horizontal, 0, len(self.ids) - 1)
-        self.headerDataChanged.emit(Qt.Vertical, 0, len(self.ids) - 1)
+        self.headerDataChanged.emit(Qt.Orientation.Horizontal, 0, len(self.ids) - 1)
+        self.headerDataChanged.emit(Qt.Orientation.Vertical, 0, len(self.ids) - 1)
         self._repaint()  # labels are in every tooltip of its row and column
 
     def _relation_changed(self, relation_id: int) -> None:
@@ -193,51 +204,54 @@ class RelationMatrixModel(QAbstractTableModel):
         return 0 if parent.isValid() else len(self.ids)
 
     def headerData(self, section: int, orientation: Qt.Orientation,  # noqa: N802
-                   role: int = Qt.DisplayRole) -> object:
+                   role: int = Qt.ItemDataRole.DisplayRole) -> object:
         ann = self.doc.ann
         box = ann.boxes.get(self.ids[section]) if ann and 0 <= section < len(self.ids) else None
         if box is None:
             return None
-        if role == Qt.DisplayRole and self.compact:
+        if role == Qt.ItemDataRole.DisplayRole and self.compact:
             return f"#{box.id}"
-        if role == Qt.DisplayRole:  # columns on two lines: narrow enough for 4 in a dock
-            sep = "\n" if orientation == Qt.Horizontal else " "
+        if role == Qt.ItemDataRole.DisplayRole:  # columns on two lines: 4 fit in a dock
+            sep = "\n" if orientation == Qt.Orientation.Horizontal else " "
             return f"{short_label(box.label)}{sep}#{box.id}"
-        if role == Qt.ToolTipRole:
-            side = "object" if orientation == Qt.Horizontal else "subject"
+        if role == Qt.ItemDataRole.ToolTipRole:
+            side = "object" if orientation == Qt.Orientation.Horizontal else "subject"
             return f"{side}: {box.label} #{box.id}"
         return None
 
     def flags(self, index: QModelIndex) -> Qt.ItemFlags:
         if not index.isValid():
-            return Qt.NoItemFlags
+            return Qt.ItemFlags(Qt.ItemFlag.NoItemFlags)
         # The diagonal is reachable by arrows (one cell per key press), never selected.
-        return Qt.ItemIsEnabled | (Qt.ItemIsSelectable if index.row() != index.column()
-                                   else Qt.NoItemFlags)
+        enabled = Qt.ItemFlags(Qt.ItemFlag.ItemIsEnabled)
+        return enabled | Qt.ItemFlag.ItemIsSelectable if index.row() != index.column() \
+            else enabled
 
-    def data(self, index: QModelIndex, role: int = Qt.DisplayRole) -> object:
+    def data(self, index: QModelIndex, role: int = Qt.ItemDataRole.DisplayRole) -> object:
         pair = self.pair(index)
         ann = self.doc.ann
         if pair is None or ann is None:
             return None
         if pair[0] == pair[1]:
-            return {Qt.BackgroundRole: DIAGONAL_BG, Qt.ForegroundRole: DIAGONAL_FG,
-                    Qt.DisplayRole: "—"}.get(role)
+            diagonal: dict[int, object] = {Qt.ItemDataRole.BackgroundRole: DIAGONAL_BG,
+                                           Qt.ItemDataRole.ForegroundRole: DIAGONAL_FG,
+                                           Qt.ItemDataRole.DisplayRole: "—"}
+            return diagonal.get(role)
         rels = [ann.relations[r] for r in sorted(self._cells.get(pair, ()))
                 if r in ann.relations]
         pending = None if rels else self.suggestions.predicate(*pair)
-        if role == Qt.DisplayRole:
+        if role == Qt.ItemDataRole.DisplayRole:
             name = self._short if self.compact else str
             if rels:
                 return "\n".join(name(r.predicate) for r in rels)
             return f"{name(pending)} ?" if pending else ""
-        if role == Qt.BackgroundRole:
+        if role == Qt.ItemDataRole.BackgroundRole:
             if any(r.id in self._issues or r.flag for r in rels):
                 return ISSUE_BG
             return PENDING_BG if pending else None
-        if role == Qt.ForegroundRole and pending:
+        if role == Qt.ItemDataRole.ForegroundRole and pending:
             return PENDING_FG
-        if role == Qt.ToolTipRole:
+        if role == Qt.ItemDataRole.ToolTipRole:
             s, o = (f"{ann.boxes[b].label} #{b}" for b in pair)
             if not rels:
                 return f"{s} → {pending} → {o} (suggested)" if pending else \
@@ -246,8 +260,8 @@ class RelationMatrixModel(QAbstractTableModel):
             lines += [f"⚠ {r.flag}" for r in rels if r.flag]
             lines += [f"⚠ {m}" for r in rels for m in self._issues.get(r.id, []) if m]
             return "\n".join(lines)
-        if role == Qt.TextAlignmentRole:
-            return int(Qt.AlignCenter)
+        if role == Qt.ItemDataRole.TextAlignmentRole:
+            return int(Qt.AlignmentFlag.AlignCenter)
         return None
 
 
@@ -259,15 +273,17 @@ class _CellDelegate(QStyledItemDelegate):
         super().__init__(view)
         self.view = view
 
-    def paint(self, painter: QPainter, option: QStyleOptionViewItem,
+    def paint(self, painter: QPainter | None, option: QStyleOptionViewItem,
               index: QModelIndex) -> None:
+        assert painter is not None
         opt = QStyleOptionViewItem(option)
-        opt.state &= ~(QStyle.State_Selected | QStyle.State_HasFocus)
+        opt.state = QStyle.State(opt.state) & ~(QStyle.State(QStyle.StateFlag.State_Selected)
+                                                | QStyle.StateFlag.State_HasFocus)
         painter.fillRect(option.rect, opt.palette.base())  # the view drew a selection fill
         super().paint(painter, opt, index)
         if index == self.view.currentIndex():
             painter.save()
-            painter.setPen(QPen(CURRENT_PEN if self.view.hasFocus() else Qt.gray, 2))
+            painter.setPen(QPen(CURRENT_PEN if self.view.hasFocus() else Qt.GlobalColor.gray, 2))
             painter.drawRect(option.rect.adjusted(1, 1, -1, -1))
             painter.restore()
 
@@ -284,36 +300,69 @@ class _MatrixView(QTableView):
 
     @staticmethod
     def _ours(event: QKeyEvent) -> bool:
-        if event.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier):
+        mod = Qt.KeyboardModifier
+        if event.modifiers() & (mod.ControlModifier | mod.AltModifier | mod.MetaModifier):
             return False
-        return Qt.Key_1 <= event.key() <= Qt.Key_9 or event.key() in (
-            Qt.Key_Delete, Qt.Key_Backspace, Qt.Key_Return, Qt.Key_Enter, Qt.Key_Escape)
+        return Qt.Key.Key_1 <= event.key() <= Qt.Key.Key_9 or event.key() in (
+            Qt.Key.Key_Delete, Qt.Key.Key_Backspace, Qt.Key.Key_Return, Qt.Key.Key_Enter,
+            Qt.Key.Key_Escape)
+
+    # A table always has its headers, scroll bars, viewport and (with a model) selection
+    # model; Qt's signatures allow None for them.
+    def horizontalHeader(self) -> QHeaderView:  # noqa: N802
+        header = super().horizontalHeader()
+        assert header is not None
+        return header
+
+    def verticalHeader(self) -> QHeaderView:  # noqa: N802
+        header = super().verticalHeader()
+        assert header is not None
+        return header
+
+    def horizontalScrollBar(self) -> QScrollBar:  # noqa: N802
+        bar = super().horizontalScrollBar()
+        assert bar is not None
+        return bar
+
+    def viewport(self) -> QWidget:
+        port = super().viewport()
+        assert port is not None
+        return port
+
+    def selectionModel(self) -> QItemSelectionModel:  # noqa: N802
+        model = super().selectionModel()
+        assert model is not None
+        return model
 
     def sizeHint(self) -> QSize:  # noqa: N802
         """As tall as its rows, so no empty grid sits between the last row and the legend."""
         hint = super().sizeHint()
-        if self.model() is not None and self.model().rowCount() <= RESIZE_LIMIT:
+        model = self.model()
+        if model is not None and model.rowCount() <= RESIZE_LIMIT:
             hint.setHeight(self.horizontalHeader().sizeHint().height()
                            + self.verticalHeader().length() + 2 * self.frameWidth()
                            + self.horizontalScrollBar().sizeHint().height())
         return hint
 
-    def event(self, event: QEvent) -> bool:
-        if event.type() == QEvent.ShortcutOverride and self._ours(event):
+    def event(self, event: QEvent | None) -> bool:
+        assert event is not None
+        if event.type() == QEvent.Type.ShortcutOverride and isinstance(event, QKeyEvent) \
+                and self._ours(event):
             event.accept()
             return True
         return super().event(event)
 
-    def keyPressEvent(self, event: QKeyEvent) -> None:  # noqa: N802
+    def keyPressEvent(self, event: QKeyEvent | None) -> None:  # noqa: N802
+        assert event is not None
         if self._ours(event):
-            if event.key() in (Qt.Key_Delete, Qt.Key_Backspace):
+            if event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace):
                 self.delete_pressed.emit()
-            elif event.key() in (Qt.Key_Return, Qt.Key_Enter):
+            elif event.key() in (Qt.Key.Key_Return, Qt.Key.Key_Enter):
                 self.enter_pressed.emit()
-            elif event.key() == Qt.Key_Escape:
+            elif event.key() == Qt.Key.Key_Escape:
                 self.escape_pressed.emit()
             else:
-                self.number_pressed.emit(event.key() - Qt.Key_0)
+                self.number_pressed.emit(event.key() - Qt.Key.Key_0)
             event.accept()
             return
         super().keyPressEvent(event)
@@ -329,7 +378,8 @@ class RelationMatrixPanel(QWidget):
     def __init__(self, doc: AnnotationDocument, editor: EditController,
                  labels: LabelSet | None = None) -> None:
         super().__init__()
-        self.setFocusPolicy(Qt.NoFocus)  # only the table takes focus, and only when used
+        # only the table takes focus, and only when used
+        self.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.doc, self.editor = doc, editor
         self.labels = labels if labels is not None else editor.labels
         self.model = RelationMatrixModel(doc, editor.suggestions)
@@ -337,7 +387,7 @@ class RelationMatrixPanel(QWidget):
         self.view = _MatrixView()
         self.view.setModel(self.model)
         self.view.setItemDelegate(_CellDelegate(self.view))
-        self.view.setFocusPolicy(Qt.StrongFocus)
+        self.view.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.view.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Maximum)
         self.view.setSelectionMode(QAbstractItemView.SingleSelection)
         self.view.setSelectionBehavior(QAbstractItemView.SelectItems)
@@ -347,7 +397,7 @@ class RelationMatrixPanel(QWidget):
         for header in (self.view.horizontalHeader(), self.view.verticalHeader()):
             header.setSectionResizeMode(QHeaderView.Interactive)
             header.setMinimumSectionSize(24)
-        self.view.horizontalHeader().setDefaultAlignment(Qt.AlignCenter)
+        self.view.horizontalHeader().setDefaultAlignment(Qt.AlignmentFlag.AlignCenter)
         self.hint, self.legend = QLabel(HINT), QLabel()
         for label in (self.hint, self.legend):
             label.setWordWrap(True)
@@ -391,7 +441,7 @@ class RelationMatrixPanel(QWidget):
         if visible:
             self._fit(force=True)
 
-    def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
+    def showEvent(self, event: QShowEvent | None) -> None:  # noqa: N802
         super().showEvent(event)
         self._fit(force=True)  # fonts and headers are final only once polished
 
@@ -477,7 +527,9 @@ class RelationMatrixPanel(QWidget):
 
     def _changed_text(self, changed: list[int], old: str) -> str:
         """'#3 left of → above; mirror #7 now below': what one digit did."""
-        rels = self.doc.ann.relations
+        ann = self.doc.ann
+        assert ann is not None  # the digit changed a relation of the open image
+        rels = ann.relations
         text = f"#{changed[0]} {old} → {rels[changed[0]].predicate}"
         for rid in changed[1:]:
             if rid in rels:
