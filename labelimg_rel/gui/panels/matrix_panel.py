@@ -13,7 +13,6 @@ from collections.abc import Callable, Iterable
 from PyQt5.QtCore import (
     QAbstractTableModel,
     QEvent,
-    QItemSelectionModel,
     QModelIndex,
     QSize,
     Qt,
@@ -24,7 +23,6 @@ from PyQt5.QtWidgets import (
     QAbstractItemView,
     QHeaderView,
     QLabel,
-    QScrollBar,
     QSizePolicy,
     QStyle,
     QStyledItemDelegate,
@@ -39,6 +37,7 @@ from ...review import Issue
 from ...view_state import Pair, Suggestions
 from ..document import AnnotationDocument
 from ..editing import EditController
+from ..table_view import TableView
 
 ISSUE_BG = QColor(255, 196, 110)  # warning orange, light enough for black text
 PENDING_BG = QColor(200, 238, 205)  # the canvas's suggestion green, pale
@@ -288,7 +287,7 @@ class _CellDelegate(QStyledItemDelegate):
             painter.restore()
 
 
-class _MatrixView(QTableView):
+class _MatrixView(TableView):
     """The table; takes digits and Delete before the window's shortcuts (Delete deletes the
     canvas selection there) would see them, and Enter/Esc, which the window gives the meaning
     they have on the canvas (accept / discard what is pending)."""
@@ -306,33 +305,6 @@ class _MatrixView(QTableView):
         return Qt.Key.Key_1 <= event.key() <= Qt.Key.Key_9 or event.key() in (
             Qt.Key.Key_Delete, Qt.Key.Key_Backspace, Qt.Key.Key_Return, Qt.Key.Key_Enter,
             Qt.Key.Key_Escape)
-
-    # A table always has its headers, scroll bars, viewport and (with a model) selection
-    # model; Qt's signatures allow None for them.
-    def horizontalHeader(self) -> QHeaderView:  # noqa: N802
-        header = super().horizontalHeader()
-        assert header is not None
-        return header
-
-    def verticalHeader(self) -> QHeaderView:  # noqa: N802
-        header = super().verticalHeader()
-        assert header is not None
-        return header
-
-    def horizontalScrollBar(self) -> QScrollBar:  # noqa: N802
-        bar = super().horizontalScrollBar()
-        assert bar is not None
-        return bar
-
-    def viewport(self) -> QWidget:
-        port = super().viewport()
-        assert port is not None
-        return port
-
-    def selectionModel(self) -> QItemSelectionModel:  # noqa: N802
-        model = super().selectionModel()
-        assert model is not None
-        return model
 
     def sizeHint(self) -> QSize:  # noqa: N802
         """As tall as its rows, so no empty grid sits between the last row and the legend."""
