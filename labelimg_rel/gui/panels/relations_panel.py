@@ -6,7 +6,7 @@ the model but asks the window for a command, so the edit is undoable like every 
 
 from __future__ import annotations
 
-from PyQt5.QtCore import QAbstractTableModel, QModelIndex, Qt, pyqtSignal
+from PyQt5.QtCore import QAbstractTableModel, QItemSelectionModel, QModelIndex, Qt, pyqtSignal
 from PyQt5.QtGui import QColor
 from PyQt5.QtWidgets import (
     QAbstractItemView,
@@ -17,21 +17,22 @@ from PyQt5.QtWidgets import (
     QLabel,
     QPushButton,
     QStyledItemDelegate,
-    QTableView,
     QVBoxLayout,
     QWidget,
 )
 
 from ...model import ImageAnnotation
 from ..document import AnnotationDocument
+from ..table_view import TableView
 
 FILTER_ALL, FILTER_SELECTED, FILTER_NONE = "All relations", "Selected box only", "None"
 # Outgoing and incoming relations of the focused box, as on the canvas.
 OUT_BG, IN_BG = QColor(215, 228, 255), QColor(250, 218, 244)
 COLUMNS = ("#", "Subject", "Predicate", "Object")
 # The roles data() answers: a view asks for a dozen per cell and paint, most answered None.
-_ROLES = frozenset((Qt.DisplayRole, Qt.EditRole, Qt.ToolTipRole, Qt.BackgroundRole,
-                    Qt.ForegroundRole))
+_ROLES = frozenset((Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.EditRole,
+                    Qt.ItemDataRole.ToolTipRole, Qt.ItemDataRole.BackgroundRole,
+                    Qt.ItemDataRole.ForegroundRole))
 
 
 class RelationTableModel(QAbstractTableModel):
@@ -61,12 +62,13 @@ class RelationTableModel(QAbstractTableModel):
     def columnCount(self, parent: QModelIndex = QModelIndex()) -> int:  # noqa: N802, B008
         return len(COLUMNS)
 
-    def headerData(self, section: int, orientation: Qt.Orientation, role: int = Qt.DisplayRole):  # noqa: N802, ANN201
-        if role == Qt.DisplayRole and orientation == Qt.Horizontal:
+    def headerData(self, section: int, orientation: Qt.Orientation,  # noqa: N802, ANN201
+                   role: int = Qt.ItemDataRole.DisplayRole):
+        if role == Qt.ItemDataRole.DisplayRole and orientation == Qt.Orientation.Horizontal:
             return COLUMNS[section]
         return None
 
-    def data(self, index: QModelIndex, role: int = Qt.DisplayRole):  # noqa: ANN201
+    def data(self, index: QModelIndex, role: int = Qt.ItemDataRole.DisplayRole):  # noqa: ANN201
         ann = self.doc.ann
         if role not in _ROLES or ann is None or not index.isValid():
             return None
@@ -74,32 +76,33 @@ class RelationTableModel(QAbstractTableModel):
         if rel is None:
             return None
         col = index.column()
-        if role in (Qt.DisplayRole, Qt.EditRole):
+        if role in (Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.EditRole):
             if col == 0:
                 return ("⚠ " if rel.flag else "") + str(rel.id)
             if col == 2:
                 return rel.predicate
             box = ann.boxes[rel.subject_id if col == 1 else rel.object_id]
             return f"{box.label} #{box.id}"
-        if role == Qt.ToolTipRole and rel.flag:
+        if role == Qt.ItemDataRole.ToolTipRole and rel.flag:
             return rel.flag
-        if role == Qt.BackgroundRole and rel.flag:
+        if role == Qt.ItemDataRole.BackgroundRole and rel.flag:
             return QColor(255, 225, 170)
-        if role == Qt.BackgroundRole and len(self.focus_boxes) == 1:
+        if role == Qt.ItemDataRole.BackgroundRole and len(self.focus_boxes) == 1:
             if rel.subject_id in self.focus_boxes:
                 return OUT_BG
             if rel.object_id in self.focus_boxes:
                 return IN_BG
-        if role == Qt.ForegroundRole and len(self.focus_boxes) == 1:
-            return QColor(Qt.black)
+        if role == Qt.ItemDataRole.ForegroundRole and len(self.focus_boxes) == 1:
+            return QColor(Qt.GlobalColor.black)
         return None
 
     def flags(self, index: QModelIndex) -> Qt.ItemFlags:
         base = super().flags(index)
-        return base | Qt.ItemIsEditable if index.column() == 2 else base
+        return base | Qt.ItemFlag.ItemIsEditable if index.column() == 2 else base
 
-    def setData(self, index: QModelIndex, value: object, role: int = Qt.EditRole) -> bool:  # noqa: N802
-        if role != Qt.EditRole or index.column() != 2 or not str(value).strip():
+    def setData(self, index: QModelIndex, value: object,  # noqa: N802
+                role: int = Qt.ItemDataRole.EditRole) -> bool:
+        if role != Qt.ItemDataRole.EditRole or index.column() != 2 or not str(value).strip():
             return False
         self.predicate_edited.emit(self.ids[index.row()], str(value).strip())
         return True
@@ -110,17 +113,20 @@ class PredicateDelegate(QStyledItemDelegate):
         super().__init__(parent)
         self.predicates = predicates
 
-    def createEditor(self, parent: QWidget, option, index: QModelIndex) -> QWidget:  # noqa: N802, ANN001
+    def createEditor(self, parent: QWidget | None, option, index: QModelIndex) -> QWidget:  # noqa: N802, ANN001
+        assert parent is not None
         combo = QComboBox(parent)
         combo.setEditable(True)
         combo.addItems(self.predicates)
         return combo
 
-    def setEditorData(self, editor: QComboBox, index: QModelIndex) -> None:  # noqa: N802
-        editor.setCurrentText(index.data(Qt.EditRole))
+    def setEditorData(self, editor: QWidget | None, index: QModelIndex) -> None:  # noqa: N802
+        assert editor is not None
+        editor.setCurrentText(index.data(Qt.ItemDataRole.EditRole))
 
-    def setModelData(self, editor: QComboBox, model, index: QModelIndex) -> None:  # noqa: N802, ANN001
-        model.setData(index, editor.currentText(), Qt.EditRole)
+    def setModelData(self, editor: QWidget | None, model, index: QModelIndex) -> None:  # noqa: N802, ANN001
+        assert editor is not None
+        model.setData(index, editor.currentText(), Qt.ItemDataRole.EditRole)
 
 
 class RelationsPanel(QWidget):
@@ -138,10 +144,10 @@ class RelationsPanel(QWidget):
         self.button_grid = QGridLayout()
         self.predicate_buttons: list[QPushButton] = []
         self.create_button = QPushButton("Create predicate (R)")
-        self.create_button.setFocusPolicy(Qt.NoFocus)
+        self.create_button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.create_button.clicked.connect(self.create_clicked)
         self.model = RelationTableModel(doc)
-        self.table = QTableView()
+        self.table = TableView()
         self.table.setModel(self.model)
         self.table.setSelectionBehavior(QAbstractItemView.SelectRows)
         self.table.setEditTriggers(QAbstractItemView.DoubleClicked
@@ -169,8 +175,8 @@ class RelationsPanel(QWidget):
         delete = QPushButton("Delete")
         delete.clicked.connect(self.delete_clicked)
         for b in (reverse, delete):
-            b.setFocusPolicy(Qt.NoFocus)
-        self.filter.setFocusPolicy(Qt.NoFocus)
+            b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.filter.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.count_label = QLabel()
         # Two rows of buttons, not four: the Files tabs below need the height at 1366x768.
         top = QHBoxLayout()
@@ -198,7 +204,7 @@ class RelationsPanel(QWidget):
         self.predicate_buttons = []
         for i, pred in enumerate(predicates):
             b = QPushButton(f"{i + 1}  {pred}" if i < 9 else pred)
-            b.setFocusPolicy(Qt.NoFocus)  # the canvas keeps the keys (W, D, 1-9...)
+            b.setFocusPolicy(Qt.FocusPolicy.NoFocus)  # the canvas keeps the keys (W, D, 1-9...)
             b.setToolTip(f"Relate the picked subject and object with '{pred}', or change the "
                          "selected relation to it")
             b.clicked.connect(lambda _checked=False, p=pred: self.predicate_clicked.emit(p))
@@ -270,12 +276,14 @@ class RelationsPanel(QWidget):
 
     def select_ids(self, ids: list[int], emit: bool = True) -> None:
         sm = self.table.selectionModel()
+        select_rows = QItemSelectionModel.SelectionFlags(QItemSelectionModel.SelectionFlag.Select) \
+            | QItemSelectionModel.SelectionFlag.Rows
         sm.blockSignals(not emit)
         self.table.clearSelection()
         for rid in ids:
             if rid in self.model.ids:
                 row = self.model.ids.index(rid)
-                sm.select(self.model.index(row, 0), sm.Select | sm.Rows)
+                sm.select(self.model.index(row, 0), select_rows)
                 self.table.scrollTo(self.model.index(row, 0))
         sm.blockSignals(False)
         self.table.viewport().update()
