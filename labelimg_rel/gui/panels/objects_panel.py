@@ -22,7 +22,8 @@ class ObjectsPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.addWidget(self.list)
         self.list.itemChanged.connect(self._item_changed)
-        self.list.itemClicked.connect(lambda item: self.box_clicked.emit(item.data(Qt.UserRole)))
+        self.list.itemClicked.connect(
+            lambda item: self.box_clicked.emit(item.data(Qt.ItemDataRole.UserRole)))
         doc.reset.connect(self.refresh)
         doc.box_changed.connect(self.refresh)
         doc.box_removed.connect(self.refresh)
@@ -32,10 +33,11 @@ class ObjectsPanel(QWidget):
         self.list.blockSignals(True)
         for row in range(self.list.count()):
             item = self.list.item(row)
-            bid = item.data(Qt.UserRole)
+            assert item is not None  # row < count()
+            bid = item.data(Qt.ItemDataRole.UserRole)
             if box_id is None or bid == box_id:
-                item.setCheckState(Qt.Checked if self.visibility.is_visible(bid)
-                                   else Qt.Unchecked)
+                item.setCheckState(Qt.CheckState.Checked if self.visibility.is_visible(bid)
+                                   else Qt.CheckState.Unchecked)
         self.list.blockSignals(False)
 
     def refresh(self, *_args: object) -> None:
@@ -47,20 +49,21 @@ class ObjectsPanel(QWidget):
         for box in self.doc.ann.boxes.values():
             item = QListWidgetItem(f"#{box.id}  {box.label}" + ("  (difficult)" if box.difficult
                                                                else ""))
-            item.setData(Qt.UserRole, box.id)
-            item.setFlags(item.flags() | Qt.ItemIsUserCheckable)
-            item.setCheckState(Qt.Checked if self.visibility.is_visible(box.id)
-                               else Qt.Unchecked)
+            item.setData(Qt.ItemDataRole.UserRole, box.id)
+            item.setFlags(item.flags() | Qt.ItemFlag.ItemIsUserCheckable)
+            item.setCheckState(Qt.CheckState.Checked if self.visibility.is_visible(box.id)
+                               else Qt.CheckState.Unchecked)
             self.list.addItem(item)
         self.list.blockSignals(False)
 
     def _item_changed(self, item: QListWidgetItem) -> None:
-        bid = item.data(Qt.UserRole)
-        self.visibility.set_visible(bid, item.checkState() == Qt.Checked)
+        bid = item.data(Qt.ItemDataRole.UserRole)
+        self.visibility.set_visible(bid, item.checkState() == Qt.CheckState.Checked)
 
     def select(self, box_ids: list[int]) -> None:
         self.list.blockSignals(True)
         for row in range(self.list.count()):
             item = self.list.item(row)
-            item.setSelected(item.data(Qt.UserRole) in box_ids)
+            assert item is not None  # row < count()
+            item.setSelected(item.data(Qt.ItemDataRole.UserRole) in box_ids)
         self.list.blockSignals(False)
