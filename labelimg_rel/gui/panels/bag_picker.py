@@ -59,18 +59,18 @@ class BagPickDialog(QDialog):
             lines = _topic_lines(path)
             for topic in need.choices:
                 item = QListWidgetItem(f"{topic}   ({lines[topic]})" if topic in lines else topic)
-                item.setData(Qt.UserRole, topic)
+                item.setData(Qt.ItemDataRole.UserRole, topic)
                 self.topics.addItem(item)
             self.topics.setCurrentRow(0)
             self.topics.itemDoubleClicked.connect(lambda _item: self.accept())
-            layout.addWidget(QLabel(intro, wordWrap=True))
+            layout.addWidget(_wrapped(intro))
             layout.addWidget(self.topics)
         else:
             self.setWindowTitle(FRAME_TITLE)
             intro = (f"The transforms in {name} move several frames. Pick the frame that moves "
                      "with the end effector (bold: frames the transforms move), and the frame "
                      "its position is given in.")
-            layout.addWidget(QLabel(intro, wordWrap=True))
+            layout.addWidget(_wrapped(intro))
             self.tree = self._frame_tree(need)
             form = QFormLayout()
             self.reference = QComboBox()
@@ -86,7 +86,9 @@ class BagPickDialog(QDialog):
         buttons.rejected.connect(self.reject)
         layout.addWidget(buttons)
         self.resize(460, 360)
-        (self.topics or self.tree).setFocus()
+        first: QWidget | None = self.topics if self.topics is not None else self.tree
+        assert first is not None  # one of the two was built above
+        first.setFocus()
 
     def _frame_tree(self, need: ChoiceNeeded) -> QTreeWidget:
         tree = QTreeWidget()
@@ -100,11 +102,11 @@ class BagPickDialog(QDialog):
             if frame not in items:
                 parent = need.tree.get(frame)
                 item = QTreeWidgetItem([frame])
-                item.setData(0, Qt.UserRole, frame)
+                item.setData(0, Qt.ItemDataRole.UserRole, frame)
                 if frame in movable:
                     item.setFont(0, bold)
                 else:  # only frames the transforms move can be followed
-                    item.setFlags(Qt.ItemIsEnabled)
+                    item.setFlags(Qt.ItemFlag.ItemIsEnabled)
                 items[frame] = item  # before the parent: a loop stops here
                 if parent is not None and parent != frame:
                     item_of(parent).addChild(item)
@@ -123,15 +125,21 @@ class BagPickDialog(QDialog):
         """{"topic": …} or {"frame": …[, "reference": …]}; empty when nothing is chosen."""
         if self.topics is not None:
             item = self.topics.currentItem()
-            return {"topic": item.data(Qt.UserRole)} if item is not None else {}
+            return {"topic": item.data(Qt.ItemDataRole.UserRole)} if item is not None else {}
         assert self.tree is not None and self.reference is not None
-        item = self.tree.currentItem()
-        if item is None or not item.flags() & Qt.ItemIsSelectable:
+        node = self.tree.currentItem()
+        if node is None or not node.flags() & Qt.ItemFlag.ItemIsSelectable:
             return {}
-        out = {"frame": item.data(0, Qt.UserRole)}
+        out = {"frame": node.data(0, Qt.ItemDataRole.UserRole)}
         if self.reference.currentData() is not None:
             out["reference"] = self.reference.currentData()
         return out
+
+
+def _wrapped(text: str) -> QLabel:
+    label = QLabel(text)
+    label.setWordWrap(True)
+    return label
 
 
 def ask_bag_pick(parent: QWidget | None, path: str, need: ChoiceNeeded) -> dict[str, str] | None:
