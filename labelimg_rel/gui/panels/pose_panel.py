@@ -210,20 +210,22 @@ class _BagProgress:
     """A cancellable progress dialog while a ROS bag is read (text pose files are quick): it
     appears only when the read takes longer than half a second."""
 
-    def __init__(self, parent: QWidget, path: str) -> None:
-        self.parent, self.dialog = parent, None
+    def __init__(self, parent: QWidget | None, path: str) -> None:
+        self.parent = parent
+        self.dialog: QProgressDialog | None = None
         self.bag = is_bag(path)
 
     def __enter__(self) -> _BagProgress | None:
         if not self.bag:
             return None
-        self.dialog = QProgressDialog("Reading robot poses from the bag…", "Cancel", 0, 0,
-                                      self.parent)
-        self.dialog.setWindowModality(Qt.WindowModal)
-        self.dialog.setMinimumDuration(500)
+        self.dialog = dialog = QProgressDialog("Reading robot poses from the bag…", "Cancel", 0,
+                                               0, self.parent)
+        dialog.setWindowModality(Qt.WindowModality.WindowModal)
+        dialog.setMinimumDuration(500)
         return self
 
     def __call__(self, done: int, total: int) -> bool:
+        assert self.dialog is not None  # handed to the reader by __enter__ only for a bag
         self.dialog.setMaximum(max(total, 1))
         self.dialog.setValue(min(done, max(total, 1)))
         QApplication.processEvents()
