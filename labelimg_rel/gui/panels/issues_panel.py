@@ -59,7 +59,7 @@ class IssuesPanel(QWidget):
         self.list.clear()
         for issue in self.issues:
             item = QListWidgetItem(f"⚠ {issue.kind}: {issue.message}")
-            item.setData(Qt.UserRole, issue.kind)
+            item.setData(Qt.ItemDataRole.UserRole, issue.kind)
             self.list.addItem(item)
         self.list.blockSignals(False)
         n = len(self.issues)

@@ -33,7 +33,7 @@ class VersionsPanel(QWidget):
         self.list = QListWidget()
         self.list.setObjectName("versions_list")
         self.list.setWordWrap(True)
-        self.list.setTextElideMode(Qt.ElideNone)
+        self.list.setTextElideMode(Qt.TextElideMode.ElideNone)
         self.restore_button = QPushButton("Restore as an undo step")
         self.restore_button.setObjectName("restore_version")
         self.restore_button.setEnabled(False)
@@ -52,7 +52,7 @@ class VersionsPanel(QWidget):
         self.list.clear()
         for path, version in found:
             item = QListWidgetItem(describe(version))
-            item.setData(Qt.UserRole, (path, version.index))
+            item.setData(Qt.ItemDataRole.UserRole, (path, version.index))
             item.setToolTip(f"{version.path}\nSHA-256 {version.sha}…, {version.size} bytes")
             self.list.addItem(item)
         n = len(found)
@@ -68,5 +68,5 @@ class VersionsPanel(QWidget):
     def _restore_clicked(self) -> None:
         item = self.list.currentItem()
         if item is not None:
-            path, index = item.data(Qt.UserRole)
+            path, index = item.data(Qt.ItemDataRole.UserRole)
             self.restore_requested.emit(path, index)
