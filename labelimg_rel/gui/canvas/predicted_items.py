@@ -22,18 +22,18 @@ def _tag(text: str, parent: QGraphicsItem, pos: QPointF) -> QGraphicsSimpleTextI
     """A screen-sized white-on-violet tag at ``pos`` (scene coordinates)."""
     tag = QGraphicsSimpleTextItem(text, parent)
     tag.setBrush(QBrush(QColor(255, 255, 255)))
-    tag.setFlag(QGraphicsItem.ItemIgnoresTransformations)
+    tag.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
     tag.setPos(pos)
     tag.setTransform(QTransform.fromTranslate(2, -18))
     plate = QGraphicsRectItem(tag.boundingRect().adjusted(-2, -1, 2, 1), tag)
     plate.setBrush(QBrush(PREDICTED))
-    plate.setPen(QPen(Qt.NoPen))
-    plate.setFlag(QGraphicsItem.ItemStacksBehindParent)
+    plate.setPen(QPen(Qt.PenStyle.NoPen))
+    plate.setFlag(QGraphicsItem.GraphicsItemFlag.ItemStacksBehindParent)
     return tag
 
 
 def _pen(width: float) -> QPen:
-    pen = QPen(PREDICTED, width, Qt.DashLine)
+    pen = QPen(PREDICTED, width, Qt.PenStyle.DashLine)
     pen.setCosmetic(True)
     return pen
 
@@ -80,7 +80,8 @@ def item_at(scene: QGraphicsScene, pos: QPointF) -> PredictedBoxItem | Predicted
     """The topmost pending prediction under ``pos`` (scene coordinates); a relation wins over
     the box it starts in, as it is the smaller target."""
     found = []
-    for item in scene.items(pos):
+    for hit in scene.items(pos):
+        item: QGraphicsItem | None = hit
         while item is not None and not isinstance(item, (PredictedBoxItem,
                                                          PredictedRelationItem)):
             item = item.parentItem()  # a tag or its plate
