@@ -110,7 +110,7 @@ def open_reader(path: str) -> QImageReader:
             return QImageReader(path)  # it says why it cannot read
         buffer = QBuffer()
         buffer.setData(QByteArray(data))
-        buffer.open(QIODevice.ReadOnly)
+        buffer.open(QIODevice.OpenModeFlag.ReadOnly)
         reader = QImageReader(buffer)
         reader.keep_alive = buffer  # the device must outlive the reader
         return reader

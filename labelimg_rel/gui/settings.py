@@ -45,7 +45,8 @@ def folder_group(image_dir: str) -> str:
 
 class Preferences:
     def __init__(self) -> None:
-        self.qs = QSettings(QSettings.IniFormat, QSettings.UserScope, ORGANIZATION, APPLICATION)
+        self.qs = QSettings(QSettings.Format.IniFormat, QSettings.Scope.UserScope, ORGANIZATION,
+                            APPLICATION)
 
     def _bool(self, key: str, default: bool) -> bool:
         value = self.qs.value(key, default)
