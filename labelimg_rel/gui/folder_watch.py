@@ -94,7 +94,7 @@ class FolderWatch(QObject):
             return
         self._watcher.addPaths(self.folders)
         self.watching = self._watched_all()
-        self.images: set[str] = set()  # of the first folder (the image dir), as first listed
+        self.images = set()  # of the first folder (the image dir), as first listed
         self.snapshot = self._snapshot(self.folders, self.images)
         self._images_seen = set(self.images)
         self._poll.start(self._poll_ms)
