@@ -22,6 +22,7 @@ def _ask(parent: QWidget | None, title: str, text: str, info: str,
     choices = {}
     for choice, label, role in buttons:
         button = box.addButton(label, role)
+        assert button is not None  # a button made from a text and a role always is
         button.setObjectName(choice)
         choices[choice] = button
     box.setEscapeButton(choices[CANCEL])
