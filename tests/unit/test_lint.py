@@ -1,9 +1,10 @@
-"""The code stays ruff clean (rules in ruff.toml) and the core type-checks (mypy).
+"""The code stays ruff clean (rules in ruff.toml) and type-checks (mypy), gui/ included.
 
 The tools are found beside the running interpreter (a venv's bin/ or Scripts/), then on PATH, so
 CI's ``.venv/bin/python -m pytest`` runs them without an activated venv instead of skipping."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -48,8 +49,38 @@ def test_ruff_clean():
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-def test_core_type_checks():
-    """The Qt-free core (everything but gui/) type-checks, so its API says what it takes."""
-    result = _run("mypy", "--ignore-missing-imports", "--follow-imports=silent", "--exclude",
-                  "labelimg_rel/gui/", "labelimg_rel")
+# Being refactored on branches s1/s2/p25: their owners make these type-check as they move them,
+# and the lead empties this list after merging. Every other module, gui/ included, is checked.
+NOT_YET_TYPED = [
+    "gui/actions.py",
+    "gui/app.py",
+    "gui/canvas/camera_overlay.py",
+    "gui/canvas/canvas_flow.py",
+    "gui/canvas/carry.py",
+    "gui/canvas/carry_preview.py",
+    "gui/dialogs.py",
+    "gui/disk_follow.py",
+    "gui/export_dialog.py",
+    "gui/file_repairs.py",
+    "gui/main_window.py",
+    "gui/panels/calibration.py",
+    "gui/panels/files_panel.py",
+    "gui/panels/matrix_dock.py",
+    "gui/panels/predictions_dock.py",
+    "gui/panels/predictions_ranking.py",
+    "gui/panels/stats_dialog.py",
+    "gui/save_flow.py",
+    "gui/session.py",
+    "gui/versions.py",
+    "gui/window_layout.py",
+]
+
+
+def test_package_type_checks():
+    """The core and the GUI type-check (PyQt5's own stubs for Qt), so each API says what it
+    takes, and a misspelt Qt enum or a None Qt can return is found before a user meets it."""
+    excludes = [arg for path in NOT_YET_TYPED
+                for arg in ("--exclude", f"^labelimg_rel/{re.escape(path)}$")]
+    result = _run("mypy", "--ignore-missing-imports", "--follow-imports=silent", *excludes,
+                  "labelimg_rel")
     assert result.returncode == 0, result.stdout + result.stderr
