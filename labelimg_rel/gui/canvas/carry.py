@@ -43,6 +43,7 @@ class CarryForward(QObject):
         self.model, self.doc, self.editor, self.view = model, doc, editor, view
         self.camera, self.labels, self.report = camera, labels, report
         self.preview = CarryPreview(scene, view)
+        self._sequence: tuple[list[str], bool] | None = None  # (listing, looks like frames)
         self.action = QAction("Carry Labels &Forward to Unlabelled Frames", self)
         self.action.setCheckable(True)
         self.action.setChecked(prefs.flag("carry_forward", True))
@@ -62,8 +63,11 @@ class CarryForward(QObject):
         return self.model.boxes
 
     def enabled(self, dataset: Dataset | None) -> bool:
-        return self.action.isChecked() and dataset is not None and \
-            looks_like_sequence(dataset.images)
+        if not self.action.isChecked() or dataset is None:
+            return False
+        if self._sequence is None or self._sequence[0] is not dataset.images:  # once a listing
+            self._sequence = (dataset.images, looks_like_sequence(dataset.images))
+        return self._sequence[1]
 
     # ---- offering -------------------------------------------------------------------------
     def offer(self, previous: ImageAnnotation | None, previous_name: str | None,
