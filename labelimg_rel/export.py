@@ -20,6 +20,7 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import partial
+from typing import TypedDict
 
 import numpy as np
 
@@ -133,7 +134,17 @@ class ExportOptions:
     sgg_jpeg: bool = False  # convert non-JPEG frames for SGB's images/ (else placed as they are)
 
 
-def pose_options(session: PoseSession | None) -> dict[str, object]:
+class PoseFields(TypedDict, total=False):
+    """The ExportOptions fields a pose session sets."""
+
+    poses: PoseTrack
+    tolerance_ms: float
+    offset_ms: float
+    interpolate: bool
+    max_gap_ms: float | None
+
+
+def pose_options(session: PoseSession | None) -> PoseFields:
     """ExportOptions fields from a pose session: the sync the user sees is the one exported."""
     if session is None or session.track is None:
         return {}

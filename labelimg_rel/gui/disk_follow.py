@@ -10,18 +10,18 @@ next save asks whose version wins (the dataset's stamp still names what was load
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
+from collections.abc import Callable
 
 from PyQt5.QtCore import QObject, Qt, QTimer
 from PyQt5.QtWidgets import QApplication
 
-from ..dataset import FileStamp
+from ..dataset import Dataset, FileStamp
 from ..errors import AnnotationFileError
+from ..model import LabelSet
+from .document import AnnotationDocument
 from .folder_watch import FolderWatch
-
-if TYPE_CHECKING:
-    from ..dataset import Dataset
-    from .main_window import MainWindow
+from .panels.files_panel import FileListModel
+from .services import OpenFolder, StatusReporter
 
 ROWS_PER_TICK = 40  # file-list rows re-read per event-loop turn: a folder-wide rewrite
 RETRY_MS = 200  # the open image waits while a dialog or menu is open or a button is held
@@ -39,9 +39,23 @@ def _same(a: FileStamp | None, b: FileStamp | None) -> bool:
 
 
 class DiskFollow(QObject):
-    def __init__(self, w: MainWindow) -> None:
-        super().__init__(w)
-        self.w = w
+    """``reload_image()`` shows the open image as on disk; ``busy()`` is true while a gesture
+    that a reload would break is in progress (drawing a box); ``lost_note()`` is what the
+    reloaded file lost to another tool ("" if nothing)."""
+
+    def __init__(self, parent: QObject, doc: AnnotationDocument, folder: OpenFolder,
+                 files: FileListModel, labels: LabelSet, status: StatusReporter,
+                 reload_image: Callable[[], None], busy: Callable[[], bool],
+                 lost_note: Callable[[], str]) -> None:
+        super().__init__(parent)
+        self.doc = doc
+        self.folder = folder
+        self.files = files
+        self.labels = labels
+        self.status = status
+        self.reload_image = reload_image
+        self.busy = busy
+        self.lost_note = lost_note
         self.watch = FolderWatch(self)
         self.watch.changed.connect(self.files_changed)
         self.watch.images_changed.connect(self.images_changed)
@@ -57,15 +71,19 @@ class DiskFollow(QObject):
         self._source: str | None = None
         self._source_stamp: FileStamp | None = None
         self.reloads = 0  # the open image was reloaded from disk this many times
-        w.files_panel.model.modelReset.connect(self._dataset_changed)
-        w.doc.reset.connect(self._image_opened)
+        files.modelReset.connect(self._dataset_changed)
+        doc.reset.connect(self._image_opened)
 
     @property
     def dataset(self) -> Dataset | None:
-        return self.w.dataset
+        return self.folder.dataset
+
+    @property
+    def current(self) -> str | None:
+        return self.doc.name or None
 
     def _dataset_changed(self) -> None:
-        ds = self.w.files_panel.model.dataset
+        ds = self.files.dataset
         self._queue.clear()
         self._queued.clear()
         if ds is None:
@@ -80,7 +98,7 @@ class DiskFollow(QObject):
 
     def _image_opened(self) -> None:
         """Remember the file the open image was read from, and watch its names."""
-        doc, ds = self.w.doc, self.dataset
+        doc, ds = self.doc, self.dataset
         self._source = doc.source_path
         self._source_stamp = _stamp(doc.source_path)
         if ds is not None and doc.name:
@@ -93,7 +111,7 @@ class DiskFollow(QObject):
         if ds is None:
             return
         ds.refresh()  # the cached listing predates these files
-        current = self.w.current
+        current = self.current
         for stem in stems:
             for name in self._by_stem.get(stem, ()):
                 if name == current:
@@ -109,10 +127,11 @@ class DiskFollow(QObject):
         if added:
             parts.append(f"{len(added)} image{'s' if len(added) != 1 else ''} added")
         if removed:
-            gone = "" if self.w.current not in removed else f", {self.w.current} among them"
+            current = self.current
+            gone = "" if current not in removed else f", {current} among them"
             parts.append(f"{len(removed)} removed{gone}")
         if parts:
-            self.w.statusBar().showMessage(
+            self.status.message(
                 f"Image folder changed since opened: {' and '.join(parts)}; Ctrl+U lists it "
                 "anew", 15000)
 
@@ -122,20 +141,19 @@ class DiskFollow(QObject):
             self._queue.append(name)
 
     def _drain_some(self) -> None:
-        ds, model = self.dataset, self.w.files_panel.model
+        ds, model = self.dataset, self.files
         chunk, self._queue = self._queue[:ROWS_PER_TICK], self._queue[ROWS_PER_TICK:]
         self._queued.difference_update(chunk)
         if ds is not None:
             for name in chunk:
-                if name != self.w.current or not self.w.doc.is_dirty():
-                    model.set_info(name, ds.info(name, self.w.labels))
+                if name != self.current or not self.doc.is_dirty():
+                    model.set_info(name, ds.info(name, self.labels))
         if not self._queue:
             self._drain.stop()
 
     def changed_since_opened(self) -> bool:
         """The open image's files are not what the window read or last saved."""
-        w, ds = self.w, self.dataset
-        name = w.current
+        ds, doc, name = self.dataset, self.doc, self.current
         if ds is None or name is None:
             return False
         try:
@@ -143,37 +161,38 @@ class DiskFollow(QObject):
                 return True
         except AnnotationFileError:
             return True
-        if ds.annotation_path(name) != w.doc.source_path:
+        if ds.annotation_path(name) != doc.source_path:
             return True  # a file appeared that now wins, or the one read is gone
-        if w.doc.source_path in (None, ds.save_path(name)) or w.doc.source_path != self._source:
+        if doc.source_path in (None, ds.save_path(name)) or doc.source_path != self._source:
             return False  # read from (or saved to) the save target: its stamp above covers it
-        return not _same(self._source_stamp, _stamp(w.doc.source_path))
+        return not _same(self._source_stamp, _stamp(doc.source_path))
 
     def check_current(self) -> None:
         """Reload the open image if it changed on disk and has no unsaved edits; with edits,
         keep them and say that the save will ask."""
-        w = self.w
-        if w.current is None or self.dataset is None:
+        doc, ds, name = self.doc, self.dataset, self.current
+        if name is None or ds is None:
             return
-        if QApplication.activeModalWidget() is not None or w.scene.drawing or \
+        if QApplication.activeModalWidget() is not None or self.busy() or \
                 QApplication.activePopupWidget() is not None or \
-                QApplication.mouseButtons() != Qt.NoButton:
+                QApplication.mouseButtons() != Qt.MouseButton.NoButton:
             self._retry.start(RETRY_MS)  # not in the middle of a question or a drag
             return
         if not self.changed_since_opened():
             return
-        shown = os.path.basename(w.doc.source_path or self.dataset.save_path(w.current))
-        if w.doc.is_dirty():
-            w.statusBar().showMessage(f"{shown} changed on disk: your edits are kept, the "
-                                      "save will ask whose version wins", 10000)
-            self._source_stamp = _stamp(w.doc.source_path)  # said once per change
+        shown = os.path.basename(doc.source_path or ds.save_path(name))
+        if doc.is_dirty():
+            self.status.message(f"{shown} changed on disk: your edits are kept, the save "
+                                "will ask whose version wins", 10000)
+            self._source_stamp = _stamp(doc.source_path)  # said once per change
             return
         self.reloads += 1
-        w.reload_current()
-        shown = os.path.basename(w.doc.source_path or shown)
-        lost = w.repairs.lost_message()  # what the other tool dropped, if it did
-        w.statusBar().showMessage(lost or f"{shown} changed on disk (another program or "
-                                          "annotator): reloaded", 15000)
-        if w.current is not None:
-            self._enqueue(w.current)  # its file-list row follows the file too
+        self.reload_image()
+        shown = os.path.basename(doc.source_path or shown)
+        lost = self.lost_note()  # what the other tool dropped, if it did
+        self.status.message(lost or f"{shown} changed on disk (another program or "
+                                    "annotator): reloaded", 15000)
+        current = self.current
+        if current is not None:
+            self._enqueue(current)  # its file-list row follows the file too
             self._drain.start()

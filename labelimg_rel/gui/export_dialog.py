@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import importlib.util
 import os
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from dataclasses import replace
 
 from PyQt5.QtCore import Qt
 from PyQt5.QtWidgets import (
@@ -42,9 +43,8 @@ from ..export import (
 )
 from ..model import LabelSet
 from ..pose_session import PoseSession
-
-if TYPE_CHECKING:
-    from .main_window import MainWindow
+from .services import StatusReporter
+from .session import Session
 
 
 def confirm_output_dir(parent: QWidget | None, out_dir: str, inputs: list[str]) -> bool:
@@ -65,8 +65,9 @@ def confirm_output_dir(parent: QWidget | None, out_dir: str, inputs: list[str]) 
         parent, "Replace previous export",
         f"Replace the previous export in {os.path.abspath(out_dir)}?\n\n"
         "It is replaced whole once the new export is complete.",
-        QMessageBox.Yes | QMessageBox.No, QMessageBox.No)
-    return answer == QMessageBox.Yes
+        QMessageBox.StandardButtons(QMessageBox.StandardButton.Yes)
+        | QMessageBox.StandardButton.No, QMessageBox.StandardButton.No)
+    return answer == QMessageBox.StandardButton.Yes
 
 
 class ExportDialog(QDialog):
@@ -89,7 +90,9 @@ class ExportDialog(QDialog):
         self.test_fraction.setRange(0.0, 1.0)
         self.test_fraction.setSingleStep(0.05)
         self.test_fraction.setValue(DEFAULT_TEST_FRACTION)  # as the command line
-        buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel, parent=self)
+        buttons = QDialogButtonBox(
+            QDialogButtonBox.StandardButtons(QDialogButtonBox.StandardButton.Ok)
+            | QDialogButtonBox.StandardButton.Cancel, parent=self)
         buttons.accepted.connect(self.accept)
         buttons.rejected.connect(self.reject)
         form = QFormLayout(self)
@@ -120,10 +123,11 @@ class ExportDialog(QDialog):
                 ) -> ExportOptions:
         """The export options, with the pose dock's track and sync settings as they are, and
         the window's camera (robot_pixel)."""
-        return ExportOptions(only_verified=self.only_verified.isChecked(),
-                             include_unlabelled=self.include_unlabelled.isChecked(),
-                             sgg=self.sgg.isChecked(), test_fraction=self.test_fraction.value(),
-                             camera=camera, **pose_options(poses))
+        chosen = ExportOptions(only_verified=self.only_verified.isChecked(),
+                               include_unlabelled=self.include_unlabelled.isChecked(),
+                               sgg=self.sgg.isChecked(),
+                               test_fraction=self.test_fraction.value(), camera=camera)
+        return replace(chosen, **pose_options(poses))
 
 
 def run_export(parent: QWidget, dataset: Dataset, out_dir: str, labels: LabelSet,
@@ -131,7 +135,7 @@ def run_export(parent: QWidget, dataset: Dataset, out_dir: str, labels: LabelSet
     """Export with a progress dialog; None when cancelled. Raises AnnotationFileError/OSError."""
     progress = QProgressDialog("Exporting Visual Genome…", "Cancel", 0, len(dataset.images),
                                parent)
-    progress.setWindowModality(Qt.WindowModal)
+    progress.setWindowModality(Qt.WindowModality.WindowModal)
     progress.setMinimumDuration(300)
 
     def step(done: int, total: int) -> bool:
@@ -151,33 +155,52 @@ def run_export(parent: QWidget, dataset: Dataset, out_dir: str, labels: LabelSet
         progress.deleteLater()
 
 
-def ask_and_export(w: MainWindow) -> None:
-    """File → Export: the dialog (it checks the folder or refuses), then the export."""
-    if w.dataset is None or not w.maybe_save():
-        return
-    dlg = ExportDialog(w, w.session.export_dir(), w.session.inputs())
-    if dlg.exec_() == ExportDialog.Accepted:
-        export_to(w, dlg.out_dir(), dlg.options(w.pose_panel.session, w.camera.camera))
+class ExportFlow:
+    """File → Export for the session's folder. ``leave_image()`` saves (or asks about) the open
+    image's edits first, False to stay; ``poses()`` and ``camera()`` give the pose dock's
+    session and the window's camera as they are at export time."""
 
+    def __init__(self, parent: QWidget, session: Session, labels: LabelSet,
+                 status: StatusReporter, leave_image: Callable[[], bool],
+                 poses: Callable[[], PoseSession | None],
+                 camera: Callable[[], Camera | None]) -> None:
+        self.parent = parent
+        self.session = session
+        self.labels = labels
+        self.status = status
+        self.leave_image = leave_image
+        self.poses = poses
+        self.camera = camera
+        self.last_export: ExportSummary | None = None  # tests, scripts
 
-def export_to(w: MainWindow, out_dir: str, opts: ExportOptions) -> None:
-    """Export the open folder to ``out_dir``, saying in the window what happened."""
-    assert w.dataset is not None
-    try:
-        summary = run_export(w, w.dataset, out_dir, w.labels, opts)
-    except AnnotationFileError as exc:
-        w.report_error("Export failed", f"{exc}\n\nNo partial export was left behind.")
-        return
-    if summary is None:
-        w.statusBar().showMessage("Export cancelled; nothing was written", 6000)
-        return
-    w.prefs.remember_folder(w.dataset.image_dir, export_dir=os.path.abspath(out_dir))
-    text = (f"Exported {summary.images} images, {summary.boxes} objects, "
-            f"{summary.relations} relationships to {summary.out_dir}")
-    if summary.skipped:
-        w.report_error("Export finished with skipped images",
-                       text + f"\n\nSkipped {len(summary.skipped)}:\n"
-                       + "\n".join(summary.skipped[:20]))
-    else:
-        w.statusBar().showMessage(text, 8000)
-    w.last_export = summary
+    def ask_and_export(self) -> None:
+        """The dialog (it checks the folder or refuses), then the export."""
+        if self.session.dataset is None or not self.leave_image():
+            return
+        dlg = ExportDialog(self.parent, self.session.export_dir(), self.session.inputs())
+        if dlg.exec_() == QDialog.DialogCode.Accepted:
+            self.export_to(dlg.out_dir(), dlg.options(self.poses(), self.camera()))
+
+    def export_to(self, out_dir: str, opts: ExportOptions) -> None:
+        """Export the open folder to ``out_dir``, saying in the window what happened."""
+        dataset = self.session.dataset
+        assert dataset is not None
+        try:
+            summary = run_export(self.parent, dataset, out_dir, self.labels, opts)
+        except AnnotationFileError as exc:
+            self.status.error("Export failed", f"{exc}\n\nNo partial export was left behind.")
+            return
+        if summary is None:
+            self.status.message("Export cancelled; nothing was written", 6000)
+            return
+        self.session.prefs.remember_folder(dataset.image_dir,
+                                           export_dir=os.path.abspath(out_dir))
+        text = (f"Exported {summary.images} images, {summary.boxes} objects, "
+                f"{summary.relations} relationships to {summary.out_dir}")
+        if summary.skipped:
+            self.status.error("Export finished with skipped images",
+                              text + f"\n\nSkipped {len(summary.skipped)}:\n"
+                              + "\n".join(summary.skipped[:20]))
+        else:
+            self.status.message(text, 8000)
+        self.last_export = summary

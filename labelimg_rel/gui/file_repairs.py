@@ -14,41 +14,48 @@ Nothing here writes a file: the fix changes the document, the user saves it as a
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QObject, Qt
-from PyQt5.QtWidgets import QMessageBox
+from PyQt5.QtWidgets import QMessageBox, QWidget
 
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation
 from ..relations_lost import RelationsLost, find_relations_lost, restore_relations
 from ..review import Issue
+from .document import AnnotationDocument
+from .panels.issues_panel import IssuesPanel
 from .restore_commands import ForgetRepeats, ReplaceAnnotation
-
-if TYPE_CHECKING:
-    from .main_window import MainWindow
+from .services import OpenFolder, StatusReporter
 
 LOST, REPEATED, NO_ENTRY = "relations_lost", "duplicate relation", "no_entry"
 
 
 class FileRepairs(QObject):
-    def __init__(self, w: MainWindow) -> None:
-        super().__init__(w)
-        self.w = w
+    """Reads the open image for the window (:meth:`load`), lists the file's faults in the
+    Issues dock's file section and fixes them when its Fix is pressed."""
+
+    def __init__(self, parent: QWidget, doc: AnnotationDocument, folder: OpenFolder,
+                 issues: IssuesPanel, status: StatusReporter) -> None:
+        super().__init__(parent)
+        self.parent_widget = parent  # what the report box is shown over
+        self.doc = doc
+        self.folder = folder
+        self.issues = issues
+        self.status = status
         self.lost: RelationsLost | None = None
         self.repeats: list[str] = []  # the open file's repeated relations (kept once); live
         self._loaded: tuple[str, list[str]] | None = None  # what load() found, for reset
         self.last_report: list[str] = []  # per box, after the last restore (also shown)
         self.report_box: QMessageBox | None = None
-        w.doc.reset.connect(self._opened)
-        w.doc.edited.connect(self._show)
-        w.issues_panel.fix_requested.connect(self.fix)
+        doc.reset.connect(self._opened)
+        doc.edited.connect(self._show)
+        issues.fix_requested.connect(self._fix_requested)
 
     # ---- reading ----------------------------------------------------------------------------
     def load(self, name: str) -> tuple[ImageAnnotation | None, str | None]:
         """The dataset's reading of ``name``; a VOC file whose only fault is a repeated
         identical relation opens with each relation once (noted) instead of read-only."""
-        ds = self.w.dataset
+        ds = self.folder.dataset
         assert ds is not None
         repeats: list[str] = []
         self._loaded = (name, repeats)  # also when the file turns out unreadable
@@ -67,14 +74,14 @@ class FileRepairs(QObject):
 
     def _opened(self) -> None:
         """After a load (or a whole-model undo step): what the file lost, what it repeats."""
-        doc, ds = self.w.doc, self.w.dataset
+        doc, ds = self.doc, self.folder.dataset
         if self._loaded is not None:  # the image was just read
             name, repeats = self._loaded
             self._loaded = None
             self.repeats[:] = repeats if name == doc.name else []
             if self.repeats:
                 n = len(self.repeats)
-                self.w.statusBar().showMessage(
+                self.status.message(
                     f"{os.path.basename(doc.source_path or '')} repeats {n} identical "
                     f"relation{'s' if n != 1 else ''}: shown once (Issues dock: Fix)", 10000)
         elif not doc.name:
@@ -87,7 +94,7 @@ class FileRepairs(QObject):
             self.lost = find_relations_lost(ann, path, image_dirs=[ds.image_dir],
                                             image_name=doc.name)
             if self.lost is not None:
-                self.w.statusBar().showMessage(self.lost_message(), 15000)
+                self.status.message(self.lost_message(), 15000)
         self._show()
 
     def lost_message(self) -> str:
@@ -98,7 +105,7 @@ class FileRepairs(QObject):
         lost = self.lost
         assert lost is not None
         n = len(lost.restorable)
-        name = os.path.basename(self.w.doc.source_path or "")
+        name = os.path.basename(self.doc.source_path or "")
         more = f" ({lost.unplaceable} more name boxes no longer there)" if lost.unplaceable \
             else ""
         return (f"{name} was saved by another tool without relations: {n} relation"
@@ -109,13 +116,13 @@ class FileRepairs(QObject):
         """The same, short enough for the status bar beside the session paths."""
         assert self.lost is not None
         n = len(self.lost.restorable)
-        return (f"{os.path.basename(self.w.doc.source_path or '')} was saved by another tool "
+        return (f"{os.path.basename(self.doc.source_path or '')} was saved by another tool "
                 f"without relations: {n} relation{'s' if n != 1 else ''} can be restored "
                 "(Issues dock: Fix)")
 
     def _show(self) -> None:
         issues = []
-        ds, doc = self.w.dataset, self.w.doc
+        ds, doc = self.folder.dataset, self.doc
         note = ds.notes.get(doc.name) if ds is not None and doc.name else None
         if note and doc.source_path:  # a reference JSON holding only other images' entries
             issues.append(Issue(NO_ENTRY, f"{os.path.basename(doc.source_path)} {note}: "
@@ -130,15 +137,18 @@ class FileRepairs(QObject):
                                 + (" …" if n > 3 else "") + ". Fix writes each once."))
         texts = {LOST: "Fix: restore the lost relations", REPEATED: "Fix: keep each relation once"}
         fixable = [i for i in issues if i.kind in texts]
-        self.w.issues_panel.set_file_issues(
+        self.issues.set_file_issues(
             issues, "" if not fixable else texts[fixable[0].kind] if len(fixable) == 1
             else "Fix the selected issue")
 
     # ---- fixing -----------------------------------------------------------------------------
+    def _fix_requested(self, kind: str) -> None:
+        self.fix(kind)
+
     def fix(self, kind: str) -> bool:
-        doc = self.w.doc
+        doc = self.doc
         if doc.ann is None or doc.read_only:
-            self.w.statusBar().showMessage("This image is read-only", 4000)
+            self.status.message("This image is read-only", 4000)
             return False
         if kind not in (LOST, REPEATED):  # an issue without a fix was selected: the first fix
             kind = LOST if self.lost is not None else REPEATED
@@ -147,13 +157,13 @@ class FileRepairs(QObject):
         if kind == REPEATED and self.repeats:
             n = len(self.repeats)
             doc.push(ForgetRepeats(doc, self.repeats, self.repeats))
-            self.w.statusBar().showMessage(f"{n} repeated relation(s) kept once: Ctrl+S writes "
+            self.status.message(f"{n} repeated relation(s) kept once: Ctrl+S writes "
                                            "the file so (Ctrl+Z undoes)", 8000)
             return True
         return False
 
     def restore_lost(self) -> bool:
-        doc, lost = self.w.doc, self.lost
+        doc, lost = self.doc, self.lost
         assert doc.ann is not None and lost is not None
         restored = restore_relations(doc.ann, lost)
         n = len(lost.restorable)
@@ -162,7 +172,7 @@ class FileRepairs(QObject):
         self.last_report = [m.describe() for m in lost.matches]
         summary = (f"Restored {n} relation(s) onto {matched} of {len(lost.matches)} boxes "
                    f"from version #{lost.version.index}: Ctrl+S writes them, Ctrl+Z undoes")
-        self.w.statusBar().showMessage(summary, 15000)
+        self.status.message(summary, 15000)
         self._report(summary)
         return True
 
@@ -170,11 +180,12 @@ class FileRepairs(QObject):
         """The per-box matching, in a box that does not take the keys from the canvas."""
         if self.report_box is not None:
             self.report_box.close()
-        box = self.report_box = QMessageBox(QMessageBox.Information, "Relations restored",
-                                            summary, QMessageBox.Ok, self.w)
+        box = self.report_box = QMessageBox(
+            QMessageBox.Icon.Information, "Relations restored", summary,
+            QMessageBox.StandardButton.Ok, self.parent_widget)
         box.setInformativeText("\n".join(f"• {line}" for line in self.last_report))
-        box.setAttribute(Qt.WA_DeleteOnClose)
-        box.setAttribute(Qt.WA_ShowWithoutActivating)
-        box.setWindowModality(Qt.NonModal)
+        box.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        box.setAttribute(Qt.WidgetAttribute.WA_ShowWithoutActivating)
+        box.setWindowModality(Qt.WindowModality.NonModal)
         box.finished.connect(lambda _r: setattr(self, "report_box", None))
         box.show()

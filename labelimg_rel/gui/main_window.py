@@ -13,10 +13,13 @@ from PyQt5.QtGui import QCloseEvent, QColor, QPixmap
 from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QUndoView
 
 from ..atomic import sweep_folders
+from ..autosave import Autosave
 from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
+from ..export import ExportOptions, ExportSummary
 from ..model import ImageAnnotation, LabelSet
 from ..review import flag_message, review
+from ..selection import Selection
 from ..view_state import BoxVisibility, ReviewOptions, Suggestions
 from .actions import build_actions
 from .canvas.camera_overlay import install as install_camera
@@ -26,8 +29,9 @@ from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
 from .document import UNKNOWN, AnnotationDocument
 from .editing import EditController
-from .export_dialog import ask_and_export, export_to
+from .export_dialog import ExportFlow
 from .image_loader import ImageLoader, header_size, view_target
+from .model_bindings import bind_autosave, bind_scene_selection
 from .panels.calibration import install as install_calibration
 from .panels.files_panel import FilesPanel
 from .panels.issues_panel import IssuesPanel
@@ -37,9 +41,10 @@ from .panels.pose_panel import PosePanel
 from .panels.predictions_dock import install as install_predictions
 from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
+from .services import StatusReporter
 from .session import Session
 from .settings import Preferences
-from .shared_folder import install as install_shared_folder
+from .shared_folder import build_shared_folder
 from .window_layout import (
     FittingStatusBar,
     apply_default_geometry,
@@ -62,12 +67,14 @@ class MainWindow(QMainWindow):
         self.loader = ImageLoader(self)
         self.labels = labels
         self.prefs = prefs or Preferences()
-        self.dataset: Dataset | None = None
         self.doc = AnnotationDocument(self)
         self.suggestions = Suggestions()
         self.visibility = BoxVisibility()
+        self.selection = Selection()
+        self.autosave = Autosave(self.prefs)  # the preference; the menu toggle shows it
         self.review_options = ReviewOptions(geometry=self.prefs.flag("geometry_check", False))
         self.scene = AnnotationScene(self.doc, labels.classes, self.suggestions, self.visibility)
+        bind_scene_selection(self.scene, self.selection)
         self.view = CanvasView(self.scene)
         self.setCentralWidget(self.view)
         self.editor = EditController(self.doc, self.scene, labels, self, self.suggestions)
@@ -87,18 +94,32 @@ class MainWindow(QMainWindow):
         arrange_docks(self, predicates_dock, [files_dock, objects_dock, self.issues_dock,
                                               self.pose_dock], [self.history_dock])
         self.matrix_dock = attach_matrix(self, predicates_dock)
-        self.saver = SaveFlow(self)
-        self.session = Session(self)
         self.setStatusBar(FittingStatusBar(self))
+        self.status = StatusReporter(self, self.statusBar())
+        files = self.files_panel.model
+        self.session = Session(self.prefs, self.doc, files, self.pose_panel, self.status,
+                               lambda: self.saver.save(leaving=True), self.reload_current,
+                               self.load_poses)
+        self.saver = SaveFlow(self, self.doc, self.session, files, labels, self.status,
+                              self.autosave, self.pose_panel.position_for, self.reload_current)
+        self.exporter = ExportFlow(self, self.session, labels, self.status, self.maybe_save,
+                                   lambda: self.pose_panel.session, lambda: self.camera.camera)
         self.zoom_label = QLabel()
         self.statusBar().addPermanentWidget(self.session.label)
         self.statusBar().addPermanentWidget(self.zoom_label)
         self.statusBar().elastic = self.session.label  # paths give way to messages
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
+        bind_autosave(self.acts.autosave, self.autosave)
+        self.session.attach_format_toggle(self.acts.reference_format)
         self.carry = install_carry(self)
-        install_shared_folder(self)  # .disk follows the folder, .repairs, .versions
+        shared = build_shared_folder(self, self.doc, self.session, files, self.issues_panel,
+                                     labels, self.status, self.reload_current,
+                                     lambda: self.scene.drawing)
+        self.disk, self.repairs, self.versions = shared.disk, shared.repairs, shared.versions
+        self._place_versions()
         self.camera = install_camera(self)
-        self.camera.changed.append(self.session.show)  # the status bar names the camera file
+        # The status bar names the camera file.
+        self.camera.changed.append(lambda: self.session.set_camera(self.camera.path))
         self.calibration = install_calibration(self)
         self.predictions = install_predictions(self)
         # Tall panels scroll in their dock: none may push the window past a 768 px screen.
@@ -121,7 +142,29 @@ class MainWindow(QMainWindow):
         """The open image's name: the document's, so window and document never disagree."""
         return self.doc.name or None
 
+    @property
+    def dataset(self) -> Dataset | None:
+        """The open image folder: the session's."""
+        return self.session.dataset
+
+    @property
+    def last_error(self) -> str | None:
+        return self.status.last_error
+
+    @property
+    def last_export(self) -> ExportSummary | None:
+        return self.exporter.last_export
+
     # ---- construction ---------------------------------------------------------------------
+    def _place_versions(self) -> None:
+        """The Versions dock tabbed with the undo history; Ctrl+H in the Edit menu."""
+        versions = self.versions
+        self.tabifyDockWidget(self.history_dock, versions.dock)
+        self.history_dock.raise_()
+        self.addAction(versions.action)
+        self.acts.menu("edit").addAction(versions.action)
+        self.acts.menu("view").addAction(versions.dock.toggleViewAction())
+
     def _dock(self, title: str, widget) -> QDockWidget:  # noqa: ANN001 - placed by arrange_docks
         dock = QDockWidget(title, self)
         dock.setObjectName(title.lower() + "_dock")
@@ -142,7 +185,7 @@ class MainWindow(QMainWindow):
         self.scene.relation_requested.connect(self.editor.create_relation)
         self.scene.box_double_clicked.connect(self.editor.relabel)
         self.scene.picks_changed.connect(self._update_pair)
-        self.scene.selectionChanged.connect(self._scene_selection_changed)
+        self.selection.observe(self._selection_changed)
         self.view.number_pressed.connect(self.editor.relate_picked_number)
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
@@ -157,7 +200,7 @@ class MainWindow(QMainWindow):
         rp.delete_clicked.connect(lambda: self.editor.delete_relations(rp.selected_ids()))
         rp.model.predicate_edited.connect(self.editor.set_predicate)
         rp.relations_selected.connect(self._panel_selection_changed)
-        self.objects_panel.box_clicked.connect(lambda bid: self.scene.select_only([bid]))
+        self.objects_panel.box_clicked.connect(lambda bid: self.selection.set([bid]))
         self.files_panel.activated.connect(self.open_image)
         self.loader.ready.connect(self._image_loaded)  # a preview, then the full image
         self.loader.failed.connect(self._mark_undecodable)
@@ -178,7 +221,7 @@ class MainWindow(QMainWindow):
         except AnnotationFileError as exc:
             self.report_error("Cannot open folder", str(exc))
             return False
-        self.dataset = dataset
+        self.session.dataset = dataset
         sweep_folders(dataset.image_dir, dataset.save_dir)  # our stale temps, once a session
         self.doc.unload()  # the previous folder's image is not this folder's
         self.loader.clear()
@@ -325,10 +368,10 @@ class MainWindow(QMainWindow):
             self.load_poses(path)
 
     def export_dialog(self) -> None:
-        ask_and_export(self)
+        self.exporter.ask_and_export()
 
-    def export_to(self, out_dir: str, opts) -> None:  # noqa: ANN001 - ExportOptions
-        export_to(self, out_dir, opts)
+    def export_to(self, out_dir: str, opts: ExportOptions) -> None:
+        self.exporter.export_to(out_dir, opts)
 
     def _poses_synced(self) -> None:
         self.files_panel.model.set_unmatched(self.pose_panel.unmatched_names())
@@ -350,10 +393,10 @@ class MainWindow(QMainWindow):
         return self.saver.before_leaving(ask)
 
     def _set_autosave(self, on: bool) -> None:
-        self.prefs.autosave = on
+        self.autosave.set(on)
 
     def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802
-        if not self.maybe_save(ask=not self.acts.autosave.isChecked()):
+        if not self.maybe_save(ask=not self.autosave.on):
             event.ignore()
             return
         self.session.remember_image()
@@ -370,12 +413,7 @@ class MainWindow(QMainWindow):
     # ---- reactions ------------------------------------------------------------------------
     def report_error(self, title: str, text: str) -> QMessageBox:
         """Errors are dialogs, never crashes; non-blocking so work and tests carry on."""
-        box = QMessageBox(QMessageBox.Warning, title, text, QMessageBox.Ok, self)
-        box.setAttribute(Qt.WA_DeleteOnClose)
-        box.open()
-        self.last_error = text
-        self.statusBar().showMessage(f"{title}: {text.splitlines()[0]}", 10000)
-        return box
+        return self.status.error(title, text)
 
     def start_drawing(self) -> None:
         if self.doc.read_only or self.doc.ann is None:
@@ -429,18 +467,16 @@ class MainWindow(QMainWindow):
                                          "is the next with issues", 6000)
 
     def _issue_selected(self, relation_ids: list[int], box_ids: list[int]) -> None:
-        self.scene.select_only(box_ids=[] if relation_ids else box_ids,
-                               relation_ids=relation_ids)
+        self.selection.set([] if relation_ids else box_ids, relation_ids)
         self.relations_panel.select_ids(relation_ids, emit=False)
 
     def _relabel_selected(self) -> None:
-        boxes = self.scene.selected_box_ids()
+        boxes = self.selection.boxes
         if boxes:
             self.editor.relabel(boxes[0])
 
     def _reverse_selected(self) -> None:
-        self.editor.reverse(self.scene.selected_relation_ids()
-                            or self.relations_panel.selected_ids())
+        self.editor.reverse(self.selection.relations or self.relations_panel.selected_ids())
 
     def _allow_overwrite(self) -> None:
         if self.doc.read_only:
@@ -492,10 +528,10 @@ class MainWindow(QMainWindow):
 
     def _update_pair(self) -> None:
         self.relations_panel.show_pair(self.doc.ann, self.scene.picks, self.scene.pair(),
-                                       self.scene.selected_relation_ids())
+                                       self.selection.relations)
 
-    def _scene_selection_changed(self) -> None:
-        boxes, rels = self.scene.selected_box_ids(), self.scene.selected_relation_ids()
+    def _selection_changed(self) -> None:
+        boxes, rels = self.selection.boxes, self.selection.relations
         rp = self.relations_panel
         if boxes or not rels:  # a selected relation keeps the box filter it was picked from
             rp.set_focus_boxes(set(boxes))
@@ -505,7 +541,7 @@ class MainWindow(QMainWindow):
         self._update_pair()
 
     def _panel_selection_changed(self, relation_ids: list[int]) -> None:
-        self.scene.select_only(relation_ids=relation_ids)
+        self.selection.set(relations=relation_ids)
         ann = self.doc.ann
         if ann is not None and len(relation_ids) == 1 and relation_ids[0] in ann.relations:
             rel = ann.relations[relation_ids[0]]

@@ -14,17 +14,19 @@ files to the reference tool saves that folder as ``<stem>.json``; every other fo
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
+from collections.abc import Callable
 
 from PyQt5.QtCore import QSize, Qt
 from PyQt5.QtGui import QResizeEvent
-from PyQt5.QtWidgets import QLabel, QSizePolicy
+from PyQt5.QtWidgets import QAction, QLabel, QSizePolicy
 
 from ..dataset import SAVE_FORMATS, Dataset, FileStamp
 from ..errors import AnnotationFileError
-
-if TYPE_CHECKING:
-    from .main_window import MainWindow
+from .document import AnnotationDocument
+from .panels.files_panel import FileListModel
+from .panels.pose_panel import PosePanel
+from .services import StatusReporter
+from .settings import Preferences
 
 PART_WIDTH = 150  # px per path in the status bar: three fit beside the zoom at 1366x768
 FORMAT_NAMES = {"voc": "VOC + relations (.xml)", "reference": "reference JSON (.json)"}
@@ -40,7 +42,7 @@ class SessionLabel(QLabel):
         super().__init__()
         self._parts: list[tuple[str, str]] = []
         self._suffix = ""
-        self.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Preferred)
+        self.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Preferred)
         self.setMinimumWidth(1)  # it may shrink to nothing: its text follows its width
 
     def show_session(self, image_dir: str | None, save_dir: str | None,
@@ -53,7 +55,8 @@ class SessionLabel(QLabel):
             return
         same = save_dir is None or os.path.abspath(save_dir) == os.path.abspath(image_dir)
         parts = [("Images", os.path.abspath(image_dir)),
-                 ("Save", "beside the images" if same else os.path.abspath(save_dir)),
+                 ("Save", "beside the images" if same or save_dir is None
+                  else os.path.abspath(save_dir)),
                  ("Poses", os.path.abspath(poses) if poses else "none")]
         if camera:
             parts.append(("Camera", os.path.abspath(camera)))
@@ -69,7 +72,8 @@ class SessionLabel(QLabel):
         for title, value in self._parts:
             if title == "Camera":  # the file's name says which camera: keep it whole
                 value = os.path.basename(value)
-            shown.append(f"{title}: {metrics.elidedText(value, Qt.ElideLeft, part_width)}")
+            elided = metrics.elidedText(value, Qt.TextElideMode.ElideLeft, part_width)
+            shown.append(f"{title}: {elided}")
         return "   ".join(shown) + self._suffix
 
     def full_width(self) -> int:
@@ -92,34 +96,60 @@ class SessionLabel(QLabel):
         if text != self.text():
             self.setText(text)
 
-    def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802
+    def resizeEvent(self, event: QResizeEvent | None) -> None:  # noqa: N802
         super().resizeEvent(event)
         self._elide()
 
 
 class Session:
-    """The window's folder, save dir and pose file, kept consistent and remembered per folder."""
+    """The window's folder (its Dataset), save dir and pose file, kept consistent and
+    remembered per folder. ``save_open_image()`` saves the open image's edits before the save
+    format changes (False: the user stayed); ``reload_image()`` shows the open image as on
+    disk; ``load_poses(path, pick)`` loads a pose file for the folder."""
 
-    def __init__(self, window: MainWindow) -> None:
-        self.w = window
+    def __init__(self, prefs: Preferences, doc: AnnotationDocument, files: FileListModel,
+                 poses: PosePanel, status: StatusReporter,
+                 save_open_image: Callable[[], bool], reload_image: Callable[[], None],
+                 load_poses: Callable[[str, dict[str, str] | None], bool]) -> None:
+        self.prefs = prefs
+        self.doc = doc
+        self.files = files
+        self.poses = poses
+        self.status = status
+        self.save_open_image = save_open_image
+        self.reload_image = reload_image
+        self.load_poses = load_poses
+        self.dataset: Dataset | None = None  # the open image folder
         self.label = SessionLabel()
         self.poses_path: str | None = None  # the loaded pose file
         self.poses_owner: str | None = None  # the image folder it was loaded for
         self.pose_pick: dict[str, str] = {}  # its bag topic/frame, if it is a bag
+        self.camera_path: str | None = None  # the camera file in use (named in the label)
+        self.format_toggle: QAction | None = None  # File → Save in Reference JSON Format
         self.label.show_session(None, None, None)
+
+    def attach_format_toggle(self, toggle: QAction) -> None:
+        """The menu toggle that shows the open folder's save format (its trigger calls
+        :meth:`set_save_format`)."""
+        self.format_toggle = toggle
+        self.show()
+
+    def set_camera(self, path: str | None) -> None:
+        self.camera_path = path
+        self.show()
 
     def save_dir_for(self, image_dir: str, explicit: str | None) -> tuple[str | None, str]:
         """The save dir to open ``image_dir`` with (None = beside the images) and a note."""
         if explicit:
             return explicit, ""
-        remembered = self.w.prefs.folder(image_dir).save_dir
+        remembered = self.prefs.folder(image_dir).save_dir
         if not remembered or os.path.isdir(remembered):
             return remembered or None, ""
         return None, f"The remembered save dir {remembered} is gone: saving beside the images"
 
     def save_format_for(self, image_dir: str) -> str:
         """The format this folder was last saved in ("voc" when never chosen)."""
-        remembered = self.w.prefs.folder(image_dir).save_format
+        remembered = self.prefs.folder(image_dir).save_format
         return remembered if remembered in SAVE_FORMATS else "voc"
 
     def dataset_for(self, image_dir: str, save_dir: str | None) -> Dataset:
@@ -135,46 +165,48 @@ class Session:
         reference save of that image). Then the image is reloaded, so the file shown is the one
         the next save writes. False (old format kept) when there is no folder or the user
         cancels the save."""
-        w, old = self.w, self.w.dataset
+        old = self.dataset
         if old is None or save_format == old.save_format:
             if old is None and save_format != "voc":
-                w.statusBar().showMessage("Open a folder first: the save format is chosen per "
-                                          "image folder", 5000)
+                self.status.message("Open a folder first: the save format is chosen per "
+                                    "image folder", 5000)
             self.show()
             return old is not None
         new = Dataset(old.image_dir, old.save_dir, save_format=save_format)
-        name = w.current
+        name = self.doc.name or None
         if name is not None:
             try:  # the open image's new target as it is now: a later change is a conflict
                 new.stamps[name] = FileStamp.of(new.save_path(name))
             except AnnotationFileError:
                 pass  # not a regular file: the save reports it
-        w.dataset = new
-        if w.doc.is_dirty() and not w.doc.read_only and not w.saver.save(leaving=True):
-            w.dataset = old
+        self.dataset = new
+        if self.doc.is_dirty() and not self.doc.read_only and not self.save_open_image():
+            self.dataset = old
             self.show()
             return False
-        w.prefs.remember_folder(new.image_dir, save_format=save_format)
-        w.files_panel.model.set_dataset(new)  # statuses follow the new file precedence
-        w.files_panel.model.set_unmatched(w.pose_panel.unmatched_names())
+        self.prefs.remember_folder(new.image_dir, save_format=save_format)
+        self.files.set_dataset(new)  # statuses follow the new file precedence
+        self.files.set_unmatched(self.poses.unmatched_names())
         if name is not None:
-            w.reload_current()
+            self.reload_image()
         self.show()
-        w.statusBar().showMessage(f"Saving this folder as {FORMAT_NAMES[save_format]}", 6000)
+        self.status.message(f"Saving this folder as {FORMAT_NAMES[save_format]}", 6000)
         return True
 
     def opened(self, dataset: Dataset, poses: str | None = None,
                pick: dict[str, str] | None = None) -> str:
-        """Remember the folder; swap the pose file for this folder's (``poses`` with its bag
-        ``pick``, else its record's). Returns a note for the status bar ("" if none)."""
-        w, image_dir = self.w, os.path.abspath(dataset.image_dir)
-        w.prefs.set_text("last_dir", image_dir)
-        w.prefs.remember_folder(image_dir, save_dir=os.path.abspath(dataset.save_dir))
+        """``dataset`` is now the open folder: remember it; swap the pose file for this
+        folder's (``poses`` with its bag ``pick``, else its record's). Returns a note for the
+        status bar ("" if none)."""
+        self.dataset = dataset
+        image_dir = os.path.abspath(dataset.image_dir)
+        self.prefs.set_text("last_dir", image_dir)
+        self.prefs.remember_folder(image_dir, save_dir=os.path.abspath(dataset.save_dir))
         note = ""
         if self.poses_owner is not None and self.poses_owner != image_dir:
             self.drop_poses()
         if poses is None and self.poses_path is None:
-            record = w.prefs.folder(image_dir)
+            record = self.prefs.folder(image_dir)
             remembered = record.poses
             if remembered and os.path.exists(remembered):  # a ROS 2 bag is a folder
                 poses = remembered
@@ -184,7 +216,7 @@ class Session:
             elif remembered:
                 note = f"The remembered pose file {remembered} is gone: no poses loaded"
         if poses is not None:
-            w.load_poses(poses, pick)
+            self.load_poses(poses, pick)
         elif self.poses_path is not None and self.poses_owner is None:
             self.poses_loaded(self.poses_path, self.pose_pick)  # loaded before a folder: adopted
         self.show()
@@ -193,58 +225,56 @@ class Session:
     def first_image(self, dataset: Dataset) -> str | None:
         """The image to show on opening ``dataset``: the one open when the folder was last
         left (relaunch goes on where the user was), else the first."""
-        last = self.w.prefs.folder(dataset.image_dir).last_image
+        last = self.prefs.folder(dataset.image_dir).last_image
         if last and last in dataset.images:  # once per folder opened
             return last
         return dataset.images[0] if dataset.images else None
 
     def remember_image(self) -> None:
         """Note the open image for its folder (on leaving the folder and on close)."""
-        dataset, name = self.w.dataset, self.w.current
+        dataset, name = self.dataset, self.doc.name
         if dataset is not None and name:
-            self.w.prefs.remember_folder(dataset.image_dir, last_image=name)
+            self.prefs.remember_folder(dataset.image_dir, last_image=name)
 
     def poses_loaded(self, path: str, pick: dict[str, str] | None = None) -> None:
         self.poses_path = os.path.abspath(path)
         self.pose_pick = dict(pick or {})
-        dataset = self.w.dataset
+        dataset = self.dataset
         self.poses_owner = os.path.abspath(dataset.image_dir) if dataset else None
         if dataset is not None:
-            self.w.prefs.remember_folder(dataset.image_dir, poses=self.poses_path,
-                                         pose_topic=self.pose_pick.get("topic", ""),
-                                         pose_frame=self.pose_pick.get("frame", ""),
-                                         pose_reference=self.pose_pick.get("reference", ""))
+            self.prefs.remember_folder(dataset.image_dir, poses=self.poses_path,
+                                       pose_topic=self.pose_pick.get("topic", ""),
+                                       pose_frame=self.pose_pick.get("frame", ""),
+                                       pose_reference=self.pose_pick.get("reference", ""))
         self.show()
 
     def drop_poses(self) -> None:
         """Unload the pose track (it belongs to another folder)."""
-        self.w.pose_panel.unload()
+        self.poses.unload()
         self.poses_path = self.poses_owner = None
-        self.w.files_panel.model.set_unmatched(set())
+        self.files.set_unmatched(set())
 
     def inputs(self) -> list[str]:
         """What an export must never write into: image dir, save dir, pose file."""
-        dataset = self.w.dataset
+        dataset = self.dataset
         paths = [dataset.image_dir, dataset.save_dir] if dataset is not None else []
         return paths + ([self.poses_path] if self.poses_path else [])
 
     def export_dir(self) -> str:
-        dataset = self.w.dataset
+        dataset = self.dataset
         assert dataset is not None
-        return (self.w.prefs.folder(dataset.image_dir).export_dir
+        return (self.prefs.folder(dataset.image_dir).export_dir
                 or os.path.join(os.path.dirname(os.path.abspath(dataset.image_dir)), "vg_export"))
 
     def show(self) -> None:
         """Refresh the status-bar label and the format toggle from the open dataset."""
-        dataset = self.w.dataset
+        dataset = self.dataset
         save_format = dataset.save_format if dataset else "voc"
-        camera = getattr(self.w, "camera", None)  # built after the session
         self.label.show_session(dataset.image_dir if dataset else None,
                                 dataset.save_dir if dataset else None, self.poses_path,
-                                save_format, camera.path if camera is not None else None)
-        acts = getattr(self.w, "acts", None)  # built after the session
-        if acts is not None:
-            toggle = acts.reference_format
+                                save_format, self.camera_path)
+        toggle = self.format_toggle
+        if toggle is not None:
             toggle.blockSignals(True)
             toggle.setChecked(save_format == "reference")
             toggle.setEnabled(dataset is not None)

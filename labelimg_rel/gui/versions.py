@@ -7,48 +7,56 @@ from __future__ import annotations
 
 import hashlib
 import os
-from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QObject
 from PyQt5.QtGui import QKeySequence
-from PyQt5.QtWidgets import QAction, QDockWidget
+from PyQt5.QtWidgets import QAction, QDockWidget, QWidget
 
 from ..errors import AnnotationFileError
 from ..history import Version, parse_version, versions
+from .document import AnnotationDocument
 from .panels.versions_panel import VersionsPanel
 from .restore_commands import ReplaceAnnotation
-
-if TYPE_CHECKING:
-    from .main_window import MainWindow
+from .services import OpenFolder, StatusReporter
 
 SHORTCUT = "Ctrl+H"
 
 
 class FileVersions(QObject):
-    def __init__(self, w: MainWindow) -> None:
-        super().__init__(w)
-        self.w = w
+    """Offers ``dock`` (for the window to tab beside the undo history) and ``action``
+    (Ctrl+H, for the Edit menu; the window adds it so its shortcut works)."""
+
+    def __init__(self, parent: QWidget, doc: AnnotationDocument, folder: OpenFolder,
+                 status: StatusReporter) -> None:
+        super().__init__(parent)
+        self.doc = doc
+        self.folder = folder
+        self.status = status
         self.panel = VersionsPanel()
-        self.dock = QDockWidget("Versions", w)
+        self.dock = QDockWidget("Versions", parent)
         self.dock.setObjectName("versions_dock")
         self.dock.setWidget(self.panel)
-        w.tabifyDockWidget(w.history_dock, self.dock)
-        w.history_dock.raise_()
-        self.action = QAction("File &Versions…", w)
+        self.action = QAction("File &Versions…", parent)
         self.action.setShortcut(QKeySequence(SHORTCUT))
         self.action.setToolTip("Every kept version of this image's file; restore one as an "
                                "undo step")
         self.action.triggered.connect(self.show)
-        w.addAction(self.action)
-        self.panel.restore_requested.connect(self.restore)
-        self.dock.visibilityChanged.connect(lambda shown: shown and self.refresh())
-        w.doc.reset.connect(self.refresh)
-        w.doc.undo_group.cleanChanged.connect(lambda _clean: self.refresh())  # a save kept one
+        self.panel.restore_requested.connect(self._restore_requested)
+        self.dock.visibilityChanged.connect(self._visibility_changed)
+        doc.reset.connect(self.refresh)
+        doc.undo_group.cleanChanged.connect(lambda _clean: self.refresh())  # a save kept one
+
+    def _restore_requested(self, path: str, index: int) -> None:
+        self.restore(path, index)
+
+    def _visibility_changed(self, shown: bool) -> None:
+        if shown:
+            self.refresh()
 
     def paths(self) -> list[str]:
         """The files whose versions are listed: the one the image was read from, and the
         save target (they differ when a reference JSON is saved as VOC, say)."""
-        doc, ds = self.w.doc, self.w.dataset
+        doc, ds = self.doc, self.folder.dataset
         if ds is None or not doc.name:
             return []
         return list(dict.fromkeys(p for p in (doc.source_path, ds.save_path(doc.name)) if p))
@@ -87,28 +95,21 @@ class FileVersions(QObject):
 
     def restore(self, path: str, index: int) -> bool:
         """Version ``index`` of ``path`` into the document, as one undo step."""
-        w, doc, ds = self.w, self.w.doc, self.w.dataset
+        doc, ds = self.doc, self.folder.dataset
         if doc.ann is None or ds is None:
             return False
         if doc.read_only:
-            w.statusBar().showMessage("This image is read-only", 4000)
+            self.status.message("This image is read-only", 4000)
             return False
         try:
             ann = parse_version(path, index, [ds.image_dir], doc.name)
         except AnnotationFileError as exc:
-            w.report_error("Cannot restore that version", str(exc))
+            self.status.error("Cannot restore that version", str(exc))
             return False
         writer = next((v.writer for v in versions(path) if v.index == index), "?")
         doc.push(ReplaceAnnotation(doc, ann, f"Restore version #{index} ({writer})"))
-        w.statusBar().showMessage(
+        self.status.message(
             f"Version #{index} of {os.path.basename(path)} restored: {len(ann.boxes)} boxes, "
             f"{len(ann.relations)} relations (Ctrl+Z undoes it, Ctrl+S writes it)", 10000)
         return True
 
-
-def install(w: MainWindow) -> FileVersions:
-    """The dock (tabbed with the undo history), its Edit-menu entry and View toggle."""
-    versions_ = FileVersions(w)
-    w.acts.menu("edit").addAction(versions_.action)
-    w.acts.menu("view").addAction(versions_.dock.toggleViewAction())
-    return versions_

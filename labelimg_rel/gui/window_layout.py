@@ -8,26 +8,26 @@ Qt's standard set has nothing that fits.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from PyQt5.QtCore import QEvent, QRect, QSize, Qt
 from PyQt5.QtGui import QIcon, QResizeEvent
 from PyQt5.QtWidgets import (
+    QAction,
     QApplication,
     QDockWidget,
     QFrame,
     QLabel,
+    QMainWindow,
     QScrollArea,
     QStatusBar,
     QStyle,
     QTabBar,
+    QToolBar,
     QWidget,
 )
-
-if TYPE_CHECKING:
-    from .actions import Actions
-    from .main_window import MainWindow
 
 MAX_SIZE = QSize(1400, 900)
 FRAME_ALLOWANCE = QSize(16, 48)  # title bar and borders the window manager adds
@@ -50,12 +50,13 @@ def icon(name: str, fallback: QStyle.StandardPixmap | None = None) -> QIcon:
     if path.is_file():
         return QIcon(str(path))
     if fallback is not None:
-        return QApplication.style().standardIcon(fallback)
+        return standard_icon(fallback)
     return QIcon()
 
 
 def standard_icon(pixmap: QStyle.StandardPixmap) -> QIcon:
-    return QApplication.style().standardIcon(pixmap)
+    style = QApplication.style()
+    return style.standardIcon(pixmap) if style is not None else QIcon()
 
 
 def scrolled(widget: QWidget) -> QScrollArea:
@@ -78,13 +79,13 @@ def dock_width(window_width: int) -> int:
     return int(round(min(DOCK_MAX, max(DOCK_MIN, window_width * DOCK_SHARE))))
 
 
-def arrange_docks(w: MainWindow, predicates: QDockWidget, tabbed: list[QDockWidget],
-                  hidden: list[QDockWidget] = ()) -> None:
+def arrange_docks(w: QMainWindow, predicates: QDockWidget, tabbed: Sequence[QDockWidget],
+                  hidden: Sequence[QDockWidget] = ()) -> None:
     """Predicates on top of the right column, the other docks tabbed below it (first raised);
     ``hidden`` ones join the tabs but start closed (View menu) so the tab titles stay whole."""
     for dock in [predicates, *tabbed, *hidden]:
-        w.addDockWidget(Qt.RightDockWidgetArea, dock)
-    w.splitDockWidget(predicates, tabbed[0], Qt.Vertical)
+        w.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)
+    w.splitDockWidget(predicates, tabbed[0], Qt.Orientation.Vertical)
     for dock in [*tabbed[1:], *hidden]:
         w.tabifyDockWidget(tabbed[0], dock)
     for dock in hidden:
@@ -92,7 +93,7 @@ def arrange_docks(w: MainWindow, predicates: QDockWidget, tabbed: list[QDockWidg
     tabbed[0].raise_()
 
 
-def apply_default_geometry(w: MainWindow, available: QRect | None = None) -> None:
+def apply_default_geometry(w: QMainWindow, available: QRect | None = None) -> None:
     """The first size on the screen (``available``: its area, default the window's screen's),
     the dock column's width, and the Predicates dock over the tabs below it."""
     if available is None:
@@ -105,20 +106,20 @@ def apply_default_geometry(w: MainWindow, available: QRect | None = None) -> Non
     below = w.findChild(QDockWidget, "files_dock")
     if predicates is None or below is None:
         return
-    w.resizeDocks([predicates], [dock_width(size.width())], Qt.Horizontal)
+    w.resizeDocks([predicates], [dock_width(size.width())], Qt.Orientation.Horizontal)
     w.resizeDocks([predicates, below], [int(round(size.height() * PREDICATES_SHARE)),
                                         int(round(size.height() * (0.9 - PREDICATES_SHARE)))],
-                  Qt.Vertical)
+                  Qt.Orientation.Vertical)
 
 
-def whole_tab_titles(w: MainWindow) -> None:
+def whole_tab_titles(w: QMainWindow) -> None:
     """Dock tabs keep their titles whole and scroll when there are more than fit ("Fi…",
     "Obje…", "Calibrat…" told the user nothing); Qt makes these tab bars as docks move, so
     this is done again whenever a dock is shown or hidden."""
 
     def apply() -> None:
-        for bar in w.findChildren(QTabBar, options=Qt.FindDirectChildrenOnly):
-            bar.setElideMode(Qt.ElideNone)
+        for bar in w.findChildren(QTabBar, options=Qt.FindChildOption.FindDirectChildrenOnly):
+            bar.setElideMode(Qt.TextElideMode.ElideNone)
             bar.setUsesScrollButtons(True)
 
     for dock in w.findChildren(QDockWidget):
@@ -144,11 +145,12 @@ class FittingStatusBar(QStatusBar):
         self._full = ""  # the message as said; what is drawn may be shortened
         self.messageChanged.connect(lambda _text: self.fit())
 
-    def showMessage(self, text: str, timeout: int = 0) -> None:  # noqa: N802
+    def showMessage(self, text: str | None, timeout: int = 0) -> None:  # noqa: N802
+        text = text or ""
         room = self._room_for_message()
         shown = text
         if self.fontMetrics().horizontalAdvance(text) > room:
-            shown = self.fontMetrics().elidedText(text, Qt.ElideMiddle, room)
+            shown = self.fontMetrics().elidedText(text, Qt.TextElideMode.ElideMiddle, room)
         self.setToolTip(text if shown != text else "")
         self._full = text
         super().showMessage(shown, timeout)
@@ -163,19 +165,19 @@ class FittingStatusBar(QStatusBar):
 
     def _room_for_message(self) -> int:
         """The bar's width less the permanent labels that do not give way."""
-        others = sum(w.sizeHint().width() + 8 for w in
-                     self.findChildren(QLabel, options=Qt.FindDirectChildrenOnly)
-                     if w.isVisible() and w is not self.elastic)
+        labels = self.findChildren(QLabel, options=Qt.FindChildOption.FindDirectChildrenOnly)
+        others = sum(label.sizeHint().width() + 8 for label in labels
+                     if label.isVisible() and label is not self.elastic)
         return max(40, self.width() - others - 36)  # margins and the size grip
 
-    def resizeEvent(self, event: QResizeEvent) -> None:  # noqa: N802
+    def resizeEvent(self, event: QResizeEvent | None) -> None:  # noqa: N802
         super().resizeEvent(event)
         self.fit()
 
-    def event(self, event: QEvent) -> bool:
+    def event(self, event: QEvent | None) -> bool:
         """A permanent label shown, hidden or changed after the message: fit again."""
         done = super().event(event)
-        if event.type() == QEvent.LayoutRequest:
+        if event is not None and event.type() == QEvent.Type.LayoutRequest:
             self.fit()
         return done
 
@@ -192,28 +194,48 @@ class FittingStatusBar(QStatusBar):
         self.elastic.setMaximumWidth(max(1, min(room, QWIDGETSIZE_MAX)))
 
 
-def style_toolbar(acts: Actions) -> None:
+class ToolbarActions(Protocol):
+    """The actions the toolbar shows (actions.py's Actions has them)."""
+
+    open_dir: QAction
+    prev_image: QAction
+    next_image: QAction
+    save: QAction
+    draw: QAction
+    relate: QAction
+    suggest: QAction
+    focus: QAction
+    verify: QAction
+    next_issue: QAction
+    fit: QAction
+    toolbar: QToolBar | None
+
+
+def style_toolbar(acts: ToolbarActions) -> None:
     """Icons with short text beside them, like a desktop app's main toolbar."""
-    texts = [
-        (acts.open_dir, "Open", None, QStyle.SP_DirOpenIcon),
-        (acts.prev_image, "Prev", None, QStyle.SP_ArrowBack),
-        (acts.next_image, "Next", None, QStyle.SP_ArrowForward),
-        (acts.save, "Save", None, QStyle.SP_DialogSaveButton),
+    sp = QStyle.StandardPixmap
+    texts: list[tuple[QAction, str, str | None, QStyle.StandardPixmap | None]] = [
+        (acts.open_dir, "Open", None, sp.SP_DirOpenIcon),
+        (acts.prev_image, "Prev", None, sp.SP_ArrowBack),
+        (acts.next_image, "Next", None, sp.SP_ArrowForward),
+        (acts.save, "Save", None, sp.SP_DialogSaveButton),
         (acts.draw, "Box", "box", None),
         (acts.relate, "Relate", "relate", None),
         (acts.suggest, "Suggest", "suggest", None),
         (acts.focus, "Focus", "focus", None),
-        (acts.verify, "Verify", None, QStyle.SP_DialogApplyButton),
-        (acts.next_issue, "Issues", "issue", QStyle.SP_MessageBoxWarning),
+        (acts.verify, "Verify", None, sp.SP_DialogApplyButton),
+        (acts.next_issue, "Issues", "issue", sp.SP_MessageBoxWarning),
         (acts.fit, "Fit", "fit", None),
     ]
     for act, text, name, fallback in texts:
         act.setIconText(text)
-        act.setIcon(icon(name, fallback) if name else standard_icon(fallback))
+        act.setIcon(icon(name, fallback) if name else
+                    standard_icon(fallback) if fallback is not None else QIcon())
         shortcut = act.shortcut().toString()
         if shortcut:
             act.setToolTip(f"{act.text().replace('&', '')} ({shortcut})")
     # Text beside the icons: the toolbar has the width, and the 28 px it saves in height go to
     # the docks (the relation table's rows) on a 768 px screen.
-    acts.toolbar.setToolButtonStyle(Qt.ToolButtonTextBesideIcon)
-    acts.toolbar.setIconSize(QSize(22, 22))
+    if acts.toolbar is not None:
+        acts.toolbar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
+        acts.toolbar.setIconSize(QSize(22, 22))

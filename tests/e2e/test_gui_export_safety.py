@@ -55,7 +55,7 @@ def test_a_folder_holding_other_files_is_refused_and_left_byte_identical(window,
     assert log["open_after"] == [True]  # the user may pick another folder
     assert snapshot(results) == before
     assert not [n for n in os.listdir(tmp_path) if n.startswith(".results")]
-    assert not hasattr(window, "last_export")
+    assert window.last_export is None  # no export ran
 
 
 @pytest.mark.parametrize("where", ["image_dir", "save_dir", "inside_save_dir", "holds_poses"])

@@ -1,0 +1,45 @@
+"""What the window's components receive instead of the window itself.
+
+A component that took the window reached into it (its dataset, status bar, other components),
+so no piece could be read, tested or changed on its own. Here: how a component tells the user
+something (a status-bar message or a non-modal error box), and where it finds the open folder.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+from PyQt5.QtCore import Qt
+from PyQt5.QtWidgets import QMessageBox, QStatusBar, QWidget
+
+from ..dataset import Dataset
+
+
+class OpenFolder(Protocol):
+    """The image folder open in the window (the session holds it)."""
+
+    @property
+    def dataset(self) -> Dataset | None: ...
+
+
+class StatusReporter:
+    def __init__(self, parent: QWidget, bar: QStatusBar) -> None:
+        self.parent = parent  # what error boxes are centred on
+        self.bar = bar
+        self.last_error: str | None = None  # the last error shown (tests, scripts)
+
+    def message(self, text: str, timeout: int = 0) -> None:
+        self.bar.showMessage(text, timeout)
+
+    def current(self) -> str:
+        return self.bar.currentMessage()
+
+    def error(self, title: str, text: str) -> QMessageBox:
+        """Errors are dialogs, never crashes; non-blocking so work and tests carry on."""
+        box = QMessageBox(QMessageBox.Icon.Warning, title, text,
+                          QMessageBox.StandardButton.Ok, self.parent)
+        box.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        box.open()
+        self.last_error = text
+        self.bar.showMessage(f"{title}: {text.splitlines()[0]}", 10000)
+        return box
