@@ -1,4 +1,8 @@
-"""Start the application: QApplication, preferences, the demo dataset, the main window."""
+"""Start the application: QApplication, preferences, the demo dataset, the main window.
+
+This is the one gui module that imports the window: it builds it, then asks it to open what
+the command line named (the window's own methods; no component is reached into).
+"""
 
 from __future__ import annotations
 
@@ -11,7 +15,7 @@ from PyQt5.QtWidgets import QApplication
 from ..errors import AnnotationFileError
 from ..paths import load_label_set
 from .main_window import MainWindow
-from .settings import APPLICATION, ORGANIZATION
+from .settings import APPLICATION, ORGANIZATION, Preferences
 
 
 def no_display() -> str | None:
@@ -27,8 +31,12 @@ def no_display() -> str | None:
 
 
 def demo_dir() -> str:
-    base = QStandardPaths.writableLocation(QStandardPaths.AppDataLocation)
+    base = QStandardPaths.writableLocation(QStandardPaths.StandardLocation.AppDataLocation)
     return os.path.join(base or os.path.expanduser("~/.labelimg-rel"), "demo")
+
+
+def demo_note() -> str:
+    return f"Demo dataset in {os.path.abspath(demo_dir())}"
 
 
 def ensure_demo() -> dict[str, str]:
@@ -53,7 +61,8 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
     the settings), never another folder's. ``show``: the window is on screen before the folder
     opens, so a question it asks (which bag topic?) comes up over it, not over a blank screen."""
     labels = load_label_set(classes_file, predicates_file)
-    window = MainWindow(labels)
+    prefs = Preferences()
+    window = MainWindow(labels, prefs)
     if show:
         window.show()
         QApplication.processEvents()
@@ -61,8 +70,8 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
         paths = ensure_demo()
         image_dir, save_dir = paths["images"], save_dir or paths["labels"]
         poses_file = poses_file or paths["poses"]
-    elif image_dir is None and os.path.isdir(window.prefs.text("last_dir")):
-        image_dir = window.prefs.text("last_dir")
+    elif image_dir is None and os.path.isdir(prefs.text("last_dir")):
+        image_dir = prefs.text("last_dir")
     if image_dir:
         window.open_dir(image_dir, save_dir, poses_file, pose_pick)
     elif poses_file:
@@ -70,8 +79,7 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
     if predictions:
         window.predictions.load(predictions)
     if demo:
-        window.demo_note = f"Demo dataset in {os.path.dirname(os.path.abspath(image_dir))}"
-        window.statusBar().showMessage(window.demo_note, 15000)
+        window.status.message(demo_note(), 15000)
     return window
 
 
@@ -93,6 +101,6 @@ def run_app(image_dir: str | None = None, classes_file: str | None = None,
         print(f"labelimg-rel: {exc}", file=sys.stderr)
         return 2
     if demo:
-        print(f"labelimg-rel: {window.demo_note}")  # where its images and labels are
+        print(f"labelimg-rel: {demo_note()}")  # where its images and labels are
     window.show()
     return app.exec_()

@@ -66,9 +66,10 @@ class ChoiceDialog(QDialog):
         self.list = QListWidget(self)
         for i, text in enumerate(self.items):
             entry = QListWidgetItem(f"{i + 1}  {text}" if i < 9 else f"    {text}")
-            entry.setData(Qt.UserRole, text)
+            entry.setData(Qt.ItemDataRole.UserRole, text)
             self.list.addItem(entry)
-        buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel, parent=self)
+        ok, cancel = QDialogButtonBox.StandardButton.Ok, QDialogButtonBox.StandardButton.Cancel
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButtons(ok) | cancel, parent=self)
         buttons.accepted.connect(self._accept_current)
         buttons.rejected.connect(self.reject)
         layout = QVBoxLayout(self)
@@ -87,44 +88,47 @@ class ChoiceDialog(QDialog):
             self.list.setCurrentRow(0)
         self.edit.setFocus()
 
-    def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
+    def showEvent(self, event: QShowEvent | None) -> None:  # noqa: N802
         super().showEvent(event)
         move_beside(self, self.avoid, canvas_area(self.parentWidget()))
 
     def _filter(self, text: str) -> None:
         needle = text.strip().lower()
         first = None
-        for row in range(self.list.count()):
-            entry = self.list.item(row)
-            value = entry.data(Qt.UserRole).lower()
+        for row, entry in enumerate(self._entries()):
+            value = entry.data(Qt.ItemDataRole.UserRole).lower()
             hit = not needle or needle in value
             entry.setHidden(not hit)
             if hit and first is None and (not needle or value.startswith(needle)):
                 first = row
         if first is None:
-            first = next((r for r in range(self.list.count()) if not self.list.item(r).isHidden()),
-                         None)
+            first = next((r for r, e in enumerate(self._entries()) if not e.isHidden()), None)
         if first is not None:
             self.list.setCurrentRow(first)
         else:
             self.list.setCurrentRow(-1)
 
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
-        if obj is self.edit and event.type() == QEvent.KeyPress:
-            key_event: QKeyEvent = event
-            key = key_event.key()
-            if not self.edit.text() and Qt.Key_1 <= key <= Qt.Key_9:
-                n = key - Qt.Key_1
+    def _entries(self) -> list[QListWidgetItem]:
+        """The list's rows (a row index below count() always has its item)."""
+        rows = (self.list.item(row) for row in range(self.list.count()))
+        return [entry for entry in rows if entry is not None]
+
+    def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
+        if obj is self.edit and isinstance(event, QKeyEvent) \
+                and event.type() == QEvent.Type.KeyPress:
+            key = event.key()
+            if not self.edit.text() and Qt.Key.Key_1 <= key <= Qt.Key.Key_9:
+                n = key - Qt.Key.Key_1
                 if n < len(self.items):
                     self._finish(self.items[n])
                     return True
-            if key in (Qt.Key_Up, Qt.Key_Down):
-                self.list.keyPressEvent(key_event)
+            if key in (Qt.Key.Key_Up, Qt.Key.Key_Down):
+                self.list.keyPressEvent(event)
                 return True
         return super().eventFilter(obj, event)
 
-    def keyPressEvent(self, event: QKeyEvent) -> None:  # noqa: N802
-        if event.key() in (Qt.Key_Return, Qt.Key_Enter):
+    def keyPressEvent(self, event: QKeyEvent | None) -> None:  # noqa: N802
+        if event is not None and event.key() in (Qt.Key.Key_Return, Qt.Key.Key_Enter):
             self._accept_current()
             return
         super().keyPressEvent(event)
@@ -132,7 +136,8 @@ class ChoiceDialog(QDialog):
     def _accept_current(self) -> None:
         typed = self.edit.text().strip()
         entry = self.list.currentItem()
-        chosen = entry.data(Qt.UserRole) if entry is not None and not entry.isHidden() else None
+        chosen = entry.data(Qt.ItemDataRole.UserRole) \
+            if entry is not None and not entry.isHidden() else None
         if typed and (chosen is None or chosen.lower() != typed.lower()) and \
                 not (chosen and chosen.lower().startswith(typed.lower())):
             chosen = typed  # a new name, typed in full
@@ -177,7 +182,7 @@ class _BesideBox(QMessageBox):
         super().__init__(parent)
         self.avoid = avoid
 
-    def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
+    def showEvent(self, event: QShowEvent | None) -> None:  # noqa: N802
         super().showEvent(event)
         move_beside(self, self.avoid, canvas_area(self.parentWidget()))
 
@@ -188,14 +193,15 @@ def ask_yes_no(parent: QWidget | None, title: str, question: str,
     box = _BesideBox(parent, avoid)
     box.setWindowTitle(title)
     box.setText(question)
-    box.setIcon(QMessageBox.Question)
-    box.setStandardButtons(QMessageBox.Yes | QMessageBox.No)
-    box.setDefaultButton(QMessageBox.Yes)
+    box.setIcon(QMessageBox.Icon.Question)
+    yes, no = QMessageBox.StandardButton.Yes, QMessageBox.StandardButton.No
+    box.setStandardButtons(QMessageBox.StandardButtons(yes) | no)
+    box.setDefaultButton(yes)
     box.adjustSize()
     move_beside(box, avoid, canvas_area(parent))  # before the window manager places it
     answer = box.exec_()
     box.deleteLater()
-    return answer == QMessageBox.Yes
+    return answer == yes
 
 
 def ask_choice(parent: QWidget | None, title: str, items: list[str], current: str | None = None,
@@ -204,6 +210,6 @@ def ask_choice(parent: QWidget | None, title: str, items: list[str], current: st
     dlg = ChoiceDialog(parent, title, items, current, hint, avoid)
     dlg.adjustSize()
     move_beside(dlg, avoid, canvas_area(parent))  # before the window manager places it
-    accepted = dlg.exec_() == QDialog.Accepted
+    accepted = dlg.exec_() == QDialog.DialogCode.Accepted
     dlg.deleteLater()
     return dlg.result_text if accepted else None

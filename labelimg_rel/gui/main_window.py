@@ -1,24 +1,31 @@
-"""The main window: wires the document, canvas, docks and actions; owns opening and saving.
+"""The main window: a shell that builds the models and the components and places them.
 
-The window holds no annotation data of its own: the document has the model, the dataset knows the
-files, the file list model knows the statuses. What lives here is the flow between them.
+The window holds no annotation data of its own: the document has the model, the session the
+open folder, the file list model the statuses, ``selection`` and ``autosave`` (Qt-free models)
+what is selected and whether leaving saves. The file-side components (opening, saving, session,
+export, the shared folder's disk follow, repairs and versions) receive what they need through
+their constructors; what is left here is placing them and the canvas-side reactions.
 """
 
 from __future__ import annotations
 
-import os
-
 from PyQt5.QtCore import Qt, pyqtSignal
-from PyQt5.QtGui import QCloseEvent, QColor, QPixmap
-from PyQt5.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QUndoView
+from PyQt5.QtGui import QCloseEvent, QColor
+from PyQt5.QtWidgets import (
+    QDockWidget,
+    QFileDialog,
+    QLabel,
+    QMainWindow,
+    QMessageBox,
+    QUndoView,
+    QWidget,
+)
 
-from ..atomic import sweep_folders
 from ..autosave import Autosave
-from ..dataset import Dataset, FileInfo, Status
-from ..errors import AnnotationFileError
+from ..dataset import Dataset
 from ..export import ExportOptions, ExportSummary
-from ..model import ImageAnnotation, LabelSet
-from ..review import flag_message, review
+from ..model import LabelSet
+from ..review import review
 from ..selection import Selection
 from ..view_state import BoxVisibility, ReviewOptions, Suggestions
 from .actions import build_actions
@@ -27,10 +34,11 @@ from .canvas.canvas_flow import CanvasFlow
 from .canvas.carry import install as install_carry
 from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
-from .document import UNKNOWN, AnnotationDocument
+from .document import AnnotationDocument
 from .editing import EditController
 from .export_dialog import ExportFlow
-from .image_loader import ImageLoader, header_size, view_target
+from .image_loader import ImageLoader
+from .image_opening import ImageOpening
 from .model_bindings import bind_autosave, bind_scene_selection
 from .panels.calibration import install as install_calibration
 from .panels.files_panel import FilesPanel
@@ -99,7 +107,7 @@ class MainWindow(QMainWindow):
         files = self.files_panel.model
         self.session = Session(self.prefs, self.doc, files, self.pose_panel, self.status,
                                lambda: self.saver.save(leaving=True), self.reload_current,
-                               self.load_poses)
+                               self._poses_tried)
         self.saver = SaveFlow(self, self.doc, self.session, files, labels, self.status,
                               self.autosave, self.pose_panel.position_for, self.reload_current)
         self.exporter = ExportFlow(self, self.session, labels, self.status, self.maybe_save,
@@ -117,6 +125,11 @@ class MainWindow(QMainWindow):
                                      lambda: self.scene.drawing)
         self.disk, self.repairs, self.versions = shared.disk, shared.repairs, shared.versions
         self._place_versions()
+        self.opening = ImageOpening(
+            self, self.doc, self.session, self.loader, self.scene, self.view, labels,
+            self.files_panel, self.relations_panel, self.pose_panel, self.repairs, self.status,
+            self.maybe_save, lambda: self.camera.autoload(), self._followers)
+        self.opening.image_shown.connect(self.image_shown)
         self.camera = install_camera(self)
         # The status bar names the camera file.
         self.camera.changed.append(lambda: self.session.set_camera(self.camera.path))
@@ -165,6 +178,17 @@ class MainWindow(QMainWindow):
         self.acts.menu("edit").addAction(versions.action)
         self.acts.menu("view").addAction(versions.dock.toggleViewAction())
 
+    def _followers(self) -> tuple[QWidget, ...]:
+        """What repaints with the next image: held back until its pixels show."""
+        return (self.relations_panel, self.objects_panel, self.files_panel, self.issues_panel,
+                self.matrix_panel, self.pose_panel, self.statusBar())
+
+    def _poses_tried(self, loaded: bool) -> None:
+        if loaded:
+            self.pose_dock.raise_()
+        else:
+            self._update_overlay()  # it says why no poses are loaded
+
     def _dock(self, title: str, widget) -> QDockWidget:  # noqa: ANN001 - placed by arrange_docks
         dock = QDockWidget(title, self)
         dock.setObjectName(title.lower() + "_dock")
@@ -202,127 +226,18 @@ class MainWindow(QMainWindow):
         rp.relations_selected.connect(self._panel_selection_changed)
         self.objects_panel.box_clicked.connect(lambda bid: self.selection.set([bid]))
         self.files_panel.activated.connect(self.open_image)
-        self.loader.ready.connect(self._image_loaded)  # a preview, then the full image
-        self.loader.failed.connect(self._mark_undecodable)
         self.pose_panel.synced.connect(self._poses_synced)
 
     # ---- opening --------------------------------------------------------------------------
     def open_dir(self, image_dir: str, save_dir: str | None = None, poses: str | None = None,
                  pose_pick: dict[str, str] | None = None) -> bool:
-        """Open a folder with ``save_dir`` (default: the one last used for THIS folder, else
-        beside the images) and ``poses`` (default: this folder's last pose file, and for a bag
-        its topic/frame; ``pose_pick`` names them)."""
-        if not self.maybe_save():
-            return False
-        self.session.remember_image()  # the folder being left reopens on this image
-        save_dir, note = self.session.save_dir_for(image_dir, save_dir)
-        try:
-            dataset = self.session.dataset_for(image_dir, save_dir)
-        except AnnotationFileError as exc:
-            self.report_error("Cannot open folder", str(exc))
-            return False
-        self.session.dataset = dataset
-        sweep_folders(dataset.image_dir, dataset.save_dir)  # our stale temps, once a session
-        self.doc.unload()  # the previous folder's image is not this folder's
-        self.loader.clear()
-        self.files_panel.model.set_dataset(dataset)
-        note = self.session.opened(dataset, poses, pose_pick) or note
-        self.pose_panel.set_images(dataset.images)
-        self.camera.autoload()
-        first = self.session.first_image(dataset)
-        if first is not None:
-            self.open_image(first)
-        if note or not dataset.images:
-            self.statusBar().showMessage(note or f"No images in {image_dir}", 10000)
-        return True
+        return self.opening.open_dir(image_dir, save_dir, poses, pose_pick)
 
     def open_image(self, name: str, direction: int = 1) -> bool:
-        """Show ``name``; an image that fails to decode is marked and the next one is tried."""
-        if self.dataset is None or name == self.current or not self.maybe_save():
-            return False
-        tried = set()
-        while name is not None and name not in tried:
-            tried.add(name)
-            if self._show(name, direction):
-                return True
-            name = self.files_panel.neighbour(name, direction)
-        return False
-
-    def _show(self, name: str, direction: int = 1) -> bool:
-        """Open ``name`` at once from its header; the pixels follow from the loader. The decode
-        is asked for first, so it runs while the annotation is read and the scene rebuilt; the
-        canvas keeps its last frame until the pixels come (no boxes on a blank canvas)."""
-        assert self.dataset is not None
-        path = self.dataset.image_path(name)
-        image = self.loader.cached(name)
-        size = image.size() if image is not None else header_size(path)
-        if not size.isValid():
-            self._mark_undecodable(name, "unreadable image header")
-            return False
-        if image is None:  # its results are delivered (queued) only after this returns
-            target = view_target(size, self.view.device_scale_for(size))
-            self.loader.request(name, path, target=target, hold=True)
-        self.view.switching((self.relations_panel, self.objects_panel, self.files_panel,
-                             self.issues_panel, self.matrix_panel, self.pose_panel,
-                             self.statusBar()), hold=image is None)
-        read_only = None
-        try:
-            ann, source = self.repairs.load(name)  # fresh from disk
-        except AnnotationFileError as exc:
-            ann, source, read_only = None, exc.path, exc.reason
-            self.report_error("Unreadable annotation file",
-                              f"{exc}\n\nThe image opens unlabelled and read-only; the file is "
-                              "left untouched. Use Edit → Allow Overwriting Unreadable File to "
-                              "label it anew.")
-        if ann is None:
-            ann = ImageAnnotation(filename=name, width=size.width(), height=size.height(),
-                                  folder=os.path.basename(os.path.abspath(self.dataset.image_dir)),
-                                  path=os.path.abspath(path))
-        n_predicates = len(self.labels.predicates)
-        self.labels.absorb(ann)
-        if len(self.labels.predicates) != n_predicates:
-            self.relations_panel.set_predicates(self.labels.predicates)
-        self.view.keep_until_painted(self.scene.pixmap_item.pixmap())
-        self.scene.set_image_size(size.width(), size.height())
-        restored = self.doc.load(ann, name, source, read_only,  # now the current image
-                                 self.dataset.stamps.get(name, UNKNOWN))
-        if image is not None:
-            self._image_loaded(name, image)
-        self.files_panel.show_current(name)
-        self.view.refit()
-        self._prefetch(name, direction)
-        flagged = flag_message(ann)
-        if flagged or restored:
-            self.statusBar().showMessage(
-                flagged or f"{name}: its undo history is back (Ctrl+Z)", 8000)
-        return True
+        return self.opening.open_image(name, direction)
 
     def reload_current(self) -> None:
-        """Show the open image's annotation as it is on disk now (local edits dropped)."""
-        name = self.current
-        if self.dataset is not None:
-            self.dataset.refresh()  # the folder listing is cached; their file may be new
-        if name is not None:
-            self._show(name)
-
-    def _prefetch(self, name: str, direction: int = 1) -> None:
-        order = self.files_panel.prefetch_order(name, direction)
-        self.loader.prefetch([(n, self.dataset.image_path(n)) for n in order])
-
-    def _image_loaded(self, name: str, image, full: bool = True) -> None:  # noqa: ANN001 - QImage
-        """A preview (full=False) or the full image; ``image_shown`` at the first pixels."""
-        if name == self.current:
-            first = self.scene.pixmap_item.pixmap().isNull()
-            self.scene.set_pixmap(QPixmap.fromImage(image), full)
-            if first:
-                self.view.release_frame()
-                self.view.after_paint(lambda: self.loader.frame_shown(name))
-                self.image_shown.emit(name)
-
-    def _mark_undecodable(self, name: str, reason: str) -> None:
-        self.files_panel.model.set_info(
-            name, FileInfo(Status.UNREADABLE, error=f"image does not decode: {reason}"))
-        self.statusBar().showMessage(f"{name}: image does not decode ({reason})", 8000)
+        self.opening.reload_current()
 
     def step(self, delta: int) -> None:
         """D/A; at either end of the list (or of what the filter shows) the status bar says so
@@ -344,21 +259,7 @@ class MainWindow(QMainWindow):
             self.open_dir(folder)  # its own save dir and poses, never the previous folder's
 
     def load_poses(self, path: str, pick: dict[str, str] | None = None) -> bool:
-        """A pose file or bag (``pick``: its "topic"/"frame", asked for when needed)."""
-        try:
-            track = self.pose_panel.load_asking(path, self.dataset.images if self.dataset else [],
-                                                pick)
-        except AnnotationFileError as exc:
-            self.pose_panel.load_failed(path, exc.reason)
-            self.report_error("Cannot load robot poses", str(exc))
-            self._update_overlay()
-            return False
-        if track is None:
-            return False
-        self.session.poses_loaded(path, self.pose_panel.picked)
-        self.statusBar().showMessage(f"Loaded {len(track)} poses ({track.layout})", 5000)
-        self.pose_dock.raise_()
-        return True
+        return self.session.load_poses(path, pick)
 
     def choose_poses(self) -> None:
         path, _ = QFileDialog.getOpenFileName(self, "Load robot poses", self.session.poses_path

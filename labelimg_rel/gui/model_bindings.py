@@ -14,8 +14,11 @@ from .canvas.scene import AnnotationScene
 def bind_autosave(toggle: QAction, autosave: Autosave) -> None:
     """The menu toggle shows the preference; checking it (by click or ``setChecked``) sets
     the preference, and a change of the preference checks it."""
+    def toggled(on: bool) -> None:
+        autosave.set(on)
+
     toggle.setChecked(autosave.on)
-    toggle.toggled.connect(autosave.set)
+    toggle.toggled.connect(toggled)
     autosave.observe(toggle.setChecked)
 
 

@@ -105,12 +105,12 @@ class Session:
     """The window's folder (its Dataset), save dir and pose file, kept consistent and
     remembered per folder. ``save_open_image()`` saves the open image's edits before the save
     format changes (False: the user stayed); ``reload_image()`` shows the open image as on
-    disk; ``load_poses(path, pick)`` loads a pose file for the folder."""
+    disk; ``poses_tried(loaded)`` follows every attempt to load a pose file."""
 
     def __init__(self, prefs: Preferences, doc: AnnotationDocument, files: FileListModel,
                  poses: PosePanel, status: StatusReporter,
                  save_open_image: Callable[[], bool], reload_image: Callable[[], None],
-                 load_poses: Callable[[str, dict[str, str] | None], bool]) -> None:
+                 poses_tried: Callable[[bool], None]) -> None:
         self.prefs = prefs
         self.doc = doc
         self.files = files
@@ -118,7 +118,7 @@ class Session:
         self.status = status
         self.save_open_image = save_open_image
         self.reload_image = reload_image
-        self.load_poses = load_poses
+        self.poses_tried = poses_tried
         self.dataset: Dataset | None = None  # the open image folder
         self.label = SessionLabel()
         self.poses_path: str | None = None  # the loaded pose file
@@ -235,6 +235,23 @@ class Session:
         dataset, name = self.dataset, self.doc.name
         if dataset is not None and name:
             self.prefs.remember_folder(dataset.image_dir, last_image=name)
+
+    def load_poses(self, path: str, pick: dict[str, str] | None = None) -> bool:
+        """A pose file or bag (``pick``: its "topic"/"frame", asked for when needed)."""
+        dataset = self.dataset
+        try:
+            track = self.poses.load_asking(path, dataset.images if dataset else [], pick)
+        except AnnotationFileError as exc:
+            self.poses.load_failed(path, exc.reason)
+            self.status.error("Cannot load robot poses", str(exc))
+            self.poses_tried(False)
+            return False
+        if track is None:
+            return False
+        self.poses_loaded(path, self.poses.picked)
+        self.status.message(f"Loaded {len(track)} poses ({track.layout})", 5000)
+        self.poses_tried(True)
+        return True
 
     def poses_loaded(self, path: str, pick: dict[str, str] | None = None) -> None:
         self.poses_path = os.path.abspath(path)
