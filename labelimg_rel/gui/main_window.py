@@ -49,7 +49,7 @@ from .panels.pose_panel import PosePanel
 from .panels.predictions_dock import install as install_predictions
 from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
-from .services import StatusReporter
+from .services import StatusReporter, ignore_result
 from .session import Session
 from .settings import Preferences
 from .shared_folder import build_shared_folder
@@ -102,8 +102,9 @@ class MainWindow(QMainWindow):
         arrange_docks(self, predicates_dock, [files_dock, objects_dock, self.issues_dock,
                                               self.pose_dock], [self.history_dock])
         self.matrix_dock = attach_matrix(self, predicates_dock)
-        self.setStatusBar(FittingStatusBar(self))
-        self.status = StatusReporter(self, self.statusBar())
+        bar = FittingStatusBar(self)
+        self.setStatusBar(bar)
+        self.status = StatusReporter(self, bar)
         files = self.files_panel.model
         self.session = Session(self.prefs, self.doc, files, self.pose_panel, self.status,
                                lambda: self.saver.save(leaving=True), self.reload_current,
@@ -113,9 +114,9 @@ class MainWindow(QMainWindow):
         self.exporter = ExportFlow(self, self.session, labels, self.status, self.maybe_save,
                                    lambda: self.pose_panel.session, lambda: self.camera.camera)
         self.zoom_label = QLabel()
-        self.statusBar().addPermanentWidget(self.session.label)
-        self.statusBar().addPermanentWidget(self.zoom_label)
-        self.statusBar().elastic = self.session.label  # paths give way to messages
+        bar.addPermanentWidget(self.session.label)
+        bar.addPermanentWidget(self.zoom_label)
+        bar.elastic = self.session.label  # paths give way to messages
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
         bind_autosave(self.acts.autosave, self.autosave)
         self.session.attach_format_toggle(self.acts.reference_format)
@@ -181,7 +182,7 @@ class MainWindow(QMainWindow):
     def _followers(self) -> tuple[QWidget, ...]:
         """What repaints with the next image: held back until its pixels show."""
         return (self.relations_panel, self.objects_panel, self.files_panel, self.issues_panel,
-                self.matrix_panel, self.pose_panel, self.statusBar())
+                self.matrix_panel, self.pose_panel, self.status.bar)
 
     def _poses_tried(self, loaded: bool) -> None:
         if loaded:
@@ -189,7 +190,7 @@ class MainWindow(QMainWindow):
         else:
             self._update_overlay()  # it says why no poses are loaded
 
-    def _dock(self, title: str, widget) -> QDockWidget:  # noqa: ANN001 - placed by arrange_docks
+    def _dock(self, title: str, widget: QWidget) -> QDockWidget:
         dock = QDockWidget(title, self)
         dock.setObjectName(title.lower() + "_dock")
         dock.setWidget(widget)
@@ -202,11 +203,12 @@ class MainWindow(QMainWindow):
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
         self.doc.verified_changed.connect(lambda _v: self._update_overlay())
         self.doc.read_only_changed.connect(lambda _v: self._update_overlay())
-        self.editor.message.connect(lambda text: self.statusBar().showMessage(text, 5000))
+        self.editor.message.connect(lambda text: self.status.message(text, 5000))
         self.editor.labels_changed.connect(
             lambda: self.relations_panel.set_predicates(self.labels.predicates))
         self.scene.box_drawn.connect(self._box_drawn)
-        self.scene.relation_requested.connect(self.editor.create_relation)
+        self.scene.relation_requested.connect(
+            lambda s, o: ignore_result(self.editor.create_relation(s, o)))
         self.scene.box_double_clicked.connect(self.editor.relabel)
         self.scene.picks_changed.connect(self._update_pair)
         self.selection.observe(self._selection_changed)
@@ -218,14 +220,15 @@ class MainWindow(QMainWindow):
         self.issues_panel.issue_selected.connect(self._issue_selected)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
         rp = self.relations_panel
-        rp.predicate_clicked.connect(self.editor.relate_picked)
-        rp.create_clicked.connect(lambda: self.editor.relate_picked())
+        rp.predicate_clicked.connect(lambda p: ignore_result(self.editor.relate_picked(p)))
+        rp.create_clicked.connect(lambda: ignore_result(self.editor.relate_picked()))
         rp.reverse_clicked.connect(lambda: self.editor.reverse(rp.selected_ids()))
         rp.delete_clicked.connect(lambda: self.editor.delete_relations(rp.selected_ids()))
-        rp.model.predicate_edited.connect(self.editor.set_predicate)
+        rp.model.predicate_edited.connect(
+            lambda rid, p: ignore_result(self.editor.set_predicate(rid, p)))
         rp.relations_selected.connect(self._panel_selection_changed)
-        self.objects_panel.box_clicked.connect(lambda bid: self.selection.set([bid]))
-        self.files_panel.activated.connect(self.open_image)
+        self.objects_panel.box_clicked.connect(lambda b: ignore_result(self.selection.set([b])))
+        self.files_panel.activated.connect(lambda name: ignore_result(self.open_image(name)))
         self.pose_panel.synced.connect(self._poses_synced)
 
     # ---- opening --------------------------------------------------------------------------
@@ -246,7 +249,7 @@ class MainWindow(QMainWindow):
             return
         target = self.files_panel.neighbour(self.current, delta)
         if target is None:
-            self.statusBar().showMessage(self.files_panel.no_neighbour_text(delta), 5000)
+            self.status.message(self.files_panel.no_neighbour_text(delta), 5000)
             return
         previous = (self.doc.ann, self.current)
         if self.open_image(target, delta) and delta == 1:
@@ -296,7 +299,8 @@ class MainWindow(QMainWindow):
     def _set_autosave(self, on: bool) -> None:
         self.autosave.set(on)
 
-    def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802
+    def closeEvent(self, event: QCloseEvent | None) -> None:  # noqa: N802
+        assert event is not None
         if not self.maybe_save(ask=not self.autosave.on):
             event.ignore()
             return
@@ -318,11 +322,11 @@ class MainWindow(QMainWindow):
 
     def start_drawing(self) -> None:
         if self.doc.read_only or self.doc.ann is None:
-            self.statusBar().showMessage("This image is read-only", 4000)
+            self.status.message("This image is read-only", 4000)
             return
         self.scene.drawing = True
-        self.view.viewport().setCursor(Qt.CrossCursor)
-        self.statusBar().showMessage(DRAW_HINT)
+        self.view.viewport().setCursor(Qt.CursorShape.CrossCursor)
+        self.status.message(DRAW_HINT)
 
     def _box_drawn(self, rect: tuple) -> None:
         self.scene.drawing = False
@@ -336,14 +340,14 @@ class MainWindow(QMainWindow):
         self.view.viewport().unsetCursor()
         if self.scene.cancel_gesture() or was_drawing:
             self.flow.clear_hint(DRAW_HINT)
-            self.statusBar().showMessage("Cancelled", 2000)
+            self.status.message("Cancelled", 2000)
             return
         had_pending = bool(self.suggestions) or self.carry.pending
         self.carry.discard()
         self.scene.clear_picks()
         self.suggestions.clear()
         if had_pending:
-            self.statusBar().showMessage("Suggestions discarded", 3000)
+            self.status.message("Suggestions discarded", 3000)
 
     def _set_geometry(self, on: bool) -> None:
         self.review_options.geometry = on
@@ -359,12 +363,12 @@ class MainWindow(QMainWindow):
             return
         target = self.files_panel.next_with_issues(self.current)
         if target is None:
-            self.statusBar().showMessage("No other image has issues", 4000)
+            self.status.message("No other image has issues", 4000)
             return
         row_of = self.files_panel.model.row_of
         wrapped = row_of(target) < row_of(self.current)
         if self.open_image(target) and wrapped:
-            self.statusBar().showMessage(f"Wrapped from the last image to the first: {target} "
+            self.status.message(f"Wrapped from the last image to the first: {target} "
                                          "is the next with issues", 6000)
 
     def _issue_selected(self, relation_ids: list[int], box_ids: list[int]) -> None:
@@ -382,7 +386,7 @@ class MainWindow(QMainWindow):
     def _allow_overwrite(self) -> None:
         if self.doc.read_only:
             self.doc.allow_overwrite()
-            self.statusBar().showMessage("Editing allowed: saving will replace the unreadable "
+            self.status.message("Editing allowed: saving will replace the unreadable "
                                          "file", 6000)
 
     def _after_edit(self, edited: bool = False) -> None:

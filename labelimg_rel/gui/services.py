@@ -15,6 +15,11 @@ from PyQt5.QtWidgets import QMessageBox, QStatusBar, QWidget
 from ..dataset import Dataset
 
 
+def ignore_result(_result: object) -> None:
+    """For a slot lambda around a call that returns something: Qt drops what a slot returns,
+    and the type checker wants a slot to say it returns nothing."""
+
+
 class OpenFolder(Protocol):
     """The image folder open in the window (the session holds it)."""
 
