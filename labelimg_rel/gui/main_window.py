@@ -49,6 +49,7 @@ from .panels.pose_panel import PosePanel
 from .panels.predictions_dock import install as install_predictions
 from .panels.relations_panel import RelationsPanel
 from .save_flow import SaveFlow
+from .selection_views import SelectionViews
 from .services import StatusReporter, ignore_result
 from .session import Session
 from .settings import Preferences
@@ -82,7 +83,7 @@ class MainWindow(QMainWindow):
         self.autosave = Autosave(self.prefs)  # the preference; the menu toggle shows it
         self.review_options = ReviewOptions(geometry=self.prefs.flag("geometry_check", False))
         self.scene = AnnotationScene(self.doc, labels.classes, self.suggestions, self.visibility)
-        bind_scene_selection(self.scene, self.selection)
+        bind_scene_selection(self.scene, self.selection)  # the canvas first, then the panels
         self.view = CanvasView(self.scene)
         self.setCentralWidget(self.view)
         self.editor = EditController(self.doc, self.scene, labels, self, self.suggestions)
@@ -141,6 +142,9 @@ class MainWindow(QMainWindow):
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
         whole_tab_titles(self)
         self.flow = CanvasFlow(self)
+        self.selection_views = SelectionViews(self.selection, self.doc, self.scene,
+                                              self.relations_panel, self.objects_panel,
+                                              self.issues_panel)
         self._connect()
         apply_default_geometry(self)
         geometry = self.prefs.geometry()
@@ -210,14 +214,11 @@ class MainWindow(QMainWindow):
         self.scene.relation_requested.connect(
             lambda s, o: ignore_result(self.editor.create_relation(s, o)))
         self.scene.box_double_clicked.connect(self.editor.relabel)
-        self.scene.picks_changed.connect(self._update_pair)
-        self.selection.observe(self._selection_changed)
         self.view.number_pressed.connect(self.editor.relate_picked_number)
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
         self.view.enter_pressed.connect(self.predictions.enter)  # then carried boxes, then G's
         self.scene.pending_clicked.connect(self.editor.accept_pending)
-        self.issues_panel.issue_selected.connect(self._issue_selected)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
         rp = self.relations_panel
         rp.predicate_clicked.connect(lambda p: ignore_result(self.editor.relate_picked(p)))
@@ -226,8 +227,6 @@ class MainWindow(QMainWindow):
         rp.delete_clicked.connect(lambda: self.editor.delete_relations(rp.selected_ids()))
         rp.model.predicate_edited.connect(
             lambda rid, p: ignore_result(self.editor.set_predicate(rid, p)))
-        rp.relations_selected.connect(self._panel_selection_changed)
-        self.objects_panel.box_clicked.connect(lambda b: ignore_result(self.selection.set([b])))
         self.files_panel.activated.connect(lambda name: ignore_result(self.open_image(name)))
         self.pose_panel.synced.connect(self._poses_synced)
 
@@ -369,11 +368,7 @@ class MainWindow(QMainWindow):
         wrapped = row_of(target) < row_of(self.current)
         if self.open_image(target) and wrapped:
             self.status.message(f"Wrapped from the last image to the first: {target} "
-                                         "is the next with issues", 6000)
-
-    def _issue_selected(self, relation_ids: list[int], box_ids: list[int]) -> None:
-        self.selection.set([] if relation_ids else box_ids, relation_ids)
-        self.relations_panel.select_ids(relation_ids, emit=False)
+                                "is the next with issues", 6000)
 
     def _relabel_selected(self) -> None:
         boxes = self.selection.boxes
@@ -386,8 +381,8 @@ class MainWindow(QMainWindow):
     def _allow_overwrite(self) -> None:
         if self.doc.read_only:
             self.doc.allow_overwrite()
-            self.status.message("Editing allowed: saving will replace the unreadable "
-                                         "file", 6000)
+            self.status.message("Editing allowed: saving will replace the unreadable file",
+                                6000)
 
     def _after_edit(self, edited: bool = False) -> None:
         """Every view follows the document after an edit, an undo or a redo (``edited``) as
@@ -401,7 +396,7 @@ class MainWindow(QMainWindow):
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
             if edited or self.doc.is_dirty():  # an undo back to the saved state too
                 self.flow.update_file_counts(issues)
-        self._update_pair()
+        self.selection_views.update_pair()
         self._update_overlay()
         self._update_title()
 
@@ -431,23 +426,5 @@ class MainWindow(QMainWindow):
             colour = QColor(160, 30, 30, 210)
         self.view.set_overlay(lines, colour)
 
-    def _update_pair(self) -> None:
-        self.relations_panel.show_pair(self.doc.ann, self.scene.picks, self.scene.pair(),
-                                       self.selection.relations)
-
-    def _selection_changed(self) -> None:
-        boxes, rels = self.selection.boxes, self.selection.relations
-        rp = self.relations_panel
-        if boxes or not rels:  # a selected relation keeps the box filter it was picked from
-            rp.set_focus_boxes(set(boxes))
-        rp.follow_selection(set(boxes), bool(boxes or rels))
-        rp.select_ids(rels, emit=False)
-        self.objects_panel.select(boxes)
-        self._update_pair()
-
     def _panel_selection_changed(self, relation_ids: list[int]) -> None:
-        self.selection.set(relations=relation_ids)
-        ann = self.doc.ann
-        if ann is not None and len(relation_ids) == 1 and relation_ids[0] in ann.relations:
-            rel = ann.relations[relation_ids[0]]
-            self.scene.set_picks([rel.subject_id, rel.object_id])
+        self.selection_views.relations_picked(relation_ids)  # the matrix dock's rows

@@ -12,7 +12,7 @@ import pytest
 GUI = Path(__file__).resolve().parents[2] / "labelimg_rel" / "gui"
 COMPONENTS = ["save_flow", "session", "export_dialog", "versions", "file_repairs",
               "disk_follow", "shared_folder", "dialogs", "window_layout", "services",
-              "model_bindings", "image_opening"]
+              "model_bindings", "image_opening", "selection_views"]
 
 
 def imported_modules(path: Path) -> set[str]:
