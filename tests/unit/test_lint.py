@@ -53,26 +53,16 @@ def test_ruff_clean():
 # and the lead empties this list after merging. Every other module, gui/ included, is checked.
 NOT_YET_TYPED = [
     "gui/actions.py",
-    "gui/app.py",
     "gui/canvas/camera_overlay.py",
     "gui/canvas/canvas_flow.py",
     "gui/canvas/carry.py",
     "gui/canvas/carry_preview.py",
-    "gui/dialogs.py",
-    "gui/disk_follow.py",
-    "gui/export_dialog.py",
-    "gui/file_repairs.py",
-    "gui/main_window.py",
     "gui/panels/calibration.py",
     "gui/panels/files_panel.py",
     "gui/panels/matrix_dock.py",
     "gui/panels/predictions_dock.py",
     "gui/panels/predictions_ranking.py",
     "gui/panels/stats_dialog.py",
-    "gui/save_flow.py",
-    "gui/session.py",
-    "gui/versions.py",
-    "gui/window_layout.py",
 ]
 
 
