@@ -18,7 +18,7 @@ from PyQt5.QtGui import QImage, QPixmap
 from PyQt5.QtWidgets import QWidget
 
 from ..atomic import sweep_folders
-from ..dataset import FileInfo, Status
+from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
 from ..review import flag_message
@@ -36,7 +36,7 @@ from .session import Session
 
 class ImageOpening(QObject):
     """``leave_image()``: save or ask about the open image's edits (False: stay).
-    ``folder_opened()``: what else follows a new folder (its camera file).
+    ``folder_opened(dataset)``: what else follows a new folder (its camera file).
     ``followers()``: the widgets that repaint with the new image (held back until it shows)."""
 
     image_shown = pyqtSignal(str)  # the pixels of the current image are on screen
@@ -45,7 +45,7 @@ class ImageOpening(QObject):
                  loader: ImageLoader, scene: AnnotationScene, view: CanvasView,
                  labels: LabelSet, files: FilesPanel, relations: RelationsPanel,
                  poses: PosePanel, repairs: FileRepairs, status: StatusReporter,
-                 leave_image: Callable[[], bool], folder_opened: Callable[[], None],
+                 leave_image: Callable[[], bool], folder_opened: Callable[[Dataset], None],
                  followers: Callable[[], Sequence[QWidget]]) -> None:
         super().__init__(parent)
         self.doc, self.session, self.loader = doc, session, loader
@@ -83,7 +83,7 @@ class ImageOpening(QObject):
         self.files.model.set_dataset(dataset)
         note = session.opened(dataset, poses, pose_pick) or note
         self.poses.set_images(dataset.images)
-        self.folder_opened()
+        self.folder_opened(dataset)
         first = session.first_image(dataset)
         if first is not None:
             self.open_image(first)

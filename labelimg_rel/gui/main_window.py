@@ -22,16 +22,20 @@ from PyQt5.QtWidgets import (
 )
 
 from ..autosave import Autosave
+from ..calibration_clicks import CalibrationClicks
+from ..camera_session import CameraSession
+from ..carried_boxes import CarriedBoxes
 from ..dataset import Dataset
 from ..export import ExportOptions, ExportSummary
 from ..model import LabelSet
+from ..pose_session import PoseSession
 from ..review import review
 from ..selection import Selection
 from ..view_state import BoxVisibility, ReviewOptions, Suggestions
-from .actions import build_actions
-from .canvas.camera_overlay import install as install_camera
+from .actions import build_actions, enter
+from .canvas.camera_overlay import CameraOverlay
 from .canvas.canvas_flow import CanvasFlow
-from .canvas.carry import install as install_carry
+from .canvas.carry import CarryForward
 from .canvas.scene import AnnotationScene
 from .canvas.view import CanvasView
 from .document import AnnotationDocument
@@ -40,14 +44,16 @@ from .export_dialog import ExportFlow
 from .image_loader import ImageLoader
 from .image_opening import ImageOpening
 from .model_bindings import bind_autosave, bind_scene_selection
-from .panels.calibration import install as install_calibration
+from .panels.calibration import CalibrationPanel
 from .panels.files_panel import FilesPanel
 from .panels.issues_panel import IssuesPanel
-from .panels.matrix_dock import attach_matrix
+from .panels.matrix_dock import MatrixDock
 from .panels.objects_panel import ObjectsPanel
 from .panels.pose_panel import PosePanel
 from .panels.predictions_dock import install as install_predictions
 from .panels.relations_panel import RelationsPanel
+from .panels.stats_dialog import open_stats
+from .reporting import CallbackReporter
 from .save_flow import SaveFlow
 from .selection_views import SelectionViews
 from .services import StatusReporter, ignore_result
@@ -59,6 +65,7 @@ from .window_layout import (
     apply_default_geometry,
     arrange_docks,
     scrolled,
+    style_toolbar,
     whole_tab_titles,
 )
 
@@ -82,16 +89,23 @@ class MainWindow(QMainWindow):
         self.selection = Selection()
         self.autosave = Autosave(self.prefs)  # the preference; the menu toggle shows it
         self.review_options = ReviewOptions(geometry=self.prefs.flag("geometry_check", False))
+        # The models the components share (Qt-free): poses, camera, carried boxes, clicks.
+        self.poses = PoseSession()
+        self.camera_session = CameraSession(self.poses)
+        self.carried = CarriedBoxes()
+        self.calibration_clicks = CalibrationClicks(self.poses)
+        self.report = CallbackReporter(self.show_message, self.report_error)
         self.scene = AnnotationScene(self.doc, labels.classes, self.suggestions, self.visibility)
         bind_scene_selection(self.scene, self.selection)  # the canvas first, then the panels
         self.view = CanvasView(self.scene)
         self.setCentralWidget(self.view)
         self.editor = EditController(self.doc, self.scene, labels, self, self.suggestions)
+        self.editor.effector = lambda: self.camera_session.effector_for(self.current)  # G
         self.relations_panel = RelationsPanel(self.doc, labels.predicates)
         self.objects_panel = ObjectsPanel(self.doc, self.visibility)
         self.files_panel = FilesPanel(labels)
         self.undo_view = QUndoView(self.doc.undo_group)
-        self.pose_panel = PosePanel()
+        self.pose_panel = PosePanel(self.poses)
         self.issues_panel = IssuesPanel()
         predicates_dock = self._dock("Predicates", self.relations_panel)
         files_dock = self._dock("Files", self.files_panel)
@@ -102,7 +116,15 @@ class MainWindow(QMainWindow):
         # One right-hand column: the canvas keeps most of a laptop screen's width.
         arrange_docks(self, predicates_dock, [files_dock, objects_dock, self.issues_dock,
                                               self.pose_dock], [self.history_dock])
-        self.matrix_dock = attach_matrix(self, predicates_dock)
+        self.matrix = MatrixDock(self.doc, self.editor, labels, self.scene, self.report, self)
+        self.matrix_panel, self.matrix_dock = self.matrix.panel, self.matrix.dock
+        self.tabifyDockWidget(predicates_dock, self.matrix_dock)
+        predicates_dock.raise_()
+        self.matrix.relations_selected.connect(
+            lambda ids: self.selection_views.relations_picked(ids))
+        # Enter and Esc mean in the matrix what they mean on the canvas.
+        self.matrix.enter_pressed.connect(self.view.enter_pressed)
+        self.matrix.escape_pressed.connect(self.view.escape_pressed)
         bar = FittingStatusBar(self)
         self.setStatusBar(bar)
         self.status = StatusReporter(self, bar)
@@ -111,17 +133,23 @@ class MainWindow(QMainWindow):
                                lambda: self.saver.save(leaving=True), self.reload_current,
                                self._poses_tried)
         self.saver = SaveFlow(self, self.doc, self.session, files, labels, self.status,
-                              self.autosave, self.pose_panel.position_for, self.reload_current)
+                              self.autosave, self.poses.position_for, self.reload_current)
         self.exporter = ExportFlow(self, self.session, labels, self.status, self.maybe_save,
-                                   lambda: self.pose_panel.session, lambda: self.camera.camera)
+                                   lambda: self.poses, lambda: self.camera_session.camera)
         self.zoom_label = QLabel()
         bar.addPermanentWidget(self.session.label)
         bar.addPermanentWidget(self.zoom_label)
         bar.elastic = self.session.label  # paths give way to messages
-        self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
+        self.carry = CarryForward(self.carried, self.doc, self.editor, self.scene, self.view,
+                                  self.camera_session, labels, self.prefs, self.report, self)
+        self.acts = build_actions(  # not "actions": QWidget.actions() is Qt's
+            self, self, self.carried, self.carry, self.matrix.focus, lambda: open_stats(self),
+            self.history_dock, [predicates_dock, files_dock, objects_dock, self.issues_dock,
+                                self.pose_dock, self.history_dock, self.matrix_dock])
+        style_toolbar(self.acts)
+        self.editor.inverse_completion = self.acts.inverse.isChecked()
         bind_autosave(self.acts.autosave, self.autosave)
         self.session.attach_format_toggle(self.acts.reference_format)
-        self.carry = install_carry(self)
         shared = build_shared_folder(self, self.doc, self.session, files, self.issues_panel,
                                      labels, self.status, self.reload_current,
                                      lambda: self.scene.drawing)
@@ -130,18 +158,34 @@ class MainWindow(QMainWindow):
         self.opening = ImageOpening(
             self, self.doc, self.session, self.loader, self.scene, self.view, labels,
             self.files_panel, self.relations_panel, self.pose_panel, self.repairs, self.status,
-            self.maybe_save, lambda: self.camera.autoload(), self._followers)
+            self.maybe_save, lambda ds: self.camera.open_folder(ds.save_dir, ds.image_dir),
+            self._followers)
         self.opening.image_shown.connect(self.image_shown)
-        self.camera = install_camera(self)
+        self.camera = CameraOverlay(self.camera_session, self.doc, self.scene, self.report, self)
+        self.pose_panel.synced.connect(self.camera.update)
         # The status bar names the camera file.
-        self.camera.changed.append(lambda: self.session.set_camera(self.camera.path))
-        self.calibration = install_calibration(self)
+        self.camera_session.observe(lambda: self.session.set_camera(self.camera_session.path))
+        self.camera_session.observe(self._after_edit)  # the overlay and review use the camera
+        self.calibration = CalibrationPanel(
+            self.calibration_clicks, self.camera_session, self.doc, self.scene, self.view,
+            self.report, self.open_image,
+            lambda: self.dataset.save_dir if self.dataset is not None else None,
+            self.pose_panel.use_offset, self)
+        self.calibration_dock = self.calibration.dock
+        self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.calibration_dock)
+        self.tabifyDockWidget(self.pose_dock, self.calibration_dock)
+        self.calibration_dock.hide()
+        self.acts.camera, self.acts.calibrate = self.camera.action, self.calibration.action
+        for act in (self.acts.camera, self.acts.calibrate):
+            self.acts.menu("file").insertAction(self.acts.save, act)
         self.predictions = install_predictions(self)
         # Tall panels scroll in their dock: none may push the window past a 768 px screen.
         self.predictions_dock.setWidget(scrolled(self.predictions_dock.widget()))
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
         whole_tab_titles(self)
-        self.flow = CanvasFlow(self)
+        self.flow = CanvasFlow(self.doc, self.scene, self.view, bar,
+                               self.relations_panel, self.files_panel, self.objects_panel,
+                               [self.issues_panel, self.pose_panel], self)
         self.selection_views = SelectionViews(self.selection, self.doc, self.scene,
                                               self.relations_panel, self.objects_panel,
                                               self.issues_panel)
@@ -217,7 +261,7 @@ class MainWindow(QMainWindow):
         self.view.number_pressed.connect(self.editor.relate_picked_number)
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
-        self.view.enter_pressed.connect(self.predictions.enter)  # then carried boxes, then G's
+        self.view.enter_pressed.connect(lambda: enter(self.predictions, self.carry, self.editor))
         self.scene.pending_clicked.connect(self.editor.accept_pending)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
         rp = self.relations_panel
@@ -252,7 +296,7 @@ class MainWindow(QMainWindow):
             return
         previous = (self.doc.ann, self.current)
         if self.open_image(target, delta) and delta == 1:
-            self.carry.offer(*previous)
+            self.carry.offer(*previous, self.dataset)
 
     def choose_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Open image folder",
@@ -295,7 +339,7 @@ class MainWindow(QMainWindow):
         """Before leaving the image: autosave, or ask when autosave is off. False = stay."""
         return self.saver.before_leaving(ask)
 
-    def _set_autosave(self, on: bool) -> None:
+    def set_autosave(self, on: bool) -> None:
         self.autosave.set(on)
 
     def closeEvent(self, event: QCloseEvent | None) -> None:  # noqa: N802
@@ -315,6 +359,10 @@ class MainWindow(QMainWindow):
         event.accept()
 
     # ---- reactions ------------------------------------------------------------------------
+    def show_message(self, text: str, timeout: int = 0) -> None:
+        """A status-bar message (what components are given to report with)."""
+        self.status.message(text, timeout)
+
     def report_error(self, title: str, text: str) -> QMessageBox:
         """Errors are dialogs, never crashes; non-blocking so work and tests carry on."""
         return self.status.error(title, text)
@@ -341,19 +389,19 @@ class MainWindow(QMainWindow):
             self.flow.clear_hint(DRAW_HINT)
             self.status.message("Cancelled", 2000)
             return
-        had_pending = bool(self.suggestions) or self.carry.pending
-        self.carry.discard()
+        had_pending = bool(self.suggestions) or self.carried.pending
+        self.carried.drop()
         self.scene.clear_picks()
         self.suggestions.clear()
         if had_pending:
             self.status.message("Suggestions discarded", 3000)
 
-    def _set_geometry(self, on: bool) -> None:
+    def set_geometry(self, on: bool) -> None:
         self.review_options.geometry = on
         self.prefs.set_flag("geometry_check", on)
         self._after_edit()
 
-    def _set_inverse(self, on: bool) -> None:
+    def set_inverse(self, on: bool) -> None:
         self.editor.inverse_completion = on
         self.prefs.set_flag("inverse_completion", on)
 
@@ -370,15 +418,15 @@ class MainWindow(QMainWindow):
             self.status.message(f"Wrapped from the last image to the first: {target} "
                                 "is the next with issues", 6000)
 
-    def _relabel_selected(self) -> None:
+    def relabel_selected(self) -> None:
         boxes = self.selection.boxes
         if boxes:
             self.editor.relabel(boxes[0])
 
-    def _reverse_selected(self) -> None:
+    def reverse_selected(self) -> None:
         self.editor.reverse(self.selection.relations or self.relations_panel.selected_ids())
 
-    def _allow_overwrite(self) -> None:
+    def allow_overwrite(self) -> None:
         if self.doc.read_only:
             self.doc.allow_overwrite()
             self.status.message("Editing allowed: saving will replace the unreadable file",
@@ -390,7 +438,7 @@ class MainWindow(QMainWindow):
         self.relations_panel.refresh()
         if self.doc.ann is not None:
             issues = review(self.doc.ann, self.labels, geometry=self.review_options.geometry,
-                            effector=self.camera.effector_for_current())
+                            effector=self.camera_session.effector_for(self.current))
             self.issues_panel.set_issues(issues)
             self.matrix_panel.model.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
@@ -425,6 +473,3 @@ class MainWindow(QMainWindow):
             lines.append(f"read-only: {self.doc.read_only_reason}")
             colour = QColor(160, 30, 30, 210)
         self.view.set_overlay(lines, colour)
-
-    def _panel_selection_changed(self, relation_ids: list[int]) -> None:
-        self.selection_views.relations_picked(relation_ids)  # the matrix dock's rows

@@ -52,14 +52,7 @@ def test_ruff_clean():
 # Being refactored on branches s1/s2/p25: their owners make these type-check as they move them,
 # and the lead empties this list after merging. Every other module, gui/ included, is checked.
 NOT_YET_TYPED = [
-    "gui/actions.py",
-    "gui/canvas/camera_overlay.py",
-    "gui/canvas/canvas_flow.py",
-    "gui/canvas/carry.py",
-    "gui/canvas/carry_preview.py",
-    "gui/panels/calibration.py",
     "gui/panels/files_panel.py",
-    "gui/panels/matrix_dock.py",
     "gui/panels/predictions_dock.py",
     "gui/panels/predictions_ranking.py",
     "gui/panels/stats_dialog.py",
