@@ -43,8 +43,8 @@ setup(
         "sgg": ["h5py>=3.0"],
         "ros": ["rosbags>=0.11,<0.12"],
         # Speed only: without them the same results come from Qt, the json module and the
-        # streaming pose reader.
-        "fast": ["simplejpeg>=1.7", "orjson>=3.8", "pandas>=2.0"],
+        # streaming pose reader (pose tables: pyarrow's CSV reader first, pandas' next).
+        "fast": ["simplejpeg>=1.7", "orjson>=3.8", "pandas>=2.0", "pyarrow>=14"],
         # Real third-party tools the interop tests read and write with (LabelImg's VOC
         # reader/writer, evo's TUM trajectories, the Visual Genome driver); tests skip
         # without them.

@@ -1,24 +1,31 @@
-"""Pose loading and sync speed: python benchmarks/bench_poses.py [--rows N] [--values V] ...
+"""Pose loading and sync speed, beside the libraries alone on the same files:
+python benchmarks/bench_poses.py [--rows N] [--values V] [--layouts rostopic,tum,plain] ...
 
-Writes a `rostopic echo -p` PoseStamped CSV and a TUM trajectory of N rows each at 100 Hz (reused
-if present), loads each R times with load_poses (pandas' C parser where installed; the median is
-reported) and each once more with the streaming reader alone (which must give the same bits), times
-the libraries alone on the same files (pandas, pyarrow where installed, np.loadtxt: the
-``*_rows_per_s`` baselines), and syncs M image stamps at 5 Hz with jitter. ``--values realistic``
-(the default) writes what real tools write: rostopic's Python repr floats (16-17 significant
-digits) of a seeded random-walk position and random unit quaternions, and a TUM file as evo writes
-it (numpy.savetxt's '%.18e' for every number, stamps included, no header); ``--values fixed``
-writes '%.6f'-style values, the easy case of a fixed-format writer, so both figures can be quoted.
-Files are read once before timing (warm page cache). Prints one JSON line with the figures and the
-load averages (1 min) at start and end. Memory: ``*_peak_mb`` is the most one load had allocated at
-once (tracemalloc, which numpy reports to; an untimed extra load), max_rss_mb_fast_loads the
-process's peak RSS after the fast loads (the interpreter, numpy and both tracks included),
-max_rss_mb the peak at the end.
+Writes (reused if present) N rows at 100 Hz in each layout: a `rostopic echo -p` PoseStamped CSV
+(integer ns stamps, Python repr floats), a TUM trajectory as evo writes it (numpy.savetxt's
+'%.18e' for every number, stamps included, no header) and a plain ``timestamp,x,y,z`` CSV (float
+seconds with 9 decimals). For each layout, in rows/s (medians of R loads, warm page cache):
+
+- ``ours``: load_poses as installed (pyarrow's CSV reader where installed, else pandas' C
+  parser, else the streaming reader), checked bit for bit against the streaming reader;
+- ``ours_pandas``: load_poses with the pandas backend only (what main read with before pyarrow:
+  the "before" figure of the evo '%.18e' regression), ``ours_streaming``: the fallback alone;
+- the libraries alone reading the same columns, stamps as text (exact, as ours keeps them):
+  ``pandas_c`` (read_csv, C engine), ``pyarrow`` (pyarrow.csv.read_csv) where installed, and
+  ``loadtxt`` (np.loadtxt, stamps as float64: not exact, a speed reference only).
+
+``--values fixed`` writes '%.6f'-style values instead (the easy case of a fixed-format writer).
+Then syncs M image stamps at 5 Hz with jitter to the rostopic track. Memory: ``*_peak_mb`` is the
+most one load had allocated at once (tracemalloc, which numpy reports to; pyarrow's own pool is
+not seen by it), max_rss_mb the process's peak at the end. Prints one JSON line with the load
+averages (1 min) at start and end.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import importlib
 import json
 import os
 import resource
@@ -26,12 +33,13 @@ import statistics
 import tempfile
 import time
 import tracemalloc
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
-from labelimg_rel.formats import poses
+from labelimg_rel.formats import _pose_fast, _pose_pandas
 from labelimg_rel.formats.poses import load_poses
+from labelimg_rel.pose_track import PoseTrack
 from labelimg_rel.sync import sync
 
 T0 = 1_650_000_000_000_000_000
@@ -95,25 +103,98 @@ def write_tum(path: str, rows: int, values: str = "realistic") -> None:
                 np.savetxt(fh, np.column_stack((stamps, xyz, q)), delimiter=" ")
 
 
-def timed_load(path: str, streaming: bool = False, repeat: int = 1):  # noqa: ANN201
-    """(track, median seconds of ``repeat`` loads)."""
-    saved = poses._load_fast
-    if streaming:
-        poses._load_fast = lambda *a: None
+def write_plain(path: str, rows: int, values: str = "realistic") -> None:
+    """A plain ``timestamp,x,y,z`` table: float seconds with 9 decimals, repr floats
+    (``values="fixed"``: '%.6f')."""
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write("timestamp,x,y,z\n")
+        walk = trajectory(rows, seed=2)
+        for start in range(0, rows, CHUNK):
+            i = np.arange(start, min(rows, start + CHUNK))
+            ns = T0 + 7_654_321 + i * 10_000_000
+            xyz, _q = next(walk)
+            fmt = "{:.6f}" if values == "fixed" else "{!r}"
+            fh.write("".join(f"{s // 10**9}.{s % 10**9:09d},{fmt.format(x)},{fmt.format(y)},"
+                             f"{fmt.format(z)}\n"
+                             for s, (x, y, z) in zip(ns.tolist(), xyz.tolist(), strict=True)))
+
+
+# layout -> (writer, has a header row, delimiter, [stamp column, x, y, z])
+LAYOUTS = {"rostopic": (write_csv, True, ",", [2, 4, 5, 6]),
+           "tum": (write_tum, False, " ", [0, 1, 2, 3]),
+           "plain": (write_plain, True, ",", [0, 1, 2, 3])}
+
+
+@contextlib.contextmanager
+def backends(names: tuple[str, ...] | None) -> Iterator[None]:
+    """load_poses with only these fast backends (None: as installed; (): the streaming
+    reader alone), at any file size (load_poses leaves files under 16 MB to the streaming
+    reader, which is quicker than importing a library for them)."""
+    saved = _pose_fast.BACKENDS, _pose_fast.MIN_BYTES
+    if names is not None:
+        _pose_fast.BACKENDS = names
+    _pose_fast.MIN_BYTES = 0
     try:
+        yield
+    finally:
+        _pose_fast.BACKENDS, _pose_fast.MIN_BYTES = saved
+
+
+def timed_load(path: str, streaming: bool = False, repeat: int = 1,
+               only: tuple[str, ...] | None = None) -> tuple[PoseTrack, float]:
+    """(track, median seconds of ``repeat`` loads) with the fast backends ``only`` (None: as
+    installed), or the streaming reader alone."""
+    with backends(() if streaming else only):
         times = []
-        for _ in range(repeat):
+        track: PoseTrack | None = None
+        for _ in range(max(1, repeat)):
             track = None  # the last track is freed before the next load
             t = time.perf_counter()
             track = load_poses(path)
             times.append(time.perf_counter() - t)
+        assert track is not None
         return track, statistics.median(times)
-    finally:
-        poses._load_fast = saved
 
 
-def _best(fn, repeat: int) -> float:  # noqa: ANN001 - a callable of no argument
-    """Median seconds of ``repeat`` calls of ``fn``."""
+def library_reader(path: str, layout: str, library: str | None) -> Callable[[], object] | None:
+    """The library alone reading the columns we read (stamps as text, values as float64 that
+    round correctly); None when the library is not installed."""
+    _writer, header, delim, cols = LAYOUTS[layout]
+    if library == "pyarrow":
+        try:
+            import pyarrow as pa
+            from pyarrow import csv as pa_csv
+        except ImportError:
+            return None
+        names = [f"f{c}" for c in cols]
+        opts = (pa_csv.ReadOptions(autogenerate_column_names=True, skip_rows=int(header)),
+                pa_csv.ParseOptions(delimiter=delim),
+                pa_csv.ConvertOptions(include_columns=names,
+                                      column_types={names[0]: pa.string()}))
+        return lambda: pa_csv.read_csv(path, read_options=opts[0], parse_options=opts[1],
+                                       convert_options=opts[2])
+    if library == "pandas":
+        try:
+            import pandas as pd
+        except ImportError:
+            return None
+        extra = {"float_precision": "round_trip"} if int(pd.__version__.split(".")[0]) < 3 \
+            else {}
+        return lambda: pd.read_csv(path, sep=delim, header=None, skiprows=int(header),
+                                   usecols=cols, dtype={cols[0]: str}, engine="c", **extra)
+    if library == "loadtxt":
+        return lambda: np.loadtxt(path, delimiter=None if delim == " " else delim,
+                                  skiprows=int(header), usecols=cols)
+    return None
+
+
+def library_readers(csv_path: str, tum_path: str, library: str | None
+                    ) -> tuple[Callable[[], object] | None, Callable[[], object] | None]:
+    """The rostopic and TUM readers of ``library`` (the perf guard's baselines)."""
+    return library_reader(csv_path, "rostopic", library), library_reader(tum_path, "tum", library)
+
+
+def _median_s(fn: Callable[[], object], repeat: int) -> float:
     times = []
     for _ in range(repeat):
         t = time.perf_counter()
@@ -122,55 +203,9 @@ def _best(fn, repeat: int) -> float:  # noqa: ANN001 - a callable of no argument
     return statistics.median(times)
 
 
-def baselines(csv_path: str, tum_path: str, rows: int, repeat: int) -> dict[str, object]:
-    """Rows/s of the libraries themselves on the same files, reading the columns we read:
-    pandas' C parser (stamps as int64 for rostopic, as text for TUM, values round-trip
-    exact), pyarrow's CSV reader where installed, and np.loadtxt (float stamps: not exact,
-    a speed reference only). A library that is missing gives None."""
-    out: dict[str, object] = {}
-    try:
-        import pandas as pd
-    except ImportError:
-        pd = None
-    if pd is not None:
-        out["pandas_rows_per_s"] = round(rows / _best(lambda: pd.read_csv(
-            csv_path, usecols=[2, 4, 5, 6], dtype={2: "int64"}, engine="c",
-            float_precision="round_trip", header=0), repeat))
-        out["pandas_tum_rows_per_s"] = round(rows / _best(lambda: pd.read_csv(
-            tum_path, sep=" ", header=None, usecols=[0, 1, 2, 3], dtype={0: str},
-            engine="c", float_precision="round_trip", comment="#"), repeat))
-    try:
-        from pyarrow import csv as pa_csv
-    except ImportError:
-        pa_csv = None
-    if pa_csv is not None:
-        import pyarrow as pa
-
-        def arrow_csv() -> None:
-            pa_csv.read_csv(csv_path, convert_options=pa_csv.ConvertOptions(
-                include_columns=["field.header.stamp", "field.pose.position.x",
-                                 "field.pose.position.y", "field.pose.position.z"]))
-
-        with open(tum_path, "rb") as fh:
-            comment = fh.read(1) == b"#"  # the fixed files' header comment
-
-        def arrow_tum() -> None:
-            pa_csv.read_csv(tum_path, read_options=pa_csv.ReadOptions(
-                autogenerate_column_names=True, skip_rows=int(comment)),
-                parse_options=pa_csv.ParseOptions(delimiter=" "),
-                convert_options=pa_csv.ConvertOptions(
-                    include_columns=["f0", "f1", "f2", "f3"],
-                    column_types={"f0": pa.string()}))
-
-        out["pyarrow_rows_per_s"] = round(rows / _best(arrow_csv, repeat))
-        out["pyarrow_tum_rows_per_s"] = round(rows / _best(arrow_tum, repeat))
-    else:
-        out["pyarrow_rows_per_s"] = out["pyarrow_tum_rows_per_s"] = None
-    out["loadtxt_rows_per_s"] = round(rows / _best(lambda: np.loadtxt(
-        csv_path, delimiter=",", skiprows=1, usecols=(2, 4, 5, 6)), 1))
-    out["loadtxt_tum_rows_per_s"] = round(rows / _best(lambda: np.loadtxt(
-        tum_path, usecols=(0, 1, 2, 3)), 1))
-    return out
+def same_bits(a: PoseTrack, b: PoseTrack) -> bool:
+    return bool(np.array_equal(a.stamps_ns, b.stamps_ns)
+                and np.array_equal(a.xyz.view(np.int64), b.xyz.view(np.int64)))
 
 
 def peak_mb(path: str, streaming: bool = False) -> float:
@@ -183,73 +218,93 @@ def peak_mb(path: str, streaming: bool = False) -> float:
         tracemalloc.stop()
 
 
-def run(rows: int, images: int, folder: str, repeat: int = 3,
-        values: str = "realistic") -> dict[str, float | str]:
-    path = os.path.join(folder, f"poses_{rows}_{values}.csv")
-    tum = os.path.join(folder, f"poses_{rows}_{values}.tum")
-    if not os.path.exists(path):
-        write_csv(path, rows, values)
-    if not os.path.exists(tum):
-        write_tum(tum, rows, values)
-    for p in (path, tum):  # warm the page cache, 16 MB at a time (a whole-file read would be
-        with open(p, "rb") as fh:  # the peak RSS reported below)
-            while fh.read(1 << 24):
+def run_layout(path: str, layout: str, repeat: int) -> tuple[PoseTrack, dict[str, object]]:
+    """(our track, rows/s of ours and of each library on ``path``)."""
+    timed_load(path)  # untimed: the libraries' imports
+    track, ours_s = timed_load(path, repeat=repeat)
+    rows = len(track)
+    out: dict[str, object] = {"ours": round(rows / ours_s), "ours_reads_with": used_library()}
+    slow, stream_s = timed_load(path, streaming=True)
+    assert same_bits(slow, track), f"{layout}: the fast path differs from the streaming reader"
+    if "_pose_pandas" in _pose_fast.BACKENDS and _pose_pandas.available():
+        pd_track, pd_s = timed_load(path, repeat=repeat, only=("_pose_pandas",))
+        assert same_bits(pd_track, track)
+        out["ours_pandas"] = round(rows / pd_s)
+    out["ours_streaming"] = round(rows / stream_s)
+    for library, key in (("pandas", "pandas_c"), ("pyarrow", "pyarrow"), ("loadtxt", "loadtxt")):
+        reader = library_reader(path, layout, library)
+        out[key] = None if reader is None else \
+            round(rows / _median_s(reader, 1 if library == "loadtxt" else repeat))
+    return track, out
+
+
+def used_library() -> str:
+    for name in _pose_fast.BACKENDS:
+        module = importlib.import_module(f"labelimg_rel.formats.{name}")
+        if module.available():
+            return name.removeprefix("_pose_")
+    return "streaming"
+
+
+def run(rows: int, images: int, folder: str, repeat: int = 3, values: str = "realistic",
+        layouts: tuple[str, ...] = tuple(LAYOUTS)) -> dict[str, object]:
+    paths = {}
+    for layout in layouts:
+        path = os.path.join(folder, f"poses_{rows}_{values}.{layout}")
+        if not os.path.exists(path):
+            LAYOUTS[layout][0](path, rows, values)
+        with open(path, "rb") as fh:  # warm the page cache, 16 MB at a time (a whole-file
+            while fh.read(1 << 24):  # read would be the peak RSS reported below)
                 pass
+        paths[layout] = path
     load_avg = os.getloadavg()[0]
-    track, load_s = timed_load(path, repeat=repeat)
-    tum_track, tum_s = timed_load(tum, repeat=repeat)
-    assert len(tum_track) == len(track)
-    rss_fast = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    slow_track, stream_s = timed_load(path, streaming=True)
-    assert np.array_equal(slow_track.stamps_ns, track.stamps_ns)
-    assert np.array_equal(slow_track.xyz.view(np.int64), track.xyz.view(np.int64))
-    slow_track, tum_stream_s = timed_load(tum, streaming=True)
-    assert np.array_equal(slow_track.stamps_ns, tum_track.stamps_ns)
-    assert np.array_equal(slow_track.xyz.view(np.int64), tum_track.xyz.view(np.int64))
-    del slow_track
-    peaks = {"fast_load_peak_mb": peak_mb(path), "tum_load_peak_mb": peak_mb(tum),
-             "streaming_load_peak_mb": peak_mb(path, streaming=True)}
-    libraries = baselines(path, tum, len(track), repeat)
+    out: dict[str, object] = {"rows": rows, "values": values, "page_cache": "warm",
+                              "repeat": repeat, "unit": "rows/s",
+                              "load_avg_1m": round(load_avg, 2)}
+    tracks = {}
+    for layout, path in paths.items():
+        tracks[layout], out[layout] = run_layout(path, layout, repeat)
+        out[f"{layout}_file_mb"] = round(os.path.getsize(path) / 2**20, 1)
+    first = paths[layouts[0]]
+    out["fast_load_peak_mb"] = peak_mb(first)
+    out["streaming_load_peak_mb"] = peak_mb(first, streaming=True)
+    track = tracks[layouts[0]]
     rng = np.random.default_rng(0)
-    period = (int(track.stamps_ns[-1]) - T0) // images  # spread the frames over the recording
-    stamps = T0 + np.arange(images, dtype=np.int64) * period + \
+    start = int(track.stamps_ns[0])
+    period = (int(track.stamps_ns[-1]) - start) // images  # the frames over the recording
+    stamps = start + np.arange(images, dtype=np.int64) * period + \
         rng.integers(-3_000_000, 3_000_000, images)
     t = time.perf_counter()
     res = sync(stamps, track)
-    sync_s = time.perf_counter() - t
+    out["sync_ms"] = round((time.perf_counter() - t) * 1e3, 2)
     t = time.perf_counter()
     sync(stamps, track, interpolate=True)
-    interp_s = time.perf_counter() - t
-    return {"rows": len(track), "values": values, "images": int(len(stamps)),
-            "page_cache": "warm",
-            "repeat": repeat, "load_s": round(load_s, 3),
-            "load_rows_per_s": round(len(track) / load_s),
-            "tum_load_s": round(tum_s, 3), "tum_rows_per_s": round(len(tum_track) / tum_s),
-            "streaming_load_s": round(stream_s, 3),
-            "streaming_rows_per_s": round(len(track) / stream_s),
-            "tum_streaming_rows_per_s": round(len(tum_track) / tum_stream_s),
-            "load_avg_1m": round(load_avg, 2), "load_avg_1m_end": round(os.getloadavg()[0], 2),
-            **libraries, **peaks,
-            "max_rss_mb_fast_loads": round(rss_fast, 1), "sync_ms": round(sync_s * 1e3, 2),
-            "sync_interpolate_ms": round(interp_s * 1e3, 2),
-            "matched": int(res.matched.sum()),
-            "file_mb": round(os.path.getsize(path) / 2**20, 1),
-            "tum_file_mb": round(os.path.getsize(tum) / 2**20, 1),
-            "max_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)}
+    out["sync_interpolate_ms"] = round((time.perf_counter() - t) * 1e3, 2)
+    out.update({"images": int(len(stamps)), "matched": int(res.matched.sum()),
+                "load_avg_1m_end": round(os.getloadavg()[0], 2),
+                "max_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                                    1)})
+    return out
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--rows", type=int, default=1_000_000)
+    p.add_argument("--rows", type=int, default=300_000)
     p.add_argument("--images", type=int, default=100_000)
     p.add_argument("--repeat", type=int, default=3, help="timed loads of each file (median)")
     p.add_argument("--values", choices=["realistic", "fixed"], default="realistic",
                    help="realistic: repr floats (rostopic) and '%%.18e' (evo's TUM); "
                         "fixed: '%%.6f' values")
+    p.add_argument("--layouts", default=",".join(LAYOUTS),
+                   help="comma-separated, of: " + ", ".join(LAYOUTS))
     p.add_argument("--dir", default=os.path.join(tempfile.gettempdir(), "labelimg_rel_bench"))
     a = p.parse_args()
+    layouts = tuple(x for x in a.layouts.split(",") if x)
+    unknown = [x for x in layouts if x not in LAYOUTS]
+    if unknown or not layouts:
+        p.error(f"--layouts: unknown {', '.join(unknown) or '(none given)'}")
     os.makedirs(a.dir, exist_ok=True)
-    print(json.dumps(run(a.rows, a.images, a.dir, max(1, a.repeat), a.values)))
+    print(json.dumps(run(a.rows, a.images, a.dir, max(1, a.repeat), a.values, layouts)))
 
 
 if __name__ == "__main__":

@@ -3,10 +3,14 @@ lookups cost against the old cached folder listing.
 
 python benchmarks/bench_saves.py [--files N] [--boxes B]
 
-Writes N VOC files of B boxes (every ordered pair related) three ways: ``write_voc`` (atomic:
-temp, fsync, rename), ``Dataset.save`` with the history off (lock + stamp check + rename) and
-``Dataset.save`` with the history on (the replaced and the new version kept); then times
-``quick_info`` over the folder (one stat per candidate name). Prints one JSON line.
+Writes N VOC files of B boxes (every ordered pair related) four ways, interleaved R times (the
+median run is reported): the same bytes bare (``bare_io.bare_replace``: temp file, write, fsync,
+rename, nothing else: the floor any durable save stands on), ``write_voc`` (serialising + our
+atomic write), ``Dataset.save`` with the history off (lock + stamp check + rename) and
+``Dataset.save`` with the history on (the replaced and the new version kept). Each save figure
+is also given as a ratio to the bare write of the same run (``*_to_bare``: issue 27 asks a save
+for at most 1.2x). Then times ``quick_info`` over the folder (one stat per candidate name).
+Prints one JSON line with the load average before and after.
 """
 
 from __future__ import annotations
@@ -14,14 +18,22 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
+import sys
 import tempfile
 import time
+from collections.abc import Callable
 
 from PIL import Image
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bare_io import bare_replace, load_avg
+
 from labelimg_rel.dataset import Dataset
-from labelimg_rel.formats.voc import write_voc
+from labelimg_rel.formats.voc import to_voc_bytes, write_voc
 from labelimg_rel.model import ImageAnnotation
+
+HISTORY_ENV = "LABELIMG_REL_HISTORY_VERSIONS"
 
 
 def frame(name: str, boxes: int) -> ImageAnnotation:
@@ -35,36 +47,86 @@ def frame(name: str, boxes: int) -> ImageAnnotation:
     return ann
 
 
+def _writers(folder: str, files: int, boxes: int) -> dict[str, Callable[[], None]]:
+    """Each way of writing the folder's ``files`` frames (see the module doc), by name."""
+    names = [f"f{i:05d}.png" for i in range(files)]
+    for name in names:
+        Image.new("RGB", (8, 8)).save(os.path.join(folder, name))
+    anns = {n: frame(n, boxes) for n in names}
+    xml = {n: os.path.join(folder, n.replace(".png", ".xml")) for n in names}
+
+    def bare() -> None:
+        for name in names:  # the bytes a save of this frame writes
+            bare_replace(xml[name], to_voc_bytes(anns[name]))
+
+    def voc() -> None:
+        for name in names:
+            write_voc(anns[name], xml[name])
+
+    datasets: dict[str, Dataset] = {}
+
+    def save(history: str) -> None:
+        saved = os.environ.get(HISTORY_ENV)
+        os.environ[HISTORY_ENV] = history
+        try:
+            dataset = datasets.setdefault(history, Dataset(folder))
+            for name in names:
+                dataset.load(name)  # the stamp of what is on disk now, as the window holds it
+            for name in names:
+                anns[name].verified = not anns[name].verified  # a real change every time
+                dataset.save(name, anns[name])
+        finally:
+            if saved is None:
+                os.environ.pop(HISTORY_ENV, None)
+            else:
+                os.environ[HISTORY_ENV] = saved
+
+    bare()  # every file exists before anything is timed
+    return {"bare_write_fsync_rename": bare, "write_voc": voc,
+            "save_no_history": lambda: save("0"), "save_with_history": lambda: save("50")}
+
+
+def pair(folder: str, files: int, boxes: int) -> tuple[Callable[[], None], Callable[[], None]]:
+    """(the window's save with its history, a bare write of the same bytes): the perf guard's."""
+    w = _writers(folder, files, boxes)
+    return w["save_with_history"], w["bare_write_fsync_rename"]
+
+
+def measure(folder: str, files: int, boxes: int, repeat: int = 3) -> dict[str, float]:
+    """Median ms per file of each way of writing in ``folder``, interleaved ``repeat`` times,
+    and the saves' ratios to the bare write of the same bytes."""
+    steps = _writers(folder, files, boxes)
+    times: dict[str, list[float]] = {k: [] for k in steps}
+    for _ in range(max(1, repeat)):
+        for key, fn in steps.items():
+            t = time.perf_counter()
+            fn()
+            times[key].append(time.perf_counter() - t)
+    out = {f"{k}_ms_per_file": round(statistics.median(v) * 1e3 / files, 3)
+           for k, v in times.items()}
+    floor = out["bare_write_fsync_rename_ms_per_file"]
+    for k in ("write_voc", "save_no_history", "save_with_history"):
+        out[f"{k}_to_bare"] = round(out[f"{k}_ms_per_file"] / floor, 2)
+    return out
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--files", type=int, default=300)
     p.add_argument("--boxes", type=int, default=6)
+    p.add_argument("--repeat", type=int, default=3, help="interleaved runs (median reported)")
     a = p.parse_args()
-    out: dict[str, object] = {"files": a.files, "boxes": a.boxes,
-                              "loadavg_1min": round(os.getloadavg()[0], 2)}
+    out: dict[str, object] = {"files": a.files, "boxes": a.boxes, "repeat": a.repeat,
+                              "relations": a.boxes * (a.boxes - 1), "loadavg_1min": load_avg()}
     with tempfile.TemporaryDirectory() as tmp:
+        out.update(measure(tmp, a.files, a.boxes, a.repeat))
+        dataset = Dataset(tmp)
         names = [f"f{i:05d}.png" for i in range(a.files)]
-        for name in names:
-            Image.new("RGB", (8, 8)).save(os.path.join(tmp, name))
-        anns = {n: frame(n, a.boxes) for n in names}
-        start = time.perf_counter()
-        for name in names:
-            write_voc(anns[name], os.path.join(tmp, name.replace(".png", ".xml")))
-        out["write_voc_ms_per_file"] = round((time.perf_counter() - start) * 1e3 / a.files, 3)
-        for label, versions in (("save_no_history", "0"), ("save_with_history", "50")):
-            os.environ["LABELIMG_REL_HISTORY_VERSIONS"] = versions
-            dataset = Dataset(tmp)
-            for name in names:
-                dataset.load(name)
-            start = time.perf_counter()
-            for name in names:
-                anns[name].verified = not anns[name].verified  # a real change every time
-                dataset.save(name, anns[name])
-            out[f"{label}_ms_per_file"] = round((time.perf_counter() - start) * 1e3 / a.files, 3)
         start = time.perf_counter()
         infos = [dataset.quick_info(n) for n in names]
         out["quick_info_ms_per_file"] = round((time.perf_counter() - start) * 1e3 / a.files, 3)
         assert all(i.relations == a.boxes * (a.boxes - 1) for i in infos)
+    out["loadavg_1min_end"] = load_avg()
     print(json.dumps(out))
 
 

@@ -1,6 +1,6 @@
 """The streaming pose table reader: line by line into compact arrays, so a multi-GB export does
 not need its size in memory; bad rows are skipped and counted with their first line numbers.
-It reads every file, and is the reference the fast reader (_pose_pandas) must equal."""
+It reads every file, and is the reference the fast readers (_pose_fast) must equal."""
 
 from __future__ import annotations
 

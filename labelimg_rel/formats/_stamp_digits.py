@@ -30,8 +30,7 @@ class _Parts(NamedTuple):
 def text_stamps(texts: np.ndarray, unit: str, convert: Callable[[str], int]) -> np.ndarray:
     """int64 nanoseconds of the stamp texts (an object array of str) in ``unit``, each as
     ``convert`` gives it (ValueError for a text that is no stamp)."""
-    out = np.zeros(len(texts), dtype=np.int64)
-    done = np.zeros(len(texts), dtype=bool)
+    m = None
     if unit in NS and len(texts):  # not ISO date-times
         try:
             b = texts.astype("S")
@@ -39,10 +38,21 @@ def text_stamps(texts: np.ndarray, unit: str, convert: Callable[[str], int]) -> 
             b = None
         if b is not None and b.dtype.itemsize:
             m = b.view(np.uint8).reshape(len(b), b.dtype.itemsize)
-            parts = _one_shape(m) or _by_place(m)
-            done = _nanoseconds(parts, NS[unit], out)
+    return matrix_stamps(m, len(texts), unit, convert, texts.__getitem__)
+
+
+def matrix_stamps(m: np.ndarray | None, n: int, unit: str, convert: Callable[[str], int],
+                  text_at: Callable[[int], str]) -> np.ndarray:
+    """int64 nanoseconds of ``n`` stamp texts given as a matrix of their ASCII bytes, one row a
+    text padded with NUL (None: read every text with ``convert``); ``text_at(i)`` is text i,
+    asked for only where the digits are not read here."""
+    out = np.zeros(n, dtype=np.int64)
+    done = np.zeros(n, dtype=bool)
+    if m is not None and unit in NS and n:
+        parts = _one_shape(m) or _by_place(m)
+        done = _nanoseconds(parts, NS[unit], out)
     for i in np.flatnonzero(~done).tolist():
-        out[i] = convert(texts[i])
+        out[i] = convert(text_at(i))
     return out
 
 

@@ -6,9 +6,10 @@ bagpy CSV, rosbags / ROS 2 CSV (``sec``/``nanosec``), TUM trajectories, EuRoC gr
 19 digits). The unit comes from the column name first and the magnitude second. The header stamp
 is preferred over the bag record time; ``stamp="record"`` picks the other.
 
-``load_poses`` is the one entry point. It reads with pandas' C parser where pandas is installed
-and the file is plain (_pose_pandas), else with the streaming reader (_pose_stream), which reads
-any file in bounded memory and skips and counts bad rows; both give the same track to the bit.
+``load_poses`` is the one entry point. A large plain file is read by a library's CSV parser
+(_pose_fast: pyarrow's where installed, else pandas' C parser), any other file by the streaming
+reader (_pose_stream), which reads any file in bounded memory and skips and counts bad rows; all
+give the same track to the bit.
 The layout rules they share are in _pose_layout. ``PoseTrack`` is a core type (pose_track.py),
 named here too for older imports.
 """
@@ -22,8 +23,8 @@ import stat
 
 from ..errors import AnnotationFileError
 from ..pose_track import FIRST_BAD_LINES, LoadReport, PoseTrack
+from ._pose_fast import load_fast as _load_fast
 from ._pose_layout import NS, normalise, parse_iso_ns, parse_stamp
-from ._pose_pandas import load_fast as _load_fast
 from ._pose_stream import load_stream as _load_stream
 from .common import INT64_MAX, INT64_MIN
 

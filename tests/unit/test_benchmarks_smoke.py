@@ -1,5 +1,6 @@
 """The benchmark scripts run end to end at a tiny size (their figures are not checked here)."""
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -11,14 +12,21 @@ def test_pose_benchmark_runs(tmp_path):
     out = subprocess.run([sys.executable, str(BENCH / "bench_poses.py"), "--rows", "2000",
                           "--images", "300", "--dir", str(tmp_path)],
                          capture_output=True, text=True, check=True).stdout
-    assert '"rows": 2000' in out and '"matched": ' in out and '"tum_rows_per_s": ' in out
+    got = json.loads(out)
+    assert got["rows"] == 2000 and got["matched"] == 300 and "load_avg_1m" in got
+    for layout in ("rostopic", "tum", "plain"):  # ours beside the libraries, per layout
+        assert {"ours", "ours_streaming", "pandas_c", "pyarrow", "loadtxt"} <= set(got[layout])
 
 
 def test_export_benchmark_runs(tmp_path):
-    out = subprocess.run([sys.executable, str(BENCH / "bench_export.py"), "--images", "20",
+    out = subprocess.run([sys.executable, str(BENCH / "bench_export.py"), "--sizes", "20,30",
                           "--repeat", "1", "--dir", str(tmp_path)], capture_output=True,
                          text=True, check=True).stdout
-    assert '"images": 20' in out and "vg_to_parse_ratio" in out and "load_avg_1m" in out
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert [g["images"] for g in lines] == [20, 30]  # one line per size
+    for got in lines:
+        assert "vg_to_parse_ratio" in got and "load_avg_1m_before_after" in got
+        assert sum(got["mix"].values()) == got["images"]
 
 
 def test_suggest_benchmark_runs(tmp_path):

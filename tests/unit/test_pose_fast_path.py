@@ -1,7 +1,8 @@
-"""The pandas reader gives exactly what the streaming reader gives, on every file: the same
-stamps (exact int64), the same bits of every coordinate, the same report and frame id, or the
-same refusal. Common layouts take the fast path; anything irregular falls back, and so does
-every file when pandas is not installed."""
+"""The fast readers (pyarrow's CSV reader, pandas' C parser) each give exactly what the streaming
+reader gives, on every file: the same stamps (exact int64), the same bits of every coordinate,
+the same report and frame id, or the same refusal. Common layouts take the fast path (pyarrow
+first); anything irregular falls back, and so does every file when neither library is
+installed."""
 
 import random
 import subprocess
@@ -11,7 +12,7 @@ import numpy as np
 import pytest
 
 from labelimg_rel.errors import AnnotationFileError
-from labelimg_rel.formats import _pose_pandas, poses
+from labelimg_rel.formats import _pose_fast, _pose_pandas, poses
 from labelimg_rel.formats.poses import load_poses
 from tests.fuzz_corpus import pose_family
 from tests.unit.test_pose_loading import layouts
@@ -23,11 +24,22 @@ ROSTOPIC = ("%time,field.header.seq,field.header.stamp,field.header.frame_id,"
             "field.pose.orientation.w\n")
 
 
+BACKENDS = ["_pose_arrow", "_pose_pandas"]
+
+
 @pytest.fixture(autouse=True)
-def pandas_for_every_size(monkeypatch):
-    """The fast reader takes small files too here (it leaves files under 16 MB to the streaming
-    reader, which is quicker than importing pandas for them)."""
-    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", 0)
+def fast_for_every_size(monkeypatch):
+    """The fast readers take small files too here (they leave files under 16 MB to the
+    streaming reader, which is quicker than importing a library for them)."""
+    monkeypatch.setattr(_pose_fast, "MIN_BYTES", 0)
+
+
+@pytest.fixture(params=BACKENDS)
+def backend(request, monkeypatch):
+    """Each fast reader alone (skipped where its library is missing)."""
+    pytest.importorskip({"_pose_arrow": "pyarrow.csv", "_pose_pandas": "pandas"}[request.param])
+    monkeypatch.setattr(_pose_fast, "BACKENDS", (request.param,))
+    return request.param
 
 
 def outcome(path, monkeypatch, fast: bool, **kw):
@@ -123,7 +135,7 @@ def variants() -> dict[str, str]:
 
 
 @pytest.mark.parametrize("name", sorted(variants()))
-def test_fast_path_equals_streaming_reader(tmp_path, monkeypatch, name):
+def test_fast_path_equals_streaming_reader(tmp_path, monkeypatch, name, backend):
     path = tmp_path / f"{name}.csv"
     path.write_bytes(variants()[name].encode("utf-8"))
     assert outcome(path, monkeypatch, True) == outcome(path, monkeypatch, False)
@@ -132,7 +144,8 @@ def test_fast_path_equals_streaming_reader(tmp_path, monkeypatch, name):
 
 
 @pytest.mark.parametrize("name", sorted(pose_family(random.Random(0))))
-def test_fast_path_equals_streaming_reader_on_the_fuzz_corpus(tmp_path, monkeypatch, name):
+def test_fast_path_equals_streaming_reader_on_the_fuzz_corpus(tmp_path, monkeypatch, name,
+                                                              backend):
     data = pose_family(random.Random(0))[name]
     path = tmp_path / f"{name}.csv"
     path.write_bytes(data)
@@ -142,16 +155,14 @@ def test_fast_path_equals_streaming_reader_on_the_fuzz_corpus(tmp_path, monkeypa
 @pytest.mark.parametrize("name", ["rostopic", "tum", "tum_headerless", "plain_ms",
                                   "ros2_secs_nsecs", "layout_rostopic-odometry", "layout_euroc",
                                   "rostopic_spaces", "rostopic_sci"])
-def test_common_layouts_take_the_fast_path(tmp_path, monkeypatch, name):
-    pytest.importorskip("pandas")
+def test_common_layouts_take_the_fast_path(tmp_path, monkeypatch, name, backend):
     path = tmp_path / "p.csv"
     path.write_text(variants()[name])
     monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
     assert len(load_poses(path)) > 0
 
 
-def test_the_row_limit_is_kept_on_the_fast_path(tmp_path, monkeypatch):
-    pytest.importorskip("pandas")
+def test_the_row_limit_is_kept_on_the_fast_path(tmp_path, monkeypatch, backend):
     rng = random.Random(3)
     path = tmp_path / "p.csv"
     path.write_text(rostopic(rng, 3000))
@@ -164,15 +175,74 @@ def test_the_row_limit_is_kept_on_the_fast_path(tmp_path, monkeypatch):
 
 
 @pytest.mark.parametrize("name", ["rostopic", "tum", "rostopic_bad_row"])
-def test_without_pandas_the_streaming_reader_reads_every_file(tmp_path, monkeypatch, name):
+def test_without_pandas_or_pyarrow_the_streaming_reader_reads_every_file(tmp_path, monkeypatch,
+                                                                        name):
     path = tmp_path / "p.csv"
     path.write_text(variants()[name])
-    with_pandas = outcome(path, monkeypatch, True)
-    monkeypatch.setitem(sys.modules, "pandas", None)  # import pandas now raises ImportError
+    with_libraries = outcome(path, monkeypatch, True)
+    for module in ("pandas", "pyarrow", "pyarrow.csv"):
+        monkeypatch.setitem(sys.modules, module, None)  # importing it now raises ImportError
     used = []
     real = poses._load_stream
     monkeypatch.setattr(poses, "_load_stream", lambda *a: used.append(1) or real(*a))
-    assert outcome(path, monkeypatch, True) == with_pandas and used == [1]
+    assert outcome(path, monkeypatch, True) == with_libraries and used == [1]
+
+
+@pytest.mark.parametrize("name", ["rostopic", "tum", "plain_ms", "ros2_secs_nsecs"])
+def test_pyarrow_reads_first_and_pandas_without_it(tmp_path, monkeypatch, name):
+    pytest.importorskip("pyarrow.csv")
+    pytest.importorskip("pandas")
+    from labelimg_rel.formats import _pose_arrow
+
+    path = tmp_path / "p.csv"
+    path.write_text(variants()[name])
+    want = outcome(path, monkeypatch, False)
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
+    calls: list[str] = []
+    for module in (_pose_arrow, _pose_pandas):
+        real = module.read
+        monkeypatch.setattr(module, "read", lambda *a, real=real, module=module:
+                            calls.append(module.__name__.rsplit(".", 1)[1]) or real(*a))
+    assert outcome(path, monkeypatch, True) == want and calls == ["_pose_arrow"]
+    monkeypatch.setitem(sys.modules, "pyarrow.csv", None)
+    calls.clear()
+    assert outcome(path, monkeypatch, True) == want and calls == ["_pose_pandas"]
+
+
+def whitespace_oddities() -> dict[str, str]:
+    """TUM-like tables whose gaps str.split() reads otherwise than a split at each space: the
+    streaming reader's columns differ (or rows are short) where a naive split would shift."""
+    rows = "".join(f"{1650000000 + k}.5 j{k} {k}.25 2 3\n" for k in range(3000))
+    head = "# timestamp junk tx ty tz\n"  # the odd row, 2500, is past the first 64 KiB
+    t = variants()["tum"]
+    out = {"tabs": variants()["tum_tabs"], "leading_space": t.replace("\n1650", "\n 1650", 2),
+           "double_space_in_used_cells": t.replace(" 0.25 ", "  0.25 ", 3),
+           "gap_in_unread_column": head + rows.replace(" j2500 ", "  "),
+           "comment_row": head + rows.replace("\n1650002500", "\n#1650002500")}
+    for name, space in (("tab", "\t"), ("vt", "\x0b"), ("fs", "\x1c"), ("nbsp", "\u00a0"),
+                        ("em_space", "\u2003"), ("ideographic_space", "\u3000")):
+        out[f"{name}_in_unread_column"] = head + rows.replace(" j2500 ", f" j{space}2500 ")
+    return out
+
+
+@pytest.mark.parametrize("name", sorted(whitespace_oddities()))
+def test_whitespace_tables_pyarrow_cannot_split_alike_it_leaves_to_pandas(tmp_path,
+                                                                          monkeypatch, name):
+    """pyarrow splits at each space; str.split() merges runs of whitespace. Where that differs
+    in the cells up to the last one read, pyarrow declines and pandas (or the streaming reader)
+    reads the file, giving the streaming reader's track. (Extra gaps after them change nothing
+    read: tum_double_space and tum_trailing_space in the variants, read by pyarrow.)"""
+    pytest.importorskip("pyarrow.csv")
+    from labelimg_rel.formats import _pose_arrow
+
+    path = tmp_path / f"{name}.txt"
+    path.write_bytes(whitespace_oddities()[name].encode())
+    want = outcome(path, monkeypatch, False)
+    got: list[object] = []
+    real = _pose_arrow.read
+    monkeypatch.setattr(_pose_arrow, "read", lambda *a: got.append(real(*a)) or got[-1])
+    assert outcome(path, monkeypatch, True) == want
+    assert got in ([], [None]), "pyarrow read a table it splits otherwise"  # []: not asked
 
 
 def test_a_nul_byte_past_the_first_block_goes_to_the_streaming_reader(tmp_path, monkeypatch):
@@ -203,23 +273,27 @@ def test_a_small_file_is_read_without_importing_pandas(tmp_path, monkeypatch):
                          check=True).stdout.split()
     assert out == ["300", "False"]
     size = path.stat().st_size
-    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", size + 1)
+    monkeypatch.setattr(_pose_fast, "MIN_BYTES", size + 1)
     used = []
     real = poses._load_stream
     monkeypatch.setattr(poses, "_load_stream", lambda *a: used.append(1) or real(*a))
     load_poses(path)
     assert used == [1]
-    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", size)  # from that size on: pandas
+    monkeypatch.setattr(_pose_fast, "MIN_BYTES", size)  # from that size on: pandas
     load_poses(path)
     assert used == [1]
 
 
 @pytest.mark.parametrize("name", ["rostopic", "rostopic_late_frame", "rostopic_empty_frame",
                                   "tum", "ros2_secs_nsecs", "rostopic_float_stamp_late"])
-def test_chunked_reads_equal_the_streaming_reader(tmp_path, monkeypatch, name):
+def test_chunked_reads_equal_the_streaming_reader(tmp_path, monkeypatch, name, backend):
     """Files read a chunk at a time give the same track; a chunk whose integer stamps pandas
-    read through float64 (one stamp spelled '...0.0' there) is read again as text."""
+    read through float64 (one stamp spelled '...0.0' there) or pyarrow refused as int64 is
+    read again as text."""
+    from labelimg_rel.formats import _pose_arrow
+
     monkeypatch.setattr(_pose_pandas, "CHUNK_ROWS", 64)
+    monkeypatch.setattr(_pose_arrow, "BLOCK_BYTES", 4096)
     if name == "rostopic_float_stamp_late":
         lines = variants()["rostopic"].splitlines(keepends=True)
         stamp = lines[250].split(",")[2]
@@ -232,3 +306,27 @@ def test_chunked_reads_equal_the_streaming_reader(tmp_path, monkeypatch, name):
     assert outcome(path, monkeypatch, True) == outcome(path, monkeypatch, False)
     monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
     assert len(load_poses(path)) > 0
+
+
+def test_evo_tum_stamps_are_read_from_pyarrow_buffers_not_row_by_row(tmp_path, monkeypatch):
+    """evo writes every number of a TUM file with numpy.savetxt's '%.18e', stamps included:
+    pyarrow reads it and the stamps' digits go from its buffers to the integer arithmetic, with
+    no Python string a row (pandas made one a row: 0.28M rows/s against 0.5-1.1M before it)."""
+    pytest.importorskip("pyarrow.csv")
+    from labelimg_rel.formats import _pose_arrow, _stamp_digits
+
+    stamps = 1_650_000_000.0031 + np.arange(5000) * 0.01
+    rng = np.random.default_rng(4)
+    path = tmp_path / "evo.tum"
+    np.savetxt(path, np.column_stack((stamps, rng.normal(size=(5000, 7)))), delimiter=" ")
+    want = outcome(path, monkeypatch, False)
+    monkeypatch.setattr(_pose_pandas, "read", lambda *a: pytest.fail("pandas used"))
+    monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
+    per_row: list[int] = []
+    real = _stamp_digits.matrix_stamps
+
+    def counted(m, n, unit, convert, text_at):
+        return real(m, n, unit, convert, lambda i: per_row.append(i) or text_at(i))
+    monkeypatch.setattr(_pose_arrow, "matrix_stamps", counted)
+    assert outcome(path, monkeypatch, True) == want
+    assert per_row == []

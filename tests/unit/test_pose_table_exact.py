@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from labelimg_rel.errors import AnnotationFileError
-from labelimg_rel.formats import _pose_pandas, poses
+from labelimg_rel.formats import _pose_fast, poses
 from labelimg_rel.formats._pose_layout import INT64_MAX, NS, converter
 from labelimg_rel.formats._stamp_digits import text_stamps
 from labelimg_rel.formats.poses import load_poses
@@ -25,10 +25,19 @@ PRINTABLE = [chr(c) for c in range(32, 127)]
 
 
 @pytest.fixture(autouse=True)
-def pandas_for_every_size(monkeypatch):
-    """The fast reader takes small files too here (it leaves files under 16 MB to the streaming
-    reader, which is quicker than importing pandas for them)."""
-    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", 0)
+def fast_for_every_size(monkeypatch):
+    """The fast readers take small files too here (they leave files under 16 MB to the
+    streaming reader, which is quicker than importing a library for them)."""
+    monkeypatch.setattr(_pose_fast, "MIN_BYTES", 0)
+
+
+@pytest.fixture(params=["_pose_arrow", "_pose_pandas"])
+def backend(request, monkeypatch):
+    """Each fast reader alone: pyarrow's CSV reader, pandas' C parser (skipped where its
+    library is missing)."""
+    pytest.importorskip({"_pose_arrow": "pyarrow.csv", "_pose_pandas": "pandas"}[request.param])
+    monkeypatch.setattr(_pose_fast, "BACKENDS", (request.param,))
+    return request.param
 
 
 def bits(values) -> list[int]:
@@ -50,7 +59,6 @@ def outcome(path, monkeypatch, fast: bool):
 
 
 def fast_only(monkeypatch) -> None:
-    pytest.importorskip("pandas")
     monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
 
 
@@ -76,7 +84,7 @@ def pose_values(rng: np.random.Generator, n: int) -> np.ndarray:
 
 
 @pytest.mark.parametrize("style", ["repr", "%.18e", "%.18E", "%.6f"])
-def test_real_tools_values_load_bit_for_bit(tmp_path, monkeypatch, style):
+def test_real_tools_values_load_bit_for_bit(tmp_path, monkeypatch, style, backend):
     values = pose_values(np.random.default_rng(1), 40_000)
     texts = [repr(v) if style == "repr" else style % v for v in values.tolist()]
     path = values_file(tmp_path, texts)
@@ -112,7 +120,8 @@ def midpoint_texts(rng: random.Random, n: int) -> list[str]:
     return out
 
 
-def test_decimals_at_and_around_double_midpoints_load_bit_for_bit(tmp_path, monkeypatch):
+def test_decimals_at_and_around_double_midpoints_load_bit_for_bit(tmp_path, monkeypatch,
+                                                                  backend):
     texts = midpoint_texts(random.Random(3), 1500)
     path = values_file(tmp_path, texts)
     fast_only(monkeypatch)
@@ -129,7 +138,7 @@ ODD_VALUES = [
 
 
 @pytest.mark.parametrize("text", ODD_VALUES, ids=range(len(ODD_VALUES)))
-def test_odd_values_as_the_streaming_reader_reads_them(tmp_path, monkeypatch, text):
+def test_odd_values_as_the_streaming_reader_reads_them(tmp_path, monkeypatch, text, backend):
     """Each among plain values: read as float() reads it, or the row skipped and counted."""
     texts = ["0.5", "1.25", text, "-3.5", "2.0"] * 3
     path = values_file(tmp_path, texts)
@@ -201,12 +210,15 @@ def test_text_stamps_at_the_edges(text):
         check_stamps([text, "1650000000.5"], unit)
 
 
+@pytest.mark.parametrize("half", [0, 1])
 @pytest.mark.parametrize("template, unit", [("1650000000.123456789", "s"),
                                             ("1650000000123456789", "ns"),
                                             ("1.650000000123456789e+09", "s")])
-def test_every_character_at_every_place_of_a_stamp(template, unit):
-    texts = [template[:i] + ch + template[i + 1:] for i in range(len(template))
-             for ch in PRINTABLE]
+def test_every_character_at_every_place_of_a_stamp(template, unit, half):
+    """(In two halves of the places, each well under the suite's time for one test.)"""
+    mid = len(template) // 2
+    places = range(mid) if half == 0 else range(mid, len(template))
+    texts = [template[:i] + ch + template[i + 1:] for i in places for ch in PRINTABLE]
     check_stamps(texts, unit)
 
 
@@ -254,7 +266,7 @@ def random_rows_file(rng: random.Random, rows: int, tum: bool) -> str:
 
 @pytest.mark.parametrize("tum", [False, True])
 def test_random_files_equal_the_streaming_reader_and_take_the_fast_path(tmp_path, monkeypatch,
-                                                                         tum):
+                                                                         tum, backend):
     path = tmp_path / "p.txt"
     path.write_text(random_rows_file(random.Random(int(tum)), 4000, tum))
     assert outcome(path, monkeypatch, True) == outcome(path, monkeypatch, False)
@@ -263,7 +275,7 @@ def test_random_files_equal_the_streaming_reader_and_take_the_fast_path(tmp_path
 
 
 def test_whitespace_gap_column_left_empty_as_the_streaming_reader_reads_it(tmp_path,
-                                                                         monkeypatch):
+                                                                         monkeypatch, backend):
     """str.split() merges two spaces: an empty unread column before a read one shifts the
     columns of that row (a short row for the streaming reader: skipped and counted)."""
     rows = "".join(f"{1650000000 + k}.5 j{k} {k} 2 3\n" for k in range(30))
@@ -274,7 +286,7 @@ def test_whitespace_gap_column_left_empty_as_the_streaming_reader_reads_it(tmp_p
 
 
 @pytest.mark.parametrize("tum", [False, True])
-def test_mutated_files_equal_the_streaming_reader(tmp_path, monkeypatch, tum):
+def test_mutated_files_equal_the_streaming_reader(tmp_path, monkeypatch, tum, backend):
     """One to three bytes changed, put in or taken out anywhere: the fast reader gives what
     the streaming reader gives, or leaves the file to it."""
     rng = random.Random(11 + tum)
