@@ -37,8 +37,8 @@ from bare_io import load_avg
 from labelimg_rel import export
 from labelimg_rel.dataset import Dataset
 from labelimg_rel.export import ExportOptions, export_vg
-from labelimg_rel.formats.createml_rel import to_createml_rel
 from labelimg_rel.formats.fast_json import FAST_JSON
+from labelimg_rel.formats.reference import to_reference
 from labelimg_rel.formats.voc import to_voc_bytes
 from labelimg_rel.formats.yolo import CLASSES_FILE, yolo_text
 from labelimg_rel.model import ImageAnnotation
@@ -145,7 +145,7 @@ def generate(folder: str, n: int, seed: int) -> Counter[str]:
         elif kind == "labelimg":
             data, ext = labelimg_xml(ann, image), ".xml"
         elif kind == "reference":
-            data, ext = json.dumps(to_createml_rel([ann]), indent=2).encode(), ".json"
+            data, ext = json.dumps(to_reference([ann]), indent=2).encode(), ".json"
         else:
             data, ext = yolo_text(ann, classes).encode(), ".txt"
         with open(stem + ext, "wb") as fh:
