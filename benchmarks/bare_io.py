@@ -14,8 +14,9 @@ import time
 from collections.abc import Callable
 
 
-def bare_replace(path: str, data: bytes) -> None:
-    """Write ``data`` to ``path`` durably with nothing else: temp file, fsync, rename."""
+def bare_replace(path: str, data: bytes, sync_dir: bool = False) -> None:
+    """Write ``data`` to ``path`` with nothing else: temp file, fsync, rename; ``sync_dir``
+    also fsyncs the folder (what makes the rename itself survive a power cut)."""
     tmp = f"{path}.bare.tmp"
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
     try:
@@ -24,6 +25,12 @@ def bare_replace(path: str, data: bytes) -> None:
     finally:
         os.close(fd)
     os.replace(tmp, path)
+    if sync_dir:
+        dfd = os.open(os.path.dirname(os.path.abspath(path)), os.O_RDONLY)
+        try:
+            os.fsync(dfd)
+        finally:
+            os.close(dfd)
 
 
 def median_s(fn: Callable[[], object], repeat: int) -> float:
