@@ -10,7 +10,8 @@ rename, nothing else: the floor any durable save stands on), the same plus an fs
 ``write_voc`` (serialising + our atomic write), ``Dataset.save`` with the history off (lock +
 stamp check + rename) and ``Dataset.save`` with the history on (the replaced and the new version
 kept). Each figure is also given as a ratio to the bare write of the same run (``*_to_bare``:
-issue 27 asks a save for at most 1.2x). Then times ``quick_info`` over the folder (one stat per candidate name).
+issue 27 asks a save for at most 1.2x). Then times ``quick_info`` over the folder (one stat per
+candidate name).
 Each way writes its own copy of the folder, loaded once before timing (the stamps a save checks,
 as the window holds them). Prints one JSON line with the load average before and after.
 """
