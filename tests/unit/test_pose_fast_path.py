@@ -263,15 +263,16 @@ def test_exact_stamps_beyond_float_precision(tmp_path):
     assert load_poses(path).stamps_ns.tolist() == [1650000000123456789, 1650000000123456791]
 
 
-def test_a_small_file_is_read_without_importing_pandas(tmp_path, monkeypatch):
+def test_a_small_file_is_read_without_importing_pandas_or_pyarrow(tmp_path, monkeypatch):
     pytest.importorskip("pandas")
     path = tmp_path / "p.csv"
     path.write_text(variants()["rostopic"])
     code = ("import sys; from labelimg_rel.formats.poses import load_poses; "
-            f"t = load_poses({str(path)!r}); print(len(t), 'pandas' in sys.modules)")
+            f"t = load_poses({str(path)!r}); "
+            "print(len(t), 'pandas' in sys.modules, 'pyarrow' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
-    assert out == ["300", "False"]
+    assert out == ["300", "False", "False"]
     size = path.stat().st_size
     monkeypatch.setattr(_pose_fast, "MIN_BYTES", size + 1)
     used = []
@@ -279,7 +280,7 @@ def test_a_small_file_is_read_without_importing_pandas(tmp_path, monkeypatch):
     monkeypatch.setattr(poses, "_load_stream", lambda *a: used.append(1) or real(*a))
     load_poses(path)
     assert used == [1]
-    monkeypatch.setattr(_pose_fast, "MIN_BYTES", size)  # from that size on: pandas
+    monkeypatch.setattr(_pose_fast, "MIN_BYTES", size)  # from that size on: a library
     load_poses(path)
     assert used == [1]
 
