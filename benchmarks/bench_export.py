@@ -11,7 +11,8 @@ Every file is read once first (warm page cache). Then R interleaved runs of: par
 annotation file bare (lxml for XML, json.loads for JSON, splitting lines for YOLO: one process),
 the VG export (worker processes for >= 2000 files), the same export in this process only (a
 ratio that shared cores cannot skew: both sides use one core; also in CPU time, ``*_cpu``), and
-the VG + SGG export. Prints one JSON line per size of medians, the mix, and the load average.
+the VG + SGG export; then one pass reading each file with our reader, timed by format (where the
+export's time goes). Prints one JSON line per size of medians, the mix, and the load average.
 """
 
 from __future__ import annotations
@@ -228,6 +229,21 @@ def measure(folder: str, out: str, repeat: int, steps: tuple[str, ...] | None = 
     return med
 
 
+def read_ms_by_format(folder: str) -> dict[str, float]:
+    """Where the export's time goes: ms per file to read one image's annotation (our reader,
+    in this process), by the format of its file, one pass."""
+    ds = Dataset(folder)
+    kinds = {".xml": "xml", ".json": "reference", ".txt": "yolo"}
+    times: dict[str, list[float]] = {}
+    for name in ds.images:
+        t = time.perf_counter()
+        _ann, path = ds.load(name, remember=False)
+        took = time.perf_counter() - t
+        kind = kinds.get(os.path.splitext(path or "")[1], "none")
+        times.setdefault(kind, []).append(took)
+    return {k: round(1e3 * sum(v) / len(v), 2) for k, v in sorted(times.items())}
+
+
 def run_size(base: str, n: int, repeat: int, seed: int) -> dict[str, object]:
     folder = os.path.join(base, f"export_mix_{n}")
     mix = generate(folder, n, seed)
@@ -250,7 +266,8 @@ def run_size(base: str, n: int, repeat: int, seed: int) -> dict[str, object]:
         "vg_one_process_to_parse_ratio": round(med["vg_one_process_s"] / parse_s, 2),
         "vg_one_process_to_parse_ratio_cpu": round(med["vg_one_process_cpu_s"]
                                                    / med["bare_parse_cpu_s"], 2),
-        "vg_sgg_to_parse_ratio": round(med["vg_sgg_export_s"] / parse_s, 2)}
+        "vg_sgg_to_parse_ratio": round(med["vg_sgg_export_s"] / parse_s, 2),
+        "read_ms_per_file_by_format": read_ms_by_format(folder)}
 
 
 def main() -> None:
