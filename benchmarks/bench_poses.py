@@ -17,7 +17,8 @@ seconds with 9 decimals). For each layout, in rows/s (medians of R loads, warm p
 ``--values fixed`` writes '%.6f'-style values instead (the easy case of a fixed-format writer).
 Then syncs M image stamps at 5 Hz with jitter to the rostopic track. Memory: ``*_peak_mb`` is the
 most one load had allocated at once (tracemalloc, which numpy reports to; pyarrow's own pool is
-not seen by it), max_rss_mb the process's peak at the end. Prints one JSON line with the load
+not seen by it: ``pyarrow_pool_peak_mb`` is that pool's peak over the run), max_rss_mb the
+process's peak at the end. Prints one JSON line with the load
 averages (1 min) at start and end.
 """
 
@@ -160,6 +161,8 @@ def library_reader(path: str, layout: str, library: str | None) -> Callable[[], 
     """The library alone reading the columns we read (stamps as text, values as float64 that
     round correctly); None when the library is not installed."""
     _writer, header, delim, cols = LAYOUTS[layout]
+    with open(path, "rb") as fh:
+        header = header or fh.read(1) == b"#"  # the fixed-values TUM file's comment header
     if library == "pyarrow":
         try:
             import pyarrow as pa
@@ -218,6 +221,16 @@ def peak_mb(path: str, streaming: bool = False) -> float:
         tracemalloc.stop()
 
 
+def arrow_pool_peak_mb() -> float | None:
+    """The most pyarrow's memory pool held at once in this process (tracemalloc does not see
+    it); None without pyarrow."""
+    try:
+        import pyarrow as pa
+    except ImportError:
+        return None
+    return round(pa.default_memory_pool().max_memory() / 2**20, 1)
+
+
 def run_layout(path: str, layout: str, repeat: int) -> tuple[PoseTrack, dict[str, object]]:
     """(our track, rows/s of ours and of each library on ``path``)."""
     timed_load(path)  # untimed: the libraries' imports
@@ -267,6 +280,7 @@ def run(rows: int, images: int, folder: str, repeat: int = 3, values: str = "rea
         out[f"{layout}_file_mb"] = round(os.path.getsize(path) / 2**20, 1)
     first = paths[layouts[0]]
     out["fast_load_peak_mb"] = peak_mb(first)
+    out["pyarrow_pool_peak_mb"] = arrow_pool_peak_mb()
     out["streaming_load_peak_mb"] = peak_mb(first, streaming=True)
     track = tracks[layouts[0]]
     rng = np.random.default_rng(0)

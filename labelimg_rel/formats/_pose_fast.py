@@ -126,6 +126,15 @@ def has_bytes(fh: io.BufferedReader, start: int, needles: tuple[bytes, ...]) -> 
         return False
 
 
+def is_ascii(fh: io.BufferedReader, start: int) -> bool:
+    """Whether the file from ``start`` is all ASCII (read a block at a time)."""
+    fh.seek(start)
+    while block := fh.read(_SCAN):
+        if not block.isascii():
+            return False
+    return True
+
+
 def sum_stamps(columns: list[np.ndarray | None]) -> np.ndarray | None:
     """The rows' nanoseconds from each stamp column's (secs + nsecs); None where a column
     could not be read or a sum leaves int64 (a bad row there)."""

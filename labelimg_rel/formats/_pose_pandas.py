@@ -17,17 +17,15 @@ from typing import Any
 import numpy as np
 
 from ..errors import AnnotationFileError
-from ._pose_fast import Layout, Rows, first_text, has_bytes, scaled, sum_stamps
+from ._pose_fast import Layout, Rows, first_text, has_bytes, is_ascii, scaled, sum_stamps
 from ._pose_layout import Plan, converter
 from ._pose_stream import too_many
 from ._stamp_digits import text_stamps
 
 CHUNK_ROWS = 1 << 20  # rows pandas reads at a time: bounded memory for any file size
 # What str.split() takes for whitespace beside spaces and tabs: the other ASCII controls it
-# splits at, and the UTF-8 of U+0085, U+00A0, U+1680, U+2000-U+200A, U+2028/9, U+202F, U+205F
-# and U+3000 (the U+20xx ones by their first two bytes: a few other characters go too).
-ODD_WHITESPACE = (b"\x0b", b"\x0c", b"\x1c", b"\x1d", b"\x1e", b"\x1f", b"\xc2\x85",
-                  b"\xc2\xa0", b"\xe1\x9a\x80", b"\xe2\x80", b"\xe2\x81\x9f", b"\xe3\x80\x80")
+# splits at; and a Unicode space (U+00A0, U+2003, ...) is non-ASCII.
+ODD_WHITESPACE = (b"\x0b", b"\x0c", b"\x1c", b"\x1d", b"\x1e", b"\x1f")
 
 
 def available() -> bool:
@@ -46,7 +44,8 @@ def read(fh: io.BufferedReader, lay: Layout, max_rows: int, path: str) -> Rows |
     # rows, where pandas would read them as plain text of a column it does not read.
     if has_bytes(fh, lay.start, (b'"', b"#")):
         return None
-    if lay.delim is None and has_bytes(fh, lay.start, ODD_WHITESPACE):
+    if lay.delim is None and (has_bytes(fh, lay.start, ODD_WHITESPACE)
+                              or not is_ascii(fh, lay.start)):
         return None  # pandas splits at spaces and tabs only, str.split() at these too
     as_int = lay.as_int
     try:
