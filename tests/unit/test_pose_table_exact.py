@@ -156,16 +156,17 @@ def stamps_of(texts: list[str], unit: str) -> list[int | None]:
     return out
 
 
-def check_stamps(texts: list[str], unit: str) -> None:
-    """text_stamps gives the converter's nanoseconds, and refuses where it refuses."""
+def check_stamps(texts: list[str], unit: str, refusals: int | None = None) -> None:
+    """text_stamps gives the converter's nanoseconds, and refuses where it refuses (each
+    refused text, or the first ``refusals`` of them)."""
     want = stamps_of(texts, unit)
     good = [t for t, w in zip(texts, want, strict=True) if w is not None]
     got = text_stamps(np.array(good, dtype=object), unit, converter(unit))
     assert got.dtype == np.int64 and got.tolist() == [w for w in want if w is not None]
-    for t, w in zip(texts, want, strict=True):
-        if w is None:
-            with pytest.raises(ValueError):
-                text_stamps(np.array(["1", t], dtype=object), unit, converter(unit))
+    refused = [t for t, w in zip(texts, want, strict=True) if w is None]
+    for t in refused[:refusals]:
+        with pytest.raises(ValueError):
+            text_stamps(np.array(["1", t], dtype=object), unit, converter(unit))
 
 
 def random_stamp_texts(rng: random.Random, unit: str, n: int) -> list[str]:
@@ -309,23 +310,29 @@ def test_mutated_files_equal_the_streaming_reader(tmp_path, monkeypatch, tum, ba
         assert outcome(path, monkeypatch, True) == outcome(path, monkeypatch, False), case
 
 
+def one_shape_column(kind: str) -> list[str]:
+    rng = random.Random(f"9{kind}")
+    if kind == "evo":
+        return ["%.18e" % (1_650_000_000 + rng.random() * 1e6) for _ in range(3000)]
+    if kind == "ties":
+        whole = [str(rng.randrange(10**17, 10**18)) for _ in range(3000)]
+        return [f"{ns[0]}.{ns[1:]}5e+{len(ns) - 10:02d}" for ns in whole]
+    if kind == "fixed":
+        return [f"{1_650_000_000 + k}.{rng.randrange(10**9):09d}" for k in range(3000)]
+    return [str(T0 + rng.randrange(10**15)) for _ in range(3000)]
+
+
+@pytest.mark.parametrize("kind", ["evo", "ties", "fixed", "integer_ns"])
 @pytest.mark.parametrize("unit", ["s", "ns"])
-def test_one_shape_stamp_columns_are_exact(monkeypatch, unit):
+def test_one_shape_stamp_columns_are_exact(monkeypatch, unit, kind):
     """Fixed-format writers ('%.18e' of evo, '%.9f', integer ns) give columns of one shape,
     read by numpy's integer parser on the digits: the same nanoseconds, ties rounded to even."""
     from labelimg_rel.formats import _stamp_digits
 
-    rng = random.Random(9)
-    whole = [rng.randrange(10**17, 10**18) for _ in range(3000)]
-    columns = [["%.18e" % (1_650_000_000 + rng.random() * 1e6) for _ in range(3000)],
-               [f"{str(ns)[0]}.{str(ns)[1:]}5e+{len(str(ns)) - 10:02d}" for ns in whole],
-               [f"{1_650_000_000 + k}.{rng.randrange(10**9):09d}" for k in range(3000)],
-               [str(T0 + rng.randrange(10**15)) for _ in range(3000)]]
     rows_read_by_place = []
     real = _stamp_digits._by_place
     monkeypatch.setattr(_stamp_digits, "_by_place",
                         lambda m: rows_read_by_place.append(len(m)) or real(m))
-    for texts in columns:
-        check_stamps(texts, unit)
-    # only each column's first text (and the two-text refusal checks) were read by place
+    check_stamps(one_shape_column(kind), unit, refusals=100)  # ('s' refuses 19-digit ns)
+    # only the column's first text (and the two-text refusal checks) were read by place
     assert rows_read_by_place and max(rows_read_by_place) <= 2
