@@ -70,9 +70,22 @@ class Suggestions:
         if self._predicates.pop(pair, None) is not None:
             self._notify([], [pair])
 
+    def discard_pairs(self, pairs: Iterable[Pair]) -> None:
+        """Several pairs got relations at once: one notice for all of them."""
+        gone = [pair for pair in dict.fromkeys(pairs)
+                if self._predicates.pop(pair, None) is not None]
+        self._notify([], gone)
+
     def discard_box(self, box_id: int) -> None:
         """Suggestions were made for the box's old geometry; an edit makes them stale."""
-        stale = [pair for pair in self._predicates if box_id in pair]
+        self.discard_boxes([box_id])
+
+    def discard_boxes(self, box_ids: Iterable[int]) -> None:
+        """discard_box for several boxes, with one notice."""
+        ids = set(box_ids)
+        if not ids or not self._predicates:
+            return
+        stale = [pair for pair in self._predicates if pair[0] in ids or pair[1] in ids]
         for pair in stale:
             del self._predicates[pair]
         self._notify([], stale)

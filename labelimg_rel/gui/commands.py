@@ -1,4 +1,5 @@
-"""Every edit as a QUndoCommand. Commands change the model, then tell the document's listeners.
+"""Every edit as a QUndoCommand. Commands change the model, then tell the document's listeners
+(``AnnotationDocument.announce``: per id, then the whole step at once).
 
 Commands are built only after the edit was validated (``validate_*`` helpers raise ModelError), so
 ``redo`` never meets an invalid model and the stack never holds a half-applied step.
@@ -34,12 +35,12 @@ class AddBox(_DocCommand):
     def redo(self) -> None:
         box = self.ann.add_box(self.label, self.rect, box_id=self.box_id)
         self.box_id = box.id
-        self.doc.box_changed.emit(box.id)
+        self.doc.announce(boxes=[box.id])
 
     def undo(self) -> None:
         assert self.box_id is not None
         self.ann.remove_box(self.box_id)
-        self.doc.box_removed.emit(self.box_id)
+        self.doc.announce(boxes_removed=[self.box_id])
 
 
 class SetBoxRect(_DocCommand):
@@ -65,11 +66,11 @@ class SetBoxRect(_DocCommand):
 
     def redo(self) -> None:
         self.ann.set_box_rect(self.box_id, self.new)
-        self.doc.box_changed.emit(self.box_id)
+        self.doc.announce(boxes=[self.box_id])
 
     def undo(self) -> None:
         self.ann.set_box_rect(self.box_id, self.old)
-        self.doc.box_changed.emit(self.box_id)
+        self.doc.announce(boxes=[self.box_id])
 
 
 class RelabelBox(_DocCommand):
@@ -80,11 +81,11 @@ class RelabelBox(_DocCommand):
 
     def redo(self) -> None:
         self.ann.set_box_label(self.box_id, self.new)
-        self.doc.box_changed.emit(self.box_id)
+        self.doc.announce(boxes=[self.box_id])
 
     def undo(self) -> None:
         self.ann.set_box_label(self.box_id, self.old)
-        self.doc.box_changed.emit(self.box_id)
+        self.doc.announce(boxes=[self.box_id])
 
 
 class DeleteBoxes(_DocCommand):
@@ -97,13 +98,9 @@ class DeleteBoxes(_DocCommand):
         self.removed: list[tuple[Box, list[Relation]]] = []
 
     def redo(self) -> None:
-        self.removed = []
-        for bid in self.box_ids:
-            box, rels = self.ann.remove_box(bid)
-            self.removed.append((box, rels))
-            for rel in rels:
-                self.doc.relation_removed.emit(rel.id)
-            self.doc.box_removed.emit(bid)
+        self.removed = [self.ann.remove_box(bid) for bid in self.box_ids]
+        self.doc.announce(relations_removed=[r.id for _box, rels in self.removed for r in rels],
+                          boxes_removed=self.box_ids)
 
     def undo(self) -> None:
         for box, _ in reversed(self.removed):
@@ -112,11 +109,8 @@ class DeleteBoxes(_DocCommand):
             for rel in rels:
                 self.ann.insert_relation(rel)
         self.ann.sort_by_id()
-        for box, _rels in self.removed:
-            self.doc.box_changed.emit(box.id)
-        for _, rels in self.removed:
-            for rel in rels:
-                self.doc.relation_changed.emit(rel.id)
+        self.doc.announce(boxes=[box.id for box, _rels in self.removed],
+                          relations=[r.id for _box, rels in self.removed for r in rels])
 
 
 class AddRelation(_DocCommand):
@@ -130,12 +124,35 @@ class AddRelation(_DocCommand):
         s, p, o = self.key
         rel = self.ann.add_relation(s, p, o, relation_id=self.relation_id)
         self.relation_id = rel.id
-        self.doc.relation_changed.emit(rel.id)
+        self.doc.announce(relations=[rel.id])
 
     def undo(self) -> None:
         assert self.relation_id is not None
         self.ann.remove_relation(self.relation_id)
-        self.doc.relation_removed.emit(self.relation_id)
+        self.doc.announce(relations_removed=[self.relation_id])
+
+
+class AddRelations(_DocCommand):
+    """Many relations as one command (G's suggestions accepted): the views hear of them in
+    one ``changed``, not one per relation, and undo and redo are one step each."""
+
+    def __init__(self, doc: AnnotationDocument, triples: list[tuple[int, str, int]],
+                 text: str) -> None:
+        super().__init__(doc, text)
+        self.triples = list(triples)
+        self.relation_ids: list[int] = []  # given on the first redo, kept for the next ones
+
+    def redo(self) -> None:
+        add = self.ann.add_relation
+        ids: list[int | None] = list(self.relation_ids) or [None] * len(self.triples)
+        self.relation_ids = [add(s, p, o, relation_id=rid).id
+                             for (s, p, o), rid in zip(self.triples, ids, strict=True)]
+        self.doc.announce(relations=self.relation_ids)
+
+    def undo(self) -> None:
+        for rid in reversed(self.relation_ids):
+            self.ann.remove_relation(rid)
+        self.doc.announce(relations_removed=self.relation_ids)
 
 
 class DeleteRelations(_DocCommand):
@@ -148,15 +165,13 @@ class DeleteRelations(_DocCommand):
 
     def redo(self) -> None:
         self.removed = [self.ann.remove_relation(rid) for rid in self.relation_ids]
-        for rel in self.removed:
-            self.doc.relation_removed.emit(rel.id)
+        self.doc.announce(relations_removed=[rel.id for rel in self.removed])
 
     def undo(self) -> None:
         for rel in self.removed:
             self.ann.insert_relation(rel)
         self.ann.sort_by_id()
-        for rel in self.removed:
-            self.doc.relation_changed.emit(rel.id)
+        self.doc.announce(relations=[rel.id for rel in self.removed])
 
 
 class SetPredicate(_DocCommand):
@@ -167,11 +182,11 @@ class SetPredicate(_DocCommand):
 
     def redo(self) -> None:
         self.ann.set_predicate(self.relation_id, self.new)
-        self.doc.relation_changed.emit(self.relation_id)
+        self.doc.announce(relations=[self.relation_id])
 
     def undo(self) -> None:
         self.ann.set_predicate(self.relation_id, self.old)
-        self.doc.relation_changed.emit(self.relation_id)
+        self.doc.announce(relations=[self.relation_id])
 
 
 class ReverseRelation(_DocCommand):
@@ -181,7 +196,7 @@ class ReverseRelation(_DocCommand):
 
     def redo(self) -> None:
         self.ann.reverse_relation(self.relation_id)
-        self.doc.relation_changed.emit(self.relation_id)
+        self.doc.announce(relations=[self.relation_id])
 
     undo = redo  # reversing twice is the identity
 

@@ -9,11 +9,18 @@ Each image has its own undo stack, and the stacks of the images left are kept (t
 still the version the stack ends at (the stamp ``load`` is given equals the one kept). Edits
 that were left unsaved (discarded) are undone first, so the stack comes back at the saved state
 with those edits on redo.
+
+Every command step tells its effect twice: once per id (``box_changed`` ... ``relation_removed``,
+for views that follow one item at a time) and then once as a whole (``changed``, a
+:class:`Change`), so a view of a dense frame handles "870 relations accepted" in one pass and
+touches only those items, instead of 870 passes each redoing what the others did.
 """
 
 from __future__ import annotations
 
 from collections import OrderedDict
+from collections.abc import Iterable
+from dataclasses import dataclass
 
 from PyQt5.QtCore import QObject, pyqtSignal
 from PyQt5.QtWidgets import QUndoCommand, QUndoGroup, QUndoStack
@@ -33,6 +40,18 @@ def same_version(a: object, b: object) -> bool:
     return a.same_content(b)  # type: ignore[attr-defined]
 
 
+@dataclass(frozen=True)
+class Change:
+    """What one command step changed, by id. A view applies it in field order (relations
+    removed, boxes removed, boxes, relations), which is always valid: a relation goes before
+    its box, a box comes back before its relations."""
+
+    relations_removed: tuple[int, ...] = ()
+    boxes_removed: tuple[int, ...] = ()
+    boxes: tuple[int, ...] = ()  # added, moved, resized or relabelled
+    relations: tuple[int, ...] = ()  # added, predicate changed or reversed
+
+
 class AnnotationDocument(QObject):
     reset = pyqtSignal()
     box_changed = pyqtSignal(int)  # added, moved, resized or relabelled
@@ -42,6 +61,7 @@ class AnnotationDocument(QObject):
     verified_changed = pyqtSignal(bool)
     read_only_changed = pyqtSignal(bool)
     edited = pyqtSignal()  # the undo stack moved (push, undo, redo); not emitted by load()
+    changed = pyqtSignal(object)  # a Change: one command's effect, after its per-id signals
 
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -55,6 +75,22 @@ class AnnotationDocument(QObject):
         self._kept: OrderedDict[str, tuple[ImageAnnotation, QUndoStack, object]] = OrderedDict()
         self._loading = False
         self.undo_group.indexChanged.connect(self._index_changed)
+
+    def announce(self, relations_removed: Iterable[int] = (), boxes_removed: Iterable[int] = (),
+                 boxes: Iterable[int] = (), relations: Iterable[int] = ()) -> None:
+        """Tell the views what a command just did to the model: each id on its own signal,
+        then the whole as one ``changed``."""
+        change = Change(tuple(relations_removed), tuple(boxes_removed), tuple(boxes),
+                        tuple(relations))
+        for rid in change.relations_removed:
+            self.relation_removed.emit(rid)
+        for bid in change.boxes_removed:
+            self.box_removed.emit(bid)
+        for bid in change.boxes:
+            self.box_changed.emit(bid)
+        for rid in change.relations:
+            self.relation_changed.emit(rid)
+        self.changed.emit(change)
 
     @property
     def undo_stack(self) -> QUndoStack:

@@ -20,7 +20,7 @@ from ..view_state import Suggestions
 from . import commands as cmd
 from .canvas.scene import AnnotationScene
 from .dialogs import ask_choice, ask_yes_no
-from .document import AnnotationDocument
+from .document import AnnotationDocument, Change
 
 DUPLICATE_OFFSET = 10
 
@@ -47,7 +47,7 @@ class NudgeBoxes(QUndoCommand):
     def _apply(self, which: int) -> None:
         for bid, rects in self.moves.items():
             self.doc.ann.set_box_rect(bid, rects[which])
-            self.doc.box_changed.emit(bid)
+        self.doc.announce(boxes=list(self.moves))
 
     def redo(self) -> None:
         self._apply(1)
@@ -68,9 +68,7 @@ class EditController(QObject):
         # A suggestion lasts until its pair gets a relation, a box of it changes, or the
         # image changes; the controller keeps that true so no view has to.
         doc.reset.connect(self.suggestions.clear)
-        doc.box_changed.connect(self.suggestions.discard_box)
-        doc.box_removed.connect(self.suggestions.discard_box)
-        doc.relation_changed.connect(self._relation_changed)
+        doc.changed.connect(self._doc_changed)  # one pass per command step, however big
         self.parent_widget = parent_widget
         # The end effector's pixel in the open image, when a camera and poses are known
         # (set by the camera overlay); G then places the robot there.
@@ -88,10 +86,11 @@ class EditController(QObject):
             lambda title, items, current, hint: ask_choice(parent_widget, title, items, current,
                                                            hint, self.avoid)
 
-    def _relation_changed(self, relation_id: int) -> None:
-        rel = self.doc.ann.relations.get(relation_id) if self.doc.ann is not None else None
-        if rel is not None:
-            self.suggestions.discard((rel.subject_id, rel.object_id))
+    def _doc_changed(self, change: Change) -> None:
+        self.suggestions.discard_boxes((*change.boxes_removed, *change.boxes))
+        rels = self.doc.ann.relations if self.doc.ann is not None else {}
+        self.suggestions.discard_pairs((rels[r].subject_id, rels[r].object_id)
+                                       for r in change.relations if r in rels)
 
     def _screen_rect(self, rects: list[QRectF]) -> QRect | None:
         """``rects`` (scene) in global screen pixels, united: the area a dialog must leave."""
@@ -314,11 +313,12 @@ class EditController(QObject):
         pending = self.suggestions.triples()
         if not pending:
             return 0
-        commands = [cmd.AddRelation(self.doc, s, p, o) for s, p, o in pending]
-        if not self.apply(f"Accept {len(commands)} suggested relations", commands):
+        # One command, so the views hear of the whole step at once (dense frames).
+        text = f"Accept {len(pending)} suggested relations"
+        if not self.apply(text, [cmd.AddRelations(self.doc, pending, text)]):
             return 0
-        self.message.emit(f"Accepted {len(commands)} suggested relations")
-        return len(commands)
+        self.message.emit(f"Accepted {len(pending)} suggested relations")
+        return len(pending)
 
     def relate_picked(self, predicate: str | None = None) -> int | None:
         """Relate the picked pair; with a relation selected, change that one instead (a second

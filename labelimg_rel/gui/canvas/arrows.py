@@ -67,6 +67,7 @@ class RelationItem(QGraphicsObject):
         self._head_polygon = QPolygonF()
         self._shape: QPainterPath | None = None
         self._bounds = QRectF()
+        self._geometry_from: tuple[QRectF, QRectF, int, float, float] | None = None
 
     def changed(self) -> None:
         if self.layer is not None:
@@ -74,7 +75,9 @@ class RelationItem(QGraphicsObject):
 
     def set_text(self, text: str, flagged: bool) -> None:
         self.flagged = flagged
-        self.tag.set_text(("⚠ " if flagged else "") + text)
+        if self.tag.set_text(("⚠ " if flagged else "") + text) and self._geometry_from:
+            self.prepareGeometryChange()  # the plate's size is in the bounds
+            self._update_bounds()
         self.tag.colour = WARNING if flagged else PLATE_FILL
         self._shape = None
         self.changed()
@@ -128,6 +131,13 @@ class RelationItem(QGraphicsObject):
         return not self.laid_out or self.placed is not None or self.hovered or self.isSelected()
 
     def update_geometry(self, a: QRectF, b: QRectF) -> None:
+        """Run subject box ``a`` to object box ``b`` in this arrow's lane; nothing to do when
+        neither box nor the lane moved since (a dense edit lays out each touched pair again,
+        and most of its arrows stay where they are)."""
+        given = (QRectF(a), QRectF(b), self.lane, self.gap, self.head)
+        if given == self._geometry_from:
+            return
+        self._geometry_from = given
         ca, cb = a.center(), b.center()
         line = QLineF(ca, cb)
         if line.length() < 1e-6:

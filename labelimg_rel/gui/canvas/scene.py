@@ -25,7 +25,7 @@ from PyQt5.QtWidgets import (
 )
 
 from ...view_state import BoxVisibility, Pair, Suggestions
-from ..document import AnnotationDocument
+from ..document import AnnotationDocument, Change
 from .arrows import ArrowLayer, RelationItem
 from .canvas_layout import LayoutReport
 from .items import BoxItem, label_colour
@@ -99,10 +99,9 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self._drag_from: int | None = None
         self._drag_line: QGraphicsLineItem | None = None
         doc.reset.connect(self.rebuild)
-        doc.box_changed.connect(self._on_box_changed)
-        doc.box_removed.connect(self._on_box_removed)
-        doc.relation_changed.connect(self._on_relation_changed)
-        doc.relation_removed.connect(self._on_relation_removed)
+        # One pass per command step: before the edit controller's (connected later), so an
+        # accepted suggestion's dashed arrow becomes the relation's arrow, not a new item.
+        doc.changed.connect(self._on_change)
         self.suggestions.observe(self._suggestions_changed)
         self.visibility.observe(self._visibility_changed)
 
@@ -215,12 +214,17 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
 
     def _ensure_arrow(self, relation_id: int) -> RelationItem:
         item = self.arrows.get(relation_id)
-        if item is None:
-            item = RelationItem(relation_id, self.arrow_layer)
-            item.gap, item.head = self._gap, self._head
-            self.addItem(item)
-            self.arrows[relation_id] = item
         rel = self.doc.ann.relations[relation_id]
+        if item is None:
+            # An accepted suggestion: its dashed arrow, already placed, becomes the relation's.
+            item = self.pending_items.pop((rel.subject_id, rel.object_id), None)
+            if item is not None:
+                item.relation_id, item.pending = relation_id, False
+            else:
+                item = RelationItem(relation_id, self.arrow_layer)
+                item.gap, item.head = self._gap, self._head
+                self.addItem(item)
+            self.arrows[relation_id] = item
         self.schedule_layout()
         self._unindex(item)
         item.pair = (rel.subject_id, rel.object_id)
@@ -234,10 +238,35 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             item.setToolTip(rel.flag or "")
         return item
 
-    def _on_relation_changed(self, relation_id: int) -> None:
-        rel = self.doc.ann.relations[relation_id]
-        self._ensure_arrow(relation_id)
-        self._relayout_pair(rel.subject_id, rel.object_id)
+    def _on_change(self, change: Change) -> None:
+        """One command's effect: only the items it names are made, changed or removed, and
+        only the arrows between the boxes it touched are laid out again, each pair once."""
+        pairs: set[tuple[int, int]] = set()
+
+        def touch(pair: tuple[int, int]) -> None:
+            pairs.add((min(pair), max(pair)))
+
+        for rid in change.relations_removed:
+            item = self.arrows.pop(rid, None)
+            if item is not None:
+                self._unindex(item)
+                self.removeItem(item)
+                touch(item.pair)
+        for bid in change.boxes_removed:
+            self._on_box_removed(bid)
+        for bid in change.boxes:
+            self._on_box_changed(bid, update_arrows=False)
+            for key in self._by_box.get(bid, ()):
+                touch(tuple(key))
+        for rid in change.relations:
+            old = self.arrows.get(rid)
+            if old is not None:
+                touch(old.pair)
+            touch(self._ensure_arrow(rid).pair)
+        for a, b in pairs:
+            self._relayout_pair(a, b)
+        if change.relations_removed or change.relations:
+            self.arrow_layer.invalidate()
 
     def _unindex(self, item: RelationItem) -> None:
         key = frozenset(item.pair)
@@ -249,14 +278,6 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
             del self._by_pair[key]
             for bid in item.pair:
                 self._by_box.get(bid, set()).discard(key)
-
-    def _on_relation_removed(self, relation_id: int) -> None:
-        item = self.arrows.pop(relation_id, None)
-        if item is not None:
-            self._unindex(item)
-            self.removeItem(item)
-            self.arrow_layer.invalidate()
-            self._relayout_pair(*item.pair)
 
     # ---- arrow layout ---------------------------------------------------------------------
     def _relayout_all(self) -> None:

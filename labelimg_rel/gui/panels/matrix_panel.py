@@ -1,13 +1,16 @@
 """The relation matrix dock: rows subjects, columns objects, the predicate(s) in each cell.
 
 A complete graph (3DRF-Pos: 4 boxes, 12 relations) is read at a glance and fixed with 1-9, Delete
-and arrows, without the mouse. The model follows the document's change signals incrementally (an
-edit repaints one cell and keeps the current one); edits go through the EditController, so each
-is one undoable command with the canvas's inverse completion.
+and arrows, without the mouse. The model follows the document's changes incrementally, one pass
+per command step: an edit repaints the cells it changed and keeps the current one, a box coming
+or going inserts or removes its own row and column (870 relations accepted at once are one pass,
+not 870). Edits go through the EditController, so each is one undoable command with the canvas's
+inverse completion.
 """
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Callable, Iterable
 
 from PyQt5.QtCore import QAbstractTableModel, QEvent, QModelIndex, QSize, Qt, pyqtSignal
@@ -28,7 +31,7 @@ from PyQt5.QtWidgets import (
 from ...model import LabelSet
 from ...review import Issue
 from ...view_state import Pair, Suggestions
-from ..document import AnnotationDocument
+from ..document import AnnotationDocument, Change
 from ..editing import EditController
 
 ISSUE_BG = QColor(255, 196, 110)  # warning orange, light enough for black text
@@ -54,24 +57,26 @@ def short_label(label: str) -> str:
 class RelationMatrixModel(QAbstractTableModel):
     """N x N view of the document's relations; (row, column) = (subject, object)."""
 
+    step_done = pyqtSignal()  # a command step's cells are updated
+
     def __init__(self, doc: AnnotationDocument, suggestions: Suggestions | None = None) -> None:
         super().__init__()
         self.doc = doc
         # Read, never copied: the edit controller keeps them true for canvas and matrix alike.
         self.suggestions = suggestions if suggestions is not None else Suggestions()
         self.ids: list[int] = []  # box ids, the order of both rows and columns
+        self._cols: list[int] = []  # = ids, but for the moment between a column and its row
         self._pos: dict[int, int] = {}
+        self._labels: dict[int, str] = {}  # box id -> label shown (a move changes no text)
+        self.in_step = False  # inside one command step's updates (the panel fits once, after)
+        self._relabelled = False
         self._cells: dict[Pair, set[int]] = {}  # (subject, object) -> relation ids
         self._cell_of: dict[int, Pair] = {}  # relation id -> its cell, for removals
         self._issues: dict[int, list[str]] = {}  # relation id -> issue messages
         self.predicates: Callable[[], list[str]] = list  # the numbered set (the legend's)
         self.suggestions.observe(self._suggestions_changed)
         doc.reset.connect(self._new_image)
-        doc.box_changed.connect(self._box_changed)
-        doc.box_removed.connect(lambda _bid: self.rebuild())
-        doc.relation_changed.connect(self._relation_changed)
-        doc.relation_removed.connect(self._relation_removed)
-        doc.edited.connect(self._repaint)
+        doc.changed.connect(self._changed)
         self.rebuild()
 
     # ---- document -> cells ----------------------------------------------------------------
@@ -84,7 +89,9 @@ class RelationMatrixModel(QAbstractTableModel):
         self.beginResetModel()
         ann = self.doc.ann
         self.ids = sorted(ann.boxes) if ann else []
+        self._cols = list(self.ids)
         self._pos = {bid: i for i, bid in enumerate(self.ids)}
+        self._labels = {b.id: b.label for b in ann.boxes.values()} if ann else {}
         self._cells, self._cell_of = {}, {}
         for rel in ann.relations.values() if ann else ():
             self._place(rel.id, (rel.subject_id, rel.object_id))
@@ -104,31 +111,99 @@ class RelationMatrixModel(QAbstractTableModel):
         return pair
 
     def _cell_changed(self, pair: Pair | None) -> None:
-        if pair is not None and pair[0] in self._pos and pair[1] in self._pos:
-            index = self.index(self._pos[pair[0]], self._pos[pair[1]])
-            self.dataChanged.emit(index, index)
+        self._cells_changed([pair])
 
-    def _box_changed(self, box_id: int) -> None:
-        if box_id not in self._pos:
-            self.rebuild()
+    def _cells_changed(self, pairs: Iterable[Pair | None]) -> None:
+        """Repaint these cells: one dataChanged per row, over the columns changed in it."""
+        rows: dict[int, list[int]] = {}
+        for pair in pairs:
+            if pair is not None and pair[0] in self._pos and pair[1] in self._pos:
+                rows.setdefault(self._pos[pair[0]], []).append(self._pos[pair[1]])
+        for row, cols in rows.items():
+            self.dataChanged.emit(self.index(row, min(cols)), self.index(row, max(cols)))
+
+    def _changed(self, change: Change) -> None:
+        """One command step: its relations' cells, its boxes' rows and columns, nothing else."""
+        compact, rows = self.compact, len(self.ids)
+        self.in_step = True
+        try:
+            cells: list[Pair | None] = []
+            for rid in change.relations_removed:
+                self._issues.pop(rid, None)
+                cells.append(self._unplace(rid))
+            for bid in change.boxes_removed:
+                self._remove_box(bid)
+            for bid in change.boxes:
+                if bid in self._pos:
+                    self._box_edited(bid)
+                else:
+                    self._insert_box(bid)
+            rels = self.doc.ann.relations if self.doc.ann else {}
+            for rid in change.relations:
+                cells.append(self._unplace(rid))
+                rel = rels.get(rid)
+                if rel is not None:
+                    self._place(rid, (rel.subject_id, rel.object_id))
+                    cells.append((rel.subject_id, rel.object_id))
+            if compact != self.compact:  # every header and cell changes its text
+                self._repaint()
+                self._headers_changed(0, len(self.ids) - 1)
+            else:
+                self._cells_changed(dict.fromkeys(cells))
+        finally:
+            self.in_step = False
+        if cells or rows != len(self.ids) or change.boxes_removed or self._relabelled:
+            self.step_done.emit()
+        self._relabelled = False
+
+    def _headers_changed(self, first: int, last: int) -> None:
+        if first <= last:
+            self.headerDataChanged.emit(Qt.Horizontal, first, last)
+            self.headerDataChanged.emit(Qt.Vertical, first, last)
+
+    def _box_edited(self, box_id: int) -> None:
+        """Moved, resized or relabelled: only a new label changes text (its headers, and the
+        tooltips of its row and column)."""
+        label = self.doc.ann.boxes[box_id].label
+        if self._labels.get(box_id) == label:
             return
-        self.headerDataChanged.emit(Qt.Horizontal, 0, len(self.ids) - 1)
-        self.headerDataChanged.emit(Qt.Vertical, 0, len(self.ids) - 1)
-        self._repaint()  # labels are in every tooltip of its row and column
+        self._labels[box_id] = label
+        self._relabelled = True
+        i, last = self._pos[box_id], len(self.ids) - 1
+        self._headers_changed(i, i)
+        if last >= 0:
+            self.dataChanged.emit(self.index(i, 0), self.index(i, last))
+            self.dataChanged.emit(self.index(0, i), self.index(last, i))
 
-    def _relation_changed(self, relation_id: int) -> None:
-        rel = self.doc.ann.relations.get(relation_id) if self.doc.ann else None
-        old = self._unplace(relation_id)
-        self._cell_changed(old)
-        if rel is not None:
-            pair = (rel.subject_id, rel.object_id)
-            self._place(relation_id, pair)
-            if pair != old:
-                self._cell_changed(pair)
+    def _remove_box(self, box_id: int) -> None:
+        """Its column, then its row, go; the other cells keep their contents and indices
+        shift (Qt moves the current cell and the selection with them)."""
+        i = self._pos.get(box_id)
+        if i is None:
+            return
+        for pair in [p for p in self._cells if box_id in p]:  # relations went first
+            for rid in self._cells.pop(pair):
+                self._cell_of.pop(rid, None)
+        self.beginRemoveColumns(QModelIndex(), i, i)
+        del self._cols[i]
+        self.endRemoveColumns()
+        self.beginRemoveRows(QModelIndex(), i, i)
+        del self.ids[i]
+        self._pos = {bid: k for k, bid in enumerate(self.ids)}
+        self.endRemoveRows()
+        self._labels.pop(box_id, None)
 
-    def _relation_removed(self, relation_id: int) -> None:
-        self._issues.pop(relation_id, None)
-        self._cell_changed(self._unplace(relation_id))
+    def _insert_box(self, box_id: int) -> None:
+        """A box added (or back from an undo): its column and row, in id order."""
+        i = bisect.bisect(self.ids, box_id)
+        self.beginInsertColumns(QModelIndex(), i, i)
+        self._cols.insert(i, box_id)
+        self.endInsertColumns()
+        self.beginInsertRows(QModelIndex(), i, i)
+        self.ids.insert(i, box_id)
+        self._pos = {bid: k for k, bid in enumerate(self.ids)}
+        self.endInsertRows()
+        self._labels[box_id] = self.doc.ann.boxes[box_id].label
 
     def _repaint(self) -> None:
         if self.ids:
@@ -143,8 +218,10 @@ class RelationMatrixModel(QAbstractTableModel):
             for rid in issue.relation_ids:
                 found.setdefault(rid, []).append(issue.message)
         if found != self._issues:
+            changed = {r for r in found.keys() | self._issues.keys()
+                       if found.get(r) != self._issues.get(r)}
             self._issues = found
-            self._repaint()
+            self._cells_changed(self._cell_of.get(r) for r in changed)
 
     def set_issue_relations(self, relation_ids: Iterable[int]) -> None:
         self.set_issues([Issue("issue", "", list(relation_ids))])
@@ -161,9 +238,8 @@ class RelationMatrixModel(QAbstractTableModel):
 
     # ---- lookups --------------------------------------------------------------------------
     def pair(self, index: QModelIndex) -> Pair | None:
-        n = len(self.ids)
-        ok = index.isValid() and index.row() < n and index.column() < n
-        return (self.ids[index.row()], self.ids[index.column()]) if ok else None
+        ok = index.isValid() and index.row() < len(self.ids) and index.column() < len(self._cols)
+        return (self.ids[index.row()], self._cols[index.column()]) if ok else None
 
     def relation_ids(self, index: QModelIndex) -> list[int]:
         pair = self.pair(index)
@@ -190,12 +266,13 @@ class RelationMatrixModel(QAbstractTableModel):
         return 0 if parent.isValid() else len(self.ids)
 
     def columnCount(self, parent: QModelIndex = QModelIndex()) -> int:  # noqa: N802, B008
-        return 0 if parent.isValid() else len(self.ids)
+        return 0 if parent.isValid() else len(self._cols)
 
     def headerData(self, section: int, orientation: Qt.Orientation,  # noqa: N802
                    role: int = Qt.DisplayRole) -> object:
         ann = self.doc.ann
-        box = ann.boxes.get(self.ids[section]) if ann and 0 <= section < len(self.ids) else None
+        ids = self._cols if orientation == Qt.Horizontal else self.ids
+        box = ann.boxes.get(ids[section]) if ann and 0 <= section < len(ids) else None
         if box is None:
             return None
         if role == Qt.DisplayRole and self.compact:
@@ -364,8 +441,10 @@ class RelationMatrixPanel(QWidget):
         self.view.delete_pressed.connect(self.delete_current)
         self.model.modelAboutToBeReset.connect(self._remember_current)
         self.model.modelReset.connect(self._after_reset)
-        self.model.dataChanged.connect(lambda *_: self._fit())
-        self.model.headerDataChanged.connect(lambda *_: self._fit())
+        # Fitted once per command step (a step of 870 relations is many dataChanged).
+        self.model.dataChanged.connect(lambda *_: self.model.in_step or self._fit())
+        self.model.headerDataChanged.connect(lambda *_: self.model.in_step or self._fit())
+        self.model.step_done.connect(self._fit)
         editor.labels_changed.connect(self.refresh_legend)
         self._after_reset()
         self.refresh_legend()

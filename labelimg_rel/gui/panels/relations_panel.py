@@ -29,6 +29,7 @@ FILTER_ALL, FILTER_SELECTED, FILTER_NONE = "All relations", "Selected box only",
 # Outgoing and incoming relations of the focused box, as on the canvas.
 OUT_BG, IN_BG = QColor(215, 228, 255), QColor(250, 218, 244)
 COLUMNS = ("#", "Subject", "Predicate", "Object")
+RESIZE_ROWS = 50
 # The roles data() answers: a view asks for a dozen per cell and paint, most answered None.
 _ROLES = frozenset((Qt.DisplayRole, Qt.EditRole, Qt.ToolTipRole, Qt.BackgroundRole,
                     Qt.ForegroundRole))
@@ -154,6 +155,9 @@ class RelationsPanel(QWidget):
         for col, mode in enumerate((QHeaderView.ResizeToContents, QHeaderView.Stretch,
                                     QHeaderView.ResizeToContents, QHeaderView.Stretch)):
             header.setSectionResizeMode(col, mode)
+        # Column widths from the rows in sight and a few more, not from every row: Qt measures
+        # 1,000 rows by default, on each refresh (an edit on a dense frame).
+        header.setResizeContentsPrecision(RESIZE_ROWS)
         self.table.selectionModel().selectionChanged.connect(self._emit_selection)
         self.filter = QComboBox()
         self.filter.addItems([FILTER_ALL, FILTER_SELECTED, FILTER_NONE])

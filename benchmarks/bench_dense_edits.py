@@ -1,0 +1,190 @@
+"""Dense-frame edits in the real window, offscreen: G, Enter, undo, redo, deleting a box.
+
+python benchmarks/bench_dense_edits.py [--boxes 10 30] [--repeat 5] [--profile EDIT]
+
+One 1920x1080 frame with N boxes and no relations. Each round: G (suggest every pair), Enter
+(accept all N*(N-1)), Ctrl+Z and Ctrl+Shift+Z of that step, Del on a box holding 2*(N-1)
+relations and Ctrl+Z of the delete; then the frame goes back to no relations for the next
+round. Each edit is timed twice: ``key_ms``, from the key until the key's handler returns
+(when the next key could be read), and ``frame_ms``, until the canvas has painted the result
+(deferred work that runs before that paint is counted in it). Then the harness waits until
+the window is idle again (``idle_ms``: the deferred review and dock updates) before the next
+key. Medians over --repeat rounds, one JSON line, with the load average before and after.
+
+--profile EDIT (g, enter, undo, redo, delete, undo_delete) prints the cProfile of that edit
+(key until frame painted, at the first --boxes size) to stderr, sorted by cumulative time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import json
+import os
+import pstats
+import statistics
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+from PyQt5.QtCore import QCoreApplication, QEvent, QEventLoop, QObject, QSettings, Qt, QTimer
+from PyQt5.QtTest import QTest
+from PyQt5.QtWidgets import QApplication, QWidget
+
+from labelimg_rel.formats.voc import write_voc
+from labelimg_rel.model import ImageAnnotation
+
+W, H = 1920, 1080
+EDITS = ("g", "enter", "undo", "redo", "delete", "undo_delete")
+LABELS = ("red container", "orange container", "yellow container", "robot manipulator")
+
+
+def write_frame(folder: str, n: int) -> None:
+    """``n`` boxes in a grid over a flat frame (no relations: G relates every pair)."""
+    from PIL import Image
+
+    os.makedirs(folder, exist_ok=True)
+    Image.new("RGB", (W, H), (150, 110, 75)).save(os.path.join(folder, "dense.jpg"))
+    ann = ImageAnnotation(filename="dense.jpg", width=W, height=H)
+    cols = max(1, round((n * W / H) ** 0.5))
+    rows = -(-n // cols)
+    cw, ch = W // cols, H // rows
+    for k in range(n):
+        x, y = (k % cols) * cw + cw // 8, (k // cols) * ch + ch // 6
+        ann.add_box(LABELS[k % len(LABELS)], (x, y, x + cw * 5 // 8, y + ch * 3 // 5))
+    write_voc(ann, os.path.join(folder, "dense.xml"))
+
+
+class PaintProbe(QObject):
+    """True once ``widget`` got a Paint event after ``arm()``."""
+
+    def __init__(self, widget: QWidget) -> None:
+        super().__init__(widget)
+        self.armed = self.seen = False
+        widget.installEventFilter(self)
+
+    def arm(self) -> None:
+        self.armed, self.seen = True, False
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802 - Qt's name
+        if self.armed and event.type() == QEvent.Paint:
+            self.seen = True
+        return False
+
+
+def run_until(done: Callable[[], bool], timeout: float = 120.0) -> float:
+    """Run the event loop (blocking between events, as an application does) until ``done``."""
+    start = time.perf_counter()
+    guard = QTimer()
+    guard.start(20)
+    while not done():
+        if time.perf_counter() - start > timeout:
+            raise TimeoutError
+        QCoreApplication.processEvents(QEventLoop.AllEvents | QEventLoop.WaitForMoreEvents)
+    return time.perf_counter()
+
+
+def settle(app: QApplication) -> float:
+    """Until the window is idle: no posted event or zero/short timer left to run."""
+    start = time.perf_counter()
+    quiet = [False]
+    for _ in range(3):  # timers started by what the previous pass ran
+        quiet[0] = False
+        QTimer.singleShot(60, lambda: quiet.__setitem__(0, True))
+        run_until(lambda: quiet[0])
+    return time.perf_counter() - start
+
+
+def measure(n: int, repeat: int, profile: str | None, app: QApplication) -> dict[str, object]:
+    from labelimg_rel.gui.main_window import MainWindow
+    from labelimg_rel.paths import load_label_set
+
+    folder = tempfile.mkdtemp(prefix=f"dense{n}-")
+    write_frame(folder, n)
+    window = MainWindow(load_label_set())
+    window.acts.autosave.setChecked(False)
+    window.resize(1350, 720)
+    window.show()
+    window.open_dir(folder, folder)
+    window.files_panel.model.finish_scan()
+    window.view.fit_window()
+    settle(app)
+    probe = PaintProbe(window.view.viewport())
+    view = window.view
+    timings: dict[str, dict[str, list[float]]] = {e: {"key_ms": [], "frame_ms": [],
+                                                      "idle_ms": []} for e in EDITS}
+
+    def send(edit: str, first: bool, keys: Callable[[], None]) -> None:
+        for _ in range(400):
+            if QApplication.activeWindow() is window:
+                break
+            window.activateWindow()
+            QTest.qWait(5)
+        view.setFocus()
+        settle(app)
+        prof = cProfile.Profile() if edit == profile and first else None
+        probe.arm()
+        t0 = time.perf_counter()
+        if prof is not None:
+            prof.enable()
+        keys()
+        t1 = time.perf_counter()
+        window.view.viewport().update()  # an edit that repaints nothing still ends in a frame
+        t2 = run_until(lambda: probe.seen)
+        if prof is not None:
+            prof.disable()
+            pstats.Stats(prof, stream=sys.stderr).sort_stats("cumulative").print_stats(45)
+        probe.armed = False
+        timings[edit]["key_ms"].append((t1 - t0) * 1e3)
+        timings[edit]["frame_ms"].append((t2 - t0) * 1e3)
+        timings[edit]["idle_ms"].append(settle(app) * 1e3)
+
+    ann = window.doc.ann
+    relations = []
+    for r in range(repeat):
+        first = r == 0  # only the first round is profiled
+        send("g", first, lambda: QTest.keyClick(view, Qt.Key_G))
+        send("enter", first, lambda: QTest.keyClick(view, Qt.Key_Return))
+        relations.append(len(window.doc.ann.relations))
+        send("undo", first, lambda: QTest.keyClick(view, Qt.Key_Z, Qt.ControlModifier))
+        send("redo", first, lambda: QTest.keyClick(view, Qt.Key_Z,
+                                                   Qt.ControlModifier | Qt.ShiftModifier))
+        ann = window.doc.ann
+        victim = min(ann.boxes)
+        window.scene.select_only([victim])
+        send("delete", first, lambda: QTest.keyClick(view, Qt.Key_Delete))
+        send("undo_delete", first, lambda: QTest.keyClick(view, Qt.Key_Z, Qt.ControlModifier))
+        window.scene.select_only([])
+        window.doc.undo_stack.setIndex(0)  # back to no relations for the next round
+        settle(app)
+    out: dict[str, object] = {"boxes": n, "relations": relations[0] if relations else 0}
+    for edit, figures in timings.items():
+        out[edit] = {k: round(statistics.median(v), 1) for k, v in figures.items() if v}
+    window.doc.mark_saved()
+    window.close()
+    app.processEvents()
+    return out
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--boxes", type=int, nargs="+", default=[10, 30])
+    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--profile", choices=EDITS)
+    a = p.parse_args()
+    QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
+    app = QApplication(sys.argv[:1])
+    result: dict[str, object] = {"load_avg_1m_before": round(os.getloadavg()[0], 2),
+                                 "repeat": a.repeat}
+    for i, n in enumerate(a.boxes):
+        result[f"boxes_{n}"] = measure(n, a.repeat, a.profile if i == 0 else None, app)
+    result["load_avg_1m_after"] = round(os.getloadavg()[0], 2)
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
