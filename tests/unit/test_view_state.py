@@ -61,3 +61,13 @@ def test_a_box_edit_or_a_new_image_makes_suggestions_stale(qtbot):
     assert editor.suggestions.pairs() == [(1, 2), (2, 1)]
     doc.load(doc.ann, "a.jpg", None)
     assert not editor.suggestions
+
+
+def test_many_suggestions_dropped_at_once_are_one_notice():
+    store, seen = Suggestions(), []
+    store.replace([(1, "left of", 2), (2, "right of", 1), (1, "above", 3), (3, "below", 2)])
+    store.observe(lambda added, removed: seen.append(sorted(removed)))
+    store.discard_pairs([(1, 2), (2, 1), (1, 2), (5, 6)])  # repeats and strangers: ignored
+    store.discard_boxes([3, 9])
+    store.discard_boxes([9])  # nothing left to drop: no call
+    assert seen == [[(1, 2), (2, 1)], [(1, 3), (3, 2)]] and not store

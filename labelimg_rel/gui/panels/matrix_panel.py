@@ -114,13 +114,20 @@ class RelationMatrixModel(QAbstractTableModel):
         self._cells_changed([pair])
 
     def _cells_changed(self, pairs: Iterable[Pair | None]) -> None:
-        """Repaint these cells: one dataChanged per row, over the columns changed in it."""
-        rows: dict[int, list[int]] = {}
+        """Repaint these cells and no other: one dataChanged per run of them in a row."""
+        rows: dict[int, set[int]] = {}
         for pair in pairs:
             if pair is not None and pair[0] in self._pos and pair[1] in self._pos:
-                rows.setdefault(self._pos[pair[0]], []).append(self._pos[pair[1]])
+                rows.setdefault(self._pos[pair[0]], set()).add(self._pos[pair[1]])
         for row, cols in rows.items():
-            self.dataChanged.emit(self.index(row, min(cols)), self.index(row, max(cols)))
+            runs: list[list[int]] = []
+            for col in sorted(cols):
+                if runs and col == runs[-1][1] + 1:
+                    runs[-1][1] = col
+                else:
+                    runs.append([col, col])
+            for first, last in runs:
+                self.dataChanged.emit(self.index(row, first), self.index(row, last))
 
     def _changed(self, change: Change) -> None:
         """One command step: its relations' cells, its boxes' rows and columns, nothing else."""
