@@ -87,10 +87,12 @@ def layout_canvas(scene: AnnotationScene) -> LayoutReport:
                 a.line().length(), a.relation_id)
 
     arrows.sort(key=priority)
+    # No plate, no placing: with no plate sizes the grid's cells are 2 scene units, and each
+    # box label alone filled hundreds of them (120 ms after undoing a frame's relations).
     placed = place_plates([(a.line().x1(), a.line().y1(), a.line().x2(), a.line().y2())
                            for a in arrows],
                           [(a.tag.rect.width() / s, a.tag.rect.height() / s) for a in arrows],
-                          list(labels_rects(labels.rects)), bounds, pad)
+                          list(labels_rects(labels.rects)), bounds, pad) if arrows else []
     for arrow, rect in zip(arrows, placed, strict=True):
         q = None if rect is None else QRectF(rect[0], rect[1], rect[2] - rect[0],
                                              rect[3] - rect[1])
