@@ -1,6 +1,6 @@
 """Deleting a box with 30 relations removes its matrix row and column, its box item and its 30
-arrows, and nothing else; its undo brings back exactly those (the matrix was rebuilt from
-scratch both ways, so the current cell and every other cell were redone)."""
+arrows, and nothing else; its undo brings back exactly those, its arrows the very items it had
+(the matrix was rebuilt from scratch both ways, every other cell redone)."""
 
 from dense_helpers import Census, arrow_objects, box_objects, free_spot, same_cells, write_grid
 from gui_helpers import click, key
@@ -20,6 +20,7 @@ def test_deleting_a_box_with_30_relations_updates_only_its_cells(make_window, tm
     row = window.matrix_panel.model.ids.index(VICTIM)
     others = {rid: item for rid, item in arrow_objects(window).items() if rid not in own}
     boxes = {b: item for b, item in box_objects(window).items() if b != VICTIM}
+    own_arrows = {rid: item for rid, item in arrow_objects(window).items() if rid in own}
     click(window, *free_spot(window, VICTIM))
     assert window.scene.selected_box_ids() == [VICTIM]
 
@@ -35,7 +36,8 @@ def test_deleting_a_box_with_30_relations_updates_only_its_cells(make_window, tm
     census.start()
     key(window, Qt.Key_Z, Qt.ControlModifier)
     assert set(window.doc.ann.relations) == set(others) | own
-    assert census.made == {"arrows": 30, "boxes": 1}
+    assert census.made == {"arrows": 0, "boxes": 1}  # its 30 arrows are the ones it had
+    assert all(window.scene.arrows[rid] is item for rid, item in own_arrows.items())
     assert census.resets == 0
     assert census.rows_inserted == [row] and census.columns_inserted == [row]
     assert census.cells and all(VICTIM in pair for pair in census.cells)

@@ -1,6 +1,7 @@
 """Undo and redo of "accept every suggestion" remove and bring back those relations' arrows and
-matrix cells only: the boxes, the earlier arrows and the other cells are left as they were (the
-undo of 870 accepted relations repainted every cell, and the redo rebuilt arrow after arrow)."""
+matrix cells only: the boxes, the earlier arrows and the other cells are left as they were, and
+the redo brings back the very arrows the undo took (the undo of 870 accepted relations repainted
+every cell, and the redo built and laid out 870 new arrows, one pass each)."""
 
 from dense_helpers import Census, arrow_objects, box_objects, same_cells, write_grid
 from gui_helpers import key
@@ -28,6 +29,8 @@ def test_undo_of_a_bulk_accept_leaves_other_items_alone(make_window, tmp_path, m
         assert census.cells and census.cells <= accepted
         assert same_cells(window)
 
+    accepted_arrows = {rid: item for rid, item in arrow_objects(window).items()
+                       if rid not in earlier}
     census.start()
     key(window, Qt.Key_Z, Qt.ControlModifier)
     assert set(window.scene.arrows) == set(earlier) == set(window.doc.ann.relations)
@@ -38,7 +41,8 @@ def test_undo_of_a_bulk_accept_leaves_other_items_alone(make_window, tmp_path, m
     key(window, Qt.Key_Z, Qt.ControlModifier | Qt.ShiftModifier)
     ann = window.doc.ann
     assert len(ann.relations) == len(EARLIER) + len(accepted)
-    assert census.made == {"arrows": len(accepted), "boxes": 0}  # the accepted ones, once each
+    assert census.made == {"arrows": 0, "boxes": 0}  # the accepted arrows themselves came back
+    assert all(window.scene.arrows[rid] is item for rid, item in accepted_arrows.items())
     assert {(r.subject_id, r.object_id) for r in ann.relations.values()
             if r.id not in earlier} == accepted
     untouched()

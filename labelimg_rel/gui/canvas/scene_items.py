@@ -1,0 +1,243 @@
+"""The canvas scene's items: the document's boxes and relations as canvas items, kept in step.
+
+A mixin of AnnotationScene (it uses the scene's dicts, indices and layout timer). A new image
+rebuilds everything; an edit arrives as one Change per command step, and only the items it
+names are made, changed or removed, and only the arrows between the boxes it touched are laid
+out again (each pair once). An accepted suggestion's dashed arrow becomes the relation's arrow,
+and a removed relation's arrow is kept for the undo or redo that brings it back.
+"""
+
+from __future__ import annotations
+
+from PyQt5.QtGui import QColor
+
+from ...view_state import Pair
+from ..document import Change
+from .arrows import RelationItem
+from .items import Z_ARROW, BoxItem, label_colour
+
+RETIRED_MAX = 4000  # removed relations' arrows kept for an undo or redo (over G's 3,600)
+
+
+class SceneItems:
+    """Boxes, arrows and pending arrows of AnnotationScene, following the document."""
+
+    def rebuild(self) -> None:
+        for item in [*self.boxes.values(), *self.arrows.values(), *self.pending_items.values()]:
+            self.removeItem(item)
+        self.pending_items.clear()  # the controller clears the suggestions themselves
+        self._retired.clear()
+        self.boxes.clear()
+        self.arrows.clear()
+        self._by_pair.clear()
+        self._by_box.clear()
+        self.picks.clear()
+        self._hover_box = self.focus_box = None
+        self.schedule_layout()
+        ann = self.doc.ann
+        if ann is None:
+            return
+        diag = (ann.width ** 2 + ann.height ** 2) ** 0.5
+        self._gap, self._head = max(6.0, diag * 0.01), max(8.0, diag * 0.012)
+        for bid in ann.boxes:
+            self._on_box_changed(bid, update_arrows=False)
+        if len(self.boxes) >= BoxItem.CACHE_MIN_BOXES:
+            for item in self.boxes.values():
+                item.set_cached(True)
+        for rid in ann.relations:
+            self._ensure_arrow(rid)
+        self._relayout_all()
+        self.picks_changed.emit()
+
+    # ---- document -> items ----------------------------------------------------------------
+    def _on_box_changed(self, box_id: int, update_arrows: bool = True) -> None:
+        ann = self.doc.ann
+        box = ann.boxes[box_id]
+        item = self.boxes.get(box_id)
+        colour = label_colour(box.label, self.known_labels)
+        if item is None:
+            item = BoxItem(box_id, colour)
+            item.bounds = self.image_rect()
+            item.set_view_scale(self.view_scale)
+            item.on_moved = self._relayout_box
+            item.on_edited = self._box_edited
+            item.on_hover = self._box_hovered
+            item.setVisible(self.visibility.is_visible(box_id))
+            self.addItem(item)
+            self.boxes[box_id] = item
+        else:
+            item.set_colour(colour)
+        item.set_model_rect(box.rect)
+        item.set_text(box.label)
+        self.schedule_layout()
+        if update_arrows:
+            self._relayout_box(box_id)
+
+    def _on_box_removed(self, box_id: int) -> None:
+        item = self.boxes.pop(box_id, None)
+        if item is not None:
+            self.removeItem(item)
+            self.schedule_layout()
+        if self._hover_box == box_id:
+            self._hover_box = None
+        if self.focus_box == box_id:
+            self._update_focus()
+        if box_id in self.picks:
+            self.picks.remove(box_id)
+            self.picks_changed.emit()
+
+    def _ensure_arrow(self, relation_id: int) -> RelationItem:
+        item = self.arrows.get(relation_id)
+        rel = self.doc.ann.relations[relation_id]
+        if item is None:
+            # An accepted suggestion: its dashed arrow, already placed, becomes the relation's;
+            # a relation back from an undo (or a redo) gets its old arrow back.
+            item = self.pending_items.pop((rel.subject_id, rel.object_id), None)
+            if item is not None:
+                item.relation_id, item.pending = relation_id, False
+            elif relation_id in self._retired:
+                item = self._retired.pop(relation_id)
+                self.addItem(item)
+            else:
+                item = RelationItem(relation_id, self.arrow_layer)
+                item.gap, item.head = self._gap, self._head
+                self.addItem(item)
+            self.arrows[relation_id] = item
+        self.schedule_layout()
+        self._unindex(item)
+        item.pair = (rel.subject_id, rel.object_id)
+        key = frozenset(item.pair)
+        self._by_pair.setdefault(key, set()).add(relation_id)
+        for bid in item.pair:
+            self._by_box.setdefault(bid, set()).add(key)
+        item.set_text(rel.predicate, bool(rel.flag))
+        self._style_arrow(item)
+        if rel.flag or item.toolTip():
+            item.setToolTip(rel.flag or "")
+        return item
+
+    def on_change(self, change: Change) -> None:
+        """One command's effect: only the items it names are made, changed or removed, and
+        only the arrows between the boxes it touched are laid out again, each pair once."""
+        pairs: set[tuple[int, int]] = set()
+
+        def touch(pair: tuple[int, int]) -> None:
+            pairs.add((min(pair), max(pair)))
+
+        for rid in change.relations_removed:
+            item = self.arrows.pop(rid, None)
+            if item is not None:
+                self._unindex(item)
+                self._retire(item)
+                touch(item.pair)
+        for bid in change.boxes_removed:
+            self._on_box_removed(bid)
+        for bid in change.boxes:
+            self._on_box_changed(bid, update_arrows=False)
+            for key in self._by_box.get(bid, ()):
+                touch(tuple(key))
+        for rid in change.relations:
+            old = self.arrows.get(rid)
+            if old is not None:
+                touch(old.pair)
+            touch(self._ensure_arrow(rid).pair)
+        for a, b in pairs:
+            self._relayout_pair(a, b)
+        if change.relations_removed or change.relations:
+            self.arrow_layer.invalidate()
+
+    def _retire(self, item: RelationItem) -> None:
+        """Take a removed relation's arrow off the canvas, kept (the last RETIRED_MAX) for the
+        undo or redo that brings the relation back: made and laid out again, 870 arrows took
+        most of a redo."""
+        if item.isSelected():
+            item.setSelected(False)
+        if item.hovered:
+            item.hovered = False
+            item.setZValue(Z_ARROW)
+        self.removeItem(item)
+        self._retired[item.relation_id] = item
+        while len(self._retired) > RETIRED_MAX:
+            del self._retired[next(iter(self._retired))]
+
+    def _unindex(self, item: RelationItem) -> None:
+        key = frozenset(item.pair)
+        ids = self._by_pair.get(key)
+        if ids is None or item.relation_id not in ids:
+            return
+        ids.discard(item.relation_id)
+        if not ids:
+            del self._by_pair[key]
+            for bid in item.pair:
+                self._by_box.get(bid, set()).discard(key)
+
+    # ---- arrow layout ---------------------------------------------------------------------
+    def _relayout_all(self) -> None:
+        for pair in list(self._by_pair):
+            self._relayout_pair(*pair)
+
+    def _relayout_box(self, box_id: int) -> None:
+        for pair in list(self._by_box.get(box_id, ())):
+            self._relayout_pair(*pair)
+
+    def _relayout_pair(self, a: int, b: int) -> None:
+        ann = self.doc.ann
+        lanes: dict[tuple[int, int], int] = {}
+        for rid in sorted(self._by_pair.get(frozenset((a, b)), ())):
+            rel = ann.relations.get(rid)
+            if rel is None:
+                continue
+            item = self.arrows.get(rel.id)
+            sa, sb = self.boxes.get(rel.subject_id), self.boxes.get(rel.object_id)
+            if item is None or sa is None or sb is None:
+                continue
+            d = (rel.subject_id, rel.object_id)
+            item.lane = lanes.get(d, 0)
+            lanes[d] = item.lane + 1
+            item.update_geometry(sa.scene_rect_now(), sb.scene_rect_now())
+            self._apply_visibility(item)
+        self.schedule_layout()
+        for d in ((a, b), (b, a)):
+            item = self.pending_items.get(d)
+            if item is not None and d[0] in self.boxes and d[1] in self.boxes:
+                item.lane = lanes.get(d, 0)
+                item.update_geometry(self.boxes[d[0]].scene_rect_now(),
+                                     self.boxes[d[1]].scene_rect_now())
+
+    def mark_issues(self, relation_ids: set[int]) -> None:
+        for rid, item in self.arrows.items():
+            item.set_in_issue(rid in relation_ids)
+
+    def _visibility_changed(self, box_id: int | None, visible: bool) -> None:
+        targets = list(self.boxes) if box_id is None else [box_id]
+        for bid in targets:
+            item = self.boxes.get(bid)
+            if item is not None and item.isVisible() != self.visibility.is_visible(bid):
+                item.setVisible(self.visibility.is_visible(bid))
+                self._relayout_box(bid)
+
+    # ---- pending suggestions --------------------------------------------------------------
+    def _suggestions_changed(self, added: list[Pair], removed: list[Pair]) -> None:
+        for pair in removed:
+            item = self.pending_items.pop(pair, None)
+            if item is not None:
+                self.removeItem(item)
+        for s, o in added:
+            predicate = self.suggestions.predicate(s, o)
+            if predicate is None or s not in self.boxes or o not in self.boxes:
+                continue
+            self._pending_serial += 1  # negative ids: never a relation's
+            item = RelationItem(-self._pending_serial, self.arrow_layer)
+            item.gap, item.head = self._gap, self._head
+            item.pending = True
+            item.pair = (s, o)
+            item.set_text(predicate + " ?", False)
+            item.tag.colour = QColor(0, 130, 50, 220)
+            self._style_arrow(item)
+            item.setToolTip("Suggested: click to accept, Shift+click or double-click to change")
+            self.addItem(item)
+            self.pending_items[(s, o)] = item
+        for s, o in {frozenset(p) for p in added}:
+            self._relayout_pair(s, o)
+        self.schedule_layout()
+        self.arrow_layer.invalidate()
