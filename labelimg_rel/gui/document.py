@@ -19,7 +19,7 @@ touches only those items, instead of 870 passes each redoing what the others did
 from __future__ import annotations
 
 from collections import OrderedDict
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from PyQt5.QtCore import QObject, pyqtSignal
@@ -196,7 +196,7 @@ class AnnotationDocument(QObject):
         self.undo_stack.push(command)
         return True
 
-    def push_all(self, text: str, commands: list[QUndoCommand]) -> bool:
+    def push_all(self, text: str, commands: Sequence[QUndoCommand]) -> bool:
         """Several commands as one undo step (one command is pushed as itself)."""
         if len(commands) == 1:
             return self.push(commands[0])

@@ -9,11 +9,16 @@ and a removed relation's arrow is kept for the undo or redo that brings it back.
 
 from __future__ import annotations
 
-from PyQt5.QtGui import QColor
+from typing import TYPE_CHECKING
 
-from ...view_state import Pair
-from ..document import Change
-from .arrows import RelationItem
+from PyQt5.QtCore import QRectF, pyqtBoundSignal
+from PyQt5.QtGui import QColor
+from PyQt5.QtWidgets import QGraphicsItem
+
+from ...model import ImageAnnotation
+from ...view_state import BoxVisibility, Pair, Suggestions
+from ..document import AnnotationDocument, Change
+from .arrows import ArrowLayer, RelationItem
 from .items import Z_ARROW, BoxItem, label_colour
 
 RETIRED_MAX = 4000  # removed relations' arrows kept for an undo or redo (over G's 3,600)
@@ -21,6 +26,45 @@ RETIRED_MAX = 4000  # removed relations' arrows kept for an undo or redo (over G
 
 class SceneItems:
     """Boxes, arrows and pending arrows of AnnotationScene, following the document."""
+
+    # Set by AnnotationScene, which this mixin serves (declared so both type-check).
+    doc: AnnotationDocument
+    suggestions: Suggestions
+    visibility: BoxVisibility
+    known_labels: list[str]
+    arrow_layer: ArrowLayer
+    boxes: dict[int, BoxItem]
+    arrows: dict[int, RelationItem]
+    pending_items: dict[Pair, RelationItem]
+    picks: list[int]
+    focus_box: int | None
+    view_scale: float
+    _retired: dict[int, RelationItem]
+    _by_pair: dict[frozenset[int], set[int]]
+    _by_box: dict[int, set[frozenset[int]]]
+    _hover_box: int | None
+    _pending_serial: int
+    _gap: float
+    _head: float
+
+    if TYPE_CHECKING:  # AnnotationScene's (and CanvasFocus's) signals and methods
+        picks_changed: pyqtBoundSignal
+
+        def addItem(self, item: QGraphicsItem | None) -> None: ...  # noqa: N802 - Qt's
+        def removeItem(self, item: QGraphicsItem | None) -> None: ...  # noqa: N802 - Qt's
+        def image_rect(self) -> QRectF: ...
+        def schedule_layout(self) -> None: ...
+        def _update_focus(self, force: bool = False) -> None: ...
+        def _style_arrow(self, arrow: RelationItem) -> None: ...
+        def _apply_visibility(self, item: RelationItem) -> None: ...
+        def _box_hovered(self, box_id: int, entered: bool) -> None: ...
+        def _box_edited(self, box_id: int, rect: tuple[int, int, int, int],
+                        text: str) -> None: ...
+
+    def _ann(self) -> ImageAnnotation:
+        ann = self.doc.ann
+        assert ann is not None  # the document signals changes of a loaded image only
+        return ann
 
     def rebuild(self) -> None:
         for item in [*self.boxes.values(), *self.arrows.values(), *self.pending_items.values()]:
@@ -51,8 +95,7 @@ class SceneItems:
 
     # ---- document -> items ----------------------------------------------------------------
     def _on_box_changed(self, box_id: int, update_arrows: bool = True) -> None:
-        ann = self.doc.ann
-        box = ann.boxes[box_id]
+        box = self._ann().boxes[box_id]
         item = self.boxes.get(box_id)
         colour = label_colour(box.label, self.known_labels)
         if item is None:
@@ -88,7 +131,7 @@ class SceneItems:
 
     def _ensure_arrow(self, relation_id: int) -> RelationItem:
         item = self.arrows.get(relation_id)
-        rel = self.doc.ann.relations[relation_id]
+        rel = self._ann().relations[relation_id]
         if item is None:
             # An accepted suggestion: its dashed arrow, already placed, becomes the relation's;
             # a relation back from an undo (or a redo) gets its old arrow back.
@@ -135,7 +178,8 @@ class SceneItems:
         for bid in change.boxes:
             self._on_box_changed(bid, update_arrows=False)
             for key in self._by_box.get(bid, ()):
-                touch(tuple(key))
+                a, b = key
+                touch((a, b))
         for rid in change.relations:
             old = self.arrows.get(rid)
             if old is not None:
@@ -181,7 +225,7 @@ class SceneItems:
             self._relayout_pair(*pair)
 
     def _relayout_pair(self, a: int, b: int) -> None:
-        ann = self.doc.ann
+        ann = self._ann()
         lanes: dict[tuple[int, int], int] = {}
         for rid in sorted(self._by_pair.get(frozenset((a, b)), ())):
             rel = ann.relations.get(rid)

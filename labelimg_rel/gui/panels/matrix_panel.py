@@ -6,7 +6,6 @@ at a time and repaints only the cells a step changed; edits go through the EditC
 each is one undoable command with the canvas's inverse completion.
 """
 
-
 from __future__ import annotations
 
 from PyQt5.QtCore import QEvent, QModelIndex, QSize, Qt, pyqtSignal
@@ -27,6 +26,7 @@ from PyQt5.QtWidgets import (
 from ...model import LabelSet
 from ..document import AnnotationDocument
 from ..editing import EditController
+from ..table_view import TableView
 from .matrix_model import (  # noqa: F401 - the panel's names, as before the split
     COMPACT_FROM,
     ISSUE_BG,
@@ -48,20 +48,22 @@ class _CellDelegate(QStyledItemDelegate):
         super().__init__(view)
         self.view = view
 
-    def paint(self, painter: QPainter, option: QStyleOptionViewItem,
+    def paint(self, painter: QPainter | None, option: QStyleOptionViewItem,
               index: QModelIndex) -> None:
+        assert painter is not None
         opt = QStyleOptionViewItem(option)
-        opt.state &= ~(QStyle.State_Selected | QStyle.State_HasFocus)
+        opt.state = QStyle.State(opt.state) & ~(QStyle.State(QStyle.StateFlag.State_Selected)
+                                                | QStyle.StateFlag.State_HasFocus)
         painter.fillRect(option.rect, opt.palette.base())  # the view drew a selection fill
         super().paint(painter, opt, index)
         if index == self.view.currentIndex():
             painter.save()
-            painter.setPen(QPen(CURRENT_PEN if self.view.hasFocus() else Qt.gray, 2))
+            painter.setPen(QPen(CURRENT_PEN if self.view.hasFocus() else Qt.GlobalColor.gray, 2))
             painter.drawRect(option.rect.adjusted(1, 1, -1, -1))
             painter.restore()
 
 
-class _MatrixView(QTableView):
+class _MatrixView(TableView):
     """The table; takes digits and Delete before the window's shortcuts (Delete deletes the
     canvas selection there) would see them, and Enter/Esc, which the window gives the meaning
     they have on the canvas (accept / discard what is pending)."""
@@ -73,36 +75,42 @@ class _MatrixView(QTableView):
 
     @staticmethod
     def _ours(event: QKeyEvent) -> bool:
-        if event.modifiers() & (Qt.ControlModifier | Qt.AltModifier | Qt.MetaModifier):
+        mod = Qt.KeyboardModifier
+        if event.modifiers() & (mod.ControlModifier | mod.AltModifier | mod.MetaModifier):
             return False
-        return Qt.Key_1 <= event.key() <= Qt.Key_9 or event.key() in (
-            Qt.Key_Delete, Qt.Key_Backspace, Qt.Key_Return, Qt.Key_Enter, Qt.Key_Escape)
+        return Qt.Key.Key_1 <= event.key() <= Qt.Key.Key_9 or event.key() in (
+            Qt.Key.Key_Delete, Qt.Key.Key_Backspace, Qt.Key.Key_Return, Qt.Key.Key_Enter,
+            Qt.Key.Key_Escape)
 
     def sizeHint(self) -> QSize:  # noqa: N802
         """As tall as its rows, so no empty grid sits between the last row and the legend."""
         hint = super().sizeHint()
-        if self.model() is not None and self.model().rowCount() <= RESIZE_LIMIT:
+        model = self.model()
+        if model is not None and model.rowCount() <= RESIZE_LIMIT:
             hint.setHeight(self.horizontalHeader().sizeHint().height()
                            + self.verticalHeader().length() + 2 * self.frameWidth()
                            + self.horizontalScrollBar().sizeHint().height())
         return hint
 
-    def event(self, event: QEvent) -> bool:
-        if event.type() == QEvent.ShortcutOverride and self._ours(event):
+    def event(self, event: QEvent | None) -> bool:
+        assert event is not None
+        if event.type() == QEvent.Type.ShortcutOverride and isinstance(event, QKeyEvent) \
+                and self._ours(event):
             event.accept()
             return True
         return super().event(event)
 
-    def keyPressEvent(self, event: QKeyEvent) -> None:  # noqa: N802
+    def keyPressEvent(self, event: QKeyEvent | None) -> None:  # noqa: N802
+        assert event is not None
         if self._ours(event):
-            if event.key() in (Qt.Key_Delete, Qt.Key_Backspace):
+            if event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace):
                 self.delete_pressed.emit()
-            elif event.key() in (Qt.Key_Return, Qt.Key_Enter):
+            elif event.key() in (Qt.Key.Key_Return, Qt.Key.Key_Enter):
                 self.enter_pressed.emit()
-            elif event.key() == Qt.Key_Escape:
+            elif event.key() == Qt.Key.Key_Escape:
                 self.escape_pressed.emit()
             else:
-                self.number_pressed.emit(event.key() - Qt.Key_0)
+                self.number_pressed.emit(event.key() - Qt.Key.Key_0)
             event.accept()
             return
         super().keyPressEvent(event)
@@ -118,7 +126,8 @@ class RelationMatrixPanel(QWidget):
     def __init__(self, doc: AnnotationDocument, editor: EditController,
                  labels: LabelSet | None = None) -> None:
         super().__init__()
-        self.setFocusPolicy(Qt.NoFocus)  # only the table takes focus, and only when used
+        # only the table takes focus, and only when used
+        self.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.doc, self.editor = doc, editor
         self.labels = labels if labels is not None else editor.labels
         self.model = RelationMatrixModel(doc, editor.suggestions)
@@ -126,7 +135,7 @@ class RelationMatrixPanel(QWidget):
         self.view = _MatrixView()
         self.view.setModel(self.model)
         self.view.setItemDelegate(_CellDelegate(self.view))
-        self.view.setFocusPolicy(Qt.StrongFocus)
+        self.view.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.view.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Maximum)
         self.view.setSelectionMode(QAbstractItemView.SingleSelection)
         self.view.setSelectionBehavior(QAbstractItemView.SelectItems)
@@ -136,7 +145,7 @@ class RelationMatrixPanel(QWidget):
         for header in (self.view.horizontalHeader(), self.view.verticalHeader()):
             header.setSectionResizeMode(QHeaderView.Interactive)
             header.setMinimumSectionSize(24)
-        self.view.horizontalHeader().setDefaultAlignment(Qt.AlignCenter)
+        self.view.horizontalHeader().setDefaultAlignment(Qt.AlignmentFlag.AlignCenter)
         self.hint, self.legend = QLabel(HINT), QLabel()
         for label in (self.hint, self.legend):
             label.setWordWrap(True)
@@ -154,8 +163,8 @@ class RelationMatrixPanel(QWidget):
         self.model.modelAboutToBeReset.connect(self._remember_current)
         self.model.modelReset.connect(self._after_reset)
         # Fitted once per command step (a step of 870 relations is many dataChanged).
-        self.model.dataChanged.connect(lambda *_: self.model.in_step or self._fit())
-        self.model.headerDataChanged.connect(lambda *_: self.model.in_step or self._fit())
+        self.model.dataChanged.connect(self._fit_outside_steps)
+        self.model.headerDataChanged.connect(self._fit_outside_steps)
         self.model.step_done.connect(self._fit)
         editor.labels_changed.connect(self.refresh_legend)
         self._after_reset()
@@ -177,12 +186,16 @@ class RelationMatrixPanel(QWidget):
             self.view.resizeRowsToContents()
             self.view.updateGeometry()
 
+    def _fit_outside_steps(self, *_args: object) -> None:
+        if not self.model.in_step:
+            self._fit()
+
     def shown_on_screen(self, visible: bool) -> None:
         """The dock's tab came to the front (QDockWidget.visibilityChanged)."""
         if visible:
             self._fit(force=True)
 
-    def showEvent(self, event: QShowEvent) -> None:  # noqa: N802
+    def showEvent(self, event: QShowEvent | None) -> None:  # noqa: N802
         super().showEvent(event)
         self._fit(force=True)  # fonts and headers are final only once polished
 
@@ -268,7 +281,9 @@ class RelationMatrixPanel(QWidget):
 
     def _changed_text(self, changed: list[int], old: str) -> str:
         """'#3 left of → above; mirror #7 now below': what one digit did."""
-        rels = self.doc.ann.relations
+        ann = self.doc.ann
+        assert ann is not None  # the digit changed a relation of the open image
+        rels = ann.relations
         text = f"#{changed[0]} {old} → {rels[changed[0]].predicate}"
         for rid in changed[1:]:
             if rid in rels:
