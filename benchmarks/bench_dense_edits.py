@@ -7,9 +7,12 @@ One 1920x1080 frame with N boxes and no relations. Each round: G (suggest every 
 relations and Ctrl+Z of the delete; then the frame goes back to no relations for the next
 round. Each edit is timed twice: ``key_ms``, from the key until the key's handler returns
 (when the next key could be read), and ``frame_ms``, until the canvas has painted the result
-(deferred work that runs before that paint is counted in it). Then the harness waits until
-the window is idle again (``idle_ms``: the deferred review and dock updates) before the next
-key. Medians over --repeat rounds, one JSON line, with the load average before and after.
+(deferred work that runs before that paint is counted in it); the window is left idle before
+the next key. Each size runs twice: with the Predicates tab in front of the relation matrix (as
+the window starts) and with the matrix in front (``matrix``: it is drawn and fitted too).
+``*_cpu_ms`` are the same spans in the main thread's CPU time (on a shared, loaded machine
+closer to what an idle one would take than the wall time). Medians (and minima) over --repeat
+rounds, one JSON line, with the load average before and after.
 
 --profile EDIT (g, enter, undo, redo, delete, undo_delete) prints the cProfile of that edit
 (key until frame painted, at the first --boxes size) to stderr, sorted by cumulative time.
@@ -87,18 +90,18 @@ def run_until(done: Callable[[], bool], timeout: float = 120.0) -> float:
     return time.perf_counter()
 
 
-def settle(app: QApplication) -> float:
-    """Until the window is idle: no posted event or zero/short timer left to run."""
-    start = time.perf_counter()
+def settle(app: QApplication) -> None:
+    """Let the window go idle: three rounds of 60 ms of event loop (timers started by what the
+    round before ran get their turn)."""
     quiet = [False]
-    for _ in range(3):  # timers started by what the previous pass ran
+    for _ in range(3):
         quiet[0] = False
         QTimer.singleShot(60, lambda: quiet.__setitem__(0, True))
         run_until(lambda: quiet[0])
-    return time.perf_counter() - start
 
 
-def measure(n: int, repeat: int, profile: str | None, app: QApplication) -> dict[str, object]:
+def measure(n: int, repeat: int, profile: str | None, app: QApplication,
+            matrix: bool = False) -> dict[str, object]:
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
@@ -114,8 +117,11 @@ def measure(n: int, repeat: int, profile: str | None, app: QApplication) -> dict
     settle(app)
     probe = PaintProbe(window.view.viewport())
     view = window.view
-    timings: dict[str, dict[str, list[float]]] = {e: {"key_ms": [], "frame_ms": [],
-                                                      "idle_ms": []} for e in EDITS}
+    if matrix:
+        window.acts.matrix.trigger()  # what Ctrl+M does: the matrix tab in front
+    settle(app)
+    timings: dict[str, dict[str, list[float]]] = {
+        e: {"key_ms": [], "frame_ms": [], "key_cpu_ms": [], "frame_cpu_ms": []} for e in EDITS}
 
     def send(edit: str, first: bool, keys: Callable[[], None]) -> None:
         for _ in range(400):
@@ -127,20 +133,22 @@ def measure(n: int, repeat: int, profile: str | None, app: QApplication) -> dict
         settle(app)
         prof = cProfile.Profile() if edit == profile and first else None
         probe.arm()
-        t0 = time.perf_counter()
+        c0, t0 = time.thread_time(), time.perf_counter()
         if prof is not None:
             prof.enable()
         keys()
-        t1 = time.perf_counter()
+        c1, t1 = time.thread_time(), time.perf_counter()
         window.view.viewport().update()  # an edit that repaints nothing still ends in a frame
         t2 = run_until(lambda: probe.seen)
+        c2 = time.thread_time()
         if prof is not None:
             prof.disable()
             pstats.Stats(prof, stream=sys.stderr).sort_stats("cumulative").print_stats(45)
         probe.armed = False
         timings[edit]["key_ms"].append((t1 - t0) * 1e3)
         timings[edit]["frame_ms"].append((t2 - t0) * 1e3)
-        timings[edit]["idle_ms"].append(settle(app) * 1e3)
+        timings[edit]["key_cpu_ms"].append((c1 - c0) * 1e3)
+        timings[edit]["frame_cpu_ms"].append((c2 - c0) * 1e3)
 
     ann = window.doc.ann
     relations = []
@@ -163,6 +171,8 @@ def measure(n: int, repeat: int, profile: str | None, app: QApplication) -> dict
     out: dict[str, object] = {"boxes": n, "relations": relations[0] if relations else 0}
     for edit, figures in timings.items():
         out[edit] = {k: round(statistics.median(v), 1) for k, v in figures.items() if v}
+        out[edit].update({k.replace("_ms", "_min_ms"): round(min(v), 1)
+                          for k, v in figures.items() if v})
     window.doc.mark_saved()
     window.close()
     app.processEvents()
@@ -175,6 +185,7 @@ def main() -> None:
     p.add_argument("--boxes", type=int, nargs="+", default=[10, 30])
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--profile", choices=EDITS)
+    p.add_argument("--no-matrix", action="store_true", help="skip the matrix-in-front runs")
     a = p.parse_args()
     QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
     app = QApplication(sys.argv[:1])
@@ -182,6 +193,8 @@ def main() -> None:
                                  "repeat": a.repeat}
     for i, n in enumerate(a.boxes):
         result[f"boxes_{n}"] = measure(n, a.repeat, a.profile if i == 0 else None, app)
+        if not a.no_matrix:
+            result[f"boxes_{n}_matrix"] = measure(n, a.repeat, None, app, matrix=True)
     result["load_avg_1m_after"] = round(os.getloadavg()[0], 2)
     print(json.dumps(result))
 
