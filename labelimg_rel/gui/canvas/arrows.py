@@ -235,12 +235,14 @@ class RelationItem(QGraphicsObject):
             self.setZValue(Z_ARROW + (0.1 if value else 0.0))
         self.changed()
 
-    def itemChange(self, change: QGraphicsItem.GraphicsItemChange, value):  # noqa: N802, ANN001, ANN201
-        if change == QGraphicsItem.GraphicsItemChange.ItemSelectedHasChanged and self.laid_out \
-                and self.placed is None:
-            self.prepareGeometryChange()  # a hidden plate shows (and is hit) while selected
+    def selection_changed(self) -> None:
+        """Called by the scene when this arrow was selected or unselected: a hidden plate
+        shows (and is hit) while selected. Not an itemChange override: Qt calls that back into
+        Python on every flag, z, tooltip, visibility and scene change of every arrow, ten times
+        per arrow as it is made (G makes 870)."""
+        if self.laid_out and self.placed is None:
+            self.prepareGeometryChange()
             self._update_bounds()
-        return super().itemChange(change, value)
 
 
 class ArrowLayer(QGraphicsItem):

@@ -71,6 +71,7 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
         self.arrow_layer = ArrowLayer(self._all_arrows, self.ensure_layout)
         self.addItem(self.arrow_layer)
         # Selection restyles arrows; visibility changes go through _visibility_changed.
+        self.selectionChanged.connect(self._arrow_selection_changed)
         self.selectionChanged.connect(self.arrow_layer.invalidate)
         self.selectionChanged.connect(self._update_focus)
         self.layout_report = LayoutReport()
@@ -85,6 +86,7 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
         self.boxes: dict[int, BoxItem] = {}
         self.view_scale = 1.0
         self.arrows: dict[int, RelationItem] = {}
+        self._selected_arrows: set[RelationItem] = set()
         self._retired: dict[int, RelationItem] = {}  # arrows of removed relations, by id
         self._gap, self._head = 10.0, 14.0  # arrow lane gap and head length, set per image
         # Arrow indices, so moving one box re-lays out only its own arrows (O(its relations)).

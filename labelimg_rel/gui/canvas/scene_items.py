@@ -40,6 +40,7 @@ class SceneItems:
     focus_box: int | None
     view_scale: float
     _retired: dict[int, RelationItem]
+    _selected_arrows: set[RelationItem]
     _by_pair: dict[frozenset[int], set[int]]
     _by_box: dict[int, set[frozenset[int]]]
     _hover_box: int | None
@@ -52,6 +53,7 @@ class SceneItems:
 
         def addItem(self, item: QGraphicsItem | None) -> None: ...  # noqa: N802 - Qt's
         def removeItem(self, item: QGraphicsItem | None) -> None: ...  # noqa: N802 - Qt's
+        def selectedItems(self) -> list[QGraphicsItem]: ...  # noqa: N802 - Qt's
         def image_rect(self) -> QRectF: ...
         def schedule_layout(self) -> None: ...
         def _update_focus(self, force: bool = False) -> None: ...
@@ -71,6 +73,7 @@ class SceneItems:
             self.removeItem(item)
         self.pending_items.clear()  # the controller clears the suggestions themselves
         self._retired.clear()
+        self._selected_arrows = set()
         self.boxes.clear()
         self.arrows.clear()
         self._by_pair.clear()
@@ -189,6 +192,13 @@ class SceneItems:
             self._relayout_pair(a, b)
         if change.relations_removed or change.relations:
             self.arrow_layer.invalidate()
+
+    def _arrow_selection_changed(self) -> None:
+        """Tell the arrows whose selection changed (RelationItem.selection_changed)."""
+        now = {i for i in self.selectedItems() if isinstance(i, RelationItem)}
+        for item in now ^ self._selected_arrows:
+            item.selection_changed()
+        self._selected_arrows = now
 
     def _retire(self, item: RelationItem) -> None:
         """Take a removed relation's arrow off the canvas, kept (the last RETIRED_MAX) for the
