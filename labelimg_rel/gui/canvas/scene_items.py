@@ -235,28 +235,32 @@ class SceneItems:
             self._relayout_pair(*pair)
 
     def _relayout_pair(self, a: int, b: int) -> None:
+        """Lanes and geometry of every arrow between boxes ``a`` and ``b`` (both ways), the
+        pending ones included; each box's rect is read once."""
         ann = self._ann()
+        ia, ib = self.boxes.get(a), self.boxes.get(b)
+        rects = {} if ia is None or ib is None else \
+            {a: ia.scene_rect_now(), b: ib.scene_rect_now()}
         lanes: dict[tuple[int, int], int] = {}
         for rid in sorted(self._by_pair.get(frozenset((a, b)), ())):
             rel = ann.relations.get(rid)
-            if rel is None:
-                continue
-            item = self.arrows.get(rel.id)
-            sa, sb = self.boxes.get(rel.subject_id), self.boxes.get(rel.object_id)
-            if item is None or sa is None or sb is None:
+            item = self.arrows.get(rid)
+            if rel is None or item is None or rel.subject_id not in rects \
+                    or rel.object_id not in rects:
                 continue
             d = (rel.subject_id, rel.object_id)
             item.lane = lanes.get(d, 0)
             lanes[d] = item.lane + 1
-            item.update_geometry(sa.scene_rect_now(), sb.scene_rect_now())
+            item.update_geometry(rects[d[0]], rects[d[1]])
             self._apply_visibility(item)
         self.schedule_layout()
+        if not rects:
+            return
         for d in ((a, b), (b, a)):
             item = self.pending_items.get(d)
-            if item is not None and d[0] in self.boxes and d[1] in self.boxes:
+            if item is not None:
                 item.lane = lanes.get(d, 0)
-                item.update_geometry(self.boxes[d[0]].scene_rect_now(),
-                                     self.boxes[d[1]].scene_rect_now())
+                item.update_geometry(rects[d[0]], rects[d[1]])
 
     def mark_issues(self, relation_ids: set[int]) -> None:
         for rid, item in self.arrows.items():
