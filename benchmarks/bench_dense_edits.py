@@ -107,6 +107,8 @@ def measure(n: int, repeat: int, profile: str | None, app: QApplication,
 
     folder = tempfile.mkdtemp(prefix=f"dense{n}-")
     write_frame(folder, n)
+    # Fresh settings per window: the one before saved its dock layout (matrix in front).
+    QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
     window = MainWindow(load_label_set())
     window.acts.autosave.setChecked(False)
     window.resize(1350, 720)
@@ -187,7 +189,6 @@ def main() -> None:
     p.add_argument("--profile", choices=EDITS)
     p.add_argument("--no-matrix", action="store_true", help="skip the matrix-in-front runs")
     a = p.parse_args()
-    QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
     app = QApplication(sys.argv[:1])
     result: dict[str, object] = {"load_avg_1m_before": round(os.getloadavg()[0], 2),
                                  "repeat": a.repeat}

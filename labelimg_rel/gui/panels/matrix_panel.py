@@ -8,7 +8,7 @@ each is one undoable command with the canvas's inverse completion.
 
 from __future__ import annotations
 
-from PyQt5.QtCore import QEvent, QModelIndex, QSize, Qt, pyqtSignal
+from PyQt5.QtCore import QEvent, QModelIndex, QRect, QSize, Qt, pyqtSignal
 from PyQt5.QtGui import QColor, QKeyEvent, QPainter, QPen, QShowEvent
 from PyQt5.QtWidgets import (
     QAbstractItemView,
@@ -177,14 +177,58 @@ class RelationMatrixPanel(QWidget):
         behind another stays "visible" to Qt, moved off screen, so its visible region tells."""
         on_screen = force or not self.visibleRegion().isEmpty()
         if self.isVisible() and on_screen and len(self.model.ids) <= RESIZE_LIMIT:
-            self.view.resizeColumnsToContents()
+            texts = self._fit_compact_columns() if self.model.compact else None
+            if texts is None:
+                self.view.resizeColumnsToContents()
             n, room = len(self.model.ids), self.view.viewport().width()
             if self.model.compact and self.view.horizontalHeader().length() > room:
                 width = max(self.view.horizontalHeader().minimumSectionSize(), room // n)
                 for column in range(n):  # equal columns: every one on screen
                     self.view.setColumnWidth(column, width)
-            self.view.resizeRowsToContents()
+            if texts is None:
+                self.view.resizeRowsToContents()
+            else:
+                self._fit_compact_rows(texts)
             self.view.updateGeometry()
+
+    # A compact cell's size follows from its text and its column's width alone (one font,
+    # centred), so the compact matrix measures one cell per distinct text (and width), not
+    # every cell: Qt's resize*ToContents asked a 30-box matrix 14,400 data() questions, 190 ms
+    # on every edit with the matrix on screen. Same sizes as Qt's (the grid line included).
+    def _fit_compact_columns(self) -> list[list[object]]:
+        """resizeColumnsToContents; returns the cells' texts for the rows."""
+        model, view = self.model, self.view
+        n, grid = len(model.ids), 1 if view.showGrid() else 0
+        texts = [[model.data(model.index(r, c)) for c in range(n)] for r in range(n)]
+        sizes: dict[object, int] = {}
+        for c in range(n):
+            width = view.horizontalHeader().sectionSizeHint(c)
+            for r in range(n):
+                hint = sizes.get(texts[r][c])
+                if hint is None:
+                    hint = sizes[texts[r][c]] = view.sizeHintForIndex(model.index(r, c)).width()
+                width = max(width, hint + grid)
+            view.setColumnWidth(c, width)
+        return texts
+
+    def _fit_compact_rows(self, texts: list[list[object]]) -> None:
+        """resizeRowsToContents: a text wraps at its column's width, as Qt measures it."""
+        model, view = self.model, self.view
+        n, grid = len(model.ids), 1 if view.showGrid() else 0
+        option = view.viewOptions()
+        delegate = view.itemDelegate()
+        assert delegate is not None
+        sizes: dict[tuple[object, int], int] = {}
+        for r in range(n):
+            height = view.verticalHeader().sectionSizeHint(r)
+            for c in range(n):
+                key = (texts[r][c], view.columnWidth(c))
+                hint = sizes.get(key)
+                if hint is None:  # a rect of no height would not wrap (Qt gives it one)
+                    option.rect = QRect(0, 0, key[1], max(1, view.rowHeight(r)))
+                    hint = sizes[key] = delegate.sizeHint(option, model.index(r, c)).height()
+                height = max(height, hint + grid)
+            view.setRowHeight(r, height)
 
     def _fit_outside_steps(self, *_args: object) -> None:
         if not self.model.in_step:
