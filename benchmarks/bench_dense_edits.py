@@ -1,6 +1,7 @@
 """Dense-frame edits in the real window, offscreen: G, Enter, undo, redo, deleting a box.
 
-python benchmarks/bench_dense_edits.py [--boxes 10 30] [--repeat 5] [--profile EDIT]
+python benchmarks/bench_dense_edits.py [--boxes 10 30] [--repeat 5] [--layouts predicates matrix]
+                                       [--profile EDIT]
 
 One 1920x1080 frame with N boxes and no relations. Each round: G (suggest every pair), Enter
 (accept all N*(N-1)), Ctrl+Z and Ctrl+Shift+Z of that step, Del on a box holding 2*(N-1)
@@ -187,14 +188,18 @@ def main() -> None:
     p.add_argument("--boxes", type=int, nargs="+", default=[10, 30])
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--profile", choices=EDITS)
-    p.add_argument("--no-matrix", action="store_true", help="skip the matrix-in-front runs")
+    p.add_argument("--layouts", nargs="+", choices=("predicates", "matrix"),
+                   default=["predicates", "matrix"],
+                   help="which tab is in front of the other: the Predicates one (the window's "
+                        "start) and/or the relation matrix")
     a = p.parse_args()
     app = QApplication(sys.argv[:1])
     result: dict[str, object] = {"load_avg_1m_before": round(os.getloadavg()[0], 2),
                                  "repeat": a.repeat}
     for i, n in enumerate(a.boxes):
-        result[f"boxes_{n}"] = measure(n, a.repeat, a.profile if i == 0 else None, app)
-        if not a.no_matrix:
+        if "predicates" in a.layouts:
+            result[f"boxes_{n}"] = measure(n, a.repeat, a.profile if i == 0 else None, app)
+        if "matrix" in a.layouts:
             result[f"boxes_{n}_matrix"] = measure(n, a.repeat, None, app, matrix=True)
     result["load_avg_1m_after"] = round(os.getloadavg()[0], 2)
     print(json.dumps(result))
