@@ -24,6 +24,8 @@ def test_deleting_a_box_with_30_relations_updates_only_its_cells(make_window, tm
     click(window, *free_spot(window, VICTIM))
     assert window.scene.selected_box_ids() == [VICTIM]
 
+    panel = window.matrix_panel
+    panel.select_pair(VICTIM, 7)  # the matrix's current cell is on the box's row
     census.start()
     key(window, Qt.Key_Delete)
     assert VICTIM not in window.doc.ann.boxes and len(window.doc.ann.relations) == 240 - 30
@@ -32,6 +34,8 @@ def test_deleting_a_box_with_30_relations_updates_only_its_cells(make_window, tm
     assert census.rows_removed == [row] and census.columns_removed == [row]
     assert window.scene.arrows == others and window.scene.boxes == boxes
     assert same_cells(window)
+    here = panel.view.currentIndex()  # moved with its row, off the diagonal
+    assert here.isValid() and here.row() == row and here.row() != here.column()
 
     census.start()
     key(window, Qt.Key_Z, Qt.ControlModifier)

@@ -162,6 +162,7 @@ class RelationMatrixPanel(QWidget):
         self.view.delete_pressed.connect(self.delete_current)
         self.model.modelAboutToBeReset.connect(self._remember_current)
         self.model.modelReset.connect(self._after_reset)
+        self.model.rowsRemoved.connect(self._after_box_removed)
         # Fitted once per command step (a step of 870 relations is many dataChanged).
         self.model.dataChanged.connect(self._fit_outside_steps)
         self.model.headerDataChanged.connect(self._fit_outside_steps)
@@ -262,6 +263,15 @@ class RelationMatrixPanel(QWidget):
             index = self.model.index(0, 1)
         self._set_current(index, emit=False)
         self._fit()
+
+    def _after_box_removed(self, *_args: object) -> None:
+        """The current cell's box went: Qt moved the current cell, maybe onto the diagonal
+        (never selected); it steps off it, in the same row."""
+        index, n = self.view.currentIndex(), len(self.model.ids)
+        if n > 1 and (not index.isValid() or index.row() == index.column()):
+            row = index.row() if index.isValid() else 0
+            self._set_current(self.model.index(row, row + 1 if row + 1 < n else row - 1),
+                              emit=False)
 
     def _set_current(self, index: QModelIndex, emit: bool) -> None:
         self._quiet = not emit
