@@ -53,7 +53,6 @@ from .panels.pose_panel import PosePanel
 from .panels.predictions_dock import install as install_predictions
 from .panels.relations_panel import RelationsPanel
 from .panels.stats_dialog import open_stats
-from .reporting import CallbackReporter
 from .save_flow import SaveFlow
 from .selection_views import SelectionViews
 from .services import StatusReporter, ignore_result
@@ -94,7 +93,6 @@ class MainWindow(QMainWindow):
         self.camera_session = CameraSession(self.poses)
         self.carried = CarriedBoxes()
         self.calibration_clicks = CalibrationClicks(self.poses)
-        self.report = CallbackReporter(self.show_message, self.report_error)
         self.scene = AnnotationScene(self.doc, labels.classes, self.suggestions, self.visibility)
         bind_scene_selection(self.scene, self.selection)  # the canvas first, then the panels
         self.view = CanvasView(self.scene)
@@ -116,7 +114,10 @@ class MainWindow(QMainWindow):
         # One right-hand column: the canvas keeps most of a laptop screen's width.
         arrange_docks(self, predicates_dock, [files_dock, objects_dock, self.issues_dock,
                                               self.pose_dock], [self.history_dock])
-        self.matrix = MatrixDock(self.doc, self.editor, labels, self.scene, self.report, self)
+        bar = FittingStatusBar(self)
+        self.setStatusBar(bar)
+        self.status = StatusReporter(self, bar)
+        self.matrix = MatrixDock(self.doc, self.editor, labels, self.scene, self.status, self)
         self.matrix_panel, self.matrix_dock = self.matrix.panel, self.matrix.dock
         self.tabifyDockWidget(predicates_dock, self.matrix_dock)
         predicates_dock.raise_()
@@ -125,9 +126,6 @@ class MainWindow(QMainWindow):
         # Enter and Esc mean in the matrix what they mean on the canvas.
         self.matrix.enter_pressed.connect(self.view.enter_pressed)
         self.matrix.escape_pressed.connect(self.view.escape_pressed)
-        bar = FittingStatusBar(self)
-        self.setStatusBar(bar)
-        self.status = StatusReporter(self, bar)
         files = self.files_panel.model
         self.session = Session(self.prefs, self.doc, files, self.pose_panel, self.status,
                                lambda: self.saver.save(leaving=True), self.reload_current,
@@ -141,7 +139,7 @@ class MainWindow(QMainWindow):
         bar.addPermanentWidget(self.zoom_label)
         bar.elastic = self.session.label  # paths give way to messages
         self.carry = CarryForward(self.carried, self.doc, self.editor, self.scene, self.view,
-                                  self.camera_session, labels, self.prefs, self.report, self)
+                                  self.camera_session, labels, self.prefs, self.status, self)
         self.acts = build_actions(  # not "actions": QWidget.actions() is Qt's
             self, self, self.carried, self.carry, self.matrix.focus, lambda: open_stats(self),
             self.history_dock, [predicates_dock, files_dock, objects_dock, self.issues_dock,
@@ -161,14 +159,14 @@ class MainWindow(QMainWindow):
             self.maybe_save, lambda ds: self.camera.open_folder(ds.save_dir, ds.image_dir),
             self._followers)
         self.opening.image_shown.connect(self.image_shown)
-        self.camera = CameraOverlay(self.camera_session, self.doc, self.scene, self.report, self)
+        self.camera = CameraOverlay(self.camera_session, self.doc, self.scene, self.status, self)
         self.pose_panel.synced.connect(self.camera.update)
         # The status bar names the camera file.
         self.camera_session.observe(lambda: self.session.set_camera(self.camera_session.path))
         self.camera_session.observe(self._after_edit)  # the overlay and review use the camera
         self.calibration = CalibrationPanel(
             self.calibration_clicks, self.camera_session, self.doc, self.scene, self.view,
-            self.report, self.open_image,
+            self.status, self.open_image,
             lambda: self.dataset.save_dir if self.dataset is not None else None,
             self.pose_panel.use_offset, self)
         self.calibration_dock = self.calibration.dock
@@ -359,10 +357,6 @@ class MainWindow(QMainWindow):
         event.accept()
 
     # ---- reactions ------------------------------------------------------------------------
-    def show_message(self, text: str, timeout: int = 0) -> None:
-        """A status-bar message (what components are given to report with)."""
-        self.status.message(text, timeout)
-
     def report_error(self, title: str, text: str) -> QMessageBox:
         """Errors are dialogs, never crashes; non-blocking so work and tests carry on."""
         return self.status.error(title, text)
