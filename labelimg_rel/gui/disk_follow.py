@@ -21,7 +21,8 @@ from ..model import LabelSet
 from .document import AnnotationDocument
 from .folder_watch import FolderWatch
 from .panels.files_panel import FileListModel
-from .services import OpenFolder, StatusReporter
+from .reporting import Reporter
+from .services import OpenFolder
 
 ROWS_PER_TICK = 40  # file-list rows re-read per event-loop turn: a folder-wide rewrite
 RETRY_MS = 200  # the open image waits while a dialog or menu is open or a button is held
@@ -44,7 +45,7 @@ class DiskFollow(QObject):
     reloaded file lost to another tool ("" if nothing)."""
 
     def __init__(self, parent: QObject, doc: AnnotationDocument, folder: OpenFolder,
-                 files: FileListModel, labels: LabelSet, status: StatusReporter,
+                 files: FileListModel, labels: LabelSet, status: Reporter,
                  reload_image: Callable[[], None], busy: Callable[[], bool],
                  lost_note: Callable[[], str]) -> None:
         super().__init__(parent)

@@ -43,7 +43,7 @@ from ..export import (
 )
 from ..model import LabelSet
 from ..pose_session import PoseSession
-from .services import StatusReporter
+from .reporting import Reporter
 from .session import Session
 
 
@@ -161,7 +161,7 @@ class ExportFlow:
     session and the window's camera as they are at export time."""
 
     def __init__(self, parent: QWidget, session: Session, labels: LabelSet,
-                 status: StatusReporter, leave_image: Callable[[], bool],
+                 status: Reporter, leave_image: Callable[[], bool],
                  poses: Callable[[], PoseSession | None],
                  camera: Callable[[], Camera | None]) -> None:
         self.parent = parent

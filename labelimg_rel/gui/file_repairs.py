@@ -24,8 +24,9 @@ from ..relations_lost import RelationsLost, find_relations_lost, restore_relatio
 from ..review import Issue
 from .document import AnnotationDocument
 from .panels.issues_panel import IssuesPanel
+from .reporting import Reporter
 from .restore_commands import ForgetRepeats, ReplaceAnnotation
-from .services import OpenFolder, StatusReporter
+from .services import OpenFolder
 
 LOST, REPEATED, NO_ENTRY = "relations_lost", "duplicate relation", "no_entry"
 
@@ -35,7 +36,7 @@ class FileRepairs(QObject):
     Issues dock's file section and fixes them when its Fix is pressed."""
 
     def __init__(self, parent: QWidget, doc: AnnotationDocument, folder: OpenFolder,
-                 issues: IssuesPanel, status: StatusReporter) -> None:
+                 issues: IssuesPanel, status: Reporter) -> None:
         super().__init__(parent)
         self.parent_widget = parent  # what the report box is shown over
         self.doc = doc

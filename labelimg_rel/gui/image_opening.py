@@ -30,7 +30,7 @@ from .image_loader import ImageLoader, header_size, view_target
 from .panels.files_panel import FilesPanel
 from .panels.pose_panel import PosePanel
 from .panels.relations_panel import RelationsPanel
-from .services import StatusReporter
+from .reporting import Reporter
 from .session import Session
 
 
@@ -44,7 +44,7 @@ class ImageOpening(QObject):
     def __init__(self, parent: QObject, doc: AnnotationDocument, session: Session,
                  loader: ImageLoader, scene: AnnotationScene, view: CanvasView,
                  labels: LabelSet, files: FilesPanel, relations: RelationsPanel,
-                 poses: PosePanel, repairs: FileRepairs, status: StatusReporter,
+                 poses: PosePanel, repairs: FileRepairs, status: Reporter,
                  leave_image: Callable[[], bool], folder_opened: Callable[[Dataset], None],
                  followers: Callable[[], Sequence[QWidget]]) -> None:
         super().__init__(parent)

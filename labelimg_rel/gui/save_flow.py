@@ -27,6 +27,7 @@ from ..formats.voc import write_voc
 from ..model import ImageAnnotation, LabelSet, RobotPosition
 from .document import AnnotationDocument
 from .panels.files_panel import FileListModel
+from .reporting import Reporter
 from .save_dialogs import (
     CANCEL,
     DISCARD,
@@ -37,7 +38,7 @@ from .save_dialogs import (
     ask_save_failed,
     ask_save_path,
 )
-from .services import OpenFolder, StatusReporter
+from .services import OpenFolder
 
 
 class SaveFlow:
@@ -45,7 +46,7 @@ class SaveFlow:
     loaded pose file gives that image; ``reload_image()``: show the open image as on disk."""
 
     def __init__(self, parent: QWidget, doc: AnnotationDocument, folder: OpenFolder,
-                 files: FileListModel, labels: LabelSet, status: StatusReporter,
+                 files: FileListModel, labels: LabelSet, status: Reporter,
                  autosave: Autosave, robot_position: Callable[[str], RobotPosition | None],
                  reload_image: Callable[[], None]) -> None:
         self.parent = parent

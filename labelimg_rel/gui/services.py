@@ -1,8 +1,9 @@
-"""What the window's components receive instead of the window itself.
+"""What the window's file-side components receive instead of the window itself.
 
 A component that took the window reached into it (its dataset, status bar, other components),
-so no piece could be read, tested or changed on its own. Here: how a component tells the user
-something (a status-bar message or a non-modal error box), and where it finds the open folder.
+so no piece could be read, tested or changed on its own. Here: where a component finds the open
+folder (:class:`OpenFolder`, the session) and the status-bar Reporter (reporting.py's protocol)
+the window hands to each of them.
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ class OpenFolder(Protocol):
 
 
 class StatusReporter:
+    """The window's reporting.Reporter: its status bar, and error boxes over the window."""
+
     def __init__(self, parent: QWidget, bar: QStatusBar) -> None:
         self.parent = parent  # what error boxes are centred on
         self.bar = bar

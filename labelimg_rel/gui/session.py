@@ -25,7 +25,7 @@ from ..errors import AnnotationFileError
 from .document import AnnotationDocument
 from .panels.files_panel import FileListModel
 from .panels.pose_panel import PosePanel
-from .services import StatusReporter
+from .reporting import Reporter
 from .settings import Preferences
 
 PART_WIDTH = 150  # px per path in the status bar: three fit beside the zoom at 1366x768
@@ -108,7 +108,7 @@ class Session:
     disk; ``poses_tried(loaded)`` follows every attempt to load a pose file."""
 
     def __init__(self, prefs: Preferences, doc: AnnotationDocument, files: FileListModel,
-                 poses: PosePanel, status: StatusReporter,
+                 poses: PosePanel, status: Reporter,
                  save_open_image: Callable[[], bool], reload_image: Callable[[], None],
                  poses_tried: Callable[[bool], None]) -> None:
         self.prefs = prefs

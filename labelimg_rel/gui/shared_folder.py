@@ -15,7 +15,8 @@ from .document import AnnotationDocument
 from .file_repairs import FileRepairs
 from .panels.files_panel import FileListModel
 from .panels.issues_panel import IssuesPanel
-from .services import OpenFolder, StatusReporter
+from .reporting import Reporter
+from .services import OpenFolder
 from .versions import FileVersions
 
 
@@ -28,7 +29,7 @@ class SharedFolder:
 
 def build_shared_folder(parent: QWidget, doc: AnnotationDocument, folder: OpenFolder,
                         files: FileListModel, issues: IssuesPanel, labels: LabelSet,
-                        status: StatusReporter, reload_image: Callable[[], None],
+                        status: Reporter, reload_image: Callable[[], None],
                         busy: Callable[[], bool]) -> SharedFolder:
     """The three; ``reload_image`` and ``busy`` as DiskFollow takes them. A reload the disk
     follower reports names what the repairs found the new file lost."""

@@ -16,8 +16,9 @@ from ..errors import AnnotationFileError
 from ..history import Version, parse_version, versions
 from .document import AnnotationDocument
 from .panels.versions_panel import VersionsPanel
+from .reporting import Reporter
 from .restore_commands import ReplaceAnnotation
-from .services import OpenFolder, StatusReporter
+from .services import OpenFolder
 
 SHORTCUT = "Ctrl+H"
 
@@ -27,7 +28,7 @@ class FileVersions(QObject):
     (Ctrl+H, for the Edit menu; the window adds it so its shortcut works)."""
 
     def __init__(self, parent: QWidget, doc: AnnotationDocument, folder: OpenFolder,
-                 status: StatusReporter) -> None:
+                 status: Reporter) -> None:
         super().__init__(parent)
         self.doc = doc
         self.folder = folder
