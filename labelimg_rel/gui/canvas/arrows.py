@@ -69,6 +69,7 @@ class RelationItem(QGraphicsObject):
         self._head_polygon = QPolygonF()
         self._shape: QPainterPath | None = None
         self._bounds = QRectF()
+        self._geometry_from: tuple[QRectF, QRectF, int, float, float] | None = None
 
     def changed(self) -> None:
         if self.layer is not None:
@@ -76,7 +77,9 @@ class RelationItem(QGraphicsObject):
 
     def set_text(self, text: str, flagged: bool) -> None:
         self.flagged = flagged
-        self.tag.set_text(("⚠ " if flagged else "") + text)
+        if self.tag.set_text(("⚠ " if flagged else "") + text) and self._geometry_from:
+            self.prepareGeometryChange()  # the plate's size is in the bounds
+            self._update_bounds()
         self.tag.colour = WARNING if flagged else PLATE_FILL
         self._shape = None
         self.changed()
@@ -130,6 +133,13 @@ class RelationItem(QGraphicsObject):
         return not self.laid_out or self.placed is not None or self.hovered or self.isSelected()
 
     def update_geometry(self, a: QRectF, b: QRectF) -> None:
+        """Run subject box ``a`` to object box ``b`` in this arrow's lane; nothing to do when
+        neither box nor the lane moved since (a dense edit lays out each touched pair again,
+        and most of its arrows stay where they are)."""
+        given = (QRectF(a), QRectF(b), self.lane, self.gap, self.head)
+        if given == self._geometry_from:
+            return
+        self._geometry_from = given
         ca, cb = a.center(), b.center()
         line = QLineF(ca, cb)
         if line.length() < 1e-6:
@@ -225,12 +235,14 @@ class RelationItem(QGraphicsObject):
             self.setZValue(Z_ARROW + (0.1 if value else 0.0))
         self.changed()
 
-    def itemChange(self, change: QGraphicsItem.GraphicsItemChange, value):  # noqa: N802, ANN001, ANN201
-        if change == QGraphicsItem.GraphicsItemChange.ItemSelectedHasChanged and self.laid_out \
-                and self.placed is None:
-            self.prepareGeometryChange()  # a hidden plate shows (and is hit) while selected
+    def selection_changed(self) -> None:
+        """Called by the scene when this arrow was selected or unselected: a hidden plate
+        shows (and is hit) while selected. Not an itemChange override: Qt calls that back into
+        Python on every flag, z, tooltip, visibility and scene change of every arrow, ten times
+        per arrow as it is made (G makes 870)."""
+        if self.laid_out and self.placed is None:
+            self.prepareGeometryChange()
             self._update_bounds()
-        return super().itemChange(change, value)
 
 
 class ArrowLayer(QGraphicsItem):

@@ -1,23 +1,14 @@
 """The relation matrix dock: rows subjects, columns objects, the predicate(s) in each cell.
 
 A complete graph (3DRF-Pos: 4 boxes, 12 relations) is read at a glance and fixed with 1-9, Delete
-and arrows, without the mouse. The model follows the document's change signals incrementally (an
-edit repaints one cell and keeps the current one); edits go through the EditController, so each
-is one undoable command with the canvas's inverse completion.
+and arrows, without the mouse. The model (matrix_model.py) follows the document one command step
+at a time and repaints only the cells a step changed; edits go through the EditController, so
+each is one undoable command with the canvas's inverse completion.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
-
-from PyQt5.QtCore import (
-    QAbstractTableModel,
-    QEvent,
-    QModelIndex,
-    QSize,
-    Qt,
-    pyqtSignal,
-)
+from PyQt5.QtCore import QEvent, QModelIndex, QRect, QSize, Qt, pyqtSignal
 from PyQt5.QtGui import QColor, QKeyEvent, QPainter, QPen, QShowEvent
 from PyQt5.QtWidgets import (
     QAbstractItemView,
@@ -33,235 +24,20 @@ from PyQt5.QtWidgets import (
 )
 
 from ...model import LabelSet
-from ...review import Issue
-from ...view_state import Pair, Suggestions
 from ..document import AnnotationDocument
 from ..editing import EditController
 from ..table_view import TableView
+from .matrix_model import (  # noqa: F401 - the panel's names, as before the split
+    COMPACT_FROM,
+    ISSUE_BG,
+    PENDING_BG,
+    RESIZE_LIMIT,
+    RelationMatrixModel,
+    short_label,
+)
 
-ISSUE_BG = QColor(255, 196, 110)  # warning orange, light enough for black text
-PENDING_BG = QColor(200, 238, 205)  # the canvas's suggestion green, pale
-PENDING_FG = QColor(0, 100, 40)
-DIAGONAL_BG, DIAGONAL_FG = QColor(222, 222, 222), QColor(150, 150, 150)
 CURRENT_PEN = QColor(0, 120, 255)  # the canvas's selection blue
-SHORT_LABEL = 10  # header labels longer than this are shortened (the tooltip has the full one)
-RESIZE_LIMIT = 30  # above this many boxes, fixed column widths: measuring N*N cells is slow
-# From this many boxes the matrix is compact, so ten columns fit the dock column at 1366x768:
-# headers "#id", cells the predicate's number (its key, as in the legend), tooltips in full.
-COMPACT_FROM = 7
 HINT = "Rows → columns. 1-9 set predicate, Del remove, arrows move"
-
-
-def short_label(label: str) -> str:
-    """'robot manipulator' -> 'robot': keeps 4 columns inside a narrow dock."""
-    if len(label) > SHORT_LABEL and " " in label:
-        label = label.split()[0]
-    return label if len(label) <= SHORT_LABEL else label[:SHORT_LABEL - 1] + "…"
-
-
-class RelationMatrixModel(QAbstractTableModel):
-    """N x N view of the document's relations; (row, column) = (subject, object)."""
-
-    def __init__(self, doc: AnnotationDocument, suggestions: Suggestions | None = None) -> None:
-        super().__init__()
-        self.doc = doc
-        # Read, never copied: the edit controller keeps them true for canvas and matrix alike.
-        self.suggestions = suggestions if suggestions is not None else Suggestions()
-        self.ids: list[int] = []  # box ids, the order of both rows and columns
-        self._pos: dict[int, int] = {}
-        self._cells: dict[Pair, set[int]] = {}  # (subject, object) -> relation ids
-        self._cell_of: dict[int, Pair] = {}  # relation id -> its cell, for removals
-        self._issues: dict[int, list[str]] = {}  # relation id -> issue messages
-        self.predicates: Callable[[], list[str]] = list  # the numbered set (the legend's)
-        self.suggestions.observe(self._suggestions_changed)
-        doc.reset.connect(self._new_image)
-        doc.box_changed.connect(self._box_changed)
-        doc.box_removed.connect(lambda _bid: self.rebuild())
-        doc.relation_changed.connect(self._relation_changed)
-        doc.relation_removed.connect(self._relation_removed)
-        doc.edited.connect(self._repaint)
-        self.rebuild()
-
-    # ---- document -> cells ----------------------------------------------------------------
-    def _new_image(self) -> None:
-        self._issues = {}
-        self.rebuild()
-
-    def rebuild(self) -> None:
-        """Full rebuild: a new image, or the box set changed (rows and columns move)."""
-        self.beginResetModel()
-        ann = self.doc.ann
-        self.ids = sorted(ann.boxes) if ann else []
-        self._pos = {bid: i for i, bid in enumerate(self.ids)}
-        self._cells, self._cell_of = {}, {}
-        for rel in ann.relations.values() if ann else ():
-            self._place(rel.id, (rel.subject_id, rel.object_id))
-        self.endResetModel()
-
-    def _place(self, rid: int, pair: Pair) -> None:
-        self._cells.setdefault(pair, set()).add(rid)
-        self._cell_of[rid] = pair
-
-    def _unplace(self, rid: int) -> Pair | None:
-        pair = self._cell_of.pop(rid, None)
-        if pair is None:
-            return None
-        ids = self._cells.get(pair)
-        if ids is not None:
-            ids.discard(rid)
-            if not ids:
-                del self._cells[pair]
-        return pair
-
-    def _cell_changed(self, pair: Pair | None) -> None:
-        if pair is not None and pair[0] in self._pos and pair[1] in self._pos:
-            index = self.index(self._pos[pair[0]], self._pos[pair[1]])
-            self.dataChanged.emit(index, index)
-
-    def _box_changed(self, box_id: int) -> None:
-        if box_id not in self._pos:
-            self.rebuild()
-            return
-        self.headerDataChanged.emit(Qt.Orientation.Horizontal, 0, len(self.ids) - 1)
-        self.headerDataChanged.emit(Qt.Orientation.Vertical, 0, len(self.ids) - 1)
-        self._repaint()  # labels are in every tooltip of its row and column
-
-    def _relation_changed(self, relation_id: int) -> None:
-        rel = self.doc.ann.relations.get(relation_id) if self.doc.ann else None
-        old = self._unplace(relation_id)
-        self._cell_changed(old)
-        if rel is not None:
-            pair = (rel.subject_id, rel.object_id)
-            self._place(relation_id, pair)
-            if pair != old:
-                self._cell_changed(pair)
-
-    def _relation_removed(self, relation_id: int) -> None:
-        self._issues.pop(relation_id, None)
-        self._cell_changed(self._unplace(relation_id))
-
-    def _repaint(self) -> None:
-        if self.ids:
-            self.dataChanged.emit(self.index(0, 0),
-                                  self.index(len(self.ids) - 1, len(self.ids) - 1))
-
-    # ---- overlays -------------------------------------------------------------------------
-    def set_issues(self, issues: Iterable[Issue]) -> None:
-        """Colour the cells of relations named by review issues (the messages go in tooltips)."""
-        found: dict[int, list[str]] = {}
-        for issue in issues:
-            for rid in issue.relation_ids:
-                found.setdefault(rid, []).append(issue.message)
-        if found != self._issues:
-            self._issues = found
-            self._repaint()
-
-    def set_issue_relations(self, relation_ids: Iterable[int]) -> None:
-        self.set_issues([Issue("issue", "", list(relation_ids))])
-
-    def issue_relations(self) -> set[int]:
-        return set(self._issues)
-
-    def _suggestions_changed(self, added: list[Pair], removed: list[Pair]) -> None:
-        if len(added) + len(removed) > 64:
-            self._repaint()
-            return
-        for pair in (*added, *removed):
-            self._cell_changed(pair)
-
-    # ---- lookups --------------------------------------------------------------------------
-    def pair(self, index: QModelIndex) -> Pair | None:
-        n = len(self.ids)
-        ok = index.isValid() and index.row() < n and index.column() < n
-        return (self.ids[index.row()], self.ids[index.column()]) if ok else None
-
-    def relation_ids(self, index: QModelIndex) -> list[int]:
-        pair = self.pair(index)
-        return sorted(self._cells.get(pair, ())) if pair else []
-
-    def index_of(self, subject_id: int, object_id: int) -> QModelIndex:
-        if subject_id not in self._pos or object_id not in self._pos:
-            return QModelIndex()
-        return self.index(self._pos[subject_id], self._pos[object_id])
-
-    @property
-    def compact(self) -> bool:
-        return len(self.ids) >= COMPACT_FROM
-
-    def _short(self, predicate: str) -> str:
-        """A predicate as the compact matrix shows it: its number key, else its initials."""
-        predicates = self.predicates()
-        if predicate in predicates[:9]:
-            return str(predicates.index(predicate) + 1)
-        return "".join(word[0] for word in predicate.split()) or predicate
-
-    # ---- Qt model interface ---------------------------------------------------------------
-    def rowCount(self, parent: QModelIndex = QModelIndex()) -> int:  # noqa: N802, B008
-        return 0 if parent.isValid() else len(self.ids)
-
-    def columnCount(self, parent: QModelIndex = QModelIndex()) -> int:  # noqa: N802, B008
-        return 0 if parent.isValid() else len(self.ids)
-
-    def headerData(self, section: int, orientation: Qt.Orientation,  # noqa: N802
-                   role: int = Qt.ItemDataRole.DisplayRole) -> object:
-        ann = self.doc.ann
-        box = ann.boxes.get(self.ids[section]) if ann and 0 <= section < len(self.ids) else None
-        if box is None:
-            return None
-        if role == Qt.ItemDataRole.DisplayRole and self.compact:
-            return f"#{box.id}"
-        if role == Qt.ItemDataRole.DisplayRole:  # columns on two lines: 4 fit in a dock
-            sep = "\n" if orientation == Qt.Orientation.Horizontal else " "
-            return f"{short_label(box.label)}{sep}#{box.id}"
-        if role == Qt.ItemDataRole.ToolTipRole:
-            side = "object" if orientation == Qt.Orientation.Horizontal else "subject"
-            return f"{side}: {box.label} #{box.id}"
-        return None
-
-    def flags(self, index: QModelIndex) -> Qt.ItemFlags:
-        if not index.isValid():
-            return Qt.ItemFlags(Qt.ItemFlag.NoItemFlags)
-        # The diagonal is reachable by arrows (one cell per key press), never selected.
-        enabled = Qt.ItemFlags(Qt.ItemFlag.ItemIsEnabled)
-        return enabled | Qt.ItemFlag.ItemIsSelectable if index.row() != index.column() \
-            else enabled
-
-    def data(self, index: QModelIndex, role: int = Qt.ItemDataRole.DisplayRole) -> object:
-        pair = self.pair(index)
-        ann = self.doc.ann
-        if pair is None or ann is None:
-            return None
-        if pair[0] == pair[1]:
-            diagonal: dict[int, object] = {Qt.ItemDataRole.BackgroundRole: DIAGONAL_BG,
-                                           Qt.ItemDataRole.ForegroundRole: DIAGONAL_FG,
-                                           Qt.ItemDataRole.DisplayRole: "—"}
-            return diagonal.get(role)
-        rels = [ann.relations[r] for r in sorted(self._cells.get(pair, ()))
-                if r in ann.relations]
-        pending = None if rels else self.suggestions.predicate(*pair)
-        if role == Qt.ItemDataRole.DisplayRole:
-            name = self._short if self.compact else str
-            if rels:
-                return "\n".join(name(r.predicate) for r in rels)
-            return f"{name(pending)} ?" if pending else ""
-        if role == Qt.ItemDataRole.BackgroundRole:
-            if any(r.id in self._issues or r.flag for r in rels):
-                return ISSUE_BG
-            return PENDING_BG if pending else None
-        if role == Qt.ItemDataRole.ForegroundRole and pending:
-            return PENDING_FG
-        if role == Qt.ItemDataRole.ToolTipRole:
-            s, o = (f"{ann.boxes[b].label} #{b}" for b in pair)
-            if not rels:
-                return f"{s} → {pending} → {o} (suggested)" if pending else \
-                    f"{s} → (no relation) → {o}"
-            lines = [f"{s} → {r.predicate} → {o}" for r in rels]
-            lines += [f"⚠ {r.flag}" for r in rels if r.flag]
-            lines += [f"⚠ {m}" for r in rels for m in self._issues.get(r.id, []) if m]
-            return "\n".join(lines)
-        if role == Qt.ItemDataRole.TextAlignmentRole:
-            return int(Qt.AlignmentFlag.AlignCenter)
-        return None
 
 
 class _CellDelegate(QStyledItemDelegate):
@@ -386,8 +162,11 @@ class RelationMatrixPanel(QWidget):
         self.view.delete_pressed.connect(self.delete_current)
         self.model.modelAboutToBeReset.connect(self._remember_current)
         self.model.modelReset.connect(self._after_reset)
-        self.model.dataChanged.connect(lambda *_: self._fit())
-        self.model.headerDataChanged.connect(lambda *_: self._fit())
+        self.model.rowsRemoved.connect(self._after_box_removed)
+        # Fitted once per command step (a step of 870 relations is many dataChanged).
+        self.model.dataChanged.connect(self._fit_outside_steps)
+        self.model.headerDataChanged.connect(self._fit_outside_steps)
+        self.model.step_done.connect(self._fit)
         editor.labels_changed.connect(self.refresh_legend)
         self._after_reset()
         self.refresh_legend()
@@ -399,14 +178,62 @@ class RelationMatrixPanel(QWidget):
         behind another stays "visible" to Qt, moved off screen, so its visible region tells."""
         on_screen = force or not self.visibleRegion().isEmpty()
         if self.isVisible() and on_screen and len(self.model.ids) <= RESIZE_LIMIT:
-            self.view.resizeColumnsToContents()
+            texts = self._fit_compact_columns() if self.model.compact else None
+            if texts is None:
+                self.view.resizeColumnsToContents()
             n, room = len(self.model.ids), self.view.viewport().width()
             if self.model.compact and self.view.horizontalHeader().length() > room:
                 width = max(self.view.horizontalHeader().minimumSectionSize(), room // n)
                 for column in range(n):  # equal columns: every one on screen
                     self.view.setColumnWidth(column, width)
-            self.view.resizeRowsToContents()
+            if texts is None:
+                self.view.resizeRowsToContents()
+            else:
+                self._fit_compact_rows(texts)
             self.view.updateGeometry()
+
+    # A compact cell's size follows from its text and its column's width alone (one font,
+    # centred), so the compact matrix measures one cell per distinct text (and width), not
+    # every cell: Qt's resize*ToContents asked a 30-box matrix 14,400 data() questions, 190 ms
+    # on every edit with the matrix on screen. Same sizes as Qt's (the grid line included).
+    def _fit_compact_columns(self) -> list[list[object]]:
+        """resizeColumnsToContents; returns the cells' texts for the rows."""
+        model, view = self.model, self.view
+        n, grid = len(model.ids), 1 if view.showGrid() else 0
+        texts = [[model.data(model.index(r, c)) for c in range(n)] for r in range(n)]
+        sizes: dict[object, int] = {}
+        for c in range(n):
+            width = view.horizontalHeader().sectionSizeHint(c)
+            for r in range(n):
+                hint = sizes.get(texts[r][c])
+                if hint is None:
+                    hint = sizes[texts[r][c]] = view.sizeHintForIndex(model.index(r, c)).width()
+                width = max(width, hint + grid)
+            view.setColumnWidth(c, width)
+        return texts
+
+    def _fit_compact_rows(self, texts: list[list[object]]) -> None:
+        """resizeRowsToContents: a text wraps at its column's width, as Qt measures it."""
+        model, view = self.model, self.view
+        n, grid = len(model.ids), 1 if view.showGrid() else 0
+        option = view.viewOptions()
+        delegate = view.itemDelegate()
+        assert delegate is not None
+        sizes: dict[tuple[object, int], int] = {}
+        for r in range(n):
+            height = view.verticalHeader().sectionSizeHint(r)
+            for c in range(n):
+                key = (texts[r][c], view.columnWidth(c))
+                hint = sizes.get(key)
+                if hint is None:  # a rect of no height would not wrap (Qt gives it one)
+                    option.rect = QRect(0, 0, key[1], max(1, view.rowHeight(r)))
+                    hint = sizes[key] = delegate.sizeHint(option, model.index(r, c)).height()
+                height = max(height, hint + grid)
+            view.setRowHeight(r, height)
+
+    def _fit_outside_steps(self, *_args: object) -> None:
+        if not self.model.in_step:
+            self._fit()
 
     def shown_on_screen(self, visible: bool) -> None:
         """The dock's tab came to the front (QDockWidget.visibilityChanged)."""
@@ -436,6 +263,15 @@ class RelationMatrixPanel(QWidget):
             index = self.model.index(0, 1)
         self._set_current(index, emit=False)
         self._fit()
+
+    def _after_box_removed(self, *_args: object) -> None:
+        """The current cell's box went: Qt moved the current cell, maybe onto the diagonal
+        (never selected); it steps off it, in the same row."""
+        index, n = self.view.currentIndex(), len(self.model.ids)
+        if n > 1 and (not index.isValid() or index.row() == index.column()):
+            row = index.row() if index.isValid() else 0
+            self._set_current(self.model.index(row, row + 1 if row + 1 < n else row - 1),
+                              emit=False)
 
     def _set_current(self, index: QModelIndex, emit: bool) -> None:
         self._quiet = not emit
