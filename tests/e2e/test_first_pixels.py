@@ -8,6 +8,7 @@ from PIL import Image
 from PyQt5.QtCore import QSize, Qt
 from PyQt5.QtWidgets import QGraphicsItem, QWidget
 
+from labelimg_rel.gui import image_loader
 from labelimg_rel.gui.canvas.items import BoxItem, Plate
 from labelimg_rel.model import ImageAnnotation
 from tests.gui_helpers import key
@@ -90,7 +91,11 @@ def test_a_hidden_view_holds_nothing(qtbot):
     assert not view.frame_held() and dock.updatesEnabled()
 
 
-def test_the_held_full_decode_and_prefetches_wait_for_the_frame(tmp_path, qtbot, loader):
+def test_the_held_full_decode_and_prefetches_wait_for_the_frame(tmp_path, qtbot, loader,
+                                                                monkeypatch):
+    # The order, not the 0.1 s limit (the next test has that): a loaded machine may take longer
+    # than 0.1 s between the preview and this test's look at it.
+    monkeypatch.setattr(image_loader, "HOLD_S", 60.0)
     loader = loader()
     order = []
     loader.ready.connect(lambda name, _image, full: order.append((name, full)))
