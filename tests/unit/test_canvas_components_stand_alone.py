@@ -8,7 +8,8 @@ from pathlib import Path
 PKG = Path(__file__).resolve().parents[2] / "labelimg_rel"
 COMPONENTS = ["gui/canvas/carry.py", "gui/canvas/carry_preview.py",
               "gui/canvas/camera_overlay.py", "gui/panels/calibration.py",
-              "gui/panels/matrix_dock.py", "gui/canvas/canvas_flow.py", "gui/actions.py"]
+              "gui/panels/matrix_dock.py", "gui/canvas/canvas_flow.py", "gui/actions.py",
+              "gui/reporting.py"]
 MODELS = ["carried_boxes.py", "camera_session.py", "calibration_clicks.py"]
 
 

@@ -15,7 +15,7 @@ from ...camera import Camera
 from ...camera_session import CameraSession
 from ...errors import AnnotationFileError
 from ..document import AnnotationDocument
-from ..services import StatusReporter
+from ..reporting import Reporter
 from .scene import AnnotationScene
 
 MARKER_COLOUR = QColor(0, 220, 255)
@@ -56,7 +56,7 @@ class CameraOverlay(QObject):
     and offers File → Load Camera… (:attr:`action`) for the window to place."""
 
     def __init__(self, session: CameraSession, doc: AnnotationDocument, scene: AnnotationScene,
-                 report: StatusReporter, dialog_parent: QWidget | None = None) -> None:
+                 report: Reporter, dialog_parent: QWidget | None = None) -> None:
         super().__init__(dialog_parent)
         self.session, self.doc, self.report = session, doc, report
         self.dialog_parent = dialog_parent

@@ -22,7 +22,7 @@ from ...model import ImageAnnotation, LabelSet
 from .. import commands as cmd
 from ..document import AnnotationDocument
 from ..editing import EditController
-from ..services import StatusReporter
+from ..reporting import Reporter
 from ..settings import Preferences
 from .carry_preview import CarryPreview
 from .scene import AnnotationScene
@@ -37,7 +37,7 @@ class CarryForward(QObject):
 
     def __init__(self, model: CarriedBoxes, doc: AnnotationDocument, editor: EditController,
                  scene: AnnotationScene, view: CanvasView, camera: CameraSession,
-                 labels: LabelSet, prefs: Preferences, report: StatusReporter,
+                 labels: LabelSet, prefs: Preferences, report: Reporter,
                  parent: QObject | None = None) -> None:
         super().__init__(parent)
         self.model, self.doc, self.editor, self.view = model, doc, editor, view

@@ -33,7 +33,7 @@ from ..canvas.camera_overlay import CLICK_COLOUR, EffectorMarker
 from ..canvas.scene import AnnotationScene
 from ..canvas.view import CanvasView
 from ..document import AnnotationDocument
-from ..services import StatusReporter
+from ..reporting import Reporter
 from ..window_layout import scrolled
 
 
@@ -44,7 +44,7 @@ class CalibrationPanel(QWidget):
 
     def __init__(self, clicks: CalibrationClicks, camera: CameraSession,
                  doc: AnnotationDocument, scene: AnnotationScene, view: CanvasView,
-                 report: StatusReporter, open_image: Callable[[str], object],
+                 report: Reporter, open_image: Callable[[str], object],
                  save_dir: Callable[[], str | None], use_offset: Callable[[float], float],
                  parent: QWidget | None = None) -> None:
         super().__init__()

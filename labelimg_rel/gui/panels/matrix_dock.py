@@ -10,7 +10,7 @@ from ...model import LabelSet
 from ..canvas.scene import AnnotationScene
 from ..document import AnnotationDocument
 from ..editing import EditController
-from ..services import StatusReporter
+from ..reporting import Reporter
 from .matrix_panel import RelationMatrixPanel
 
 
@@ -20,7 +20,7 @@ class MatrixDock:
     Enter and Esc mean on the canvas (one meaning, stated there)."""
 
     def __init__(self, doc: AnnotationDocument, editor: EditController, labels: LabelSet,
-                 scene: AnnotationScene, report: StatusReporter, parent: QWidget | None = None
+                 scene: AnnotationScene, report: Reporter, parent: QWidget | None = None
                  ) -> None:
         self.panel = panel = RelationMatrixPanel(doc, editor, labels)
         self.dock = QDockWidget("Matrix", parent)
