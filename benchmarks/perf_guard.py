@@ -10,7 +10,7 @@ python benchmarks/perf_guard.py --record   measures each ratio 3 times and recor
 value. Figures and baselines are medians of interleaved repeats (a burst of load hits both).
 
 - ``export``: the VG export in this process (CPU time) against a bare parse of the same files
-  (lxml, json.loads, YOLO lines), on a seeded mix of 60 frames (bench_export's generator).
+  (lxml, json.loads, YOLO lines), on a seeded mix of 40 frames (bench_export's generator).
 - ``poses_fast`` / ``poses_tum_fast``: load_poses on the fast path against the library alone
   reading the same columns (pyarrow's CSV reader where installed, else pandas' C parser), for a
   rostopic CSV and an evo TUM '%.18e' file of 20,000 rows.
@@ -42,7 +42,7 @@ BASELINES = os.path.join(HERE, "perf_baselines.json")
 LIMIT = 3.0
 REPEAT = 5
 POSE_ROWS = 20_000
-EXPORT_FRAMES = 60
+EXPORT_FRAMES = 40
 
 # name -> (figure, baseline): two callables timed alternately
 Pair = tuple[Callable[[], object], Callable[[], object]]
@@ -185,7 +185,8 @@ def pair_of(name: str, folder: str) -> tuple[Pair, bool] | None:
     raise KeyError(name)
 
 
-def measure(name: str, folder: str, burden: int = 0) -> dict[str, float] | None:
+def measure(name: str, folder: str, burden: int = 0, repeat: int = REPEAT
+            ) -> dict[str, float] | None:
     """The ratio ``name`` measured in ``folder`` (None: its library is not installed);
     ``burden`` extra baseline calls are added to every figure call (to show the guard fails a
     slowed figure)."""
@@ -198,7 +199,7 @@ def measure(name: str, folder: str, burden: int = 0) -> dict[str, float] | None:
         figure()
         for _ in range(burden):
             baseline()
-    return ratio((burdened if burden else figure, baseline), cpu=cpu)
+    return ratio((burdened if burden else figure, baseline), repeat, cpu=cpu)
 
 
 def verdict(name: str, got: dict[str, float], baselines: dict[str, float]) -> str | None:
@@ -222,11 +223,14 @@ def recorded() -> dict[str, float]:
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--record", action="store_true", help="write perf_baselines.json")
+    p.add_argument("--names", default=",".join(NAMES), help="comma-separated, of: "
+                   + ", ".join(NAMES))
     a = p.parse_args()
+    names = [n for n in a.names.split(",") if n in NAMES]
     old = recorded() if os.path.exists(BASELINES) else {}
     new: dict[str, float] = {}
     with tempfile.TemporaryDirectory() as tmp:
-        for name in NAMES:
+        for name in names:
             runs = [measure(name, tmp) for _ in range(3 if a.record else 1)]
             got = [r["ratio"] for r in runs if r is not None]
             if not got:

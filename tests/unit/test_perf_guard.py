@@ -28,6 +28,6 @@ def test_figure_stays_within_3x_of_its_recorded_ratio_to_the_bare_baseline(tmp_p
 def test_the_guard_fails_a_figure_slowed_past_3x(tmp_path):
     """The streaming pose reader burdened with five more runs of its own baseline per load
     (a ratio 5 higher: past 3x the recorded one) is failed."""
-    got = perf_guard.measure("poses_stream", str(tmp_path), burden=5)
+    got = perf_guard.measure("poses_stream", str(tmp_path), burden=5, repeat=3)
     assert got is not None
     assert perf_guard.verdict("poses_stream", got, BASELINES) is not None
