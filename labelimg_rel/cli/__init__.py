@@ -176,16 +176,19 @@ def _cmd_convert(argv: Sequence[str]) -> int:
         ok += 1
         boxes += len(ann.boxes)
         rels += len(ann.relations)
-        flagged.extend(describe_flags(path, ann))
-        counts.add(ann)
+        if not yolo_out:  # YOLO writes no relation, so none of them is flagged there
+            flagged.extend(describe_flags(path, ann))
+            counts.add(ann)
     if yolo_out and ok:
         yolo_out.finish()
     for line in flagged:
         print(line)
     detail = f" ({counts.summary()})" if counts.total else ""
-    print(f"converted {ok} file(s) to {a.to} in {a.out}: {boxes} boxes, {rels} relations, "
-          f"{len(flagged)} flagged{detail}, {bad} unreadable"
-          + (f", {unwritten} not written" if unwritten else ""))
+    written = (f"{rels} relations not kept: YOLO has no relations" if yolo_out and rels
+               else "0 relations" if yolo_out else f"{rels} relations, {len(flagged)} "
+               f"flagged{detail}")
+    print(f"converted {ok} file(s) to {a.to} in {a.out}: {boxes} boxes, {written}, "
+          f"{bad} unreadable" + (f", {unwritten} not written" if unwritten else ""))
     if (bad or unwritten) and not ok:  # a failure: the last line says so, as every exit 2
         raise CliError(f"{a.out}: nothing converted ({bad} unreadable, {unwritten} not "
                        "written)")

@@ -35,7 +35,6 @@ class YoloTarget:
     def __init__(self, out: str, classes: list[str]) -> None:
         self.out, self.classes = out, classes
         self.classes_path = os.path.join(out, CLASSES_FILE)
-        self.relations_left = 0
 
     def write(self, target: str, ann: ImageAnnotation, overwrite: bool) -> None:
         os.makedirs(self.out, exist_ok=True)
@@ -43,13 +42,11 @@ class YoloTarget:
         losses = yolo_losses(ann)
         if losses:
             print(f"note: {target}: not held by YOLO: {', '.join(losses)}")
-        self.relations_left += len(ann.relations)
 
     def finish(self) -> None:
+        """``classes.txt``; the summary line counts the relations not kept (the source files
+        keep them)."""
         write_classes(self.out, self.classes)
-        if self.relations_left:
-            print(f"note: {self.relations_left} relation(s) are not in the YOLO files (YOLO "
-                  "holds boxes only); the source files keep them")
 
 
 def yolo_target(a: argparse.Namespace, source_classes: list[str] | None) -> YoloTarget | None:
