@@ -1,5 +1,7 @@
 """``export coco``: a folder's annotations, read as the window reads them, into one COCO
-instances file (written atomically; an unreadable annotation is skipped and named)."""
+instances file (written atomically; an unreadable annotation is skipped and named). With a pose
+track, an image whose file holds no robot position gets the synced one, by the same rule as
+``export vg`` and the window (``sync.sync_images``)."""
 
 from __future__ import annotations
 
@@ -12,6 +14,19 @@ from .dataset_listing import DatasetFiles
 from .errors import AnnotationFileError
 from .formats.coco import coco_document
 from .model import ImageAnnotation, LabelSet
+from .pose_track import PoseTrack
+from .sync import DEFAULT_TOLERANCE_MS, sync_images
+
+
+@dataclass
+class CocoPoses:
+    """Where the robot positions of images without one come from, and the sync rule."""
+
+    track: PoseTrack
+    tolerance_ms: float = DEFAULT_TOLERANCE_MS
+    offset_ms: float = 0.0
+    interpolate: bool = False
+    max_gap_ms: float | None = None
 
 
 @dataclass
@@ -21,14 +36,21 @@ class CocoSummary:
     relations: int = 0
     skipped: list[str] = field(default_factory=list)
     left_out: int = 0  # images without an annotation file, not asked for
+    positioned: int = 0  # images exported with a robot position
+    from_poses: int = 0  # of those, positions synced from the pose track
 
 
 def export_coco(dataset: DatasetFiles, out: str, labels: LabelSet,
-                include_unlabelled: bool = False, only_verified: bool = False) -> CocoSummary:
+                include_unlabelled: bool = False, only_verified: bool = False,
+                poses: CocoPoses | None = None) -> CocoSummary:
     """Write ``out``; images in the folder's natural order, so ids are stable across runs."""
     summary = CocoSummary()
     anns: list[ImageAnnotation] = []
-    for name in dataset.images:
+    synced = None
+    if poses is not None:
+        synced, _known = sync_images(dataset.images, poses.track, None, poses.tolerance_ms,
+                                     poses.offset_ms, poses.interpolate, poses.max_gap_ms)
+    for i, name in enumerate(dataset.images):
         try:
             ann, _path = DatasetFiles.load(dataset, name)
         except AnnotationFileError as exc:
@@ -40,6 +62,10 @@ def export_coco(dataset: DatasetFiles, out: str, labels: LabelSet,
             summary.left_out += 1
             continue
         ann.filename = name  # relative to the image folder, as COCO's file_name is
+        if ann.robot_position is None and synced is not None and poses is not None:
+            ann.robot_position = synced.position(i, poses.track.frame_id)
+            summary.from_poses += ann.robot_position is not None
+        summary.positioned += ann.robot_position is not None
         anns.append(ann)
     doc = coco_document(anns, labels.classes, labels.predicates)
     atomic_write_text(out, json.dumps(doc, ensure_ascii=False))

@@ -6,7 +6,7 @@ import argparse
 from collections.abc import Callable
 
 from ..dataset import SAVE_FORMATS
-from ..export_coco import coco_target_ok, export_coco
+from ..export_coco import CocoPoses, coco_target_ok, export_coco
 from ..format_names import canonical_format
 from ..formats.coco import parse_coco
 from ..formats.common import read_file_bytes
@@ -14,7 +14,19 @@ from ..formats.vg import ImportReport
 from ..limits import MAX_VG_FILE_BYTES
 from ..model import ImageAnnotation
 from ..paths import load_label_set
-from .common import EXIT_FOUND, EXIT_OK, CliError, existing_file, open_dataset, refuse_existing
+from .common import (
+    EXIT_FOUND,
+    EXIT_OK,
+    CliError,
+    add_pose_source_options,
+    add_sync_options,
+    check_max_gap,
+    existing_file,
+    load_pose_arg,
+    open_dataset,
+    refuse_existing,
+)
+from .poses import check_times
 
 WriteImported = Callable[[list[ImageAnnotation], ImportReport, str, bool, str], int]
 COCO_EXITS = ("Exit 0 when everything was exported; 1 when an unreadable annotation was "
@@ -36,6 +48,10 @@ def add_export_coco(sub: argparse._SubParsersAction) -> None:  # type: ignore[ty
     c.add_argument("--only-verified", action="store_true", help="export verified images only")
     c.add_argument("--include-unlabelled", action="store_true",
                    help="also list images without an annotation file (no boxes)")
+    c.add_argument("--poses", help="pose file or ROS bag: fills each image's robot_position "
+                                   "where its annotation has none")
+    add_pose_source_options(c)
+    add_sync_options(c)
     c.add_argument("--classes", help="category order file (default: the predefined classes)")
     c.add_argument("--predicates", help="predicate order file")
     c.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
@@ -47,15 +63,25 @@ def run_export_coco(a: argparse.Namespace) -> int:
     if why:
         raise CliError(f"{a.out}: {why}")
     refuse_existing([a.out], a.overwrite, "export file")
+    check_times(a.tolerance_ms, a.offset_ms)
+    check_max_gap(a.max_gap_ms)
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
     labels = load_label_set(existing_file(a.classes, "--classes"),
                             existing_file(a.predicates, "--predicates"))
-    summary = export_coco(dataset, a.out, labels, a.include_unlabelled, a.only_verified)
+    poses = None
+    if a.poses:
+        poses = CocoPoses(load_pose_arg(a.poses, a), a.tolerance_ms, a.offset_ms,
+                          a.interpolate, a.max_gap_ms)
+    summary = export_coco(dataset, a.out, labels, a.include_unlabelled, a.only_verified, poses)
     for line in summary.skipped:
         print(f"skipped: {line}")
     print(f"exported {summary.images} image(s), {summary.boxes} annotations, "
           f"{summary.relations} relationships to {a.out}"
           + (f"; {summary.left_out} left out by choice" if summary.left_out else ""))
+    if poses is not None:
+        print(f"robot position for {summary.positioned} of {summary.images} image(s): "
+              f"{summary.from_poses} synced from {a.poses} (tolerance {a.tolerance_ms:g} ms), "
+              f"{summary.positioned - summary.from_poses} from their annotation files")
     return EXIT_FOUND if summary.skipped else EXIT_OK
 
 
