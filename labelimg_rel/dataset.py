@@ -10,6 +10,7 @@ settings as this process).
 from __future__ import annotations
 
 from .dataset_listing import (
+    FOLDER_FORMATS,
     PROPAGATED_TAG,
     SAVE_FORMATS,
     DatasetFiles,
@@ -40,9 +41,10 @@ from .reference_entries import (
 )
 
 __all__ = [
-    "PROPAGATED_TAG", "SAVE_FORMATS", "UNCHECKED", "Dataset", "DatasetFiles", "FileInfo",
-    "FileStamp", "Status", "content_counts", "file_info", "init_worker_process", "list_images",
-    "load_annotation", "load_batch", "natural_key", "parse_annotation_bytes", "reference_bytes",
-    "reference_losses", "replace_annotation", "review_batch", "rounding_notes",
-    "vg_record_of_voc", "worker_initargs", "write_reference_copy", "write_reference_entry",
+    "FOLDER_FORMATS", "PROPAGATED_TAG", "SAVE_FORMATS", "UNCHECKED", "Dataset", "DatasetFiles",
+    "FileInfo", "FileStamp", "Status", "content_counts", "file_info", "init_worker_process",
+    "list_images", "load_annotation", "load_batch", "natural_key", "parse_annotation_bytes",
+    "reference_bytes", "reference_losses", "replace_annotation", "review_batch",
+    "rounding_notes", "vg_record_of_voc", "worker_initargs", "write_reference_copy",
+    "write_reference_entry",
 ]

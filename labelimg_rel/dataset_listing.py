@@ -28,9 +28,12 @@ from .model import ImageAnnotation, LabelSet
 from .review import review
 
 _DIGITS = re.compile(r"(\d+)")
-SAVE_FORMATS = ("voc", "reference")
+SAVE_FORMATS = ("voc", "reference")  # what the commands write (--format)
+# The window may also save a folder in YOLO (boxes only: see yolo_folder.save_yolo).
+FOLDER_FORMATS = (*SAVE_FORMATS, "yolo")
+SAVE_EXTENSIONS = {"voc": ".xml", "reference": ".json", "yolo": ".txt"}
 PROPAGATED_TAG = "propagated_from"  # the note `propagate` leaves in the files it writes
-__all__ = ["PROPAGATED_TAG", "SAVE_FORMATS", "DatasetFiles", "FileInfo", "Status",
+__all__ = ["FOLDER_FORMATS", "PROPAGATED_TAG", "SAVE_FORMATS", "DatasetFiles", "FileInfo", "Status",
            "content_counts", "file_info", "list_images", "load_annotation", "natural_key",
            "parse_annotation_bytes"]
 
@@ -105,8 +108,8 @@ class DatasetFiles:
     def __init__(self, image_dir: str | os.PathLike[str],
                  save_dir: str | os.PathLike[str] | None = None,
                  save_format: str = "voc") -> None:
-        if save_format not in SAVE_FORMATS:
-            raise ValueError(f"save format must be one of {SAVE_FORMATS}")
+        if save_format not in FOLDER_FORMATS:
+            raise ValueError(f"save format must be one of {FOLDER_FORMATS}")
         self.image_dir = os.fspath(image_dir)
         self.save_dir = os.fspath(save_dir) if save_dir else self.image_dir
         self.save_format = save_format
@@ -120,8 +123,9 @@ class DatasetFiles:
         return os.path.join(self.image_dir, name)
 
     def save_path(self, name: str) -> str:
-        """Where this image's annotation is written (VOC ``.xml`` or reference ``.json``)."""
-        ext = ".json" if self.save_format == "reference" else ".xml"
+        """Where this image's annotation is written (VOC ``.xml``, reference ``.json`` or, in
+        a folder the window saves as YOLO, LabelImg's ``.txt``)."""
+        ext = SAVE_EXTENSIONS[self.save_format]
         return os.path.join(self.save_dir, os.path.splitext(name)[0] + ext)
 
     def refresh(self) -> None:
@@ -137,7 +141,11 @@ class DatasetFiles:
         # only in a folder with its classes.txt: a stray notes .txt is no annotation.
         yolo = [os.path.join(folder, stem + ".txt") for folder in dirs
                 if os.path.isfile(os.path.join(folder, CLASSES_FILE))]
-        return [os.path.join(folder, stem + ext) for ext in exts for folder in dirs] + yolo
+        found = [os.path.join(folder, stem + ext) for ext in exts for folder in dirs] + yolo
+        if self.save_format == "yolo":  # its target first (it needs no classes.txt yet)
+            target = self.save_path(name)
+            found = [target] + [p for p in found if p != target]
+        return found
 
     def annotation_path(self, name: str) -> str | None:
         """The image's annotation file as the disk is now (one stat per candidate)."""

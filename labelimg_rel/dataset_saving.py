@@ -6,6 +6,10 @@ in one locked step (``locked_write.replace_annotation``), and raises ConflictErr
 including when a file appeared for an image that had none when it was opened. Every version
 written, and every version replaced that the history did not hold yet, is kept
 (``history.py``), named with ``writer`` ("window" by default; the commands set theirs).
+
+A folder the window saves as YOLO writes LabelImg's ``.txt`` and ``classes.txt``
+(``yolo_folder.save_yolo``): what YOLO cannot hold is kept in the history as the image's
+``.xml``, and said on every such save (``new_warnings``).
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ from .formats.voc import voc_file_bytes
 from .locked_write import UNCHECKED, FileStamp, _Unchecked, replace_annotation
 from .model import ImageAnnotation
 from .reference_entries import reference_bytes, reference_losses, rounding_notes
+from .yolo_folder import kept_as, save_yolo, yolo_save_losses
 
 
 def write_annotation(path: str, ann: ImageAnnotation, writer: str,
@@ -87,7 +92,11 @@ class Dataset(DatasetFiles):
         expected = UNCHECKED if force else self.stamps.get(name)
         if self.save_format == "reference":
             self._refuse_hiding_xml(name)
-        self.stamps[name] = write_annotation(path, ann, writer or self.writer, expected)
+        if self.save_format == "yolo":
+            self.stamps[name] = save_yolo(path, ann, expected, writer or self.writer,
+                                          self.image_dir)
+        else:
+            self.stamps[name] = write_annotation(path, ann, writer or self.writer, expected)
         return path
 
     def _refuse_hiding_xml(self, name: str) -> None:
@@ -101,7 +110,10 @@ class Dataset(DatasetFiles):
 
     def new_warnings(self, name: str, ann: ImageAnnotation) -> list[str]:
         """What saving ``ann`` lost or rounded, said once per image: in the reference format
-        what the JSON cannot hold, in VOC the reference file's fractions rounded to pixels."""
+        what the JSON cannot hold, in VOC the reference file's fractions rounded to pixels.
+        In YOLO, on every save: what the ``.txt`` could not hold and where it was kept."""
+        if self.save_format == "yolo":
+            return self._yolo_warnings(name, ann)
         if name in self._warned:
             return []
         if self.save_format == "reference":
@@ -111,3 +123,10 @@ class Dataset(DatasetFiles):
         if losses:
             self._warned.add(name)
         return losses
+
+    def _yolo_warnings(self, name: str, ann: ImageAnnotation) -> list[str]:
+        losses = yolo_save_losses(ann)
+        if not losses:
+            return []
+        kept = os.path.basename(kept_as(self.save_path(name)))
+        return [*losses, f"kept in the history as {kept}"]

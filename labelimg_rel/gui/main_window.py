@@ -47,6 +47,7 @@ from .window_layout import (
     scrolled,
     whole_tab_titles,
 )
+from .yolo_format import install_yolo_format
 
 APP_TITLE = "LabelImg-Rel"
 POSE_FILE_FILTER = ("Pose files and ROS bags (*.csv *.txt *.tum *.bag *.db3 *.mcap "
@@ -95,6 +96,7 @@ class MainWindow(QMainWindow):
         self.statusBar().addPermanentWidget(self.zoom_label)
         self.statusBar().elastic = self.session.label  # paths give way to messages
         self.acts = build_actions(self)  # not "actions": QWidget.actions() is Qt's
+        self.yolo_format = install_yolo_format(self)  # File → Save in YOLO Format
         self.carry = install_carry(self)
         install_shared_folder(self)  # .disk follows the folder, .repairs, .versions
         self.camera = install_camera(self)

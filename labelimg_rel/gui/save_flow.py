@@ -117,6 +117,9 @@ class SaveFlow:
         self.last_warnings = losses
         w.statusBar().showMessage(f"Saved; not kept in {os.path.basename(path)}: "
                                   + "; ".join(losses), 15000)
+        if w.dataset.save_format == "yolo":  # kept in the history; explained once per folder
+            w.yolo_format.explain(path, losses)
+            return
         if not any("boxes are labelled" in loss for loss in losses):
             return
         if self.loss_box is not None:

@@ -20,14 +20,16 @@ from PyQt5.QtCore import QSize, Qt
 from PyQt5.QtGui import QResizeEvent
 from PyQt5.QtWidgets import QLabel, QSizePolicy
 
-from ..dataset import SAVE_FORMATS, Dataset, FileStamp
+from ..dataset import FOLDER_FORMATS, Dataset, FileStamp
 from ..errors import AnnotationFileError
 
 if TYPE_CHECKING:
     from .main_window import MainWindow
 
 PART_WIDTH = 150  # px per path in the status bar: three fit beside the zoom at 1366x768
-FORMAT_NAMES = {"voc": "VOC + relations (.xml)", "reference": "reference JSON (.json)"}
+FORMAT_NAMES = {"voc": "VOC + relations (.xml)", "reference": "reference JSON (.json)",
+                "yolo": "YOLO, boxes only (.txt + classes.txt)"}
+FORMAT_WORDS = {"reference": "   Format: JSON", "yolo": "   Format: YOLO"}  # VOC needs no word
 
 
 class SessionLabel(QLabel):
@@ -58,7 +60,7 @@ class SessionLabel(QLabel):
         if camera:
             parts.append(("Camera", os.path.abspath(camera)))
         self._parts = parts
-        self._suffix = "   Format: JSON" if save_format != "voc" else ""  # VOC needs no word
+        self._suffix = FORMAT_WORDS.get(save_format, "")
         self._elide()
         self.setToolTip("\n".join(f"{title}: {value}" for title, value in parts)
                         + f"\nSave format: {FORMAT_NAMES.get(save_format, save_format)}")
@@ -120,7 +122,7 @@ class Session:
     def save_format_for(self, image_dir: str) -> str:
         """The format this folder was last saved in ("voc" when never chosen)."""
         remembered = self.w.prefs.folder(image_dir).save_format
-        return remembered if remembered in SAVE_FORMATS else "voc"
+        return remembered if remembered in FOLDER_FORMATS else "voc"
 
     def dataset_for(self, image_dir: str, save_dir: str | None) -> Dataset:
         """The window's Dataset for ``image_dir``, saving in that folder's own format.
@@ -249,3 +251,6 @@ class Session:
             toggle.setChecked(save_format == "reference")
             toggle.setEnabled(dataset is not None)
             toggle.blockSignals(False)
+        yolo = getattr(self.w, "yolo_format", None)  # built after the actions
+        if yolo is not None:
+            yolo.sync()

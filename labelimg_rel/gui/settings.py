@@ -26,7 +26,7 @@ class FolderRecord:
     save_dir: str = ""
     poses: str = ""
     export_dir: str = ""
-    save_format: str = ""  # "voc", "reference"; "" = never chosen (VOC)
+    save_format: str = ""  # "voc", "reference", "yolo"; "" = never chosen (VOC)
     pose_topic: str = ""  # within a ROS bag: the topic and tf child frame picked for it
     pose_frame: str = ""
     pose_reference: str = ""  # the frame a tf frame's position is given in ("" = the root)
