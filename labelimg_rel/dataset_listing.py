@@ -115,6 +115,8 @@ class DatasetFiles:
         self.save_format = save_format
         self.images: list[str] = list_images(self.image_dir)
         self.notes: dict[str, str] = {}  # image -> what its last load noticed (no entry, ...)
+        # image -> what its file holds that its last load did not read (labelme polygons...)
+        self.not_read: dict[str, list[str]] = {}
 
     def __len__(self) -> int:
         return len(self.images)
@@ -159,8 +161,10 @@ class DatasetFiles:
         """(annotation or None, the file it came from, the save target's stamp), the stamp
         taken from the bytes parsed when the save target is the file read. Raises
         AnnotationFileError when the file exists but cannot be read; a reference JSON with
-        no entry for the image is (None, its path) with a note (``notes``, ``problems``)."""
+        no entry for the image is (None, its path) with a note (``notes``, ``problems``); what
+        the file holds that is no box (labelme's polygons) is named in ``not_read``."""
         self.notes.pop(name, None)
+        self.not_read.pop(name, None)
         target = self.save_path(name)
         found = read_current(target)
         if found is not None:
@@ -171,13 +175,16 @@ class DatasetFiles:
                 return None, None, None
             path, data = other, read_file_bytes(other)
         stamp = None if found is None else found[1]
+        skipped: list[str] = []
         try:
-            ann = parse_annotation_bytes(data, path, [self.image_dir], name, problems)
+            ann = parse_annotation_bytes(data, path, [self.image_dir], name, problems, skipped)
         except NoEntryError as exc:
             self.notes[name] = exc.reason
             if problems is not None:
                 problems.append(("no_entry", exc.reason))
             return None, path, stamp
+        if skipped:
+            self.not_read[name] = skipped
         return ann, path, stamp
 
     def load(self, name: str, problems: list[tuple[str, str]] | None = None,

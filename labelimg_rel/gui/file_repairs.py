@@ -7,6 +7,8 @@
 * Repeated identical relations (a script, a merge): the image opens with each relation once
   instead of refusing the whole file; Fix makes that the edit, so the next save writes each once.
 * A reference JSON that holds only other images' entries: said (no fix; the image has no labels).
+* A file with shapes that are not boxes (labelme polygons, points...): the status bar and the
+  Issues dock say how many were not read (no fix; a save keeps only the boxes).
 
 Nothing here writes a file: the fix changes the document, the user saves it as any edit.
 """
@@ -29,6 +31,7 @@ if TYPE_CHECKING:
     from .main_window import MainWindow
 
 LOST, REPEATED, NO_ENTRY = "relations_lost", "duplicate relation", "no_entry"
+NOT_READ = "not read"
 
 
 class FileRepairs(QObject):
@@ -77,6 +80,10 @@ class FileRepairs(QObject):
                 self.w.statusBar().showMessage(
                     f"{os.path.basename(doc.source_path or '')} repeats {n} identical "
                     f"relation{'s' if n != 1 else ''}: shown once (Issues dock: Fix)", 10000)
+            not_read = ds.not_read.get(name) if ds is not None and name == doc.name else None
+            if not_read and not self.repeats:
+                self.w.statusBar().showMessage(
+                    f"{os.path.basename(doc.source_path or '')}: " + "; ".join(not_read), 15000)
         elif not doc.name:
             self.repeats.clear()
         # else: a whole-model undo step on the same image; its notes stay
@@ -120,6 +127,9 @@ class FileRepairs(QObject):
         if note and doc.source_path:  # a reference JSON holding only other images' entries
             issues.append(Issue(NO_ENTRY, f"{os.path.basename(doc.source_path)} {note}: "
                                           "this image opens unlabelled"))
+        for skipped in ds.not_read.get(doc.name, []) if ds is not None and doc.name else []:
+            issues.append(Issue(NOT_READ, f"{os.path.basename(doc.source_path or '')}: "
+                                          f"{skipped} (the file keeps them)"))
         if self.lost is not None:
             issues.append(Issue(LOST, self._lost_text() + ". Fix restores them."))
         if self.repeats:
