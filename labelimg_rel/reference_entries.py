@@ -12,25 +12,30 @@ import json
 import os
 from collections.abc import Sequence
 
-from .errors import AnnotationFileError
+from .errors import AnnotationFileError, RefusedError
 from .formats.createml_rel import to_createml_rel
 from .locked_write import UNCHECKED, replace_annotation
 from .model import ImageAnnotation
 
 
-def _entries_of(old: bytes | None) -> list[object]:
+def _entries_of(old: bytes | None, path: str) -> list[object]:
     if old is None:
         return []
     try:
         raw = json.loads(old)
     except (ValueError, RecursionError):
         return []  # unreadable: only reached when the user chose to overwrite it
-    return raw if isinstance(raw, list) else []
+    if not isinstance(raw, list):  # another tool's file (labelme's object): never replaced
+        raise RefusedError(path, "is not a reference JSON (a JSON object, e.g. labelme's) and "
+                                 "would be replaced, losing what it holds that is no box; save "
+                                 "this folder as VOC (the .xml goes beside it) or move the file")
+    return raw
 
 
 def reference_bytes(old: bytes | None, ann: ImageAnnotation, path: str = "") -> bytes:
-    """The file's new bytes: ``old``'s entries with this image's entry replaced or appended."""
-    entries = _entries_of(old)
+    """The file's new bytes: ``old``'s entries with this image's entry replaced or appended
+    (RefusedError when ``old`` is another tool's JSON)."""
+    entries = _entries_of(old, path)
     new = to_createml_rel([ann])[0]
     for i, entry in enumerate(entries):
         if isinstance(entry, dict) and isinstance(entry.get("image"), str) and \
