@@ -897,3 +897,33 @@ def labelme_family() -> dict[str, bytes]:
         "no_width": doc(imageWidth=None), "huge_height": doc(imageHeight=BIG),
         "bool_width": doc(imageWidth=True),
     }
+
+
+LABELME_GOOD = json.dumps({"shapes": [{"label": "cup", "points": [[1, 2], [20, 30]],
+                                       "shape_type": "rectangle"}],
+                           "imagePath": "good_labelme.png", "imageWidth": 64,
+                           "imageHeight": 48}).encode()
+
+
+def detector_folder(root: Path, seed: int = SEED) -> tuple[Path, set[str]]:
+    """One image folder holding every malformed YOLO and labelme file of the families above,
+    each beside its own image, with a good file of each and LabelImg's classes.txt: what every
+    reader (window, check, stats, export, suggest) meets in a folder moved from another tool.
+    Returns the folder and the names of the bad annotation files."""
+    folder = root / "detector"
+    image = png_bytes()
+    bad: set[str] = set()
+    _write(folder / "classes.txt", b"cup\nplate\n")
+    for case, data in yolo_family(random.Random(seed)).items():
+        _write(folder / f"yolo_{case}.png", image)
+        _write(folder / f"yolo_{case}.txt", data)
+        bad.add(f"yolo_{case}.txt")
+    for case, data in labelme_family().items():
+        _write(folder / f"labelme_{case}.png", image)
+        _write(folder / f"labelme_{case}.json", data)
+        bad.add(f"labelme_{case}.json")
+    _write(folder / "good_yolo.png", image)
+    _write(folder / "good_yolo.txt", YOLO_GOOD)
+    _write(folder / "good_labelme.png", image)
+    _write(folder / "good_labelme.json", LABELME_GOOD)
+    return folder, bad
