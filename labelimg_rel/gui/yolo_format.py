@@ -56,11 +56,14 @@ class YoloFormat(QObject):
         self.action.blockSignals(False)
 
     def explain(self, path: str, losses: list[str]) -> None:
-        """After a YOLO save that kept something in the history: once per image folder, say
-        what, where, and how to have it back (the status bar says it on every save)."""
-        dataset = self.w.dataset
-        if dataset is None or dataset.save_format != YOLO:
+        """After a YOLO save that kept something in the history: the Files list shows what the
+        file holds; once per image folder, say what was kept, where, and how to have it back
+        (the status bar says it on every save)."""
+        dataset, name = self.w.dataset, self.w.current
+        if dataset is None or dataset.save_format != YOLO or name is None:
             return
+        # The Files list counts what the .txt holds, not the document's relations.
+        self.w.files_panel.model.set_info(name, dataset.info(name, self.w.labels))
         folder = os.path.abspath(dataset.image_dir)
         if folder in self.told:
             return

@@ -91,6 +91,16 @@ def test_a_yolo_folder_saves_labelimg_files_and_keeps_relations_in_the_history(
     assert QApplication.activeModalWidget() is None  # annotating goes on
     assert "history" in box.informativeText() and f"{n} relation(s)" in box.informativeText()
     box.close()
+    info = window.files_panel.model.infos["b.png"]
+    assert (info.boxes, info.relations) == (2, 0)  # what the .txt holds, not the document
+
+    # Back on b: no conflict, nothing asked; the image's undo stack (so its relations) is
+    # kept for the session while its file is unchanged, as for every format.
+    key(window, Qt.Key_A)
+    key(window, Qt.Key_D)
+    assert window.current == "b.png" and window.doc.source_path == str(folder / "b.txt")
+    assert QApplication.activeModalWidget() is None
+    assert not window.doc.is_dirty() and len(window.doc.ann.relations) == n
 
     key(window, Qt.Key_Space)  # verify, save again: said in the status bar, no second box
     ctrl_s(window)
