@@ -137,3 +137,15 @@ def test_a_yolo_folder_reads_its_txt_before_an_older_xml(tmp_path):
     assert yolo.load("a.png")[1] == str(images / "a.xml")  # no .txt yet: the XML is shown
     yolo.save("a.png", _frame(relations=False))
     assert yolo.load("a.png")[1] == str(images / "a.txt")  # the save is what is read next
+
+
+def test_a_yolo_save_dir_starts_from_the_image_folders_class_list(tmp_path):
+    images = _folder(tmp_path, classes="plate\nbowl\n")  # LabelImg's list beside the images
+    out = tmp_path / "labels"
+    out.mkdir()
+    ds = Dataset(images, out, save_format="yolo")
+    ds.load("a.png")
+    assert ds.save("a.png", _frame(relations=False)) == str(out / "a.txt")
+    assert (out / "classes.txt").read_text() == "plate\nbowl\ncup\n"
+    assert (images / "classes.txt").read_text() == "plate\nbowl\n"  # the source untouched
+    assert [b.label for b in ds.load("a.png")[0].boxes.values()] == ["cup", "plate"]
