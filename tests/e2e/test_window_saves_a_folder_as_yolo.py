@@ -109,13 +109,18 @@ def test_a_yolo_folder_saves_labelimg_files_and_keeps_relations_in_the_history(
     assert len(versions(str(folder / "b.xml"))) == 2
 
 
-def test_the_yolo_choice_is_remembered_per_folder_and_voc_switches_back(make_window, tmp_path):
+def test_the_yolo_choice_is_remembered_per_folder_and_excludes_the_others(make_window, tmp_path):
     folder = _folder(tmp_path)
     window = make_window(folder)
     to_yolo(window)
     window.close()
     again = make_window(folder)
     assert again.dataset.save_format == "yolo" and again.yolo_format.action.isChecked()
+    again.acts.reference_format.trigger()  # the formats exclude each other
+    assert again.dataset.save_format == "reference"
+    assert not again.yolo_format.action.isChecked() and "Format: JSON" in again.session.label.text()
+    again.yolo_format.action.trigger()
+    assert again.dataset.save_format == "yolo" and not again.acts.reference_format.isChecked()
     again.yolo_format.action.trigger()  # off: VOC
     assert again.dataset.save_format == "voc" and not again.yolo_format.action.isChecked()
     assert "Format:" not in again.session.label.text()
