@@ -8,7 +8,7 @@
   instead of refusing the whole file; Fix makes that the edit, so the next save writes each once.
 * A reference JSON that holds only other images' entries: said (no fix; the image has no labels).
 * A file with shapes that are not boxes (labelme polygons, points...): the status bar and the
-  Issues dock say how many were not read (no fix; a save keeps only the boxes).
+  Issues dock say how many were not read (no fix; the file keeps them, a save writes the boxes).
 
 Nothing here writes a file: the fix changes the document, the user saves it as any edit.
 """
