@@ -5,6 +5,8 @@ YOLO holds boxes and labels only. A save never drops the rest silently: the core
 image's whole annotation in the folder's history as ``<stem>.xml`` (``yolo_folder.save_yolo``),
 the status bar names what was kept there on every such save, and the first time in a folder a
 box that does not take the keys from the canvas explains where it is and how to get it back.
+When such a frame opens again later (a new session: within one, the image's undo stack still
+holds its relations), the status bar says which kept version has them.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from typing import TYPE_CHECKING
 from PyQt5.QtCore import QObject, Qt
 from PyQt5.QtWidgets import QAction, QMessageBox
 
+from ..history import versions
 from ..yolo_folder import kept_as
 
 if TYPE_CHECKING:
@@ -38,6 +41,7 @@ class YoloFormat(QObject):
                                "classes.txt (remembered per folder); relations and flags are "
                                "kept in the folder's history only. Off: VOC")
         self.action.toggled.connect(self._toggled)
+        w.doc.reset.connect(self._opened)
         menu = w.acts.menu("file")
         entries = menu.actions()
         after = entries.index(w.acts.reference_format) + 1
@@ -54,6 +58,20 @@ class YoloFormat(QObject):
         self.action.setChecked(dataset is not None and dataset.save_format == YOLO)
         self.action.setEnabled(dataset is not None)
         self.action.blockSignals(False)
+
+    def _opened(self) -> None:
+        doc, dataset = self.w.doc, self.w.dataset
+        path = doc.source_path
+        if dataset is None or dataset.save_format != YOLO or doc.ann is None \
+                or doc.ann.relations or not path or not path.lower().endswith(".txt"):
+            return
+        xml = kept_as(path)
+        kept = versions(xml)
+        if kept and kept[0].relations:
+            self.w.statusBar().showMessage(
+                f"{os.path.basename(path)}: {kept[0].relations} relation(s) of this image are "
+                f"kept in the history as {os.path.basename(xml)} (`labelimg-rel history {xml} "
+                f"--restore {kept[0].index}` writes them back as VOC)", 15000)
 
     def explain(self, path: str, losses: list[str]) -> None:
         """After a YOLO save that kept something in the history: the Files list shows what the

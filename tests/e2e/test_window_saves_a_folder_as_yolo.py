@@ -127,3 +127,25 @@ def test_the_yolo_choice_is_remembered_per_folder_and_excludes_the_others(make_w
     draw_box(again, "cup")
     ctrl_s(again)
     assert os.path.exists(folder / "a.xml") and not os.path.exists(folder / "a.txt")
+
+
+def test_a_yolo_frame_opened_later_says_where_its_relations_are_kept(make_window, tmp_path):
+    folder = _folder(tmp_path)
+    window = make_window(folder)
+    to_yolo(window)
+    draw_box(window, "cup", (40, 40), (160, 140))
+    draw_box(window, "plate", (220, 60), (360, 200))
+    click_box(window, 1)
+    click_box(window, 2)
+    key(window, Qt.Key_1)
+    n = len(window.doc.ann.relations)
+    ctrl_s(window)
+    assert not window.doc.is_dirty()
+    window.close()
+
+    again = make_window(folder)  # a new session: the .txt alone, no relations shown
+    assert again.current == "a.png" and again.doc.ann.relations == {}
+    said = again.statusBar().currentMessage()
+    index = versions(str(folder / "a.xml"))[0].index
+    assert f"{n} relation(s) of this image are kept in the history as a.xml" in said, said
+    assert f"--restore {index}" in said
