@@ -60,6 +60,7 @@ class YoloFormat(QObject):
         self.action.blockSignals(False)
 
     def _opened(self) -> None:
+        """A YOLO frame opened without relations whose history holds some: say where."""
         doc, dataset = self.w.doc, self.w.dataset
         path = doc.source_path
         if dataset is None or dataset.save_format != YOLO or doc.ann is None \
@@ -67,8 +68,9 @@ class YoloFormat(QObject):
             return
         xml = kept_as(path)
         kept = versions(xml)
-        if kept and kept[0].relations:
-            self.w.statusBar().showMessage(
+        bar = self.w.statusBar()
+        if kept and kept[0].relations and bar is not None:
+            bar.showMessage(
                 f"{os.path.basename(path)}: {kept[0].relations} relation(s) of this image are "
                 f"kept in the history as {os.path.basename(xml)} (`labelimg-rel history {xml} "
                 f"--restore {kept[0].index}` writes them back as VOC)", 15000)
