@@ -78,3 +78,17 @@ def export_coco(dataset: DatasetFiles, out: str, labels: LabelSet,
 def coco_target_ok(out: str) -> str | None:
     """Why ``out`` cannot be the export file (a folder), else None."""
     return "is a folder, expected a .json file" if os.path.isdir(out) else None
+
+
+def coco_target_is_input(out: str, dataset: DatasetFiles, poses: str | None) -> str | None:
+    """Why ``out`` would replace one of the export's own inputs (the pose file, an image's
+    annotation file), even with --overwrite; None when it is none of them."""
+    real = os.path.realpath(out)
+    if poses and os.path.exists(poses) and real == os.path.realpath(poses):
+        return "is the --poses file; name another export file"
+    stem = os.path.splitext(os.path.basename(out))[0]
+    for name in dataset.images:
+        if os.path.splitext(name)[0] == stem and any(
+                os.path.realpath(p) == real for p in dataset.candidates(name)):
+            return f"is where {name}'s annotation is read from; name another export file"
+    return None

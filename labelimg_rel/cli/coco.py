@@ -6,7 +6,7 @@ import argparse
 from collections.abc import Callable
 
 from ..dataset import SAVE_FORMATS
-from ..export_coco import CocoPoses, coco_target_ok, export_coco
+from ..export_coco import CocoPoses, coco_target_is_input, coco_target_ok, export_coco
 from ..format_names import canonical_format
 from ..formats.coco import parse_coco
 from ..formats.common import read_file_bytes
@@ -62,10 +62,13 @@ def run_export_coco(a: argparse.Namespace) -> int:
     why = coco_target_ok(a.out)
     if why:
         raise CliError(f"{a.out}: {why}")
-    refuse_existing([a.out], a.overwrite, "export file")
     check_times(a.tolerance_ms, a.offset_ms)
     check_max_gap(a.max_gap_ms)
     dataset = open_dataset(a.image_dir, a.save_dir, a.format)
+    why = coco_target_is_input(a.out, dataset, a.poses)
+    if why:  # even with --overwrite: the export would destroy what it reads
+        raise CliError(f"{a.out}: {why}")
+    refuse_existing([a.out], a.overwrite, "export file")
     labels = load_label_set(existing_file(a.classes, "--classes"),
                             existing_file(a.predicates, "--predicates"))
     poses = None

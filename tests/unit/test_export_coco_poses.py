@@ -64,3 +64,15 @@ def test_export_coco_refuses_a_missing_pose_file_in_one_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "nope.csv" in err[0]
     assert not out.exists()
+
+
+@pytest.mark.parametrize("target", ["poses", "annotation"])
+def test_export_coco_never_writes_over_its_own_inputs(tmp_path, capsys, target):
+    images, poses, stamps = _folder(tmp_path)
+    out = poses if target == "poses" else images / f"{stamps[0]}.xml"
+    before = out.read_bytes()
+    assert main(["export", "coco", str(images), "--poses", str(poses), "-o", str(out),
+                 "--overwrite"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(out) in err[0] and "name another export file" in err[0]
+    assert out.read_bytes() == before
