@@ -6,7 +6,10 @@ image's whole annotation in the folder's history as ``<stem>.xml`` (``yolo_folde
 the status bar names what was kept there on every such save, and the first time in a folder a
 box that does not take the keys from the canvas explains where it is and how to get it back.
 When such a frame opens again later (a new session: within one, the image's undo stack still
-holds its relations), the status bar says which kept version has them.
+holds its relations), the status bar says which kept version has them, and Edit → Restore
+Relations Kept by a YOLO Save puts them back onto the boxes still there (label + IoU, as for
+relations another tool stripped) as one undo step: in a folder switched back to VOC, Ctrl+S
+then writes them into the ``.xml``.
 """
 
 from __future__ import annotations
@@ -17,8 +20,11 @@ from typing import TYPE_CHECKING
 from PyQt5.QtCore import QObject, Qt
 from PyQt5.QtWidgets import QAction, QMessageBox
 
-from ..history import versions
+from ..errors import AnnotationFileError
+from ..history import parse_version, versions
+from ..relations_lost import RelationsLost, compare, restore_relations
 from ..yolo_folder import kept_as
+from .restore_commands import ReplaceAnnotation
 
 if TYPE_CHECKING:
     from .main_window import MainWindow
@@ -41,6 +47,12 @@ class YoloFormat(QObject):
                                "classes.txt (remembered per folder); relations and flags are "
                                "kept in the folder's history only. Off: VOC")
         self.action.toggled.connect(self._toggled)
+        self.kept: RelationsLost | None = None  # the open frame's relations a YOLO save kept
+        self.restore = QAction("Restore Relations Kept by a &YOLO Save", w)
+        self.restore.setObjectName("restore_yolo_kept")
+        self.restore.setEnabled(False)
+        self.restore.triggered.connect(self._restore_clicked)
+        w.acts.menu("edit").addAction(self.restore)
         w.doc.reset.connect(self._opened)
         menu = w.acts.menu("file")
         entries = menu.actions()
@@ -60,20 +72,57 @@ class YoloFormat(QObject):
         self.action.blockSignals(False)
 
     def _opened(self) -> None:
-        """A YOLO frame opened without relations whose history holds some: say where."""
+        """A frame read from a ``.txt`` without relations, whose YOLO save kept some that
+        join boxes still there: say so, and offer them back."""
+        self.kept = None
+        self.restore.setEnabled(False)
         doc, dataset = self.w.doc, self.w.dataset
         path = doc.source_path
-        if dataset is None or dataset.save_format != YOLO or doc.ann is None \
-                or doc.ann.relations or not path or not path.lower().endswith(".txt"):
+        if dataset is None or doc.ann is None or doc.ann.relations or not doc.name \
+                or not path or not path.lower().endswith(".txt"):
             return
         xml = kept_as(path)
         kept = versions(xml)
+        if not kept or not kept[0].relations:
+            return
+        try:
+            previous = parse_version(xml, kept[0].index, [dataset.image_dir], doc.name)
+        except AnnotationFileError:
+            return  # an unreadable kept version is no offer
+        self.kept = compare(doc.ann, previous, kept[0])
         bar = self.w.statusBar()
-        if kept and kept[0].relations and bar is not None:
+        if self.kept is None or bar is None:
+            return
+        self.restore.setEnabled(not doc.read_only)
+        n = len(self.kept.restorable)
+        if dataset.save_format == YOLO:
             bar.showMessage(
-                f"{os.path.basename(path)}: {kept[0].relations} relation(s) of this image are "
-                f"kept in the history as {os.path.basename(xml)} (`labelimg-rel history {xml} "
-                f"--restore {kept[0].index}` writes them back as VOC)", 15000)
+                f"{os.path.basename(path)}: {n} relation(s) of this image are kept in the "
+                f"history as {os.path.basename(xml)} (`labelimg-rel history {xml} --restore "
+                f"{kept[0].index}` writes them back as VOC; Edit menu: restore them here)",
+                15000)
+        else:
+            bar.showMessage(
+                f"{os.path.basename(path)}: {n} relation(s) its YOLO save kept in the history "
+                "can come back (Edit → Restore Relations Kept by a YOLO Save; Ctrl+S then "
+                f"writes them into {os.path.basename(dataset.save_path(doc.name))})", 15000)
+
+    def _restore_clicked(self) -> None:
+        self.restore_kept()
+
+    def restore_kept(self) -> bool:
+        """Put the kept relations back onto the open frame's boxes: one undo step."""
+        doc, kept = self.w.doc, self.kept
+        if kept is None or doc.ann is None or doc.read_only:
+            return False
+        n = len(kept.restorable)
+        doc.push(ReplaceAnnotation(doc, restore_relations(doc.ann, kept),
+                                   f"Restore {n} relations kept by a YOLO save"))
+        bar = self.w.statusBar()
+        if bar is not None:
+            bar.showMessage(f"Restored {n} relation(s) from version #{kept.version.index}: "
+                            "Ctrl+S writes them, Ctrl+Z undoes", 10000)
+        return True
 
     def explain(self, path: str, losses: list[str]) -> None:
         """After a YOLO save that kept something in the history: the Files list shows what the

@@ -1,7 +1,8 @@
 """File → Save in YOLO Format: the folder is saved as LabelImg's ``<stem>.txt`` + ``classes.txt``
 (read back here with LabelImg's own YoloReader), remembered per folder. A frame with relations
 saves its boxes; the relations go to the folder's history as ``<stem>.xml``, the status bar says
-so on every such save and a non-modal box explains it once per folder."""
+so on every such save and a non-modal box explains it once per folder; opened again later, the
+frame says where they are and Edit menu puts them back as one undo step."""
 
 import os
 
@@ -12,6 +13,7 @@ from PyQt5.QtCore import Qt
 from PyQt5.QtGui import QImage
 from PyQt5.QtWidgets import QApplication
 
+from labelimg_rel.formats.voc import read_voc
 from labelimg_rel.history import versions
 
 yolo_io = pytest.importorskip("libs.yolo_io", reason="LabelImg is in the [interop] extra")
@@ -149,3 +151,34 @@ def test_a_yolo_frame_opened_later_says_where_its_relations_are_kept(make_window
     index = versions(str(folder / "a.xml"))[0].index
     assert f"{n} relation(s) of this image are kept in the history as a.xml" in said, said
     assert f"--restore {index}" in said
+
+
+def test_a_folder_switched_back_to_voc_gets_the_kept_relations_back(make_window, tmp_path):
+    folder = _folder(tmp_path)
+    window = make_window(folder)
+    to_yolo(window)
+    assert not window.yolo_format.restore.isEnabled()  # nothing kept yet
+    draw_box(window, "cup", (40, 40), (160, 140))
+    draw_box(window, "plate", (220, 60), (360, 200))
+    click_box(window, 1)
+    click_box(window, 2)
+    key(window, Qt.Key_1)
+    triples = sorted(r.key for r in window.doc.ann.relations.values())
+    ctrl_s(window)
+    window.yolo_format.action.trigger()  # back to VOC: a.txt still is the file shown
+    window.close()
+
+    again = make_window(folder)
+    assert again.dataset.save_format == "voc"
+    assert again.doc.source_path == str(folder / "a.txt") and again.doc.ann.relations == {}
+    assert "can come back" in again.statusBar().currentMessage()
+    assert again.yolo_format.restore.isEnabled()
+    again.yolo_format.restore.trigger()
+    assert sorted(r.key for r in again.doc.ann.relations.values()) == triples
+    assert again.doc.is_dirty() and not again.yolo_format.restore.isEnabled()
+    key(again, Qt.Key_Z, Qt.ControlModifier)  # one undo step
+    assert again.doc.ann.relations == {}
+    key(again, Qt.Key_Z, Qt.ControlModifier | Qt.ShiftModifier)
+    ctrl_s(again)
+    saved = read_voc(folder / "a.xml")
+    assert sorted(r.key for r in saved.relations.values()) == triples
