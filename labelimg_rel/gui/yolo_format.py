@@ -15,19 +15,20 @@ then writes them into the ``.xml``.
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QObject, Qt
-from PyQt5.QtWidgets import QAction, QMessageBox
+from PyQt5.QtWidgets import QAction, QMenu, QMessageBox, QWidget
 
 from ..errors import AnnotationFileError
 from ..history import parse_version, versions
+from ..model import LabelSet
 from ..relations_lost import RelationsLost, compare, restore_relations
 from ..yolo_folder import kept_as
+from .document import AnnotationDocument
+from .panels.files_panel import FileListModel
 from .restore_commands import ReplaceAnnotation
-
-if TYPE_CHECKING:
-    from .main_window import MainWindow
+from .services import StatusReporter
+from .session import Session
 
 YOLO = "yolo"
 
@@ -35,12 +36,18 @@ YOLO = "yolo"
 class YoloFormat(QObject):
     """The menu toggle (beside the reference-format one) and the once-per-folder note."""
 
-    def __init__(self, w: MainWindow) -> None:
-        super().__init__(w)
-        self.w = w
+    def __init__(self, parent: QWidget, session: Session, doc: AnnotationDocument,
+                 files: FileListModel, labels: LabelSet, status: StatusReporter,
+                 file_menu: QMenu, after: QAction, edit_menu: QMenu) -> None:
+        """The toggle goes into ``file_menu`` right after ``after`` (the reference-format
+        toggle), the restore command at the end of ``edit_menu``."""
+        super().__init__(parent)
+        self.parent_widget = parent
+        self.session, self.doc, self.files, self.labels = session, doc, files, labels
+        self.status = status
         self.told: set[str] = set()  # image folders whose YOLO losses were explained
         self.box: QMessageBox | None = None
-        self.action = QAction("Save in &YOLO Format (boxes only)", w)
+        self.action = QAction("Save in &YOLO Format (boxes only)", parent)
         self.action.setCheckable(True)
         self.action.setObjectName("yolo_format")
         self.action.setToolTip("Save this image folder as LabelImg's YOLO <stem>.txt + "
@@ -48,35 +55,26 @@ class YoloFormat(QObject):
                                "kept in the folder's history only. Off: VOC")
         self.action.toggled.connect(self._toggled)
         self.kept: RelationsLost | None = None  # the open frame's relations a YOLO save kept
-        self.restore = QAction("Restore Relations Kept by a &YOLO Save", w)
+        self.restore = QAction("Restore Relations Kept by a &YOLO Save", parent)
         self.restore.setObjectName("restore_yolo_kept")
         self.restore.setEnabled(False)
         self.restore.triggered.connect(self._restore_clicked)
-        w.acts.menu("edit").addAction(self.restore)
-        w.doc.reset.connect(self._opened)
-        menu = w.acts.menu("file")
-        entries = menu.actions()
-        after = entries.index(w.acts.reference_format) + 1
-        menu.insertAction(entries[after] if after < len(entries) else None, self.action)
-        self.sync()
+        edit_menu.addAction(self.restore)
+        doc.reset.connect(self._opened)
+        entries = file_menu.actions()
+        at = entries.index(after) + 1
+        file_menu.insertAction(entries[at] if at < len(entries) else None, self.action)
+        session.attach_format_toggle(self.action, YOLO)
 
     def _toggled(self, on: bool) -> None:
-        self.w.session.set_save_format(YOLO if on else "voc")
-
-    def sync(self) -> None:
-        """The toggle shows the open folder's format (called whenever the session shows)."""
-        dataset = self.w.dataset
-        self.action.blockSignals(True)
-        self.action.setChecked(dataset is not None and dataset.save_format == YOLO)
-        self.action.setEnabled(dataset is not None)
-        self.action.blockSignals(False)
+        self.session.set_save_format(YOLO if on else "voc")
 
     def _opened(self) -> None:
         """A frame read from a ``.txt`` without relations, whose YOLO save kept some that
         join boxes still there: say so, and offer them back."""
         self.kept = None
         self.restore.setEnabled(False)
-        doc, dataset = self.w.doc, self.w.dataset
+        doc, dataset = self.doc, self.session.dataset
         path = doc.source_path
         if dataset is None or doc.ann is None or doc.ann.relations or not doc.name \
                 or not path or not path.lower().endswith(".txt"):
@@ -90,19 +88,18 @@ class YoloFormat(QObject):
         except AnnotationFileError:
             return  # an unreadable kept version is no offer
         self.kept = compare(doc.ann, previous, kept[0])
-        bar = self.w.statusBar()
-        if self.kept is None or bar is None:
+        if self.kept is None:
             return
         self.restore.setEnabled(not doc.read_only)
         n = len(self.kept.restorable)
         if dataset.save_format == YOLO:
-            bar.showMessage(
+            self.status.message(
                 f"{os.path.basename(path)}: {n} relation(s) of this image are kept in the "
                 f"history as {os.path.basename(xml)} (`labelimg-rel history {xml} --restore "
                 f"{kept[0].index}` writes them back as VOC; Edit menu: restore them here)",
                 15000)
         else:
-            bar.showMessage(
+            self.status.message(
                 f"{os.path.basename(path)}: {n} relation(s) its YOLO save kept in the history "
                 "can come back (Edit → Restore Relations Kept by a YOLO Save; Ctrl+S then "
                 f"writes them into {os.path.basename(dataset.save_path(doc.name))})", 15000)
@@ -112,15 +109,13 @@ class YoloFormat(QObject):
 
     def restore_kept(self) -> bool:
         """Put the kept relations back onto the open frame's boxes: one undo step."""
-        doc, kept = self.w.doc, self.kept
+        doc, kept = self.doc, self.kept
         if kept is None or doc.ann is None or doc.read_only:
             return False
         n = len(kept.restorable)
         doc.push(ReplaceAnnotation(doc, restore_relations(doc.ann, kept),
                                    f"Restore {n} relations kept by a YOLO save"))
-        bar = self.w.statusBar()
-        if bar is not None:
-            bar.showMessage(f"Restored {n} relation(s) from version #{kept.version.index}: "
+        self.status.message(f"Restored {n} relation(s) from version #{kept.version.index}: "
                             "Ctrl+S writes them, Ctrl+Z undoes", 10000)
         return True
 
@@ -128,11 +123,11 @@ class YoloFormat(QObject):
         """After a YOLO save that kept something in the history: the Files list shows what the
         file holds; once per image folder, say what was kept, where, and how to have it back
         (the status bar says it on every save)."""
-        dataset, name = self.w.dataset, self.w.current
+        dataset, name = self.session.dataset, self.doc.name or None
         if dataset is None or dataset.save_format != YOLO or name is None:
             return
         # The Files list counts what the .txt holds, not the document's relations.
-        self.w.files_panel.model.set_info(name, dataset.info(name, self.w.labels))
+        self.files.set_info(name, dataset.info(name, self.labels))
         folder = os.path.abspath(dataset.image_dir)
         if folder in self.told:
             return
@@ -140,9 +135,9 @@ class YoloFormat(QObject):
         if self.box is not None:
             self.box.close()
         box = self.box = QMessageBox(
-            QMessageBox.Information, "Saved as YOLO: boxes only",
+            QMessageBox.Icon.Information, "Saved as YOLO: boxes only",
             f"{os.path.basename(path)} holds the boxes and labels; YOLO has no place for:",
-            QMessageBox.Ok, self.w)
+            QMessageBox.StandardButton.Ok, self.parent_widget)
         held = [loss for loss in losses if not loss.startswith("kept in")]
         box.setInformativeText(
             "\n".join(f"• {loss}" for loss in held)
@@ -156,7 +151,3 @@ class YoloFormat(QObject):
         box.setWindowModality(Qt.WindowModality.NonModal)
         box.finished.connect(lambda _r: setattr(self, "box", None))
         box.show()
-
-
-def install_yolo_format(w: MainWindow) -> YoloFormat:
-    return YoloFormat(w)

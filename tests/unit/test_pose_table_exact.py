@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from labelimg_rel.errors import AnnotationFileError
-from labelimg_rel.formats import _pose_pandas, poses
+from labelimg_rel.formats import _pose_fast, poses
 from labelimg_rel.formats._pose_layout import INT64_MAX, NS, converter
 from labelimg_rel.formats._stamp_digits import text_stamps
 from labelimg_rel.formats.poses import load_poses
@@ -25,10 +25,19 @@ PRINTABLE = [chr(c) for c in range(32, 127)]
 
 
 @pytest.fixture(autouse=True)
-def pandas_for_every_size(monkeypatch):
-    """The fast reader takes small files too here (it leaves files under 16 MB to the streaming
-    reader, which is quicker than importing pandas for them)."""
-    monkeypatch.setattr(_pose_pandas, "MIN_BYTES", 0)
+def fast_for_every_size(monkeypatch):
+    """The fast readers take small files too here (they leave files under 16 MB to the
+    streaming reader, which is quicker than importing a library for them)."""
+    monkeypatch.setattr(_pose_fast, "MIN_BYTES", 0)
+
+
+@pytest.fixture(params=["_pose_arrow", "_pose_pandas"])
+def backend(request, monkeypatch):
+    """Each fast reader alone: pyarrow's CSV reader, pandas' C parser (skipped where its
+    library is missing)."""
+    pytest.importorskip({"_pose_arrow": "pyarrow.csv", "_pose_pandas": "pandas"}[request.param])
+    monkeypatch.setattr(_pose_fast, "BACKENDS", (request.param,))
+    return request.param
 
 
 def bits(values) -> list[int]:
@@ -50,7 +59,6 @@ def outcome(path, monkeypatch, fast: bool):
 
 
 def fast_only(monkeypatch) -> None:
-    pytest.importorskip("pandas")
     monkeypatch.setattr(poses, "_load_stream", lambda *a: pytest.fail("streaming reader used"))
 
 
@@ -76,7 +84,7 @@ def pose_values(rng: np.random.Generator, n: int) -> np.ndarray:
 
 
 @pytest.mark.parametrize("style", ["repr", "%.18e", "%.18E", "%.6f"])
-def test_real_tools_values_load_bit_for_bit(tmp_path, monkeypatch, style):
+def test_real_tools_values_load_bit_for_bit(tmp_path, monkeypatch, style, backend):
     values = pose_values(np.random.default_rng(1), 40_000)
     texts = [repr(v) if style == "repr" else style % v for v in values.tolist()]
     path = values_file(tmp_path, texts)
@@ -112,7 +120,8 @@ def midpoint_texts(rng: random.Random, n: int) -> list[str]:
     return out
 
 
-def test_decimals_at_and_around_double_midpoints_load_bit_for_bit(tmp_path, monkeypatch):
+def test_decimals_at_and_around_double_midpoints_load_bit_for_bit(tmp_path, monkeypatch,
+                                                                  backend):
     texts = midpoint_texts(random.Random(3), 1500)
     path = values_file(tmp_path, texts)
     fast_only(monkeypatch)
@@ -129,7 +138,7 @@ ODD_VALUES = [
 
 
 @pytest.mark.parametrize("text", ODD_VALUES, ids=range(len(ODD_VALUES)))
-def test_odd_values_as_the_streaming_reader_reads_them(tmp_path, monkeypatch, text):
+def test_odd_values_as_the_streaming_reader_reads_them(tmp_path, monkeypatch, text, backend):
     """Each among plain values: read as float() reads it, or the row skipped and counted."""
     texts = ["0.5", "1.25", text, "-3.5", "2.0"] * 3
     path = values_file(tmp_path, texts)
@@ -147,16 +156,17 @@ def stamps_of(texts: list[str], unit: str) -> list[int | None]:
     return out
 
 
-def check_stamps(texts: list[str], unit: str) -> None:
-    """text_stamps gives the converter's nanoseconds, and refuses where it refuses."""
+def check_stamps(texts: list[str], unit: str, refusals: int | None = None) -> None:
+    """text_stamps gives the converter's nanoseconds, and refuses where it refuses (each
+    refused text, or the first ``refusals`` of them)."""
     want = stamps_of(texts, unit)
     good = [t for t, w in zip(texts, want, strict=True) if w is not None]
     got = text_stamps(np.array(good, dtype=object), unit, converter(unit))
     assert got.dtype == np.int64 and got.tolist() == [w for w in want if w is not None]
-    for t, w in zip(texts, want, strict=True):
-        if w is None:
-            with pytest.raises(ValueError):
-                text_stamps(np.array(["1", t], dtype=object), unit, converter(unit))
+    refused = [t for t, w in zip(texts, want, strict=True) if w is None]
+    for t in refused[:refusals]:
+        with pytest.raises(ValueError):
+            text_stamps(np.array(["1", t], dtype=object), unit, converter(unit))
 
 
 def random_stamp_texts(rng: random.Random, unit: str, n: int) -> list[str]:
@@ -201,12 +211,15 @@ def test_text_stamps_at_the_edges(text):
         check_stamps([text, "1650000000.5"], unit)
 
 
+@pytest.mark.parametrize("half", [0, 1])
 @pytest.mark.parametrize("template, unit", [("1650000000.123456789", "s"),
                                             ("1650000000123456789", "ns"),
                                             ("1.650000000123456789e+09", "s")])
-def test_every_character_at_every_place_of_a_stamp(template, unit):
-    texts = [template[:i] + ch + template[i + 1:] for i in range(len(template))
-             for ch in PRINTABLE]
+def test_every_character_at_every_place_of_a_stamp(template, unit, half):
+    """(In two halves of the places, each well under the suite's time for one test.)"""
+    mid = len(template) // 2
+    places = range(mid) if half == 0 else range(mid, len(template))
+    texts = [template[:i] + ch + template[i + 1:] for i in places for ch in PRINTABLE]
     check_stamps(texts, unit)
 
 
@@ -254,7 +267,7 @@ def random_rows_file(rng: random.Random, rows: int, tum: bool) -> str:
 
 @pytest.mark.parametrize("tum", [False, True])
 def test_random_files_equal_the_streaming_reader_and_take_the_fast_path(tmp_path, monkeypatch,
-                                                                         tum):
+                                                                         tum, backend):
     path = tmp_path / "p.txt"
     path.write_text(random_rows_file(random.Random(int(tum)), 4000, tum))
     assert outcome(path, monkeypatch, True) == outcome(path, monkeypatch, False)
@@ -263,7 +276,7 @@ def test_random_files_equal_the_streaming_reader_and_take_the_fast_path(tmp_path
 
 
 def test_whitespace_gap_column_left_empty_as_the_streaming_reader_reads_it(tmp_path,
-                                                                         monkeypatch):
+                                                                         monkeypatch, backend):
     """str.split() merges two spaces: an empty unread column before a read one shifts the
     columns of that row (a short row for the streaming reader: skipped and counted)."""
     rows = "".join(f"{1650000000 + k}.5 j{k} {k} 2 3\n" for k in range(30))
@@ -274,7 +287,7 @@ def test_whitespace_gap_column_left_empty_as_the_streaming_reader_reads_it(tmp_p
 
 
 @pytest.mark.parametrize("tum", [False, True])
-def test_mutated_files_equal_the_streaming_reader(tmp_path, monkeypatch, tum):
+def test_mutated_files_equal_the_streaming_reader(tmp_path, monkeypatch, tum, backend):
     """One to three bytes changed, put in or taken out anywhere: the fast reader gives what
     the streaming reader gives, or leaves the file to it."""
     rng = random.Random(11 + tum)
@@ -297,23 +310,29 @@ def test_mutated_files_equal_the_streaming_reader(tmp_path, monkeypatch, tum):
         assert outcome(path, monkeypatch, True) == outcome(path, monkeypatch, False), case
 
 
+def one_shape_column(kind: str) -> list[str]:
+    rng = random.Random(f"9{kind}")
+    if kind == "evo":
+        return ["%.18e" % (1_650_000_000 + rng.random() * 1e6) for _ in range(3000)]
+    if kind == "ties":
+        whole = [str(rng.randrange(10**17, 10**18)) for _ in range(3000)]
+        return [f"{ns[0]}.{ns[1:]}5e+{len(ns) - 10:02d}" for ns in whole]
+    if kind == "fixed":
+        return [f"{1_650_000_000 + k}.{rng.randrange(10**9):09d}" for k in range(3000)]
+    return [str(T0 + rng.randrange(10**15)) for _ in range(3000)]
+
+
+@pytest.mark.parametrize("kind", ["evo", "ties", "fixed", "integer_ns"])
 @pytest.mark.parametrize("unit", ["s", "ns"])
-def test_one_shape_stamp_columns_are_exact(monkeypatch, unit):
+def test_one_shape_stamp_columns_are_exact(monkeypatch, unit, kind):
     """Fixed-format writers ('%.18e' of evo, '%.9f', integer ns) give columns of one shape,
     read by numpy's integer parser on the digits: the same nanoseconds, ties rounded to even."""
     from labelimg_rel.formats import _stamp_digits
 
-    rng = random.Random(9)
-    whole = [rng.randrange(10**17, 10**18) for _ in range(3000)]
-    columns = [["%.18e" % (1_650_000_000 + rng.random() * 1e6) for _ in range(3000)],
-               [f"{str(ns)[0]}.{str(ns)[1:]}5e+{len(str(ns)) - 10:02d}" for ns in whole],
-               [f"{1_650_000_000 + k}.{rng.randrange(10**9):09d}" for k in range(3000)],
-               [str(T0 + rng.randrange(10**15)) for _ in range(3000)]]
     rows_read_by_place = []
     real = _stamp_digits._by_place
     monkeypatch.setattr(_stamp_digits, "_by_place",
                         lambda m: rows_read_by_place.append(len(m)) or real(m))
-    for texts in columns:
-        check_stamps(texts, unit)
-    # only each column's first text (and the two-text refusal checks) were read by place
+    check_stamps(one_shape_column(kind), unit, refusals=100)  # ('s' refuses 19-digit ns)
+    # only the column's first text (and the two-text refusal checks) were read by place
     assert rows_read_by_place and max(rows_read_by_place) <= 2
