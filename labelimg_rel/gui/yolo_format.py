@@ -26,8 +26,8 @@ from ..relations_lost import RelationsLost, compare, restore_relations
 from ..yolo_folder import kept_as
 from .document import AnnotationDocument
 from .panels.files_panel import FileListModel
+from .reporting import Reporter
 from .restore_commands import ReplaceAnnotation
-from .services import StatusReporter
 from .session import Session
 
 YOLO = "yolo"
@@ -37,7 +37,7 @@ class YoloFormat(QObject):
     """The menu toggle (beside the reference-format one) and the once-per-folder note."""
 
     def __init__(self, parent: QWidget, session: Session, doc: AnnotationDocument,
-                 files: FileListModel, labels: LabelSet, status: StatusReporter,
+                 files: FileListModel, labels: LabelSet, status: Reporter,
                  file_menu: QMenu, after: QAction, edit_menu: QMenu) -> None:
         """The toggle goes into ``file_menu`` right after ``after`` (the reference-format
         toggle), the restore command at the end of ``edit_menu``."""
