@@ -60,6 +60,8 @@ class SaveFlow:
         self.reload_image = reload_image
         self.last_warnings: list[str] = []  # the losses shown after the last save (tests)
         self.loss_box: QMessageBox | None = None
+        # A folder saved as YOLO: what its .txt could not hold is explained there (yolo_format).
+        self.explain_yolo: Callable[[str, list[str]], None] | None = None
 
     def _open(self) -> tuple[Dataset, ImageAnnotation, str] | None:
         """The folder, the annotation and the name being saved; None with nothing open."""
@@ -138,6 +140,10 @@ class SaveFlow:
         self.last_warnings = losses
         self.status.message(f"Saved; not kept in {os.path.basename(path)}: "
                             + "; ".join(losses), 15000)
+        ds = self.folder.dataset
+        if self.explain_yolo is not None and ds is not None and ds.save_format == "yolo":
+            self.explain_yolo(path, losses)  # kept in the history; explained once per folder
+            return
         if not any("boxes are labelled" in loss for loss in losses):
             return
         if self.loss_box is not None:

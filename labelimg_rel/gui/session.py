@@ -20,7 +20,7 @@ from PyQt5.QtCore import QSize, Qt
 from PyQt5.QtGui import QResizeEvent
 from PyQt5.QtWidgets import QAction, QLabel, QSizePolicy
 
-from ..dataset import SAVE_FORMATS, Dataset, FileStamp
+from ..dataset import FOLDER_FORMATS, Dataset, FileStamp
 from ..errors import AnnotationFileError
 from .document import AnnotationDocument
 from .panels.files_panel import FileListModel
@@ -29,7 +29,9 @@ from .reporting import Reporter
 from .settings import Preferences
 
 PART_WIDTH = 150  # px per path in the status bar: three fit beside the zoom at 1366x768
-FORMAT_NAMES = {"voc": "VOC + relations (.xml)", "reference": "reference JSON (.json)"}
+FORMAT_NAMES = {"voc": "VOC + relations (.xml)", "reference": "reference JSON (.json)",
+                "yolo": "YOLO, boxes only (.txt + classes.txt)"}
+FORMAT_WORDS = {"reference": "   Format: JSON", "yolo": "   Format: YOLO"}  # VOC needs no word
 
 
 class SessionLabel(QLabel):
@@ -61,7 +63,7 @@ class SessionLabel(QLabel):
         if camera:
             parts.append(("Camera", os.path.abspath(camera)))
         self._parts = parts
-        self._suffix = "   Format: JSON" if save_format != "voc" else ""  # VOC needs no word
+        self._suffix = FORMAT_WORDS.get(save_format, "")
         self._elide()
         self.setToolTip("\n".join(f"{title}: {value}" for title, value in parts)
                         + f"\nSave format: {FORMAT_NAMES.get(save_format, save_format)}")
@@ -125,13 +127,14 @@ class Session:
         self.poses_owner: str | None = None  # the image folder it was loaded for
         self.pose_pick: dict[str, str] = {}  # its bag topic/frame, if it is a bag
         self.camera_path: str | None = None  # the camera file in use (named in the label)
-        self.format_toggle: QAction | None = None  # File → Save in Reference JSON Format
+        # File → Save in Reference JSON Format / in YOLO Format, by the format each turns on.
+        self.format_toggles: dict[str, QAction] = {}
         self.label.show_session(None, None, None)
 
-    def attach_format_toggle(self, toggle: QAction) -> None:
-        """The menu toggle that shows the open folder's save format (its trigger calls
-        :meth:`set_save_format`)."""
-        self.format_toggle = toggle
+    def attach_format_toggle(self, toggle: QAction, save_format: str = "reference") -> None:
+        """A menu toggle that shows whether the open folder saves in ``save_format`` (its
+        trigger calls :meth:`set_save_format`)."""
+        self.format_toggles[save_format] = toggle
         self.show()
 
     def set_camera(self, path: str | None) -> None:
@@ -150,7 +153,7 @@ class Session:
     def save_format_for(self, image_dir: str) -> str:
         """The format this folder was last saved in ("voc" when never chosen)."""
         remembered = self.prefs.folder(image_dir).save_format
-        return remembered if remembered in SAVE_FORMATS else "voc"
+        return remembered if remembered in FOLDER_FORMATS else "voc"
 
     def dataset_for(self, image_dir: str, save_dir: str | None) -> Dataset:
         """The window's Dataset for ``image_dir``, saving in that folder's own format.
@@ -290,9 +293,8 @@ class Session:
         self.label.show_session(dataset.image_dir if dataset else None,
                                 dataset.save_dir if dataset else None, self.poses_path,
                                 save_format, self.camera_path)
-        toggle = self.format_toggle
-        if toggle is not None:
+        for fmt, toggle in self.format_toggles.items():
             toggle.blockSignals(True)
-            toggle.setChecked(save_format == "reference")
+            toggle.setChecked(save_format == fmt)
             toggle.setEnabled(dataset is not None)
             toggle.blockSignals(False)
