@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, QTimer, pyqtSignal
+from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, pyqtSignal
 from PyQt5.QtGui import QColor, QPen, QPixmap, QTransform
 from PyQt5.QtWidgets import (
     QGraphicsLineItem,
@@ -72,10 +72,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self.selectionChanged.connect(self._update_focus)
         self.layout_report = LayoutReport()
         self._layout_dirty = False
-        self._layout_timer = QTimer(self)
-        self._layout_timer.setSingleShot(True)
-        self._layout_timer.setInterval(0)
-        self._layout_timer.timeout.connect(self.ensure_layout)
+        self._layout_posted = False
         self.focus_box: int | None = None
         self.focus_only = False
         self._hover_box: int | None = None

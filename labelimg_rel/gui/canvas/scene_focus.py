@@ -7,8 +7,12 @@ the focused box (the one selected, else the one under the mouse) restyles the ar
 
 from __future__ import annotations
 
+from PyQt5.QtCore import QCoreApplication, QEvent, Qt
+
 from .arrows import RelationItem
 from .canvas_layout import LayoutReport, layout_canvas
+
+LAYOUT_EVENT = QEvent.Type(QEvent.registerEventType())
 
 
 class CanvasFocus:
@@ -16,17 +20,33 @@ class CanvasFocus:
 
     # ---- label and plate layout -----------------------------------------------------------
     def schedule_layout(self) -> None:
-        """Mark the layout stale; it is redone once when control returns to the event loop."""
+        """Mark the layout stale; it is redone once, before the next paint.
+
+        A posted event of high priority, not a zero timer: it goes ahead of the scene's own
+        queued processing of the items that changed (which paints the view), so the frame
+        shows the new layout. A zero timer ran after that paint, whose plates then moved: two
+        full paints per image switch, the second only to show the layout."""
         self._layout_dirty = True
         self.arrow_layer.invalidate()
-        if not self._layout_timer.isActive():
-            self._layout_timer.start()
+        if not self._layout_posted:
+            self._layout_posted = True
+            QCoreApplication.postEvent(self, QEvent(LAYOUT_EVENT), Qt.HighEventPriority)
+
+    def event(self, event: QEvent) -> bool:
+        if event.type() == LAYOUT_EVENT:
+            self._layout_posted = False
+            if self._layout_dirty:
+                self.ensure_layout()
+                # The items it moved: the scene processes them now, not after the frame it
+                # already has on its way (that would be a second paint of the same pixels).
+                QCoreApplication.sendPostedEvents(self, QEvent.MetaCall)
+            return True
+        return super().event(event)  # type: ignore[misc]  # QGraphicsScene's, via the MRO
 
     def ensure_layout(self) -> LayoutReport:
         """The current layout (computed now if stale): placed rects and hidden counts."""
         if self._layout_dirty:
             self._layout_dirty = False
-            self._layout_timer.stop()
             self.layout_report = layout_canvas(self)
             self.arrow_layer.invalidate()
             self.layout_changed.emit(self.layout_report)
