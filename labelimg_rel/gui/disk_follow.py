@@ -59,6 +59,7 @@ class DiskFollow(QObject):
         self.reloads = 0  # the open image was reloaded from disk this many times
         w.files_panel.model.modelReset.connect(self._dataset_changed)
         w.doc.reset.connect(self._image_opened)
+        w.doc.views_reset.connect(self._watch_image)  # the watch can wait for the frame
 
     @property
     def dataset(self) -> Dataset | None:
@@ -79,10 +80,14 @@ class DiskFollow(QObject):
         self.watch.watch([ds.image_dir, ds.save_dir])
 
     def _image_opened(self) -> None:
-        """Remember the file the open image was read from, and watch its names."""
-        doc, ds = self.w.doc, self.dataset
+        """Remember the file the open image was read from (its names are watched after the
+        new image's first frame: _watch_image)."""
+        doc = self.w.doc
         self._source = doc.source_path
         self._source_stamp = _stamp(doc.source_path)
+
+    def _watch_image(self) -> None:
+        doc, ds = self.w.doc, self.dataset
         if ds is not None and doc.name:
             self.watch.watch_files([ds.save_path(doc.name)]
                                    + ([doc.source_path] if doc.source_path else []))

@@ -14,13 +14,16 @@ with those edits on redo.
 from __future__ import annotations
 
 from collections import OrderedDict
+from collections.abc import Callable
 
-from PyQt5.QtCore import QObject, pyqtSignal
+from PyQt5.QtCore import QCoreApplication, QEvent, QObject, pyqtSignal
 from PyQt5.QtWidgets import QUndoCommand, QUndoGroup, QUndoStack
 
 from ..model import ImageAnnotation
 
 KEEP_STACKS = 50
+_INPUT = {QEvent.KeyPress, QEvent.ShortcutOverride, QEvent.MouseButtonPress,
+          QEvent.MouseButtonDblClick, QEvent.Wheel}
 UNKNOWN = object()  # no stamp given: the file's version is not known, nothing is kept
 
 
@@ -42,6 +45,10 @@ class AnnotationDocument(QObject):
     verified_changed = pyqtSignal(bool)
     read_only_changed = pyqtSignal(bool)
     edited = pyqtSignal()  # the undo stack moved (push, undo, redo); not emitted by load()
+    # After reset, for the views that may follow the canvas (the docks): at once, or once the
+    # new image's first frame is painted when the window sets ``defer_views``. An edit
+    # signal while it is pending sends it first, so no dock applies an edit to the last image.
+    views_reset = pyqtSignal()
 
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -54,6 +61,13 @@ class AnnotationDocument(QObject):
         self._stack = self._new_stack()
         self._kept: OrderedDict[str, tuple[ImageAnnotation, QUndoStack, object]] = OrderedDict()
         self._loading = False
+        self.defer_views: Callable[[Callable[[], None]], None] | None = None
+        self._views_pending = False
+        # Connected before any view: these run first, so a pending views_reset goes out
+        # before the edit reaches the docks.
+        for signal in (self.box_changed, self.box_removed, self.relation_changed,
+                       self.relation_removed, self.verified_changed, self.edited):
+            signal.connect(self.flush_views)
         self.undo_group.indexChanged.connect(self._index_changed)
 
     @property
@@ -121,9 +135,38 @@ class AnnotationDocument(QObject):
         finally:
             self._loading = False
         self.read_only_reason = read_only_reason
-        self.reset.emit()
+        self._reset()
         self.read_only_changed.emit(self.read_only)
         return restored
+
+    def _reset(self) -> None:
+        self.reset.emit()
+        if self.defer_views is None:
+            self._views_pending = False
+            self.views_reset.emit()
+        elif not self._views_pending:  # one views_reset for any number of loads before it
+            self._views_pending = True
+            self.defer_views(self.flush_views)
+            app = QCoreApplication.instance()
+            if app is not None:  # input waiting in the queue acts on current docks
+                app.installEventFilter(self)
+
+    def flush_views(self, *_args: object) -> None:
+        """Send the pending views_reset now (nothing when none is pending)."""
+        if self._views_pending:
+            self._views_pending = False
+            app = QCoreApplication.instance()
+            if app is not None:
+                app.removeEventFilter(self)
+            self.views_reset.emit()
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
+        """While views_reset is pending (only then is this installed): a key or click, e.g.
+        an arrow key in the matrix queued behind the D that opened this image, first brings
+        the docks to this image."""
+        if event.type() in _INPUT:
+            self.flush_views()
+        return False
 
     def unload(self) -> None:
         """No image is open (another folder was opened): the views show nothing."""
@@ -137,7 +180,7 @@ class AnnotationDocument(QObject):
             self._kept.clear()
         finally:
             self._loading = False
-        self.reset.emit()
+        self._reset()
         self.read_only_changed.emit(False)
 
     def allow_overwrite(self) -> None:

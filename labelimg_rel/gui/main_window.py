@@ -131,7 +131,8 @@ class MainWindow(QMainWindow):
     def _connect(self) -> None:
         self.doc.undo_group.cleanChanged.connect(lambda _clean: self._update_title())
         self.doc.edited.connect(lambda: self._after_edit(edited=True))
-        self.doc.reset.connect(self._after_edit)
+        self.doc.reset.connect(lambda: self._after_edit(docks=False))  # the canvas's part
+        self.doc.views_reset.connect(self._after_edit)  # and the docks', after its frame
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
         self.doc.verified_changed.connect(lambda _v: self._update_overlay())
         self.doc.read_only_changed.connect(lambda _v: self._update_overlay())
@@ -291,7 +292,14 @@ class MainWindow(QMainWindow):
             self.statusBar().showMessage(self.files_panel.no_neighbour_text(delta), 5000)
             return
         previous = (self.doc.ann, self.current)
-        if self.open_image(target, delta) and delta == 1:
+        # Stepping is what an annotator repeats thousands of times: the docks follow once
+        # the new frame is painted (a held key skips the frames nobody reads).
+        self.doc.defer_views = self.view.after_paint
+        try:
+            opened = self.open_image(target, delta)
+        finally:
+            self.doc.defer_views = None
+        if opened and delta == 1:
             self.carry.offer(*previous)
 
     def choose_dir(self) -> None:
@@ -448,19 +456,23 @@ class MainWindow(QMainWindow):
             self.statusBar().showMessage("Editing allowed: saving will replace the unreadable "
                                          "file", 6000)
 
-    def _after_edit(self, edited: bool = False) -> None:
+    def _after_edit(self, edited: bool = False, docks: bool = True) -> None:
         """Every view follows the document after an edit, an undo or a redo (``edited``) as
-        after a load: the table, the issues, the Predicates header, the file list's counts."""
-        self.relations_panel.refresh()
+        after a load: the table, the issues, the Predicates header, the file list's counts.
+        ``docks=False``: only what the canvas shows (a new image's docks follow its frame)."""
+        if docks:
+            self.relations_panel.refresh()
         if self.doc.ann is not None:
             issues = review(self.doc.ann, self.labels, geometry=self.review_options.geometry,
                             effector=self.camera.effector_for_current())
-            self.issues_panel.set_issues(issues)
-            self.matrix_panel.model.set_issues(issues)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
-            if edited or self.doc.is_dirty():  # an undo back to the saved state too
-                self.flow.update_file_counts(issues)
-        self._update_pair()
+            if docks:
+                self.issues_panel.set_issues(issues)
+                self.matrix_panel.model.set_issues(issues)
+                if edited or self.doc.is_dirty():  # an undo back to the saved state too
+                    self.flow.update_file_counts(issues)
+        if docks:
+            self._update_pair()
         self._update_overlay()
         self._update_title()
 

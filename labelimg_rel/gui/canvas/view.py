@@ -259,6 +259,10 @@ class CanvasView(QGraphicsView):
         return zoom * self.devicePixelRatioF()
 
     def set_overlay(self, lines: list[str], colour: QColor | None = None) -> None:
+        """The corner info box; repainted only when it changed (it is set after every edit,
+        and a repaint of the canvas for the same text would be a second frame)."""
+        if lines == self.overlay_lines and (colour is None or colour == self.overlay_colour):
+            return
         self.overlay_lines = lines
         if colour is not None:
             self.overlay_colour = colour

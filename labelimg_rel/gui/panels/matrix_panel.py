@@ -66,7 +66,7 @@ class RelationMatrixModel(QAbstractTableModel):
         self._issues: dict[int, list[str]] = {}  # relation id -> issue messages
         self.predicates: Callable[[], list[str]] = list  # the numbered set (the legend's)
         self.suggestions.observe(self._suggestions_changed)
-        doc.reset.connect(self._new_image)
+        doc.views_reset.connect(self._new_image)  # after the canvas (document.defer_views)
         doc.box_changed.connect(self._box_changed)
         doc.box_removed.connect(lambda _bid: self.rebuild())
         doc.relation_changed.connect(self._relation_changed)

@@ -23,7 +23,7 @@ class ObjectsPanel(QWidget):
         layout.addWidget(self.list)
         self.list.itemChanged.connect(self._item_changed)
         self.list.itemClicked.connect(lambda item: self.box_clicked.emit(item.data(Qt.UserRole)))
-        doc.reset.connect(self.refresh)
+        doc.views_reset.connect(self.refresh)  # after the canvas (document.defer_views)
         doc.box_changed.connect(self.refresh)
         doc.box_removed.connect(self.refresh)
         self.visibility.observe(self._visibility_changed)
