@@ -15,7 +15,8 @@ from PyQt5.QtCore import QRectF
 
 from .arrows import LABEL_LIMIT, RelationItem
 from .items import Plate
-from .plate_layout import Rect, place_labels, place_plates
+from .plate_layout import Rect
+from .plate_state import PlateState
 
 if TYPE_CHECKING:
     from .scene import AnnotationScene
@@ -34,6 +35,8 @@ class LayoutReport:
     hidden_labels: int = 0
     short_labels: int = 0
     dense: bool = False  # too many arrows: plates only for selected / hovered ones
+    placed_labels: int = 0  # how many this run placed (0: a remembered state; an edit: few)
+    placed_plates: int = 0
 
     def all_rects(self) -> list[QRectF]:
         return [*self.label_rects.values(), *self.plate_rects.values(),
@@ -51,8 +54,11 @@ def _rect(r: QRectF) -> Rect:
     return (r.left(), r.top(), r.right(), r.bottom())
 
 
-def layout_canvas(scene: AnnotationScene) -> LayoutReport:
-    """Place every visible label and plate of ``scene`` at its current zoom."""
+def layout_canvas(scene: AnnotationScene, state: PlateState | None = None) -> LayoutReport:
+    """Place every visible label and plate of ``scene`` at its current zoom. With ``state``
+    (the scene keeps one), a remembered state is reused and an edit places only what changed
+    (plate_state.py); without, everything is placed anew."""
+    state = state if state is not None else PlateState()
     report = LayoutReport()
     s = scene.view_scale if scene.view_scale > 0 else 1.0
     pad = GAP_PX / s
@@ -61,12 +67,31 @@ def layout_canvas(scene: AnnotationScene) -> LayoutReport:
     selected = set(scene.selected_box_ids())
     boxes = sorted((b for b in scene.boxes.values() if b.isVisible()),
                    key=lambda b: (b.box_id not in selected, b.box_id))
-    sizes = [Plate.measure(b.full_text) for b in boxes]
-    shorts = [Plate.measure(b.short_text()) for b in boxes]
-    labels = place_labels([_rect(b.scene_rect_now()) for b in boxes],
-                          [(w / s, h / s) for w, h in sizes],
-                          [(w / s, h / s) for w, h in shorts], bounds, pad)
-    for box, rect, short in zip(boxes, labels.rects, labels.short, strict=True):
+    label_inputs = []
+    for b in boxes:
+        w, h = Plate.measure(b.full_text)
+        sw, sh = Plate.measure(b.short_text())
+        label_inputs.append((b.box_id, (_rect(b.scene_rect_now()), (w / s, h / s),
+                                        (sw / s, sh / s))))
+    arrows = [a for a in scene.all_arrows() if a.isVisible()]
+    report.dense = len(arrows) > LABEL_LIMIT
+
+    def priority(a: RelationItem) -> tuple:
+        # Selected, then flagged, then focused arrows first; short arrows (fewest spots) next.
+        return (not a.isSelected(), not (a.flagged or a.in_issue), a.role not in ("out", "in"),
+                a.line().length(), a.relation_id)
+
+    if report.dense:
+        arrows = []
+    arrows.sort(key=priority)
+    plate_inputs = [(a.relation_id, ((a.line().x1(), a.line().y1(), a.line().x2(),
+                                      a.line().y2()),
+                                     (a.tag.rect.width() / s, a.tag.rect.height() / s)))
+                    for a in arrows]
+    placed = state.layout(label_inputs, plate_inputs, bounds, pad)
+    report.placed_labels, report.placed_plates = placed.placed_labels, placed.placed_plates
+    for box in boxes:
+        rect, short = placed.labels[box.box_id]
         box.place_label(rect, short)
         if rect is None:
             report.hidden_labels += 1
@@ -74,24 +99,12 @@ def layout_canvas(scene: AnnotationScene) -> LayoutReport:
             report.label_rects[box.box_id] = QRectF(rect[0], rect[1], rect[2] - rect[0],
                                                     rect[3] - rect[1])
             report.short_labels += short
-    arrows = [a for a in scene.all_arrows() if a.isVisible()]
-    if len(arrows) > LABEL_LIMIT:
-        report.dense = True
+    if report.dense:
         for arrow in scene.all_arrows():
             arrow.clear_placement()
         return report
-
-    def priority(a: RelationItem) -> tuple:
-        # Selected, then flagged, then focused arrows first; short arrows (fewest spots) next.
-        return (not a.isSelected(), not (a.flagged or a.in_issue), a.role not in ("out", "in"),
-                a.line().length(), a.relation_id)
-
-    arrows.sort(key=priority)
-    placed = place_plates([(a.line().x1(), a.line().y1(), a.line().x2(), a.line().y2())
-                           for a in arrows],
-                          [(a.tag.rect.width() / s, a.tag.rect.height() / s) for a in arrows],
-                          list(labels_rects(labels.rects)), bounds, pad)
-    for arrow, rect in zip(arrows, placed, strict=True):
+    for arrow in arrows:
+        rect = placed.plates[arrow.relation_id]
         q = None if rect is None else QRectF(rect[0], rect[1], rect[2] - rect[0],
                                              rect[3] - rect[1])
         arrow.set_placement(q)
@@ -105,7 +118,3 @@ def layout_canvas(scene: AnnotationScene) -> LayoutReport:
         if not arrow.isVisible():
             arrow.clear_placement()
     return report
-
-
-def labels_rects(rects: list[Rect | None]) -> list[Rect]:
-    return [r for r in rects if r is not None]

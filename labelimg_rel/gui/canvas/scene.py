@@ -29,6 +29,7 @@ from ..document import AnnotationDocument
 from .arrows import ArrowLayer, RelationItem
 from .canvas_layout import LayoutReport
 from .items import BoxItem, label_colour
+from .plate_state import PlateState
 from .scene_focus import CanvasFocus
 
 MIN_BOX_PX = 3
@@ -73,6 +74,7 @@ class AnnotationScene(CanvasFocus, QGraphicsScene):
         self.layout_report = LayoutReport()
         self._layout_dirty = False
         self._layout_posted = False
+        self._plate_state = PlateState()  # this canvas's layouts, kept across runs
         self.focus_box: int | None = None
         self.focus_only = False
         self._hover_box: int | None = None

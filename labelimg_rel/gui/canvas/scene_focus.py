@@ -47,7 +47,7 @@ class CanvasFocus:
         """The current layout (computed now if stale): placed rects and hidden counts."""
         if self._layout_dirty:
             self._layout_dirty = False
-            self.layout_report = layout_canvas(self)
+            self.layout_report = layout_canvas(self, self._plate_state)
             self.arrow_layer.invalidate()
             self.layout_changed.emit(self.layout_report)
         return self.layout_report

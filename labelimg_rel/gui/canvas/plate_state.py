@@ -1,0 +1,204 @@
+"""The plate layout kept between runs: remembered per annotation state, redone only where the
+inputs changed. Pure geometry, no Qt (plate_layout.py places; this decides what to place).
+
+A full layout of a frame is greedy and order-dependent (plate_layout.py), so it costs every
+plate's candidates on every run. Two things make most runs cheaper:
+
+- **Remembered states.** The result is kept for the last CACHE_STATES input sets (box rects,
+  label and plate sizes, arrow segments, order, zoom): stepping back to an image, or undoing
+  back to a state, takes its layout as it was, without placing anything.
+- **Edits.** When the bounds and zoom are the same and only some boxes or arrows changed, only
+  those are placed again: the labels of changed boxes (among the other labels, as in a full
+  layout), then the plates of changed arrows, plates a moved label now covers, and plates that
+  had no room (a removal may have made some), in the order given. Every other plate keeps its
+  spot, so a reviewer's eye finds it where it was. No two rects overlap either way.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Hashable, Sequence
+from dataclasses import dataclass, field
+
+from .plate_layout import (
+    Rect,
+    Segment,
+    _candidates,
+    _grown,
+    inside,
+    label_candidates,
+    overlaps,
+    place_labels,
+    place_plates,
+)
+
+CACHE_STATES = 64
+_MISSING = object()
+Key = Hashable
+LabelInput = tuple[Rect, tuple[float, float], tuple[float, float]]  # box, size, short size
+PlateInput = tuple[Segment, tuple[float, float]]  # arrow, plate size
+
+
+@dataclass
+class Placement:
+    """Where each label (box key -> rect, short) and plate (arrow key -> rect) went; None:
+    no room. ``placed``: how many labels and plates this run actually placed (0 when the
+    state was remembered): what tests count."""
+
+    labels: dict[Key, tuple[Rect | None, bool]] = field(default_factory=dict)
+    plates: dict[Key, Rect | None] = field(default_factory=dict)
+    placed_labels: int = 0
+    placed_plates: int = 0
+
+
+class _Grid:
+    """A uniform grid of keyed rectangles with removal (plate_layout.RectIndex has none)."""
+
+    def __init__(self, cell: float) -> None:
+        self.cell = max(cell, 1e-6)
+        self._cells: dict[tuple[int, int], dict[Key, Rect]] = {}
+
+    def _keys(self, r: Rect) -> list[tuple[int, int]]:
+        c = self.cell
+        return [(i, j) for i in range(int(r[0] // c), int(r[2] // c) + 1)
+                for j in range(int(r[1] // c), int(r[3] // c) + 1)]
+
+    def add(self, key: Key, r: Rect) -> None:
+        for k in self._keys(r):
+            self._cells.setdefault(k, {})[key] = r
+
+    def remove(self, key: Key, r: Rect) -> None:
+        for k in self._keys(r):
+            cell = self._cells.get(k)
+            if cell is not None:
+                cell.pop(key, None)
+
+    def hits(self, r: Rect) -> bool:
+        return any(overlaps(r, other) for k in self._keys(r)
+                   for other in self._cells.get(k, {}).values())
+
+    def hit_keys(self, r: Rect) -> set[Key]:
+        return {key for k in self._keys(r) for key, other in self._cells.get(k, {}).items()
+                if overlaps(r, other)}
+
+
+class PlateState:
+    """One canvas's layout across runs (see the module docstring)."""
+
+    def __init__(self) -> None:
+        self._remembered: OrderedDict[Hashable, Placement] = OrderedDict()
+        self._frame: tuple[Rect | None, float] | None = None  # bounds and pad of the last run
+        self._labels_in: dict[Key, LabelInput] = {}
+        self._plates_in: dict[Key, PlateInput] = {}
+        self._out = Placement()
+
+    def layout(self, labels: Sequence[tuple[Key, LabelInput]],
+               plates: Sequence[tuple[Key, PlateInput]], bounds: Rect | None,
+               pad: float) -> Placement:
+        """Labels then plates, each list in priority order; see the module docstring."""
+        state = (bounds, pad, tuple(labels), tuple(plates))
+        known = self._remembered.get(state)
+        if known is not None:
+            self._remembered.move_to_end(state)
+            out = Placement(dict(known.labels), dict(known.plates))
+        elif self._frame == (bounds, pad) and self._same_order(labels, self._labels_in) \
+                and self._same_order(plates, self._plates_in):
+            out = self._update(labels, plates, bounds, pad)
+        else:
+            out = self._full(labels, plates, bounds, pad)
+        self._frame = (bounds, pad)
+        self._labels_in, self._plates_in = dict(labels), dict(plates)
+        self._out = out
+        if known is None:
+            self._remembered[state] = Placement(dict(out.labels), dict(out.plates))
+            while len(self._remembered) > CACHE_STATES:
+                self._remembered.popitem(last=False)
+        return out
+
+    @staticmethod
+    def _same_order(given: Sequence[tuple[Key, object]], before: dict[Key, object]) -> bool:
+        """The unchanged entries come in the order they came last time (the previous dict's
+        order). Else the priorities moved (a selection, a focused box): a full layout, as
+        the order decides who gets the good spots."""
+        same = [key for key, value in given if before.get(key, _MISSING) == value]
+        kept = set(same)
+        return same == [key for key in before if key in kept]
+
+    @staticmethod
+    def _full(labels: Sequence[tuple[Key, LabelInput]],
+              plates: Sequence[tuple[Key, PlateInput]], bounds: Rect | None,
+              pad: float) -> Placement:
+        got = place_labels([b for _, (b, _s, _ss) in labels], [s for _, (_b, s, _ss) in labels],
+                           [ss for _, (_b, _s, ss) in labels], bounds, pad)
+        out = Placement(placed_labels=len(labels), placed_plates=len(plates))
+        for (key, _), rect, short in zip(labels, got.rects, got.short, strict=True):
+            out.labels[key] = (rect, short)
+        placed = place_plates([seg for _, (seg, _s) in plates], [s for _, (_seg, s) in plates],
+                              [r for r in got.rects if r is not None], bounds, pad)
+        for (key, _), rect in zip(plates, placed, strict=True):
+            out.plates[key] = rect
+        return out
+
+    def _update(self, labels: Sequence[tuple[Key, LabelInput]],
+                plates: Sequence[tuple[Key, PlateInput]], bounds: Rect | None,
+                pad: float) -> Placement:
+        old = self._out
+        sizes = [s for _, (_b, s, _ss) in labels] + [s for _, (_seg, s) in plates]
+        cell = max((max(s) for s in sizes), default=1.0) * 2
+        label_grid, plate_grid = _Grid(cell), _Grid(cell)
+        out = Placement()
+        moved_labels = []
+        for key, given in labels:
+            kept = old.labels.get(key)
+            if kept is not None and self._labels_in.get(key) == given:
+                out.labels[key] = kept
+                if kept[0] is not None:
+                    label_grid.add(key, kept[0])
+            else:
+                moved_labels.append((key, given))
+        for key, (box, size, short_size) in moved_labels:  # among the other labels, in order
+            out.labels[key] = self._place_label(key, box, size, short_size, label_grid, bounds,
+                                                pad)
+            out.placed_labels += 1
+        changed_labels = {key for key, _ in moved_labels}
+        kept_plates = {}
+        for key, given in plates:
+            rect = old.plates.get(key)
+            if rect is not None and self._plates_in.get(key) == given:
+                kept_plates[key] = rect
+                plate_grid.add(key, rect)
+        for key in changed_labels:  # a label's new spot wins over the plates kept there
+            rect = out.labels[key][0]
+            if rect is not None:
+                for hit in plate_grid.hit_keys(_grown(rect, pad)):
+                    plate_grid.remove(hit, kept_plates.pop(hit))
+        for key, (seg, (w, h)) in plates:
+            if key in kept_plates:
+                out.plates[key] = kept_plates[key]
+                continue
+            chosen = None
+            for cx, cy in _candidates(seg, w, h):
+                cand = (cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
+                grown = _grown(cand, pad)
+                if inside(cand, bounds) and not label_grid.hits(grown) \
+                        and not plate_grid.hits(grown):
+                    chosen = cand
+                    break
+            if chosen is not None:
+                plate_grid.add(key, chosen)
+            out.plates[key] = chosen
+            out.placed_plates += 1
+        return out
+
+    @staticmethod
+    def _place_label(key: Key, box: Rect, size: tuple[float, float],
+                     short_size: tuple[float, float], grid: _Grid, bounds: Rect | None,
+                     pad: float) -> tuple[Rect | None, bool]:
+        """place_labels' rule for one label: its first free corner, else shortened, else
+        hidden."""
+        for (w, h), short in ((size, False), (short_size, True)):
+            for cand in label_candidates(box, w, h):
+                if inside(cand, bounds) and not grid.hits(_grown(cand, pad)):
+                    grid.add(key, cand)
+                    return cand, short
+        return None, False
