@@ -14,7 +14,7 @@ with those edits on redo.
 from __future__ import annotations
 
 from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 from PyQt5.QtCore import QCoreApplication, QEvent, QObject, pyqtSignal
 from PyQt5.QtWidgets import QUndoCommand, QUndoGroup, QUndoStack
@@ -22,8 +22,8 @@ from PyQt5.QtWidgets import QUndoCommand, QUndoGroup, QUndoStack
 from ..model import ImageAnnotation
 
 KEEP_STACKS = 50
-_INPUT = {QEvent.KeyPress, QEvent.ShortcutOverride, QEvent.MouseButtonPress,
-          QEvent.MouseButtonDblClick, QEvent.Wheel}
+_INPUT = {QEvent.Type.KeyPress, QEvent.Type.ShortcutOverride, QEvent.Type.MouseButtonPress,
+          QEvent.Type.MouseButtonDblClick, QEvent.Type.Wheel}
 UNKNOWN = object()  # no stamp given: the file's version is not known, nothing is kept
 
 
@@ -160,11 +160,11 @@ class AnnotationDocument(QObject):
                 app.removeEventFilter(self)
             self.views_reset.emit()
 
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
+    def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
         """While views_reset is pending (only then is this installed): a key or click, e.g.
         an arrow key in the matrix queued behind the D that opened this image, first brings
         the docks to this image."""
-        if event.type() in _INPUT:
+        if event is not None and event.type() in _INPUT:
             self.flush_views()
         return False
 
@@ -203,7 +203,7 @@ class AnnotationDocument(QObject):
         self.undo_stack.push(command)
         return True
 
-    def push_all(self, text: str, commands: list[QUndoCommand]) -> bool:
+    def push_all(self, text: str, commands: Sequence[QUndoCommand]) -> bool:
         """Several commands as one undo step (one command is pushed as itself)."""
         if len(commands) == 1:
             return self.push(commands[0])

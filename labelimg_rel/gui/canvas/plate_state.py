@@ -17,7 +17,7 @@ plate's candidates on every run. Two things make most runs cheaper:
 from __future__ import annotations
 
 from collections import OrderedDict
-from collections.abc import Hashable, Sequence
+from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from .plate_layout import (
@@ -116,7 +116,7 @@ class PlateState:
         return out
 
     @staticmethod
-    def _same_order(given: Sequence[tuple[Key, object]], before: dict[Key, object]) -> bool:
+    def _same_order(given: Sequence[tuple[Key, object]], before: Mapping[Key, object]) -> bool:
         """The unchanged entries come in the order they came last time (the previous dict's
         order). Else the priorities moved (a selection, a focused box): a full layout, as
         the order decides who gets the good spots."""
@@ -162,9 +162,9 @@ class PlateState:
             out.placed_labels += 1
         changed_labels = {key for key, _ in moved_labels}
         kept_plates = {}
-        for key, given in plates:
+        for key, plate in plates:
             rect = old.plates.get(key)
-            if rect is not None and self._plates_in.get(key) == given:
+            if rect is not None and self._plates_in.get(key) == plate:
                 kept_plates[key] = rect
                 plate_grid.add(key, rect)
         for key in changed_labels:  # a label's new spot wins over the plates kept there

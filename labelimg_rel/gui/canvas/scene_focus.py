@@ -1,22 +1,48 @@
 """The canvas scene's layout and focus duties, kept apart from its gesture handling.
 
-A mixin of AnnotationScene (it uses the scene's boxes, arrows and timer): the box labels and
+A mixin of AnnotationScene (it uses the scene's boxes and arrows): the box labels and
 predicate plates are laid out again, coalesced, whenever something they depend on changed, and
 the focused box (the one selected, else the one under the mouse) restyles the arrows.
 """
 
 from __future__ import annotations
 
-from PyQt5.QtCore import QCoreApplication, QEvent, Qt
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, cast
 
-from .arrows import RelationItem
-from .canvas_layout import LayoutReport, layout_canvas
+from PyQt5.QtCore import QCoreApplication, QEvent, QObject, Qt, pyqtBoundSignal
+
+from .arrows import ArrowLayer, RelationItem
+from .canvas_layout import LayoutReport
+from .items import BoxItem
 
 LAYOUT_EVENT = QEvent.Type(QEvent.registerEventType())
 
 
 class CanvasFocus:
     """Layout scheduling and box focus for AnnotationScene."""
+
+    # Set by AnnotationScene, which this mixin serves (declared so both type-check).
+    arrow_layer: ArrowLayer
+    boxes: dict[int, BoxItem]
+    arrows: dict[int, RelationItem]
+    layout_report: LayoutReport
+    focus_box: int | None
+    focus_only: bool
+    _hover_box: int | None
+    _layout_dirty: bool
+    _layout_posted: bool
+
+    if TYPE_CHECKING:  # AnnotationScene's signals and methods
+        layout_changed: pyqtBoundSignal
+        focus_changed: pyqtBoundSignal
+
+        def _layout_now(self) -> LayoutReport: ...
+        def _all_arrows(self) -> list[RelationItem]: ...
+        def selected_box_ids(self) -> list[int]: ...
+        def selected_relation_ids(self) -> list[int]: ...
+        def select_only(self, box_ids: Iterable[int] = (),
+                        relation_ids: Iterable[int] = ()) -> None: ...
 
     # ---- label and plate layout -----------------------------------------------------------
     def schedule_layout(self) -> None:
@@ -30,24 +56,26 @@ class CanvasFocus:
         self.arrow_layer.invalidate()
         if not self._layout_posted:
             self._layout_posted = True
-            QCoreApplication.postEvent(self, QEvent(LAYOUT_EVENT), Qt.HighEventPriority)
+            QCoreApplication.postEvent(cast(QObject, self), QEvent(LAYOUT_EVENT),
+                                       Qt.EventPriority.HighEventPriority)
 
-    def event(self, event: QEvent) -> bool:
-        if event.type() == LAYOUT_EVENT:
-            self._layout_posted = False
-            if self._layout_dirty:
-                self.ensure_layout()
-                # The items it moved: the scene processes them now, not after the frame it
-                # already has on its way (that would be a second paint of the same pixels).
-                QCoreApplication.sendPostedEvents(self, QEvent.MetaCall)
-            return True
-        return super().event(event)  # type: ignore[misc]  # QGraphicsScene's, via the MRO
+    def _layout_event(self, event: QEvent) -> bool:
+        """The scene's event(): True if ``event`` was the layout's (and it ran)."""
+        if event.type() != LAYOUT_EVENT:
+            return False
+        self._layout_posted = False
+        if self._layout_dirty:
+            self.ensure_layout()
+            # The items it moved: the scene processes them now, not after the frame it
+            # already has on its way (that would be a second paint of the same pixels).
+            QCoreApplication.sendPostedEvents(cast(QObject, self), QEvent.Type.MetaCall)
+        return True
 
     def ensure_layout(self) -> LayoutReport:
         """The current layout (computed now if stale): placed rects and hidden counts."""
         if self._layout_dirty:
             self._layout_dirty = False
-            self.layout_report = layout_canvas(self, self._plate_state)
+            self.layout_report = self._layout_now()
             self.arrow_layer.invalidate()
             self.layout_changed.emit(self.layout_report)
         return self.layout_report
