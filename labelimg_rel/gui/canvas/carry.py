@@ -39,6 +39,7 @@ class CarryForward:
         self.source: str | None = None
         # The relations drawn between the carried boxes, by the ids the boxes get when added.
         self.relations: list[tuple[int, str, int]] = []
+        self._sequence: tuple[list[str], bool] | None = None  # (listing, looks like frames)
         self.preview = CarryPreview(w.scene, w.view)
         self.action = QAction("Carry Labels &Forward to Unlabelled Frames", w, checkable=True)
         self.action.setChecked(w.prefs.flag("carry_forward", True))
@@ -54,7 +55,11 @@ class CarryForward:
 
     def enabled(self) -> bool:
         ds = self.w.dataset
-        return self.action.isChecked() and ds is not None and looks_like_sequence(ds.images)
+        if not self.action.isChecked() or ds is None:
+            return False
+        if self._sequence is None or self._sequence[0] is not ds.images:  # once per listing
+            self._sequence = (ds.images, looks_like_sequence(ds.images))
+        return self._sequence[1]
 
     # ---- offering -------------------------------------------------------------------------
     def offer(self, previous: ImageAnnotation | None, previous_name: str | None) -> None:

@@ -167,7 +167,11 @@ class CanvasView(QGraphicsView):
         return self.transform().m11()
 
     def _zoomed(self) -> None:
-        self.scene().set_view_scale(self.zoom())
+        """Tell the scene the zoom, when it changed: a refit on each image switch (same size,
+        same fit) would restyle every item and lay the plates out for nothing."""
+        scene = self.scene()
+        if scene.view_scale != self.zoom():
+            scene.set_view_scale(self.zoom())
         self.zoom_changed.emit(self.zoom())
 
     def zoom_by(self, factor: float) -> None:
