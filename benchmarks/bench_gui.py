@@ -45,6 +45,7 @@ import time
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
+from gui_dense import measure_dense
 from PyQt5.QtCore import QCoreApplication, QEvent, QEventLoop, QObject, QSettings, Qt, QTimer
 from PyQt5.QtTest import QTest
 from PyQt5.QtWidgets import QApplication, QWidget
@@ -286,12 +287,31 @@ def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # n
     """Cold switches, far jumps and a held D on the open window (the same way each pass)."""
     names = window.dataset.images
     loader = window.loader
+    sharp_probe = PaintProbe(window.view.viewport())
+    wanted: dict[str, object] = {"name": None}
 
-    def show(action) -> float:  # noqa: ANN001
+    def full_image(name: str, _image: object, full: bool) -> None:
+        # After the window's own slot has put the full image on the canvas: its next paint
+        # is the sharp frame (a preview, when one came first, was not).
+        if full and name == wanted["name"]:
+            sharp_probe.arm()
+
+    loader.ready.connect(full_image)
+    sharp: list[float] = []
+
+    def show(action, target: str, sharp_out: list[float] | None = None) -> float:  # noqa: ANN001
+        """Key (or click) to the first pixels; with ``sharp_out``, also to the full image."""
+        wanted["name"] = target
+        sharp_probe.disarm()
         t = time.perf_counter()
         probe.disarm()  # armed by image_shown: a paint of the boxes alone does not count
         action()
-        return (until_painted(probe) - t) * 1e3
+        first = until_painted(probe)
+        if sharp_out is not None:
+            done = first if sharp_probe.painted() else until_painted(sharp_probe)
+            sharp_out.append((done - t) * 1e3)
+        wanted["name"] = None
+        return (first - t) * 1e3
 
     def step() -> None:
         if window.current == names[-1]:
@@ -299,16 +319,21 @@ def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # n
         else:
             window.step(1)
 
+    def next_name() -> str:
+        return names[0] if window.current == names[-1] else \
+            window.files_panel.neighbour(window.current, 1)
+
     cold = []
     for _ in range(switches):
         loader.settle()  # nothing in flight ...
         loader.clear()  # ... and nothing cached: the decode is paid in full
-        cold.append(show(step))
+        cold.append(show(step, next_name(), sharp))
     warm = []
     for _ in range(switches):
         loader.settle()  # the neighbours are prefetched by now
-        warm.append(show(step))
+        warm.append(show(step, next_name()))
     jumps = []
+    jump_sharp: list[float] = []
     view = window.files_panel.view
     proxy = window.files_panel.proxy
     for i in jump_targets(len(names), switches, seed):
@@ -316,7 +341,9 @@ def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # n
         loader.clear()  # a far image is never cached: an earlier pass may have left it there
         row = proxy.mapFromSource(window.files_panel.model.index(
             window.files_panel.model.row_of(names[i])))
-        jumps.append(show(lambda row=row: view.clicked.emit(row)))  # a click in the file list
+        jumps.append(show(lambda row=row: view.clicked.emit(row), names[i],  # a file-list click
+                          jump_sharp))
+    loader.ready.disconnect(full_image)
     # The held key starts from the first image, its neighbours prefetched.
     window.open_image(names[0])
     loader.settle()
@@ -334,12 +361,17 @@ def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # n
     held = hold_key(press, probe, min(hold_keys, len(names) - 1))
     loader.settle()
     return {"cold_switch_ms": round(statistics.median(cold), 1),
+            "cold_switch_sharp_ms": round(statistics.median(sharp), 1),
             "jump_ms": round(statistics.median(jumps), 1),
-            "prefetched_switch_ms": round(statistics.median(warm), 1), "held_key": held}
+            "jump_sharp_ms": round(statistics.median(jump_sharp), 1),
+            "prefetched_switch_ms": round(statistics.median(warm), 1),
+            "prefetched_switch_min_ms": round(min(warm), 1), "held_key": held,
+            "held_worst_ms": held["worst_ms"]}
 
 
 def measure_ours(app: QApplication, images: str, labels: str, hold_keys: int,
-                 compare: bool, switches: int = SWITCHES) -> dict[str, object]:
+                 compare: bool, switches: int = SWITCHES, dense_dir: str = "",
+                 dense_boxes: tuple[int, ...] = ()) -> dict[str, object]:
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
@@ -392,6 +424,9 @@ def measure_ours(app: QApplication, images: str, labels: str, hold_keys: int,
     out["review_scan_s"] = round((reviewed[0] if reviewed else time.perf_counter()) - t0, 2)
     out.update({"save_ms": round(statistics.median(saves), 2),
                 "paint_ms": round(statistics.median(paints), 1), "rss_mb": round(rss_mb(), 1)})
+    window.doc.mark_saved()
+    out["dense"] = [measure_dense(window, probe, os.path.join(dense_dir, f"dense_{n}"), n)
+                    for n in dense_boxes]
     window.acts.autosave.setChecked(False)
     window.doc.mark_saved()
     window.close()
@@ -558,7 +593,11 @@ def main() -> None:
     p.add_argument("--no-compare", action="store_true", help="skip the pass without previews")
     p.add_argument("--switches", type=int, default=SWITCHES,
                    help=f"cold switches, prefetched switches and jumps timed (default {SWITCHES})")
+    p.add_argument("--dense-boxes", default="10,30",
+                   help="box counts of the dense frames (G, Enter, undo, redo, Del), comma "
+                        "separated; empty: none (default 10,30: 90 and 870 relations)")
     a = p.parse_args()
+    dense = tuple(int(x) for x in a.dense_boxes.split(",") if x.strip())
     n = a.images or (1_000 if a.frames == "photo" else 20_000)
     root = os.path.join(a.dir, f"gui_{n}" if a.frames == "synthetic" else f"gui_photo_{n}")
     images, labels = generate(root, n, a.frames)
@@ -572,8 +611,9 @@ def main() -> None:
     result: dict[str, object] = {
         "images": n, "frames": a.frames, "mean_file_kb": round(mean_kb),
         "decoder": "simplejpeg" if image_loader.simplejpeg is not None else "qt",
-        "loadavg": [float(x) for x in open("/proc/loadavg").read().split()[:3]]}
-    result.update(measure_ours(app, images, labels, hold_keys, not a.no_compare, a.switches))
+        "loadavg": loadavg()}
+    result.update(measure_ours(app, images, labels, hold_keys, not a.no_compare, a.switches,
+                               os.path.join(a.dir, "dense"), dense))
     startup_runs = a.startup_runs
     if startup_runs:
         result["startup_s"] = measure_startup("ours", images, labels, startup_runs)
@@ -586,10 +626,43 @@ def main() -> None:
         if startup_runs:
             theirs["startup_s"] = measure_startup("labelimg", images, labels, startup_runs)
         result["labelimg"] = theirs
+        result["headline"] = headline(result, theirs)
         result["ratios"] = _ratios(result, theirs)
         if isinstance(result.get("no_preview"), dict):
             result["ratios_no_preview"] = _ratios(result["no_preview"], theirs)
+    result["loadavg_end"] = loadavg()
     print(json.dumps(result))
+
+
+def loadavg() -> list[float]:
+    with open("/proc/loadavg") as fh:
+        return [float(x) for x in fh.read().split()[:3]]
+
+
+def headline(ours: dict, theirs: dict) -> dict[str, object]:
+    """The like-for-like ratios (ours / LabelImg, below 1: we are faster). LabelImg decodes
+    the whole file on every D and has no prefetch, so its D is compared with our D onto a
+    frame not decoded yet, until the full-resolution image is on screen (not our preview,
+    not our prefetched D); a held key is the same key stream for both."""
+    pairs = {"d_to_sharp_frame": ("cold_switch_sharp_ms", "cold_switch_ms"),
+             "jump_to_sharp_frame": ("jump_sharp_ms", "jump_ms"),
+             "held_d_median": ("held_median", "held_median"),
+             "held_d_worst": ("held_worst", "held_worst"),
+             "save": ("save_ms", "save_ms")}
+
+    def figure(d: dict, key: str) -> float | None:
+        if key.startswith("held_"):
+            held = d.get("held_key")
+            return held.get(key[5:] + "_ms") if isinstance(held, dict) else None
+        value = d.get(key)
+        return value if isinstance(value, (int, float)) else None
+
+    out: dict[str, object] = {}
+    for name, (mine, theirs_key) in pairs.items():
+        a, b = figure(ours, mine), figure(theirs, theirs_key)
+        if a is not None and b:
+            out[name] = {"ours_ms": a, "labelimg_ms": b, "ratio": round(a / b, 3)}
+    return out
 
 
 def _ratios(ours: dict, theirs: dict) -> dict[str, float]:

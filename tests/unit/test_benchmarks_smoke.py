@@ -1,5 +1,6 @@
 """The benchmark scripts run end to end at a tiny size (their figures are not checked here)."""
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -33,11 +34,16 @@ def test_gui_benchmark_runs(tmp_path):
     running the benchmark at its defaults, not here."""
     out = subprocess.run([sys.executable, str(BENCH / "bench_gui.py"), "--images", "12",
                           "--dir", str(tmp_path), "--no-labelimg", "--hold-seconds", "0.2",
-                          "--startup-runs", "1", "--switches", "2"], capture_output=True,
-                         text=True, check=True, timeout=90).stdout  # under pytest.ini's 120 s
+                          "--startup-runs", "1", "--switches", "2", "--dense-boxes", "3"],
+                         capture_output=True, text=True, check=True,
+                         timeout=90).stdout  # under pytest.ini's 120 s
     assert '"images": 12' in out and '"frames": "photo"' in out and "paint_ms" in out
-    for figure in ("cold_switch_ms", "jump_ms", "held_key", "worst_ms", "startup_s"):
+    for figure in ("cold_switch_ms", "cold_switch_sharp_ms", "jump_sharp_ms", "held_key",
+                   "held_worst_ms", "startup_s", "loadavg_end"):
         assert figure in out
+    dense = json.loads(out)["dense"]
+    assert dense[0]["boxes"] == 3 and dense[0]["relations"] == 6
+    assert all(dense[0][f"{k}_ms"] > 0 for k in ("G", "Enter", "undo", "redo", "delete"))
 
 
 def test_relations_benchmark_runs():
