@@ -57,6 +57,14 @@ def annotation_snapshot(folders: Iterable[str], images: set[str] | None = None) 
     return out
 
 
+_Diff = tuple[Snapshot, set[str], set[str], bool]  # compared with, images seen, changed, new
+
+
+def _changed_paths(before: Snapshot, now: Snapshot) -> set[str]:
+    """Paths that appeared, vanished or changed between two snapshots."""
+    return {p for p in now.keys() | before.keys() if now.get(p) != before.get(p)}
+
+
 class FolderWatch(QObject):
     """Emits ``changed`` with the stems (file names without extension) whose annotation files
     differ from the last check."""
@@ -135,13 +143,18 @@ class FolderWatch(QObject):
             return
         self._busy = True
         folders, generation = list(self.folders), self._generation
+        before, seen = self.snapshot, self._images_seen  # replaced, never changed in place
 
         def scan() -> None:
             start = time.perf_counter()
             images: set[str] = set()
             snapshot = self._snapshot(folders, images)
+            # The comparison too (O(files): 30 ms for 20,000 on the GUI thread, every poll,
+            # was a stall in a held key): _got takes it when nothing replaced ``before``.
+            diff = (before, seen, _changed_paths(before, snapshot), images != seen)
             try:
-                self._scanned.emit((generation, snapshot, images, time.perf_counter() - start))
+                self._scanned.emit((generation, snapshot, images, time.perf_counter() - start,
+                                    diff))
             except RuntimeError:
                 pass  # the window was closed meanwhile: nobody to tell
 
@@ -153,13 +166,16 @@ class FolderWatch(QObject):
         first = annotation_snapshot(folders[:1], images)
         return {**first, **annotation_snapshot(folders[1:])}
 
-    def _got(self, payload: tuple[int, Snapshot, set[str], float]) -> None:
-        generation, snapshot, images, seconds = payload
+    def _got(self, payload: tuple[int, Snapshot, set[str], float, _Diff]) -> None:
+        generation, snapshot, images, seconds, (before, seen, paths, new_images) = payload
         if generation != self._generation:
             return
         self._busy = False
         self._poll.setInterval(max(self._poll_ms, int(seconds * 5000)))
-        self._apply(snapshot, images)
+        if before is self.snapshot and seen is self._images_seen:
+            self._apply(snapshot, images, (paths, new_images))
+        else:  # a check_now() came in between: compare with what it saw
+            self._apply(snapshot, images)
         if self._again:
             self._again = False
             self.check()
@@ -172,18 +188,23 @@ class FolderWatch(QObject):
         images: set[str] = set()
         return self._apply(self._snapshot(self.folders, images), images)
 
-    def _apply(self, now: Snapshot, images: set[str]) -> set[str]:
+    def _apply(self, now: Snapshot, images: set[str],
+               compared: tuple[set[str], bool] | None = None) -> set[str]:
+        """Take ``now`` as the folder's state and tell what changed; ``compared``: the
+        changed paths and whether the images differ, worked out already (in the scan
+        thread) against the current snapshot."""
         if self._files:  # a replaced file is a new inode: the watch must follow the name
             watched = set(self._watcher.files())
             missing = [p for p in self._files if p not in watched and os.path.exists(p)]
             if missing:
                 self._watcher.addPaths(missing)
         before, self.snapshot = self.snapshot, now
-        paths = {p for p in now.keys() | before.keys() if now.get(p) != before.get(p)}
+        paths, new_images = compared if compared is not None else \
+            (_changed_paths(before, now), images != self._images_seen)
         stems = {os.path.splitext(os.path.basename(p))[0] for p in paths}
         if stems:
             self.changed.emit(stems)
-        if images != self._images_seen:
+        if new_images:
             self._images_seen = images
             self.images_changed.emit(images - self.images, self.images - images)
         return stems
