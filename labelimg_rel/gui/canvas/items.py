@@ -201,6 +201,7 @@ class BoxItem(QGraphicsRectItem):
     CACHE_MIN_BOXES = 40
 
     def __init__(self, box_id: int, colour: QColor) -> None:
+        self._bounds: QRectF | None = None
         super().__init__()
         self.box_id = box_id
         flag = QGraphicsItem.GraphicsItemFlag
@@ -316,14 +317,23 @@ class BoxItem(QGraphicsRectItem):
         if scale > 0 and scale != self.view_scale:
             self.prepareGeometryChange()
             self.view_scale = scale
+            self._bounds = None
 
     def _corners(self) -> list[QPointF]:
         r = self.rect()
         return [r.topLeft(), r.topRight(), r.bottomRight(), r.bottomLeft()]
 
+    def setRect(self, *rect) -> None:  # type: ignore[override]  # noqa: N802, ANN002
+        super().setRect(*rect)  # asks for the old bounds first (prepareGeometryChange)
+        self._bounds = None
+
     def boundingRect(self) -> QRectF:  # noqa: N802 - room for the handles
-        m = HANDLE_PX / self.view_scale + 2
-        return self.rect().adjusted(-m, -m, m, m)
+        """Kept until the rect or the zoom changes: Qt asks for it several times per item and
+        paint (900 calls into Python per frame of 300 boxes)."""
+        if self._bounds is None:
+            m = HANDLE_PX / self.view_scale + 2
+            self._bounds = self.rect().adjusted(-m, -m, m, m)
+        return self._bounds
 
     def corner_at(self, local: QPointF) -> int | None:
         if not self.isSelected():
