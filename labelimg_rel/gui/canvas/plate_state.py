@@ -133,8 +133,11 @@ class PlateState:
         out = Placement(placed_labels=len(labels), placed_plates=len(plates))
         for (key, _), rect, short in zip(labels, got.rects, got.short, strict=True):
             out.labels[key] = (rect, short)
+        # No plate, no placing: with no plate sizes the grid's cells would be 2 scene units,
+        # and each box label alone filled hundreds of them.
         placed = place_plates([seg for _, (seg, _s) in plates], [s for _, (_seg, s) in plates],
-                              [r for r in got.rects if r is not None], bounds, pad)
+                              [r for r in got.rects if r is not None], bounds, pad) \
+            if plates else []
         for (key, _), rect in zip(plates, placed, strict=True):
             out.plates[key] = rect
         return out
