@@ -68,6 +68,7 @@ from .window_layout import (
     style_toolbar,
     whole_tab_titles,
 )
+from .yolo_format import YoloFormat
 
 APP_TITLE = "LabelImg-Rel"
 POSE_FILE_FILTER = ("Pose files and ROS bags (*.csv *.txt *.tum *.bag *.db3 *.mcap "
@@ -150,6 +151,10 @@ class MainWindow(QMainWindow):
         self.editor.inverse_completion = self.acts.inverse.isChecked()
         bind_autosave(self.acts.autosave, self.autosave)
         self.session.attach_format_toggle(self.acts.reference_format)
+        self.yolo_format = YoloFormat(  # File → Save in YOLO Format
+            self, self.session, self.doc, files, labels, self.status, self.acts.menu("file"),
+            self.acts.reference_format, self.acts.menu("edit"))
+        self.saver.explain_yolo = self.yolo_format.explain
         shared = build_shared_folder(self, self.doc, self.session, files, self.issues_panel,
                                      labels, self.status, self.reload_current,
                                      lambda: self.scene.drawing)
