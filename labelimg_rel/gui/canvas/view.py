@@ -167,7 +167,11 @@ class CanvasView(QGraphicsView):
         return self.transform().m11()
 
     def _zoomed(self) -> None:
-        self.scene().set_view_scale(self.zoom())
+        """Tell the scene the zoom, when it changed: a refit on each image switch (same size,
+        same fit) would restyle every item and lay the plates out for nothing."""
+        scene = self.scene()
+        if scene.view_scale != self.zoom():
+            scene.set_view_scale(self.zoom())
         self.zoom_changed.emit(self.zoom())
 
     def zoom_by(self, factor: float) -> None:
@@ -279,6 +283,10 @@ class CanvasView(QGraphicsView):
         return zoom * self.devicePixelRatioF()
 
     def set_overlay(self, lines: list[str], colour: QColor | None = None) -> None:
+        """The corner info box; repainted only when it changed (it is set after every edit,
+        and a repaint of the canvas for the same text would be a second frame)."""
+        if lines == self.overlay_lines and (colour is None or colour == self.overlay_colour):
+            return
         self.overlay_lines = lines
         if colour is not None:
             self.overlay_colour = colour

@@ -56,7 +56,7 @@ class RelationMatrixModel(QAbstractTableModel):
         self._issues: dict[int, list[str]] = {}  # relation id -> issue messages
         self.predicates: Callable[[], list[str]] = list  # the numbered set (the legend's)
         self.suggestions.observe(self._suggestions_changed)
-        doc.reset.connect(self._new_image)
+        doc.views_reset.connect(self._new_image)  # after the canvas (document.defer_views)
         doc.changed.connect(self._changed)
         self.rebuild()
 
