@@ -65,8 +65,8 @@ class CarryForward(QObject):
     def enabled(self, dataset: Dataset | None) -> bool:
         if not self.action.isChecked() or dataset is None:
             return False
-        if self._sequence is None or self._sequence[0] is not dataset.images:  # once a listing
-            self._sequence = (dataset.images, looks_like_sequence(dataset.images))
+        if self._sequence is None or self._sequence[0] is not dataset.images:  # per listing,
+            self._sequence = (dataset.images, looks_like_sequence(dataset.images))  # not D
         return self._sequence[1]
 
     # ---- offering -------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """The canvas scene's layout and focus duties, kept apart from its gesture handling.
 
-A mixin of AnnotationScene (it uses the scene's boxes, arrows and timer): the box labels and
+A mixin of AnnotationScene (it uses the scene's boxes and arrows): the box labels and
 predicate plates are laid out again, coalesced, whenever something they depend on changed, and
 the focused box (the one selected, else the one under the mouse) restyles the arrows.
 """
@@ -8,13 +8,15 @@ the focused box (the one selected, else the one under the mouse) restyles the ar
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
-from PyQt5.QtCore import QTimer, pyqtBoundSignal
+from PyQt5.QtCore import QCoreApplication, QEvent, QObject, Qt, pyqtBoundSignal
 
 from .arrows import ArrowLayer, RelationItem
 from .canvas_layout import LayoutReport
 from .items import BoxItem
+
+LAYOUT_EVENT = QEvent.Type(QEvent.registerEventType())
 
 
 class CanvasFocus:
@@ -29,7 +31,7 @@ class CanvasFocus:
     focus_only: bool
     _hover_box: int | None
     _layout_dirty: bool
-    _layout_timer: QTimer
+    _layout_posted: bool
 
     if TYPE_CHECKING:  # AnnotationScene's signals and methods
         layout_changed: pyqtBoundSignal
@@ -44,17 +46,35 @@ class CanvasFocus:
 
     # ---- label and plate layout -----------------------------------------------------------
     def schedule_layout(self) -> None:
-        """Mark the layout stale; it is redone once when control returns to the event loop."""
+        """Mark the layout stale; it is redone once, before the next paint.
+
+        A posted event of high priority, not a zero timer: it goes ahead of the scene's own
+        queued processing of the items that changed (which paints the view), so the frame
+        shows the new layout. A zero timer ran after that paint, whose plates then moved: two
+        full paints per image switch, the second only to show the layout."""
         self._layout_dirty = True
         self.arrow_layer.invalidate()
-        if not self._layout_timer.isActive():
-            self._layout_timer.start()
+        if not self._layout_posted:
+            self._layout_posted = True
+            QCoreApplication.postEvent(cast(QObject, self), QEvent(LAYOUT_EVENT),
+                                       Qt.EventPriority.HighEventPriority)
+
+    def _layout_event(self, event: QEvent) -> bool:
+        """The scene's event(): True if ``event`` was the layout's (and it ran)."""
+        if event.type() != LAYOUT_EVENT:
+            return False
+        self._layout_posted = False
+        if self._layout_dirty:
+            self.ensure_layout()
+            # The items it moved: the scene processes them now, not after the frame it
+            # already has on its way (that would be a second paint of the same pixels).
+            QCoreApplication.sendPostedEvents(cast(QObject, self), QEvent.Type.MetaCall)
+        return True
 
     def ensure_layout(self) -> LayoutReport:
         """The current layout (computed now if stale): placed rects and hidden counts."""
         if self._layout_dirty:
             self._layout_dirty = False
-            self._layout_timer.stop()
             self.layout_report = self._layout_now()
             self.arrow_layer.invalidate()
             self.layout_changed.emit(self.layout_report)
