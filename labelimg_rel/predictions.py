@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import gc
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .formats.predictions_files import RawFile, RawImage, read_prediction_file
+from .formats.predictions_files import LazyImage, RawFile, RawImage, read_prediction_file
 from .model import LabelSet
 
 SGB_MIN_SIZE, SGB_MAX_SIZE = 600, 1000  # SGB's INPUT.MIN_SIZE_TEST / MAX_SIZE_TEST
@@ -95,6 +95,38 @@ class FramePrediction:
         return float(self.rel_scores[r]) if self.predicates[r] == predicate else None
 
 
+class FrameStore(Mapping[str, RawImage]):
+    """A file's images by frame name, in the file's terms mapped to the folder's (``fix``).
+    An image read lazily is converted, checked and fixed when first asked for; a bad one
+    raises AnnotationFileError naming it (each time it is asked for)."""
+
+    def __init__(self, fix: Callable[[RawImage], RawImage]) -> None:
+        self._fix = fix
+        self._frames: dict[str, RawImage | LazyImage] = {}
+
+    def add(self, name: str, image: RawImage | LazyImage) -> None:
+        self._frames[name] = self._fix(image) if isinstance(image, RawImage) else image
+
+    def __getitem__(self, name: str) -> RawImage:
+        image = self._frames[name]
+        if isinstance(image, LazyImage):
+            image = self._frames[name] = self._fix(image.load())
+        return image
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._frames
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._frames)
+
+    def __len__(self) -> int:
+        return len(self._frames)
+
+    def pending(self) -> int:
+        """How many images are not converted yet."""
+        return sum(isinstance(im, LazyImage) for im in self._frames.values())
+
+
 @dataclass
 class PredictionSet:
     path: str
@@ -102,7 +134,7 @@ class PredictionSet:
     space: str  # "resized" (SGB) or "frame"
     classes: list[str]  # mapped names; RawImage.box_labels index these
     predicates: list[str]
-    images: dict[str, RawImage]  # by the frame's file name
+    images: FrameStore  # by the frame's file name
     missing: list[str] = field(default_factory=list)  # named in the file, not in the folder
     unknown_classes: list[str] = field(default_factory=list)
     unknown_predicates: list[str] = field(default_factory=list)
@@ -146,10 +178,11 @@ class PredictionSet:
 
 def load_predictions(path: str, folder_images: list[str], labels: LabelSet,
                      companion: str | None = None, min_size: int = SGB_MIN_SIZE,
-                     max_size: int = SGB_MAX_SIZE) -> PredictionSet:
-    """Read ``path`` (any supported format) for a folder holding ``folder_images``."""
+                     max_size: int = SGB_MAX_SIZE, lazy: bool = False) -> PredictionSet:
+    """Read ``path`` (any supported format) for a folder holding ``folder_images``;
+    ``lazy``: SGB's images are converted when first asked for (the window's way)."""
     with gc_paused():
-        raw = read_prediction_file(path, companion)
+        raw = read_prediction_file(path, companion, lazy)
         return prediction_set(raw, path, folder_images, labels, min_size, max_size)
 
 
@@ -162,29 +195,31 @@ def prediction_set(raw: RawFile, path: str, folder_images: list[str], labels: La
     predicates_u = list(dict.fromkeys(predicates))
     c_map = np.array([classes_u.index(c) for c in classes], dtype=np.int64)
     p_map = np.array([predicates_u.index(p) for p in predicates], dtype=np.int64)
-    in_folder = set(folder_images)
-    images: dict[str, RawImage] = {}
-    missing, duplicates = [], 0
     merge_p = len(predicates_u) != len(predicates)
-    for im in raw.images:
-        base = os.path.basename(im.file.replace("\\", "/"))
-        if base not in in_folder:
-            missing.append(base)
-            continue
-        if base in images:
-            duplicates += 1
-            continue
-        if len(c_map):
-            im.box_labels = c_map[im.box_labels] if len(im.box_labels) else im.box_labels
+
+    def fix(im: RawImage) -> RawImage:
+        if len(c_map) and len(im.box_labels):
+            im.box_labels = c_map[im.box_labels]
         if len(p_map) and len(im.rel_labels):
             im.rel_labels = p_map[im.rel_labels]
         if merge_p and im.rel_all is not None:
             merged = np.full((len(im.rel_all), len(predicates_u)), np.nan)
             for j, target in enumerate(p_map):
-                col = im.rel_all[:, j]
-                merged[:, target] = np.fmax(merged[:, target], col)
+                merged[:, target] = np.fmax(merged[:, target], im.rel_all[:, j])
             im.rel_all = merged
-        images[base] = im
+        return im
+
+    in_folder = set(folder_images)
+    images = FrameStore(fix)
+    missing, duplicates = [], 0
+    for im in raw.images:
+        base = os.path.basename(im.file.replace("\\", "/"))
+        if base not in in_folder:
+            missing.append(base)
+        elif base in images:
+            duplicates += 1
+        else:
+            images.add(base, im)
     return PredictionSet(path, raw.fmt, raw.space, classes_u, predicates_u, images, missing,
                          list(dict.fromkeys(unknown_c)), list(dict.fromkeys(unknown_p)),
                          duplicates, min_size, max_size)

@@ -13,10 +13,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..dataset import load_batch
 from ..effector import DEFAULT_ROBOT_LABEL
 from ..formats.vg import VGRecord
 from ..predictions import PredictionSet, gc_paused, load_predictions
+from ..predictions_labels import LabelReads
 from ..sgg_eval import KS, MODES, SUBSETS, Evaluation, Figures, evaluate
 from .common import EXIT_FOUND, EXIT_OK, CliError, existing_file, open_dataset
 from .review import add_effector_options, dataset_labels, dataset_parser, effector_from_args
@@ -124,16 +124,19 @@ def cmd_eval(argv: Sequence[str]) -> int:
     labels = dataset_labels(a)
     dataset = open_dataset(a.image_dir, a.save_dir)
     existing_file(a.predictions, "--predictions")
-    preds = load_predictions(a.predictions, dataset.images, labels, a.info or a.coco,
-                             a.sgb_min_size, a.sgb_max_size)
-    pixel = effector_from_args(a, dataset.images)
+    reads = LabelReads(dataset)  # a worker reads the labels while the predictions parse
+    try:
+        preds = load_predictions(a.predictions, dataset.images, labels, a.info or a.coco,
+                                 a.sgb_min_size, a.sgb_max_size)
+        pixel = effector_from_args(a, dataset.images)
+    except BaseException:
+        reads.close()
+        raise
     frames, unreadable, sizes = [], [], {}
     with gc_paused():  # tens of thousands of small objects kept: no collector passes
         # The export's fast reading: boxes and relations straight from the tree, with the
         # reader's verdicts (a file it refuses is refused here too).
-        for name, (rec, error, _notes) in zip(dataset.images,
-                                      load_batch(dataset.images, vg=True, dataset=dataset),
-                                      strict=True):
+        for name, (rec, error, _notes) in zip(dataset.images, reads.results(), strict=True):
             if error is not None:
                 unreadable.append(error)
             elif isinstance(rec, VGRecord):

@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 from itertools import chain
 from typing import Any
 
@@ -47,12 +49,20 @@ class RawImage:
 
 
 @dataclass
+class LazyImage:
+    """An image not converted yet: ``load()`` converts and checks it (AnnotationFileError)."""
+
+    file: str
+    load: Callable[[], RawImage]
+
+
+@dataclass
 class RawFile:
     fmt: str  # "sgb", "ours", "coco"
     space: str  # "resized" (SGB) or "frame"
     classes: list[str]
     predicates: list[str]
-    images: list[RawImage]
+    images: Sequence[RawImage | LazyImage]
 
 
 def parse_json(path: str) -> Any:
@@ -128,11 +138,8 @@ def _field(entry: Any, key: str, path: str, where: str) -> Any:
 
 
 # ---- Scene-Graph-Benchmark custom output ----------------------------------------------------
-def read_sgb(doc: dict[str, Any], path: str, info_path: str | None = None) -> RawFile:
-    """``custom_prediction.json`` (index -> bbox, bbox_labels, bbox_scores, rel_pairs,
-    rel_labels, rel_scores, rel_all_scores) with ``custom_data_info.json`` (idx_to_files,
-    ind_to_classes, ind_to_predicates; found beside it unless given). Index 0 of both name
-    lists is SGB's background; rel_all_scores keep their background column until here."""
+def _sgb_info(path: str, info_path: str | None) -> tuple[list[str], list[str], list[str]]:
+    """idx_to_files, ind_to_classes, ind_to_predicates of ``custom_data_info.json``."""
     info_path = info_path or os.path.join(os.path.dirname(os.path.abspath(path)), SGB_INFO_FILE)
     if not os.path.exists(info_path):
         raise AnnotationFileError(path, f"SGB predictions need {SGB_INFO_FILE} beside them "
@@ -150,47 +157,83 @@ def read_sgb(doc: dict[str, Any], path: str, info_path: str | None = None) -> Ra
     if len(classes) < 2 or len(predicates) < 2:
         raise AnnotationFileError(info_path, "ind_to_classes and ind_to_predicates need the "
                                              "background entry and at least one name")
-    n_pred = len(predicates)
-    fast = _sgb_fast(doc, files, len(classes), n_pred)
-    if fast is not None:
-        return RawFile("sgb", "resized", classes[1:], predicates[1:], fast)
-    images = []  # the careful path: finds and names what is wrong
-    for key, entry in doc.items():
-        where = f"image {key}"
-        if not key.isdigit() or int(key) >= len(files):
-            raise AnnotationFileError(path, f"{where}: no such index in idx_to_files "
-                                            f"({len(files)} files)")
-        boxes = _array(_field(entry, "bbox", path, where), path, f"{where} bbox", (-1, 4), float)
-        n = len(boxes)
-        labels = _array(_field(entry, "bbox_labels", path, where), path,
-                        f"{where} bbox_labels", (n,), int)
-        _index(labels, len(classes), path, f"{where} bbox_labels")
-        scores = _array(_field(entry, "bbox_scores", path, where), path,
-                        f"{where} bbox_scores", (n,), float)
-        pairs = _array(_field(entry, "rel_pairs", path, where), path, f"{where} rel_pairs",
-                       (-1, 2), int)
-        _index(pairs, n, path, f"{where} rel_pairs")
-        r = len(pairs)
-        rel_labels = _array(_field(entry, "rel_labels", path, where), path,
-                            f"{where} rel_labels", (r,), int)
-        _index(rel_labels, n_pred, path, f"{where} rel_labels")
-        rel_scores = _array(_field(entry, "rel_scores", path, where), path,
-                            f"{where} rel_scores", (r,), float)
-        rel_all = None
-        if entry.get("rel_all_scores") is not None:
-            rel_all = _array(entry["rel_all_scores"], path, f"{where} rel_all_scores",
-                             (r, n_pred), float)[:, 1:]
-        if rel_labels.size and rel_labels.min() < 1:
-            raise AnnotationFileError(path, f"{where} rel_labels: 0 is SGB's background")
-        images.append(RawImage(files[int(key)], boxes, labels - 1, scores, pairs,
-                               rel_labels - 1, rel_scores, rel_all))
-    if any(lbl.size and lbl.min() < 0 for lbl in (im.box_labels for im in images)):
-        raise AnnotationFileError(path, "bbox_labels: 0 is SGB's background")
+    return files, classes, predicates
+
+
+def _sgb_key(key: str, files: list[str], path: str) -> str:
+    if not key.isdigit() or int(key) >= len(files):
+        raise AnnotationFileError(path, f"image {key}: no such index in idx_to_files "
+                                        f"({len(files)} files)")
+    return files[int(key)]
+
+
+def _sgb_image(key: str, entry: Any, files: list[str], n_classes: int, n_pred: int,
+               path: str) -> RawImage:
+    """One image, checked field by field (the careful path: it names what is wrong)."""
+    where = f"image {key}"
+    file = _sgb_key(key, files, path)
+    boxes = _array(_field(entry, "bbox", path, where), path, f"{where} bbox", (-1, 4), float)
+    n = len(boxes)
+    labels = _array(_field(entry, "bbox_labels", path, where), path,
+                    f"{where} bbox_labels", (n,), int)
+    _index(labels, n_classes, path, f"{where} bbox_labels")
+    if labels.size and labels.min() < 1:
+        raise AnnotationFileError(path, f"{where} bbox_labels: 0 is SGB's background")
+    scores = _array(_field(entry, "bbox_scores", path, where), path,
+                    f"{where} bbox_scores", (n,), float)
+    pairs = _array(_field(entry, "rel_pairs", path, where), path, f"{where} rel_pairs",
+                   (-1, 2), int)
+    _index(pairs, n, path, f"{where} rel_pairs")
+    r = len(pairs)
+    rel_labels = _array(_field(entry, "rel_labels", path, where), path,
+                        f"{where} rel_labels", (r,), int)
+    _index(rel_labels, n_pred, path, f"{where} rel_labels")
+    rel_scores = _array(_field(entry, "rel_scores", path, where), path,
+                        f"{where} rel_scores", (r,), float)
+    rel_all = None
+    if entry.get("rel_all_scores") is not None:
+        rel_all = _array(entry["rel_all_scores"], path, f"{where} rel_all_scores",
+                         (r, n_pred), float)[:, 1:]
+    if rel_labels.size and rel_labels.min() < 1:
+        raise AnnotationFileError(path, f"{where} rel_labels: 0 is SGB's background")
+    return RawImage(file, boxes, labels - 1, scores, pairs, rel_labels - 1, rel_scores, rel_all)
+
+
+def read_sgb(doc: dict[str, Any], path: str, info_path: str | None = None,
+             lazy: bool = False) -> RawFile:
+    """``custom_prediction.json`` (index -> bbox, bbox_labels, bbox_scores, rel_pairs,
+    rel_labels, rel_scores, rel_all_scores) with ``custom_data_info.json`` (idx_to_files,
+    ind_to_classes, ind_to_predicates; found beside it unless given). Index 0 of both name
+    lists is SGB's background; rel_all_scores keep their background column until here.
+
+    ``lazy``: only the file names are checked now; each image is converted (and checked) when
+    first asked for, so the window shows the open frame's predictions without converting
+    millions of numbers first."""
+    files, classes, predicates = _sgb_info(path, info_path)
+    n_classes, n_pred = len(classes), len(predicates)
+    images: Sequence[RawImage | LazyImage]
+    if lazy:
+        images = [LazyImage(_sgb_key(key, files, path),
+                            partial(_sgb_image, key, entry, files, n_classes, n_pred, path))
+                  for key, entry in doc.items()]
+        return RawFile("sgb", "resized", classes[1:], predicates[1:], images)
+    fast = _sgb_fast(doc, files, n_classes, n_pred)
+    images = list(fast) if fast is not None else [  # else the careful path names the problem
+        _sgb_image(key, entry, files, n_classes, n_pred, path) for key, entry in doc.items()]
     return RawFile("sgb", "resized", classes[1:], predicates[1:], images)
 
 
-def _flat(entries: list[Any], key: str) -> np.ndarray:
-    return np.asarray(list(chain.from_iterable(e[key] for e in entries)), dtype=np.float64)
+def _flat(entries: list[Any], key: str, width: int = 0) -> np.ndarray:
+    """Field ``key`` of every entry as one flat array (rows of ``width`` numbers when given):
+    numpy reads the numbers straight off a chained iterator, about twice as fast as from
+    nested lists. Raises TypeError/ValueError on anything but numbers in that shape."""
+    rows = chain.from_iterable(e[key] for e in entries)
+    if not width:
+        return np.fromiter(rows, dtype=np.float64)
+    listed = list(rows)
+    if listed and set(map(len, listed)) != {width}:
+        raise ValueError(f"{key}: rows of another length")
+    return np.fromiter(chain.from_iterable(listed), dtype=np.float64).reshape(-1, width)
 
 
 def _sgb_fast(doc: dict[str, Any], files: list[str], n_classes: int, n_pred: int
@@ -208,11 +251,11 @@ def _sgb_fast(doc: dict[str, Any], files: list[str], n_classes: int, n_pred: int
                        ("rel_scores", nr), ("rel_all_scores", nr)):
             if (np.array([len(e[key]) for e in entries], dtype=np.int64) != n).any():
                 return None
-        boxes = _flat(entries, "bbox").reshape(-1, 4)
+        boxes = _flat(entries, "bbox", 4)
         labels, scores = _flat(entries, "bbox_labels"), _flat(entries, "bbox_scores")
-        pairs = _flat(entries, "rel_pairs").reshape(-1, 2)
+        pairs = _flat(entries, "rel_pairs", 2)
         rel_labels, rel_scores = _flat(entries, "rel_labels"), _flat(entries, "rel_scores")
-        rel_all = _flat(entries, "rel_all_scores").reshape(-1, n_pred)
+        rel_all = _flat(entries, "rel_all_scores", n_pred)
     except (KeyError, TypeError, ValueError, AttributeError):
         return None
     if len(boxes) != nb.sum() or len(pairs) != nr.sum() or len(rel_all) != nr.sum():
@@ -394,15 +437,17 @@ def read_coco(results: list[Any], path: str, coco_path: str | None) -> RawFile:
     return RawFile("coco", "frame", classes.names, [], images)
 
 
-def read_prediction_file(path: str, companion: str | None = None) -> RawFile:
+def read_prediction_file(path: str, companion: str | None = None, lazy: bool = False
+                         ) -> RawFile:
     """Any of the three formats, told apart by their content; ``companion`` is SGB's
-    custom_data_info.json (default: beside the file) or the COCO file of COCO results."""
+    custom_data_info.json (default: beside the file) or the COCO file of COCO results.
+    ``lazy``: SGB's images are converted when first asked for (see ``read_sgb``)."""
     doc = parse_json(path)
     kind = detect(doc)
     if kind == "ours":
         return read_ours(doc, path)
     if kind == "sgb":
-        return read_sgb(doc, path, companion)
+        return read_sgb(doc, path, companion, lazy)
     if kind == "coco":
         return read_coco(doc, path, companion)
     if kind == "coco-ground-truth":
