@@ -108,7 +108,11 @@ def build_actions(w: MainWindow) -> Actions:
         reverse=a("Re&verse Relation", w._reverse_selected, "Ctrl+R"),
         overwrite=a("Allow &Overwriting Unreadable File", w._allow_overwrite),
         suggest=a("&Suggest Relations", w.editor.suggest, "G"),
-        next_issue=a("Next Image with &Issues", w.next_with_issues, "N"),
+        # N: the next image with issues; while frames are ranked by disagreement with loaded
+        # predictions (the Files list's Order, the dock's checkbox), the next one down that rank
+        next_issue=a("Next Image with &Issues",
+                     lambda: w.predictions.next_ranked() if w.frame_ranking.active
+                     else w.next_with_issues(), "N"),
         inverse=a("Create &Inverse Relations", w._set_inverse, checkable=True),
         geometry=a("Check Predicates Against &Geometry", w._set_geometry, checkable=True),
         zoom_in=a("Zoom &In", lambda: w.view.zoom_by(1.25), ["Ctrl++", "Ctrl+="]),
@@ -118,7 +122,7 @@ def build_actions(w: MainWindow) -> Actions:
         focus=a("Only the &Focused Box's Relations", w.scene.set_focus_only, "F",
                 checkable=True),
         matrix=a("Relation &Matrix", lambda: focus_matrix(w), "Ctrl+M"),
-        stats=a("Dataset &Statistics…", lambda: open_stats(w), "Ctrl+I"),
+        stats=a("Dataset &Statistics…", lambda: open_stats(w, w.stats_inputs), "Ctrl+I"),
         reference_format=a(
             "Save in &Reference JSON Format",
             lambda on: w.session.set_save_format("reference" if on else "voc"),

@@ -16,6 +16,7 @@ from ..atomic import sweep_folders
 from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
 from ..model import ImageAnnotation, LabelSet
+from ..predictions_rank import FrameRanking
 from ..review import flag_message, review
 from ..view_state import BoxVisibility, ReviewOptions, Suggestions
 from .actions import build_actions
@@ -34,8 +35,9 @@ from .panels.issues_panel import IssuesPanel
 from .panels.matrix_dock import attach_matrix
 from .panels.objects_panel import ObjectsPanel
 from .panels.pose_panel import PosePanel
-from .panels.predictions_dock import install as install_predictions
+from .panels.predictions_dock import PredictionsPanel
 from .panels.relations_panel import RelationsPanel
+from .panels.stats_dialog import StatsInputs
 from .save_flow import SaveFlow
 from .session import Session
 from .settings import Preferences
@@ -73,7 +75,8 @@ class MainWindow(QMainWindow):
         self.editor = EditController(self.doc, self.scene, labels, self, self.suggestions)
         self.relations_panel = RelationsPanel(self.doc, labels.predicates)
         self.objects_panel = ObjectsPanel(self.doc, self.visibility)
-        self.files_panel = FilesPanel(labels)
+        self.frame_ranking = FrameRanking()  # by disagreement with loaded predictions
+        self.files_panel = FilesPanel(labels, self.frame_ranking)
         self.undo_view = QUndoView(self.doc.undo_group)
         self.pose_panel = PosePanel()
         self.issues_panel = IssuesPanel()
@@ -100,9 +103,21 @@ class MainWindow(QMainWindow):
         self.camera = install_camera(self)
         self.camera.changed.append(self.session.show)  # the status bar names the camera file
         self.calibration = install_calibration(self)
-        self.predictions = install_predictions(self)
-        # Tall panels scroll in their dock: none may push the window past a 768 px screen.
-        self.predictions_dock.setWidget(scrolled(self.predictions_dock.widget()))
+        self.predictions = PredictionsPanel(
+            self.doc, self.editor, self.scene, self.view, labels, self.suggestions,
+            self.frame_ranking, lambda: self.dataset,
+            lambda text, ms: self.statusBar().showMessage(text, ms), self.report_error,
+            self.open_image, self)
+        self.predictions_dock = self.predictions.dock  # it scrolls: never past a 768 px screen
+        self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.predictions_dock)
+        self.tabifyDockWidget(self.issues_dock, self.predictions_dock)
+        self.acts.menu("file").insertAction(self.acts.save, self.predictions.load_action)
+        self.acts.load_predictions = self.predictions.load_action
+        self.stats_inputs = StatsInputs(  # what View → Dataset Statistics reads
+            lambda: self.dataset, labels,
+            lambda: (self.pose_panel.session.track, self.pose_panel.session.tolerance_ms),
+            self.doc, self.maybe_save, lambda text, ms: self.statusBar().showMessage(text, ms),
+            lambda: self.predictions.ranking.evaluation)
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
         whole_tab_titles(self)
         self.flow = CanvasFlow(self)
@@ -146,7 +161,12 @@ class MainWindow(QMainWindow):
         self.view.number_pressed.connect(self.editor.relate_picked_number)
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
-        self.view.enter_pressed.connect(self.predictions.enter)  # then carried boxes, then G's
+        # Enter: shown predictions first, then carried boxes, then G's suggestions
+        self.view.enter_pressed.connect(
+            lambda: self.predictions.accept_shown() or self.carry.enter())
+        self.predictions.select_requested.connect(self._issue_selected)
+        self.predictions.labels_changed.connect(
+            lambda: self.relations_panel.set_predicates(self.labels.predicates))
         self.scene.pending_clicked.connect(self.editor.accept_pending)
         self.issues_panel.issue_selected.connect(self._issue_selected)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))

@@ -44,7 +44,7 @@ def test_cover_lines_are_not_labelled_like_a_predicate(make_window, tmp_path, qt
     window = make_window(_folder(tmp_path))
     window.acts.stats.trigger()
     dlg = window.stats_dialog
-    qtbot.waitUntil(lambda: dlg.thread is None and dlg.stats is not None, timeout=20000)
+    qtbot.waitUntil(lambda: dlg.reading is None and dlg.stats is not None, timeout=20000)
     chart = next(c for c in dlg.charts if c.section.key == "predicates")
     assert chart.section.marks  # 'above' is half the relations: a 50 % line after its bar
     painted.clear()

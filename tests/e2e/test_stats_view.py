@@ -16,14 +16,14 @@ from tests.unit.test_stats import _dataset as hand_counted_folder
 def open_stats(window, qtbot) -> StatsDialog:
     window.acts.stats.trigger()
     dlg = window.stats_dialog
-    qtbot.waitUntil(lambda: dlg.thread is None and dlg.stats is not None, timeout=20000)
+    qtbot.waitUntil(lambda: dlg.reading is None and dlg.stats is not None, timeout=20000)
     return dlg
 
 
 def refresh(dlg, qtbot) -> None:
     old = dlg.stats
     dlg.refresh_button.click()
-    qtbot.waitUntil(lambda: dlg.thread is None and dlg.stats is not old, timeout=20000)
+    qtbot.waitUntil(lambda: dlg.reading is None and dlg.stats is not old, timeout=20000)
 
 
 def painted(dlg) -> dict[str, list[tuple[str, int]]]:
@@ -159,11 +159,11 @@ def test_a_second_refresh_and_closing_stop_a_read_in_flight(make_window, demo_da
     dlg = open_stats(window, qtbot)
     dlg.refresh()
     dlg.refresh()  # the first read is stopped, only the second one's figures arrive
-    qtbot.waitUntil(lambda: dlg.thread is None, timeout=20000)
+    qtbot.waitUntil(lambda: dlg.reading is None, timeout=20000)
     assert dlg.stats is not None and dlg.refresh_button.isEnabled()
     dlg.refresh()
     window.close()  # stops the read; nothing arrives after the window is gone
-    assert dlg.thread is None
+    assert dlg.reading is None
 
 
 def test_screenshot_fits_and_is_painted(make_window, demo_data, qtbot, tmp_path):

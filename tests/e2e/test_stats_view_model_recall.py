@@ -37,7 +37,7 @@ def test_statistics_view_shows_model_recall_bars(make_window, demo_data, qtbot, 
     assert ev.to_json() == want.to_json()
     window.acts.stats.trigger()
     dlg = window.stats_dialog
-    qtbot.waitUntil(lambda: dlg.thread is None and dlg.stats is not None, timeout=20000)
+    qtbot.waitUntil(lambda: dlg.reading is None and dlg.stats is not None, timeout=20000)
     bars = {c.section.key: dict(c.section.bars) for c in dlg.charts}
     assert bars["recall_all"]["right of"] == 0
     assert bars["recall_all"]["left of"] == 100

@@ -3,6 +3,9 @@
 Statuses are read by a worker thread, batch by batch, so a big folder opens at once and the
 window stays responsive while every annotation file is parsed. A status the window sets itself
 (after a save) is never overwritten by an older reading from the worker.
+
+With a model's predictions loaded, the Order box sorts the list by how much model and labels
+disagree (the frame-ranking model the Predictions dock fills); D/A then step in that order.
 """
 
 from __future__ import annotations
@@ -23,15 +26,26 @@ from PyQt5.QtCore import (
     pyqtSignal,
 )
 from PyQt5.QtGui import QColor
-from PyQt5.QtWidgets import QLabel, QLineEdit, QListView, QVBoxLayout, QWidget
+from PyQt5.QtWidgets import (
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QListView,
+    QVBoxLayout,
+    QWidget,
+)
 
 from ...dataset import Dataset, FileInfo, Status, init_worker_process, review_batch
 from ...dataset_workers import worker_initargs
 from ...model import LabelSet
+from ...predictions_rank import FrameRanking
 
 PROPAGATED_COLOUR = QColor(190, 120, 0)  # carried by `propagate`, not yet looked at
 STATUS_COLOURS = {Status.NONE: QColor(150, 150, 150), Status.ANNOTATED: QColor(40, 110, 220),
                   Status.VERIFIED: QColor(30, 160, 60), Status.UNREADABLE: QColor(210, 40, 40)}
+RANK_ROLE = Qt.ItemDataRole.UserRole + 1  # sort key: rank by disagreement, then folder order
+ORDERS = ("Folder order", "Most disagreement first")
 SCAN_BATCH = 250
 PROCESS_THRESHOLD = 2000  # smaller folders are reviewed in the thread (no process start-up)
 
@@ -96,9 +110,11 @@ class FileListModel(QAbstractListModel):
     progress_changed = pyqtSignal()
     scan_finished = pyqtSignal()
 
-    def __init__(self, labels: LabelSet | None = None) -> None:
+    def __init__(self, labels: LabelSet | None = None, ranking: FrameRanking | None = None
+                 ) -> None:
         super().__init__()
         self.labels = labels
+        self.ranking = ranking
         self.dataset: Dataset | None = None
         self.names: list[str] = []
         self.infos: dict[str, FileInfo] = {}
@@ -135,7 +151,7 @@ class FileListModel(QAbstractListModel):
         self.progress_changed.emit()
 
     def stop_scan(self) -> None:
-        if self._thread is not None:
+        if self._thread is not None and self._worker is not None:
             self._worker.stopped = True
             self._worker.batch.disconnect(self._batch)
             self._thread.quit()
@@ -190,12 +206,12 @@ class FileListModel(QAbstractListModel):
     def rowCount(self, parent: QModelIndex = QModelIndex()) -> int:  # noqa: N802, B008
         return 0 if parent.isValid() else len(self.names)
 
-    def data(self, index: QModelIndex, role: int = Qt.DisplayRole):  # noqa: ANN201
+    def data(self, index: QModelIndex, role: int = Qt.ItemDataRole.DisplayRole):  # noqa: ANN201
         if not index.isValid():
             return None
         name = self.names[index.row()]
         info = self.infos.get(name)
-        if role == Qt.DisplayRole:
+        if role == Qt.ItemDataRole.DisplayRole:
             if info is None:
                 return name
             extra = f" {info.boxes}b/{info.relations}r" if info.boxes else ""
@@ -203,14 +219,25 @@ class FileListModel(QAbstractListModel):
                     else (f", {info.flagged} flagged" if info.flagged else ""))
             pose = "  [no pose]" if name in self.unmatched else ""
             status = "propagated, check it" if info.propagated else info.status.value
-            return f"{name}  — {status}{extra}{flag}{pose}"
-        if role == Qt.ForegroundRole and info is not None:
+            return f"{name}  — {status}{extra}{flag}{pose}{self._disagreement(name)}"
+        if role == Qt.ItemDataRole.ForegroundRole and info is not None:
             return PROPAGATED_COLOUR if info.propagated else STATUS_COLOURS[info.status]
-        if role == Qt.ToolTipRole and info is not None and info.error:
+        if role == Qt.ItemDataRole.ToolTipRole and info is not None and info.error:
             return info.error
-        if role == Qt.UserRole:
+        if role == Qt.ItemDataRole.UserRole:
             return name
+        if role == RANK_ROLE:
+            rank = self.ranking.rank_of(name) if self.ranking is not None else None
+            return index.row() if rank is None else rank - len(self.names)  # ranked first
         return None
+
+    def _disagreement(self, name: str) -> str:
+        n = self.ranking.counts.get(name) if self.ranking is not None else None
+        return "" if n is None else f"  ◆ {n} disagreement{'' if n == 1 else 's'}"
+
+    def ranking_changed(self) -> None:
+        if self.names:
+            self.dataChanged.emit(self.index(0), self.index(len(self.names) - 1))
 
     def _put(self, name: str, info: FileInfo) -> None:
         """Store a status and keep the per-status counts current (no O(files) recount)."""
@@ -237,12 +264,24 @@ class FileListModel(QAbstractListModel):
 class FilesPanel(QWidget):
     activated = pyqtSignal(str)
 
-    def __init__(self, labels: LabelSet | None = None) -> None:
+    def __init__(self, labels: LabelSet | None = None, ranking: FrameRanking | None = None
+                 ) -> None:
         super().__init__()
-        self.model = FileListModel(labels)
+        self.ranking = ranking
+        self.model = FileListModel(labels, ranking)
         self.proxy = QSortFilterProxyModel(self)
         self.proxy.setSourceModel(self.model)
-        self.proxy.setFilterCaseSensitivity(Qt.CaseInsensitive)
+        self.proxy.setSortRole(RANK_ROLE)
+        self.order = QComboBox()
+        self.order.addItems(ORDERS)
+        self.order.setToolTip("Order of the list (and of D/A). 'Most disagreement first' ranks "
+                              "frames by how much a loaded model's predictions and the labels "
+                              "disagree, and N then steps down that ranking; it needs "
+                              "predictions (File → Load Predictions…)")
+        self.order.setEnabled(False)
+        self.order.currentIndexChanged.connect(
+            lambda i: ranking.set_active(i == 1) if ranking is not None else None)
+        self.proxy.setFilterCaseSensitivity(Qt.CaseSensitivity.CaseInsensitive)
         self.filter = QLineEdit()
         self.filter.setPlaceholderText("Filter file names")
         self.filter.setClearButtonEnabled(True)
@@ -256,17 +295,37 @@ class FilesPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(3, 3, 3, 3)  # rows, not margins, at 1366x768
         layout.setSpacing(3)
-        layout.addWidget(self.filter)
+        top = QHBoxLayout()
+        top.setSpacing(3)
+        top.addWidget(self.filter, 1)
+        top.addWidget(self.order)
+        layout.addLayout(top)
         layout.addWidget(self.view, 1)
         layout.addWidget(self.progress)
         self.model.progress_changed.connect(
             lambda: self.progress.setText(self.model.progress_text()))
+        if ranking is not None:
+            ranking.observers.append(self._ranking_changed)
+
+    def _ranking_changed(self) -> None:
+        """The ranking changed: counts in the rows, the Order box and the sort follow it."""
+        ranking = self.ranking
+        if ranking is None:
+            return
+        self.order.setEnabled(ranking.available)
+        if self.order.currentIndex() != int(ranking.active):
+            self.order.setCurrentIndex(int(ranking.active))
+        self.model.ranking_changed()
+        if ranking.active:
+            self.proxy.sort(0, Qt.SortOrder.AscendingOrder)
+        else:
+            self.proxy.sort(-1)  # the folder's order
 
     def _activated(self, index: QModelIndex) -> None:
-        self.activated.emit(self.proxy.data(index, Qt.UserRole))
+        self.activated.emit(self.proxy.data(index, Qt.ItemDataRole.UserRole))
 
     def visible_names(self) -> list[str]:
-        return [self.proxy.data(self.proxy.index(r, 0), Qt.UserRole)
+        return [self.proxy.data(self.proxy.index(r, 0), Qt.ItemDataRole.UserRole)
                 for r in range(self.proxy.rowCount())]
 
     def prefetch_order(self, name: str, direction: int = 1) -> list[str]:
@@ -286,7 +345,7 @@ class FilesPanel(QWidget):
             return None
         target = proxy_row + step
         if 0 <= target < self.proxy.rowCount():
-            return self.proxy.data(self.proxy.index(target, 0), Qt.UserRole)
+            return self.proxy.data(self.proxy.index(target, 0), Qt.ItemDataRole.UserRole)
         return None
 
     def no_neighbour_text(self, delta: int) -> str:

@@ -6,14 +6,20 @@ Del rejects the one under the pointer, Esc rejects all; what is accepted goes th
 edit controller as one undo step. On a labelled frame the dock lists where model and labels
 disagree (``prediction_review.py``); a row selects what it names, predicted triples that
 are not labelled are shown as suggestions (click accepts) and unlabelled boxes as pending.
+
+A component: it receives the document, the edit controller, the canvas, the label set, the
+suggestions and frame-ranking models and a few callables (the open dataset, status messages,
+error reports, opening an image) and offers its dock, its File-menu action and signals; the
+window places them. It never sees the window.
 """
 
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
+from collections.abc import Callable
 
-from PyQt5.QtCore import QEvent, QLineF, QObject, Qt
+from PyQt5.QtCore import QEvent, QLineF, QObject, Qt, pyqtSignal
+from PyQt5.QtGui import QKeyEvent, QMouseEvent
 from PyQt5.QtWidgets import (
     QAction,
     QCheckBox,
@@ -25,46 +31,61 @@ from PyQt5.QtWidgets import (
     QListWidgetItem,
     QPushButton,
     QSlider,
+    QUndoCommand,
     QVBoxLayout,
     QWidget,
 )
 
+from ...dataset import Dataset
 from ...errors import AnnotationFileError, ModelError
 from ...formats.predictions_files import detect, parse_json
+from ...model import LabelSet
 from ...prediction_review import Disagreement, disagreements
 from ...predictions import FramePrediction, PredictionSet, load_predictions
+from ...predictions_rank import FrameRanking
+from ...view_state import Suggestions
 from .. import commands as cmd
 from ..canvas.predicted_items import PredictedBoxItem, PredictedRelationItem, item_at
+from ..canvas.scene import AnnotationScene
+from ..canvas.view import CanvasView
+from ..document import AnnotationDocument
+from ..editing import EditController
 from ..window_layout import scrolled
 from .predictions_ranking import Ranking
 
-if TYPE_CHECKING:
-    from ..main_window import MainWindow
-
 FILE_FILTER = "Predictions (*.json);;All files (*)"
+Pending = PredictedBoxItem | PredictedRelationItem
 
 
 class PredictionsPanel(QWidget):
     """The dock's widget and the controller of pending predictions on the canvas."""
 
-    def __init__(self, w: MainWindow) -> None:
-        super().__init__()
-        self.w = w
+    select_requested = pyqtSignal(list, list)  # relation ids, box ids: select these
+    labels_changed = pyqtSignal()  # an accept added a label or predicate to the set
+
+    def __init__(self, doc: AnnotationDocument, editor: EditController, scene: AnnotationScene,
+                 view: CanvasView, labels: LabelSet, suggestions: Suggestions,
+                 ranking: FrameRanking, dataset: Callable[[], Dataset | None],
+                 status: Callable[[str, int], None], report_error: Callable[[str, str], object],
+                 open_image: Callable[[str], object], parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.doc, self.editor, self.scene, self.view = doc, editor, scene, view
+        self.labels, self.suggestions, self.frame_ranking = labels, suggestions, ranking
+        self.dataset, self.status, self.report_error = dataset, status, report_error
         self.preds: PredictionSet | None = None
         self.folder: str | None = None  # the image folder the predictions were loaded for
         self.frame: FramePrediction | None = None
+        self.frame_error = ""  # why the open frame's predictions could not be read
         self.pending_mode = False  # the frame had no labels when opened
         self.accepted: dict[int, int] = {}  # predicted box index -> box id made from it
         self.made: dict[int, int] = {}  # every box id made so far (an undone one may be redone)
         self.rejected_boxes: set[int] = set()
         self.rejected_rels: set[int] = set()
-        self.items: list[PredictedBoxItem | PredictedRelationItem] = []
-        self.hovered: PredictedBoxItem | PredictedRelationItem | None = None
+        self.items: list[Pending] = []
+        self.hovered: Pending | None = None
         self.rows: list[Disagreement] = []
         self._applying = False  # our own accept is being pushed: redraw once, after it
-        self._view: QObject | None = None  # set by install(): the canvas whose events we see
-        self._viewport: QObject | None = None
-        self.ranking = Ranking(self)
+        self.ranking = Ranking(self, ranking, open_image)
         self.source = QLabel("No predictions loaded (File → Load Predictions…)")
         self.source.setWordWrap(True)
         self.box_slider, self.box_value = self._slider(50)
@@ -78,7 +99,12 @@ class PredictionsPanel(QWidget):
         self.rank_button.setToolTip("Score the model on every labelled frame (SGB's recall) and "
                                     "list frames by disagreement")
         self.rank_button.clicked.connect(self.ranking.run)
-        self.n_follows = QCheckBox("N: next frame by disagreement")
+        self.n_follows = QCheckBox("Rank frames by disagreement (Files list and N)")
+        self.n_follows.setToolTip("Sort the Files list by how much model and labels disagree, "
+                                  "most first, and let N step down that order (the same "
+                                  "choice as the Files list's Order box)")
+        self.n_follows.toggled.connect(ranking.set_active)
+        ranking.observers.append(self._ranking_changed)
         layout = QVBoxLayout(self)
         layout.addWidget(self.source)
         for text, slider, value in (("Boxes ≥", self.box_slider, self.box_value),
@@ -94,17 +120,37 @@ class PredictionsPanel(QWidget):
         layout.addWidget(self.n_follows)
         layout.addWidget(self.ranking.summary)
         layout.addWidget(self.ranking.list, 1)
-        w.doc.reset.connect(self.refresh)
-        w.doc.edited.connect(self._edited)
+        self.dock = QDockWidget("Predictions", parent)
+        self.dock.setObjectName("predictions_dock")
+        self.dock.setWidget(scrolled(self))  # its two lists never grow the window past the screen
+        self.dock.hide()  # until predictions are loaded
+        self.load_action = QAction("Load &Predictions…", parent)
+        self.load_action.setToolTip("A scene-graph model's output (SGB custom_prediction.json, "
+                                    "labelimg-rel-predictions JSON, COCO results) to review and "
+                                    "score")
+        self.load_action.triggered.connect(self.choose)
+        doc.reset.connect(self.refresh)
+        doc.edited.connect(self._edited)
+        view.escape_pressed.connect(self.reject_all)
+        self._view: QObject = view  # the canvas whose mouse and Del we see (by identity)
+        self._viewport: QObject | None = view.viewport()
+        if self._viewport is not None:
+            self._viewport.installEventFilter(self)
+        view.installEventFilter(self)
 
     def _slider(self, value: int) -> tuple[QSlider, QLabel]:
-        slider = QSlider(Qt.Horizontal)
+        slider = QSlider(Qt.Orientation.Horizontal)
         slider.setRange(0, 100)
         slider.setValue(value)
         label = QLabel(f"{value / 100:.2f}")
         label.setMinimumWidth(32)
-        slider.valueChanged.connect(lambda v: (label.setText(f"{v / 100:.2f}"), self.redraw(),
-                                               self._list_disagreements(True)))
+
+        def moved(v: int) -> None:
+            label.setText(f"{v / 100:.2f}")
+            self.redraw()
+            self._list_disagreements(True)
+
+        slider.valueChanged.connect(moved)
         return slider, label
 
     @property
@@ -117,69 +163,84 @@ class PredictionsPanel(QWidget):
 
     # ---- loading ----------------------------------------------------------------------------
     def choose(self) -> None:
-        start = self.w.dataset.image_dir if self.w.dataset else ""
-        path, _ = QFileDialog.getOpenFileName(self.w, "Load predictions", start, FILE_FILTER)
+        dataset = self.dataset()
+        start = dataset.image_dir if dataset else ""
+        path, _ = QFileDialog.getOpenFileName(self.window(), "Load predictions", start,
+                                              FILE_FILTER)
         if not path:
             return
         companion = None
         try:
             if detect(parse_json(path)) == "coco":
                 companion, _ = QFileDialog.getOpenFileName(
-                    self.w, "The COCO file naming these results' images and categories",
+                    self.window(), "The COCO file naming these results' images and categories",
                     os.path.dirname(path), FILE_FILTER)
                 if not companion:
                     return
         except AnnotationFileError as exc:
-            self.w.report_error("Cannot load predictions", str(exc))
+            self.report_error("Cannot load predictions", str(exc))
             return
         self.load(path, companion)
 
     def load(self, path: str, companion: str | None = None) -> bool:
-        """Read ``path`` for the open folder; the open frame shows them at once."""
-        if self.w.dataset is None:
-            self.w.report_error("Cannot load predictions", "Open an image folder first.")
+        """Read ``path`` for the open folder; the open frame shows them at once. SGB's output
+        is read lazily: a frame's numbers are converted when it is shown (or ranked)."""
+        dataset = self.dataset()
+        if dataset is None:
+            self.report_error("Cannot load predictions", "Open an image folder first.")
             return False
         try:
-            preds = load_predictions(path, self.w.dataset.images, self.w.labels, companion)
+            preds = load_predictions(path, dataset.images, self.labels, companion, lazy=True)
         except AnnotationFileError as exc:
-            self.w.report_error("Cannot load predictions", str(exc))
+            self.report_error("Cannot load predictions", str(exc))
             return False
-        self.preds, self.folder = preds, self.w.dataset.image_dir
+        self.preds, self.folder = preds, dataset.image_dir
         self.ranking.clear()
+        self.frame_ranking.set_available(True)
         self.source.setText(f"{os.path.basename(path)}: {preds.summary()}")
         self.source.setToolTip("\n".join(["Named in the predictions, not in the folder:"]
                                          + preds.missing[:40]) if preds.missing else path)
-        self.w.predictions_dock.show()
-        self.w.predictions_dock.raise_()
-        self.w.statusBar().showMessage(f"Loaded predictions: {preds.summary()}", 8000)
+        self.dock.show()
+        self.dock.raise_()
+        self.status(f"Loaded predictions: {preds.summary()}", 8000)
         self.refresh()
         return True
+
+    def unload(self, why: str) -> None:
+        self.preds = None
+        self.ranking.clear()
+        self.frame_ranking.set_available(False)
+        self.source.setText(why)
 
     # ---- the open frame ----------------------------------------------------------------------
     def refresh(self) -> None:
         """A new frame (or new predictions): pending items or the disagreement list anew."""
         self._clear_items()
         self.accepted, self.made, self.rejected_boxes, self.rejected_rels = {}, {}, set(), set()
-        dataset = self.w.dataset
+        dataset = self.dataset()
         if self.preds is not None and (dataset is None or dataset.image_dir != self.folder):
-            self.preds = None  # another folder: its frames are not the ones predicted
-            self.ranking.clear()
-            self.source.setText("Predictions unloaded: another folder was opened")
-        ann, name = self.w.doc.ann, self.w.current
-        self.frame = None
-        if self.preds is not None and ann is not None and name is not None:
-            self.frame = self.preds.frame(name, ann.width, ann.height)
-        self.pending_mode = self.frame is not None and not ann.boxes and not self.w.doc.read_only
+            # another folder: its frames are not the ones predicted
+            self.unload("Predictions unloaded: another folder was opened")
+        ann, name = self.doc.ann, self.doc.name
+        self.frame, self.frame_error = None, ""
+        if self.preds is not None and ann is not None and name:
+            try:
+                self.frame = self.preds.frame(name, ann.width, ann.height)
+            except AnnotationFileError as exc:
+                self.frame_error = str(exc)
+                self.status(f"This frame's predictions are unreadable: {exc}", 8000)
+        self.pending_mode = self.frame is not None and ann is not None and not ann.boxes \
+            and not self.doc.read_only
         self.redraw()
         self._list_disagreements(True)
 
     def _edited(self) -> None:
         """After an edit (an accept, an undo): forget boxes that are gone, redraw, relist."""
-        ann = self.w.doc.ann
-        if ann is None or self.frame is None or self._applying:
+        ann, f = self.doc.ann, self.frame
+        if ann is None or f is None or self._applying:
             return
         self.accepted = {i: b for i, b in self.made.items() if b in ann.boxes
-                         and ann.boxes[b].label == self.frame.labels[i]}
+                         and ann.boxes[b].label == f.labels[i]}
         self.redraw()
         self._list_disagreements(False)
 
@@ -194,11 +255,10 @@ class PredictionsPanel(QWidget):
                 and d.pred_box not in self.rejected_boxes and d.pred_box not in self.accepted]
 
     def _shown_relations(self, boxes: list[int]) -> list[int]:
-        f = self.frame
-        if f is None or not self.pending_mode:
+        f, ann = self.frame, self.doc.ann
+        if f is None or ann is None or not self.pending_mode:
             return []
         ends = set(boxes) | set(self.accepted)
-        ann = self.w.doc.ann
         out = []
         for r, (s, o) in enumerate(f.pairs):
             s, o = int(s), int(o)
@@ -211,11 +271,11 @@ class PredictionsPanel(QWidget):
             out.append(r)
         return out
 
-    def _rect(self, i: int) -> tuple[float, float, float, float]:
-        bid = self.accepted.get(i)
-        if bid is not None and bid in self.w.doc.ann.boxes:
-            return tuple(float(v) for v in self.w.doc.ann.boxes[bid].rect)
-        return tuple(float(v) for v in self.frame.boxes[i])
+    def _rect(self, f: FramePrediction, i: int) -> tuple[float, float, float, float]:
+        bid, ann = self.accepted.get(i), self.doc.ann
+        x1, y1, x2, y2 = (ann.boxes[bid].rect if ann is not None and bid is not None
+                          and bid in ann.boxes else f.boxes[i])
+        return float(x1), float(y1), float(x2), float(y2)
 
     def redraw(self) -> None:
         self._clear_items()
@@ -225,30 +285,32 @@ class PredictionsPanel(QWidget):
             return
         boxes = self._shown_boxes()
         for i in boxes:
-            item = PredictedBoxItem(i, f.labels[i], float(f.scores[i]), self._rect(i))
-            self.w.scene.addItem(item)
-            self.items.append(item)
+            box = PredictedBoxItem(i, f.labels[i], float(f.scores[i]), self._rect(f, i))
+            self.scene.addItem(box)
+            self.items.append(box)
         for r in self._shown_relations(boxes):
-            s, o = (self._rect(int(v)) for v in f.pairs[r])
+            s, o = (self._rect(f, int(v)) for v in f.pairs[r])
             line = QLineF((s[0] + s[2]) / 2, (s[1] + s[3]) / 2, (o[0] + o[2]) / 2,
                           (o[1] + o[3]) / 2)
             text = f"{f.labels[f.pairs[r][0]]} {f.predicates[r]} {f.labels[f.pairs[r][1]]}"
-            item = PredictedRelationItem(r, f.predicates[r], text, float(f.rel_scores[r]), line)
-            self.w.scene.addItem(item)
-            self.items.append(item)
+            rel = PredictedRelationItem(r, f.predicates[r], text, float(f.rel_scores[r]), line)
+            self.scene.addItem(rel)
+            self.items.append(rel)
         self._update_counts()
 
     def _clear_items(self) -> None:
         for item in self.items:
-            if item.scene() is not None:
-                item.scene().removeItem(item)
+            scene = item.scene()
+            if scene is not None:
+                scene.removeItem(item)
         self.items, self.hovered = [], None
 
     def _update_counts(self) -> None:
         n_boxes = sum(isinstance(i, PredictedBoxItem) for i in self.items)
         n_rels = len(self.items) - n_boxes
         if self.frame is None:
-            self.counts.setText("No predictions for this frame." if self.preds else "")
+            self.counts.setText(f"Unreadable: {self.frame_error}" if self.frame_error else
+                                "No predictions for this frame." if self.preds else "")
         elif self.pending_mode:
             self.counts.setText(f"Pending: {n_boxes} of {len(self.frame.boxes)} boxes, {n_rels} "
                                 f"of {len(self.frame.pairs)} relations")
@@ -259,21 +321,22 @@ class PredictionsPanel(QWidget):
 
     @property
     def pending(self) -> bool:
-        return any(isinstance(i, (PredictedBoxItem, PredictedRelationItem)) for i in self.items)
+        return bool(self.items)
 
     # ---- accepting and rejecting -------------------------------------------------------------
     def accept(self, boxes: list[int], relations: list[int], text: str) -> bool:
         """``boxes`` and ``relations`` (with the boxes they need) as one undo step."""
-        doc, f = self.w.doc, self.frame
-        if doc.ann is None or f is None or not self.w.editor.editable():
+        doc, f = self.doc, self.frame
+        if doc.ann is None or f is None or not self.editor.editable():
             return False
         need = list(dict.fromkeys([*boxes, *(int(v) for r in relations for v in f.pairs[r])]))
         need = [i for i in need if i not in self.accepted]
         preview = doc.ann.copy()
         made: dict[int, int] = {}
-        commands = []
+        commands: list[QUndoCommand] = []
         for i in need:
-            command = cmd.AddBox(doc, f.labels[i], tuple(int(round(v)) for v in f.boxes[i]))
+            x1, y1, x2, y2 = (int(round(v)) for v in f.boxes[i])
+            command = cmd.AddBox(doc, f.labels[i], (x1, y1, x2, y2))
             command.box_id = made[i] = preview.add_box(command.label, command.rect).id
             command.rect = preview.boxes[command.box_id].rect
             commands.append(command)
@@ -285,16 +348,18 @@ class PredictionsPanel(QWidget):
             except ModelError:
                 continue  # a duplicate or a self-relation: nothing to add
             commands.append(cmd.AddRelation(doc, s, p, o))
+        grew = False
         for i in need:
-            self.w.labels.add_class(f.labels[i])
+            grew = self.labels.add_class(f.labels[i]) or grew
         for r in relations:
-            if self.w.labels.add_predicate(f.predicates[r]):
-                self.w.relations_panel.set_predicates(self.w.labels.predicates)
+            grew = self.labels.add_predicate(f.predicates[r]) or grew
+        if grew:
+            self.labels_changed.emit()
         self.accepted.update(made)
         self.made.update(made)
         self._applying = True
         try:
-            done = bool(commands) and self.w.editor.apply(text, commands)
+            done = bool(commands) and self.editor.apply(text, commands)
         finally:
             self._applying = False
         if not done:
@@ -302,11 +367,12 @@ class PredictionsPanel(QWidget):
                 self.accepted.pop(i, None)
             return False
         self._edited()
-        self.w.statusBar().showMessage(f"{text}: {len(need)} box(es), "
-                                       f"{len(commands) - len(need)} relation(s)", 5000)
+        self.status(f"{text}: {len(need)} box(es), {len(commands) - len(need)} relation(s)",
+                    5000)
         return True
 
     def accept_shown(self) -> bool:
+        """Enter: accept what is shown; False when nothing is (Enter then does its next job)."""
         boxes = self._shown_boxes()
         rels = self._shown_relations(boxes)
         if not boxes and not rels:
@@ -314,17 +380,19 @@ class PredictionsPanel(QWidget):
         return self.accept(boxes, rels, f"Accept {len(boxes)} predicted boxes and "
                                         f"{len(rels)} relations")
 
-    def accept_item(self, item: PredictedBoxItem | PredictedRelationItem) -> bool:
+    def accept_item(self, item: Pending) -> bool:
         f = self.frame
+        if f is None:
+            return False
         if isinstance(item, PredictedBoxItem):
             return self.accept([item.index], [], f"Accept predicted {f.labels[item.index]}")
         return self.accept([], [item.index], f"Accept predicted {f.predicates[item.index]}")
 
-    def reject_item(self, item: PredictedBoxItem | PredictedRelationItem) -> None:
+    def reject_item(self, item: Pending) -> None:
         (self.rejected_boxes if isinstance(item, PredictedBoxItem)
          else self.rejected_rels).add(item.index)
         self.redraw()
-        self.w.statusBar().showMessage("Prediction rejected", 3000)
+        self.status("Prediction rejected", 3000)
 
     def reject_all(self) -> None:
         if self.pending:
@@ -333,30 +401,28 @@ class PredictionsPanel(QWidget):
                                    if isinstance(i, PredictedRelationItem)}
             self.redraw()
 
-    def enter(self) -> None:
-        if not self.accept_shown():
-            self.w.carry.enter()
-
     # ---- the canvas's mouse and Del ---------------------------------------------------------
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
+    def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
         # Only with pending items, and by identity: while the window is torn down its view's
         # wrapper is gone before the viewport stops sending events.
-        if not self.items:
+        if not self.items or event is None:
             return False
         kind = event.type()
-        if obj is self._viewport:
-            if kind == QEvent.MouseMove:
-                self.hovered = item_at(self.w.scene, self.w.view.mapToScene(event.pos()))
-            elif kind == QEvent.MouseButtonPress and event.button() == Qt.LeftButton:
-                item = item_at(self.w.scene, self.w.view.mapToScene(event.pos()))
+        if obj is self._viewport and isinstance(event, QMouseEvent):
+            if kind == QEvent.Type.MouseMove:
+                self.hovered = item_at(self.scene, self.view.mapToScene(event.pos()))
+            elif kind == QEvent.Type.MouseButtonPress and \
+                    event.button() == Qt.MouseButton.LeftButton:
+                item = item_at(self.scene, self.view.mapToScene(event.pos()))
                 if item is not None:
                     self.accept_item(item)
                     return True
         elif obj is self._view and self.hovered is not None and \
-                kind in (QEvent.ShortcutOverride, QEvent.KeyPress) and \
-                event.key() == Qt.Key_Delete:
+                isinstance(event, QKeyEvent) and \
+                kind in (QEvent.Type.ShortcutOverride, QEvent.Type.KeyPress) and \
+                event.key() == Qt.Key.Key_Delete:
             event.accept()
-            if kind == QEvent.KeyPress:
+            if kind == QEvent.Type.KeyPress:
                 self.reject_item(self.hovered)
             return True
         return False
@@ -364,7 +430,7 @@ class PredictionsPanel(QWidget):
     # ---- labelled frames: the disagreement list -----------------------------------------------
     def _list_disagreements(self, show_on_canvas: bool) -> None:
         self.list.clear()
-        ann, f = self.w.doc.ann, self.frame
+        ann, f = self.doc.ann, self.frame
         self.rows = []
         if ann is not None and f is not None and not self.pending_mode and self.preds:
             self.rows = disagreements(ann, f, self.box_threshold, self.rel_threshold,
@@ -376,7 +442,7 @@ class PredictionsPanel(QWidget):
         if show_on_canvas and not self.pending_mode:
             missing = [d.triple for d in self.rows if d.kind == "missing" and d.triple]
             # Lowest score first: a pair holds one suggestion, the strongest one wins.
-            self.w.suggestions.replace(reversed(missing))
+            self.suggestions.replace(reversed(missing))
             self.redraw()
         self._update_counts()
 
@@ -386,39 +452,23 @@ class PredictionsPanel(QWidget):
             return
         d = self.rows[row]
         if d.relation_id is not None:
-            self.w.scene.select_only(relation_ids=[d.relation_id])
-            self.w.relations_panel.select_ids([d.relation_id], emit=False)
+            self.select_requested.emit([d.relation_id], [])
         elif d.box_ids:
-            self.w.scene.select_only(box_ids=list(d.box_ids))
-        elif d.pred_box is not None:
-            x1, y1, x2, y2 = self.frame.boxes[d.pred_box]
-            self.w.view.centerOn((x1 + x2) / 2, (y1 + y2) / 2)
-        self.w.statusBar().showMessage(d.text, 6000)
+            self.select_requested.emit([], list(d.box_ids))
+        elif d.pred_box is not None and self.frame is not None:
+            x1, y1, x2, y2 = (float(v) for v in self.frame.boxes[d.pred_box])
+            self.view.centerOn((x1 + x2) / 2, (y1 + y2) / 2)
+        self.status(d.text, 6000)
 
+    # ---- ranking -----------------------------------------------------------------------------
+    def _ranking_changed(self) -> None:
+        """The frame-ranking model changed (here, in the Files list or by a new ranking)."""
+        on = self.frame_ranking.active
+        if self.n_follows.isChecked() != on:
+            self.n_follows.setChecked(on)
+        if on and self.preds is not None and not self.frame_ranking.ranked:
+            self.ranking.run()  # asked for before any ranking: make one
 
-def install(w: MainWindow) -> PredictionsPanel:
-    """The Predictions dock (hidden until predictions are loaded), File → Load Predictions…,
-    Esc and Del on pending predictions, N by disagreement (the window sends Enter to
-    ``panel.enter`` first)."""
-    panel = PredictionsPanel(w)
-    dock = QDockWidget("Predictions", w)
-    dock.setObjectName("predictions_dock")
-    dock.setWidget(scrolled(panel))  # its two lists never grow the window past the screen
-    w.addDockWidget(Qt.RightDockWidgetArea, dock)
-    w.tabifyDockWidget(w.issues_dock, dock)
-    dock.hide()
-    w.predictions_dock = dock
-    action = QAction("Load &Predictions…", w)
-    action.setToolTip("A scene-graph model's output (SGB custom_prediction.json, "
-                      "labelimg-rel-predictions JSON, COCO results) to review and score")
-    action.triggered.connect(panel.choose)
-    w.acts.menu("file").insertAction(w.acts.save, action)
-    w.acts.load_predictions = action
-    w.view.escape_pressed.connect(panel.reject_all)
-    panel._view, panel._viewport = w.view, w.view.viewport()
-    panel._viewport.installEventFilter(panel)
-    panel._view.installEventFilter(panel)
-    w.acts.next_issue.triggered.disconnect()
-    w.acts.next_issue.triggered.connect(
-        lambda: panel.ranking.next_frame() if panel.n_follows.isChecked() else w.next_with_issues())
-    return panel
+    def next_ranked(self) -> None:
+        """N while frames are ranked: the next frame down the ranking."""
+        self.ranking.next_frame()

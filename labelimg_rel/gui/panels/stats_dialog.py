@@ -14,8 +14,8 @@ import os
 import statistics
 import threading
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QEvent, QObject, QSize, Qt, QThread, pyqtSignal
 from PyQt5.QtGui import QColor, QPainter, QPaintEvent, QPen
@@ -35,14 +35,15 @@ from PyQt5.QtWidgets import (
     QWidget,
 )
 
+from ...dataset import Dataset
 from ...errors import AnnotationFileError
-from ...model import ImageAnnotation
+from ...model import ImageAnnotation, LabelSet
+from ...pose_track import PoseTrack
+from ...sgg_eval import Evaluation
 from ...stats import DatasetStats, dataset_stats
 from ...stats_plot import write_png
-
-if TYPE_CHECKING:
-    from ...dataset import Dataset
-    from ..main_window import MainWindow
+from ..document import AnnotationDocument
+from .predictions_ranking import headline
 
 MAX_BARS, MAX_TRIPLES, MAX_BINS = 30, 15, 16
 COLOURS = {"classes": QColor(70, 130, 180), "predicates": QColor(60, 160, 90),
@@ -65,21 +66,30 @@ class ChartSection:
     unit: str = ""  # after each bar's number ("%" for recall)
 
 
-def recall_sections(window: MainWindow) -> list[ChartSection]:
+@dataclass
+class StatsInputs:
+    """What the Statistics view reads, handed in by the window (it never sees the window)."""
+
+    dataset: Callable[[], Dataset | None]
+    labels: LabelSet
+    poses: Callable[[], tuple[PoseTrack | None, float]]  # the synced track, tolerance in ms
+    doc: AnnotationDocument
+    save_edits: Callable[[], object]  # the window's usual save (or question) for the open image
+    status: Callable[[str, int], None]
+    evaluation: Callable[[], Evaluation | None]  # the loaded model's last scoring, if any
+
+
+def recall_sections(ev: Evaluation | None) -> list[ChartSection]:
     """The loaded predictions' SGB figures (from the Predictions dock's last scoring): recall
     per predicate as bars, over all relations and over those involving the robot."""
-    ranking = getattr(getattr(window, "predictions", None), "ranking", None)
-    ev = ranking.evaluation if ranking is not None else None
     if ev is None:
         return []
-    from .predictions_ranking import headline
-
     out = []
     for subset, title in (("all", "all relations"), ("robot", "relations involving the robot")):
         f = ev.figures(subset)
         per = f.per_predicate["gc"]
-        bars = [(p, int(round(100 * per[p][50]))) for p in ev.predicates
-                if per[p][50] is not None]
+        bars = [(p, int(round(100 * v))) for p in ev.predicates
+                if (v := per[p][50]) is not None]
         out.append(ChartSection(f"recall_{subset}", f"Model recall@50 per predicate, {title} "
                                           f"({f.relations} in {f.images} frames)", bars,
                                 headline(ev) if subset == "all" else "", unit="%"))
@@ -191,9 +201,9 @@ class BarChart(QWidget):
                      default=0)
         return min(widest + 10, self.width() // 2)
 
-    def paintEvent(self, _event: QPaintEvent) -> None:  # noqa: N802
+    def paintEvent(self, _event: QPaintEvent | None) -> None:  # noqa: N802
         painter = QPainter(self)
-        painter.fillRect(self.rect(), Qt.white)
+        painter.fillRect(self.rect(), Qt.GlobalColor.white)
         metrics, line = self.fontMetrics(), self._line()
         bold = painter.font()
         bold.setBold(True)
@@ -205,7 +215,7 @@ class BarChart(QWidget):
         if self.section.note:
             painter.setPen(QColor(90, 90, 90))
             painter.drawText(PAD, y + metrics.ascent(),
-                             metrics.elidedText(self.section.note, Qt.ElideRight,
+                             metrics.elidedText(self.section.note, Qt.TextElideMode.ElideRight,
                                                 self.width() - 2 * PAD))
             y += line
         if not self.section.bars:
@@ -222,14 +232,14 @@ class BarChart(QWidget):
         top = 100 if self.section.unit == "%" else max(n for _l, n in self.section.bars) or 1
         text_dy = (BAR_H + metrics.ascent() - metrics.descent()) // 2
         for i, (label, count) in enumerate(self.section.bars):
-            painter.setPen(Qt.black)
+            painter.setPen(Qt.GlobalColor.black)
             painter.drawText(PAD, y + text_dy,
-                             metrics.elidedText(label, Qt.ElideMiddle, label_w - 6))
+                             metrics.elidedText(label, Qt.TextElideMode.ElideMiddle, label_w - 6))
             length = max(1, span * count // top)
             painter.fillRect(x0, y, length, BAR_H, self.colour)
             painter.drawText(x0 + length + 4, y + text_dy, f"{count}{self.section.unit}")
             if i in self.section.marks:
-                painter.setPen(QPen(QColor(200, 40, 40), 1, Qt.DashLine))
+                painter.setPen(QPen(QColor(200, 40, 40), 1, Qt.PenStyle.DashLine))
                 mark_y = y + BAR_H + GAP // 2
                 painter.drawLine(PAD, mark_y, self.width() - PAD, mark_y)
                 tag = mark_tag(self.section.marks[i])
@@ -267,17 +277,19 @@ class StatsThread(QThread):
     failed = pyqtSignal(str)
     progress = pyqtSignal(int)
 
-    def __init__(self, window: MainWindow, parent: QObject | None = None) -> None:
+    def __init__(self, dataset: Dataset, labels: LabelSet, track: PoseTrack | None,
+                 tolerance_ms: float, parent: QObject | None = None) -> None:
         super().__init__(parent)
         self.stop = threading.Event()
-        session = window.pose_panel.session
-        self.args = (_Reader(window.dataset, self.stop, self.progress.emit),
-                     copy.deepcopy(window.labels), session.track, session.tolerance_ms)
-        self.total = len(self.args[0].images)
+        self.reader = _Reader(dataset, self.stop, self.progress.emit)
+        self.labels, self.track, self.tolerance_ms = copy.deepcopy(labels), track, tolerance_ms
+        self.total = len(self.reader.images)
 
     def run(self) -> None:
         try:
-            st = dataset_stats(*self.args[:3], tolerance_ms=self.args[3])
+            # the reader is no Dataset, but has what dataset_stats reads (images, load)
+            st = dataset_stats(self.reader, self.labels, self.track,  # type: ignore[arg-type]
+                               tolerance_ms=self.tolerance_ms)
         except _Cancelled:
             return
         except (AnnotationFileError, OSError, ValueError) as exc:
@@ -289,17 +301,18 @@ class StatsThread(QThread):
 class StatsDialog(QDialog):
     """Non-modal: it stays open beside the canvas and Refresh re-reads the folder."""
 
-    def __init__(self, window: MainWindow) -> None:
-        super().__init__(window)
-        self.w = window
+    def __init__(self, inputs: StatsInputs, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.inputs = inputs
+        self.watched = parent
         self.setWindowTitle("Dataset Statistics")
         self.stats: DatasetStats | None = None
         self.sections: list[ChartSection] = []
         self.charts: list[BarChart] = []
-        self.thread: StatsThread | None = None
+        self.reading: StatsThread | None = None
         self.summary = QLabel("")
         self.summary.setWordWrap(True)
-        self.summary.setTextInteractionFlags(Qt.TextSelectableByMouse)
+        self.summary.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         self.note = QLabel("")
         self.note.setWordWrap(True)
         self.note.setStyleSheet("color: #a05000")
@@ -312,16 +325,16 @@ class StatsDialog(QDialog):
         self.body_layout = QVBoxLayout(self.body)
         self.body_layout.setContentsMargins(0, 0, 0, 0)
         self.body_layout.setSpacing(0)
-        self.scroll = QScrollArea()
-        self.scroll.setWidget(self.body)
-        self.scroll.setWidgetResizable(True)
-        self.scroll.setFrameShape(QFrame.StyledPanel)
+        self.scroller = QScrollArea()
+        self.scroller.setWidget(self.body)
+        self.scroller.setWidgetResizable(True)
+        self.scroller.setFrameShape(QFrame.Shape.StyledPanel)
         self.refresh_button = QPushButton("Refresh")
         self.refresh_button.clicked.connect(self.refresh)
         self.png_button = QPushButton("Save as PNG…")
         self.png_button.clicked.connect(self.save_png)
-        buttons = QDialogButtonBox(QDialogButtonBox.Close)
-        buttons.rejected.connect(self.close)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close)
+        buttons.rejected.connect(lambda: None if self.close() else None)
         row = QHBoxLayout()
         for widget in (self.refresh_button, self.png_button, self.busy):
             row.addWidget(widget)
@@ -330,30 +343,33 @@ class StatsDialog(QDialog):
         layout = QVBoxLayout(self)
         layout.addWidget(self.summary)
         layout.addWidget(self.note)
-        layout.addWidget(self.scroll, 1)
+        layout.addWidget(self.scroller, 1)
         layout.addLayout(row)
         self.resize(760, 640)  # fits a 1366x768 screen with the taskbar and title bar
-        window.installEventFilter(self)  # the window's close stops a read in flight
+        if parent is not None:
+            parent.installEventFilter(self)  # the window's close stops a read in flight
 
-    def eventFilter(self, obj: QObject, event: QEvent) -> bool:  # noqa: N802
-        if obj is self.w and event.type() == QEvent.Close:
+    def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
+        if obj is self.watched and event is not None and event.type() == QEvent.Type.Close:
             self.stop()
         return False
 
     def refresh(self) -> None:
         """Save the open image's edits (the window's usual way), then read the folder anew."""
-        w = self.w
+        inputs = self.inputs
         self.stop()
-        if w.dataset is None:
+        dataset = inputs.dataset()
+        if dataset is None:
             self.summary.setText("No folder open.")
             return
-        if w.doc.is_dirty():
-            w.maybe_save()  # autosave, or the window's question when autosave is off
-        unsaved = w.doc.is_dirty()  # kept open: cancelled, discarded or failed
+        if inputs.doc.is_dirty():
+            inputs.save_edits()  # autosave, or the window's question when autosave is off
+        unsaved = inputs.doc.is_dirty()  # kept open: cancelled, discarded or failed
         self.note.setText(f"Figures are from the files on disk: the unsaved edits of "
-                          f"{w.current} are not counted." if unsaved else "")
+                          f"{inputs.doc.name} are not counted." if unsaved else "")
         self.note.setVisible(unsaved)
-        self.thread = thread = StatsThread(w, self)
+        track, tolerance_ms = inputs.poses()
+        self.reading = thread = StatsThread(dataset, inputs.labels, track, tolerance_ms, self)
         thread.computed.connect(self._computed)
         thread.failed.connect(self._failed)
         thread.progress.connect(self.busy.setValue)
@@ -363,12 +379,12 @@ class StatsDialog(QDialog):
         self.busy.show()
         self.refresh_button.setEnabled(False)
         self.png_button.setEnabled(False)
-        self.setWindowTitle(f"Dataset Statistics — {os.path.basename(w.dataset.image_dir)}")
+        self.setWindowTitle(f"Dataset Statistics — {os.path.basename(dataset.image_dir)}")
         thread.start()
 
     def stop(self) -> None:
         """Stop and wait for a read in flight (it stops at the next file)."""
-        thread, self.thread = self.thread, None
+        thread, self.reading = self.reading, None
         if thread is not None:
             thread.computed.disconnect(self._computed)
             thread.failed.disconnect(self._failed)
@@ -378,13 +394,13 @@ class StatsDialog(QDialog):
         self.refresh_button.setEnabled(True)
 
     def _computed(self, st: DatasetStats) -> None:
-        if self.sender() is not self.thread:
+        if self.sender() is not self.reading:
             return  # a read stopped after it had finished: a newer one is on its way
         self.stop()
         self.show_stats(st)
 
     def _failed(self, reason: str) -> None:
-        if self.sender() is not self.thread:
+        if self.sender() is not self.reading:
             return
         self.stop()
         self.summary.setText(f"Cannot read the folder: {reason}")
@@ -394,7 +410,7 @@ class StatsDialog(QDialog):
         self.summary.setText(summary_text(st))
         self.summary.setToolTip("\n".join(["Unreadable:"] + st.unreadable[:30])
                                 if st.unreadable else "")
-        self.sections = chart_model(st) + recall_sections(self.w)
+        self.sections = chart_model(st) + recall_sections(self.inputs.evaluation())
         for chart in self.charts:
             chart.deleteLater()
         self.charts = [BarChart(s, COLOURS[s.key]) for s in self.sections]
@@ -411,7 +427,8 @@ class StatsDialog(QDialog):
         only when the user says yes to the file dialog's own question."""
         if self.stats is None:
             return
-        folder = self.w.dataset.image_dir if self.w.dataset else ""
+        dataset = self.inputs.dataset()
+        folder = dataset.image_dir if dataset else ""
         dlg = QFileDialog(self, "Save statistics as PNG",
                           os.path.join(os.path.dirname(os.path.abspath(folder)), "stats.png"),
                           "PNG image (*.png)")
@@ -429,14 +446,16 @@ class StatsDialog(QDialog):
             QMessageBox.warning(self, "Not saved", f"The chart was not written: {exc}")
             return
         self.last_png = files[0]
-        self.w.statusBar().showMessage(f"Statistics written to {files[0]}", 6000)
+        self.inputs.status(f"Statistics written to {files[0]}", 6000)
 
 
-def open_stats(window: MainWindow) -> StatsDialog:
-    """View → Dataset Statistics…: one dialog per window, brought up and refreshed."""
+def open_stats(window: QWidget, inputs: StatsInputs) -> StatsDialog:
+    """View → Dataset Statistics…: one dialog per window (kept as its ``stats_dialog``),
+    brought up and refreshed."""
     dlg = getattr(window, "stats_dialog", None)
-    if dlg is None:
-        dlg = window.stats_dialog = StatsDialog(window)
+    if not isinstance(dlg, StatsDialog):
+        dlg = StatsDialog(inputs, window)
+        setattr(window, "stats_dialog", dlg)  # noqa: B010 - the window's, by name
     dlg.show()
     dlg.raise_()
     dlg.activateWindow()
