@@ -22,7 +22,7 @@ Each figure is also split into relations that involve the robot and those that d
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,9 +30,11 @@ import numpy as np
 from .formats.vg import VGRecord
 from .model import ImageAnnotation
 from .predictions import PredictionSet
+from .sgg_eval_batch import chunks, ranks_batch
+from .sgg_eval_core import KS, NEVER, NOGC_TOP, GroundTruth, Predicted
 
-KS = (20, 50, 100)
-NOGC_TOP = 100  # SGB keeps the 100 best (pair, predicate) candidates without the constraint
+__all__ = ["KS", "NEVER", "NOGC_TOP", "GroundTruth", "Predicted", "evaluate", "box_iou"]
+
 MODES = ("sgdet", "sgcls", "predcls")
 SUBSETS = ("all", "robot", "other")
 
@@ -47,28 +49,6 @@ def box_iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     wh = np.clip(rb - lt + 1, 0, None)
     inter = wh[..., 0] * wh[..., 1]
     return inter / (area_a[:, None] + area_b[None, :] - inter)
-
-
-@dataclass
-class GroundTruth:
-    boxes: np.ndarray  # (N, 4)
-    labels: np.ndarray  # (N,) class ids
-    rels: np.ndarray  # (G, 3) subject index, object index, predicate id
-
-
-@dataclass
-class Predicted:
-    boxes: np.ndarray  # (M, 4) frame pixels
-    labels: np.ndarray  # (M,) class ids
-    scores: np.ndarray  # (M,)
-    pairs: np.ndarray  # (R, 2)
-    rel_labels: np.ndarray  # (R,) predicate ids
-    rel_scores: np.ndarray  # (R,)
-    rel_all: np.ndarray | None  # (R, P) scores per predicate id, NaN where not given
-    complete: bool = False  # rel_all has no NaN (SGB's output): no masking needed
-
-
-NEVER = np.iinfo(np.int64).max  # the rank of a labelled triple no prediction matches
 
 
 def _first(match: np.ndarray) -> np.ndarray:
@@ -284,6 +264,24 @@ def ground_truth(ann: ImageAnnotation | VGRecord, classes: Vocabulary, predicate
     return GroundTruth(boxes, labels, rels)
 
 
+def _ranked(jobs: list[tuple[str, GroundTruth, Predicted]], mode: str, iou: float,
+            n_predicates: int) -> Iterator[tuple[str, GroundTruth, dict[str, np.ndarray]]]:
+    """Each job's ranks, in order: SGB's complete score vectors many frames at a time
+    (``sgg_eval_batch``, the same ranks), anything else one frame at a time."""
+    if jobs and all(p.complete and p.rel_all is not None for _n, _g, p in jobs):
+        sizes = [(len(g.boxes), len(g.rels), len(p.boxes), len(p.pairs),
+                  p.rel_all.shape[1] if p.rel_all is not None else 0) for _n, g, p in jobs]
+        for part in chunks(sizes):
+            chunk = jobs[part]
+            ranks = ranks_batch([g for _n, g, _p in chunk], [p for _n, _g, p in chunk], mode,
+                                iou)
+            for (name, gt, _p), r in zip(chunk, ranks, strict=True):
+                yield name, gt, r
+        return
+    for name, gt, pred in jobs:
+        yield name, gt, image_ranks(gt, pred, mode, iou, n_predicates)
+
+
 def evaluate(frames: Iterable[tuple[str, ImageAnnotation | VGRecord]], preds: PredictionSet,
              predicate_set: list[str], mode: str = "sgdet", iou: float = 0.5,
              robot_label: str = "robot manipulator") -> Evaluation:
@@ -296,6 +294,7 @@ def evaluate(frames: Iterable[tuple[str, ImageAnnotation | VGRecord]], preds: Pr
     n_file_predicates = len(preds.predicates)
     complete = preds.fmt == "sgb"  # its reader checked every score is a finite number
     ev = Evaluation(mode, iou, list(predicate_set))
+    jobs: list[tuple[str, GroundTruth, Predicted]] = []
     for name, ann in frames:
         ev.labelled += 1
         if not (ann.pairs if isinstance(ann, VGRecord) else ann.relations):
@@ -307,11 +306,11 @@ def evaluate(frames: Iterable[tuple[str, ImageAnnotation | VGRecord]], preds: Pr
             ev.no_predicted_relations += 1
             ev.not_predicted += raw is None
             continue
-        pred = Predicted(preds.frame_boxes(raw, ann.width, ann.height), raw.box_labels,
-                         raw.box_scores, raw.rel_pairs, raw.rel_labels, raw.rel_scores,
-                         raw.rel_all, complete)
-        ranks = image_ranks(gt, pred, mode, iou, max(n_file_predicates, 1))
-        robot_id = classes.ids.get(robot_label, -1)
+        jobs.append((name, gt, Predicted(
+            preds.frame_boxes(raw, ann.width, ann.height), raw.box_labels, raw.box_scores,
+            raw.rel_pairs, raw.rel_labels, raw.rel_scores, raw.rel_all, complete)))
+    robot_id = classes.ids.get(robot_label, -1)
+    for name, gt, ranks in _ranked(jobs, mode, iou, max(n_file_predicates, 1)):
         robot = (gt.labels[gt.rels[:, 0]] == robot_id) | (gt.labels[gt.rels[:, 1]] == robot_id)
         ev.results.append(ImageResult(name, gt.rels[:, 2], robot, ranks))
     known = set(ev.predicates)

@@ -22,6 +22,7 @@ import numpy as np
 from ..errors import AnnotationFileError
 from ..limits import MAX_VG_FILE_BYTES
 from .common import load_json_bytes, read_file_bytes, short
+from .sgb_scan import sgb_spans
 
 _orjson: Any
 try:  # the optional [fast] extra: several times faster on a 100 MB prediction file
@@ -68,7 +69,10 @@ class RawFile:
 def parse_json(path: str) -> Any:
     """A prediction file is a whole dataset's output (SGB's for 10,000 frames is 71 MB): the
     limit is the one for Visual Genome files, not the per-image annotation limit."""
-    data = read_file_bytes(path, MAX_VG_FILE_BYTES)
+    return parse_json_bytes(read_file_bytes(path, MAX_VG_FILE_BYTES), path)
+
+
+def parse_json_bytes(data: bytes, path: str) -> Any:
     if _orjson is not None:
         try:
             return _orjson.loads(data[3:] if data.startswith(b"\xef\xbb\xbf") else data)
@@ -220,6 +224,29 @@ def read_sgb(doc: dict[str, Any], path: str, info_path: str | None = None,
     fast = _sgb_fast(doc, files, n_classes, n_pred)
     images = list(fast) if fast is not None else [  # else the careful path names the problem
         _sgb_image(key, entry, files, n_classes, n_pred, path) for key, entry in doc.items()]
+    return RawFile("sgb", "resized", classes[1:], predicates[1:], images)
+
+
+def _sgb_span(key: str, data: bytes, span: tuple[int, int], files: list[str], n_classes: int,
+              n_pred: int, path: str) -> RawImage:
+    """One image parsed from its bytes (``sgb_scan``), then checked as the careful path does."""
+    try:
+        entry = parse_json_bytes(data[span[0]:span[1]], path)
+    except AnnotationFileError as exc:
+        raise AnnotationFileError(path, f"image {key} (bytes {span[0]}-{span[1]}): "
+                                        f"{exc.reason}") from None
+    return _sgb_image(key, entry, files, n_classes, n_pred, path)
+
+
+def read_sgb_spans(data: bytes, spans: dict[str, tuple[int, int]], path: str,
+                   info_path: str | None = None) -> RawFile:
+    """SGB's output read lazily from its bytes: each image is parsed, converted and checked
+    when first asked for; nothing but the layout and the indices is looked at now."""
+    files, classes, predicates = _sgb_info(path, info_path)
+    images: list[RawImage | LazyImage] = [
+        LazyImage(_sgb_key(key, files, path),
+                  partial(_sgb_span, key, data, span, files, len(classes), len(predicates), path))
+        for key, span in spans.items()]
     return RawFile("sgb", "resized", classes[1:], predicates[1:], images)
 
 
@@ -441,8 +468,16 @@ def read_prediction_file(path: str, companion: str | None = None, lazy: bool = F
                          ) -> RawFile:
     """Any of the three formats, told apart by their content; ``companion`` is SGB's
     custom_data_info.json (default: beside the file) or the COCO file of COCO results.
-    ``lazy``: SGB's images are converted when first asked for (see ``read_sgb``)."""
-    doc = parse_json(path)
+    ``lazy``: SGB's images are parsed and converted when first asked for (the window's way:
+    ``read_sgb_spans``, or ``read_sgb`` when the file is laid out otherwise)."""
+    if lazy:
+        data = read_file_bytes(path, MAX_VG_FILE_BYTES)
+        spans = sgb_spans(data)
+        if spans:
+            return read_sgb_spans(data, spans, path, companion)
+        doc = parse_json_bytes(data, path)
+    else:
+        doc = parse_json(path)
     kind = detect(doc)
     if kind == "ours":
         return read_ours(doc, path)

@@ -175,6 +175,38 @@ def test_recall_and_mean_recall_equal_the_definitions_on_random_cases(mode, seed
                         (subset, kind, k)
 
 
+@pytest.mark.parametrize("mode", ["sgdet", "sgcls", "predcls"])
+@pytest.mark.parametrize("budget", [1, 900, 3_000_000])
+def test_sgb_output_is_scored_many_frames_at_once_with_the_same_ranks(mode, budget,
+                                                                       monkeypatch):
+    """SGB's complete score vectors are ranked a chunk of frames at a time (padded to common
+    sizes); every frame's ranks equal the one-by-one ranking's, and the figures the
+    definitions'. ``budget`` 1: one frame per chunk; 900: chunks of mixed sizes."""
+    import labelimg_rel.sgg_eval_batch as batch
+
+    monkeypatch.setattr(batch, "BUDGET", budget)
+    rng = random.Random(77 + budget + len(mode))
+    cases = [random_case(rng, mode) for _ in range(30)]
+    frames, preds = as_inputs(cases)
+    one_by_one = evaluate(frames, preds, PREDICATES, mode, 0.5)
+    preds.fmt = "sgb"  # complete vectors, as SGB's reader guarantees: the batched path
+    calls = []
+    real = batch.ranks_batch
+    monkeypatch.setattr(batch, "ranks_batch", lambda *a: calls.append(len(a[0])) or real(*a))
+    import labelimg_rel.sgg_eval as sgg_eval
+
+    monkeypatch.setattr(sgg_eval, "ranks_batch", batch.ranks_batch)
+    at_once = evaluate(frames, preds, PREDICATES, mode, 0.5)
+    assert sum(calls) == len(at_once.results) and (len(calls) > 1) == (budget < 10_000)
+    for a, b in zip(one_by_one.results, at_once.results, strict=True):
+        assert a.name == b.name
+        for kind in ("gc", "nogc"):
+            assert np.array_equal(a.ranks[kind], b.ranks[kind]), (a.name, kind)
+    assert at_once.to_json() == one_by_one.to_json()
+    want_recall, _mean = ref_figures(cases, mode, 0.5)
+    assert at_once.figures().recall["gc"][50] == pytest.approx(want_recall["gc"][50])
+
+
 def test_images_without_labelled_or_predicted_relations_are_counted_not_averaged():
     rng = random.Random(5)
     cases = [random_case(rng, "sgdet") for _ in range(40)]

@@ -120,3 +120,35 @@ def test_labels_read_beside_the_predictions_arrive_in_folder_order(tmp_path, wor
     assert [(r and (r.labels, r.boxes, r.pairs), e) for r, e, _n in got] == \
         [(r and (r.labels, r.boxes, r.pairs), e) for r, e, _n in want]
     assert sum(e is not None for _r, e, _n in got) == 1
+
+
+def test_lazy_reading_finds_each_frame_in_the_bytes_without_parsing_the_rest(tmp_path):
+    from labelimg_rel.formats.sgb_scan import sgb_spans
+
+    path = write_sgb(tmp_path)
+    data = open(path, "rb").read()
+    spans = sgb_spans(data)
+    assert sorted(spans, key=int) == [str(i) for i in range(len(NAMES))]
+    assert json.loads(data[slice(*spans["3"])]) == json.loads(data)["3"]
+    # laid out otherwise (spaces, a BOM): found all the same
+    spaced = json.dumps(json.loads(data), indent=2).encode()
+    assert sgb_spans(b"\xef\xbb\xbf" + spaced).keys() == spans.keys()
+    # not SGB's layout, or truncated: None, and the full parser names what is wrong
+    for bad in (data[:len(data) // 2], b'{"0": {"a": {"b": 1}}}', b'[1, 2]', data + b"x",
+                b'{"format": "labelimg-rel-predictions"}'):
+        assert sgb_spans(bad) is None
+    open(path, "wb").write(data[:len(data) // 2])
+    with pytest.raises(AnnotationFileError):
+        load_predictions(path, NAMES, LABELS, lazy=True)
+
+
+def test_a_frame_whose_bytes_are_broken_is_named_when_it_is_shown(tmp_path):
+    path = write_sgb(tmp_path)
+    text = open(path).read()
+    start = text.index('"5": {')
+    cut = text.index("rel_scores", start)
+    open(path, "w").write(text[:cut] + "rel_scores\": [0.5, oops" + text[text.index("]", cut):])
+    lazy = load_predictions(path, NAMES, LABELS, lazy=True)
+    assert lazy.frame(NAMES[4], 800, 600) is not None
+    with pytest.raises(AnnotationFileError, match="image 5"):
+        lazy.frame(NAMES[5], 800, 600)
