@@ -248,10 +248,12 @@ def ground_truth(ann: ImageAnnotation | VGRecord, classes: Vocabulary, predicate
     """The labels as SGB's arrays: from an annotation, or from the VG record the export's fast
     VOC reading gives (4x quicker on 10,000 files; the same boxes and relations)."""
     if isinstance(ann, VGRecord):
-        boxes = np.array([(x, y, x + w, y + h) for x, y, w, h in ann.boxes],
-                         dtype=np.float64).reshape(-1, 4)
-        labels = np.array([classes.id(lab) for lab in ann.labels], dtype=np.int64)
-        rels = np.array([(s, o, predicates.id(p)) for (s, o), p in
+        boxes = np.array(ann.boxes, dtype=np.float64).reshape(-1, 4)
+        boxes[:, 2:] += boxes[:, :2]  # x, y, w, h -> xyxy
+        cid, pid = classes.ids, predicates.ids  # a dict look-up per name, not a call
+        labels = np.array([cid[lab] if lab in cid else classes.id(lab) for lab in ann.labels],
+                          dtype=np.int64)
+        rels = np.array([(s, o, pid[p] if p in pid else predicates.id(p)) for (s, o), p in
                          zip(ann.pairs, ann.predicates, strict=True)],
                         dtype=np.int64).reshape(-1, 3)
         return GroundTruth(boxes, labels, rels)

@@ -29,11 +29,26 @@ def _iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return inter / (area_a[:, :, None] + area_b[:, None, :] - inter)
 
 
-def _first(match: np.ndarray) -> np.ndarray:
-    """(B, G): the first rank at which each labelled triple is matched, or NEVER."""
-    if not match.shape[2]:
-        return np.full(match.shape[:2], NEVER, dtype=np.int64)
-    return np.where(match.any(2), match.argmax(2), NEVER)
+def _first_match(ok_box: np.ndarray, rels: np.ndarray, ps: np.ndarray, po: np.ndarray,
+                 predicate: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """(B, G): the rank of the first of the K ranked predictions (``ps``, ``po``,
+    ``predicate``, ``valid``: (B, K)) that matches each labelled triple, or NEVER. Boxes are
+    looked up only where the predicate agrees (a few in P): no (B, G, K) gathers."""
+    n_b, n_g = rels.shape[:2]
+    out = np.full((n_b, n_g), NEVER, dtype=np.int64)
+    if not n_g or not predicate.shape[1]:
+        return out
+    b, g, k = np.nonzero((rels[:, :, 2, None] == predicate[:, None, :]) & valid[:, None, :])
+    _b, n_gt_boxes, n_m = ok_box.shape
+    flat, base = ok_box.reshape(-1), b * n_gt_boxes
+    hit = flat[(base + rels[b, g, 0]) * n_m + ps[b, k]] & \
+        flat[(base + rels[b, g, 1]) * n_m + po[b, k]]
+    b, g, k = b[hit], g[hit], k[hit]
+    if len(b):  # nonzero runs k upwards within each (b, g): the first is the best rank
+        bg = b * n_g + g
+        first = np.concatenate([[True], bg[1:] != bg[:-1]])
+        np.put(out, bg[first], k[first])
+    return out
 
 
 def chunks(sizes: list[tuple[int, int, int, int, int]]) -> Iterator[slice]:
@@ -51,32 +66,37 @@ def chunks(sizes: list[tuple[int, int, int, int, int]]) -> Iterator[slice]:
         yield slice(start, len(sizes))
 
 
+def _pad(parts: list[np.ndarray], fill: float, tail: tuple[int, ...] = ()
+         ) -> tuple[np.ndarray, np.ndarray]:
+    """The images' arrays padded to the longest, (B, L, *tail), and (B, L) True where real;
+    one concatenation and one scatter, not a numpy call per image."""
+    counts = np.array([len(a) for a in parts], dtype=np.int64)
+    width = int(counts.max()) if len(counts) else 0
+    flat = np.concatenate([np.asarray(a).reshape(-1, *tail) for a in parts]) if parts \
+        else np.zeros((0, *tail))
+    out = np.full((len(parts), width, *tail), fill, dtype=flat.dtype if flat.size else
+                  np.asarray(fill).dtype)
+    real = np.arange(width)[None, :] < counts[:, None]
+    out[real] = flat
+    return out, real
+
+
 def ranks_batch(gts: list[GroundTruth], preds: list[Predicted], mode: str = "sgdet",
                 iou: float = 0.5) -> list[dict[str, np.ndarray]]:
     """``image_ranks`` of each (gt, pred) pair; every pred has a complete ``rel_all``."""
     n_b = len(gts)
     if not n_b:
         return []
-    ng = max(len(g.boxes) for g in gts)
-    n_g = max(len(g.rels) for g in gts)
-    n_m = max(len(p.boxes) for p in preds)
-    n_r = max(len(p.pairs) for p in preds)
     n_p = preds[0].rel_all.shape[1] if preds[0].rel_all is not None else 0
-    gb, gl = np.zeros((n_b, ng, 4)), np.full((n_b, ng), -1, dtype=np.int64)
-    gv = np.zeros((n_b, ng), dtype=bool)
-    rels, relv = np.zeros((n_b, n_g, 3), dtype=np.int64), np.zeros((n_b, n_g), dtype=bool)
-    pb, pl = np.zeros((n_b, n_m, 4)), np.full((n_b, n_m), -2, dtype=np.int64)
-    pv, pscore = np.zeros((n_b, n_m), dtype=bool), np.zeros((n_b, n_m))
-    pairs, rv = np.zeros((n_b, n_r, 2), dtype=np.int64), np.zeros((n_b, n_r), dtype=bool)
-    ra = np.zeros((n_b, n_r, n_p))
-    for i, (g, p) in enumerate(zip(gts, preds, strict=True)):
-        n, k, m, r = len(g.boxes), len(g.rels), len(p.boxes), len(p.pairs)
-        gb[i, :n], gl[i, :n], gv[i, :n] = g.boxes, g.labels, True
-        rels[i, :k], relv[i, :k] = g.rels, True
-        pb[i, :m], pl[i, :m], pv[i, :m], pscore[i, :m] = p.boxes, p.labels, True, p.scores
-        pairs[i, :r], rv[i, :r] = p.pairs, True
-        if r:
-            ra[i, :r] = p.rel_all
+    gb, gv = _pad([g.boxes for g in gts], 0.0, (4,))
+    gl, _ = _pad([g.labels for g in gts], -1)
+    rels, _ = _pad([g.rels for g in gts], 0, (3,))
+    pb, pv = _pad([p.boxes for p in preds], 0.0, (4,))
+    pl, _ = _pad([p.labels for p in preds], -2)
+    pscore, _ = _pad([p.scores for p in preds], 0.0)
+    pairs, rv = _pad([p.pairs for p in preds], 0, (2,))
+    ra, _ = _pad([p.rel_all for p in preds if p.rel_all is not None], 0.0, (n_p,))
+    ng, n_m, n_r = gb.shape[1], pb.shape[1], pairs.shape[1]
     bi = np.arange(n_b)[:, None]
     if mode != "sgdet" and ng and n_m:  # predicted boxes stand for the labelled ones
         overlap = np.where(gv[:, None, :], _iou(pb, gb), -1.0)  # (B, M, Ng)
@@ -86,25 +106,19 @@ def ranks_batch(gts: list[GroundTruth], preds: list[Predicted], mode: str = "sgd
             pl = np.where(good, gl[bi, best], pl)
     ok_box = (_iou(gb, pb) >= iou) & (gl[:, :, None] == pl[:, None, :]) \
         & gv[:, :, None] & pv[:, None, :]  # (B, Ng, M)
-    gs, go, gp = rels[..., 0], rels[..., 1], rels[..., 2]
     ps, po = pairs[..., 0], pairs[..., 1]
-    b3 = bi[:, :, None]
-    pair_ok = ok_box[b3, gs[:, :, None], ps[:, None, :]] & \
-        ok_box[b3, go[:, :, None], po[:, None, :]]  # (B, G, R)
     best_pred = ra.argmax(2) if n_p else np.zeros((n_b, n_r), dtype=np.int64)
     best_score = np.take_along_axis(ra, best_pred[..., None], 2)[..., 0] if n_p \
         else np.zeros((n_b, n_r))
     triple = np.where(rv, best_score * pscore[bi, ps] * pscore[bi, po], -np.inf)
     order = np.argsort(-triple, axis=1, kind="stable")[:, :max(KS)]
-    gc = pair_ok[b3, np.arange(n_g)[None, :, None], order[:, None, :]] \
-        & (gp[:, :, None] == best_pred[bi, order][:, None, :]) & rv[bi, order][:, None, :]
+    first_gc = _first_match(ok_box, rels, ps[bi, order], po[bi, order], best_pred[bi, order],
+                            rv[bi, order])
     obj = pv.astype(np.float64) if mode == "predcls" else pscore
     per_pair = obj[bi, ps] * obj[bi, po]
     cand = np.where(rv[..., None], per_pair[..., None] * ra, -np.inf).reshape(n_b, -1)
     top = np.argsort(-cand, axis=1, kind="stable")[:, :NOGC_TOP]
     rows, kinds = np.divmod(top, max(n_p, 1))
-    nogc = pair_ok[b3, np.arange(n_g)[None, :, None], rows[:, None, :]] \
-        & (gp[:, :, None] == kinds[:, None, :]) & rv[bi, rows][:, None, :]
-    first_gc, first_nogc = _first(gc), _first(nogc)
+    first_nogc = _first_match(ok_box, rels, ps[bi, rows], po[bi, rows], kinds, rv[bi, rows])
     return [{"gc": first_gc[i, :len(g.rels)], "nogc": first_nogc[i, :len(g.rels)]}
             for i, g in enumerate(gts)]
