@@ -8,7 +8,9 @@ custom_prediction.json for them: 20 boxes in SGB's resized input and R relations
 all predicate scores, as its custom output writes them. Times `labelimg-rel eval` (in this
 process: reading the predictions, reading the labels, scoring) and loading the prediction file
 into the window's Predictions dock. Prints one JSON line with wall and CPU seconds (the CPU
-figure is what the wall time is on an idle machine) and the load average.
+figure is what the wall time is on an idle machine) and the load average. The eval's CPU is
+this process's only: with a core free (load below cores - 0.5) a worker process reads the
+labels meanwhile.
 """
 
 from __future__ import annotations
@@ -109,19 +111,22 @@ def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
     result = json.loads(out.getvalue())
     labels = load_label_set()
     dataset = Dataset(images)
-    with gc_paused():  # the phases as the command runs them
-        t0 = time.perf_counter()
+    cpu_of: dict[str, float] = {}
+    with gc_paused():  # the phases as the command runs them (here one after the other)
+        t0, c0 = time.perf_counter(), time.process_time()
         preds = load_predictions(pred_path, dataset.images, labels)
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         frames = list(zip(dataset.images, (r for r, _e, _n in load_batch(dataset.images, vg=True,
                                                                       dataset=dataset)),
                           strict=True))
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), time.process_time()
         evaluate(frames, preds, labels.predicates)
-        t3 = time.perf_counter()
+        t3, c3 = time.perf_counter(), time.process_time()
+        cpu_of = {"read_predictions_cpu_s": round(c1 - c0, 3),
+                  "read_labels_cpu_s": round(c2 - c1, 3), "score_cpu_s": round(c3 - c2, 3)}
     return {"eval_s": round(total, 3), "eval_cpu_s": round(cpu, 3), "exit": code,
             "read_predictions_s": round(t1 - t0, 3),
-            "read_labels_s": round(t2 - t1, 3), "score_s": round(t3 - t2, 3),
+            "read_labels_s": round(t2 - t1, 3), "score_s": round(t3 - t2, 3), **cpu_of,
             "R@50": round(result["all"]["recall_gc"]["@50"], 4),
             "images_scored": result["images"]["evaluated"]}
 

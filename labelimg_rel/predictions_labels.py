@@ -23,6 +23,13 @@ WORKER_MIN = 2000  # fewer files: starting a process costs more than it saves
 CHUNK = 250
 
 
+def _idle_core() -> bool:
+    """A core is free for the worker: on a machine already busy, a second process only adds
+    its start-up (the results are the same either way)."""
+    cores = os.cpu_count() or 1
+    return cores > 1 and os.getloadavg()[0] < cores - 0.5
+
+
 class LabelReads:
     """Start reading ``dataset``'s labels (as VG records) now; ``results()`` yields them."""
 
@@ -33,7 +40,7 @@ class LabelReads:
         self.pool: ProcessPoolExecutor | None = None
         self.futures: list[Future[list[Loaded]]] = []
         if worker is None:
-            worker = len(names) >= WORKER_MIN and (os.cpu_count() or 1) > 1
+            worker = len(names) >= WORKER_MIN and _idle_core()
         if not worker:
             return
         try:
