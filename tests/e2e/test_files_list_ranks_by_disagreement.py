@@ -75,10 +75,13 @@ def test_files_list_ranks_frames_by_disagreement_and_n_steps_down_it(make_window
     assert files.visible_names() == ["b.jpg", "a.jpg", "c.jpg", "d.jpg"]
     counts = window.frame_ranking.counts
     assert counts["b.jpg"] > counts["a.jpg"] > counts["c.jpg"] == 0
-    rows = shown_rows(window)
-    assert f"◆ {counts['b.jpg']} disagreements" in rows[0]
-    assert "◆ 1 disagreement" in rows[1] and "◆ 0 disagreements" in rows[2]
-    assert "◆" not in rows[3]
+    rows = shown_rows(window)  # the count first, where a narrow list still shows it
+    assert rows[0].startswith(f"◆ {counts['b.jpg']}  b.jpg")
+    assert rows[1].startswith("◆ 1  a.jpg") and rows[2].startswith("◆ 0  c.jpg")
+    assert rows[3].startswith("d.jpg")
+    fp = window.files_panel
+    tip = fp.proxy.data(fp.proxy.index(1, 0), Qt.ToolTipRole)
+    assert "1 disagreement with the loaded predictions" in tip
     assert panel.n_follows.isChecked()  # the dock shows the same one choice
 
     key(window, Qt.Key_N)  # from a.jpg, the last frame that disagrees: around to the top

@@ -213,17 +213,22 @@ class FileListModel(QAbstractListModel):
         info = self.infos.get(name)
         if role == Qt.ItemDataRole.DisplayRole:
             if info is None:
-                return name
+                return self._rank_tag(name) + name
             extra = f" {info.boxes}b/{info.relations}r" if info.boxes else ""
             flag = (f"  ⚠ {info.issues} issue{'s' if info.issues > 1 else ''}" if info.issues
                     else (f", {info.flagged} flagged" if info.flagged else ""))
             pose = "  [no pose]" if name in self.unmatched else ""
             status = "propagated, check it" if info.propagated else info.status.value
-            return f"{name}  — {status}{extra}{flag}{pose}{self._disagreement(name)}"
+            return f"{self._rank_tag(name)}{name}  — {status}{extra}{flag}{pose}"
         if role == Qt.ItemDataRole.ForegroundRole and info is not None:
             return PROPAGATED_COLOUR if info.propagated else STATUS_COLOURS[info.status]
-        if role == Qt.ItemDataRole.ToolTipRole and info is not None and info.error:
-            return info.error
+        if role == Qt.ItemDataRole.ToolTipRole:
+            tips = [info.error] if info is not None and info.error else []
+            n = self.ranking.counts.get(name) if self.ranking is not None else None
+            if n is not None:
+                tips.append(f"{n} disagreement{'' if n == 1 else 's'} with the loaded "
+                            "predictions (the Predictions dock lists them)")
+            return "\n".join(tips) or None
         if role == Qt.ItemDataRole.UserRole:
             return name
         if role == RANK_ROLE:
@@ -231,9 +236,11 @@ class FileListModel(QAbstractListModel):
             return index.row() if rank is None else rank - len(self.names)  # ranked first
         return None
 
-    def _disagreement(self, name: str) -> str:
+    def _rank_tag(self, name: str) -> str:
+        """'◆ 3  ' before a ranked frame's name: its disagreements, where a narrow list
+        still shows them (the tooltip says it in words)."""
         n = self.ranking.counts.get(name) if self.ranking is not None else None
-        return "" if n is None else f"  ◆ {n} disagreement{'' if n == 1 else 's'}"
+        return "" if n is None else f"◆ {n}  "
 
     def ranking_changed(self) -> None:
         if self.names:
