@@ -7,10 +7,11 @@ containers and the robot, 12 relations each; the image files themselves are tiny
 custom_prediction.json for them: 20 boxes in SGB's resized input and R relations each, with
 all predicate scores, as its custom output writes them. Times `labelimg-rel eval` (in this
 process: reading the predictions, reading the labels, scoring) and loading the prediction file
-into the window's Predictions dock. Prints one JSON line with wall and CPU seconds (the CPU
-figure is what the wall time is on an idle machine) and the load average. The eval's CPU is
-this process's only: with a core free (load below cores - 0.5) a worker process reads the
-labels meanwhile.
+into the window's Predictions dock, and ranking its frames by disagreement (in a worker
+process: rank_cpu_s is what the window's own process spent meanwhile). Prints one JSON line
+with wall and CPU seconds (the CPU figure is what the wall time is on an idle machine) and the
+load average. The eval's CPU is this process's only: with a core free (load below cores - 0.5)
+a worker process reads the labels meanwhile.
 """
 
 from __future__ import annotations
@@ -151,11 +152,17 @@ def bench_dock(folder: str, pred_path: str) -> dict[str, float]:
     ok = window.predictions.load(pred_path)
     app.processEvents()
     took, cpu = time.perf_counter() - t0, time.process_time() - c0
+    t0, c0 = time.perf_counter(), time.process_time()
+    window.predictions.ranking.run()  # every labelled frame read and compared, in a worker
+    while window.predictions.ranking.busy:
+        app.processEvents()
+        time.sleep(0.01)
+    rank, rank_cpu = time.perf_counter() - t0, time.process_time() - c0  # the window's CPU
     window.doc.mark_saved()
     window.close()
     window.loader.shutdown()
     return {"dock_load_s": round(took, 3), "dock_load_cpu_s": round(cpu, 3),
-            "dock_ok": ok}
+            "dock_ok": ok, "rank_s": round(rank, 3), "rank_cpu_s": round(rank_cpu, 3)}
 
 
 def main() -> None:

@@ -3,11 +3,24 @@
 One state, observed by three views: the Predictions dock fills the ranking and has a checkbox
 for it, the Files list sorts by it (its Order box), and N (the actions table) steps down it
 while it is ``active``. ``available`` says predictions are loaded, so a ranking can be made.
+
+``rank_frames`` makes a ranking from the files (every labelled frame read and compared, 15-30 s
+of CPU for 10,000 frames), so the window can run it in a worker process (``rank_in_worker``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
+from multiprocessing.connection import Connection
+
+from .dataset import Dataset
+from .effector import DEFAULT_ROBOT_LABEL
+from .errors import AnnotationFileError
+from .model import ImageAnnotation, LabelSet
+from .prediction_review import disagreements
+from .predictions import PredictionSet, gc_paused, load_predictions
+from .sgg_eval import Evaluation, evaluate
 
 
 class FrameRanking:
@@ -67,3 +80,77 @@ class FrameRanking:
             names = names[after:] + names[:after]
         rest = [n for n in names if n != current]
         return rest[0] if rest else None
+
+
+@dataclass
+class RankJob:
+    """Everything a ranking reads, so a worker process can make it from the files alone."""
+
+    image_dir: str
+    save_dir: str
+    save_format: str
+    labels: LabelSet
+    predictions: str
+    companion: str | None
+    box_threshold: float
+    rel_threshold: float
+    predicates: list[str]  # the set mean recall averages over
+    edited: tuple[str, ImageAnnotation] | None = None  # the open frame, as the window has it
+
+
+@dataclass
+class RankResult:
+    counts: list[tuple[str, int]]  # (frame, disagreements), folder order
+    evaluation: Evaluation
+    unreadable: int  # label files or (lazily read) prediction frames that could not be read
+
+
+def rank_frames(job: RankJob, preds: PredictionSet | None = None,
+                dataset: Dataset | None = None) -> RankResult:
+    """Every labelled frame the predictions name, compared with them (disagreement counts at
+    the job's thresholds) and scored as SGB does (sgdet, IoU 0.5). ``preds``/``dataset``:
+    the window's own, when it ranks in-process."""
+    dataset = dataset or Dataset(job.image_dir, job.save_dir, job.save_format)
+    if preds is None:
+        try:  # all frames at once is faster; a bad frame is then named, not fatal
+            preds = load_predictions(job.predictions, dataset.images, job.labels, job.companion)
+        except AnnotationFileError:
+            preds = load_predictions(job.predictions, dataset.images, job.labels,
+                                     job.companion, lazy=True)
+    frames: list[tuple[str, ImageAnnotation]] = []
+    counts: list[tuple[str, int]] = []
+    unreadable = 0
+    edited_name, edited = job.edited if job.edited else (None, None)
+    with gc_paused():
+        for name in dataset.images:
+            ann: ImageAnnotation | None = edited if name == edited_name else None
+            if ann is None:
+                try:
+                    ann, _path = dataset.load(name, remember=False)
+                except AnnotationFileError:
+                    unreadable += 1
+                    continue
+            if ann is None or not ann.boxes:
+                continue
+            try:
+                frame = preds.frame(name, ann.width, ann.height)
+            except AnnotationFileError:
+                unreadable += 1
+                continue
+            frames.append((name, ann))
+            if frame is not None:
+                rows = disagreements(ann, frame, job.box_threshold, job.rel_threshold,
+                                     preds.predicates)
+                counts.append((name, len(rows)))
+        evaluation = evaluate(frames, preds, job.predicates, "sgdet", 0.5, DEFAULT_ROBOT_LABEL)
+    return RankResult(counts, evaluation, unreadable)
+
+
+def rank_in_worker(job: RankJob, conn: Connection) -> None:
+    """A worker process's whole job: the ranking, or the one-line reason it failed."""
+    try:
+        conn.send(rank_frames(job))
+    except (AnnotationFileError, OSError, ValueError) as exc:
+        conn.send(str(exc))
+    finally:
+        conn.close()

@@ -73,6 +73,7 @@ class PredictionsPanel(QWidget):
         self.labels, self.suggestions, self.frame_ranking = labels, suggestions, ranking
         self.dataset, self.status, self.report_error = dataset, status, report_error
         self.preds: PredictionSet | None = None
+        self.companion: str | None = None  # read beside the predictions (SGB info, COCO file)
         self.folder: str | None = None  # the image folder the predictions were loaded for
         self.frame: FramePrediction | None = None
         self.frame_error = ""  # why the open frame's predictions could not be read
@@ -137,6 +138,9 @@ class PredictionsPanel(QWidget):
         if self._viewport is not None:
             self._viewport.installEventFilter(self)
         view.installEventFilter(self)
+        self._window = parent
+        if parent is not None:
+            parent.installEventFilter(self)  # its close stops a ranking in flight
 
     def _slider(self, value: int) -> tuple[QSlider, QLabel]:
         slider = QSlider(Qt.Orientation.Horizontal)
@@ -194,7 +198,7 @@ class PredictionsPanel(QWidget):
         except AnnotationFileError as exc:
             self.report_error("Cannot load predictions", str(exc))
             return False
-        self.preds, self.folder = preds, dataset.image_dir
+        self.preds, self.folder, self.companion = preds, dataset.image_dir, companion
         self.ranking.clear()
         self.frame_ranking.set_available(True)
         self.source.setText(f"{os.path.basename(path)}: {preds.summary()}")
@@ -405,9 +409,13 @@ class PredictionsPanel(QWidget):
     def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
         # Only with pending items, and by identity: while the window is torn down its view's
         # wrapper is gone before the viewport stops sending events.
-        if not self.items or event is None:
+        if event is None:
             return False
         kind = event.type()
+        if obj is self._window and kind == QEvent.Type.Close:
+            self.ranking.stop()
+        if not self.items:
+            return False
         if obj is self._viewport and isinstance(event, QMouseEvent):
             if kind == QEvent.Type.MouseMove:
                 self.hovered = item_at(self.scene, self.view.mapToScene(event.pos()))

@@ -3,27 +3,32 @@
 
 from __future__ import annotations
 
+import copy
+import multiprocessing
 from collections.abc import Callable
+from multiprocessing.connection import Connection
+from multiprocessing.process import BaseProcess
 from typing import Protocol
 
-from PyQt5.QtCore import Qt
-from PyQt5.QtWidgets import QApplication, QLabel, QListWidget, QListWidgetItem
+from PyQt5.QtCore import Qt, QTimer
+from PyQt5.QtWidgets import QApplication, QLabel, QListWidget, QListWidgetItem, QPushButton
 
 from ...dataset import Dataset
-from ...effector import DEFAULT_ROBOT_LABEL
-from ...errors import AnnotationFileError
-from ...model import ImageAnnotation, LabelSet
-from ...prediction_review import disagreements
+from ...model import LabelSet
 from ...predictions import PredictionSet
-from ...predictions_rank import FrameRanking
-from ...sgg_eval import Evaluation, evaluate
+from ...predictions_rank import FrameRanking, RankJob, RankResult, rank_frames, rank_in_worker
+from ...sgg_eval import Evaluation
 from ..document import AnnotationDocument
+
+BACKGROUND_MIN = 300  # frames: a smaller folder is ranked at once, here
 
 
 class RankingSource(Protocol):
     """What the ranking reads of the Predictions dock it belongs to."""
 
     preds: PredictionSet | None
+    companion: str | None  # the file read beside the predictions (SGB info, COCO file)
+    rank_button: QPushButton
     doc: AnnotationDocument
     labels: LabelSet
     dataset: Callable[[], Dataset | None]
@@ -66,71 +71,116 @@ class Ranking:
         self.list = QListWidget()
         self.list.hide()  # until frames are ranked
         self.list.itemClicked.connect(self._clicked)
+        self._worker: BaseProcess | None = None
+        self._receive: Connection | None = None
+        self._poll = QTimer(self.summary)
+        self._poll.setInterval(100)
+        self._poll.timeout.connect(self._check)
 
     def _clicked(self, item: QListWidgetItem) -> None:
         self.open_image(item.data(Qt.ItemDataRole.UserRole))
 
     def clear(self) -> None:
+        self.stop()
         self.order, self.evaluation = [], None
         self.model.clear()
         self.summary.setText("")
         self.list.clear()
         self.list.hide()
 
+    @property
+    def busy(self) -> bool:
+        return self._worker is not None
+
     def run(self) -> None:
-        """Read every labelled frame the predictions name (the open one as edited)."""
+        """Rank every labelled frame the predictions name (the open one as edited): here for
+        a small folder, else in a worker process while the window stays usable."""
         panel = self.panel
         preds, dataset, doc = panel.preds, panel.dataset(), panel.doc
-        if preds is None or dataset is None:
+        if preds is None or dataset is None or self.busy:
             return
-        QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
+        job = RankJob(dataset.image_dir, dataset.save_dir, dataset.save_format,
+                      copy.deepcopy(panel.labels), preds.path, panel.companion,
+                      panel.box_threshold, panel.rel_threshold, list(panel.labels.predicates),
+                      (doc.name, doc.ann.copy()) if doc.name and doc.ann is not None else None)
+        if len(dataset.images) < BACKGROUND_MIN:
+            QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
+            try:
+                self._show(rank_frames(job, preds, dataset))
+            finally:
+                QApplication.restoreOverrideCursor()
+            return
+        context = multiprocessing.get_context("spawn")
+        receive, send = context.Pipe(duplex=False)
+        worker = context.Process(target=rank_in_worker, args=(job, send), daemon=True)
         try:
-            frames: list[tuple[str, ImageAnnotation]] = []
-            counts: list[tuple[str, int]] = []
-            unreadable = 0
-            for name in dataset.images:
-                ann: ImageAnnotation | None
-                if name == doc.name and doc.ann is not None:
-                    ann = doc.ann
-                else:
-                    try:
-                        ann, _path = dataset.load(name, remember=False)
-                    except AnnotationFileError:
-                        unreadable += 1
-                        continue
-                if ann is None or not ann.boxes:
-                    continue
-                try:
-                    frame = preds.frame(name, ann.width, ann.height)
-                except AnnotationFileError:  # a bad frame in a lazily read file
-                    unreadable += 1
-                    continue
-                frames.append((name, ann))
-                if frame is not None:
-                    rows = disagreements(ann, frame, panel.box_threshold, panel.rel_threshold,
-                                         preds.predicates)
-                    counts.append((name, len(rows)))
-            predicates = list(panel.labels.predicates)
-            self.evaluation = evaluate(frames, preds, predicates, "sgdet", 0.5,
-                                       DEFAULT_ROBOT_LABEL)
-        finally:
-            QApplication.restoreOverrideCursor()
-        self.order = sorted(counts, key=lambda c: -c[1])
+            worker.start()
+        except OSError as exc:  # no process to be had: rank here, the window waits
+            receive.close()
+            panel.status(f"Ranking here (no worker process: {exc})", 4000)
+            self._show(rank_frames(job, preds, dataset))
+            return
+        send.close()
+        self._worker, self._receive = worker, receive
+        self._poll.start()
+        self.summary.setText(f"Ranking frames by disagreement… (reading "
+                             f"{len(dataset.images)} frames in a worker process; the window "
+                             "stays usable)")
+        panel.rank_button.setEnabled(False)
+
+    def stop(self) -> None:
+        """Drop a ranking in flight (new predictions, another folder, the window closing)."""
+        worker, receive = self._worker, self._receive
+        self._worker = self._receive = None
+        self._poll.stop()
+        if worker is not None and receive is not None:
+            receive.close()
+            worker.terminate()
+            worker.join(5)
+        self.panel.rank_button.setEnabled(True)
+
+    def _check(self) -> None:
+        worker, receive = self._worker, self._receive
+        if worker is None or receive is None:
+            return
+        try:
+            ready = receive.poll()
+            result = receive.recv() if ready else None
+        except (EOFError, OSError):
+            ready, result = True, "the worker process ended without a result"
+        if not ready:
+            if not worker.is_alive():
+                ready, result = True, "the worker process ended without a result"
+            else:
+                return
+        self.stop()
+        if isinstance(result, RankResult):
+            self._show(result)
+        else:
+            self.summary.setText(f"Ranking failed: {result}")
+
+    def _show(self, result: RankResult) -> None:
+        self.evaluation = result.evaluation
+        self.order = sorted(result.counts, key=lambda c: -c[1])
         self.list.clear()
         self.list.show()
         for name, n in self.order:
             item = QListWidgetItem(f"{n:4d}  {name}")
             item.setData(Qt.ItemDataRole.UserRole, name)
             self.list.addItem(item)
-        self.summary.setText(headline(self.evaluation)
-                             + (f"; {unreadable} unreadable file(s) skipped" if unreadable
-                                else ""))
-        self.model.set_counts(counts)
+        self.summary.setText(headline(result.evaluation)
+                             + (f"; {result.unreadable} unreadable file(s) skipped"
+                                if result.unreadable else ""))
+        self.model.set_counts(result.counts)
 
     def next_frame(self) -> None:
         """N with ranking on: the next frame down the list (from the top after the last)."""
-        if not self.model.ranked:
+        if not self.model.ranked and not self.busy:
             self.run()
+        if self.busy:
+            self.panel.status("Still ranking frames by disagreement: N follows the ranking "
+                              "when it is ready", 4000)
+            return
         if not any(self.model.counts.values()):
             self.panel.status("No frame disagrees with the predictions", 4000)
             return
