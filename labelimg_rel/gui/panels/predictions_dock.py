@@ -8,9 +8,9 @@ disagree (``prediction_review.py``); a row selects what it names, predicted trip
 are not labelled are shown as suggestions (click accepts) and unlabelled boxes as pending.
 
 A component: it receives the document, the edit controller, the canvas, the label set, the
-suggestions and frame-ranking models and a few callables (the open dataset, status messages,
-error reports, opening an image) and offers its dock, its File-menu action and signals; the
-window places them. It never sees the window.
+suggestions and frame-ranking models, a reporter (status messages, error boxes) and two
+callables (the open dataset, opening an image) and offers its dock, its File-menu action and
+signals; the window places them. It never sees the window.
 """
 
 from __future__ import annotations
@@ -50,6 +50,7 @@ from ..canvas.scene import AnnotationScene
 from ..canvas.view import CanvasView
 from ..document import AnnotationDocument
 from ..editing import EditController
+from ..reporting import Reporter
 from ..window_layout import scrolled
 from .predictions_ranking import Ranking
 
@@ -65,13 +66,12 @@ class PredictionsPanel(QWidget):
 
     def __init__(self, doc: AnnotationDocument, editor: EditController, scene: AnnotationScene,
                  view: CanvasView, labels: LabelSet, suggestions: Suggestions,
-                 ranking: FrameRanking, dataset: Callable[[], Dataset | None],
-                 status: Callable[[str, int], None], report_error: Callable[[str, str], object],
+                 ranking: FrameRanking, dataset: Callable[[], Dataset | None], report: Reporter,
                  open_image: Callable[[str], object], parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.doc, self.editor, self.scene, self.view = doc, editor, scene, view
         self.labels, self.suggestions, self.frame_ranking = labels, suggestions, ranking
-        self.dataset, self.status, self.report_error = dataset, status, report_error
+        self.dataset, self.report = dataset, report
         self.preds: PredictionSet | None = None
         self.companion: str | None = None  # read beside the predictions (SGB info, COCO file)
         self.folder: str | None = None  # the image folder the predictions were loaded for
@@ -182,7 +182,7 @@ class PredictionsPanel(QWidget):
                 if not companion:
                     return
         except AnnotationFileError as exc:
-            self.report_error("Cannot load predictions", str(exc))
+            self.report.error("Cannot load predictions", str(exc))
             return
         self.load(path, companion)
 
@@ -191,12 +191,12 @@ class PredictionsPanel(QWidget):
         is read lazily: a frame's numbers are converted when it is shown (or ranked)."""
         dataset = self.dataset()
         if dataset is None:
-            self.report_error("Cannot load predictions", "Open an image folder first.")
+            self.report.error("Cannot load predictions", "Open an image folder first.")
             return False
         try:
             preds = load_predictions(path, dataset.images, self.labels, companion, lazy=True)
         except AnnotationFileError as exc:
-            self.report_error("Cannot load predictions", str(exc))
+            self.report.error("Cannot load predictions", str(exc))
             return False
         self.preds, self.folder, self.companion = preds, dataset.image_dir, companion
         self.ranking.clear()
@@ -206,7 +206,7 @@ class PredictionsPanel(QWidget):
                                          + preds.missing[:40]) if preds.missing else path)
         self.dock.show()
         self.dock.raise_()
-        self.status(f"Loaded predictions: {preds.summary()}", 8000)
+        self.report.message(f"Loaded predictions: {preds.summary()}", 8000)
         self.refresh()
         return True
 
@@ -232,7 +232,7 @@ class PredictionsPanel(QWidget):
                 self.frame = self.preds.frame(name, ann.width, ann.height)
             except AnnotationFileError as exc:
                 self.frame_error = str(exc)
-                self.status(f"This frame's predictions are unreadable: {exc}", 8000)
+                self.report.message(f"This frame's predictions are unreadable: {exc}", 8000)
         self.pending_mode = self.frame is not None and ann is not None and not ann.boxes \
             and not self.doc.read_only
         self.redraw()
@@ -371,7 +371,7 @@ class PredictionsPanel(QWidget):
                 self.accepted.pop(i, None)
             return False
         self._edited()
-        self.status(f"{text}: {len(need)} box(es), {len(commands) - len(need)} relation(s)",
+        self.report.message(f"{text}: {len(need)} box(es), {len(commands) - len(need)} relation(s)",
                     5000)
         return True
 
@@ -396,7 +396,7 @@ class PredictionsPanel(QWidget):
         (self.rejected_boxes if isinstance(item, PredictedBoxItem)
          else self.rejected_rels).add(item.index)
         self.redraw()
-        self.status("Prediction rejected", 3000)
+        self.report.message("Prediction rejected", 3000)
 
     def reject_all(self) -> None:
         if self.pending:
@@ -466,7 +466,7 @@ class PredictionsPanel(QWidget):
         elif d.pred_box is not None and self.frame is not None:
             x1, y1, x2, y2 = (float(v) for v in self.frame.boxes[d.pred_box])
             self.view.centerOn((x1 + x2) / 2, (y1 + y2) / 2)
-        self.status(d.text, 6000)
+        self.report.message(d.text, 6000)
 
     # ---- ranking -----------------------------------------------------------------------------
     def _ranking_changed(self) -> None:

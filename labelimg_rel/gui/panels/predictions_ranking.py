@@ -19,6 +19,7 @@ from ...predictions import PredictionSet
 from ...predictions_rank import FrameRanking, RankJob, RankResult, rank_frames, rank_in_worker
 from ...sgg_eval import Evaluation
 from ..document import AnnotationDocument
+from ..reporting import Reporter
 
 BACKGROUND_MIN = 300  # frames: a smaller folder is ranked at once, here
 
@@ -32,7 +33,7 @@ class RankingSource(Protocol):
     doc: AnnotationDocument
     labels: LabelSet
     dataset: Callable[[], Dataset | None]
-    status: Callable[[str, int], None]
+    report: Reporter
 
     @property
     def box_threshold(self) -> float: ...
@@ -117,7 +118,7 @@ class Ranking:
             worker.start()
         except OSError as exc:  # no process to be had: rank here, the window waits
             receive.close()
-            panel.status(f"Ranking here (no worker process: {exc})", 4000)
+            panel.report.message(f"Ranking here (no worker process: {exc})", 4000)
             self._show(rank_frames(job, preds, dataset))
             return
         send.close()
@@ -178,14 +179,14 @@ class Ranking:
         if not self.model.ranked and not self.busy:
             self.run()
         if self.busy:
-            self.panel.status("Still ranking frames by disagreement: N follows the ranking "
+            self.panel.report.message("Still ranking frames by disagreement: N follows the ranking "
                               "when it is ready", 4000)
             return
         if not any(self.model.counts.values()):
-            self.panel.status("No frame disagrees with the predictions", 4000)
+            self.panel.report.message("No frame disagrees with the predictions", 4000)
             return
         target = self.model.next_after(self.panel.doc.name or None)
         if target is None:
-            self.panel.status("No other frame disagrees with the predictions", 4000)
+            self.panel.report.message("No other frame disagrees with the predictions", 4000)
             return
         self.open_image(target)

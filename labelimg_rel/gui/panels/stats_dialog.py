@@ -43,6 +43,7 @@ from ...sgg_eval import Evaluation
 from ...stats import DatasetStats, dataset_stats
 from ...stats_plot import write_png
 from ..document import AnnotationDocument
+from ..reporting import Reporter
 from .predictions_ranking import headline
 
 MAX_BARS, MAX_TRIPLES, MAX_BINS = 30, 15, 16
@@ -75,7 +76,7 @@ class StatsInputs:
     poses: Callable[[], tuple[PoseTrack | None, float]]  # the synced track, tolerance in ms
     doc: AnnotationDocument
     save_edits: Callable[[], object]  # the window's usual save (or question) for the open image
-    status: Callable[[str, int], None]
+    report: Reporter  # status messages
     evaluation: Callable[[], Evaluation | None]  # the loaded model's last scoring, if any
 
 
@@ -446,7 +447,7 @@ class StatsDialog(QDialog):
             QMessageBox.warning(self, "Not saved", f"The chart was not written: {exc}")
             return
         self.last_png = files[0]
-        self.inputs.status(f"Statistics written to {files[0]}", 6000)
+        self.inputs.report.message(f"Statistics written to {files[0]}", 6000)
 
 
 def open_stats(window: QWidget, inputs: StatsInputs) -> StatsDialog:
