@@ -421,6 +421,7 @@ class MainWindow(QMainWindow):
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.
         self.files_panel.model.stop_scan()
+        self.predictions.ranking.stop()  # a ranking in its worker process
         self.disk.watch.stop()
         self.loader.shutdown()
         for obj in (self.doc, self.doc.undo_stack, self.scene, self.loader):

@@ -138,9 +138,6 @@ class PredictionsPanel(QWidget):
         if self._viewport is not None:
             self._viewport.installEventFilter(self)
         view.installEventFilter(self)
-        self._window = parent
-        if parent is not None:
-            parent.installEventFilter(self)  # its close stops a ranking in flight
 
     def _slider(self, value: int) -> tuple[QSlider, QLabel]:
         slider = QSlider(Qt.Orientation.Horizontal)
@@ -409,13 +406,9 @@ class PredictionsPanel(QWidget):
     def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
         # Only with pending items, and by identity: while the window is torn down its view's
         # wrapper is gone before the viewport stops sending events.
-        if event is None:
+        if not self.items or event is None:
             return False
         kind = event.type()
-        if obj is self._window and kind == QEvent.Type.Close:
-            self.ranking.stop()
-        if not self.items:
-            return False
         if obj is self._viewport and isinstance(event, QMouseEvent):
             if kind == QEvent.Type.MouseMove:
                 self.hovered = item_at(self.scene, self.view.mapToScene(event.pos()))
