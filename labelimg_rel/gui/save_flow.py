@@ -27,6 +27,7 @@ from ..formats.voc import write_voc
 from ..model import ImageAnnotation, LabelSet, RobotPosition
 from .document import AnnotationDocument
 from .panels.files_panel import FileListModel
+from .reporting import Reporter
 from .save_dialogs import (
     CANCEL,
     DISCARD,
@@ -37,7 +38,7 @@ from .save_dialogs import (
     ask_save_failed,
     ask_save_path,
 )
-from .services import OpenFolder, StatusReporter
+from .services import OpenFolder
 
 
 class SaveFlow:
@@ -45,7 +46,7 @@ class SaveFlow:
     loaded pose file gives that image; ``reload_image()``: show the open image as on disk."""
 
     def __init__(self, parent: QWidget, doc: AnnotationDocument, folder: OpenFolder,
-                 files: FileListModel, labels: LabelSet, status: StatusReporter,
+                 files: FileListModel, labels: LabelSet, status: Reporter,
                  autosave: Autosave, robot_position: Callable[[str], RobotPosition | None],
                  reload_image: Callable[[], None]) -> None:
         self.parent = parent
@@ -59,6 +60,8 @@ class SaveFlow:
         self.reload_image = reload_image
         self.last_warnings: list[str] = []  # the losses shown after the last save (tests)
         self.loss_box: QMessageBox | None = None
+        # A folder saved as YOLO: what its .txt could not hold is explained there (yolo_format).
+        self.explain_yolo: Callable[[str, list[str]], None] | None = None
 
     def _open(self) -> tuple[Dataset, ImageAnnotation, str] | None:
         """The folder, the annotation and the name being saved; None with nothing open."""
@@ -137,6 +140,10 @@ class SaveFlow:
         self.last_warnings = losses
         self.status.message(f"Saved; not kept in {os.path.basename(path)}: "
                             + "; ".join(losses), 15000)
+        ds = self.folder.dataset
+        if self.explain_yolo is not None and ds is not None and ds.save_format == "yolo":
+            self.explain_yolo(path, losses)  # kept in the history; explained once per folder
+            return
         if not any("boxes are labelled" in loss for loss in losses):
             return
         if self.loss_box is not None:
