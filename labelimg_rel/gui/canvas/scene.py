@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 
-from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt, QTimer, pyqtSignal
+from PyQt5.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, pyqtSignal
 from PyQt5.QtGui import QColor, QPen, QPixmap, QTransform
 from PyQt5.QtWidgets import (
     QGraphicsItem,
@@ -31,6 +31,7 @@ from ..document import AnnotationDocument
 from .arrows import ArrowLayer, RelationItem
 from .canvas_layout import LayoutReport, layout_canvas
 from .items import BoxItem
+from .plate_state import PlateState
 from .scene_focus import CanvasFocus
 from .scene_items import SceneItems
 
@@ -76,10 +77,8 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
         self.selectionChanged.connect(self._update_focus)
         self.layout_report = LayoutReport()
         self._layout_dirty = False
-        self._layout_timer = QTimer(self)
-        self._layout_timer.setSingleShot(True)
-        self._layout_timer.setInterval(0)
-        self._layout_timer.timeout.connect(self._layout_due)
+        self._layout_posted = False
+        self._plate_state = PlateState()  # this canvas's layouts, kept across runs
         self.focus_box: int | None = None
         self.focus_only = False
         self._hover_box: int | None = None
@@ -120,11 +119,13 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
             arrow.zoom_changed()
         self.schedule_layout()
 
-    def _layout_due(self) -> None:
-        self.ensure_layout()
-
     def _layout_now(self) -> LayoutReport:
-        return layout_canvas(self)
+        return layout_canvas(self, self._plate_state)
+
+    def event(self, event: QEvent | None) -> bool:
+        if event is not None and self._layout_event(event):
+            return True
+        return super().event(event)
 
     def arrow_metrics(self) -> tuple[float, float]:
         """(lane gap, head length) of this image's arrows, in scene units."""
