@@ -1,5 +1,6 @@
-"""The package's import graph has no cycle (imports under TYPE_CHECKING are for type hints
-only and do not count), and nothing outside gui/ imports Qt: the core stays Qt-free."""
+"""The package's import graph has no cycle, imports under TYPE_CHECKING included (a type-hint
+import is still a dependency a reader must follow); no gui component imports the main window
+(it receives what it needs); and nothing outside gui/ imports Qt: the core stays Qt-free."""
 
 import ast
 from pathlib import Path
@@ -12,7 +13,7 @@ def module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-def runtime_imports(path: Path) -> set[str]:
+def imports(path: Path, type_hints: bool = True) -> set[str]:
     tree = ast.parse(path.read_text(encoding="utf-8"))
     here = module_name(path).split(".")
     package = here if path.name == "__init__.py" else here[:-1]
@@ -20,7 +21,8 @@ def runtime_imports(path: Path) -> set[str]:
 
     def visit(node: ast.AST) -> None:
         for child in ast.iter_child_nodes(node):
-            if isinstance(child, ast.If) and "TYPE_CHECKING" in ast.unparse(child.test):
+            if (not type_hints and isinstance(child, ast.If)
+                    and "TYPE_CHECKING" in ast.unparse(child.test)):
                 continue
             if isinstance(child, ast.ImportFrom):
                 base = package[:len(package) - (child.level - 1)] if child.level else []
@@ -38,7 +40,7 @@ def runtime_imports(path: Path) -> set[str]:
 
 def graph() -> dict[str, set[str]]:
     files = {module_name(p): p for p in PKG.rglob("*.py")}
-    return {name: {m for m in runtime_imports(path) if m in files and m != name}
+    return {name: {m for m in imports(path) if m in files and m != name}
             for name, path in files.items()}
 
 
@@ -70,5 +72,16 @@ def test_the_core_imports_no_qt():
     for path in PKG.rglob("*.py"):
         if "gui" in path.relative_to(PKG).parts:
             continue
-        qt = {m for m in runtime_imports(path) if m.startswith("PyQt5")}
+        qt = {m for m in imports(path, type_hints=False) if m.startswith("PyQt5")}
         assert not qt, f"{path.relative_to(PKG)} imports {sorted(qt)}"
+
+
+# The entry point builds the window; every other gui module is a part the window places.
+BUILDS_THE_WINDOW = {"labelimg_rel.gui.app"}
+
+
+def test_no_gui_module_imports_the_main_window():
+    g = graph()
+    reaching = sorted(name for name, deps in g.items()
+                      if "labelimg_rel.gui.main_window" in deps and name not in BUILDS_THE_WINDOW)
+    assert not reaching, f"these import MainWindow instead of receiving what they need: {reaching}"

@@ -9,17 +9,27 @@ tests (and the status bar) read: the placed rectangles and how many plates had n
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from PyQt5.QtCore import QRectF
 
 from .arrows import LABEL_LIMIT, RelationItem
-from .items import Plate
+from .items import BoxItem, Plate
 from .plate_layout import Rect
 from .plate_state import PlateState
 
-if TYPE_CHECKING:
-    from .scene import AnnotationScene
+
+class LaidOutScene(Protocol):
+    """What the layout reads of the scene (the scene calls the layout: no import back)."""
+
+    view_scale: float
+    boxes: dict[int, BoxItem]
+
+    def image_rect(self) -> QRectF: ...
+
+    def selected_box_ids(self) -> list[int]: ...
+
+    def all_arrows(self) -> list[RelationItem]: ...
 
 GAP_PX = 2.0  # free space kept between two plates, in screen pixels
 
@@ -54,7 +64,7 @@ def _rect(r: QRectF) -> Rect:
     return (r.left(), r.top(), r.right(), r.bottom())
 
 
-def layout_canvas(scene: AnnotationScene, state: PlateState | None = None) -> LayoutReport:
+def layout_canvas(scene: LaidOutScene, state: PlateState | None = None) -> LayoutReport:
     """Place every visible label and plate of ``scene`` at its current zoom. With ``state``
     (the scene keeps one), a remembered state is reused and an edit places only what changed
     (plate_state.py); without, everything is placed anew."""
