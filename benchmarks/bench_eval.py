@@ -7,8 +7,11 @@ containers and the robot, 12 relations each; the image files themselves are tiny
 custom_prediction.json for them: 20 boxes in SGB's resized input and R relations each, with
 all predicate scores, as its custom output writes them. Times `labelimg-rel eval` (in this
 process: reading the predictions, reading the labels, scoring) and loading the prediction file
-into the window's Predictions dock. Prints one JSON line with wall and CPU seconds (the CPU
-figure is what the wall time is on an idle machine) and the load average.
+into the window's Predictions dock, and ranking its frames by disagreement (in a worker
+process: rank_cpu_s is what the window's own process spent meanwhile). Prints one JSON line
+with wall and CPU seconds (the CPU figure is what the wall time is on an idle machine) and the
+load average. The eval's CPU is this process's only: with a core free (load below cores - 0.5)
+a worker process reads the labels meanwhile.
 """
 
 from __future__ import annotations
@@ -109,19 +112,22 @@ def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
     result = json.loads(out.getvalue())
     labels = load_label_set()
     dataset = Dataset(images)
-    with gc_paused():  # the phases as the command runs them
-        t0 = time.perf_counter()
+    cpu_of: dict[str, float] = {}
+    with gc_paused():  # the phases as the command runs them (here one after the other)
+        t0, c0 = time.perf_counter(), time.process_time()
         preds = load_predictions(pred_path, dataset.images, labels)
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         frames = list(zip(dataset.images, (r for r, _e, _n in load_batch(dataset.images, vg=True,
                                                                       dataset=dataset)),
                           strict=True))
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), time.process_time()
         evaluate(frames, preds, labels.predicates)
-        t3 = time.perf_counter()
+        t3, c3 = time.perf_counter(), time.process_time()
+        cpu_of = {"read_predictions_cpu_s": round(c1 - c0, 3),
+                  "read_labels_cpu_s": round(c2 - c1, 3), "score_cpu_s": round(c3 - c2, 3)}
     return {"eval_s": round(total, 3), "eval_cpu_s": round(cpu, 3), "exit": code,
             "read_predictions_s": round(t1 - t0, 3),
-            "read_labels_s": round(t2 - t1, 3), "score_s": round(t3 - t2, 3),
+            "read_labels_s": round(t2 - t1, 3), "score_s": round(t3 - t2, 3), **cpu_of,
             "R@50": round(result["all"]["recall_gc"]["@50"], 4),
             "images_scored": result["images"]["evaluated"]}
 
@@ -146,11 +152,17 @@ def bench_dock(folder: str, pred_path: str) -> dict[str, float]:
     ok = window.predictions.load(pred_path)
     app.processEvents()
     took, cpu = time.perf_counter() - t0, time.process_time() - c0
+    t0, c0 = time.perf_counter(), time.process_time()
+    window.predictions.ranking.run()  # every labelled frame read and compared, in a worker
+    while window.predictions.ranking.busy:
+        app.processEvents()
+        time.sleep(0.01)
+    rank, rank_cpu = time.perf_counter() - t0, time.process_time() - c0  # the window's CPU
     window.doc.mark_saved()
     window.close()
     window.loader.shutdown()
     return {"dock_load_s": round(took, 3), "dock_load_cpu_s": round(cpu, 3),
-            "dock_ok": ok}
+            "dock_ok": ok, "rank_s": round(rank, 3), "rank_cpu_s": round(rank_cpu, 3)}
 
 
 def main() -> None:

@@ -3,7 +3,8 @@
 Each key means one thing, stated here. Where a key's job depends on context, the context is
 explicit state the slot consults: Space asks the carried boxes whether any are pending before
 it verifies (:func:`space`), Enter accepts the first kind of pending item it finds
-(:func:`enter`); no feature reconnects a key at run time.
+(:func:`enter`), N asks whether frames are ranked by disagreement (:func:`next_issue`); no
+feature reconnects a key at run time.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from PyQt5.QtGui import QKeySequence
 from PyQt5.QtWidgets import QAction, QDockWidget, QMainWindow, QMenu, QToolBar
 
 from ..carried_boxes import CarriedBoxes
+from ..predictions_rank import FrameRanking
 from ..propagate import propagated_note
 from ..view_state import ReviewOptions
 from .canvas.carry import CarryForward
@@ -112,6 +114,20 @@ def space(carried: CarriedBoxes, carry: CarryForward, doc: AnnotationDocument,
     editor.toggle_verified()
 
 
+class _RankedFrames(Protocol):
+    def next_ranked(self) -> None: ...
+
+
+def next_issue(ranking: FrameRanking, ranked: _RankedFrames, w: ActionHost) -> None:
+    """N: the next image with issues; while frames are ranked by disagreement with loaded
+    predictions (the Files list's Order box, the Predictions dock's checkbox), the next frame
+    down that ranking."""
+    if ranking.active:
+        ranked.next_ranked()
+    else:
+        w.next_with_issues()
+
+
 @dataclass
 class Actions:
     """Every command of the window by name: menus, toolbar, tests and scripts use these."""
@@ -163,7 +179,8 @@ class Actions:
 def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
                   carry: CarryForward, focus_matrix: Callable[[], object],
                   open_stats: Callable[[], object], history_dock: QDockWidget,
-                  docks: list[QDockWidget]) -> Actions:
+                  docks: list[QDockWidget], ranking: FrameRanking,
+                  ranked: _RankedFrames) -> Actions:
     """Create the window's actions (on ``window``, calling ``w``'s commands), then its menus
     (the View menu toggles ``docks``) and toolbar."""
 
@@ -199,7 +216,7 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
         reverse=a("Re&verse Relation", w.reverse_selected, "Ctrl+R"),
         overwrite=a("Allow &Overwriting Unreadable File", w.allow_overwrite),
         suggest=a("&Suggest Relations", w.editor.suggest, "G"),
-        next_issue=a("Next Image with &Issues", w.next_with_issues, "N"),
+        next_issue=a("Next Image with &Issues", lambda: next_issue(ranking, ranked, w), "N"),
         inverse=a("Create &Inverse Relations", w.set_inverse, checkable=True),
         geometry=a("Check Predicates Against &Geometry", w.set_geometry, checkable=True),
         zoom_in=a("Zoom &In", lambda: w.view.zoom_by(1.25), ["Ctrl++", "Ctrl+="]),

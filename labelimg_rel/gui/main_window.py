@@ -29,6 +29,7 @@ from ..dataset import Dataset
 from ..export import ExportOptions, ExportSummary
 from ..model import LabelSet
 from ..pose_session import PoseSession
+from ..predictions_rank import FrameRanking
 from ..review import review
 from ..selection import Selection
 from ..view_state import BoxVisibility, ReviewOptions, Suggestions
@@ -50,9 +51,9 @@ from .panels.issues_panel import IssuesPanel
 from .panels.matrix_dock import MatrixDock
 from .panels.objects_panel import ObjectsPanel
 from .panels.pose_panel import PosePanel
-from .panels.predictions_dock import install as install_predictions
+from .panels.predictions_dock import PredictionsPanel
 from .panels.relations_panel import RelationsPanel
-from .panels.stats_dialog import open_stats
+from .panels.stats_dialog import StatsInputs, open_stats
 from .save_flow import SaveFlow
 from .selection_views import SelectionViews
 from .services import StatusReporter, ignore_result
@@ -102,7 +103,8 @@ class MainWindow(QMainWindow):
         self.editor.effector = lambda: self.camera_session.effector_for(self.current)  # G
         self.relations_panel = RelationsPanel(self.doc, labels.predicates)
         self.objects_panel = ObjectsPanel(self.doc, self.visibility)
-        self.files_panel = FilesPanel(labels)
+        self.frame_ranking = FrameRanking()  # by disagreement with loaded predictions
+        self.files_panel = FilesPanel(labels, self.frame_ranking)
         self.undo_view = QUndoView(self.doc.undo_group)
         self.pose_panel = PosePanel(self.poses)
         self.issues_panel = IssuesPanel()
@@ -141,10 +143,15 @@ class MainWindow(QMainWindow):
         bar.elastic = self.session.label  # paths give way to messages
         self.carry = CarryForward(self.carried, self.doc, self.editor, self.scene, self.view,
                                   self.camera_session, labels, self.prefs, self.status, self)
+        self.predictions = PredictionsPanel(
+            self.doc, self.editor, self.scene, self.view, labels, self.suggestions,
+            self.frame_ranking, lambda: self.dataset, self.status, self.open_image, self)
         self.acts = build_actions(  # not "actions": QWidget.actions() is Qt's
-            self, self, self.carried, self.carry, self.matrix.focus, lambda: open_stats(self),
-            self.history_dock, [predicates_dock, files_dock, objects_dock, self.issues_dock,
-                                self.pose_dock, self.history_dock, self.matrix_dock])
+            self, self, self.carried, self.carry, self.matrix.focus,
+            lambda: open_stats(self, self.stats_inputs), self.history_dock,
+            [predicates_dock, files_dock, objects_dock, self.issues_dock, self.pose_dock,
+             self.history_dock, self.matrix_dock, self.predictions.dock],
+            self.frame_ranking, self.predictions)
         style_toolbar(self.acts)
         self.editor.inverse_completion = self.acts.inverse.isChecked()
         bind_autosave(self.acts.autosave, self.autosave)
@@ -181,9 +188,15 @@ class MainWindow(QMainWindow):
         self.acts.camera, self.acts.calibrate = self.camera.action, self.calibration.action
         for act in (self.acts.camera, self.acts.calibrate):
             self.acts.menu("file").insertAction(self.acts.save, act)
-        self.predictions = install_predictions(self)
-        # Tall panels scroll in their dock: none may push the window past a 768 px screen.
-        self.predictions_dock.setWidget(scrolled(self.predictions_dock.widget()))
+        self.predictions_dock = self.predictions.dock  # it scrolls: never past a 768 px screen
+        self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.predictions_dock)
+        self.tabifyDockWidget(self.issues_dock, self.predictions_dock)
+        self.predictions_dock.hide()  # until predictions are loaded
+        self.acts.load_predictions = self.predictions.load_action
+        self.acts.menu("file").insertAction(self.acts.save, self.predictions.load_action)
+        self.stats_inputs = StatsInputs(  # what View → Dataset Statistics reads
+            lambda: self.dataset, labels, lambda: (self.poses.track, self.poses.tolerance_ms),
+            self.doc, self.maybe_save, self.status, lambda: self.predictions.ranking.evaluation)
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
         whole_tab_titles(self)
         self.flow = CanvasFlow(self.doc, self.scene, self.view, bar,
@@ -266,6 +279,11 @@ class MainWindow(QMainWindow):
         self.view.nudge.connect(self.editor.nudge_selected)
         self.view.escape_pressed.connect(self._escape)
         self.view.enter_pressed.connect(lambda: enter(self.predictions, self.carry, self.editor))
+        self.predictions.select_requested.connect(  # a disagreement row: what it names
+            lambda rels, boxes: self.selection_views.relations_picked(rels) if rels
+            else ignore_result(self.selection.set(boxes)))
+        self.predictions.labels_changed.connect(
+            lambda: self.relations_panel.set_predicates(self.labels.predicates))
         self.scene.pending_clicked.connect(self.editor.accept_pending)
         self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
         rp = self.relations_panel
@@ -363,6 +381,7 @@ class MainWindow(QMainWindow):
         self.prefs.sync()
         # Children are torn down after the window; their last signals must not reach it.
         self.files_panel.model.stop_scan()
+        self.predictions.ranking.stop()  # a ranking in its worker process
         self.disk.watch.stop()
         self.loader.shutdown()
         for obj in (self.doc, self.doc.undo_stack, self.scene, self.loader):

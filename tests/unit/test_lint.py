@@ -52,10 +52,6 @@ def test_ruff_clean():
 # Being refactored on branches s1/s2/p25: their owners make these type-check as they move them,
 # and the lead empties this list after merging. Every other module, gui/ included, is checked.
 NOT_YET_TYPED = [
-    "gui/panels/files_panel.py",
-    "gui/panels/predictions_dock.py",
-    "gui/panels/predictions_ranking.py",
-    "gui/panels/stats_dialog.py",
 ]
 
 

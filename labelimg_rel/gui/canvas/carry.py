@@ -148,9 +148,3 @@ class CarryForward(QObject):
 
     def discard(self) -> None:
         self.model.drop()
-
-    def enter(self) -> None:
-        """Accept the carried boxes, else the pending suggestions (what Enter means is stated
-        in actions.enter; this stays for the predictions dock's own chain)."""
-        if not self.accept():
-            self.editor.accept_all_pending()
