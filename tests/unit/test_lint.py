@@ -4,7 +4,6 @@ The tools are found beside the running interpreter (a venv's bin/ or Scripts/), 
 CI's ``.venv/bin/python -m pytest`` runs them without an activated venv instead of skipping."""
 
 import os
-import re
 import shutil
 import subprocess
 import sys
@@ -49,17 +48,26 @@ def test_ruff_clean():
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-# Being refactored on branches s1/s2/p25: their owners make these type-check as they move them,
-# and the lead empties this list after merging. Every other module, gui/ included, is checked.
-NOT_YET_TYPED = [
-]
+# mypy in layers sharing one cache, each a test of its own: a cold check of the whole package
+# took over 30 s on a loaded machine, and each layer reuses what the one before it analysed.
+# They run in this order on one worker (the suite distributes whole files).
+LAYERS = {
+    "formats": ["labelimg_rel/formats"],
+    "core": ["--exclude", "^labelimg_rel/(gui|cli)/", "labelimg_rel"],
+    "cli": ["labelimg_rel/cli"],
+    "gui": ["labelimg_rel"],  # the last layer checks everything: nothing is left out
+}
 
 
-def test_package_type_checks():
+@pytest.fixture(scope="module")
+def mypy_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return tmp_path_factory.mktemp("mypy_cache")
+
+
+@pytest.mark.parametrize("layer", list(LAYERS))
+def test_package_type_checks(layer: str, mypy_cache: Path) -> None:
     """The core and the GUI type-check (PyQt5's own stubs for Qt), so each API says what it
     takes, and a misspelt Qt enum or a None Qt can return is found before a user meets it."""
-    excludes = [arg for path in NOT_YET_TYPED
-                for arg in ("--exclude", f"^labelimg_rel/{re.escape(path)}$")]
-    result = _run("mypy", "--ignore-missing-imports", "--follow-imports=silent", *excludes,
-                  "labelimg_rel")
+    result = _run("mypy", "--ignore-missing-imports", "--follow-imports=silent",
+                  "--cache-dir", str(mypy_cache), *LAYERS[layer])
     assert result.returncode == 0, result.stdout + result.stderr
