@@ -235,10 +235,10 @@ class MainWindow(QMainWindow):
 
     # ---- construction ---------------------------------------------------------------------
     def _place_versions(self) -> None:
-        """The Versions dock tabbed with the undo history; Ctrl+H in the Edit menu."""
+        """The Versions dock tabbed with Predicates and Matrix (below, a fifth tab scrolled
+        at 1366x768 and hid "Versions"); Ctrl+H in the Edit menu."""
         versions = self.versions
-        self.tabifyDockWidget(self.history_dock, versions.dock)
-        self.history_dock.raise_()
+        self.tabifyDockWidget(self.matrix_dock, versions.dock)
         self.addAction(versions.action)
         self.acts.menu("edit").addAction(versions.action)
         self.acts.menu("view").addAction(versions.dock.toggleViewAction())
