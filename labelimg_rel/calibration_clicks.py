@@ -6,8 +6,6 @@ fit and its wording are tested here without a window.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
 from .camera import (
@@ -18,6 +16,7 @@ from .camera import (
     estimate_offset,
     fit_dlt,
 )
+from .observed import Observed
 from .pose_session import PoseSession
 from .sync import stamps_for_images
 
@@ -41,7 +40,7 @@ def spread_frames(names: list[str], xyz: np.ndarray, k: int = SUGGESTED) -> list
     return sorted((ids[i] for i in chosen), key=names.index)
 
 
-class CalibrationClicks:
+class CalibrationClicks(Observed):
     """Clicks by image name (in click order, for :meth:`undo`) and the fit over them.
 
     ``fitted`` lists the clicked frames the fit used, in image order; row ``i`` of the result's
@@ -49,15 +48,12 @@ class CalibrationClicks:
     """
 
     def __init__(self, poses: PoseSession) -> None:
+        super().__init__()
         self.poses = poses
         self.clicks: dict[str, Pixel] = {}
         self.result: CalibrationResult | None = None
         self.fitted: list[str] = []
         self.summary = "No fit yet"
-        self._observers: list[Callable[[], None]] = []
-
-    def observe(self, callback: Callable[[], None]) -> None:
-        self._observers.append(callback)
 
     # ---- changing -------------------------------------------------------------------------
     def add(self, name: str | None, u: float, v: float) -> bool:
@@ -107,8 +103,7 @@ class CalibrationClicks:
                 self.summary = f"No camera yet: {exc}"
         else:
             self.summary = f"{len(used)} click(s); {MIN_POINTS} or more are needed"
-        for callback in list(self._observers):
-            callback()
+        self._notify()
 
     def verdict(self, i: int) -> str:
         """``fitted[i]``'s residual ("3.1 px", "41.0 px outlier"), or "" without a fit."""

@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Callable
 
 import numpy as np
 
 from .camera import Camera
 from .camera_io import load_camera
 from .errors import AnnotationFileError
+from .observed import Observed
 from .pose_session import PoseSession
 
 CAMERA_FILE = "camera.json"
@@ -32,24 +32,16 @@ def calibration_rms(path: str) -> float | None:
         return None
 
 
-class CameraSession:
+class CameraSession(Observed):
     """The camera in use (or none) with its source file, for the images of ``poses``."""
 
     def __init__(self, poses: PoseSession) -> None:
+        super().__init__()
         self.poses = poses
         self.camera: Camera | None = None
         self.path: str | None = None
         self.rms_px: float | None = None  # the calibration's error, when the file says it
         self.candidates: list[str] = []  # where the open folder's camera.json is looked for
-        self._observers: list[Callable[[], None]] = []
-
-    def observe(self, callback: Callable[[], None]) -> None:
-        """``callback()`` after every load and clear."""
-        self._observers.append(callback)
-
-    def _notify(self) -> None:
-        for callback in list(self._observers):
-            callback()
 
     @property
     def loaded(self) -> bool:

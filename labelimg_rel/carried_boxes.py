@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Callable
 from dataclasses import dataclass
 
 from .effector import DEFAULT_ROBOT_LABEL, follow_effector, suggest_with_effector
 from .model import ImageAnnotation, LabelSet
+from .observed import Observed
 
 Rect = tuple[int, int, int, int]
 Triple = tuple[int, str, int]  # (subject id, predicate, object id)
@@ -67,20 +67,13 @@ class CarryOffer:
         return [(index[s], p, index[o]) for s, p, o in self.relations]
 
 
-class CarriedBoxes:
+class CarriedBoxes(Observed):
     """The pending offer, if any. Observers are called after every change (offer, re-plan,
     take, drop) with no argument: a view redraws from :attr:`offer`."""
 
     def __init__(self) -> None:
+        super().__init__()
         self.offer: CarryOffer | None = None
-        self._observers: list[Callable[[], None]] = []
-
-    def observe(self, callback: Callable[[], None]) -> None:
-        self._observers.append(callback)
-
-    def _notify(self) -> None:
-        for callback in list(self._observers):
-            callback()
 
     @property
     def pending(self) -> bool:

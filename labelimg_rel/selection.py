@@ -8,18 +8,16 @@ it. It holds ids only, in the order they were selected.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
+
+from .observed import Observed
 
 
-class Selection:
+class Selection(Observed):
     def __init__(self) -> None:
+        super().__init__()
         self._boxes: tuple[int, ...] = ()
         self._relations: tuple[int, ...] = ()
-        self._observers: list[Callable[[], None]] = []
-
-    def observe(self, callback: Callable[[], None]) -> None:
-        """``callback()`` after every change (never for a set that changes nothing)."""
-        self._observers.append(callback)
 
     @property
     def boxes(self) -> list[int]:
@@ -39,8 +37,7 @@ class Selection:
         if (new_boxes, new_relations) == (self._boxes, self._relations):
             return False
         self._boxes, self._relations = new_boxes, new_relations
-        for callback in list(self._observers):
-            callback()
+        self._notify()
         return True
 
     def clear(self) -> bool:
