@@ -29,8 +29,11 @@ class LoadReport:
     def summary(self) -> str:
         parts = [f"{self.rows} poses"]
         if self.skipped:
-            parts.append(f"{self.skipped} bad rows skipped (first at lines "
-                         f"{', '.join(map(str, self.first_skipped_lines))})")
+            lines = self.first_skipped_lines
+            where = (f"line {lines[0]}" if len(lines) == 1
+                     else f"first at lines {', '.join(map(str, lines))}")
+            rows = "bad row" if self.skipped == 1 else "bad rows"
+            parts.append(f"{self.skipped} {rows} skipped ({where})")
         if self.duplicates:
             parts.append(f"{self.duplicates} duplicate stamps dropped")
         if self.unsorted:

@@ -149,3 +149,11 @@ def test_an_oversized_file_is_refused_with_a_reason_not_loaded_whole(tmp_path):
     path.write_text(layouts()["plain"])
     with pytest.raises(AnnotationFileError, match="more than 3 pose rows; split the file"):
         load_poses(path, max_rows=3)
+
+
+def test_one_bad_row_is_named_by_its_line(tmp_path):
+    """'1 bad rows skipped (first at lines 2)' read as a typo; one row is named as one."""
+    t = [r[0] for r in ROWS]
+    path = tmp_path / "p.csv"
+    path.write_text("timestamp, x, y, z\n" f"{t[0]}, abc, 2, 3\n" f"{t[1]}, 1, 2, 3\n")
+    assert "1 bad row skipped (line 2)" in load_poses(path).report.summary()
