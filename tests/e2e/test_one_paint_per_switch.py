@@ -53,6 +53,9 @@ def test_stepping_onto_a_decoded_frame_paints_the_canvas_once(make_window, tmp_p
     counter = PaintCounter(window.view.viewport())
     shown: list[str] = []
     window.image_shown.connect(shown.append)
+    # The first frame's pixels may come after the connect on a loaded machine: count from them.
+    qtbot.waitUntil(lambda: not window.scene.pixmap_item.pixmap().isNull())
+    shown.clear()
     for step in range(FRAMES - 1):
         window.loader.settle()  # the next frame is decoded: nothing waits for pixels
         qtbot.wait(300)  # whatever the last switch left to do is done
