@@ -38,6 +38,7 @@ def test_a_jump_holds_the_frame_until_its_pixels_and_the_panels_are_current_at_o
     shown = []
     window.image_shown.connect(shown.append)
     target = far_image(window)
+    shown.clear()  # the first frame's pixels, when a loaded machine delivered them only now
     window.open_image(target)
     # Nothing has been decoded or painted yet ...
     assert window.view.frame_held() and not window.view.viewport().updatesEnabled()
