@@ -34,32 +34,12 @@ from collections.abc import Callable
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
+from gui_dense import write_frame  # the same dense frame bench_gui measures
 from PyQt5.QtCore import QCoreApplication, QEvent, QEventLoop, QObject, QSettings, Qt, QTimer
 from PyQt5.QtTest import QTest
 from PyQt5.QtWidgets import QApplication, QWidget
 
-from labelimg_rel.formats.voc import write_voc
-from labelimg_rel.model import ImageAnnotation
-
-W, H = 1920, 1080
 EDITS = ("g", "enter", "undo", "redo", "delete", "undo_delete")
-LABELS = ("red container", "orange container", "yellow container", "robot manipulator")
-
-
-def write_frame(folder: str, n: int) -> None:
-    """``n`` boxes in a grid over a flat frame (no relations: G relates every pair)."""
-    from PIL import Image
-
-    os.makedirs(folder, exist_ok=True)
-    Image.new("RGB", (W, H), (150, 110, 75)).save(os.path.join(folder, "dense.jpg"))
-    ann = ImageAnnotation(filename="dense.jpg", width=W, height=H)
-    cols = max(1, round((n * W / H) ** 0.5))
-    rows = -(-n // cols)
-    cw, ch = W // cols, H // rows
-    for k in range(n):
-        x, y = (k % cols) * cw + cw // 8, (k // cols) * ch + ch // 6
-        ann.add_box(LABELS[k % len(LABELS)], (x, y, x + cw * 5 // 8, y + ch * 3 // 5))
-    write_voc(ann, os.path.join(folder, "dense.xml"))
 
 
 class PaintProbe(QObject):
