@@ -239,6 +239,9 @@ class MainWindow(QMainWindow):
         at 1366x768 and hid "Versions"); Ctrl+H in the Edit menu."""
         versions = self.versions
         self.tabifyDockWidget(self.matrix_dock, versions.dock)
+        predicates = self.findChild(QDockWidget, "predicates_dock")
+        if predicates is not None:
+            predicates.raise_()  # tabifying raised Versions: Predicates is in front at start
         self.addAction(versions.action)
         self.acts.menu("edit").addAction(versions.action)
         self.acts.menu("view").addAction(versions.dock.toggleViewAction())

@@ -36,6 +36,9 @@ def test_every_dock_tab_title_shows_whole_at_1366x768(make_window, demo_data):
     apply_default_geometry(window, LAPTOP)
     _settle()
     assert not _scrolling_bars(window)
+    in_front = {bar.tabText(bar.currentIndex()) for bar in window.findChildren(QTabBar)
+                if bar.isVisible()}
+    assert "Predicates" in in_front, in_front  # the dock a session starts from
     window.versions.action.trigger()  # Ctrl+H: the Versions dock opens where it lives
     _settle()
     assert window.versions.dock.isVisible()
