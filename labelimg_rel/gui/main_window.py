@@ -239,9 +239,10 @@ class MainWindow(QMainWindow):
         at 1366x768 and hid "Versions"); Ctrl+H in the Edit menu."""
         versions = self.versions
         self.tabifyDockWidget(self.matrix_dock, versions.dock)
+        versions.dock.hide()  # opened by Ctrl+H or the View menu
         predicates = self.findChild(QDockWidget, "predicates_dock")
         if predicates is not None:
-            predicates.raise_()  # tabifying raised Versions: Predicates is in front at start
+            predicates.raise_()  # tabifying raised Versions, hiding it Matrix
         self.addAction(versions.action)
         self.acts.menu("edit").addAction(versions.action)
         self.acts.menu("view").addAction(versions.dock.toggleViewAction())
