@@ -87,6 +87,8 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
         self.arrows: dict[int, RelationItem] = {}
         self._selected_arrows: set[RelationItem] = set()
         self._retired: dict[int, RelationItem] = {}  # arrows of removed relations, by id
+        self._spare_boxes: list[BoxItem] = []  # hidden, for the next image (scene_items)
+        self._spare_arrows: list[RelationItem] = []
         self._gap, self._head = 10.0, 14.0  # arrow lane gap and head length, set per image
         # Arrow indices, so moving one box re-lays out only its own arrows (O(its relations)).
         self._by_pair: dict[frozenset[int], set[int]] = {}

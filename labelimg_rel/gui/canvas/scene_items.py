@@ -1,7 +1,9 @@
 """The canvas scene's items: the document's boxes and relations as canvas items, kept in step.
 
 A mixin of AnnotationScene (it uses the scene's dicts, indices and layout timer). A new image
-rebuilds everything; an edit arrives as one Change per command step, and only the items it
+re-points the items already on the canvas at its boxes and relations (surplus ones are hidden
+and kept for the next image): making, adding and removing every item on each D was a third of
+a step's GUI time. An edit arrives as one Change per command step, and only the items it
 names are made, changed or removed, and only the arrows between the boxes it touched are laid
 out again (each pair once). An accepted suggestion's dashed arrow becomes the relation's arrow,
 and a removed relation's arrow is kept for the undo or redo that brings it back.
@@ -9,6 +11,7 @@ and a removed relation's arrow is kept for the undo or redo that brings it back.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import TYPE_CHECKING
 
 from PyQt5.QtCore import QRectF, pyqtBoundSignal
@@ -22,6 +25,7 @@ from .arrows import ArrowLayer, RelationItem
 from .items import Z_ARROW, BoxItem, label_colour
 
 RETIRED_MAX = 4000  # removed relations' arrows kept for an undo or redo (over G's 3,600)
+SPARE_MAX = 500  # hidden items kept for the next image, of each kind (a frame rarely has more)
 
 
 class SceneItems:
@@ -40,6 +44,8 @@ class SceneItems:
     focus_box: int | None
     view_scale: float
     _retired: dict[int, RelationItem]
+    _spare_boxes: list[BoxItem]
+    _spare_arrows: list[RelationItem]
     _selected_arrows: set[RelationItem]
     _by_pair: dict[frozenset[int], set[int]]
     _by_box: dict[int, set[frozenset[int]]]
@@ -53,6 +59,8 @@ class SceneItems:
 
         def addItem(self, item: QGraphicsItem | None) -> None: ...  # noqa: N802 - Qt's
         def removeItem(self, item: QGraphicsItem | None) -> None: ...  # noqa: N802 - Qt's
+        def clearSelection(self) -> None: ...  # noqa: N802 - Qt's
+        def mouseGrabberItem(self) -> QGraphicsItem | None: ...  # noqa: N802 - Qt's
         def selectedItems(self) -> list[QGraphicsItem]: ...  # noqa: N802 - Qt's
         def image_rect(self) -> QRectF: ...
         def schedule_layout(self) -> None: ...
@@ -69,11 +77,17 @@ class SceneItems:
         return ann
 
     def rebuild(self) -> None:
-        for item in [*self.boxes.values(), *self.arrows.values(), *self.pending_items.values()]:
-            self.removeItem(item)
+        """Show the document's image anew: the items on the canvas become spares, re-pointed
+        at the new boxes and relations as they are made (_on_box_changed, _ensure_arrow)."""
+        if self.selectedItems():
+            self.clearSelection()  # one selectionChanged, as removing them gave
+        for pending in self.pending_items.values():
+            self.removeItem(pending)
         self.pending_items.clear()  # the controller clears the suggestions themselves
         self._retired.clear()
         self._selected_arrows = set()
+        self._spare_boxes = self._spares(self._spare_boxes, self.boxes.values())
+        self._spare_arrows = self._spares(self._spare_arrows, self.arrows.values())
         self.boxes.clear()
         self.arrows.clear()
         self._by_pair.clear()
@@ -82,19 +96,59 @@ class SceneItems:
         self._hover_box = self.focus_box = None
         self.schedule_layout()
         ann = self.doc.ann
-        if ann is None:
-            return
-        diag = (ann.width ** 2 + ann.height ** 2) ** 0.5
-        self._gap, self._head = max(6.0, diag * 0.01), max(8.0, diag * 0.012)
-        for bid in ann.boxes:
-            self._on_box_changed(bid, update_arrows=False)
-        if len(self.boxes) >= BoxItem.CACHE_MIN_BOXES:
-            for item in self.boxes.values():
-                item.set_cached(True)
-        for rid in ann.relations:
-            self._ensure_arrow(rid)
-        self._relayout_all()
+        if ann is not None:
+            diag = (ann.width ** 2 + ann.height ** 2) ** 0.5
+            self._gap, self._head = max(6.0, diag * 0.01), max(8.0, diag * 0.012)
+            for bid in ann.boxes:
+                self._on_box_changed(bid, update_arrows=False)
+            cached = len(self.boxes) >= BoxItem.CACHE_MIN_BOXES
+            for box in self.boxes.values():
+                box.set_cached(cached)
+            for rid in ann.relations:
+                self._ensure_arrow(rid)
+        for spare in [*self._spare_boxes, *self._spare_arrows]:
+            if spare.isVisible():
+                spare.setVisible(False)  # the surplus of a smaller frame
+        if ann is not None:
+            self._relayout_all()
         self.picks_changed.emit()
+
+    def _spares(self, spares: list, shown: Iterable[QGraphicsItem]) -> list:
+        """The items of the image being left, kept for the next (the last ones made are used
+        first), but not one under the mouse or grabbing it: Qt keeps hover and grab state per
+        item, and a re-pointed box would inherit the old one's."""
+        grabber = self.mouseGrabberItem()
+        for item in shown:
+            if getattr(item, "hovered", False) or item is grabber:
+                self.removeItem(item)
+            else:
+                spares.append(item)
+        while len(spares) > SPARE_MAX:
+            self.removeItem(spares.pop(0))
+        return spares
+
+    def _spare_box(self, box_id: int, colour: QColor) -> BoxItem | None:
+        """A spare box item re-pointed at ``box_id`` (its rect and text are set next)."""
+        if not self._spare_boxes:
+            return None
+        item = self._spare_boxes.pop()
+        item.box_id, item.role = box_id, ""
+        item.short = item.label_hidden = False  # until the layout places its label
+        item.cancel_edit()
+        item.set_colour(colour)
+        return item
+
+    def _spare_arrow(self, relation_id: int) -> RelationItem | None:
+        """A spare arrow re-pointed at ``relation_id`` (its text and geometry are set next)."""
+        if not self._spare_arrows:
+            return None
+        item = self._spare_arrows.pop()
+        item.relation_id, item.pending, item.lane, item.role = relation_id, False, 0, ""
+        item.set_in_issue(False)  # the review of the new image marks its own
+        item.clear_placement()
+        if not item.isVisible():
+            item.setVisible(True)
+        return item
 
     # ---- document -> items ----------------------------------------------------------------
     def _on_box_changed(self, box_id: int, update_arrows: bool = True) -> None:
@@ -102,14 +156,18 @@ class SceneItems:
         item = self.boxes.get(box_id)
         colour = label_colour(box.label, self.known_labels)
         if item is None:
-            item = BoxItem(box_id, colour)
+            item = self._spare_box(box_id, colour)
+            if item is None:
+                item = BoxItem(box_id, colour)
+                item.on_moved = self._relayout_box
+                item.on_edited = self._box_edited
+                item.on_hover = self._box_hovered
+                self.addItem(item)
             item.bounds = self.image_rect()
             item.set_view_scale(self.view_scale)
-            item.on_moved = self._relayout_box
-            item.on_edited = self._box_edited
-            item.on_hover = self._box_hovered
-            item.setVisible(self.visibility.is_visible(box_id))
-            self.addItem(item)
+            visible = self.visibility.is_visible(box_id)
+            if item.isVisible() != visible:
+                item.setVisible(visible)
             self.boxes[box_id] = item
         else:
             item.set_colour(colour)
@@ -145,9 +203,11 @@ class SceneItems:
                 item = self._retired.pop(relation_id)
                 self.addItem(item)
             else:
-                item = RelationItem(relation_id, self.arrow_layer)
+                item = self._spare_arrow(relation_id)
+                if item is None:
+                    item = RelationItem(relation_id, self.arrow_layer)
+                    self.addItem(item)
                 item.gap, item.head = self._gap, self._head
-                self.addItem(item)
             self.arrows[relation_id] = item
         self.schedule_layout()
         self._unindex(item)
