@@ -30,7 +30,6 @@ from ..export import ExportOptions, ExportSummary
 from ..model import LabelSet
 from ..pose_session import PoseSession
 from ..predictions_rank import FrameRanking
-from ..review import review
 from ..selection import Selection
 from ..view_state import BoxVisibility, ReviewOptions, Suggestions
 from .actions import build_actions, enter
@@ -60,6 +59,7 @@ from .services import StatusReporter, ignore_result
 from .session import Session
 from .settings import Preferences
 from .shared_folder import build_shared_folder
+from .switch_review import SwitchReview
 from .window_layout import (
     FittingStatusBar,
     apply_default_geometry,
@@ -90,6 +90,7 @@ class MainWindow(QMainWindow):
         self.selection = Selection()
         self.autosave = Autosave(self.prefs)  # the preference; the menu toggle shows it
         self.review_options = ReviewOptions(geometry=self.prefs.flag("geometry_check", False))
+        self.reviews = SwitchReview(self.doc, labels)
         # The models the components share (Qt-free): poses, camera, carried boxes, clicks.
         self.poses = PoseSession()
         self.camera_session = CameraSession(self.poses)
@@ -469,8 +470,9 @@ class MainWindow(QMainWindow):
         if docks:
             self.relations_panel.refresh()
         if self.doc.ann is not None:
-            issues = review(self.doc.ann, self.labels, geometry=self.review_options.geometry,
-                            effector=self.camera_session.effector_for(self.current))
+            issues = self.reviews.issues(  # at a switch: once, for the canvas and the docks
+                self.doc.ann, self.review_options.geometry,
+                self.camera_session.effector_for(self.current), keep=not docks)
             self.scene.mark_issues({rid for issue in issues for rid in issue.relation_ids})
             if docks:
                 self.issues_panel.set_issues(issues)
