@@ -14,9 +14,11 @@ stretches the preview over the image rect, so boxes and arrows never move when i
 Previews are never cached: they live for a few tens of milliseconds. Other formats have no
 cheap reduced decode, so they get the full decode only.
 
-With ``hold=True`` the caller promises ``frame_shown(name)`` once the preview is painted: until
-then (at most HOLD_S) the full decode and the prefetches wait, so on two cores the first frame
-is painted while nothing else competes with the GUI thread for the CPU.
+The full decode starts in the worker straight after the preview: the sharp frame used to wait
+for the preview's paint, and came 3x later than LabelImg's (which decodes the full image at
+once). With ``hold=True`` the caller promises ``frame_shown(name)`` once the preview is painted:
+until then (or until the full image is in) the prefetches wait, so on two cores the first
+frame is painted while only its own full decode competes with the GUI thread for the CPU.
 
 Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
 workers without releasing the GIL, so destroying a busy pool deadlocks. ``shutdown`` therefore
@@ -28,7 +30,6 @@ from __future__ import annotations
 
 import itertools
 import sys
-import threading
 from collections import OrderedDict
 from collections.abc import Iterable
 
@@ -57,7 +58,6 @@ PREVIEW_MIN_PIXELS = 1_000_000
 # apart from the sharp image in that time, and it lets a fit-to-window view take the 1/2 decode.
 PREVIEW_DENSITY = 0.75
 _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
-HOLD_S = 0.1  # the longest a held full decode waits for frame_shown()
 # A worker needs the GIL to start, and again after each file read and decode. While the GUI
 # thread runs Python (building the scene of the image being decoded) CPython hands the GIL
 # over only every switch interval, 5 ms by default: a preview would start late and wait again
@@ -155,30 +155,25 @@ def _turbo(path: str, reader: QImageReader, scaled: QSize | None) -> QImage | No
 
 
 class _Decode(QRunnable):
-    """One image: optionally a preview for ``target``, then the full decode. ``cancelled`` is
-    set from the GUI thread for work nobody waits for any more; a race only means one decode
-    too many, whose result is recognised by its token."""
+    """One image: optionally a preview for ``target``, then at once the full decode.
+    ``cancelled`` is set from the GUI thread for work nobody waits for any more; a race only
+    means one decode too many, whose result is recognised by its token."""
 
     def __init__(self, name: str, path: str, relay: _Relay, token: int, shown: bool,
                  target: QSize | None = None, hold: bool = False) -> None:
         super().__init__()
         self.name, self.path, self.relay, self.token, self.target = name, path, relay, token, target
         self.shown = shown  # asked for by the view, not a prefetch
-        self.hold = hold  # after a preview, the full decode waits for ``go``
-        self.go = threading.Event()
+        self.hold = hold  # after a preview, prefetches wait for frame_shown()
         self.cancelled = False
         self.started = False
-
-    def release(self) -> None:
-        self.go.set()
 
     def run(self) -> None:
         if self.cancelled:
             return
         self.started = True
         if self.target is not None:
-            if self._preview() and self.hold:
-                self.go.wait(HOLD_S)  # the GIL is released while waiting
+            self._preview()
             if self.cancelled:  # the user has moved on: no full image nobody looks at
                 return
         self._full()
@@ -255,8 +250,8 @@ class ImageLoader(QObject):
         the view shows it at, this is the image on screen: it goes before prefetches, a JPEG
         big enough sends a reduced ``preview_loaded`` first, prefetches wait for its first
         pixels, and earlier on-screen requests are dropped (the user has moved on; one being
-        decoded stops after its preview). ``hold``: after a preview, the full decode and the
-        prefetches also wait for ``frame_shown(name)`` (at most HOLD_S)."""
+        decoded stops after its preview). ``hold``: after a preview, the prefetches also wait
+        for ``frame_shown(name)`` or the full image."""
         if self.closed or name in self.cache:
             return
         shown = target is not None
@@ -275,10 +270,7 @@ class ImageLoader(QObject):
         self._start(name, path, shown, target, hold=shown and hold and target is not None)
 
     def frame_shown(self, name: str) -> None:
-        """The preview of ``name`` is painted: its full decode and the prefetches may start."""
-        task = self._tasks.get(name)
-        if task is not None:
-            task.release()
+        """The preview of ``name`` is painted: the prefetches may start."""
         self._first_pixels(name)
 
     def prefetch(self, items: Iterable[tuple[str, str]]) -> None:
@@ -317,8 +309,7 @@ class ImageLoader(QObject):
     def _cancel(self, name: str, release: bool = True) -> None:
         task = self._tasks.pop(name, None)
         if task is not None:
-            task.cancelled = True
-            task.release()  # a worker waiting after its preview ends now
+            task.cancelled = True  # a worker between its preview and full decode stops there
         if release:
             self._first_pixels(name)
 
@@ -336,7 +327,6 @@ class ImageLoader(QObject):
         self.closed = True
         for task in self._tasks.values():
             task.cancelled = True  # a worker between preview and full decode stops there
-            task.release()
         self._tasks.clear()
         self._awaiting.clear()
         self._deferred = []
@@ -348,7 +338,7 @@ class ImageLoader(QObject):
     def settle(self, msecs: int = 10_000) -> None:
         """Wait until nothing is queued, decoding or undelivered (tests, tools, benchmarks):
         delivering a result may start more work (held prefetches), so wait again after it."""
-        QCoreApplication.processEvents()  # a frame_shown() already queued releases its decode
+        QCoreApplication.processEvents()  # a frame_shown() already queued starts the prefetches
         for _ in range(100):
             self.wait(msecs)
             QCoreApplication.processEvents()

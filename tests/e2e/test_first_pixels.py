@@ -1,6 +1,7 @@
 """A far jump: the decode goes first, the canvas keeps its last frame until the new pixels come
-(the docks repaint after it), the full decode and the prefetches wait until that frame is on
-screen, and yet every panel's state is the new image's the moment the switch returns."""
+(the docks repaint after it), the full decode follows the preview at once, the prefetches wait
+until that frame is on screen, and yet every panel's state is the new image's the moment the
+switch returns."""
 
 import math
 
@@ -92,21 +93,26 @@ def test_a_hidden_view_holds_nothing(qtbot):
     assert not view.frame_held() and dock.updatesEnabled()
 
 
-def test_the_held_full_decode_and_prefetches_wait_for_the_frame(tmp_path, qtbot, loader,
-                                                                monkeypatch):
-    # The order, not the 0.1 s limit (the next test has that): a loaded machine may take longer
-    # than 0.1 s between the preview and this test's look at it.
-    monkeypatch.setattr(image_loader, "HOLD_S", 60.0)
+def test_the_sharp_frame_decode_does_not_wait_for_the_preview_paint(tmp_path, qtbot, loader,
+                                                                     monkeypatch):
+    # The full image follows its preview at once (it used to wait for the preview's paint, and
+    # came 3x later than LabelImg's); only the prefetches wait, for the frame or the full image.
+    # The loader once waited up to HOLD_S for that paint: made long, the test cannot pass by it.
+    monkeypatch.setattr(image_loader, "HOLD_S", 60.0, raising=False)
     loader = loader()
     order = []
+    prefetch_started = []
     loader.ready.connect(lambda name, _image, full: order.append((name, full)))
+    loader.preview_loaded.connect(
+        lambda _name, _image: prefetch_started.append("b.jpg" in loader.in_flight))
     loader.request("a.jpg", photo(tmp_path / "a.jpg"), target=QSize(700, 440), hold=True)
     loader.prefetch([("b.jpg", photo(tmp_path / "b.jpg"))])
-    qtbot.waitUntil(lambda: order == [("a.jpg", False)], timeout=25_000)
-    assert loader.in_flight == {"a.jpg"}  # the prefetch still waits for the painted frame
-    loader.frame_shown("a.jpg")
-    qtbot.waitUntil(lambda: len(order) == 3, timeout=25_000)
-    assert set(order[1:]) == {("a.jpg", True), ("b.jpg", True)}
+    # frame_shown() is never called: the sharp image comes all the same, before the prefetch.
+    qtbot.waitUntil(lambda: ("a.jpg", True) in order, timeout=25_000)
+    assert order[:2] == [("a.jpg", False), ("a.jpg", True)]
+    assert prefetch_started == [False]  # the prefetch waited while a.jpg had no pixels
+    loader.settle()
+    assert ("b.jpg", True) in order
 
 
 def test_a_held_decode_finishes_even_if_no_frame_is_ever_shown(tmp_path, qtbot, loader):
