@@ -20,6 +20,11 @@ once). With ``hold=True`` the caller promises ``frame_shown(name)`` once the pre
 until then (or until the full image is in) the prefetches wait, so on two cores the first
 frame is painted while only its own full decode competes with the GUI thread for the CPU.
 
+A held key (a shown request STEPPING_S or less after the one before) is different: the next
+key comes before a full decode could be looked at, so its frames get their previews only, and
+the full decode of the last one starts once no request came for QUIET_MS (the key was let go).
+A full decode per passed frame took a core from the GUI thread for images nobody saw.
+
 Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
 workers without releasing the GIL, so destroying a busy pool deadlocks. ``shutdown`` therefore
 drops the queue and waits with the GIL released before anyone may destroy the loader; results
@@ -30,6 +35,8 @@ from __future__ import annotations
 
 import itertools
 import sys
+import threading
+import time
 from collections import OrderedDict
 from collections.abc import Iterable
 
@@ -42,6 +49,7 @@ from PyQt5.QtCore import (
     QRunnable,
     QSize,
     QThreadPool,
+    QTimer,
     pyqtSignal,
 )
 from PyQt5.QtGui import QImage, QImageIOHandler, QImageReader
@@ -63,6 +71,10 @@ _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
 # over only every switch interval, 5 ms by default: a preview would start late and wait again
 # twice. A shorter interval costs the threads a little throughput for that latency.
 SWITCH_INTERVAL_S = 0.0005
+# A shown request this soon after the last one is a held key (auto-repeat: every 30-40 ms).
+STEPPING_S = 0.15
+QUIET_MS = 60  # no request for this long: the key was let go, the full decode goes ahead
+WAIT_MAX_S = 5.0  # a worker never waits longer than this for the key to be let go
 
 
 def preview_size(full: QSize, target: QSize | None) -> QSize | None:
@@ -165,15 +177,21 @@ class _Decode(QRunnable):
         self.name, self.path, self.relay, self.token, self.target = name, path, relay, token, target
         self.shown = shown  # asked for by the view, not a prefetch
         self.hold = hold  # after a preview, prefetches wait for frame_shown()
+        self.stepping = False  # a held key: after a preview, the full decode waits for ``go``
+        self.go = threading.Event()
         self.cancelled = False
         self.started = False
+
+    def release(self) -> None:
+        self.go.set()
 
     def run(self) -> None:
         if self.cancelled:
             return
         self.started = True
         if self.target is not None:
-            self._preview()
+            if self._preview() and self.stepping:
+                self.go.wait(WAIT_MAX_S)  # the GIL is released while waiting
             if self.cancelled:  # the user has moved on: no full image nobody looks at
                 return
         self._full()
@@ -229,6 +247,10 @@ class ImageLoader(QObject):
         # then has one to itself and the GUI thread the other.
         self._awaiting: set[str] = set()
         self._deferred: list[tuple[str, str]] = []
+        self._last_shown = -1.0  # monotonic time of the last shown request
+        self._quiet = QTimer(self)  # a held key let go: the last frame's full decode may run
+        self._quiet.setSingleShot(True)
+        self._quiet.timeout.connect(self._key_let_go)
         self.closed = False
         if sys.getswitchinterval() > SWITCH_INTERVAL_S:
             sys.setswitchinterval(SWITCH_INTERVAL_S)
@@ -268,7 +290,16 @@ class ImageLoader(QObject):
                 return  # already coming (a running decode is not restarted for a preview)
             self._cancel(name, release=False)  # a queued prefetch: replaced by this request
         self._start(name, path, shown, target, hold=shown and hold and target is not None)
+        if shown:
+            now = time.monotonic()
+            if now - self._last_shown <= STEPPING_S and target is not None:
+                self._tasks[name].stepping = True
+                self._quiet.start(QUIET_MS)
+            self._last_shown = now
 
+    def _key_let_go(self) -> None:
+        for task in self._tasks.values():
+            task.release()
     def frame_shown(self, name: str) -> None:
         """The preview of ``name`` is painted: the prefetches may start."""
         self._first_pixels(name)
@@ -310,6 +341,7 @@ class ImageLoader(QObject):
         task = self._tasks.pop(name, None)
         if task is not None:
             task.cancelled = True  # a worker between its preview and full decode stops there
+            task.release()
         if release:
             self._first_pixels(name)
 
@@ -317,7 +349,9 @@ class ImageLoader(QObject):
         self.cache.clear()
 
     def wait(self, msecs: int = 10_000) -> bool:
-        """Wait for the workers (their results are still queued for the GUI thread)."""
+        """Wait for the workers (their results are still queued for the GUI thread); a held
+        key's full decode goes ahead (its timer cannot fire while this blocks)."""
+        self._key_let_go()
         return self.pool.waitForDone(msecs)
 
     def shutdown(self, msecs: int = 30_000) -> bool:
@@ -325,8 +359,10 @@ class ImageLoader(QObject):
         running workers awaited with the GIL released (so they can finish emitting). Later
         results are ignored. Idempotent; False if a worker was still running after ``msecs``."""
         self.closed = True
+        self._quiet.stop()
         for task in self._tasks.values():
             task.cancelled = True  # a worker between preview and full decode stops there
+            task.release()
         self._tasks.clear()
         self._awaiting.clear()
         self._deferred = []

@@ -192,3 +192,17 @@ def test_the_background_is_painted_around_the_image_only_and_looks_the_same(
                 window.view.zoom_by(zoom)
             ours, plain = both()
             assert ours == plain
+
+
+def test_a_held_key_decodes_no_full_image_of_the_frames_it_passes(tmp_path, qtbot, loader):
+    # Shown requests hard on each other's heels (a held D): a frame passed gets its preview at
+    # most, never its full decode; the last one's comes once the key is let go.
+    loader = loader()
+    order = []
+    loader.ready.connect(lambda name, _image, full: order.append((name, full)))
+    paths = {f"{i}.jpg": photo(tmp_path / f"{i}.jpg") for i in range(4)}
+    for name, path in paths.items():
+        loader.request(name, path, target=QSize(700, 440), hold=True)
+    qtbot.waitUntil(lambda: ("3.jpg", True) in order, timeout=25_000)  # let go: sharp
+    loader.settle()
+    assert {n for n, full in order if full} <= {"0.jpg", "3.jpg"}, order  # 0: not yet held
