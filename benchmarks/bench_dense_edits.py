@@ -1,7 +1,7 @@
 """Dense-frame edits in the real window, offscreen: G, Enter, undo, redo, deleting a box.
 
 python benchmarks/bench_dense_edits.py [--boxes 10 30] [--repeat 5] [--layouts predicates matrix]
-                                       [--profile EDIT]
+                                       [--profile EDIT] [--paint-only]
 
 One 1920x1080 frame with N boxes and no relations. Each round: G (suggest every pair), Enter
 (accept all N*(N-1)), Ctrl+Z and Ctrl+Shift+Z of that step, Del on a box holding 2*(N-1)
@@ -17,6 +17,11 @@ rounds, one JSON line, with the load average before and after.
 
 --profile EDIT (g, enter, undo, redo, delete, undo_delete) prints the cProfile of that edit
 (key until frame painted, at the first --boxes size) to stderr, sorted by cumulative time.
+
+``paint``: the canvas repainted whole (``viewport().grab()``, median of 10) on bench_gui's heavy
+frame (300 boxes, 3,000 arrows: the dense drawing), on 4 boxes with 12 relations (plates,
+halos and leaders), and on 30 boxes just after G (870 pending suggestions). --profile paint
+prints the heavy frame's profile; --paint-only skips the edits.
 """
 
 from __future__ import annotations
@@ -40,6 +45,7 @@ from PyQt5.QtTest import QTest
 from PyQt5.QtWidgets import QApplication, QWidget
 
 EDITS = ("g", "enter", "undo", "redo", "delete", "undo_delete")
+PAINTS = 10
 
 
 class PaintProbe(QObject):
@@ -162,12 +168,75 @@ def measure(n: int, repeat: int, profile: str | None, app: QApplication,
     return out
 
 
+def _grab_ms(window, prof: cProfile.Profile | None = None) -> float:  # noqa: ANN001
+    """Median ms of a whole-canvas repaint (what a scroll, zoom or expose costs)."""
+    port = window.view.viewport()
+    port.grab()  # the first paint after a change lays out and rebuilds the caches: not timed
+    times = []
+    for _ in range(PAINTS):
+        if prof is not None:
+            prof.enable()
+        t = time.perf_counter()
+        port.grab()
+        times.append((time.perf_counter() - t) * 1e3)
+        if prof is not None:
+            prof.disable()
+    return round(statistics.median(times), 1)
+
+
+def measure_paint(app: QApplication, profile: bool) -> dict[str, float]:
+    """paint_ms of the three frames named in the module docstring."""
+    from bench_gui import heavy_annotation  # the frame bench_gui's paint_ms draws
+
+    from labelimg_rel.gui.main_window import MainWindow
+    from labelimg_rel.model import ImageAnnotation
+    from labelimg_rel.paths import load_label_set
+    from labelimg_rel.spatial import all_pair_relations
+
+    folder = tempfile.mkdtemp(prefix="paint-")
+    write_frame(folder, 30)
+    QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
+    window = MainWindow(load_label_set())
+    window.acts.autosave.setChecked(False)
+    window.resize(1350, 720)
+    window.show()
+    window.open_dir(folder, folder)
+    window.files_panel.model.finish_scan()
+    window.view.fit_window()
+    settle(app)
+    out: dict[str, float] = {}
+    QTest.keyClick(window.view, Qt.Key_G)
+    settle(app)
+    out["suggested_30_boxes_870_ms"] = _grab_ms(window)
+    window.suggestions.clear()
+    light = ImageAnnotation(filename="dense.png", width=1920, height=1080)
+    for k in range(4):
+        x = 150 + 430 * k
+        light.add_box("red container", (x, 300 + 80 * k, x + 260, 560 + 80 * k))
+    for s, p, o in all_pair_relations(list(light.boxes.values())):
+        light.add_relation(s, p, o)
+    window.doc.load(light, "dense.png", None)
+    settle(app)
+    out["boxes_4_relations_12_ms"] = _grab_ms(window)
+    window.doc.load(heavy_annotation(), "dense.png", None)
+    settle(app)
+    prof = cProfile.Profile() if profile else None
+    out["boxes_300_arrows_3000_ms"] = _grab_ms(window, prof)
+    if prof is not None:
+        pstats.Stats(prof, stream=sys.stderr).sort_stats("tottime").print_stats(30)
+    window.doc.mark_saved()
+    window.close()
+    app.processEvents()
+    return out
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--boxes", type=int, nargs="+", default=[10, 30])
     p.add_argument("--repeat", type=int, default=5)
-    p.add_argument("--profile", choices=EDITS)
+    p.add_argument("--profile", choices=(*EDITS, "paint"))
+    p.add_argument("--paint-only", action="store_true", help="only the paint figures")
     p.add_argument("--layouts", nargs="+", choices=("predicates", "matrix"),
                    default=["predicates", "matrix"],
                    help="which tab is in front of the other: the Predicates one (the window's "
@@ -176,7 +245,8 @@ def main() -> None:
     app = QApplication(sys.argv[:1])
     result: dict[str, object] = {"load_avg_1m_before": round(os.getloadavg()[0], 2),
                                  "repeat": a.repeat}
-    for i, n in enumerate(a.boxes):
+    result["paint"] = measure_paint(app, a.profile == "paint")
+    for i, n in enumerate([] if a.paint_only else a.boxes):
         if "predicates" in a.layouts:
             result[f"boxes_{n}"] = measure(n, a.repeat, a.profile if i == 0 else None, app)
         if "matrix" in a.layouts:

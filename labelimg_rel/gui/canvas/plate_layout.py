@@ -48,7 +48,18 @@ class RectIndex:
             self._cells.setdefault(k, []).append(r)
 
     def hits(self, r: Rect) -> bool:
-        return any(overlaps(r, other) for k in self._keys(r) for other in self._cells.get(k, ()))
+        """overlaps() against the rects of the cells ``r`` touches, written out: a layout asks
+        this thousands of times (every candidate of every plate), and the generator form took
+        most of a dense frame's layout."""
+        c, cells = self.cell, self._cells
+        x1, y1, x2, y2 = r
+        j1, j2 = math.floor(y1 / c), math.floor(y2 / c) + 1
+        for i in range(math.floor(x1 / c), math.floor(x2 / c) + 1):
+            for j in range(j1, j2):
+                for o in cells.get((i, j), ()):
+                    if x1 < o[2] and o[0] < x2 and y1 < o[3] and o[1] < y2:
+                        return True
+        return False
 
 
 def _grown(r: Rect, pad: float) -> Rect:

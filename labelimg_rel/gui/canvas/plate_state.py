@@ -74,8 +74,19 @@ class _Grid:
                 cell.pop(key, None)
 
     def hits(self, r: Rect) -> bool:
-        return any(overlaps(r, other) for k in self._keys(r)
-                   for other in self._cells.get(k, {}).values())
+        """overlaps() written out, as in plate_layout.RectIndex.hits (the hot loop of an edit's
+        layout: G on 10 boxes asks it about 2,700 times)."""
+        c, cells = self.cell, self._cells
+        x1, y1, x2, y2 = r
+        j1, j2 = int(y1 // c), int(y2 // c) + 1
+        for i in range(int(x1 // c), int(x2 // c) + 1):
+            for j in range(j1, j2):
+                cell = cells.get((i, j))
+                if cell:
+                    for o in cell.values():
+                        if x1 < o[2] and o[0] < x2 and y1 < o[3] and o[1] < y2:
+                            return True
+        return False
 
     def hit_keys(self, r: Rect) -> set[Key]:
         return {key for k in self._keys(r) for key, other in self._cells.get(k, {}).items()
