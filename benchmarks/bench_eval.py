@@ -99,7 +99,8 @@ def build(folder: str, n: int, rels: int, seed: int = 3) -> str:
 
 def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
     from labelimg_rel.cli import main
-    from labelimg_rel.dataset import Dataset, load_batch
+    from labelimg_rel.dataset import Dataset
+    from labelimg_rel.eval_labels import load_eval_batch
     from labelimg_rel.paths import load_label_set
     from labelimg_rel.predictions import gc_paused, load_predictions
     from labelimg_rel.sgg_eval import evaluate
@@ -117,8 +118,8 @@ def bench_cli(folder: str, pred_path: str) -> dict[str, float]:
         t0, c0 = time.perf_counter(), time.process_time()
         preds = load_predictions(pred_path, dataset.images, labels)
         t1, c1 = time.perf_counter(), time.process_time()
-        frames = list(zip(dataset.images, (r for r, _e, _n in load_batch(dataset.images, vg=True,
-                                                                      dataset=dataset)),
+        frames = list(zip(dataset.images, (r for r, _e, _n in load_eval_batch(dataset.images,
+                                                                            dataset)),
                           strict=True))
         t2, c2 = time.perf_counter(), time.process_time()
         evaluate(frames, preds, labels.predicates)

@@ -98,3 +98,9 @@ def load_batch(names: list[str], vg: bool = False, dataset: DatasetFiles | None 
         except AnnotationFileError as exc:
             out.append((None, str(exc), ()))
     return out
+
+
+def worker_dataset() -> DatasetFiles:
+    """The dataset of a worker process set up by init_worker_process."""
+    assert _CHILD_DATASET is not None
+    return _CHILD_DATASET[0]

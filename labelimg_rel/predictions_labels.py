@@ -14,10 +14,10 @@ import os
 from collections.abc import Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from functools import partial
 
 from .dataset import Dataset
-from .dataset_workers import Loaded, init_worker_process, load_batch, worker_initargs
+from .dataset_workers import Loaded, init_worker_process, worker_initargs
+from .eval_labels import load_eval_batch
 
 WORKER_MIN = 2000  # fewer files: starting a process costs more than it saves
 CHUNK = 250
@@ -31,7 +31,8 @@ def _idle_core() -> bool:
 
 
 class LabelReads:
-    """Start reading ``dataset``'s labels (as VG records) now; ``results()`` yields them."""
+    """Start reading ``dataset``'s labels (as ``EvalRecord``, see ``eval_labels``) now;
+    ``results()`` yields them."""
 
     def __init__(self, dataset: Dataset, worker: bool | None = None) -> None:
         self.dataset = dataset
@@ -47,13 +48,12 @@ class LabelReads:
             self.pool = ProcessPoolExecutor(
                 max_workers=1, mp_context=multiprocessing.get_context("spawn"),
                 initializer=init_worker_process, initargs=worker_initargs(dataset, None))
-            load = partial(load_batch, vg=True)
-            self.futures = [self.pool.submit(load, chunk) for chunk in self.chunks]
+            self.futures = [self.pool.submit(load_eval_batch, chunk) for chunk in self.chunks]
         except (OSError, BrokenProcessPool):
             self.close()
 
     def _here(self, chunk: list[str]) -> list[Loaded]:
-        return load_batch(chunk, vg=True, dataset=self.dataset)
+        return load_eval_batch(chunk, self.dataset)
 
     def close(self) -> None:
         """Stop the worker (what it has not started is never read)."""

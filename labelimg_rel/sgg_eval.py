@@ -22,8 +22,9 @@ Each figure is also split into relations that involve the robot and those that d
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
+from itertools import chain
 
 import numpy as np
 
@@ -31,9 +32,15 @@ from .formats.vg import VGRecord
 from .model import ImageAnnotation
 from .predictions import PredictionSet
 from .sgg_eval_batch import chunks, ranks_batch
-from .sgg_eval_core import KS, NEVER, NOGC_TOP, GroundTruth, Predicted
+from .sgg_eval_core import KS, NEVER, NOGC_TOP, EvalRecord, GroundTruth, Predicted
 
-__all__ = ["KS", "NEVER", "NOGC_TOP", "GroundTruth", "Predicted", "evaluate", "box_iou"]
+__all__ = ["KS", "NEVER", "NOGC_TOP", "EvalRecord", "GroundTruth", "Predicted", "evaluate",
+           "box_iou"]
+
+# A frame's labels as scoring takes them: the annotation, its VG record (the export's fast
+# VOC reading) or the EvalRecord of eval's own reading (the same fields).
+Labels = ImageAnnotation | VGRecord | EvalRecord
+Record = VGRecord | EvalRecord
 
 MODES = ("sgdet", "sgcls", "predcls")
 SUBSETS = ("all", "robot", "other")
@@ -243,11 +250,10 @@ class Vocabulary:
         return list(self.ids)
 
 
-def ground_truth(ann: ImageAnnotation | VGRecord, classes: Vocabulary, predicates: Vocabulary
-                 ) -> GroundTruth:
-    """The labels as SGB's arrays: from an annotation, or from the VG record the export's fast
-    VOC reading gives (4x quicker on 10,000 files; the same boxes and relations)."""
-    if isinstance(ann, VGRecord):
+def ground_truth(ann: Labels, classes: Vocabulary, predicates: Vocabulary) -> GroundTruth:
+    """The labels as SGB's arrays: from an annotation, or from a record (VGRecord or
+    EvalRecord: 4x quicker to read on 10,000 files; the same boxes and relations)."""
+    if not isinstance(ann, ImageAnnotation):
         boxes = np.array(ann.boxes, dtype=np.float64).reshape(-1, 4)
         boxes[:, 2:] += boxes[:, :2]  # x, y, w, h -> xyxy
         cid, pid = classes.ids, predicates.ids  # a dict look-up per name, not a call
@@ -264,6 +270,29 @@ def ground_truth(ann: ImageAnnotation | VGRecord, classes: Vocabulary, predicate
     rels = np.array([(row[r.subject_id], row[r.object_id], predicates.id(r.predicate))
                      for r in ann.relations.values()], dtype=np.int64).reshape(-1, 3)
     return GroundTruth(boxes, labels, rels)
+
+
+def ground_truths(records: Sequence[Record], classes: Vocabulary, predicates: Vocabulary
+                  ) -> list[GroundTruth]:
+    """``ground_truth`` of each record, all at once: three numpy conversions for the lot
+    instead of three per frame. Names get their ids in the same order as one by one."""
+    cid, pid = classes.ids, predicates.ids
+    labels = np.array([cid[lab] if lab in cid else classes.id(lab)
+                       for r in records for lab in r.labels], dtype=np.int64)
+    rel_ids = np.array([pid[p] if p in pid else predicates.id(p)
+                        for r in records for p in r.predicates], dtype=np.int64)
+    boxes = np.fromiter(chain.from_iterable(chain.from_iterable(r.boxes for r in records)),
+                        dtype=np.float64).reshape(-1, 4)
+    boxes[:, 2:] += boxes[:, :2]  # x, y, w, h -> xyxy
+    pairs = np.fromiter(chain.from_iterable(chain.from_iterable(r.pairs for r in records)),
+                        dtype=np.int64).reshape(-1, 2)
+    rels = np.column_stack([pairs, rel_ids]) if len(pairs) else np.zeros((0, 3), np.int64)
+    out, b, g = [], 0, 0
+    for r in records:
+        nb, ng = len(r.labels), len(r.pairs)
+        out.append(GroundTruth(boxes[b:b + nb], labels[b:b + nb], rels[g:g + ng]))
+        b, g = b + nb, g + ng
+    return out
 
 
 def _ranked(jobs: list[tuple[str, GroundTruth, Predicted]], mode: str, iou: float,
@@ -284,10 +313,10 @@ def _ranked(jobs: list[tuple[str, GroundTruth, Predicted]], mode: str, iou: floa
         yield name, gt, image_ranks(gt, pred, mode, iou, n_predicates)
 
 
-def evaluate(frames: Iterable[tuple[str, ImageAnnotation | VGRecord]], preds: PredictionSet,
+def evaluate(frames: Iterable[tuple[str, Labels]], preds: PredictionSet,
              predicate_set: list[str], mode: str = "sgdet", iou: float = 0.5,
              robot_label: str = "robot manipulator") -> Evaluation:
-    """Score ``preds`` against the labelled ``frames`` (name, annotation or VG record)."""
+    """Score ``preds`` against the labelled ``frames`` (name, annotation or record)."""
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}")
     classes, predicates = Vocabulary(preds.classes), Vocabulary(preds.predicates)
@@ -297,12 +326,17 @@ def evaluate(frames: Iterable[tuple[str, ImageAnnotation | VGRecord]], preds: Pr
     complete = preds.fmt == "sgb"  # its reader checked every score is a finite number
     ev = Evaluation(mode, iou, list(predicate_set))
     jobs: list[tuple[str, GroundTruth, Predicted]] = []
+    kept: list[tuple[str, Labels]] = []
     for name, ann in frames:
         ev.labelled += 1
-        if not (ann.pairs if isinstance(ann, VGRecord) else ann.relations):
+        if not (ann.relations if isinstance(ann, ImageAnnotation) else ann.pairs):
             ev.no_labelled_relations += 1
             continue
-        gt = ground_truth(ann, classes, predicates)
+        kept.append((name, ann))
+    records = [ann for _name, ann in kept if not isinstance(ann, ImageAnnotation)]
+    gts = ground_truths(records, classes, predicates) if len(records) == len(kept) else \
+        [ground_truth(ann, classes, predicates) for _name, ann in kept]
+    for (name, ann), gt in zip(kept, gts, strict=True):
         raw = preds.images.get(name)
         if raw is None or not len(raw.rel_pairs):
             ev.no_predicted_relations += 1

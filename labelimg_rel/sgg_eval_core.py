@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -28,3 +29,15 @@ class Predicted:
     rel_scores: np.ndarray  # (R,)
     rel_all: np.ndarray | None  # (R, P) scores per predicate id, NaN where not given
     complete: bool = False  # rel_all has no NaN (SGB's output): no masking needed
+
+
+class EvalRecord(NamedTuple):
+    """What scoring reads of a frame's annotation: the fields of its VG record (``VGRecord``)
+    that scoring uses, without the JSON text the export encodes (``eval_labels.py``)."""
+
+    width: int
+    height: int
+    labels: list[str]
+    boxes: list[tuple[int, int, int, int]]  # x, y, w, h
+    predicates: list[str]
+    pairs: list[tuple[int, int]]  # subject, object as indices into boxes

@@ -14,10 +14,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..effector import DEFAULT_ROBOT_LABEL
-from ..formats.vg import VGRecord
 from ..predictions import PredictionSet, gc_paused, load_predictions
 from ..predictions_labels import LabelReads
-from ..sgg_eval import KS, MODES, SUBSETS, Evaluation, Figures, evaluate
+from ..sgg_eval import KS, MODES, SUBSETS, EvalRecord, Evaluation, Figures, evaluate
 from .common import EXIT_FOUND, EXIT_OK, CliError, existing_file, open_dataset
 from .review import add_effector_options, dataset_labels, dataset_parser, effector_from_args
 
@@ -134,18 +133,18 @@ def cmd_eval(argv: Sequence[str]) -> int:
         raise
     frames, unreadable, sizes = [], [], {}
     with gc_paused():  # tens of thousands of small objects kept: no collector passes
-        # The export's fast reading: boxes and relations straight from the tree, with the
-        # reader's verdicts (a file it refuses is refused here too).
+        # Boxes and relations straight from the tree (eval_labels), with the reader's
+        # verdicts (a file it refuses is refused here too).
         for name, (rec, error, _notes) in zip(dataset.images, reads.results(), strict=True):
             if error is not None:
                 unreadable.append(error)
-            elif isinstance(rec, VGRecord):
-                for label in rec.labels:
-                    labels.add_class(label)
-                for predicate in rec.predicates:
-                    labels.add_predicate(predicate)
+            elif isinstance(rec, EvalRecord):
                 frames.append((name, rec))
                 sizes[name] = (rec.width, rec.height)
+        for label in dict.fromkeys(lab for _n, rec in frames for lab in rec.labels):
+            labels.add_class(label)  # in order of first appearance, each name once
+        for predicate in dict.fromkeys(p for _n, rec in frames for p in rec.predicates):
+            labels.add_predicate(predicate)
         ev = evaluate(frames, preds, labels.predicates, a.mode, a.iou,
                       a.robot_label or DEFAULT_ROBOT_LABEL)
     effector = effector_distances(ev, preds, sizes, pixel, a.robot_label) if pixel else None

@@ -25,6 +25,9 @@ _RELATION = ("id", "subject_id", "predicate", "object_id")
 # Blank text between elements is dropped: nothing read here depends on it (every value is
 # stripped or parsed as a number), and the VOC reader parses the file afresh.
 _PARSER = threading.local()
+# make_record's arguments: width, height, verified, robot, labels, x y w h boxes, relations
+Parts = tuple[int, int, bool, tuple[float, float, float, int | None] | None, list[str],
+              list[tuple[int, int, int, int]], list[tuple[int, str, int]]]
 
 
 def voc_vg_record(data: bytes, path: str) -> VGRecord:
@@ -35,18 +38,31 @@ def voc_vg_record(data: bytes, path: str) -> VGRecord:
     not plainly valid (out of range, inverted, outside, duplicate, self, dangling, mixed ids,
     an unusual layout) is not judged here at all: the file goes through ``parse_voc_light``,
     which accepts or refuses it exactly as ``parse_voc`` does."""
+    parts = plain_parts(data, path)
+    return make_record(*parts) if parts is not None else vg_record(*parse_voc_light(data, path))
+
+
+def plain_parts(data: bytes, path: str) -> Parts | None:
+    """``make_record``'s arguments read straight from the tree of a plain file, None for any
+    other (the reader must judge it). Scoring a model uses these as they are (it needs no
+    VG text), so both readings share every check."""
     parser = getattr(_PARSER, "parser", None)
     if parser is None:  # lxml parsers are reused for speed, but one thread at a time
         parser = _PARSER.parser = safe_parser(remove_blank_text=True)
     try:
-        rec = _plain_record(parse_xml_bytes(data, path, parser), path)
+        return _plain_parts(parse_xml_bytes(data, path, parser), path)
     except (AnnotationFileError, ValueError, TypeError, KeyError):
-        rec = None  # not plain: the reader gives the verdict and its reason
-    return rec if rec is not None else vg_record(*parse_voc_light(data, path))
+        return None  # not plain: the reader gives the verdict and its reason
 
 
 def _plain_record(root: Any, path: str) -> VGRecord | None:
-    """The record, or None (or ValueError, TypeError, KeyError) when the file is not plain.
+    """The record of a parsed plain file, or None (or ValueError, TypeError, KeyError)."""
+    parts = _plain_parts(root, path)
+    return make_record(*parts) if parts is not None else None
+
+
+def _plain_parts(root: Any, path: str) -> Parts | None:
+    """The parts, or None (or ValueError, TypeError, KeyError) when the file is not plain.
     Every element is touched once: element access is the cost here, not the checks."""
     if root.tag != "annotation":
         return None
@@ -111,8 +127,8 @@ def _plain_record(root: Any, path: str) -> VGRecord | None:
         rels.append((s, predicate, o))
     if rels and not (_unique_ids(rel_ids) and len(set(rels)) == len(rels)):
         return None
-    return make_record(width, height, root.get("verified", "no").lower() == "yes", robot,
-                       labels, geometry, rels)
+    return (width, height, root.get("verified", "no").lower() == "yes", robot, labels, geometry,
+            rels)
 
 
 def _unique_ids(texts: list[str]) -> bool:
