@@ -61,12 +61,12 @@ from .session import Session
 from .settings import Preferences
 from .shared_folder import build_shared_folder
 from .window_layout import (
+    DockColumn,
     FittingStatusBar,
     apply_default_geometry,
     arrange_docks,
     scrolled,
     style_toolbar,
-    whole_tab_titles,
 )
 from .yolo_format import YoloFormat
 
@@ -198,7 +198,12 @@ class MainWindow(QMainWindow):
             lambda: self.dataset, labels, lambda: (self.poses.track, self.poses.tolerance_ms),
             self.doc, self.maybe_save, self.status, lambda: self.predictions.ranking.evaluation)
         files_dock.raise_()  # the Files tab in front at start (tabifying Calibration raised Pose)
-        whole_tab_titles(self)
+        self.dock_column = DockColumn(self, [predicates_dock, files_dock, objects_dock,
+                                             self.issues_dock, self.pose_dock, self.history_dock,
+                                             self.calibration_dock, self.predictions_dock,
+                                             self.matrix_dock, self.versions.dock],
+                                      [self.history_dock, self.calibration_dock,
+                                       self.predictions_dock, self.versions.dock])
         self.flow = CanvasFlow(self.doc, self.scene, self.view, bar,
                                self.relations_panel, self.files_panel, self.objects_panel,
                                [self.issues_panel, self.pose_panel], self)

@@ -19,6 +19,7 @@ from .panels.versions_panel import VersionsPanel
 from .reporting import Reporter
 from .restore_commands import ReplaceAnnotation
 from .services import OpenFolder
+from .window_layout import scrolled
 
 SHORTCUT = "Ctrl+H"
 
@@ -36,7 +37,7 @@ class FileVersions(QObject):
         self.panel = VersionsPanel()
         self.dock = QDockWidget("Versions", parent)
         self.dock.setObjectName("versions_dock")
-        self.dock.setWidget(self.panel)
+        self.dock.setWidget(scrolled(self.panel))  # it may share a short section of the column
         self.action = QAction("File &Versions…", parent)
         self.action.setShortcut(QKeySequence(SHORTCUT))
         self.action.setToolTip("Every kept version of this image's file; restore one as an "

@@ -12,7 +12,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Protocol
 
-from PyQt5.QtCore import QEvent, QRect, QSize, Qt
+from PyQt5 import sip
+from PyQt5.QtCore import QEvent, QObject, QRect, QSize, Qt
 from PyQt5.QtGui import QIcon, QResizeEvent
 from PyQt5.QtWidgets import (
     QAction,
@@ -112,19 +113,87 @@ def apply_default_geometry(w: QMainWindow, available: QRect | None = None) -> No
                   Qt.Orientation.Vertical)
 
 
-def whole_tab_titles(w: QMainWindow) -> None:
-    """Dock tabs keep their titles whole and scroll when there are more than fit ("Fi…",
-    "Obje…", "Calibrat…" told the user nothing); Qt makes these tab bars as docks move, so
-    this is done again whenever a dock is shown or hidden."""
+class DockColumn(QObject):
+    """The right-hand column's tab groups keep every title whole at 1366x768.
 
-    def apply() -> None:
-        for bar in w.findChildren(QTabBar, options=Qt.FindChildOption.FindDirectChildrenOnly):
+    Dock tabs do not elide ("Fi…", "Obje…" told the user nothing) and scroll only as a last
+    resort. A dock opened on demand (History, Calibration, Predictions, Versions) joins the
+    first tab group with room for its title; where none has room it opens as a section of its
+    own at the foot of the column, which the next one opened may share. Before this, five
+    such tabs below scrolled "Files" and "Objects" out of sight. The docks are given, not
+    searched for: a window-wide ``findChildren`` wraps every Qt object of the window, which
+    PyQt intermittently failed on at start."""
+
+    def __init__(self, w: QMainWindow, docks: Sequence[QDockWidget],
+                 on_demand: Sequence[QDockWidget]) -> None:
+        super().__init__(w)
+        self.w, self.docks, self.on_demand = w, list(docks), list(on_demand)
+        self._open = {dock for dock in self.on_demand if not dock.isHidden()}
+        self._probe = QTabBar()  # measures titles as the dock tab bars draw them
+        for dock in self.docks:
+            dock.visibilityChanged.connect(self._visibility_changed)
+        self.whole_titles()
+
+    def whole_titles(self) -> None:
+        """Qt makes the dock tab bars as docks move: set them up again (direct children only)."""
+        for bar in self.w.findChildren(QTabBar, options=Qt.FindChildOption.FindDirectChildrenOnly):
             bar.setElideMode(Qt.TextElideMode.ElideNone)
             bar.setUsesScrollButtons(True)
 
-    for dock in w.findChildren(QDockWidget):
-        dock.visibilityChanged.connect(lambda _on: apply())
-    apply()
+    def _visibility_changed(self, _on: bool) -> None:
+        if sip.isdeleted(self.w):
+            return  # a dock hidden as the window is torn down
+        opened = [d for d in self.on_demand if not d.isHidden() and d not in self._open]
+        self._open = {d for d in self.on_demand if not d.isHidden()}
+        for dock in opened:
+            self.place(dock)
+        self.whole_titles()
+
+    def tab_width(self, dock: QDockWidget) -> int:
+        while self._probe.count():
+            self._probe.removeTab(0)
+        self._probe.addTab(dock.windowTitle())
+        return self._probe.tabSizeHint(0).width()
+
+    def groups(self) -> list[list[QDockWidget]]:
+        """The open docks of the column, one list per tab group (or lone dock), top first."""
+        shown = [d for d in self.docks if not d.isHidden() and not d.isFloating()
+                 and self.w.dockWidgetArea(d) == Qt.DockWidgetArea.RightDockWidgetArea]
+        out: list[list[QDockWidget]] = []
+        seen: set[QDockWidget] = set()
+        for dock in shown:
+            if dock in seen:
+                continue
+            group = [dock] + [d for d in self.w.tabifiedDockWidgets(dock) if d in shown]
+            seen.update(group)
+            out.append(group)
+        return sorted(out, key=lambda g: min(d.y() for d in g))
+
+    def fits(self, group: Sequence[QDockWidget]) -> bool:
+        return len(group) < 2 or sum(self.tab_width(d) for d in group) <= self.room()
+
+    def room(self) -> int:
+        """The column's width: the top dock's (a tab not in front keeps a stale width)."""
+        top = self.docks[0]
+        return top.width() if not top.isHidden() else dock_width(self.w.width())
+
+    def place(self, dock: QDockWidget) -> None:
+        """``dock`` just opened: leave it where its title shows whole, else move it."""
+        if dock.isFloating():
+            return
+        groups = self.groups()
+        own = next((g for g in groups if dock in g), [dock])
+        if self.fits(own):
+            return
+        for group in groups:
+            if dock not in group and self.fits([*group, dock]):
+                self.w.tabifyDockWidget(group[0], dock)
+                break
+        else:
+            self.w.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock,
+                                 Qt.Orientation.Vertical)
+        dock.show()
+        dock.raise_()
 
 
 QWIDGETSIZE_MAX = (1 << 24) - 1

@@ -144,10 +144,10 @@ def test_dock_tabs_keep_their_titles_whole_while_calibrating(make_window, demo_d
     window = make_window(demo_data["images"], demo_data["labels"])
     window.load_poses(demo_data["poses"])
     _laptop(window)
-    window.acts.calibrate.trigger()  # a fifth tab below the Predicates dock
+    window.acts.calibrate.trigger()  # a tab where its title has room (DockColumn)
     _settle()
     bars = [b for b in window.findChildren(QTabBar, options=Qt.FindDirectChildrenOnly)
-            if b.isVisible() and b.count() >= 5]
+            if b.isVisible() and b.count() >= 2]
     assert bars
     for bar in bars:  # whole titles, scrolled when more than fit (the style's default elides)
         assert bar.elideMode() == Qt.ElideNone and bar.usesScrollButtons()
