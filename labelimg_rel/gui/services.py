@@ -43,9 +43,12 @@ class StatusReporter:
         return self.bar.currentMessage()
 
     def error(self, title: str, text: str) -> QMessageBox:
-        """Errors are dialogs, never crashes; non-blocking so work and tests carry on."""
+        """Errors are dialogs, never crashes; non-blocking so work and tests carry on. The text
+        is plain: a file's words such as "root element is <html>" must show as written (read as
+        rich text, the tag vanished and the paragraphs ran together)."""
         box = QMessageBox(QMessageBox.Icon.Warning, title, text,
                           QMessageBox.StandardButton.Ok, self.parent)
+        box.setTextFormat(Qt.TextFormat.PlainText)
         box.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
         box.open()
         self.last_error = text
