@@ -20,6 +20,7 @@ from PyQt5.QtWidgets import QWidget
 from ..atomic import sweep_folders
 from ..dataset import Dataset, FileInfo, Status
 from ..errors import AnnotationFileError
+from ..images import IMAGE_EXTENSIONS
 from ..model import ImageAnnotation, LabelSet
 from ..review import flag_message
 from .canvas.scene import AnnotationScene
@@ -33,6 +34,12 @@ from .panels.relations_panel import RelationsPanel
 from .reporting import Reporter
 from .session import Session
 
+
+def no_images_text(image_dir: str) -> str:
+    """What an opened folder without images says: which folder, what counts, what to do."""
+    kinds = ", ".join(sorted(ext.lstrip(".") for ext in IMAGE_EXTENSIONS))
+    return (f"No images ({kinds}) in {os.path.abspath(image_dir)}: Ctrl+U opens another "
+            "folder")
 
 class ImageOpening(QObject):
     """``leave_image()``: save or ask about the open image's edits (False: stay).
@@ -88,7 +95,7 @@ class ImageOpening(QObject):
         if first is not None:
             self.open_image(first)
         if note or not dataset.images:
-            self.status.message(note or f"No images in {image_dir}", 10000)
+            self.status.message(note or no_images_text(image_dir), 10000)
         return True
 
     def open_image(self, name: str | None, direction: int = 1) -> bool:

@@ -294,7 +294,8 @@ class MainWindow(QMainWindow):
         self.predictions.labels_changed.connect(
             lambda: self.relations_panel.set_predicates(self.labels.predicates))
         self.scene.pending_clicked.connect(self.editor.accept_pending)
-        self.view.zoom_changed.connect(lambda z: self.zoom_label.setText(f"{z * 100:.0f}%"))
+        self.view.zoom_changed.connect(  # no image, no zoom figure (an empty canvas said 1582%)
+            lambda z: self.zoom_label.setText(f"{z * 100:.0f}%" if self.doc.ann else ""))
         rp = self.relations_panel
         rp.predicate_clicked.connect(lambda p: ignore_result(self.editor.relate_picked(p)))
         rp.create_clicked.connect(lambda: ignore_result(self.editor.relate_picked()))
@@ -346,9 +347,9 @@ class MainWindow(QMainWindow):
         return self.session.load_poses(path, pick)
 
     def choose_poses(self) -> None:
-        path, _ = QFileDialog.getOpenFileName(self, "Load robot poses", self.session.poses_path
-                                              or (self.dataset.image_dir if self.dataset else ""),
-                                              POSE_FILE_FILTER)
+        folder = self.dataset.image_dir if self.dataset is not None else ""  # len 0: still open
+        path, _ = QFileDialog.getOpenFileName(self, "Load robot poses",
+                                              self.session.poses_path or folder, POSE_FILE_FILTER)
         if path:
             self.load_poses(path)
 
@@ -364,7 +365,8 @@ class MainWindow(QMainWindow):
 
     def choose_save_dir(self) -> None:
         folder = QFileDialog.getExistingDirectory(
-            self, "Save annotations to", self.dataset.save_dir if self.dataset else "")
+            self, "Save annotations to",
+            self.dataset.save_dir if self.dataset is not None else "")
         if folder and self.dataset is not None:
             self.open_dir(self.dataset.image_dir, folder)
 
@@ -496,6 +498,7 @@ class MainWindow(QMainWindow):
         ann = self.doc.ann
         if ann is None:
             self.view.set_overlay([])
+            self.zoom_label.clear()
             return
         lines = [f"{self.current}  {ann.width}x{ann.height}"]
         colour = QColor(0, 0, 0, 170)

@@ -288,10 +288,11 @@ class Session:
 
     def show(self) -> None:
         """Refresh the status-bar label and the format toggle from the open dataset."""
-        dataset = self.dataset
-        save_format = dataset.save_format if dataset else "voc"
-        self.label.show_session(dataset.image_dir if dataset else None,
-                                dataset.save_dir if dataset else None, self.poses_path,
+        dataset = self.dataset  # an open folder without images is still open (len 0)
+        save_format = dataset.save_format if dataset is not None else "voc"
+        self.label.show_session(dataset.image_dir if dataset is not None else None,
+                                dataset.save_dir if dataset is not None else None,
+                                self.poses_path,
                                 save_format, self.camera_path)
         for fmt, toggle in self.format_toggles.items():
             toggle.blockSignals(True)

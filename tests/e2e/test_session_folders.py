@@ -159,7 +159,8 @@ def test_an_empty_folder_shows_nothing_of_the_previous_one(make_window, tmp_path
     assert window.current is None and window.doc.ann is None
     assert not window.scene.boxes and window.relations_panel.model.rowCount() == 0
     assert "no image" in window.windowTitle()
-    assert window.statusBar().currentMessage() == f"No images in {empty}"
+    assert window.statusBar().currentMessage().startswith("No images (")
+    assert f"in {empty}: Ctrl+U opens another folder" in window.statusBar().currentMessage()
     for k in (Qt.Key_D, Qt.Key_A, Qt.Key_W, Qt.Key_G, Qt.Key_Space, Qt.Key_N, Qt.Key_R):
         key(window, k)  # nothing to act on: nothing happens, nothing is written
     key(window, Qt.Key_S, Qt.ControlModifier)
