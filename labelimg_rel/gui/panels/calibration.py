@@ -49,6 +49,7 @@ class CalibrationPanel(QWidget):
                  parent: QWidget | None = None) -> None:
         super().__init__()
         self.model, self.camera, self.doc, self.view = clicks, camera, doc, view
+        self.scene = scene  # W pressed while calibrating: the drag draws the box it promised
         self.report, self.save_dir, self.use_offset = report, save_dir, use_offset
         self.active = False  # calibrating: canvas clicks are end-effector clicks
         # Where the open frame was clicked, on the canvas (the frame's own click only).
@@ -93,6 +94,10 @@ class CalibrationPanel(QWidget):
         self.action = QAction("&Calibrate Camera (click the end effector)", self)
         self.action.setCheckable(True)
         self.action.toggled.connect(self.set_active)
+        # Closing the dock ends calibrating: left on, every canvas click went on being taken
+        # for an end-effector click with nothing on screen saying so.
+        self.dock.toggleViewAction().toggled.connect(
+            lambda shown: self.action.setChecked(False) if not shown and self.active else None)
 
     # The clicks and the fit, as tests and scripts read them.
     @property
@@ -124,7 +129,7 @@ class CalibrationPanel(QWidget):
     def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
         """While calibrating, a left click on the canvas is an end-effector click."""
         if isinstance(event, QMouseEvent) and event.type() == QEvent.Type.MouseButtonPress \
-                and event.button() == Qt.MouseButton.LeftButton:
+                and event.button() == Qt.MouseButton.LeftButton and not self.scene.drawing:
             pos = self.view.mapToScene(event.pos())
             self.add_click(self.doc.name or None, pos.x(), pos.y())
             return True
