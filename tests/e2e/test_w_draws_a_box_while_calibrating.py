@@ -5,7 +5,6 @@ effector again."""
 from gui_helpers import click, draw_box
 
 
-
 def test_w_draws_a_box_while_calibrating(make_window, demo_data, qtbot):
     window = make_window(demo_data["images"], demo_data["labels"])
     window.load_poses(demo_data["poses"])
