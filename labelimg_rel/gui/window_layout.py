@@ -124,10 +124,10 @@ class DockColumn(QObject):
     searched for: a window-wide ``findChildren`` wraps every Qt object of the window, which
     PyQt intermittently failed on at start."""
 
-    def __init__(self, w: QMainWindow, docks: Sequence[QDockWidget],
+    def __init__(self, host: QMainWindow, docks: Sequence[QDockWidget],
                  on_demand: Sequence[QDockWidget]) -> None:
-        super().__init__(w)
-        self.w, self.docks, self.on_demand = w, list(docks), list(on_demand)
+        super().__init__(host)
+        self.host, self.docks, self.on_demand = host, list(docks), list(on_demand)
         self._open = {dock for dock in self.on_demand if not dock.isHidden()}
         self._probe = QTabBar()  # measures titles as the dock tab bars draw them
         for dock in self.docks:
@@ -136,12 +136,12 @@ class DockColumn(QObject):
 
     def whole_titles(self) -> None:
         """Qt makes the dock tab bars as docks move: set them up again (direct children only)."""
-        for bar in self.w.findChildren(QTabBar, options=Qt.FindChildOption.FindDirectChildrenOnly):
+        for bar in self.host.findChildren(QTabBar, options=Qt.FindChildOption.FindDirectChildrenOnly):
             bar.setElideMode(Qt.TextElideMode.ElideNone)
             bar.setUsesScrollButtons(True)
 
     def _visibility_changed(self, _on: bool) -> None:
-        if sip.isdeleted(self.w):
+        if sip.isdeleted(self.host):
             return  # a dock hidden as the window is torn down
         opened = [d for d in self.on_demand if not d.isHidden() and d not in self._open]
         self._open = {d for d in self.on_demand if not d.isHidden()}
@@ -158,13 +158,13 @@ class DockColumn(QObject):
     def groups(self) -> list[list[QDockWidget]]:
         """The open docks of the column, one list per tab group (or lone dock), top first."""
         shown = [d for d in self.docks if not d.isHidden() and not d.isFloating()
-                 and self.w.dockWidgetArea(d) == Qt.DockWidgetArea.RightDockWidgetArea]
+                 and self.host.dockWidgetArea(d) == Qt.DockWidgetArea.RightDockWidgetArea]
         out: list[list[QDockWidget]] = []
         seen: set[QDockWidget] = set()
         for dock in shown:
             if dock in seen:
                 continue
-            group = [dock] + [d for d in self.w.tabifiedDockWidgets(dock) if d in shown]
+            group = [dock] + [d for d in self.host.tabifiedDockWidgets(dock) if d in shown]
             seen.update(group)
             out.append(group)
         return sorted(out, key=lambda g: min(d.y() for d in g))
@@ -175,7 +175,7 @@ class DockColumn(QObject):
     def room(self) -> int:
         """The column's width: the top dock's (a tab not in front keeps a stale width)."""
         top = self.docks[0]
-        return top.width() if not top.isHidden() else dock_width(self.w.width())
+        return top.width() if not top.isHidden() else dock_width(self.host.width())
 
     def place(self, dock: QDockWidget) -> None:
         """``dock`` just opened: leave it where its title shows whole, else move it."""
@@ -187,10 +187,10 @@ class DockColumn(QObject):
             return
         for group in groups:
             if dock not in group and self.fits([*group, dock]):
-                self.w.tabifyDockWidget(group[0], dock)
+                self.host.tabifyDockWidget(group[0], dock)
                 break
         else:
-            self.w.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock,
+            self.host.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock,
                                  Qt.Orientation.Vertical)
         dock.show()
         dock.raise_()
