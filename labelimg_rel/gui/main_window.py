@@ -41,6 +41,7 @@ from .canvas.view import CanvasView
 from .document import AnnotationDocument
 from .editing import EditController
 from .export_dialog import ExportFlow
+from .held_step import HeldStep, farthest
 from .image_loader import ImageLoader
 from .image_opening import ImageOpening
 from .model_bindings import bind_autosave, bind_scene_selection
@@ -172,6 +173,7 @@ class MainWindow(QMainWindow):
             self.maybe_save, lambda ds: self.camera.open_folder(ds.save_dir, ds.image_dir),
             self._followers)
         self.opening.image_shown.connect(self.image_shown)
+        self.held_step = HeldStep(self.view, lambda delta: self.step(delta, held=False), self)
         self.camera = CameraOverlay(self.camera_session, self.doc, self.scene, self.status, self)
         self.pose_panel.synced.connect(self.camera.update)
         # The status bar names the camera file.
@@ -318,15 +320,17 @@ class MainWindow(QMainWindow):
     def reload_current(self) -> None:
         self.opening.reload_current()
 
-    def step(self, delta: int) -> None:
+    def step(self, delta: int, held: bool = True) -> None:
         """D/A; at either end of the list (or of what the filter shows) the status bar says so
-        instead of nothing happening."""
-        if self.current is None:
+        instead of nothing happening. A held key's repeats queued behind a switch make one
+        switch (``held_step.py``)."""
+        if self.current is None or (held and self.held_step.defer(delta)):
             return
-        target = self.files_panel.neighbour(self.current, delta)
+        target, steps = farthest(self.files_panel.neighbour, self.current, delta)
         if target is None:
             self.status.message(self.files_panel.no_neighbour_text(delta), 5000)
             return
+        delta = steps
         previous = (self.doc.ann, self.current)
         # Stepping is what an annotator repeats thousands of times: the docks follow once
         # the new frame is painted (a held key skips the frames nobody reads).

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 
-from PyQt5.QtCore import QPointF, QRect, QRectF, QSize, Qt, QTimer, pyqtSignal
+from PyQt5.QtCore import QEvent, QPointF, QRect, QRectF, QSize, Qt, QTimer, pyqtSignal
 from PyQt5.QtGui import (
     QColor,
     QFont,
@@ -67,6 +67,8 @@ class CanvasView(QGraphicsView):
         self._after_paint: list[Callable[[], None]] = []
         self._after_paint_deadline = self._single_shot(self._flush_after_paint)
         self._kept: list[object] = []
+        self._unpainted = False  # a switch happened and its frame is not painted yet
+        self.key_repeating = False  # the last key on the canvas was an auto-repeat (held)
 
     def scene(self) -> AnnotationScene:
         """The annotation scene given at construction (Qt's signature allows none)."""
@@ -95,6 +97,7 @@ class CanvasView(QGraphicsView):
         FOLLOW_MAX_MS after this: while a key is held they skip the frames nobody reads."""
         if not self.isVisible():
             return  # nothing on screen to keep, and no paint would end the hold
+        self._unpainted = True
         for widget in followers:
             if widget.updatesEnabled() and widget not in self._followers:
                 widget.setUpdatesEnabled(False)
@@ -117,6 +120,18 @@ class CanvasView(QGraphicsView):
 
     def frame_held(self) -> bool:
         return self._held
+
+    def frame_unpainted(self) -> bool:
+        """A switch happened since the canvas last painted (held keys queue up behind it)."""
+        return self._unpainted
+
+    def event(self, event: QEvent | None) -> bool:
+        """Notes whether the key about to trigger a shortcut (D, A) is an auto-repeat: Qt
+        asks the focus widget with a ShortcutOverride first, which says so."""
+        if event is not None and event.type() == QEvent.Type.ShortcutOverride \
+                and isinstance(event, QKeyEvent):
+            self.key_repeating = event.isAutoRepeat()
+        return super().event(event)
 
     def _release_followers(self) -> None:
         self._followers_quiet.stop()
@@ -146,6 +161,7 @@ class CanvasView(QGraphicsView):
 
     def paintEvent(self, event: QPaintEvent | None) -> None:  # noqa: N802
         super().paintEvent(event)
+        self._unpainted = False
         if self._followers and not self._held:
             self._followers_quiet.start(FOLLOW_MS)
         if self._after_paint:  # these were waiting for this frame, not for the next one
