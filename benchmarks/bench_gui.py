@@ -47,6 +47,7 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 from gui_dense import measure_dense
 from PyQt5.QtCore import QCoreApplication, QEvent, QEventLoop, QObject, QSettings, Qt, QTimer
+from PyQt5.QtGui import QKeyEvent
 from PyQt5.QtTest import QTest
 from PyQt5.QtWidgets import QApplication, QWidget
 
@@ -199,9 +200,11 @@ def until_painted(probe: PaintProbe, timeout: float = 60.0) -> float:
 
 
 def hold_key(send_key, probe: PaintProbe, keys: int) -> dict[str, float]:  # noqa: ANN001
-    """A held key at HOLD_HZ: each press is due at its slot (a busy tool takes it late, as the
-    OS queues auto-repeat); its latency runs from the slot to the paint of its frame or a later
-    one. ``send_key(k)`` presses once; the probe's token is the index of the key shown."""
+    """A held key at HOLD_HZ, as the window system delivers one: each press is due at its
+    slot, and the presses that came due while the tool was busy wait in its event queue
+    (``send_key(k, repeat)`` posts one; all presses after the first are auto-repeats) and are
+    read together when it gets back to its loop. A key's latency runs from its slot to the
+    paint of its frame or a later one; the probe's token is the index of the key shown."""
     period = 1.0 / HOLD_HZ
     latencies: list[float] = []
     waiting: list[tuple[int, float]] = []  # (key index, due time)
@@ -215,9 +218,9 @@ def hold_key(send_key, probe: PaintProbe, keys: int) -> dict[str, float]:  # noq
     tick.setSingleShot(True)
     while (k < keys or waiting) and time.perf_counter() < deadline:
         now = time.perf_counter()
-        if k < keys and now >= start + k * period:
+        while k < keys and now >= start + k * period:
             waiting.append((k, start + k * period))
-            send_key(k)
+            send_key(k, k > 0)
             k += 1
         if k < keys and not tick.isActive():
             due = start + k * period - time.perf_counter()
@@ -235,6 +238,13 @@ def hold_key(send_key, probe: PaintProbe, keys: int) -> dict[str, float]:  # noq
     return {"keys": keys, "frames_painted": len(latencies) - len(waiting),
             "median_ms": round(statistics.median(latencies), 1),
             "worst_ms": round(max(latencies), 1)}
+
+
+def queue_key(widget: QWidget, repeat: bool) -> None:
+    """A D press waiting in ``widget``'s event queue, as the window system leaves one; Qt
+    sends it through the shortcuts (each tool's D is a shortcut) when the loop reads it."""
+    QApplication.postEvent(widget, QKeyEvent(QEvent.KeyPress, Qt.Key_D, Qt.NoModifier, "d",
+                                             repeat))
 
 
 def rss_mb() -> float:
@@ -351,14 +361,9 @@ def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # n
     ensure_active(window)
     window.view.setFocus()
     key_of.clear()
-
-    def press(k: int) -> None:
-        target = window.files_panel.neighbour(window.current, 1)
-        if target is not None:
-            key_of[target] = k  # before the key: a cached frame is shown inside keyClick
-        QTest.keyClick(window.view, Qt.Key_D)
-
-    held = hold_key(press, probe, min(hold_keys, len(names) - 1))
+    key_of.update({name: k for k, name in enumerate(names[1:])})  # key k shows image k + 1
+    held = hold_key(lambda k, repeat: queue_key(window.view, repeat), probe,
+                    min(hold_keys, len(names) - 1))
     loader.settle()
     return {"cold_switch_ms": round(statistics.median(cold), 1),
             "cold_switch_sharp_ms": round(statistics.median(sharp), 1),
@@ -452,13 +457,14 @@ def _labelimg_home() -> tuple[str, str]:
     return home, classes
 
 
-def _arm_on_load(win, probe: PaintProbe, counter: list[int]) -> None:  # noqa: ANN001
-    """LabelImg loads synchronously: its new pixmap is set when load_file returns."""
+def _arm_on_load(win, probe: PaintProbe, counter: list) -> None:  # noqa: ANN001
+    """LabelImg loads synchronously: its new pixmap is set when load_file returns. The probe
+    is armed with ``counter[0]``, or what it returns when it is a callable."""
     original = win.load_file
 
     def load_file(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
         result = original(*args, **kwargs)
-        probe.arm(counter[0])
+        probe.arm(counter[0]() if callable(counter[0]) else counter[0])
         return result
 
     win.load_file = load_file
@@ -509,11 +515,9 @@ def measure_labelimg(app: QApplication, images: str, labels: str,
     ensure_active(win)
     win.canvas.setFocus()
 
-    def press(k: int) -> None:
-        counter[0] = k
-        QTest.keyClick(win.canvas, Qt.Key_D)
-
-    held = hold_key(press, probe, min(hold_keys, win.img_count - 1))
+    counter[0] = lambda: win.cur_img_idx - 1  # key k shows image k + 1 (from image 0)
+    held = hold_key(lambda k, repeat: queue_key(win.canvas, repeat), probe,
+                    min(hold_keys, win.img_count - 1))
     saves = []
     target = os.path.join(home, "out.xml")
     with contextlib.redirect_stdout(io.StringIO()):  # LabelImg prints every save
