@@ -300,6 +300,14 @@ class ImageLoader(QObject):
     def _key_let_go(self) -> None:
         for task in self._tasks.values():
             task.release()
+    def showing(self, name: str) -> None:
+        """``name`` is on screen from the cache: the decodes of images shown before it are
+        for frames the user has passed (a held key's last one would go on to its full
+        decode once the key is let go)."""
+        for other, task in list(self._tasks.items()):
+            if other != name and task.shown:
+                self._cancel(other)
+
     def frame_shown(self, name: str) -> None:
         """The preview of ``name`` is painted: the prefetches may start."""
         self._first_pixels(name)

@@ -125,6 +125,8 @@ class ImageOpening(QObject):
         if image is None:  # its results are delivered (queued) only after this returns
             target = view_target(size, self.view.device_scale_for(size))
             self.loader.request(name, path, target=target, hold=True)
+        else:
+            self.loader.showing(name)  # earlier frames' decodes are for frames passed
         self.view.switching(self.followers(), hold=image is None)
         read_only = None
         try:
