@@ -240,11 +240,17 @@ def hold_key(send_key, probe: PaintProbe, keys: int) -> dict[str, float]:  # noq
             "worst_ms": round(max(latencies), 1)}
 
 
-def queue_key(widget: QWidget, repeat: bool) -> None:
-    """A D press waiting in ``widget``'s event queue, as the window system leaves one; Qt
-    sends it through the shortcuts (each tool's D is a shortcut) when the loop reads it."""
-    QApplication.postEvent(widget, QKeyEvent(QEvent.KeyPress, Qt.Key_D, Qt.NoModifier, "d",
-                                             repeat))
+def queue_key(widget: QWidget, repeat: bool, release: bool = False) -> None:
+    """A D press (or, ``release``, the key let go) waiting in ``widget``'s event queue, as the
+    window system leaves one; Qt sends a press through the shortcuts (each tool's D is one)
+    when the loop reads it."""
+    kind = QEvent.KeyRelease if release else QEvent.KeyPress
+    QApplication.postEvent(widget, QKeyEvent(kind, Qt.Key_D, Qt.NoModifier, "d", repeat))
+
+
+def let_go(widget: QWidget) -> None:
+    queue_key(widget, False, release=True)
+    QCoreApplication.processEvents()
 
 
 def rss_mb() -> float:
@@ -364,6 +370,7 @@ def _image_figures(window, probe: PaintProbe, key_of: dict, hold_keys: int,  # n
     key_of.update({name: k for k, name in enumerate(names[1:])})  # key k shows image k + 1
     held = hold_key(lambda k, repeat: queue_key(window.view, repeat), probe,
                     min(hold_keys, len(names) - 1))
+    let_go(window.view)
     loader.settle()
     return {"cold_switch_ms": round(statistics.median(cold), 1),
             "cold_switch_sharp_ms": round(statistics.median(sharp), 1),
@@ -518,6 +525,7 @@ def measure_labelimg(app: QApplication, images: str, labels: str,
     counter[0] = lambda: win.cur_img_idx - 1  # key k shows image k + 1 (from image 0)
     held = hold_key(lambda k, repeat: queue_key(win.canvas, repeat), probe,
                     min(hold_keys, win.img_count - 1))
+    let_go(win.canvas)
     saves = []
     target = os.path.join(home, "out.xml")
     with contextlib.redirect_stdout(io.StringIO()):  # LabelImg prints every save

@@ -20,9 +20,10 @@ once). With ``hold=True`` the caller promises ``frame_shown(name)`` once the pre
 until then (or until the full image is in) the prefetches wait, so on two cores the first
 frame is painted while only its own full decode competes with the GUI thread for the CPU.
 
-A held key (a shown request STEPPING_S or less after the one before) is different: the next
-key comes before a full decode could be looked at, so its frames get their previews only, and
-the full decode of the last one starts once no request came for QUIET_MS (the key was let go).
+A held key (``request(..., held=True)``: the window's D or A is an auto-repeat) is different:
+the next key comes before a full decode could be looked at, so its frames get their previews
+only, and the full decode of the last one starts once no request came for QUIET_MS (the key
+was let go).
 A full decode per passed frame took a core from the GUI thread for images nobody saw.
 
 Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
@@ -36,7 +37,6 @@ from __future__ import annotations
 import itertools
 import sys
 import threading
-import time
 from collections import OrderedDict
 from collections.abc import Iterable
 
@@ -71,9 +71,7 @@ _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
 # over only every switch interval, 5 ms by default: a preview would start late and wait again
 # twice. A shorter interval costs the threads a little throughput for that latency.
 SWITCH_INTERVAL_S = 0.0005
-# A shown request this soon after the last one is a held key (auto-repeat: every 30-40 ms).
-STEPPING_S = 0.15
-QUIET_MS = 60  # no request for this long: the key was let go, the full decode goes ahead
+QUIET_MS = 50  # no request for this long (auto-repeat: every 30-40 ms): the key was let go
 WAIT_MAX_S = 5.0  # a worker never waits longer than this for the key to be let go
 
 
@@ -247,7 +245,6 @@ class ImageLoader(QObject):
         # then has one to itself and the GUI thread the other.
         self._awaiting: set[str] = set()
         self._deferred: list[tuple[str, str]] = []
-        self._last_shown = -1.0  # monotonic time of the last shown request
         self._quiet = QTimer(self)  # a held key let go: the last frame's full decode may run
         self._quiet.setSingleShot(True)
         self._quiet.timeout.connect(self._key_let_go)
@@ -267,13 +264,14 @@ class ImageLoader(QObject):
         return image
 
     def request(self, name: str, path: str, target: QSize | None = None,
-                hold: bool = False) -> None:
+                hold: bool = False, held: bool = False) -> None:
         """Decode ``name`` (the full image arrives as ``loaded``). With ``target``, the size
         the view shows it at, this is the image on screen: it goes before prefetches, a JPEG
         big enough sends a reduced ``preview_loaded`` first, prefetches wait for its first
         pixels, and earlier on-screen requests are dropped (the user has moved on; one being
         decoded stops after its preview). ``hold``: after a preview, the prefetches also wait
-        for ``frame_shown(name)`` or the full image."""
+        for ``frame_shown(name)`` or the full image. ``held``: a held key's, whose full decode
+        waits until no request came for QUIET_MS."""
         if self.closed or name in self.cache:
             return
         shown = target is not None
@@ -290,12 +288,9 @@ class ImageLoader(QObject):
                 return  # already coming (a running decode is not restarted for a preview)
             self._cancel(name, release=False)  # a queued prefetch: replaced by this request
         self._start(name, path, shown, target, hold=shown and hold and target is not None)
-        if shown:
-            now = time.monotonic()
-            if now - self._last_shown <= STEPPING_S and target is not None:
-                self._tasks[name].stepping = True
-                self._quiet.start(QUIET_MS)
-            self._last_shown = now
+        if shown and held and target is not None:
+            self._tasks[name].stepping = True
+            self._quiet.start(QUIET_MS)
 
     def _key_let_go(self) -> None:
         for task in self._tasks.values():

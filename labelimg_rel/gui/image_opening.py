@@ -124,7 +124,8 @@ class ImageOpening(QObject):
             return False
         if image is None:  # its results are delivered (queued) only after this returns
             target = view_target(size, self.view.device_scale_for(size))
-            self.loader.request(name, path, target=target, hold=True)
+            self.loader.request(name, path, target=target, hold=True,
+                                held=self.view.key_repeating)
         else:
             self.loader.showing(name)  # earlier frames' decodes are for frames passed
         self.view.switching(self.followers(), hold=image is None)

@@ -201,23 +201,23 @@ def test_a_held_key_decodes_no_full_image_of_the_frames_it_passes(tmp_path, qtbo
     order = []
     loader.ready.connect(lambda name, _image, full: order.append((name, full)))
     paths = {f"{i}.jpg": photo(tmp_path / f"{i}.jpg") for i in range(4)}
-    for name, path in paths.items():
-        loader.request(name, path, target=QSize(700, 440), hold=True)
+    for i, (name, path) in enumerate(paths.items()):
+        loader.request(name, path, target=QSize(700, 440), hold=True, held=i > 0)
     qtbot.waitUntil(lambda: ("3.jpg", True) in order, timeout=25_000)  # let go: sharp
     loader.settle()
-    assert {n for n, full in order if full} <= {"0.jpg", "3.jpg"}, order  # 0: not yet held
+    assert {n for n, full in order if full} <= {"0.jpg", "3.jpg"}, order  # 0: a press
 
 
 def test_stepping_onto_a_cached_frame_drops_the_decode_of_the_frame_passed(tmp_path, qtbot,
-                                                                           loader, monkeypatch):
-    monkeypatch.setattr(image_loader, "STEPPING_S", 60.0)  # 1.jpg is a held key's, however slow
+                                                                           loader):
     loader = loader()
     order = []
     loader.ready.connect(lambda name, _image, full: order.append((name, full)))
     paths = {f"{i}.jpg": photo(tmp_path / f"{i}.jpg") for i in range(3)}
     loader.request("0.jpg", paths["0.jpg"], target=QSize(700, 440), hold=True)
     loader.settle()
-    loader.request("1.jpg", paths["1.jpg"], target=QSize(700, 440), hold=True)  # held: ...
+    loader.request("1.jpg", paths["1.jpg"], target=QSize(700, 440), hold=True,
+                   held=True)  # a held key's: ...
     qtbot.waitUntil(lambda: ("1.jpg", False) in order, timeout=25_000)  # ... preview only
     loader.showing("0.jpg")  # back onto a cached frame before the key was let go
     qtbot.wait(200)  # the key was let go

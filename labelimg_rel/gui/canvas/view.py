@@ -126,11 +126,12 @@ class CanvasView(QGraphicsView):
         return self._unpainted
 
     def event(self, event: QEvent | None) -> bool:
-        """Notes whether the key about to trigger a shortcut (D, A) is an auto-repeat: Qt
-        asks the focus widget with a ShortcutOverride first, which says so."""
-        if event is not None and event.type() == QEvent.Type.ShortcutOverride \
-                and isinstance(event, QKeyEvent):
-            self.key_repeating = event.isAutoRepeat()
+        """Notes whether the key about to trigger a shortcut (D, A) is an auto-repeat (held):
+        Qt asks the focus widget with a ShortcutOverride first, which says so."""
+        if event is not None and isinstance(event, QKeyEvent) and (
+                event.type() == QEvent.Type.ShortcutOverride
+                or event.type() == QEvent.Type.KeyRelease and not event.isAutoRepeat()):
+            self.key_repeating = event.isAutoRepeat()  # a key let go repeats no more
         return super().event(event)
 
     def _release_followers(self) -> None:
