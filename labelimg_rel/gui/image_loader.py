@@ -23,8 +23,8 @@ frame is painted while only its own full decode competes with the GUI thread for
 A held key (``request(..., held=True)``: the window's D or A is an auto-repeat) is different:
 the next key comes before a full decode could be looked at, so its frames get their previews
 only, and the full decode of the last one starts once no request came for QUIET_MS (the key
-was let go).
-A full decode per passed frame took a core from the GUI thread for images nobody saw.
+was let go). A full decode per passed frame took a core from the GUI thread for images nobody
+saw.
 
 Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
 workers without releasing the GIL, so destroying a busy pool deadlocks. ``shutdown`` therefore
@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import itertools
 import sys
-import threading
 from collections import OrderedDict
 from collections.abc import Iterable
 
@@ -72,7 +71,6 @@ _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
 # twice. A shorter interval costs the threads a little throughput for that latency.
 SWITCH_INTERVAL_S = 0.0005
 QUIET_MS = 50  # no request for this long (auto-repeat: every 30-40 ms): the key was let go
-WAIT_MAX_S = 5.0  # a worker never waits longer than this for the key to be let go
 
 
 def preview_size(full: QSize, target: QSize | None) -> QSize | None:
@@ -175,13 +173,9 @@ class _Decode(QRunnable):
         self.name, self.path, self.relay, self.token, self.target = name, path, relay, token, target
         self.shown = shown  # asked for by the view, not a prefetch
         self.hold = hold  # after a preview, prefetches wait for frame_shown()
-        self.stepping = False  # a held key: after a preview, the full decode waits for ``go``
-        self.go = threading.Event()
+        self.stepping = False  # a held key's: a preview only (the full decode comes later)
         self.cancelled = False
         self.started = False
-
-    def release(self) -> None:
-        self.go.set()
 
     def run(self) -> None:
         if self.cancelled:
@@ -189,7 +183,7 @@ class _Decode(QRunnable):
         self.started = True
         if self.target is not None:
             if self._preview() and self.stepping:
-                self.go.wait(WAIT_MAX_S)  # the GIL is released while waiting
+                return  # the loader decodes it in full if it is still shown at the key's end
             if self.cancelled:  # the user has moved on: no full image nobody looks at
                 return
         self._full()
@@ -245,6 +239,8 @@ class ImageLoader(QObject):
         # then has one to itself and the GUI thread the other.
         self._awaiting: set[str] = set()
         self._deferred: list[tuple[str, str]] = []
+        self._held = False  # a held key's requests are coming
+        self._sharp_later: tuple[str, str] | None = None  # its last frame, shown as a preview
         self._quiet = QTimer(self)  # a held key let go: the last frame's full decode may run
         self._quiet.setSingleShot(True)
         self._quiet.timeout.connect(self._key_let_go)
@@ -275,6 +271,8 @@ class ImageLoader(QObject):
         if self.closed or name in self.cache:
             return
         shown = target is not None
+        if shown:
+            self._sharp_later = None
         if not self.previews:
             target = None
         task = self._tasks.get(name)
@@ -289,12 +287,15 @@ class ImageLoader(QObject):
             self._cancel(name, release=False)  # a queued prefetch: replaced by this request
         self._start(name, path, shown, target, hold=shown and hold and target is not None)
         if shown and held and target is not None:
-            self._tasks[name].stepping = True
+            self._tasks[name].stepping = self._held = True
             self._quiet.start(QUIET_MS)
 
     def _key_let_go(self) -> None:
-        for task in self._tasks.values():
-            task.release()
+        """No held key's request for QUIET_MS: the last frame it showed gets its full decode."""
+        self._held = False
+        later, self._sharp_later = self._sharp_later, None
+        if later is not None and later[0] not in self.cache and later[0] not in self._tasks:
+            self._start(*later, True, None)
     def showing(self, name: str) -> None:
         """``name`` is on screen from the cache: the decodes of images shown before it are
         for frames the user has passed (a held key's last one would go on to its full
@@ -302,6 +303,8 @@ class ImageLoader(QObject):
         for other, task in list(self._tasks.items()):
             if other != name and task.shown:
                 self._cancel(other)
+        if self._sharp_later is not None and self._sharp_later[0] != name:
+            self._sharp_later = None
 
     def frame_shown(self, name: str) -> None:
         """The preview of ``name`` is painted: the prefetches may start."""
@@ -344,7 +347,6 @@ class ImageLoader(QObject):
         task = self._tasks.pop(name, None)
         if task is not None:
             task.cancelled = True  # a worker between its preview and full decode stops there
-            task.release()
         if release:
             self._first_pixels(name)
 
@@ -363,9 +365,9 @@ class ImageLoader(QObject):
         results are ignored. Idempotent; False if a worker was still running after ``msecs``."""
         self.closed = True
         self._quiet.stop()
+        self._sharp_later = None
         for task in self._tasks.values():
             task.cancelled = True  # a worker between preview and full decode stops there
-            task.release()
         self._tasks.clear()
         self._awaiting.clear()
         self._deferred = []
@@ -394,6 +396,11 @@ class ImageLoader(QObject):
             self.preview_loaded.emit(name, image)
             self.ready.emit(name, image, False)
             task = self._tasks.get(name)
+            if task is not None and task.token == token and task.stepping:
+                del self._tasks[name]  # a held key's preview: all the task does
+                self._sharp_later = (name, task.path)
+                if not self._held:  # the key was let go before it came
+                    self._key_let_go()
             if task is None or task.token != token or not task.hold:
                 self._first_pixels(name)  # else at frame_shown(), or with the full image
             return
