@@ -5,8 +5,10 @@ slow disk), the window system queues the repeats, and each used to open its imag
 the file, rebuild the canvas, review) before any frame was painted: the canvas fell further
 behind with every key (5 s after a 10 s hold at load 3). Now an auto-repeat that arrives while
 the last switch's frame is still unpainted only moves the target of one pending switch, made
-once the queued keys are read (a zero timer). Any other key or click first makes the pending
-switch, so it acts on the image the user sees next. A single press switches at once, as before.
+once the queued keys are read (a zero timer), or, while that frame waits for its pixels, once
+it is painted: a decode slower than the key's period was cancelled by every next key, and no
+frame showed until the key was let go. Any other key or click first makes the pending switch,
+so it acts on the image the user sees next. A single press switches at once, as before.
 """
 
 from __future__ import annotations
@@ -56,7 +58,10 @@ class HeldStep(QObject):
             app = QCoreApplication.instance()
             if app is not None:  # other input waiting acts on the image it will see
                 app.installEventFilter(self)
-            self._timer.start(0)  # after the keys already queued are read
+            if self.view.frame_held():  # its pixels are coming: show them first
+                self.view.after_paint(self.flush)
+            else:
+                self._timer.start(0)  # after the keys already queued are read
         self.pending += delta
         self.joined += 1
         return True

@@ -64,3 +64,26 @@ def test_a_press_queued_behind_held_repeats_acts_on_the_image_they_lead_to(
     qtbot.waitUntil(lambda: window.doc.ann.verified)
     assert window.current == images[4]
     window.doc.mark_saved()
+
+
+def test_a_held_key_shows_the_frame_it_waits_for_before_moving_on(make_window, tmp_path,
+                                                                   qtbot, monkeypatch):
+    # A decode slower than the key's period was cancelled by every next repeat, and no frame
+    # showed until the key was let go; now the repeats wait for the frame being decoded.
+    from labelimg_rel.gui.canvas import view as view_module
+
+    monkeypatch.setattr(view_module, "HOLD_MS", 20_000)  # however slow the decode is here
+    frames(tmp_path / "img", 8)
+    window = make_window(tmp_path / "img")
+    images = window.dataset.images
+    window.loader.settle()
+    window.loader.clear()  # nothing decoded: each frame waits for its pixels
+    qtbot.wait(100)
+    shown: list[str] = []
+    window.image_shown.connect(shown.append)
+    key(window, Qt.Key_D)
+    assert window.view.frame_held()
+    for _ in range(3):
+        queue_key(window, Qt.Key_D, True, "d")
+    qtbot.waitUntil(lambda: shown[-1:] == [images[4]], timeout=20_000)
+    assert shown == [images[1], images[4]]
