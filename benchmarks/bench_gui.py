@@ -208,6 +208,7 @@ def hold_key(send_key, probe: PaintProbe, keys: int) -> dict[str, float]:  # noq
     period = 1.0 / HOLD_HZ
     latencies: list[float] = []
     waiting: list[tuple[int, float]] = []  # (key index, due time)
+    frames = 0  # paints that showed the frame of a key waiting (or a later one)
     start = time.perf_counter()
     k = 0
     deadline = start + keys * period + 5.0
@@ -231,11 +232,17 @@ def hold_key(send_key, probe: PaintProbe, keys: int) -> dict[str, float]:  # noq
         if probe.painted() and probe.token is not None:
             done = time.perf_counter()
             shown = int(probe.token)
-            latencies += [(done - due) * 1e3 for idx, due in waiting if idx <= shown]
+            resolved = [(done - due) * 1e3 for idx, due in waiting if idx <= shown]
+            frames += bool(resolved)
+            latencies += resolved
             waiting = [(idx, due) for idx, due in waiting if idx > shown]
+    # Keys whose frame never came by the deadline count with what they had waited so far (a
+    # lower bound): leaving them out made the worst tool look better than it was.
+    end = time.perf_counter()
+    latencies += [(end - due) * 1e3 for _idx, due in waiting]
     if not latencies:
         return {"keys": keys, "median_ms": float("nan"), "worst_ms": float("nan")}
-    return {"keys": keys, "frames_painted": len(latencies) - len(waiting),
+    return {"keys": keys, "frames_painted": frames, "keys_never_shown": len(waiting),
             "median_ms": round(statistics.median(latencies), 1),
             "worst_ms": round(max(latencies), 1)}
 
