@@ -296,6 +296,7 @@ class ImageLoader(QObject):
         later, self._sharp_later = self._sharp_later, None
         if later is not None and later[0] not in self.cache and later[0] not in self._tasks:
             self._start(*later, True, None)
+
     def showing(self, name: str) -> None:
         """``name`` is on screen from the cache: the decodes of images shown before it are
         for frames the user has passed (a held key's last one would go on to its full

@@ -2,11 +2,12 @@
 
 A mixin of AnnotationScene (it uses the scene's dicts, indices and layout timer). A new image
 re-points the items already on the canvas at its boxes and relations (surplus ones are hidden
-and kept for the next image): making, adding and removing every item on each D was a third of
-a step's GUI time. An edit arrives as one Change per command step, and only the items it
-names are made, changed or removed, and only the arrows between the boxes it touched are laid
-out again (each pair once). An accepted suggestion's dashed arrow becomes the relation's arrow,
-and a removed relation's arrow is kept for the undo or redo that brings it back.
+and kept for the next image) instead of making, adding and removing every item on each D
+(about 1 ms of a 13 ms step on 4 boxes and 12 arrows, measured A/B in one process). An edit
+arrives as one Change per command step, and only the items it names are made, changed or
+removed, and only the arrows between the boxes it touched are laid out again (each pair once).
+An accepted suggestion's dashed arrow becomes the relation's arrow, and a removed relation's
+arrow is kept for the undo or redo that brings it back.
 """
 
 from __future__ import annotations
