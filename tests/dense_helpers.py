@@ -126,3 +126,15 @@ def free_spot(window, box_id: int) -> tuple[float, float]:
             if top is window.scene.boxes[box_id]:
                 return x, y
     raise AssertionError(f"no free spot on box #{box_id}")
+
+
+def point_on(window, arrow) -> tuple[float, float] | None:
+    """A point of ``arrow``'s line (off its plate) where a click or the pointer reaches that
+    arrow and nothing else, or None: on a crowded frame other plates and collinear arrows
+    cover much of a line, and a user aims at a free stretch."""
+    line = arrow.line()
+    for k in range(10, 91, 4):
+        p = line.pointAt(k / 100)
+        if not arrow.label_rect().contains(p) and window.scene._top_item(p) is arrow:
+            return p.x(), p.y()
+    return None

@@ -21,13 +21,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable
+from typing import cast
 
 from PyQt5.QtCore import QLineF, QPointF, QRectF, Qt
 from PyQt5.QtGui import QColor, QPainter, QPainterPath, QPainterPathStroker, QPen, QPolygonF
 from PyQt5.QtWidgets import QGraphicsItem, QGraphicsObject, QStyleOptionGraphicsItem, QWidget
 
-from .items import Z_ARROW, Plate, border_point
+from .items import Z_ARROW, Plate
+from .plate_layout import RectIndex
 
+Box = tuple[float, float, float, float]  # x, y, width, height
 LABEL_LIMIT = 400
 SELECTED, WARNING, PENDING = QColor(0, 120, 255), QColor(255, 140, 0), QColor(0, 150, 60)
 NORMAL = QColor(20, 20, 20)
@@ -65,11 +68,13 @@ class RelationItem(QGraphicsObject):
         self.laid_out = False  # placed by the scene's plate layout (else drawn at its anchor)
         self.placed: QRectF | None = None  # the plate's rect in scene units; None = no room
         self.anchor = QPointF()  # the plate's home on the arrow
+        self._anchor_xy = (0.0, 0.0)  # the same, as floats
+        self._xy = (0.0, 0.0, 0.0, 0.0)  # the line's ends, as floats
         self._line = QLineF()
         self._head_polygon = QPolygonF()
         self._shape: QPainterPath | None = None
         self._bounds = QRectF()
-        self._geometry_from: tuple[QRectF, QRectF, int, float, float] | None = None
+        self._geometry_from: tuple[Box, Box, int, float, float] | None = None
 
     def changed(self) -> None:
         if self.layer is not None:
@@ -135,33 +140,44 @@ class RelationItem(QGraphicsObject):
     def update_geometry(self, a: QRectF, b: QRectF) -> None:
         """Run subject box ``a`` to object box ``b`` in this arrow's lane; nothing to do when
         neither box nor the lane moved since (a dense edit lays out each touched pair again,
-        and most of its arrows stay where they are)."""
-        given = (QRectF(a), QRectF(b), self.lane, self.gap, self.head)
+        and most of its arrows stay where they are). Plain float arithmetic: G computes 870
+        of these at once, and the QPointF / QLineF form cost 55 us each."""
+        ra, rb = _xywh(a), _xywh(b)
+        given = (ra, rb, self.lane, self.gap, self.head)
         if given == self._geometry_from:
             return
         self._geometry_from = given
-        ca, cb = a.center(), b.center()
-        line = QLineF(ca, cb)
-        if line.length() < 1e-6:
-            line = QLineF(ca, ca + QPointF(1, 0))
-        n = line.normalVector().unitVector()
-        off = QPointF(n.dx(), n.dy()) * (self.gap * (self.lane + 0.5))
-        start, end = ca + off, cb + off
-        p1 = border_point(a, start, end) if a.contains(start) else start
-        p2 = border_point(b, end, start) if b.contains(end) else end
-        if QLineF(p1, p2).length() < self.head or \
-                QLineF(start, p2).length() < QLineF(start, p1).length():
-            p1, p2 = start, end  # overlapping boxes: centre to centre
+        ax, ay, aw, ah = ra
+        bx, by, bw, bh = rb
+        # Qt's own steps (QLineF.normalVector().unitVector(), length()), so every arrow lands
+        # on the very same doubles as before: plate order breaks ties on these lengths.
+        cax, cay, cbx, cby = ax + aw / 2, ay + ah / 2, bx + bw / 2, by + bh / 2
+        dx, dy = cbx - cax, cby - cay
+        if math.sqrt(dx * dx + dy * dy) < 1e-6:
+            dx, dy = (cax + 1) - cax, 0.0
+        nx, ny = (cax + dy) - cax, (cay - dx) - cay
+        n = math.sqrt(nx * nx + ny * ny)
+        g = self.gap * (self.lane + 0.5)
+        ox, oy = ((cax + nx / n) - cax) * g, ((cay + ny / n) - cay) * g
+        sx, sy, ex, ey = cax + ox, cay + oy, cbx + ox, cby + oy
+        p1x, p1y = _exit(ra, sx, sy, ex, ey)
+        p2x, p2y = _exit(rb, ex, ey, sx, sy)
+        if _length(p2x - p1x, p2y - p1y) < self.head or \
+                _length(p2x - sx, p2y - sy) < _length(p1x - sx, p1y - sy):
+            p1x, p1y, p2x, p2y = sx, sy, ex, ey  # overlapping boxes: centre to centre
         self.prepareGeometryChange()
-        self._line = QLineF(p1, p2)
-        angle = math.atan2(p2.y() - p1.y(), p2.x() - p1.x())
+        self._xy = (p1x, p1y, p2x, p2y)
+        self._line = QLineF(p1x, p1y, p2x, p2y)
+        angle = math.atan2(p2y - p1y, p2x - p1x)
         h = self.head
         self._head_polygon = QPolygonF([
-            p2, QPointF(p2.x() - h * math.cos(angle - 0.4), p2.y() - h * math.sin(angle - 0.4)),
-            QPointF(p2.x() - h * math.cos(angle + 0.4), p2.y() - h * math.sin(angle + 0.4))])
+            QPointF(p2x, p2y),
+            QPointF(p2x - h * math.cos(angle - 0.4), p2y - h * math.sin(angle - 0.4)),
+            QPointF(p2x - h * math.cos(angle + 0.4), p2y - h * math.sin(angle + 0.4))])
         # Home nearer the subject, so the labels of A->B and B->A start apart; the plate
         # layout moves it from here and the layer draws it where the layout put it.
-        self.anchor = self._line.pointAt(0.38)
+        self._anchor_xy = (p1x + (p2x - p1x) * 0.38, p1y + (p2y - p1y) * 0.38)
+        self.anchor = QPointF(*self._anchor_xy)
         self.tag.angle = angle
         if not self.laid_out or self.placed is None:
             self.tag.pos = self.anchor
@@ -171,24 +187,39 @@ class RelationItem(QGraphicsObject):
     def label_rect(self) -> QRectF:
         """The label's area in scene units at the current zoom (it has a fixed screen size);
         empty while the layout found it no room and it is not shown."""
+        box = self._label_box()
+        return QRectF(*box) if box is not None else QRectF()
+
+    def _label_box(self) -> Box | None:
+        """label_rect as (x, y, w, h) floats, None for empty (bounds read it per arrow)."""
         if self.laid_out:
             if self.placed is not None:
-                return QRectF(self.placed)
+                return _xywh(self.placed)
             if not (self.hovered or self.isSelected()):
-                return QRectF()
-        return self.anchor_rect()
+                return None
+        return self.anchor_box()
 
     def anchor_rect(self) -> QRectF:
         """The plate's size at its home on the arrow (where a hidden plate shows on hover)."""
+        return QRectF(*self.anchor_box())
+
+    def anchor_box(self) -> Box:
+        """anchor_rect as (x, y, w, h) floats."""
         s = self.layer.view_scale if self.layer is not None else 1.0
-        r = self.tag.rect
-        return QRectF(self.anchor.x() + r.x() / s, self.anchor.y() + r.y() / s,
-                      r.width() / s, r.height() / s)
+        x, y, w, h = self.tag.box
+        ax, ay = self._anchor_xy
+        return (ax + x / s, ay + y / s, w / s, h / s)
 
     def _update_bounds(self) -> None:
         m = max(self.gap, self.head)
-        self._bounds = QRectF(self._line.p1(), self._line.p2()).normalized() \
-            .adjusted(-m, -m, m, m).united(self.label_rect())
+        x1, y1, x2, y2 = self._xy
+        left, top, right, bottom = min(x1, x2) - m, min(y1, y2) - m, max(x1, x2) + m, \
+            max(y1, y2) + m
+        box = self._label_box()
+        if box is not None and (box[2] or box[3]):  # QRectF.united skips a null rect
+            left, top = min(left, box[0]), min(top, box[1])
+            right, bottom = max(right, box[0] + box[2]), max(bottom, box[1] + box[3])
+        self._bounds = QRectF(left, top, right - left, bottom - top)
         self._shape = None  # built on demand: only hit tests need it
 
     def zoom_changed(self) -> None:
@@ -261,6 +292,7 @@ class ArrowLayer(QGraphicsItem):
         self._bounds = QRectF()
         self._groups: list[tuple[QColor, bool, bool, list[QLineF], list[QPolygonF]]] = []
         self._labels: list[RelationItem] = []
+        self._written: set[RelationItem] = set()  # the same, for lookups
         self._dense = False
 
     def invalidate(self) -> None:
@@ -275,6 +307,19 @@ class ArrowLayer(QGraphicsItem):
 
     def boundingRect(self) -> QRectF:  # noqa: N802
         return self._bounds
+
+    def plates_written(self) -> list[RelationItem]:
+        """The arrows whose plates the next (or last) paint writes."""
+        if self._dirty:
+            self._rebuild()
+        return list(self._labels)
+
+    def writes_plate(self, arrow: RelationItem) -> bool:
+        """Whether ``arrow``'s plate is on the canvas to be pointed at: on a dense frame
+        only the written ones are (an unwritten plate must not catch a click)."""
+        if self._dirty:
+            self._rebuild()
+        return not self._dense or arrow in self._written
 
     def dense(self) -> bool:
         return sum(1 for a in self.items() if a.isVisible()) > LABEL_LIMIT
@@ -300,12 +345,13 @@ class ArrowLayer(QGraphicsItem):
         if self._dense:
             for _c, _sel, _pend, lines, heads in self._groups:
                 lines.extend(QLineF(h[0], h[i]) for h in heads for i in (1, 2))
-            self._labels = [a for a in visible if a.isSelected() or a.pending or a.hovered]
+            self._labels = _dense_labels(visible)
         else:
             shown = [a for a in visible if a.plate_shown()]
             # Hidden plates shown for hover or selection go on top; dimmed ones underneath.
             self._labels = sorted(shown, key=lambda a: (a.role != "dim", a.placed is None
                                                         and a.laid_out, a.isSelected()))
+        self._written = set(self._labels)
         self._dirty = False
 
     def paint(self, painter: QPainter | None, option: QStyleOptionGraphicsItem | None,
@@ -364,11 +410,59 @@ class ArrowLayer(QGraphicsItem):
         painter.restore()
 
 
+def _dense_labels(visible: list[RelationItem]) -> list[RelationItem]:
+    """The plates a dense frame writes: every selected or hovered arrow's, and the pending
+    suggestions' where they do not cover one already written (in order: 870 plates of a
+    30-box G were a pile no one could read, and most of its paint)."""
+    shown = [a for a in visible if a.isSelected() or a.hovered]
+    pending = [a for a in visible if a.pending and not (a.isSelected() or a.hovered)]
+    if not pending:
+        return shown
+    boxes = [(x, y, x + w, y + h) for x, y, w, h in (a.anchor_box() for a in pending)]
+    index = RectIndex(max(max(b[2] - b[0], b[3] - b[1]) for b in boxes) * 2)
+    for a in shown:
+        r = a.label_rect()
+        index.add((r.left(), r.top(), r.right(), r.bottom()))
+    for a, box in zip(pending, boxes, strict=True):
+        if not index.hits(box):
+            index.add(box)
+            shown.insert(0, a)  # under the selected and hovered ones
+    return shown
+
+
 def _halo(colour: QColor) -> QColor:
     """A contrasting underlay: light under dark or saturated colours, dark under light ones."""
     halo = QColor(Qt.GlobalColor.black if colour.lightnessF() > 0.7 else Qt.GlobalColor.white)
     halo.setAlpha(min(200, colour.alpha()))
     return halo
+
+
+def _xywh(r: QRectF) -> Box:
+    """(x, y, w, h) of ``r`` in one call (PyQt types getRect's out-values as optional)."""
+    return cast(Box, r.getRect())
+
+
+def _length(dx: float, dy: float) -> float:
+    """QLineF.length()'s arithmetic (not math.hypot's, which rounds differently)."""
+    return math.sqrt(dx * dx + dy * dy)
+
+
+def _exit(rect: Box, x: float, y: float, tx: float, ty: float
+          ) -> tuple[float, float]:
+    """Where the ray from (x, y) towards (tx, ty) leaves
+    ``rect`` (x, y, w, h), or (x, y) itself when it starts outside."""
+    left, top, w, h = rect
+    right, bottom = left + w, top + h
+    if not (left <= x <= right and top <= y <= bottom):
+        return x, y
+    dx, dy = tx - x, ty - y
+    ts = []
+    if dx:
+        ts += [(left - x) / dx, (right - x) / dx]
+    if dy:
+        ts += [(top - y) / dy, (bottom - y) / dy]
+    t = min((t for t in ts if t > 0), default=0.0)
+    return x + dx * t, y + dy * t
 
 
 def _foot(line: QLineF, p: QPointF) -> QPointF:

@@ -57,6 +57,7 @@ class Plate:
         self._text: str | None = None
         self._static = QStaticText()
         self.rect = QRectF()
+        self.box = (0.0, 0.0, 0.0, 0.0)  # rect as floats (arrow bounds read it per arrow)
         self.pos = QPointF()  # where it is anchored, in scene coordinates (arrow labels)
         self._text_at = QPointF()  # the text's top-left, set with the text
         self._glyph: tuple[float, QPolygonF] | None = None  # (angle, mark) last drawn
@@ -80,7 +81,8 @@ class Plate:
         self._static, w, h = layout
         if self.direction:
             w += ARROW_GLYPH_PX
-        self.rect = QRectF(-w / 2, -h / 2, w, h) if self.centred else QRectF(0, -h, w, h)
+        self.box = (-w / 2, -h / 2, w, h) if self.centred else (0.0, -h, w, h)  # x, y, w, h
+        self.rect = QRectF(*self.box)
         text_rect = QRectF(self.rect)
         if self.direction:
             text_rect.setLeft(self.rect.left() + ARROW_GLYPH_PX - 2)
@@ -418,14 +420,3 @@ class BoxItem(QGraphicsRectItem):
             self.on_edited(self.box_id, new, "Resize box" if resized else "Move box")
         self._press_rect = None
 
-
-def border_point(rect: QRectF, inside: QPointF, towards: QPointF) -> QPointF:
-    """Where the ray from ``inside`` towards ``towards`` leaves ``rect``."""
-    dx, dy = towards.x() - inside.x(), towards.y() - inside.y()
-    ts = []
-    if dx:
-        ts += [(rect.left() - inside.x()) / dx, (rect.right() - inside.x()) / dx]
-    if dy:
-        ts += [(rect.top() - inside.y()) / dy, (rect.bottom() - inside.y()) / dy]
-    t = min((t for t in ts if t > 0), default=0.0)
-    return QPointF(inside.x() + dx * t, inside.y() + dy * t)

@@ -23,6 +23,7 @@ from PyQt5.QtWidgets import (
     QGraphicsPixmapItem,
     QGraphicsRectItem,
     QGraphicsScene,
+    QGraphicsSceneHelpEvent,
     QGraphicsSceneMouseEvent,
 )
 
@@ -31,6 +32,7 @@ from ..document import AnnotationDocument
 from .arrows import ArrowLayer, RelationItem
 from .canvas_layout import LayoutReport, layout_canvas
 from .items import BoxItem
+from .pending_hits import PendingPointer
 from .plate_state import PlateState
 from .scene_focus import CanvasFocus
 from .scene_items import SceneItems
@@ -45,7 +47,7 @@ def _dashed_pen(colour: QColor) -> QPen:
     return pen
 
 
-class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
+class AnnotationScene(CanvasFocus, SceneItems, PendingPointer, QGraphicsScene):
     # Ids travel as Python objects: a pyqtSignal(int) aborts the process on a value >= 2**31.
     box_drawn = pyqtSignal(tuple)  # (x1, y1, x2, y2) in image pixels
     relation_requested = pyqtSignal(object, object)  # subject id, object id (right-drag)
@@ -92,8 +94,10 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
         self._by_pair: dict[frozenset[int], set[int]] = {}
         self._by_box: dict[int, set[frozenset[int]]] = {}
         self.picks: list[int] = []
-        # The dashed arrows of self.suggestions, by (subject, object).
+        # The dashed arrows of self.suggestions, by (subject, object): drawn by the arrow
+        # layer, never added to the scene (pending_hits.py points at them).
         self.pending_items: dict[Pair, RelationItem] = {}
+        self._hovered_pending: RelationItem | None = None
         self._pending_serial = 0
         # Set by the edit controller: (box id, rect, undo text) -> accepted. The scene never
         # builds commands itself; a move or resize is an intent it hands over.
@@ -125,7 +129,13 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
     def event(self, event: QEvent | None) -> bool:
         if event is not None and self._layout_event(event):
             return True
+        if event is not None and event.type() == QEvent.Type.Leave:  # the view passes it on
+            self.hover_pending(None)
         return super().event(event)
+
+    def helpEvent(self, event: QGraphicsSceneHelpEvent | None) -> None:  # noqa: N802
+        if event is not None and not self.pending_help(event):
+            super().helpEvent(event)
 
     def arrow_metrics(self) -> tuple[float, float]:
         """(lane gap, head length) of this image's arrows, in scene units."""
@@ -231,9 +241,10 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
         return None
 
     def _top_item(self, pos: QPointF) -> BoxItem | RelationItem | None:
-        """The item a left click acts on: an arrow's label first, then whatever is on top (an
-        arrow drawn over a box wins)."""
-        hits = []
+        """The item a left click acts on: an arrow's label first, then a pending arrow (drawn
+        over the rest), then whatever is on top (an arrow drawn over a box wins)."""
+        pending = self.pending_at(pos) if self.pending_items else None
+        hits: list[BoxItem | RelationItem] = []
         for hit in self.items(pos):
             item: QGraphicsItem | None = hit
             while item is not None and not isinstance(item, (BoxItem, RelationItem)):
@@ -241,6 +252,11 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
             if item is not None:
                 hits.append(item)
         labelled = [i for i in hits if isinstance(i, RelationItem) and i.label_rect().contains(pos)]
+        if pending is not None:
+            if pending.label_rect().contains(pos) and self.arrow_layer.writes_plate(pending):
+                labelled.append(pending)
+            else:
+                hits.insert(0, pending)
         if labelled:  # overlapping labels: the one whose centre is nearest
             return min(labelled, key=lambda i: QLineF(i.label_rect().center(), pos).length())
         return hits[0] if hits else None
@@ -306,6 +322,8 @@ class AnnotationScene(CanvasFocus, SceneItems, QGraphicsScene):
             line = self._drag_line.line()
             self._drag_line.setLine(QLineF(line.p1(), event.scenePos()))
             return
+        if self.pending_items or self._hovered_pending is not None:
+            self.hover_pending(event.scenePos())
         super().mouseMoveEvent(event)
 
     def mouseReleaseEvent(self, event: QGraphicsSceneMouseEvent | None) -> None:  # noqa: N802

@@ -69,7 +69,7 @@ class SceneItems:
         return ann
 
     def rebuild(self) -> None:
-        for item in [*self.boxes.values(), *self.arrows.values(), *self.pending_items.values()]:
+        for item in [*self.boxes.values(), *self.arrows.values()]:  # pending ones: never added
             self.removeItem(item)
         self.pending_items.clear()  # the controller clears the suggestions themselves
         self._retired.clear()
@@ -136,11 +136,16 @@ class SceneItems:
         item = self.arrows.get(relation_id)
         rel = self._ann().relations[relation_id]
         if item is None:
-            # An accepted suggestion: its dashed arrow, already placed, becomes the relation's;
+            # An accepted suggestion: its dashed arrow, already placed, becomes the relation's
+            # (and joins the scene: pending arrows are the layer's alone, pending_layer.py);
             # a relation back from an undo (or a redo) gets its old arrow back.
             item = self.pending_items.pop((rel.subject_id, rel.object_id), None)
             if item is not None:
                 item.relation_id, item.pending = relation_id, False
+                if item.hovered:
+                    item.hovered = False
+                    item.setZValue(Z_ARROW)
+                self.addItem(item)
             elif relation_id in self._retired:
                 item = self._retired.pop(relation_id)
                 self.addItem(item)
@@ -277,9 +282,7 @@ class SceneItems:
     # ---- pending suggestions --------------------------------------------------------------
     def _suggestions_changed(self, added: list[Pair], removed: list[Pair]) -> None:
         for pair in removed:
-            item = self.pending_items.pop(pair, None)
-            if item is not None:
-                self.removeItem(item)
+            self.pending_items.pop(pair, None)
         for s, o in added:
             predicate = self.suggestions.predicate(s, o)
             if predicate is None or s not in self.boxes or o not in self.boxes:
@@ -292,9 +295,7 @@ class SceneItems:
             item.set_text(predicate + " ?", False)
             item.tag.colour = QColor(0, 130, 50, 220)
             self._style_arrow(item)
-            item.setToolTip("Suggested: click to accept, Shift+click or double-click to change")
-            self.addItem(item)
-            self.pending_items[(s, o)] = item
+            self.pending_items[(s, o)] = item  # not added to the scene: the layer draws it
         for s, o in {frozenset(p) for p in added}:
             self._relayout_pair(s, o)
         self.schedule_layout()
