@@ -39,7 +39,9 @@ class Plate:
     """
 
     _font: QFont | None = None
-    _layouts: dict[str, tuple[QStaticText, float, float]] = {}  # text -> laid out, width, height
+    # (text, centred, direction) -> laid out text, (x, y, w, h), rect, text origin
+    _shapes: dict[tuple[str, bool, bool],
+                  tuple[QStaticText, tuple[float, float, float, float], QRectF, QPointF]] = {}
     # (fill rgba, outline rgba) -> (border pen, ink, mark pen): plates are painted every frame,
     # and a frame has a handful of fills, so the pens are made once, not per plate and paint.
     _styles: dict[tuple[int, int | None], tuple[QPen, QColor, QPen]] = {}
@@ -68,29 +70,39 @@ class Plate:
         if text == self._text:
             return False
         self._text = text
-        layout = Plate._layouts.get(text)
-        if layout is None:  # thousands of arrows share a handful of predicates
-            font = Plate._font
-            assert font is not None  # made by the first Plate()
-            static = QStaticText(text)
-            static.prepare(font=font)
-            fm = QFontMetricsF(font)
-            layout = (static, fm.horizontalAdvance(text) + 8, fm.height() + 2)
-            if len(Plate._layouts) < 10_000:
-                Plate._layouts[text] = layout
-        self._static, w, h = layout
-        if self.direction:
-            w += ARROW_GLYPH_PX
-        self.box = (-w / 2, -h / 2, w, h) if self.centred else (0.0, -h, w, h)  # x, y, w, h
-        self.rect = QRectF(*self.box)
-        text_rect = QRectF(self.rect)
-        if self.direction:
-            text_rect.setLeft(self.rect.left() + ARROW_GLYPH_PX - 2)
-        size = self._static.size()
-        self._text_at = QPointF(text_rect.center().x() - size.width() / 2,
-                                text_rect.center().y() - size.height() / 2)
+        key = (text, self.centred, self.direction)
+        shaped = Plate._shapes.get(key)
+        if shaped is None:  # thousands of arrows share a handful of predicates
+            shaped = self._shape(text)
+            if len(Plate._shapes) < 10_000:
+                Plate._shapes[key] = shaped
+        self._static, self.box, self.rect, self._text_at = shaped
         self._glyph = None
         return True
+
+    def _shape(self, text: str) -> tuple[QStaticText, tuple[float, float, float, float], QRectF,
+                                         QPointF]:
+        """The text laid out, the plate's (x, y, w, h) and rect, and where the text starts:
+        kept per (text, centred, direction), as QStaticText.size() alone cost 20 us a plate
+        and Enter on 870 suggestions relabels 870 plates. The rect and point are shared:
+        never changed in place."""
+        font = Plate._font
+        assert font is not None  # made by the first Plate()
+        static = QStaticText(text)
+        static.prepare(font=font)
+        fm = QFontMetricsF(font)
+        w, h = fm.horizontalAdvance(text) + 8, fm.height() + 2
+        if self.direction:
+            w += ARROW_GLYPH_PX
+        box = (-w / 2, -h / 2, w, h) if self.centred else (0.0, -h, w, h)
+        rect = QRectF(*box)
+        text_rect = QRectF(rect)
+        if self.direction:
+            text_rect.setLeft(rect.left() + ARROW_GLYPH_PX - 2)
+        size = static.size()
+        at = QPointF(text_rect.center().x() - size.width() / 2,
+                     text_rect.center().y() - size.height() / 2)
+        return static, box, rect, at
 
     def text(self) -> str:
         return self._text or ""

@@ -145,6 +145,7 @@ class SceneItems:
                 if item.hovered:
                     item.hovered = False
                     item.setZValue(Z_ARROW)
+                item.set_text(rel.predicate, bool(rel.flag))  # resized before Qt indexes it
                 self.addItem(item)
             elif relation_id in self._retired:
                 item = self._retired.pop(relation_id)
