@@ -20,7 +20,8 @@ rounds, one JSON line, with the load average before and after.
 
 ``paint``: the canvas repainted whole (``viewport().grab()``, median of 10) on bench_gui's heavy
 frame (300 boxes, 3,000 arrows: the dense drawing), on 4 boxes with 12 relations (plates,
-halos and leaders), and on 30 boxes just after G (870 pending suggestions). --profile paint
+halos and leaders), and on 30 boxes just after G (870 pending suggestions); each also as
+``*_redraw_ms``, the arrow layer drawing anew (not from its device cache). --profile paint
 prints the heavy frame's profile; --paint-only skips the edits.
 """
 
@@ -168,12 +169,17 @@ def measure(n: int, repeat: int, profile: str | None, app: QApplication,
     return out
 
 
-def _grab_ms(window, prof: cProfile.Profile | None = None) -> float:  # noqa: ANN001
-    """Median ms of a whole-canvas repaint (what a scroll, zoom or expose costs)."""
+def _grab_ms(window, prof: cProfile.Profile | None = None, redraw: bool = False  # noqa: ANN001
+             ) -> float:
+    """Median ms of a whole-canvas repaint (what an expose or a hover elsewhere costs); with
+    ``redraw`` the arrow layer draws its arrows and plates anew each time (what a restyle,
+    e.g. a focused box, costs beside its rebuild), not from its device cache."""
     port = window.view.viewport()
     port.grab()  # the first paint after a change lays out and rebuilds the caches: not timed
     times = []
     for _ in range(PAINTS):
+        if redraw:
+            window.scene.arrow_layer.update()
         if prof is not None:
             prof.enable()
         t = time.perf_counter()
@@ -208,6 +214,7 @@ def measure_paint(app: QApplication, profile: bool) -> dict[str, float]:
     QTest.keyClick(window.view, Qt.Key_G)
     settle(app)
     out["suggested_30_boxes_870_ms"] = _grab_ms(window)
+    out["suggested_30_boxes_870_redraw_ms"] = _grab_ms(window, redraw=True)
     window.suggestions.clear()
     light = ImageAnnotation(filename="dense.png", width=1920, height=1080)
     for k in range(4):
@@ -218,10 +225,12 @@ def measure_paint(app: QApplication, profile: bool) -> dict[str, float]:
     window.doc.load(light, "dense.png", None)
     settle(app)
     out["boxes_4_relations_12_ms"] = _grab_ms(window)
+    out["boxes_4_relations_12_redraw_ms"] = _grab_ms(window, redraw=True)
     window.doc.load(heavy_annotation(), "dense.png", None)
     settle(app)
     prof = cProfile.Profile() if profile else None
     out["boxes_300_arrows_3000_ms"] = _grab_ms(window, prof)
+    out["boxes_300_arrows_3000_redraw_ms"] = _grab_ms(window, redraw=True)
     if prof is not None:
         pstats.Stats(prof, stream=sys.stderr).sort_stats("tottime").print_stats(30)
     window.doc.mark_saved()

@@ -72,6 +72,7 @@ class RelationItem(QGraphicsObject):
         self._xy = (0.0, 0.0, 0.0, 0.0)  # the line's ends, as floats
         self._line = QLineF()
         self._head_polygon = QPolygonF()
+        self._chevron: list[QLineF] | None = None  # the head as two lines (dense frames)
         self._shape: QPainterPath | None = None
         self._bounds = QRectF()
         self._geometry_from: tuple[Box, Box, int, float, float] | None = None
@@ -174,6 +175,7 @@ class RelationItem(QGraphicsObject):
             QPointF(p2x, p2y),
             QPointF(p2x - h * math.cos(angle - 0.4), p2y - h * math.sin(angle - 0.4)),
             QPointF(p2x - h * math.cos(angle + 0.4), p2y - h * math.sin(angle + 0.4))])
+        self._chevron = None
         # Home nearer the subject, so the labels of A->B and B->A start apart; the plate
         # layout moves it from here and the layer draws it where the layout put it.
         self._anchor_xy = (p1x + (p2x - p1x) * 0.38, p1y + (p2y - p1y) * 0.38)
@@ -232,6 +234,14 @@ class RelationItem(QGraphicsObject):
     def head_polygon(self) -> QPolygonF:
         return self._head_polygon
 
+    def chevron(self) -> list[QLineF]:
+        """The head as an open chevron (tip to each barb), kept until the arrow moves: a
+        dense frame draws these instead of filled heads, and made them anew per rebuild."""
+        if self._chevron is None:
+            h = self._head_polygon
+            self._chevron = [QLineF(h[0], h[1]), QLineF(h[0], h[2])] if h.size() == 3 else []
+        return self._chevron
+
     def boundingRect(self) -> QRectF:  # noqa: N802
         return self._bounds
 
@@ -287,10 +297,15 @@ class ArrowLayer(QGraphicsItem):
         self.setZValue(Z_ARROW + 0.5)
         self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
         self.setAcceptHoverEvents(False)
+        # Repainting an unchanged layer (an expose, a hover elsewhere) blits its last drawing:
+        # 3,000 arrows took 12 ms to draw. The exposed rect is exact (plates outside it are
+        # skipped: zoomed in, most are off screen).
+        self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemUsesExtendedStyleOption)
         self._dirty = True
         self.view_scale = 1.0
         self._bounds = QRectF()
-        self._groups: list[tuple[QColor, bool, bool, list[QLineF], list[QPolygonF]]] = []
+        self._groups: list[_Group] = []
         self._labels: list[RelationItem] = []
         self._written: set[RelationItem] = set()  # the same, for lookups
         self._dense = False
@@ -327,24 +342,27 @@ class ArrowLayer(QGraphicsItem):
     def _rebuild(self) -> None:
         if self.before_rebuild is not None:
             self.before_rebuild()
-        groups: dict[tuple[int, bool, bool], tuple[QColor, list[QLineF], list[QPolygonF]]] = {}
         visible = [a for a in self.items() if a.isVisible()]
+        self._dense = dense = len(visible) > LABEL_LIMIT
+        groups: dict[tuple[int, bool, bool], _Group] = {}
         for arrow in visible:
             colour = arrow.colour()
             key = (colour.rgba(), arrow.isSelected(), arrow.pending)
-            entry = groups.get(key)
-            if entry is None:
-                entry = groups[key] = (colour, [], [])
-            entry[1].append(arrow.line())
-            entry[2].append(arrow.head_polygon())
+            group = groups.get(key)
+            if group is None:
+                group = groups[key] = _Group(colour, key[1], key[2])
+            group.lines.append(arrow.line())
+            if dense:  # open chevron heads
+                group.chevrons.extend(arrow.chevron())
+            else:
+                group.heads.append(arrow.head_polygon())
+        for group in groups.values():
+            if not group.pending:  # solid shafts: shafts and heads in one call
+                group.lines.extend(group.chevrons)
+                group.chevrons = []
         # Dimmed first, selected last, so emphasised arrows are drawn on top.
-        self._groups = sorted(((c, key[1], key[2], lines, heads)
-                               for key, (c, lines, heads) in groups.items()),
-                              key=lambda g: (g[1], g[0].alpha()))
-        self._dense = len(visible) > LABEL_LIMIT
-        if self._dense:
-            for _c, _sel, _pend, lines, heads in self._groups:
-                lines.extend(QLineF(h[0], h[i]) for h in heads for i in (1, 2))
+        self._groups = sorted(groups.values(), key=lambda g: (g.selected, g.colour.alpha()))
+        if dense:
             self._labels = _dense_labels(visible)
         else:
             shown = [a for a in visible if a.plate_shown()]
@@ -362,52 +380,101 @@ class ArrowLayer(QGraphicsItem):
         painter.save()
         if self._dense:
             painter.setRenderHint(QPainter.Antialiasing, False)
-        for colour, selected, pending, lines, heads in self._groups:
-            width = 4 if selected else 2
+        for group in self._groups:
+            colour, lines, heads = group.colour, group.lines, group.heads
+            width = 4 if group.selected else 2
             if not self._dense and colour.alpha() > DIM_ALPHA:
-                halo = QPen(_halo(colour), width + 3)
-                halo.setCosmetic(True)
-                halo.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
-                painter.setPen(halo)
+                painter.setPen(_pen(_halo(colour), width + 3, halo=True))
                 painter.setBrush(Qt.BrushStyle.NoBrush)
                 painter.drawLines(lines)  # type: ignore[call-overload]  # PyQt5 takes a list
                 for head in heads:
                     painter.drawPolygon(head)
-            pen = QPen(colour, width)
-            pen.setCosmetic(True)
-            if pending:
-                pen.setStyle(Qt.PenStyle.DashLine)
-            painter.setPen(pen)
-            if self._dense:  # lines already hold open chevron heads: one call
-                painter.drawLines(lines)  # type: ignore[call-overload]  # PyQt5 takes a list
-                continue
+            painter.setPen(_pen(colour, width, dashed=group.pending))
             painter.drawLines(lines)  # type: ignore[call-overload]  # PyQt5 takes a list
-            painter.setPen(Qt.PenStyle.NoPen)
-            painter.setBrush(colour)
-            for head in heads:
-                painter.drawConvexPolygon(head)
+            if group.chevrons:  # a dashed shaft's head reads better solid (and dashing it
+                painter.setPen(_pen(colour, width))  # cost a third of the lines' time)
+                painter.drawLines(group.chevrons)  # type: ignore[call-overload]
+            if heads:
+                painter.setPen(Qt.PenStyle.NoPen)
+                painter.setBrush(colour)
+                for head in heads:
+                    painter.drawConvexPolygon(head)
         painter.restore()
         if not self._labels:
+            return
+        area = _painted_area(painter, option)
+        labels = [a for a in self._labels if area.intersects(a.label_rect())]
+        if not labels:
             return
         world = painter.worldTransform()
         painter.save()
         painter.resetTransform()
-        for arrow in self._labels:  # leaders first: plates cover their inner ends
-            at = world.map(arrow.tag.pos)
-            foot = world.map(_foot(arrow.line(), arrow.tag.pos))
-            if QLineF(at, foot).length() > LEADER_MIN_PX:
-                pen = QPen(arrow.colour(), 1)
-                painter.setPen(pen)
-                painter.drawLine(at, foot)
-        for arrow in self._labels:
+        if not self._dense:  # a dense frame's plates sit at their arrows: no leaders
+            for arrow in labels:  # leaders first: plates cover their inner ends
+                at = world.map(arrow.tag.pos)
+                foot = world.map(_foot(arrow.line(), arrow.tag.pos))
+                if QLineF(at, foot).length() > LEADER_MIN_PX:
+                    painter.setPen(_pen(arrow.colour(), 1, cosmetic=False))
+                    painter.drawLine(at, foot)
+        for arrow in labels:
             tag = arrow.tag
             at = world.map(tag.pos)
             painter.setOpacity(0.3 if arrow.role == "dim" else 1.0)
-            tag.outline = QColor(Qt.GlobalColor.white) if arrow.role in ("out", "in") else None
+            tag.outline = _WHITE if arrow.role in ("out", "in") else None
             painter.translate(at)
             tag.paint(painter, arrow.plate_fill())
             painter.translate(-at)
         painter.restore()
+
+
+def _painted_area(painter: QPainter, option: QStyleOptionGraphicsItem | None) -> QRectF:
+    """What this paint can reach, in item (scene) units: the exposed rect, within the clip
+    and the device (Qt's device cache passes the whole item as exposed, but its pixmap is only
+    the viewport's size)."""
+    world = painter.worldTransform()
+    inverse, ok = world.inverted()
+    device = painter.device()
+    area = option.exposedRect if option is not None else None
+    if ok and device is not None:
+        reach = inverse.mapRect(QRectF(0, 0, device.width(), device.height()))
+        area = reach if area is None or area.isEmpty() else area & reach
+    if painter.hasClipping():
+        clip = painter.clipBoundingRect()
+        area = clip if area is None else area & clip
+    return area if area is not None else QRectF(-1e12, -1e12, 2e12, 2e12)
+
+
+class _Group:
+    """Arrows of one style, drawn together: shafts, filled heads or open chevrons."""
+
+    __slots__ = ("colour", "selected", "pending", "lines", "heads", "chevrons")
+
+    def __init__(self, colour: QColor, selected: bool, pending: bool) -> None:
+        self.colour, self.selected, self.pending = colour, selected, pending
+        self.lines: list[QLineF] = []
+        self.heads: list[QPolygonF] = []
+        self.chevrons: list[QLineF] = []
+
+
+_WHITE = QColor(Qt.GlobalColor.white)
+_PENS: dict[tuple[int, int, bool, bool, bool], QPen] = {}
+
+
+def _pen(colour: QColor, width: int, dashed: bool = False, halo: bool = False,
+         cosmetic: bool = True) -> QPen:
+    """A pen made once per style: a frame draws a handful of styles every paint."""
+    key = (colour.rgba(), width, dashed, halo, cosmetic)
+    pen = _PENS.get(key)
+    if pen is None:
+        pen = QPen(colour, width)
+        pen.setCosmetic(cosmetic)
+        if dashed:
+            pen.setStyle(Qt.PenStyle.DashLine)
+        if halo:
+            pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
+        if len(_PENS) < 1000:
+            _PENS[key] = pen
+    return pen
 
 
 def _dense_labels(visible: list[RelationItem]) -> list[RelationItem]:
