@@ -40,6 +40,9 @@ DIM_ALPHA = 50
 LEADER_MIN_PX = 3.0  # a plate further than this from its arrow gets a leader line
 
 
+_ORIGIN, _NO_LINE, _NO_HEAD, _NO_RECT = QPointF(), QLineF(), QPolygonF(), QRectF()
+
+
 class RelationItem(QGraphicsObject):
     """A directed arrow subject -> object, border to border, with the predicate written on it.
 
@@ -67,14 +70,15 @@ class RelationItem(QGraphicsObject):
         self.role = ""  # "out" / "in": an arrow of the focused box; "dim": of another box
         self.laid_out = False  # placed by the scene's plate layout (else drawn at its anchor)
         self.placed: QRectF | None = None  # the plate's rect in scene units; None = no room
-        self.anchor = QPointF()  # the plate's home on the arrow
+        # Shared blanks until the first geometry (replaced, never changed in place).
+        self.anchor = _ORIGIN  # the plate's home on the arrow
         self._anchor_xy = (0.0, 0.0)  # the same, as floats
         self._xy = (0.0, 0.0, 0.0, 0.0)  # the line's ends, as floats
-        self._line = QLineF()
-        self._head_polygon = QPolygonF()
+        self._line = _NO_LINE
+        self._head_polygon = _NO_HEAD
         self._chevron: list[QLineF] | None = None  # the head as two lines (dense frames)
         self._shape: QPainterPath | None = None
-        self._bounds = QRectF()
+        self._bounds = _NO_RECT
         self._geometry_from: tuple[Box, Box, int, float, float] | None = None
 
     def changed(self) -> None:

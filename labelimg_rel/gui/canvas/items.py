@@ -29,6 +29,9 @@ def label_colour(label: str, known: list[str]) -> QColor:
     return QColor.fromHsvF(hue, 0.85, 0.95)
 
 
+_DARK, _NO_TEXT, _NO_RECT, _ORIGIN = QColor(40, 40, 40), QStaticText(), QRectF(), QPointF()
+
+
 class Plate:
     """Text on a filled plate, measured and laid out once, drawn at a fixed screen size.
 
@@ -51,17 +54,19 @@ class Plate:
         if Plate._font is None:
             Plate._font = QFont()
             Plate._font.setPixelSize(12)
-        self.colour = colour or QColor(40, 40, 40)
+        # Shared blanks until set (never changed in place, only replaced): G makes 870
+        # plates at once, and five Qt values each were a third of the cost.
+        self.colour = colour or _DARK
         self.centred = centred
         self.direction = direction
         self.angle = 0.0  # the arrow's direction in screen coordinates (radians), if direction
         self.outline: QColor | None = None  # focus emphasis
         self._text: str | None = None
-        self._static = QStaticText()
-        self.rect = QRectF()
+        self._static = _NO_TEXT
+        self.rect = _NO_RECT
         self.box = (0.0, 0.0, 0.0, 0.0)  # rect as floats (arrow bounds read it per arrow)
-        self.pos = QPointF()  # where it is anchored, in scene coordinates (arrow labels)
-        self._text_at = QPointF()  # the text's top-left, set with the text
+        self.pos = _ORIGIN  # where it is anchored, in scene coordinates (arrow labels)
+        self._text_at = _ORIGIN  # the text's top-left, set with the text
         self._glyph: tuple[float, QPolygonF] | None = None  # (angle, mark) last drawn
         if text:
             self.set_text(text)

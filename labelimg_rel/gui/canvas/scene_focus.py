@@ -124,7 +124,9 @@ class CanvasFocus:
         arrow.role = "" if f is None else "out" if arrow.pair[0] == f else \
             "in" if arrow.pair[1] == f else "dim"
         if arrow.pending:
-            arrow.setVisible(not (self.focus_only and arrow.role == "dim"))
+            visible = not (self.focus_only and arrow.role == "dim")
+            if arrow.isVisible() != visible:
+                arrow.setVisible(visible)
 
     def _apply_visibility(self, item: RelationItem) -> None:
         sa, sb = self.boxes.get(item.pair[0]), self.boxes.get(item.pair[1])
