@@ -64,6 +64,13 @@ def _rect(r: QRectF) -> Rect:
     return (r.left(), r.top(), r.right(), r.bottom())
 
 
+def plate_key(arrow: RelationItem) -> tuple[int, int, int]:
+    """A plate's name in the layout: its arrow's (subject, object, lane), which an accepted
+    suggestion keeps, so its plate stays where it was (by relation id, G then Enter placed
+    every plate twice)."""
+    return (*arrow.pair, arrow.lane)
+
+
 def layout_canvas(scene: LaidOutScene, state: PlateState | None = None) -> LayoutReport:
     """Place every visible label and plate of ``scene`` at its current zoom. With ``state``
     (the scene keeps one), a remembered state is reused and an edit places only what changed
@@ -89,14 +96,14 @@ def layout_canvas(scene: LaidOutScene, state: PlateState | None = None) -> Layou
     def priority(a: RelationItem) -> tuple:
         # Selected, then flagged, then focused arrows first; short arrows (fewest spots) next.
         return (not a.isSelected(), not (a.flagged or a.in_issue), a.role not in ("out", "in"),
-                a.line().length(), a.relation_id)
+                a.line().length(), plate_key(a))
 
     if report.dense:
         arrows = []
     arrows.sort(key=priority)
-    plate_inputs = [(a.relation_id, ((a.line().x1(), a.line().y1(), a.line().x2(),
-                                      a.line().y2()),
-                                     (a.tag.rect.width() / s, a.tag.rect.height() / s)))
+    plate_inputs = [(plate_key(a), ((a.line().x1(), a.line().y1(), a.line().x2(),
+                                     a.line().y2()),
+                                    (a.tag.rect.width() / s, a.tag.rect.height() / s)))
                     for a in arrows]
     placed = state.layout(label_inputs, plate_inputs, bounds, pad)
     report.placed_labels, report.placed_plates = placed.placed_labels, placed.placed_plates
@@ -114,7 +121,7 @@ def layout_canvas(scene: LaidOutScene, state: PlateState | None = None) -> Layou
             arrow.clear_placement()
         return report
     for arrow in arrows:
-        rect = placed.plates[arrow.relation_id]
+        rect = placed.plates[plate_key(arrow)]
         q = None if rect is None else QRectF(rect[0], rect[1], rect[2] - rect[0],
                                              rect[3] - rect[1])
         arrow.set_placement(q)

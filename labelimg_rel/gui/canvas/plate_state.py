@@ -11,7 +11,9 @@ plate's candidates on every run. Two things make most runs cheaper:
   those are placed again: the labels of changed boxes (among the other labels, as in a full
   layout), then the plates of changed arrows, plates a moved label now covers, and plates that
   had no room (a removal may have made some), in the order given. Every other plate keeps its
-  spot, so a reviewer's eye finds it where it was. No two rects overlap either way.
+  spot, so a reviewer's eye finds it where it was; so does a plate whose arrow stayed and whose
+  text got shorter (an accepted suggestion loses its " ?"), centred where it was. No two rects
+  overlap either way.
 """
 
 from __future__ import annotations
@@ -91,6 +93,12 @@ class _Grid:
     def hit_keys(self, r: Rect) -> set[Key]:
         return {key for k in self._keys(r) for key, other in self._cells.get(k, {}).items()
                 if overlaps(r, other)}
+
+
+def _shrunk(rect: Rect, size: tuple[float, float]) -> Rect:
+    """``size`` centred where ``rect`` was (within it, so clear of whatever it was clear of)."""
+    cx, cy, w, h = (rect[0] + rect[2]) / 2, (rect[1] + rect[3]) / 2, size[0], size[1]
+    return (cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
 
 
 class PlateState:
@@ -178,9 +186,18 @@ class PlateState:
         kept_plates = {}
         for key, plate in plates:
             rect = old.plates.get(key)
-            if rect is not None and self._plates_in.get(key) == plate:
+            if rect is None:
+                continue
+            before = self._plates_in.get(key)
+            if before == plate:
                 kept_plates[key] = rect
-                plate_grid.add(key, rect)
+            elif before is not None and before[0] == plate[0] and plate[1][0] <= before[1][0] \
+                    and plate[1][1] <= before[1][1]:
+                rect = _shrunk(rect, plate[1])  # same arrow, shorter text: it still fits there
+                kept_plates[key] = rect
+            else:
+                continue
+            plate_grid.add(key, rect)
         for key in changed_labels:  # a label's new spot wins over the plates kept there
             rect = out.labels[key][0]
             if rect is not None:
