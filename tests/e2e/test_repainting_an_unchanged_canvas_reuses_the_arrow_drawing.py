@@ -4,6 +4,7 @@ update) shows the arrow layer's last drawing instead of drawing every arrow and 
 
 from dense_helpers import write_grid
 from gui_helpers import click_box
+from PyQt5.QtTest import QTest
 from PyQt5.QtWidgets import QApplication
 
 from labelimg_rel.gui.canvas.arrows import ArrowLayer
@@ -22,8 +23,14 @@ def test_repainting_an_unchanged_canvas_reuses_the_arrow_drawing(make_window, tm
 
     monkeypatch.setattr(ArrowLayer, "paint", counted)
     port = window.view.viewport()
-    QApplication.processEvents()
-    drawn.clear()
+    quiet = 0
+    for _ in range(100):  # let the window finish what follows a new image (review, docks)
+        QTest.qWait(30)
+        drawn.clear()
+        port.repaint()
+        quiet = 0 if drawn else quiet + 1
+        if quiet == 5:
+            break
     for _ in range(3):
         port.repaint()  # the whole canvas painted again, nothing changed
     assert drawn == []

@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 
 from PyQt5.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, pyqtSignal
-from PyQt5.QtGui import QColor, QPen, QPixmap, QTransform
+from PyQt5.QtGui import QColor, QPen, QPixmap, QPixmapCache, QTransform
 from PyQt5.QtWidgets import (
     QGraphicsItem,
     QGraphicsLineItem,
@@ -38,6 +38,7 @@ from .scene_focus import CanvasFocus
 from .scene_items import SceneItems
 
 MIN_BOX_PX = 3
+PIXMAP_CACHE_KB = 96 * 1024  # room for the canvas's item caches (see __init__)
 
 
 def _dashed_pen(colour: QColor) -> QPen:
@@ -70,6 +71,12 @@ class AnnotationScene(CanvasFocus, SceneItems, PendingPointer, QGraphicsScene):
         self.pixmap_item = QGraphicsPixmapItem()
         self.pixmap_item.setZValue(-1)
         self.pixmap_item.setTransformationMode(Qt.TransformationMode.SmoothTransformation)
+        # Drawn once per image and zoom, then blitted: smooth-scaling the full image into the
+        # view took 3-4 ms of every repaint (an edit's, a hover's), same pixels either way.
+        # Item caches live in QPixmapCache, 10 MB by default: the image's and the arrows' at
+        # a full-HD view are 8 MB each, and an evicted cache is drawn anew on every paint.
+        self.pixmap_item.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+        QPixmapCache.setCacheLimit(max(QPixmapCache.cacheLimit(), PIXMAP_CACHE_KB))
         self.addItem(self.pixmap_item)
         self.arrow_layer = ArrowLayer(self._all_arrows, self.ensure_layout)
         self.addItem(self.arrow_layer)
