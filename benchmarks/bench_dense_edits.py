@@ -258,8 +258,10 @@ def main() -> None:
     for i, n in enumerate([] if a.paint_only else a.boxes):
         if "predicates" in a.layouts:
             result[f"boxes_{n}"] = measure(n, a.repeat, a.profile if i == 0 else None, app)
-        if "matrix" in a.layouts:
-            result[f"boxes_{n}_matrix"] = measure(n, a.repeat, None, app, matrix=True)
+        if "matrix" in a.layouts:  # profiled when it is the only layout
+            first = i == 0 and "predicates" not in a.layouts
+            result[f"boxes_{n}_matrix"] = measure(n, a.repeat, a.profile if first else None, app,
+                                                  matrix=True)
     result["load_avg_1m_after"] = round(os.getloadavg()[0], 2)
     print(json.dumps(result))
 

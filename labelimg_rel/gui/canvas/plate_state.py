@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 from .plate_layout import (
     Rect,
+    RectIndex,
     Segment,
     _candidates,
     _grown,
@@ -203,6 +204,14 @@ class PlateState:
             if rect is not None:
                 for hit in plate_grid.hit_keys(_grown(rect, pad)):
                     plate_grid.remove(hit, kept_plates.pop(hit))
+        # What a plate placed now must not cover, in one index (two took twice the lookups
+        # of every candidate: G on 10 boxes tries about 2,700).
+        taken = RectIndex(cell)
+        for rect, _short in out.labels.values():
+            if rect is not None:
+                taken.add(rect)
+        for rect in kept_plates.values():
+            taken.add(rect)
         for key, (seg, (w, h)) in plates:
             if key in kept_plates:
                 out.plates[key] = kept_plates[key]
@@ -210,13 +219,11 @@ class PlateState:
             chosen = None
             for cx, cy in _candidates(seg, w, h):
                 cand = (cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
-                grown = _grown(cand, pad)
-                if inside(cand, bounds) and not label_grid.hits(grown) \
-                        and not plate_grid.hits(grown):
+                if inside(cand, bounds) and not taken.hits(_grown(cand, pad)):
                     chosen = cand
                     break
             if chosen is not None:
-                plate_grid.add(key, chosen)
+                taken.add(chosen)
             out.plates[key] = chosen
             out.placed_plates += 1
         return out
