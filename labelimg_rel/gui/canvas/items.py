@@ -29,6 +29,9 @@ def label_colour(label: str, known: list[str]) -> QColor:
     return QColor.fromHsvF(hue, 0.85, 0.95)
 
 
+_DARK, _NO_TEXT, _NO_RECT, _ORIGIN = QColor(40, 40, 40), QStaticText(), QRectF(), QPointF()
+
+
 class Plate:
     """Text on a filled plate, measured and laid out once, drawn at a fixed screen size.
 
@@ -39,7 +42,9 @@ class Plate:
     """
 
     _font: QFont | None = None
-    _layouts: dict[str, tuple[QStaticText, float, float]] = {}  # text -> laid out, width, height
+    # (text, centred, direction) -> laid out text, (x, y, w, h), rect, text origin
+    _shapes: dict[tuple[str, bool, bool],
+                  tuple[QStaticText, tuple[float, float, float, float], QRectF, QPointF]] = {}
     # (fill rgba, outline rgba) -> (border pen, ink, mark pen): plates are painted every frame,
     # and a frame has a handful of fills, so the pens are made once, not per plate and paint.
     _styles: dict[tuple[int, int | None], tuple[QPen, QColor, QPen]] = {}
@@ -49,16 +54,19 @@ class Plate:
         if Plate._font is None:
             Plate._font = QFont()
             Plate._font.setPixelSize(12)
-        self.colour = colour or QColor(40, 40, 40)
+        # Shared blanks until set (never changed in place, only replaced): G makes 870
+        # plates at once, and five Qt values each were a third of the cost.
+        self.colour = colour or _DARK
         self.centred = centred
         self.direction = direction
         self.angle = 0.0  # the arrow's direction in screen coordinates (radians), if direction
         self.outline: QColor | None = None  # focus emphasis
         self._text: str | None = None
-        self._static = QStaticText()
-        self.rect = QRectF()
-        self.pos = QPointF()  # where it is anchored, in scene coordinates (arrow labels)
-        self._text_at = QPointF()  # the text's top-left, set with the text
+        self._static = _NO_TEXT
+        self.rect = _NO_RECT
+        self.box = (0.0, 0.0, 0.0, 0.0)  # rect as floats (arrow bounds read it per arrow)
+        self.pos = _ORIGIN  # where it is anchored, in scene coordinates (arrow labels)
+        self._text_at = _ORIGIN  # the text's top-left, set with the text
         self._glyph: tuple[float, QPolygonF] | None = None  # (angle, mark) last drawn
         if text:
             self.set_text(text)
@@ -67,28 +75,39 @@ class Plate:
         if text == self._text:
             return False
         self._text = text
-        layout = Plate._layouts.get(text)
-        if layout is None:  # thousands of arrows share a handful of predicates
-            font = Plate._font
-            assert font is not None  # made by the first Plate()
-            static = QStaticText(text)
-            static.prepare(font=font)
-            fm = QFontMetricsF(font)
-            layout = (static, fm.horizontalAdvance(text) + 8, fm.height() + 2)
-            if len(Plate._layouts) < 10_000:
-                Plate._layouts[text] = layout
-        self._static, w, h = layout
-        if self.direction:
-            w += ARROW_GLYPH_PX
-        self.rect = QRectF(-w / 2, -h / 2, w, h) if self.centred else QRectF(0, -h, w, h)
-        text_rect = QRectF(self.rect)
-        if self.direction:
-            text_rect.setLeft(self.rect.left() + ARROW_GLYPH_PX - 2)
-        size = self._static.size()
-        self._text_at = QPointF(text_rect.center().x() - size.width() / 2,
-                                text_rect.center().y() - size.height() / 2)
+        key = (text, self.centred, self.direction)
+        shaped = Plate._shapes.get(key)
+        if shaped is None:  # thousands of arrows share a handful of predicates
+            shaped = self._shape(text)
+            if len(Plate._shapes) < 10_000:
+                Plate._shapes[key] = shaped
+        self._static, self.box, self.rect, self._text_at = shaped
         self._glyph = None
         return True
+
+    def _shape(self, text: str) -> tuple[QStaticText, tuple[float, float, float, float], QRectF,
+                                         QPointF]:
+        """The text laid out, the plate's (x, y, w, h) and rect, and where the text starts:
+        kept per (text, centred, direction), as QStaticText.size() alone cost 20 us a plate
+        and Enter on 870 suggestions relabels 870 plates. The rect and point are shared:
+        never changed in place."""
+        font = Plate._font
+        assert font is not None  # made by the first Plate()
+        static = QStaticText(text)
+        static.prepare(font=font)
+        fm = QFontMetricsF(font)
+        w, h = fm.horizontalAdvance(text) + 8, fm.height() + 2
+        if self.direction:
+            w += ARROW_GLYPH_PX
+        box = (-w / 2, -h / 2, w, h) if self.centred else (0.0, -h, w, h)
+        rect = QRectF(*box)
+        text_rect = QRectF(rect)
+        if self.direction:
+            text_rect.setLeft(rect.left() + ARROW_GLYPH_PX - 2)
+        size = static.size()
+        at = QPointF(text_rect.center().x() - size.width() / 2,
+                     text_rect.center().y() - size.height() / 2)
+        return static, box, rect, at
 
     def text(self) -> str:
         return self._text or ""
@@ -418,14 +437,3 @@ class BoxItem(QGraphicsRectItem):
             self.on_edited(self.box_id, new, "Resize box" if resized else "Move box")
         self._press_rect = None
 
-
-def border_point(rect: QRectF, inside: QPointF, towards: QPointF) -> QPointF:
-    """Where the ray from ``inside`` towards ``towards`` leaves ``rect``."""
-    dx, dy = towards.x() - inside.x(), towards.y() - inside.y()
-    ts = []
-    if dx:
-        ts += [(rect.left() - inside.x()) / dx, (rect.right() - inside.x()) / dx]
-    if dy:
-        ts += [(rect.top() - inside.y()) / dy, (rect.bottom() - inside.y()) / dy]
-    t = min((t for t in ts if t > 0), default=0.0)
-    return QPointF(inside.x() + dx * t, inside.y() + dy * t)
