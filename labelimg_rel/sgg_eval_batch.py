@@ -72,13 +72,35 @@ def _pad(parts: list[np.ndarray], fill: float, tail: tuple[int, ...] = ()
     one concatenation and one scatter, not a numpy call per image."""
     counts = np.array([len(a) for a in parts], dtype=np.int64)
     width = int(counts.max()) if len(counts) else 0
-    flat = np.concatenate([np.asarray(a).reshape(-1, *tail) for a in parts]) if parts \
-        else np.zeros((0, *tail))
+    try:  # the readers give every part its (n, *tail) shape: one call, no reshape per part
+        flat = np.concatenate(parts) if parts else np.zeros((0, *tail))
+    except ValueError:
+        flat = np.zeros((0, *tail))
+    if flat.shape[1:] != tail or len(flat) != counts.sum():
+        flat = np.concatenate([np.asarray(a).reshape(-1, *tail) for a in parts])
     out = np.full((len(parts), width, *tail), fill, dtype=flat.dtype if flat.size else
                   np.asarray(fill).dtype)
     real = np.arange(width)[None, :] < counts[:, None]
     out[real] = flat
     return out, real
+
+
+def _top_stable(keys: np.ndarray, k: int) -> np.ndarray:
+    """``np.argsort(keys, axis=1, kind="stable")[:, :k]`` without sorting whole rows: each
+    row's k smallest keys are found by partition and only they are sorted, by key then
+    column (the stable order). A row whose k-th key ties with keys beyond the cut (which of
+    them a partition keeps is arbitrary) is sorted whole instead."""
+    n = keys.shape[1]
+    if n <= k:
+        return np.argsort(keys, axis=1, kind="stable")
+    top = np.sort(np.argpartition(keys, k - 1, axis=1)[:, :k], axis=1)  # columns ascending
+    picked = np.take_along_axis(keys, top, 1)
+    top = np.take_along_axis(top, np.argsort(picked, axis=1, kind="stable"), 1)
+    kth = picked.max(1)
+    tied = np.flatnonzero((keys <= kth[:, None]).sum(1) > k)
+    if len(tied):
+        top[tied] = np.argsort(keys[tied], axis=1, kind="stable")[:, :k]
+    return top
 
 
 def ranks_batch(gts: list[GroundTruth], preds: list[Predicted], mode: str = "sgdet",
@@ -117,7 +139,7 @@ def ranks_batch(gts: list[GroundTruth], preds: list[Predicted], mode: str = "sgd
     obj = pv.astype(np.float64) if mode == "predcls" else pscore
     per_pair = obj[bi, ps] * obj[bi, po]
     cand = np.where(rv[..., None], per_pair[..., None] * ra, -np.inf).reshape(n_b, -1)
-    top = np.argsort(-cand, axis=1, kind="stable")[:, :NOGC_TOP]
+    top = _top_stable(-cand, NOGC_TOP)
     rows, kinds = np.divmod(top, max(n_p, 1))
     first_nogc = _first_match(ok_box, rels, ps[bi, rows], po[bi, rows], kinds, rv[bi, rows])
     return [{"gc": first_gc[i, :len(g.rels)], "nogc": first_nogc[i, :len(g.rels)]}
