@@ -17,9 +17,10 @@ from .errors import AnnotationFileError
 from .formats.common import read_file_bytes
 from .formats.vg import VGRecord
 from .formats.vg_from_voc import plain_parts
+from .model import ImageAnnotation
 from .sgg_eval_core import EvalRecord
 
-__all__ = ["EvalRecord", "eval_record", "load_eval_batch"]
+__all__ = ["EvalRecord", "annotation_record", "eval_record", "load_eval_batch"]
 
 
 def eval_record(rec: VGRecord) -> EvalRecord:
@@ -57,3 +58,14 @@ def load_eval_batch(names: list[str], dataset: DatasetFiles | None = None) -> li
             continue
         out.append(_lean(load_batch([name], vg=True, dataset=dataset)[0]))
     return out
+
+
+def annotation_record(ann: ImageAnnotation) -> EvalRecord:
+    """An annotation as the record its file would give (boxes and relations in its order)."""
+    boxes = list(ann.boxes.values())
+    row = {b.id: i for i, b in enumerate(boxes)}
+    rels = list(ann.relations.values())
+    return EvalRecord(ann.width, ann.height, [b.label for b in boxes],
+                      [(b.xmin, b.ymin, b.xmax - b.xmin, b.ymax - b.ymin) for b in boxes],
+                      [r.predicate for r in rels],
+                      [(row[r.subject_id], row[r.object_id]) for r in rels])

@@ -4,8 +4,10 @@ One state, observed by three views: the Predictions dock fills the ranking and h
 for it, the Files list sorts by it (its Order box), and N (the actions table) steps down it
 while it is ``active``. ``available`` says predictions are loaded, so a ranking can be made.
 
-``rank_frames`` makes a ranking from the files (every labelled frame read and compared, 15-30 s
-of CPU for 10,000 frames), so the window can run it in a worker process (``rank_in_worker``).
+``rank_frames`` makes a ranking from the files: every labelled frame read (``eval_labels``, as
+``eval`` reads them) and compared once, keeping the scores its disagreements are judged by
+(``predictions_rank_scores``), so that the counts follow the threshold sliders without reading
+anything again. A big folder is ranked in a worker process (``rank_in_worker``).
 """
 
 from __future__ import annotations
@@ -17,10 +19,11 @@ from multiprocessing.connection import Connection
 from .dataset import Dataset
 from .effector import DEFAULT_ROBOT_LABEL
 from .errors import AnnotationFileError
+from .eval_labels import annotation_record, load_eval_batch
 from .model import ImageAnnotation, LabelSet
-from .prediction_review import disagreements
 from .predictions import PredictionSet, gc_paused, load_predictions
-from .sgg_eval import Evaluation, evaluate
+from .predictions_rank_scores import FrameScores, RankScores, record_scores
+from .sgg_eval import EvalRecord, Evaluation, evaluate
 
 
 class FrameRanking:
@@ -100,9 +103,10 @@ class RankJob:
 
 @dataclass
 class RankResult:
-    counts: list[tuple[str, int]]  # (frame, disagreements), folder order
+    counts: list[tuple[str, int]]  # (frame, disagreements at the job's thresholds), folder order
     evaluation: Evaluation
     unreadable: int  # label files or (lazily read) prediction frames that could not be read
+    scores: RankScores  # the counts at any other thresholds
 
 
 def rank_frames(job: RankJob, preds: PredictionSet | None = None,
@@ -117,33 +121,33 @@ def rank_frames(job: RankJob, preds: PredictionSet | None = None,
         except AnnotationFileError:
             preds = load_predictions(job.predictions, dataset.images, job.labels,
                                      job.companion, lazy=True)
-    frames: list[tuple[str, ImageAnnotation]] = []
-    counts: list[tuple[str, int]] = []
+    frames: list[tuple[str, EvalRecord]] = []
+    scored: list[tuple[str, FrameScores]] = []
     unreadable = 0
     edited_name, edited = job.edited if job.edited else (None, None)
     with gc_paused():
-        for name in dataset.images:
-            ann: ImageAnnotation | None = edited if name == edited_name else None
-            if ann is None:
-                try:
-                    ann, _path = dataset.load(name, remember=False)
-                except AnnotationFileError:
-                    unreadable += 1
-                    continue
-            if ann is None or not ann.boxes:
+        for name, (rec, error, _notes) in zip(dataset.images,
+                                              load_eval_batch(dataset.images, dataset),
+                                              strict=True):
+            if name == edited_name and edited is not None:
+                rec, error = annotation_record(edited), None
+            if error is not None:
+                unreadable += 1
+                continue
+            if not isinstance(rec, EvalRecord) or not rec.labels:
                 continue
             try:
-                frame = preds.frame(name, ann.width, ann.height)
+                frame = preds.frame(name, rec.width, rec.height)
             except AnnotationFileError:
                 unreadable += 1
                 continue
-            frames.append((name, ann))
+            frames.append((name, rec))
             if frame is not None:
-                rows = disagreements(ann, frame, job.box_threshold, job.rel_threshold,
-                                     preds.predicates)
-                counts.append((name, len(rows)))
+                scored.append((name, record_scores(rec, frame, preds.predicates)))
         evaluation = evaluate(frames, preds, job.predicates, "sgdet", 0.5, DEFAULT_ROBOT_LABEL)
-    return RankResult(counts, evaluation, unreadable)
+    scores = RankScores.of(scored)
+    return RankResult(scores.counts(job.box_threshold, job.rel_threshold), evaluation,
+                      unreadable, scores)
 
 
 def rank_in_worker(job: RankJob, conn: Connection) -> None:

@@ -150,6 +150,7 @@ class PredictionsPanel(QWidget):
             label.setText(f"{v / 100:.2f}")
             self.redraw()
             self._list_disagreements(True)
+            self.ranking.thresholds_moved()  # the frames are ranked anew once it settles
 
         slider.valueChanged.connect(moved)
         return slider, label

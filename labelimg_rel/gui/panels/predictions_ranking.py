@@ -1,5 +1,9 @@
 """Frames ranked by how much model and labels disagree, and the model's SGB figures on them
-(shown in the Predictions dock and the Statistics view)."""
+(shown in the Predictions dock and the Statistics view).
+
+A ranking keeps every frame's disagreement scores (``predictions_rank_scores``), so when a
+threshold slider settles the frames are counted and ranked anew at once, in place (a few
+milliseconds for 10,000 frames), without reading a file or starting a worker again."""
 
 from __future__ import annotations
 
@@ -17,11 +21,13 @@ from ...dataset import Dataset
 from ...model import LabelSet
 from ...predictions import PredictionSet
 from ...predictions_rank import FrameRanking, RankJob, RankResult, rank_frames, rank_in_worker
+from ...predictions_rank_scores import RankScores
 from ...sgg_eval import Evaluation
 from ..document import AnnotationDocument
 from ..reporting import Reporter
 
 BACKGROUND_MIN = 300  # frames: a smaller folder is ranked at once, here
+SETTLE_MS = 250  # a slider still for this long has settled: the frames are ranked anew
 
 
 class RankingSource(Protocol):
@@ -66,6 +72,9 @@ class Ranking:
         self.panel, self.model, self.open_image = panel, model, open_image
         self.order: list[tuple[str, int]] = []  # (frame, disagreements), most first
         self.evaluation: Evaluation | None = None
+        self.scores: RankScores | None = None  # the ranked frames' counts at any thresholds
+        self.unreadable = 0
+        self.thresholds: tuple[float, float] | None = None  # (box, relation) counted at
         self.summary = QLabel("")
         self.summary.setWordWrap(True)
         self.summary.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
@@ -77,13 +86,34 @@ class Ranking:
         self._poll = QTimer(self.summary)
         self._poll.setInterval(100)
         self._poll.timeout.connect(self._check)
+        self._settle = QTimer(self.summary)
+        self._settle.setSingleShot(True)
+        self._settle.setInterval(SETTLE_MS)
+        self._settle.timeout.connect(self.follow_thresholds)
 
     def _clicked(self, item: QListWidgetItem) -> None:
-        self.open_image(item.data(Qt.ItemDataRole.UserRole))
+        row = self.list.row(item)
+        if 0 <= row < len(self.order):
+            self.open_image(self.order[row][0])
+
+    def thresholds_moved(self) -> None:
+        """A slider moved: rank anew once it has settled (each move restarts the wait)."""
+        if self.scores is not None:
+            self._settle.start()
+
+    def follow_thresholds(self) -> None:
+        """Count and rank the frames at the dock's thresholds now (if they changed)."""
+        self._settle.stop()
+        if self.scores is None or self.evaluation is None:
+            return
+        now = (self.panel.box_threshold, self.panel.rel_threshold)
+        if now != self.thresholds:
+            self._fill(self.scores.counts(*now), now)
 
     def clear(self) -> None:
         self.stop()
-        self.order, self.evaluation = [], None
+        self._settle.stop()
+        self.order, self.evaluation, self.scores, self.thresholds = [], None, None, None
         self.model.clear()
         self.summary.setText("")
         self.list.clear()
@@ -161,21 +191,31 @@ class Ranking:
             self.summary.setText(f"Ranking failed: {result}")
 
     def _show(self, result: RankResult) -> None:
-        self.evaluation = result.evaluation
-        self.order = sorted(result.counts, key=lambda c: -c[1])
+        """A new ranking, counted at the sliders' values now (they may have moved since the
+        ranking started)."""
+        self.evaluation, self.scores, self.unreadable = \
+            result.evaluation, result.scores, result.unreadable
+        self.thresholds = None
+        self.follow_thresholds()
+
+    def _fill(self, counts: list[tuple[str, int]], at: tuple[float, float]) -> None:
+        assert self.evaluation is not None
+        self.thresholds = at
+        self.order = sorted(counts, key=lambda c: -c[1])
         self.list.clear()
+        self.list.addItems([f"{n:4d}  {name}" for name, n in self.order])  # one call for all
         self.list.show()
-        for name, n in self.order:
-            item = QListWidgetItem(f"{n:4d}  {name}")
-            item.setData(Qt.ItemDataRole.UserRole, name)
-            self.list.addItem(item)
-        self.summary.setText(headline(result.evaluation)
-                             + (f"; {result.unreadable} unreadable file(s) skipped"
-                                if result.unreadable else ""))
-        self.model.set_counts(result.counts)
+        box, rel = at
+        self.summary.setText(headline(self.evaluation)
+                             + f"; disagreements at boxes ≥ {box:.2f}, relations ≥ {rel:.2f}"
+                             + (f"; {self.unreadable} unreadable file(s) skipped"
+                                if self.unreadable else ""))
+        self.model.set_counts(counts)
 
     def next_frame(self) -> None:
         """N with ranking on: the next frame down the list (from the top after the last)."""
+        if self._settle.isActive():  # a slider just moved: N goes down the new ranking
+            self.follow_thresholds()
         if not self.model.ranked and not self.busy:
             self.run()
         if self.busy:
