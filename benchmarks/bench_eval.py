@@ -8,7 +8,8 @@ custom_prediction.json for them: 20 boxes in SGB's resized input and R relations
 all predicate scores, as its custom output writes them. Times `labelimg-rel eval` (in this
 process: reading the predictions, reading the labels, scoring) and loading the prediction file
 into the window's Predictions dock, and ranking its frames by disagreement (in a worker
-process: rank_cpu_s is what the window's own process spent meanwhile). Prints one JSON line
+process: rank_cpu_s is what the window's own process spent meanwhile, rank_worker_cpu_s the
+worker's), and ranking anew once a threshold slider settled (in place). Prints one JSON line
 with wall and CPU seconds (the CPU figure is what the wall time is on an idle machine) and the
 load average. The eval's CPU is this process's only: with a core free (load below cores - 0.5)
 a worker process reads the labels meanwhile.
@@ -22,6 +23,7 @@ import io
 import json
 import os
 import random
+import resource
 import tempfile
 import time
 
@@ -154,16 +156,26 @@ def bench_dock(folder: str, pred_path: str) -> dict[str, float]:
     app.processEvents()
     took, cpu = time.perf_counter() - t0, time.process_time() - c0
     t0, c0 = time.perf_counter(), time.process_time()
+    k0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     window.predictions.ranking.run()  # every labelled frame read and compared, in a worker
     while window.predictions.ranking.busy:
         app.processEvents()
         time.sleep(0.01)
     rank, rank_cpu = time.perf_counter() - t0, time.process_time() - c0  # the window's CPU
+    k1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    worker_cpu = (k1.ru_utime + k1.ru_stime) - (k0.ru_utime + k0.ru_stime)
+    panel = window.predictions
+    panel.rel_slider.setValue(panel.rel_slider.value() + 30)  # a slider moved and settled
+    t0 = time.perf_counter()
+    panel.ranking.follow_thresholds()
+    app.processEvents()
+    rerank = time.perf_counter() - t0
     window.doc.mark_saved()
     window.close()
     window.loader.shutdown()
     return {"dock_load_s": round(took, 3), "dock_load_cpu_s": round(cpu, 3),
-            "dock_ok": ok, "rank_s": round(rank, 3), "rank_cpu_s": round(rank_cpu, 3)}
+            "dock_ok": ok, "rank_s": round(rank, 3), "rank_cpu_s": round(rank_cpu, 3),
+            "rank_worker_cpu_s": round(worker_cpu, 3), "rerank_after_slider_s": round(rerank, 3)}
 
 
 def main() -> None:

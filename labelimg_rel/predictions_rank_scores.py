@@ -29,6 +29,7 @@ from .predictions import FramePrediction
 from .sgg_eval import box_iou
 from .sgg_eval_core import EvalRecord
 
+DENSE_MAX = 1 << 16  # possible triples of a frame counted in a table rather than sorted
 Triples = list[tuple[int, str, int]]  # labelled relations: subject index, predicate, object index
 
 
@@ -64,14 +65,11 @@ def frame_scores(labels: list[str], rects: np.ndarray, rels: Triples, frame: Fra
     rel_pred = np.array([pid[p] for p in frame.predicates], dtype=np.int64)[ok] if len(ok) \
         else np.zeros(0, dtype=np.int64)
     rel_scores = np.asarray(frame.rel_scores, dtype=np.float64)[ok]
-    codes, where = np.unique((s * n_p + rel_pred) * max(n_lab, 1) + o, return_inverse=True)
-    best_of = np.zeros(len(codes))  # a triple's best score, from 0 as disagreements counts
-    np.maximum.at(best_of, where.reshape(-1), rel_scores)
     ls = np.array([r[0] for r in rels], dtype=np.int64)
     lp = np.array([pid[r[1]] for r in rels], dtype=np.int64)
     lo = np.array([r[2] for r in rels], dtype=np.int64)
-    labelled = (ls * n_p + lp) * max(n_lab, 1) + lo
-    missing = best_of[~np.isin(codes, labelled)]
+    missing = _unlabelled_best((s * n_p + rel_pred) * max(n_lab, 1) + o, rel_scores,
+                               (ls * n_p + lp) * max(n_lab, 1) + lo, n_lab * n_lab * n_p)
     # each labelled relation against the predictions on its pair: its predicate's score
     on_pair = (s[None, :] == ls[:, None]) & (o[None, :] == lo[:, None])  # (G, R')
     own = np.where(rel_pred[None, :] == lp[:, None], rel_scores[None, :], np.nan)
@@ -84,6 +82,24 @@ def frame_scores(labels: list[str], rects: np.ndarray, rels: Triples, frame: Fra
     got = np.where(on_pair & ~np.isnan(own), own, -np.inf)
     low = got.max(1, initial=-np.inf) if len(rels) else np.zeros(0)
     return FrameScores(missing, low, np.asarray(frame.scores, dtype=np.float64)[free])
+
+
+def _unlabelled_best(codes: np.ndarray, scores: np.ndarray, labelled: np.ndarray, space: int
+                     ) -> np.ndarray:
+    """The best score of each distinct triple ``codes`` holds that is not ``labelled``, from 0
+    as ``disagreements`` counts (any order: only how many pass a threshold matters). Codes
+    index a table when there are few possible triples, else they are sorted."""
+    if space <= DENSE_MAX:
+        best = np.zeros(space)
+        np.maximum.at(best, codes, scores)
+        keep = np.zeros(space, dtype=bool)
+        keep[codes] = True
+        keep[labelled] = False
+        return best[keep]
+    distinct, where = np.unique(codes, return_inverse=True)
+    best = np.zeros(len(distinct))
+    np.maximum.at(best, where.reshape(-1), scores)
+    return best[~np.isin(distinct, labelled)]
 
 
 def annotation_scores(ann: ImageAnnotation, frame: FramePrediction, order: list[str]

@@ -71,7 +71,11 @@ def random_frame(rng: random.Random, name: str, partial: bool
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_counts_at_any_thresholds_equal_the_one_by_one_rows(seed):
+@pytest.mark.parametrize("dense_max", [0, 1 << 16])  # triples sorted, or in a table
+def test_counts_at_any_thresholds_equal_the_one_by_one_rows(seed, dense_max, monkeypatch):
+    import labelimg_rel.predictions_rank_scores as scores
+
+    monkeypatch.setattr(scores, "DENSE_MAX", dense_max)
     rng = random.Random(seed)
     frames = [random_frame(rng, f"{i}.jpg", partial=seed % 2 == 1) for i in range(60)]
     table = RankScores.of([(ann.filename, annotation_scores(ann, f, ORDER))
