@@ -2,7 +2,8 @@
 
 The figures are ``dataset_stats`` (the ones ``labelimg-rel stats`` prints), read off the GUI
 thread so a large folder never freezes annotating; a progress bar counts the files read, and a
-second Refresh or closing the window stops a read in flight. The predicate chart carries the long
+second Refresh or closing the window stops a read in flight (the window's native window says it
+was hidden: no event filter on the window). The predicate chart carries the long
 tail ("'left of' is 40 % of relations; 2 predicates cover 50 %, …"), the reason SGG papers
 report mean recall. *Save as PNG…* writes the same figures with ``stats_plot.write_png``.
 """
@@ -17,8 +18,8 @@ from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from PyQt5.QtCore import QEvent, QObject, QSize, Qt, QThread, pyqtSignal
-from PyQt5.QtGui import QColor, QPainter, QPaintEvent, QPen
+from PyQt5.QtCore import QObject, QSize, Qt, QThread, pyqtSignal
+from PyQt5.QtGui import QColor, QPainter, QPaintEvent, QPen, QWindow
 from PyQt5.QtWidgets import (
     QDialog,
     QDialogButtonBox,
@@ -305,7 +306,7 @@ class StatsDialog(QDialog):
     def __init__(self, inputs: StatsInputs, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.inputs = inputs
-        self.watched = parent
+        self.watched: QWindow | None = None  # the window whose closing stops a read
         self.setWindowTitle("Dataset Statistics")
         self.stats: DatasetStats | None = None
         self.sections: list[ChartSection] = []
@@ -347,13 +348,26 @@ class StatsDialog(QDialog):
         layout.addWidget(self.scroller, 1)
         layout.addLayout(row)
         self.resize(760, 640)  # fits a 1366x768 screen with the taskbar and title bar
-        if parent is not None:
-            parent.installEventFilter(self)  # the window's close stops a read in flight
 
-    def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
-        if obj is self.watched and event is not None and event.type() == QEvent.Type.Close:
+    def _watch_window(self) -> None:
+        """The window's closing stops a read in flight: its native window's visibleChanged
+        says so (a closed window is hidden; a minimised one stays visible). A signal, not an
+        event filter on the window, which would see every event the window gets (PyQt once
+        failed to wrap one of its QChildEvents)."""
+        parent = self.parentWidget()
+        handle = parent.window().windowHandle() if parent is not None else None
+        if handle is not None and handle is not self.watched:
+            if self.watched is not None:
+                try:
+                    self.watched.visibleChanged.disconnect(self._window_visible)
+                except (RuntimeError, TypeError):  # gone with its old native window
+                    pass
+            handle.visibleChanged.connect(self._window_visible)
+            self.watched = handle
+
+    def _window_visible(self, visible: bool) -> None:
+        if not visible:
             self.stop()
-        return False
 
     def refresh(self) -> None:
         """Save the open image's edits (the window's usual way), then read the folder anew."""
@@ -370,6 +384,7 @@ class StatsDialog(QDialog):
                           f"{inputs.doc.name} are not counted." if unsaved else "")
         self.note.setVisible(unsaved)
         track, tolerance_ms = inputs.poses()
+        self._watch_window()  # shown by now, so it has its native window
         self.reading = thread = StatsThread(dataset, inputs.labels, track, tolerance_ms, self)
         thread.computed.connect(self._computed)
         thread.failed.connect(self._failed)
