@@ -355,7 +355,8 @@ class StatsDialog(QDialog):
         event filter on the window, which would see every event the window gets (PyQt once
         failed to wrap one of its QChildEvents)."""
         parent = self.parentWidget()
-        handle = parent.window().windowHandle() if parent is not None else None
+        top = parent.window() if parent is not None else None
+        handle = top.windowHandle() if top is not None else None
         if handle is not None and handle is not self.watched:
             if self.watched is not None:
                 try:
