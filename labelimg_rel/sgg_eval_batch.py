@@ -32,8 +32,44 @@ def _iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def _first_match(ok_box: np.ndarray, rels: np.ndarray, ps: np.ndarray, po: np.ndarray,
                  predicate: np.ndarray, valid: np.ndarray) -> np.ndarray:
     """(B, G): the rank of the first of the K ranked predictions (``ps``, ``po``,
-    ``predicate``, ``valid``: (B, K)) that matches each labelled triple, or NEVER. Boxes are
-    looked up only where the predicate agrees (a few in P): no (B, G, K) gathers."""
+    ``predicate``, ``valid``: (B, K)) that matches each labelled triple, or NEVER."""
+    found = _first_match_by_code(ok_box, rels, ps, po, predicate, valid)
+    return found if found is not None else _first_match_by_predicate(ok_box, rels, ps, po,
+                                                                      predicate, valid)
+
+
+def _first_match_by_code(ok_box: np.ndarray, rels: np.ndarray, ps: np.ndarray, po: np.ndarray,
+                         predicate: np.ndarray, valid: np.ndarray) -> np.ndarray | None:
+    """``_first_match`` when every predicted box stands for one labelled box at most (the
+    usual case): each ranked prediction is then one (frame, subject, object, predicate) code,
+    and each labelled triple finds its first rank by one sorted search. None otherwise."""
+    n_b, n_g = rels.shape[:2]
+    n_k = predicate.shape[1]
+    if not n_g or not n_k:
+        return np.full((n_b, n_g), NEVER, dtype=np.int64)
+    n_gt = ok_box.shape[1]
+    hits = ok_box.sum(1)  # (B, M): how many labelled boxes each predicted box finds
+    if (hits > 1).any():
+        return None
+    stands = np.where(hits > 0, ok_box.argmax(1), -1)  # (B, M): the labelled box, or -1
+    bi = np.arange(n_b)[:, None]
+    ms, mo = stands[bi, ps], stands[bi, po]
+    n_p = int(max(predicate.max(), rels[..., 2].max(), 0)) + 1
+    code = ((bi * n_gt + ms) * n_gt + mo) * n_p + predicate
+    code = np.where(valid & (ms >= 0) & (mo >= 0), code, -1).ravel()
+    order = np.argsort(code, kind="stable")  # equal codes keep their ranks' order
+    ranked = code[order]
+    want = (((bi * n_gt + rels[..., 0]) * n_gt + rels[..., 1]) * n_p + rels[..., 2]).ravel()
+    at = np.minimum(np.searchsorted(ranked, want), len(ranked) - 1)
+    rank = order[at] % n_k  # the first of equal codes: the best rank
+    return np.where(ranked[at] == want, rank, NEVER).reshape(n_b, n_g)
+
+
+def _first_match_by_predicate(ok_box: np.ndarray, rels: np.ndarray, ps: np.ndarray,
+                              po: np.ndarray, predicate: np.ndarray, valid: np.ndarray
+                              ) -> np.ndarray:
+    """``_first_match`` for any boxes: they are looked up only where the predicate agrees (a
+    few in P), no (B, G, K) gathers."""
     n_b, n_g = rels.shape[:2]
     out = np.full((n_b, n_g), NEVER, dtype=np.int64)
     if not n_g or not predicate.shape[1]:
