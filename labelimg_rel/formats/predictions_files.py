@@ -32,6 +32,7 @@ except ImportError:  # pragma: no cover - exercised where orjson is not installe
 
 OUR_FORMAT = "labelimg-rel-predictions"
 SGB_INFO_FILE = "custom_data_info.json"
+SGB_CHUNK = 100  # images of SGB's output parsed at once (read_sgb_chunked)
 
 
 @dataclass
@@ -247,6 +248,34 @@ def read_sgb_spans(data: bytes, spans: dict[str, tuple[int, int]], path: str,
         LazyImage(_sgb_key(key, files, path),
                   partial(_sgb_span, key, data, span, files, len(classes), len(predicates), path))
         for key, span in spans.items()]
+    return RawFile("sgb", "resized", classes[1:], predicates[1:], images)
+
+
+def read_sgb_chunked(data: bytes, spans: dict[str, tuple[int, int]], path: str,
+                     info_path: str | None = None) -> RawFile | None:
+    """SGB's output in its layout (``sgb_scan``), parsed and converted SGB_CHUNK entries at a
+    time: the same images as ``read_sgb`` of the whole file, but a parsed chunk's objects
+    are freed before the next is parsed, so their memory is reused instead of a gigabyte of
+    fresh pages (a third of the CPU of the whole-file parse was the kernel providing them).
+    None when any chunk is not plainly valid: the whole file is then read the careful way,
+    which names the problem."""
+    files, classes, predicates = _sgb_info(path, info_path)
+    keys = list(spans)
+    images: list[RawImage | LazyImage] = []
+    for start in range(0, len(keys), SGB_CHUNK):
+        part = keys[start:start + SGB_CHUNK]
+        text = b"{" + b",".join(b'"%s":%s' % (key.encode("ascii"), data[slice(*spans[key])])
+                                for key in part) + b"}"
+        try:
+            doc = parse_json_bytes(text, path)
+        except AnnotationFileError:
+            return None
+        fast = _sgb_fast(doc, files, len(classes), len(predicates)) \
+            if isinstance(doc, dict) and len(doc) == len(part) else None
+        if fast is None:
+            return None
+        images += fast
+        del doc  # freed before the next chunk is parsed: its memory is reused
     return RawFile("sgb", "resized", classes[1:], predicates[1:], images)
 
 
@@ -470,14 +499,15 @@ def read_prediction_file(path: str, companion: str | None = None, lazy: bool = F
     custom_data_info.json (default: beside the file) or the COCO file of COCO results.
     ``lazy``: SGB's images are parsed and converted when first asked for (the window's way:
     ``read_sgb_spans``, or ``read_sgb`` when the file is laid out otherwise)."""
-    if lazy:
-        data = read_file_bytes(path, MAX_VG_FILE_BYTES)
-        spans = sgb_spans(data)
-        if spans:
-            return read_sgb_spans(data, spans, path, companion)
-        doc = parse_json_bytes(data, path)
-    else:
-        doc = parse_json(path)
+    data = read_file_bytes(path, MAX_VG_FILE_BYTES)
+    spans = sgb_spans(data)
+    if spans and lazy:
+        return read_sgb_spans(data, spans, path, companion)
+    if spans:
+        raw = read_sgb_chunked(data, spans, path, companion)
+        if raw is not None:
+            return raw
+    doc = parse_json_bytes(data, path)
     kind = detect(doc)
     if kind == "ours":
         return read_ours(doc, path)

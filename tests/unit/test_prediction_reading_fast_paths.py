@@ -152,3 +152,35 @@ def test_a_frame_whose_bytes_are_broken_is_named_when_it_is_shown(tmp_path):
     assert lazy.frame(NAMES[4], 800, 600) is not None
     with pytest.raises(AnnotationFileError, match="image 5"):
         lazy.frame(NAMES[5], 800, 600)
+
+
+@pytest.mark.parametrize("chunk", [1, 5, 100])
+def test_sgb_output_read_a_chunk_at_a_time_gives_the_whole_files_frames(tmp_path, chunk,
+                                                                         monkeypatch):
+    """eval parses SGB's output a few entries at a time (their memory reused): the frames
+    are those of the whole-file parse, a repeated index keeps its last entry, and a bad
+    entry in a later chunk gets the careful reader's message."""
+    import labelimg_rel.formats.predictions_files as files
+
+    monkeypatch.setattr(files, "SGB_CHUNK", chunk)
+    path = write_sgb(tmp_path)
+    calls = []
+    real = files.read_sgb_chunked
+    monkeypatch.setattr(files, "read_sgb_chunked", lambda *a: calls.append(1) or real(*a))
+    chunked = load_predictions(path, NAMES, LABELS)
+    assert calls and chunked.fmt == "sgb"
+    whole = files.read_sgb(json.loads(open(path).read()), path)
+    same_frames(chunked, load_predictions(path, NAMES, LABELS, lazy=True))  # entry by entry
+    assert [im.file for im in chunked.images.values()] == [im.file for im in whole.images]
+    text = open(path).read()
+    repeated = text[:-1] + ', "3": ' + json.dumps(json.loads(text)["7"]) + "}"
+    open(path, "w").write(repeated)
+    again = load_predictions(path, NAMES, LABELS)
+    assert np.array_equal(again.images[NAMES[3]].boxes, chunked.images[NAMES[7]].boxes)
+    assert list(again.images) == list(chunked.images)  # in the first one's place
+    write_sgb(tmp_path, bad_frame=9)
+    with pytest.raises(AnnotationFileError) as careful:
+        files.read_sgb(json.loads(open(path).read()), path)
+    with pytest.raises(AnnotationFileError) as got:
+        load_predictions(path, NAMES, LABELS)
+    assert str(got.value) == str(careful.value) and "image 9" in str(got.value)
