@@ -32,8 +32,44 @@ def _iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def _first_match(ok_box: np.ndarray, rels: np.ndarray, ps: np.ndarray, po: np.ndarray,
                  predicate: np.ndarray, valid: np.ndarray) -> np.ndarray:
     """(B, G): the rank of the first of the K ranked predictions (``ps``, ``po``,
-    ``predicate``, ``valid``: (B, K)) that matches each labelled triple, or NEVER. Boxes are
-    looked up only where the predicate agrees (a few in P): no (B, G, K) gathers."""
+    ``predicate``, ``valid``: (B, K)) that matches each labelled triple, or NEVER."""
+    found = _first_match_by_code(ok_box, rels, ps, po, predicate, valid)
+    return found if found is not None else _first_match_by_predicate(ok_box, rels, ps, po,
+                                                                      predicate, valid)
+
+
+def _first_match_by_code(ok_box: np.ndarray, rels: np.ndarray, ps: np.ndarray, po: np.ndarray,
+                         predicate: np.ndarray, valid: np.ndarray) -> np.ndarray | None:
+    """``_first_match`` when every predicted box stands for one labelled box at most (the
+    usual case): each ranked prediction is then one (frame, subject, object, predicate) code,
+    and each labelled triple finds its first rank by one sorted search. None otherwise."""
+    n_b, n_g = rels.shape[:2]
+    n_k = predicate.shape[1]
+    if not n_g or not n_k:
+        return np.full((n_b, n_g), NEVER, dtype=np.int64)
+    n_gt = ok_box.shape[1]
+    hits = ok_box.sum(1)  # (B, M): how many labelled boxes each predicted box finds
+    if (hits > 1).any():
+        return None
+    stands = np.where(hits > 0, ok_box.argmax(1), -1)  # (B, M): the labelled box, or -1
+    bi = np.arange(n_b)[:, None]
+    ms, mo = stands[bi, ps], stands[bi, po]
+    n_p = int(max(predicate.max(), rels[..., 2].max(), 0)) + 1
+    code = ((bi * n_gt + ms) * n_gt + mo) * n_p + predicate
+    code = np.where(valid & (ms >= 0) & (mo >= 0), code, -1).ravel()
+    order = np.argsort(code, kind="stable")  # equal codes keep their ranks' order
+    ranked = code[order]
+    want = (((bi * n_gt + rels[..., 0]) * n_gt + rels[..., 1]) * n_p + rels[..., 2]).ravel()
+    at = np.minimum(np.searchsorted(ranked, want), len(ranked) - 1)
+    rank = order[at] % n_k  # the first of equal codes: the best rank
+    return np.where(ranked[at] == want, rank, NEVER).reshape(n_b, n_g)
+
+
+def _first_match_by_predicate(ok_box: np.ndarray, rels: np.ndarray, ps: np.ndarray,
+                              po: np.ndarray, predicate: np.ndarray, valid: np.ndarray
+                              ) -> np.ndarray:
+    """``_first_match`` for any boxes: they are looked up only where the predicate agrees (a
+    few in P), no (B, G, K) gathers."""
     n_b, n_g = rels.shape[:2]
     out = np.full((n_b, n_g), NEVER, dtype=np.int64)
     if not n_g or not predicate.shape[1]:
@@ -72,13 +108,35 @@ def _pad(parts: list[np.ndarray], fill: float, tail: tuple[int, ...] = ()
     one concatenation and one scatter, not a numpy call per image."""
     counts = np.array([len(a) for a in parts], dtype=np.int64)
     width = int(counts.max()) if len(counts) else 0
-    flat = np.concatenate([np.asarray(a).reshape(-1, *tail) for a in parts]) if parts \
-        else np.zeros((0, *tail))
+    try:  # the readers give every part its (n, *tail) shape: one call, no reshape per part
+        flat = np.concatenate(parts) if parts else np.zeros((0, *tail))
+    except ValueError:
+        flat = np.zeros((0, *tail))
+    if flat.shape[1:] != tail or len(flat) != counts.sum():
+        flat = np.concatenate([np.asarray(a).reshape(-1, *tail) for a in parts])
     out = np.full((len(parts), width, *tail), fill, dtype=flat.dtype if flat.size else
                   np.asarray(fill).dtype)
     real = np.arange(width)[None, :] < counts[:, None]
     out[real] = flat
     return out, real
+
+
+def _top_stable(keys: np.ndarray, k: int) -> np.ndarray:
+    """``np.argsort(keys, axis=1, kind="stable")[:, :k]`` without sorting whole rows: each
+    row's k smallest keys are found by partition and only they are sorted, by key then
+    column (the stable order). A row whose k-th key ties with keys beyond the cut (which of
+    them a partition keeps is arbitrary) is sorted whole instead."""
+    n = keys.shape[1]
+    if n <= k:
+        return np.argsort(keys, axis=1, kind="stable")
+    top = np.sort(np.argpartition(keys, k - 1, axis=1)[:, :k], axis=1)  # columns ascending
+    picked = np.take_along_axis(keys, top, 1)
+    top = np.take_along_axis(top, np.argsort(picked, axis=1, kind="stable"), 1)
+    kth = picked.max(1)
+    tied = np.flatnonzero((keys <= kth[:, None]).sum(1) > k)
+    if len(tied):
+        top[tied] = np.argsort(keys[tied], axis=1, kind="stable")[:, :k]
+    return top
 
 
 def ranks_batch(gts: list[GroundTruth], preds: list[Predicted], mode: str = "sgdet",
@@ -117,7 +175,7 @@ def ranks_batch(gts: list[GroundTruth], preds: list[Predicted], mode: str = "sgd
     obj = pv.astype(np.float64) if mode == "predcls" else pscore
     per_pair = obj[bi, ps] * obj[bi, po]
     cand = np.where(rv[..., None], per_pair[..., None] * ra, -np.inf).reshape(n_b, -1)
-    top = np.argsort(-cand, axis=1, kind="stable")[:, :NOGC_TOP]
+    top = _top_stable(-cand, NOGC_TOP)
     rows, kinds = np.divmod(top, max(n_p, 1))
     first_nogc = _first_match(ok_box, rels, ps[bi, rows], po[bi, rows], kinds, rv[bi, rows])
     return [{"gc": first_gc[i, :len(g.rels)], "nogc": first_nogc[i, :len(g.rels)]}
