@@ -110,7 +110,9 @@ def _apply_identity(fd: int, old: os.stat_result | None) -> None:
         pass  # not ours to give away (non-root): the mode is kept, the owner becomes us
 
 
-def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> int:
+    """Replace ``path`` by ``data`` (see the module doc); returns the new file's mtime in ns
+    (taken from the written file: a rename keeps it), for the caller's stamp."""
     path = os.fspath(path)
     if os.path.islink(path):  # write through the link, as editors do; the link stays a link
         path = os.path.realpath(path)
@@ -131,6 +133,7 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
+            mtime_ns = os.fstat(fh.fileno()).st_mtime_ns
         os.replace(tmp, path)
     except BaseException as exc:
         try:
@@ -140,7 +143,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
         if isinstance(exc, OSError):
             raise AnnotationFileError(path, f"cannot write: {exc.strerror or exc}") from exc
         raise
-    _fsync_dir(folder)
+    fsync_dir(folder)
+    return mtime_ns
 
 
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
@@ -155,7 +159,7 @@ def make_dirs(folder: str) -> None:
         raise AnnotationFileError(folder, f"cannot create folder: {exc.strerror or exc}") from exc
 
 
-def _fsync_dir(folder: str) -> None:
+def fsync_dir(folder: str) -> None:
     """Make the rename itself durable where the platform allows opening a directory."""
     try:
         dfd = os.open(folder, os.O_RDONLY)
@@ -167,3 +171,4 @@ def _fsync_dir(folder: str) -> None:
         pass
     finally:
         os.close(dfd)
+

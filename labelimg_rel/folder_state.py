@@ -27,6 +27,7 @@ try:
 except ImportError:  # pragma: no cover - Windows
     fcntl = None  # type: ignore[assignment]
 
+_NOATIME = getattr(os, "O_NOATIME", 0)
 STATE_DIR = ".labelimg-rel"  # per save dir: lock, history, settings
 LOCK_NAME = "lock"
 
@@ -69,8 +70,12 @@ def read_current(path: str) -> tuple[bytes, FileStamp] | None:
     """The file's bytes and their stamp, read once (so the stamp is of exactly these bytes),
     or None when there is no file. Opened non-blocking and checked on the descriptor, so a
     FIFO or device put there is refused without waiting; an oversized file is never read."""
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0)
     try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+        try:  # no access-time update: on a save it is a journal entry the rename then waits on
+            fd = os.open(path, flags | _NOATIME)
+        except PermissionError:  # O_NOATIME needs the file's owner: a teammate's file
+            fd = os.open(path, flags)
     except FileNotFoundError:
         return None
     except OSError as exc:
@@ -85,8 +90,11 @@ def read_current(path: str) -> tuple[bytes, FileStamp] | None:
             raise AnnotationFileError(path, f"is {size_text(st.st_size)}, larger than the "
                                             f"{size_text(MAX_ANNOTATION_BYTES)} an "
                                             "annotation file may be; not read")
-        with os.fdopen(os.dup(fd), "rb") as fh:
-            data = fh.read(MAX_ANNOTATION_BYTES + 1)
+        chunks, left = [], MAX_ANNOTATION_BYTES + 1
+        while left > 0 and (chunk := os.read(fd, min(left, max(st.st_size + 1, 1 << 16)))):
+            chunks.append(chunk)
+            left -= len(chunk)
+        data = b"".join(chunks)
     except OSError as exc:
         raise AnnotationFileError(path, f"cannot read: {exc.strerror or exc}") from exc
     finally:
@@ -127,8 +135,11 @@ def _open_lock(key: str) -> int:
         raise AnnotationFileError(key, f"cannot open the write lock: "
                                        f"{exc.strerror or exc}") from exc
     try:
-        if os.fstat(fd).st_size == 0:  # new: as writable for the group as the folder is
-            os.fchmod(fd, 0o666 & stat.S_IMODE(os.stat(key).st_mode))
+        st = os.fstat(fd)
+        if st.st_size == 0:  # new: as writable for the group as the folder is
+            mode = 0o666 & stat.S_IMODE(os.stat(key).st_mode)
+            if stat.S_IMODE(st.st_mode) != mode:  # a change of mode is a journal entry
+                os.fchmod(fd, mode)
     except OSError:
         pass
     return fd

@@ -12,9 +12,11 @@ import json
 import logging
 import os
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import datetime, timezone
 
+from . import history_sync
 from .annotation_bytes import content_counts
 from .atomic import atomic_write_text
 from .errors import AnnotationFileError
@@ -171,22 +173,58 @@ def read_version(path: str, index: int) -> bytes:
 
 # ---- writing (under the folder lock, from replace_annotation) --------------------------------
 
-def _store(path: str, data: bytes, writer: str, counts: tuple[int, int] | None,
-           limits: HistoryLimits) -> None:
+Counts = tuple[int, int] | None
+
+
+@dataclass(frozen=True)
+class _Kept:
+    """A kept version as its name says it, without a stat or a date parse (a save lists the
+    stem's folder once and needs only the numbers, the extension and the SHA)."""
+
+    index: int
+    ext: str  # with its dot, lower case
+    sha: str
+    name: str
+
+
+def _kept(stem_dir: str) -> list[_Kept]:
+    """The stem's kept versions, newest first, read from their names alone."""
+    try:
+        names = os.listdir(stem_dir)
+    except OSError:
+        return []
+    found = []
+    for name in names:
+        m = _NAME.match(name)
+        if m is not None:
+            found.append(_Kept(int(m.group(1)), "." + m.group(7).lower(), m.group(6), name))
+    return sorted(found, key=lambda k: k.index, reverse=True)
+
+
+def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Counts],
+           limits: HistoryLimits, sha: str | None = None, before_rename: bool = False) -> None:
+    """Keep ``data`` as the stem's next version unless it is the newest already. ``counts`` may
+    be a function (parsing is paid only for bytes actually kept); ``sha``: the bytes' SHA-256
+    when the caller has it. A version kept ``before_rename`` (the bytes about to be replaced)
+    is fsynced now; any other is fsynced by ``history_sync`` off the save's critical path."""
     folder, _, ext = _split(path)
     stem_dir = _stem_dir(path)
-    existing = _all_versions(stem_dir)
-    mine = [v for v in existing if v.path.lower().endswith("." + ext)]
-    sha = hashlib.sha256(data).hexdigest()[:12]
+    existing = _kept(stem_dir)
+    mine = [k for k in existing if k.ext == "." + (ext or "txt")]
+    sha = (sha or hashlib.sha256(data).hexdigest())[:12]
     if mine and mine[0].sha == sha:
+        if before_rename:  # the only copy once the rename is done: on the disk first
+            history_sync.make_durable(os.path.join(stem_dir, mine[0].name))
         return  # already the newest kept version
     root = history_root(folder)
     total = _read_total(root) + len(data)
+    created = [d for d in (state_dir(folder), root, stem_dir) if not os.path.isdir(d)]
     make_dir_like(root, state_dir(folder))
     make_dir_like(stem_dir, root)
     index = existing[0].index + 1 if existing else 1
     when = datetime.now(timezone.utc).strftime(_TIME)
-    b, r = ("-", "-") if counts is None else (str(counts[0]), str(counts[1]))
+    n = counts() if callable(counts) else counts
+    b, r = ("-", "-") if n is None else (str(n[0]), str(n[1]))
     name = f"{index}_{when}_{writer}_b{b}_r{r}_{sha}.{ext or 'txt'}"
     target = os.path.join(stem_dir, name)
     try:
@@ -195,36 +233,62 @@ def _store(path: str, data: bytes, writer: str, counts: tuple[int, int] | None,
     except OSError as exc:
         raise AnnotationFileError(target, f"cannot keep the version in the history: "
                                           f"{exc.strerror or exc}") from exc
-    total -= _prune_count(stem_dir, limits.max_versions, ext)
+    # the folders whose entries changed: the stem's, and the parent of each one created
+    dirs = [stem_dir] + [os.path.dirname(d) for d in created]
+    if before_rename:
+        history_sync.sync_now(target, dirs)
+    else:
+        history_sync.sync_later(target, dirs)
+    keep = max(1, limits.max_versions)
+    if len(mine) + 1 > keep:
+        total -= _drop(stem_dir, mine[keep - 1:])
     if total > limits.max_bytes:  # down to 90 %: the next full scan is many writes away
         _prune_size(root, limits.max_bytes * 9 // 10)
     else:
         _write_total(root, total)
 
 
-def keep_replaced(path: str, old: bytes) -> None:
-    """Keep the bytes a writer is about to replace, unless they are the newest kept version.
+def _drop(stem_dir: str, kept: list[_Kept]) -> int:
+    """Remove these versions; the bytes freed."""
+    freed = 0
+    for k in kept:
+        target = os.path.join(stem_dir, k.name)
+        try:
+            freed += os.lstat(target).st_size
+        except OSError:
+            continue
+        _unlink(target)
+    return freed
+
+
+def keep_replaced(path: str, old: bytes, sha: str | None = None,
+                  limits: HistoryLimits | None = None) -> None:
+    """Keep the bytes a writer is about to replace, unless they are the newest kept version
+    (then that version is made durable first: after the rename it is their only copy).
     A history the writer cannot write (a teammate's folder without group write, a full disk)
     does not block the save the user asked for: it is logged as a warning."""
-    limits = limits_for(os.path.dirname(os.path.abspath(path)))
+    limits = limits or limits_for(os.path.dirname(os.path.abspath(path)))
     if limits.max_versions <= 0:
         return
     try:
-        _store(path, old, OUTSIDE, content_counts(old, path), limits)
+        _store(path, old, OUTSIDE, lambda: content_counts(old, path), limits, sha,
+               before_rename=True)
     except (AnnotationFileError, OSError) as exc:
         _log.warning("history: the version %s replaces is not kept: %s", path, exc)
 
 
 def record_written(path: str, new: bytes, writer: str,
-                   counts: tuple[int, int] | None = None) -> None:
+                   counts: tuple[int, int] | None = None, sha: str | None = None,
+                   limits: HistoryLimits | None = None) -> None:
     """Keep what a writer of ours just wrote (a history that cannot take it is logged; its
-    next write keeps these bytes as ``outside``)."""
-    limits = limits_for(os.path.dirname(os.path.abspath(path)))
+    next write keeps these bytes as ``outside``). Runs after the rename: a crash before it
+    leaves the previous version kept, these bytes in the file."""
+    limits = limits or limits_for(os.path.dirname(os.path.abspath(path)))
     if limits.max_versions <= 0:
         return
     try:
-        _store(path, new, writer, counts if counts is not None else content_counts(new, path),
-               limits)
+        _store(path, new, writer,
+               counts if counts is not None else lambda: content_counts(new, path), limits, sha)
     except (AnnotationFileError, OSError) as exc:
         _log.warning("history: %s is not kept: %s", path, exc)
 
@@ -299,7 +363,12 @@ def _read_total(root: str) -> int:
 def _write_total(root: str, total: int) -> None:
     try:
         make_dir_like(root, os.path.dirname(root))
-        with open(os.path.join(root, SIZE_NAME), "w", encoding="ascii") as fh:
-            fh.write(f"{total}\n")
+        # rewritten in place, never truncated: a file truncated to nothing and written again
+        # is flushed to the disk on close by ext4 (auto_da_alloc), a wait on every save
+        fd = os.open(os.path.join(root, SIZE_NAME), os.O_WRONLY | os.O_CREAT, 0o666)
+        try:
+            os.pwrite(fd, f"{total:<20}\n".encode("ascii"), 0)
+        finally:
+            os.close(fd)
     except (OSError, AnnotationFileError):
         pass  # recounted from the files next time

@@ -40,7 +40,7 @@ from .folder_state import (
     read_current,
     state_dir,
 )
-from .history_store import keep_replaced, record_written
+from .history_store import keep_replaced, limits_for, record_written
 
 __all__ = ["STATE_DIR", "UNCHECKED", "WRITERS", "FileStamp", "folder_lock", "read_current",
            "replace_annotation", "same_version", "state_dir"]
@@ -89,12 +89,9 @@ def replace_annotation(path: str | os.PathLike[str],
             raise ConflictError(path, f"{why}; not overwritten")
         new = data(old_bytes) if callable(data) else data
         refuse_read_only(path)  # before the history keeps anything of a write that cannot be
-        if old_bytes is not None and old_bytes != new:
-            keep_replaced(path, old_bytes)
-        atomic_write_bytes(path, new)
-        try:
-            mtime = os.stat(path).st_mtime_ns
-        except OSError:
-            mtime = 0
-        record_written(path, new, writer, counts)
-        return FileStamp.of_bytes(new, mtime)
+        limits = limits_for(folder)
+        if old_bytes is not None and now is not None and old_bytes != new:
+            keep_replaced(path, old_bytes, now.sha256, limits)
+        stamp = FileStamp.of_bytes(new, atomic_write_bytes(path, new))
+        record_written(path, new, writer, counts, stamp.sha256, limits)
+        return stamp

@@ -33,6 +33,7 @@ from .common import (
     read_file_bytes,
     short,
 )
+from .voc_template import template_bytes
 
 _KNOWN_TOP = {"folder", "filename", "path", "size", "segmented", "robot_position", "object",
               "relation", "unresolved_relation"}
@@ -358,6 +359,14 @@ def _append_raw(parent: etree._Element, xml: str) -> None:
 
 
 def to_voc_bytes(ann: ImageAnnotation) -> bytes:
+    """The file's bytes: from the template for a plain annotation, else lxml's builder (the
+    template gives the builder's bytes; see voc_template)."""
+    data = template_bytes(ann)
+    return data if data is not None else built_voc_bytes(ann)
+
+
+def built_voc_bytes(ann: ImageAnnotation) -> bytes:
+    """The file's bytes built with lxml (kept foreign XML re-indented, odd text escaped)."""
     root = etree.Element("annotation")
     if ann.verified:
         root.set("verified", "yes")
