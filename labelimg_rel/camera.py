@@ -55,9 +55,12 @@ class Camera:
             raise ValueError("P must be a finite 3x4 matrix")
 
     @classmethod
-    def from_krt(cls, K: np.ndarray, R: np.ndarray, t: np.ndarray, **kw: object) -> Camera:
+    def from_krt(cls, K: np.ndarray, R: np.ndarray, t: np.ndarray,
+                 image_size: tuple[int, int] | None = None, source: str = "",
+                 D: np.ndarray | None = None, distortion_model: str | None = None) -> Camera:
         K, R, t = (np.asarray(a, dtype=np.float64) for a in (K, R, t))
-        return cls(K @ np.hstack([R, t.reshape(3, 1)]), K, R, t.reshape(3), **kw)  # type: ignore
+        return cls(K @ np.hstack([R, t.reshape(3, 1)]), K, R, t.reshape(3), image_size, source,
+                   D, distortion_model)
 
     @property
     def center(self) -> np.ndarray:
@@ -70,17 +73,16 @@ class Camera:
             return self._project(np.asarray(xyz, dtype=np.float64).reshape(-1, 3))
 
     def _project(self, X: np.ndarray) -> np.ndarray:
-        distort = self.D is not None and bool(np.any(self.D)) and self.K is not None \
-            and self.R is not None and self.t is not None
-        if not distort:
+        K, R, t, D = self.K, self.R, self.t, self.D
+        if D is None or not np.any(D) or K is None or R is None or t is None:
             h = X @ self.P[:, :3].T + self.P[:, 3]
             uv = h[:, :2] / h[:, 2:3]
             uv[h[:, 2] <= 0] = np.nan
             return uv
-        c = X @ self.R.T + self.t  # type: ignore[union-attr]
+        c = X @ R.T + t
         x, y = c[:, 0] / c[:, 2], c[:, 1] / c[:, 2]
-        xd, yd = _distort(x, y, self.D, self.distortion_model or "plumb_bob")  # type: ignore
-        uv = np.stack([xd, yd, np.ones_like(xd)], axis=1) @ self.K.T  # type: ignore[union-attr]
+        xd, yd = _distort(x, y, D, self.distortion_model or "plumb_bob")
+        uv = np.stack([xd, yd, np.ones_like(xd)], axis=1) @ K.T
         uv = uv[:, :2] / uv[:, 2:3]
         uv[c[:, 2] <= 0] = np.nan
         return uv

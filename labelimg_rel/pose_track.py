@@ -29,16 +29,24 @@ class LoadReport:
     def summary(self) -> str:
         parts = [f"{self.rows} poses"]
         if self.skipped:
-            lines = self.first_skipped_lines
-            where = (f"line {lines[0]}" if len(lines) == 1
-                     else f"first at lines {', '.join(map(str, lines))}")
+            where = _where(self.first_skipped_lines, self.skipped)
             rows = "bad row" if self.skipped == 1 else "bad rows"
-            parts.append(f"{self.skipped} {rows} skipped ({where})")
+            parts.append(f"{self.skipped} {rows} skipped" + (f" ({where})" if where else ""))
         if self.duplicates:
             parts.append(f"{self.duplicates} duplicate stamps dropped")
         if self.unsorted:
             parts.append(f"{self.unsorted} rows out of order (sorted)")
         return ", ".join(parts)
+
+
+def _where(lines: list[int], skipped: int) -> str:
+    """"line 3", "lines 3 and 5", or with more rows skipped than listed "first at line 3",
+    "first at lines 3, 5 and 9"; "" without line numbers (a bag's messages)."""
+    if not lines:
+        return ""
+    listed = f"line {lines[0]}" if len(lines) == 1 else \
+        f"lines {', '.join(map(str, lines[:-1]))} and {lines[-1]}"
+    return listed if skipped <= len(lines) else f"first at {listed}"
 
 
 @dataclass

@@ -34,7 +34,7 @@ COCO_EXITS = ("Exit 0 when everything was exported; 1 when an unreadable annotat
               "--overwrite.")
 
 
-def add_export_coco(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def add_export_coco(sub: argparse._SubParsersAction) -> None:
     c = sub.add_parser("coco", help="COCO instances JSON (+ relationships, robot positions)",
                        description="Export the folder's boxes as one COCO instances JSON "
                                    "file; relations go under the extra keys 'relationships' "
@@ -88,7 +88,7 @@ def run_export_coco(a: argparse.Namespace) -> int:
     return EXIT_FOUND if summary.skipped else EXIT_OK
 
 
-def add_import_coco(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def add_import_coco(sub: argparse._SubParsersAction) -> None:
     c = sub.add_parser("coco", help="a COCO instances JSON into per-image VOC files",
                        description="Read a COCO instances file (and the relationships of an "
                                    "export coco file) into one VOC + relations file per image, "

@@ -5,6 +5,7 @@ import pytest
 
 from labelimg_rel.errors import AnnotationFileError
 from labelimg_rel.formats.poses import load_poses, parse_stamp
+from labelimg_rel.pose_track import LoadReport
 
 T0 = 1650000000_000000000
 ROWS = [(T0 + i * 10_000_000, 0.5 + i / 100, -0.1 - i / 100, 0.3) for i in range(5)]
@@ -115,7 +116,7 @@ def test_bad_rows_are_skipped_counted_and_sorted(tmp_path):
     assert track.xyz[0].tolist() == [1, 2, 3]  # first of the duplicates kept
     assert rep.skipped == 3 and rep.first_skipped_lines == [4, 5, 6]
     assert rep.duplicates == 1 and rep.unsorted >= 1
-    assert "3 bad rows skipped (first at lines 4, 5, 6)" in rep.summary()
+    assert "3 bad rows skipped (lines 4, 5 and 6)" in rep.summary()
 
 
 def test_leading_index_column_and_headerless_tum(tmp_path):
@@ -157,3 +158,19 @@ def test_one_bad_row_is_named_by_its_line(tmp_path):
     path = tmp_path / "p.csv"
     path.write_text("timestamp, x, y, z\n" f"{t[0]}, abc, 2, 3\n" f"{t[1]}, 1, 2, 3\n")
     assert "1 bad row skipped (line 2)" in load_poses(path).report.summary()
+
+
+def test_bad_rows_are_named_first_at_line_when_more_were_skipped(tmp_path):
+    """"first at lines 2" read as a typo: the lines are listed as English lists them, and
+    "first" only when more rows were skipped than are named."""
+    t = [r[0] for r in ROWS]
+    path = tmp_path / "p.csv"
+    path.write_text("timestamp, x, y, z\n" + "".join(f"{t[0]}, abc, 2, 3\n" for _ in range(7))
+                    + f"{t[1]}, 1, 2, 3\n")
+    summary = load_poses(path).report.summary()
+    assert "7 bad rows skipped (first at lines 2, 3, 4, 5 and 6)" in summary
+    report = LoadReport(skipped=4, first_skipped_lines=[2])
+    assert report.summary() == "0 poses, 4 bad rows skipped (first at line 2)"
+    two = LoadReport(skipped=2, first_skipped_lines=[2, 9])
+    assert "2 bad rows skipped (lines 2 and 9)" in two.summary()
+    assert LoadReport(skipped=3).summary() == "0 poses, 3 bad rows skipped"
