@@ -19,8 +19,8 @@ from fuzz_runner import cli_env
 from labelimg_rel.history import versions
 
 # argv: folder, the call that kills ("replace" or "dirsync": the folder fsync after the
-# rename), the number of saves before the killed one, the label's word. Logs each fsync'd path and each rename
-# to folder/log.txt, flushed, so the test sees their order.
+# rename), the number of saves before the killed one, the label's word. Logs each fsync'd
+# path and each rename to folder/log.txt, flushed, so the test sees their order.
 SAVER = textwrap.dedent("""
     import os, signal, sys
     from labelimg_rel.dataset import Dataset
