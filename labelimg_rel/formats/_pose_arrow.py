@@ -17,7 +17,7 @@ Checked on the cells pyarrow hands back, never by scanning the file again.
 from __future__ import annotations
 
 import io
-import mmap
+import os
 from typing import Any
 
 import numpy as np
@@ -54,14 +54,14 @@ def read(fh: io.BufferedReader, lay: Layout, max_rows: int, path: str) -> Rows |
 
     if lay.delim is not None and has_bytes(fh, lay.start, (b'"', b"#", b"\x00")):
         return None
-    try:  # pyarrow reads ahead in threads: it gets its own view of the file, never ``fh``
-        data = pa.py_buffer(mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ))
-    except (OSError, ValueError):
-        return None
     as_int = lay.as_int
     while True:
         try:
-            return _read_rows(data.slice(lay.start), lay, as_int, max_rows, path)
+            source = _own_reader(fh, lay.start, path)
+        except OSError:
+            return None
+        try:
+            return _read_rows(source, lay, as_int, max_rows, path)
         except _Declined:
             return None
         except (pa.ArrowException, ValueError, OverflowError,
@@ -69,6 +69,21 @@ def read(fh: io.BufferedReader, lay: Layout, max_rows: int, path: str) -> Rows |
             if not any(as_int):
                 return None  # a value or stamp pyarrow or the converter refuses: a bad row
             as_int = [False] * len(as_int)  # a stamp int64 refused ('...5.0'?): as text
+        finally:
+            source.close()
+
+
+def _own_reader(fh: io.BufferedReader, start: int, path: str) -> Any:
+    """pyarrow's own reader of the file from ``start`` (it reads ahead in threads, so never
+    through ``fh``). Read, not memory-mapped: a file another program truncates while it is
+    read would end the process with SIGBUS, which Python cannot catch. On Linux the same open
+    file is opened again through /proc (a file renamed over ``path`` meanwhile is not read)."""
+    import pyarrow as pa
+
+    again = f"/proc/self/fd/{fh.fileno()}"
+    source = pa.OSFile(again if os.path.exists(again) else path, "r")
+    source.seek(start)
+    return source
 
 
 def _column_types(lay: Layout, as_int: list[bool]) -> dict[str, Any]:
@@ -93,7 +108,7 @@ def _cols(types: dict[str, Any]) -> list[int]:
     return [int(name[1:]) for name in types]
 
 
-def _read_rows(rows_bytes: Any, lay: Layout, as_int: list[bool], max_rows: int,
+def _read_rows(rows: Any, lay: Layout, as_int: list[bool], max_rows: int,
                path: str) -> Rows | None:
     import pyarrow as pa
     from pyarrow import csv as pa_csv
@@ -103,7 +118,7 @@ def _read_rows(rows_bytes: Any, lay: Layout, as_int: list[bool], max_rows: int,
     used = {f"f{c}" for c in (*plan.xyz_cols, *plan.stamp_cols)}
     checked = [n for n in types if lay.delim is None and n not in used]
     reader = pa_csv.open_csv(
-        pa.BufferReader(rows_bytes),
+        rows,
         read_options=pa_csv.ReadOptions(autogenerate_column_names=True,
                                         block_size=BLOCK_BYTES),
         parse_options=pa_csv.ParseOptions(delimiter=lay.delim or " ", quote_char=False,

@@ -11,7 +11,6 @@ from __future__ import annotations
 import codecs
 import csv
 import io
-import mmap
 import os
 from dataclasses import dataclass
 from importlib import import_module
@@ -29,7 +28,7 @@ MIN_BYTES = 16 << 20
 # The readers tried in turn (module names under formats/); a missing library is skipped.
 BACKENDS = ("_pose_arrow", "_pose_pandas")
 _HEAD = 1 << 16  # bytes read to find the header and the first row
-_SCAN = 1 << 24  # bytes a block when looking for marks in a file that cannot be mapped
+_SCAN = 1 << 22  # bytes read a block when looking for marks
 _INT = frozenset(b"0123456789-")
 
 # (stamps, xyz, frame id) of every row in file order
@@ -111,19 +110,17 @@ def _layout(fh: io.BufferedReader, prefer: str) -> Layout | None:
 
 def has_bytes(fh: io.BufferedReader, start: int, needles: tuple[bytes, ...]) -> bool:
     """Whether the file from ``start`` holds any of ``needles`` (the backends' marks of a file
-    the streaming reader splits otherwise)."""
-    try:
-        with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as view:
-            return any(view.find(n, start) >= 0 for n in needles)
-    except (OSError, ValueError):  # not a mappable file: read it
-        fh.seek(start)
-        tail = b""
-        while block := fh.read(_SCAN):
-            block = tail + block
-            if any(n in block for n in needles):
-                return True
-            tail = block[-8:]
-        return False
+    the streaming reader splits otherwise). Read a block at a time, never memory-mapped: a file
+    truncated by another program while mapped ends the process with SIGBUS."""
+    fh.seek(start)
+    tail = b""
+    longest = max(map(len, needles))
+    while block := fh.read(_SCAN):
+        block = tail + block
+        if any(n in block for n in needles):
+            return True
+        tail = block[-(longest - 1):] if longest > 1 else b""
+    return False
 
 
 def is_ascii(fh: io.BufferedReader, start: int) -> bool:
