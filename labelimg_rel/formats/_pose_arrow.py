@@ -110,7 +110,6 @@ def _cols(types: dict[str, Any]) -> list[int]:
 
 def _read_rows(rows: Any, lay: Layout, as_int: list[bool], max_rows: int,
                path: str) -> Rows | None:
-    import pyarrow as pa
     from pyarrow import csv as pa_csv
 
     plan, frame_id = lay.plan, lay.frame_id
