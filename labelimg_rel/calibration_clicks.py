@@ -6,6 +6,8 @@ fit and its wording are tested here without a window.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from .camera import (
@@ -54,6 +56,18 @@ class CalibrationClicks(Observed):
         self.result: CalibrationResult | None = None
         self.fitted: list[str] = []
         self.summary = "No fit yet"
+        self.folder: str | None = None  # the image folder the clicks were made in
+
+    def open_folder(self, image_dir: str) -> None:
+        """Another folder opened: its frames are not the ones clicked (names may even repeat,
+        e.g. 000001.png in every folder), so the clicks and the fit are dropped. The same
+        folder opened again keeps them."""
+        folder = os.path.realpath(image_dir)
+        if folder == self.folder:
+            return
+        self.folder = folder
+        if self.clicks or self.result is not None:
+            self.clear()
 
     # ---- changing -------------------------------------------------------------------------
     def add(self, name: str | None, u: float, v: float) -> bool:

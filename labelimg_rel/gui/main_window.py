@@ -168,7 +168,7 @@ class MainWindow(QMainWindow):
         self.opening = ImageOpening(
             self, self.doc, self.session, self.loader, self.scene, self.view, labels,
             self.files_panel, self.relations_panel, self.pose_panel, self.repairs, self.status,
-            self.maybe_save, lambda ds: self.camera.open_folder(ds.save_dir, ds.image_dir),
+            self.maybe_save, self._folder_opened,
             self._followers)
         self.opening.image_shown.connect(self.image_shown)
         self.camera = CameraOverlay(self.camera_session, self.doc, self.scene, self.status, self)
@@ -246,6 +246,11 @@ class MainWindow(QMainWindow):
         self.addAction(versions.action)
         self.acts.menu("edit").addAction(versions.action)
         self.acts.menu("view").addAction(versions.dock.toggleViewAction())
+
+    def _folder_opened(self, dataset: Dataset) -> None:
+        """A folder's camera file comes with it; another folder's clicks do not."""
+        self.calibration_clicks.open_folder(dataset.image_dir)
+        self.camera.open_folder(dataset.save_dir, dataset.image_dir)
 
     def _followers(self) -> tuple[QWidget, ...]:
         """What repaints with the next image: held back until its pixels show."""
