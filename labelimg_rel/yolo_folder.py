@@ -15,6 +15,7 @@ import hashlib
 import os
 from collections.abc import Sequence
 
+from . import history_sync
 from .atomic import atomic_write_text
 from .errors import AnnotationFileError, RefusedError
 from .folder_state import folder_lock
@@ -135,3 +136,4 @@ def _keep_in_history(path: str, ann: ImageAnnotation, writer: str) -> None:
                                  f"{', '.join(yolo_save_losses(ann))}, and the folder's "
                                  "history could not keep them (see the log); save the folder "
                                  "as VOC, or make its .labelimg-rel folder writable")
+    history_sync.make_durable(kept[0].path)  # once the .txt is written, the only copy

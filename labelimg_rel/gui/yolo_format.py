@@ -5,8 +5,9 @@ YOLO holds boxes and labels only. A save never drops the rest silently: the core
 image's whole annotation in the folder's history as ``<stem>.xml`` (``yolo_folder.save_yolo``),
 the status bar names what was kept there on every such save, and the first time in a folder a
 box that does not take the keys from the canvas explains where it is and how to get it back.
-When such a frame opens again later (a new session: within one, the image's undo stack still
-holds its relations), the status bar says which kept version has them, and Edit → Restore
+Right after such a save the canvas shows what the ``.txt`` holds (an undo step at the saved
+state: Ctrl+Z brings the relations back on screen), as it does when the frame opens again
+later; the status bar then says which kept version has them, and Edit → Restore
 Relations Kept by a YOLO Save puts them back onto the boxes still there (label + IoU, as for
 relations another tool stripped) as one undo step: in a folder switched back to VOC, Ctrl+S
 then writes them into the ``.xml``.
@@ -119,6 +120,23 @@ class YoloFormat(QObject):
                             "Ctrl+S writes them, Ctrl+Z undoes", 10000)
         return True
 
+    def show_what_the_file_holds(self, name: str) -> None:
+        """After a YOLO save that kept the relations (and flags) in the history only: the
+        canvas shows what the ``.txt`` holds, as reopening the frame would, so what is on
+        screen is what is on disk. One undo step, at the saved state: Ctrl+Z (or Edit →
+        Restore Relations Kept by a YOLO Save, offered at once) brings them back."""
+        dataset, doc = self.session.dataset, self.doc
+        if dataset is None or doc.ann is None or doc.read_only:
+            return
+        try:
+            held, _path = dataset.load(name, remember=False)
+        except AnnotationFileError:
+            return  # the file just written cannot be read back: the model stays on screen
+        if held is None:
+            return
+        doc.push(ReplaceAnnotation(doc, held, "Show what the YOLO file holds"))
+        doc.mark_saved(dataset.stamps.get(name))
+
     def explain(self, path: str, losses: list[str]) -> None:
         """After a YOLO save that kept something in the history: the Files list shows what the
         file holds; once per image folder, say what was kept, where, and how to have it back
@@ -128,6 +146,7 @@ class YoloFormat(QObject):
             return
         # The Files list counts what the .txt holds, not the document's relations.
         self.files.set_info(name, dataset.info(name, self.labels))
+        self.show_what_the_file_holds(name)
         folder = os.path.abspath(dataset.image_dir)
         if folder in self.told:
             return

@@ -1,8 +1,9 @@
 """File → Save in YOLO Format: the folder is saved as LabelImg's ``<stem>.txt`` + ``classes.txt``
 (read back here with LabelImg's own YoloReader), remembered per folder. A frame with relations
 saves its boxes; the relations go to the folder's history as ``<stem>.xml``, the status bar says
-so on every such save and a non-modal box explains it once per folder; opened again later, the
-frame says where they are and Edit menu puts them back as one undo step."""
+so on every such save and a non-modal box explains it once per folder; the canvas then shows
+what the file holds; opened again later, the frame says where they are and Edit menu puts them
+back as one undo step."""
 
 import os
 
@@ -96,13 +97,14 @@ def test_a_yolo_folder_saves_labelimg_files_and_keeps_relations_in_the_history(
     info = window.files_panel.model.infos["b.png"]
     assert (info.boxes, info.relations) == (2, 0)  # what the .txt holds, not the document
 
-    # Back on b: no conflict, nothing asked; the image's undo stack (so its relations) is
-    # kept for the session while its file is unchanged, as for every format.
+    # Back on b: no conflict, nothing asked; the canvas shows what b.txt holds, as right
+    # after the save, and the kept relations are offered back.
     key(window, Qt.Key_A)
     key(window, Qt.Key_D)
     assert window.current == "b.png" and window.doc.source_path == str(folder / "b.txt")
     assert QApplication.activeModalWidget() is None
-    assert not window.doc.is_dirty() and len(window.doc.ann.relations) == n
+    assert not window.doc.is_dirty() and window.doc.ann.relations == {}
+    assert window.yolo_format.restore.isEnabled()
 
     key(window, Qt.Key_Space)  # verify, save again: said in the status bar, no second box
     ctrl_s(window)
