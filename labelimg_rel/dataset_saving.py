@@ -14,11 +14,14 @@ A folder the window saves as YOLO writes LabelImg's ``.txt`` and ``classes.txt``
 
 from __future__ import annotations
 
+import bisect
 import os
+from collections.abc import Iterable
 
-from .dataset_listing import DatasetFiles
+from .dataset_listing import DatasetFiles, natural_key
 from .errors import AnnotationFileError, RefusedError
 from .formats.voc import voc_file_bytes
+from .images import is_image_name
 from .locked_write import UNCHECKED, FileStamp, _Unchecked, replace_annotation
 from .model import ImageAnnotation
 from .reference_entries import reference_bytes, reference_losses, rounding_notes
@@ -72,6 +75,15 @@ class Dataset(DatasetFiles):
         if remember:
             self.stamps[name] = stamp
         return ann, path
+
+    def add_images(self, names: Iterable[str]) -> list[str]:
+        """Images that appeared in the folder since it was listed, put where a new listing
+        would put them (natural order); returns those new to the list, in that order."""
+        have = set(self.images)
+        new = sorted({n for n in names if n not in have and is_image_name(n)}, key=natural_key)
+        for name in new:
+            bisect.insort(self.images, name, key=natural_key)
+        return new
 
     def changed_on_disk(self, name: str) -> bool:
         """True when the save target differs from what ``load`` saw (content, not just mtime)."""

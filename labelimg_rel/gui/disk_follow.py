@@ -2,7 +2,8 @@
 
 Another annotator's window, ``labelimg-rel propagate`` or ``suggest --write``, a training script
 or LabelImg may write the folder's label files at any time. The file list (status, counts, issue
-counts, hence N) is re-read for every file that appeared, changed or vanished. The open image:
+counts, hence N) is re-read for every file that appeared, changed or vanished, and images copied
+into the folder join the list in its order. The open image:
 with no unsaved edits it is reloaded (the status bar says so); with edits, they are kept and the
 next save asks whose version wins (the dataset's stamp still names what was loaded).
 """
@@ -72,6 +73,8 @@ class DiskFollow(QObject):
         self._source: str | None = None
         self._source_stamp: FileStamp | None = None
         self.reloads = 0  # the open image was reloaded from disk this many times
+        # called after images joined the list (the pose sync takes them in)
+        self.images_added: list[Callable[[], None]] = []
         files.modelReset.connect(self._dataset_changed)
         doc.reset.connect(self._image_opened)
         doc.views_reset.connect(self._watch_image)  # the watch can wait for the frame
@@ -127,19 +130,26 @@ class DiskFollow(QObject):
             self._drain.start()
 
     def images_changed(self, added: set[str], removed: set[str]) -> None:
-        """Images copied in or deleted since the folder was opened: the list is the one read
-        then, so say what differs and how to see it (no row silently stands for nothing)."""
+        """Images copied into the folder join the Files list where its order puts them (the
+        current image and the selection stay); deleted ones are said, with how to list the
+        folder anew (their rows stay: the open one may be among them)."""
         parts = []
-        if added:
-            parts.append(f"{len(added)} image{'s' if len(added) != 1 else ''} added")
+        ds = self.dataset
+        new = ds.add_images(added) if ds is not None and added else []
+        if ds is not None and new:
+            self.files.add_names(new, [ds.info(n, self.labels) for n in new])
+            for name in new:
+                self._by_stem.setdefault(os.path.splitext(name)[0], []).append(name)
+            self.watch.images = self.watch.images | set(new)  # known from now on
+            for follow in self.images_added:
+                follow()
+            parts.append(f"{len(new)} image{'s' if len(new) != 1 else ''} added to the list")
         if removed:
             current = self.current
             gone = "" if current not in removed else f", {current} among them"
-            parts.append(f"{len(removed)} removed{gone}")
+            parts.append(f"{len(removed)} removed{gone} (Ctrl+U lists the folder anew)")
         if parts:
-            self.status.message(
-                f"Image folder changed since opened: {' and '.join(parts)}; Ctrl+U lists it "
-                "anew", 15000)
+            self.status.message(f"Image folder changed: {' and '.join(parts)}", 15000)
 
     def _enqueue(self, name: str) -> None:
         if name not in self._queued:

@@ -165,6 +165,8 @@ class MainWindow(QMainWindow):
                                      labels, self.status, self.reload_current,
                                      lambda: self.scene.drawing)
         self.disk, self.repairs, self.versions = shared.disk, shared.repairs, shared.versions
+        self.disk.images_added.append(  # images copied in get their poses synced
+            lambda: self.pose_panel.set_images(self.dataset.images if self.dataset else []))
         self._place_versions()
         self.opening = ImageOpening(
             self, self.doc, self.session, self.loader, self.scene, self.view, labels,

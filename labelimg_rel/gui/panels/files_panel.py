@@ -10,6 +10,7 @@ disagree (the frame-ranking model the Predictions dock fills); D/A then step in 
 
 from __future__ import annotations
 
+import bisect
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures import TimeoutError as FutureTimeout
@@ -37,6 +38,7 @@ from PyQt5.QtWidgets import (
 )
 
 from ...dataset import Dataset, FileInfo, Status, init_worker_process, review_batch
+from ...dataset_listing import natural_key
 from ...dataset_workers import worker_initargs
 from ...model import LabelSet
 from ...predictions_rank import FrameRanking
@@ -120,6 +122,7 @@ class FileListModel(QAbstractListModel):
         self.infos: dict[str, FileInfo] = {}
         self.unmatched: set[str] = set()
         self._row: dict[str, int] = {}
+        self._scan_names: list[str] = []
         self._scanned = 0
         self._reviewed = 0
         self._fresh: set[str] = set()
@@ -133,6 +136,7 @@ class FileListModel(QAbstractListModel):
         self.beginResetModel()
         self.dataset = dataset
         self.names = list(dataset.images) if dataset else []
+        self._scan_names = list(self.names)  # the rows the scan reads, by its row numbers
         self._row = {n: i for i, n in enumerate(self.names)}
         self.infos = {}
         self.unmatched = set()
@@ -143,7 +147,8 @@ class FileListModel(QAbstractListModel):
         if dataset is not None and self.names:
             self._thread = QThread()
             self._generation += 1
-            self._worker = _StatusWorker(dataset, self.names, self.labels, self._generation)
+            self._worker = _StatusWorker(dataset, self._scan_names, self.labels,
+                                         self._generation)
             self._worker.moveToThread(self._thread)
             self._worker.batch.connect(self._batch)
             self._thread.started.connect(self._worker.run)
@@ -169,17 +174,38 @@ class FileListModel(QAbstractListModel):
     def _batch(self, generation: int, start: int, infos: list[FileInfo], full: bool) -> None:
         if generation != self._generation:
             return  # a late batch from the folder that was open before
-        for name, info in zip(self.names[start:start + len(infos)], infos, strict=True):
+        names = self._scan_names[start:start + len(infos)]
+        for name, info in zip(names, infos, strict=True):
             if name not in self._fresh:
                 self._put(name, info)
         if full:
             self._reviewed += len(infos)
         else:
             self._scanned += len(infos)
-        self.dataChanged.emit(self.index(start), self.index(start + len(infos) - 1))
+        if names:  # rows added since the scan began moved some of these down
+            rows = [self._row[n] for n in (names[0], names[-1])]
+            self.dataChanged.emit(self.index(min(rows)), self.index(max(rows)))
         self.progress_changed.emit()
         if not full and self.scan_complete():
             self.scan_finished.emit()
+
+    def add_names(self, names: list[str], infos: list[FileInfo]) -> None:
+        """Images that appeared in the folder (``names`` in the folder's order, each with its
+        info, read now): inserted as rows where that order puts them, so the current row, the
+        selection and the filter stay as they were."""
+        for name, info in zip(names, infos, strict=True):
+            if name in self._row:
+                continue
+            row = bisect.bisect_right(self.names, natural_key(name), key=natural_key)
+            self.beginInsertRows(QModelIndex(), row, row)
+            self.names.insert(row, name)
+            self._put(name, info)
+            self._fresh.add(name)
+            self._scanned += 1  # read now: the scan of the folder as opened does not count it
+            self._reviewed += 1
+            self.endInsertRows()
+        self._row = {n: i for i, n in enumerate(self.names)}
+        self.progress_changed.emit()
 
     def finish_scan(self) -> None:
         """Wait until every file is fully read and reviewed (tests and benchmarks)."""
