@@ -22,6 +22,7 @@ from PyQt5.QtWidgets import (
     QFileDialog,
     QFormLayout,
     QHBoxLayout,
+    QLabel,
     QLineEdit,
     QMessageBox,
     QProgressDialog,
@@ -90,6 +91,21 @@ class ExportDialog(QDialog):
         self.test_fraction.setRange(0.0, 1.0)
         self.test_fraction.setSingleStep(0.05)
         self.test_fraction.setValue(DEFAULT_TEST_FRACTION)  # as the command line
+        # Each option says what it does (as its command-line twin's --help), and the split
+        # is offered only with the h5 it splits: it was live with nothing to apply to.
+        self.only_verified.setToolTip("Export only images marked verified (Space)")
+        self.include_unlabelled.setToolTip("Also export images without an annotation file, "
+                                           "with no objects")
+        self.sgg.setToolTip("Also write VG-SGG-with-attri.h5 and VG-SGG-dicts-with-attri.json"
+                            " for Scene-Graph-Benchmark" if self.sgg.isEnabled() else
+                            "Needs the h5py package: pip install 'labelimg-rel[sgg]'")
+        self.test_fraction.setToolTip("Share of the images in the h5 test split; the rest is "
+                                      f"train (default {DEFAULT_TEST_FRACTION:.2f})")
+        self.out.setToolTip("A new or empty folder, or a previous export (replaced whole)")
+        fraction_label = QLabel("Test fraction (h5 split)")
+        for widget in (fraction_label, self.test_fraction):
+            widget.setEnabled(False)
+            self.sgg.toggled.connect(widget.setEnabled)
         buttons = QDialogButtonBox(
             QDialogButtonBox.StandardButtons(QDialogButtonBox.StandardButton.Ok)
             | QDialogButtonBox.StandardButton.Cancel, parent=self)
@@ -100,7 +116,7 @@ class ExportDialog(QDialog):
         form.addRow(self.only_verified)
         form.addRow(self.include_unlabelled)
         form.addRow(self.sgg)
-        form.addRow("Test fraction (h5 split)", self.test_fraction)
+        form.addRow(fraction_label, self.test_fraction)
         form.addRow(buttons)
 
     def out_dir(self) -> str:
