@@ -96,7 +96,9 @@ class CalibrationPanel(QWidget):
         self.action.toggled.connect(self.set_active)
         # Closing the dock ends calibrating: left on, every canvas click went on being taken
         # for an end-effector click with nothing on screen saying so.
-        self.dock.toggleViewAction().toggled.connect(
+        shown_action = self.dock.toggleViewAction()
+        assert shown_action is not None
+        shown_action.toggled.connect(
             lambda shown: self.action.setChecked(False) if not shown and self.active else None)
 
     # The clicks and the fit, as tests and scripts read them.
