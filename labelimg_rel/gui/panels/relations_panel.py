@@ -167,9 +167,9 @@ class RelationsPanel(QWidget):
         self.table.selectionModel().selectionChanged.connect(self._emit_selection)
         self.filter = QComboBox()
         self.filter.addItems([FILTER_ALL, FILTER_SELECTED, FILTER_NONE])
-        # Narrow enough for the dock column at 1366x768 (the canvas keeps the width).
-        self.filter.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
-        self.filter.setMinimumContentsLength(6)
+        # As wide as its longest choice: at 6 characters "Selected box only" showed as
+        # "Selected bo" (the row has the room beside Create predicate at 1366x768).
+        self.filter.setSizeAdjustPolicy(QComboBox.AdjustToContents)
         self.filter.currentTextChanged.connect(self._set_filter)
         self.filter.setToolTip("Which relations the table lists; a selected box switches it to "
                                "that box's relations until nothing is selected")
