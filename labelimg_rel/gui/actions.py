@@ -27,6 +27,7 @@ from .canvas.view import CanvasView
 from .document import AnnotationDocument
 from .editing import EditController
 from .settings import Preferences
+from .shortcuts_help import ShortcutsHelp
 
 
 class _SaveFormats(Protocol):
@@ -169,7 +170,8 @@ class Actions:
     calibrate: QAction | None = None
     load_predictions: QAction | None = None
     carry: QAction | None = None
-    menus: dict[str, QMenu] = field(default_factory=dict)  # "file", "edit", "view"
+    help: ShortcutsHelp | None = None  # Help → Keyboard Shortcuts (F1)
+    menus: dict[str, QMenu] = field(default_factory=dict)  # "file", "edit", "view", "help"
     toolbar: QToolBar | None = None
 
     def menu(self, name: str) -> QMenu:
@@ -260,6 +262,15 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
         for act in entries:
             menu.addSeparator() if act is None else menu.addAction(act)
     acts.carry = carry.action
+    # Help → Keyboard Shortcuts (F1): a newcomer had no list of the keys in the window.
+    bar = window.menuBar()
+    assert bar is not None
+    help_menu = bar.addMenu("&Help")
+    assert help_menu is not None
+    help_menu.setObjectName("help_menu")
+    acts.menus["help"] = help_menu
+    acts.help = ShortcutsHelp(window, acts.menus.values())
+    help_menu.addAction(acts.help.action)
     toolbar = acts.toolbar = window.addToolBar("Tools")
     assert toolbar is not None
     toolbar.setObjectName("tools_toolbar")

@@ -20,7 +20,7 @@ def _menu_actions(menu: QMenu) -> set[QAction]:
 def test_every_command_is_in_a_named_menu(make_window):
     window = make_window()
     acts = window.acts
-    assert set(acts.menus) == {"file", "edit", "view"}
+    assert set(acts.menus) == {"file", "edit", "view", "help"}
     in_menus = set().union(*(_menu_actions(m) for m in acts.menus.values()))
     commands = [getattr(acts, f.name) for f in fields(Actions)
                 if isinstance(getattr(acts, f.name), QAction)]
