@@ -26,9 +26,11 @@ from ..review import FlagCounts
 from .bags import cmd_extract
 from .calibrate import cmd_calibrate
 from .common import (
+    CLASSES_HELP,
     EXIT_BAD_INPUT,
     EXIT_FOUND,
     EXIT_OK,
+    PREDICATES_HELP,
     CliError,
     Parser,
     existing_dir,
@@ -53,10 +55,11 @@ def _gui_parser() -> argparse.ArgumentParser:
                + ", ".join(sorted(COMMANDS)),
     )
     p.add_argument("image_dir", nargs="?", help="folder of images to open")
-    p.add_argument("class_file", nargs="?", help="predefined classes, one per line")
-    p.add_argument("save_dir_pos", nargs="?", metavar="save_dir", help="where annotations go")
-    p.add_argument("--classes", help="predefined classes file (same as CLASS_FILE)")
-    p.add_argument("--predicates", help="predefined predicates file")
+    p.add_argument("class_file", nargs="?", help="predefined classes, one a line (as --classes)")
+    p.add_argument("save_dir_pos", nargs="?", metavar="save_dir",
+                   help="where annotations go (as --save-dir)")
+    p.add_argument("--classes", help=CLASSES_HELP)
+    p.add_argument("--predicates", help=PREDICATES_HELP)
     p.add_argument("--save-dir", help="annotation folder (default: beside each image)")
     p.add_argument("--poses", help="robot pose file or ROS bag to sync with the images")
     p.add_argument("--topic", help="ROS bag: the pose topic (asked for when the bag has several)")

@@ -104,7 +104,8 @@ def cmd_extract(argv: Sequence[str]) -> int:
         p.add_argument("bag", help="ROS 1 .bag, or ROS 2 folder / .db3 / .mcap")
         p.add_argument("--topic", required=True, help="sensor_msgs Image or CompressedImage")
         p.add_argument("-o", "--out", required=True, help="output image folder")
-        p.add_argument("--every", type=int, default=1, help="keep every N-th frame")
+        p.add_argument("--every", type=int, default=1,
+                       help="keep every N-th frame (default %(default)s: all)")
         p.add_argument("--start", help="seconds: an offset from the first frame, or epoch "
                                        "seconds (>= 1e9); frames before are left out")
         p.add_argument("--end", help="seconds, as --start; frames at or after are left out")

@@ -27,12 +27,11 @@ from ..errors import AnnotationFileError
 from ..formats.image_stamps import load_image_stamps
 from ..images import image_size
 from ..pose_track import PoseTrack
-from ..sync import DEFAULT_TOLERANCE_MS, stamps_for_images, sync
+from ..sync import DEFAULT_TOLERANCE_MS, MAX_GAP_PERIODS, stamps_for_images, sync
 from .common import (
     EXIT_BAD_INPUT,
     EXIT_FOUND,
     EXIT_OK,
-    MAX_GAP_HELP,
     CliError,
     Parser,
     add_pose_source_options,
@@ -96,10 +95,14 @@ def _parser() -> Parser:
                    help="largest gap to the nearest pose, used with --nearest and where no "
                         "two poses around the image are within --max-gap-ms (default "
                         "%(default)g)")
-    p.add_argument("--offset-ms", type=float, default=0.0, help="added to every image time")
+    p.add_argument("--offset-ms", type=float, default=0.0,
+                   help="added to every image time (default 0)")
     p.add_argument("--nearest", action="store_true",
-                   help="take the nearest pose instead of interpolating (the default here)")
-    p.add_argument("--max-gap-ms", type=float, help=MAX_GAP_HELP)
+                   help="take the nearest pose (default: blend the two poses around the "
+                        "image time)")
+    p.add_argument("--max-gap-ms", type=float,
+                   help="blending bridges pose gaps up to this (default "
+                        f"{MAX_GAP_PERIODS:g} times the track's median pose period)")
     p.add_argument("--record-time", action="store_true",
                    help="use the bag record time instead of the header stamp")
     p.add_argument("--threshold-px", type=float,

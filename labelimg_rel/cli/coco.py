@@ -44,7 +44,8 @@ def add_export_coco(sub: argparse._SubParsersAction) -> None:  # type: ignore[ty
     c.add_argument("-o", "--out", required=True, help="the .json file to write")
     c.add_argument("--save-dir", help="annotation folder (default: beside the images)")
     c.add_argument("--format", choices=SAVE_FORMATS, default="voc", type=canonical_format,
-                   help="the folder's save format (which file wins when an image has both)")
+                   help="the folder's save format (which file wins when an image has both; "
+                        "default %(default)s)")
     c.add_argument("--only-verified", action="store_true", help="export verified images only")
     c.add_argument("--include-unlabelled", action="store_true",
                    help="also list images without an annotation file (no boxes)")
@@ -53,7 +54,8 @@ def add_export_coco(sub: argparse._SubParsersAction) -> None:  # type: ignore[ty
     add_pose_source_options(c)
     add_sync_options(c)
     c.add_argument("--classes", help="category order file (default: the predefined classes)")
-    c.add_argument("--predicates", help="predicate order file")
+    c.add_argument("--predicates",
+                   help="predicate order file (default: the packaged predefined_predicates.txt)")
     c.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
     c.set_defaults(coco=True)
 

@@ -67,6 +67,13 @@ def add_pose_source_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--relative-to", help="ROS bag tf: the reference frame (default: tf root)")
 
 
+# What a label option uses when no file is named: the files packaged with labelimg-rel.
+CLASSES_HELP = "predefined classes, one a line (default: the packaged predefined_classes.txt)"
+PREDICATES_HELP = ("predefined predicates, one a line (default: the packaged "
+                   "predefined_predicates.txt)")
+INVERSES_HELP = ("inverse predicate pairs file ('a | b' per line; default: the packaged pairs, "
+                 "none with --predicates)")
+
 INTERPOLATE_HELP = ("blend the two poses around the image time when they are at most "
                     "--max-gap-ms apart (else: the nearest pose within the tolerance)")
 MAX_GAP_HELP = (f"--interpolate bridges pose gaps up to this (default {MAX_GAP_PERIODS:g} "

@@ -114,8 +114,10 @@ def cmd_eval(argv: Sequence[str]) -> int:
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.add_argument("--per-image", action="store_true", help="list frames, worst first")
     p.add_argument("--sgb-min-size", type=int, default=600,
-                   help="SGB's INPUT.MIN_SIZE_TEST (its boxes are in that resized image)")
-    p.add_argument("--sgb-max-size", type=int, default=1000, help="SGB's INPUT.MAX_SIZE_TEST")
+                   help="SGB's INPUT.MIN_SIZE_TEST (its boxes are in that resized image; "
+                        "default %(default)s)")
+    p.add_argument("--sgb-max-size", type=int, default=1000,
+                   help="SGB's INPUT.MAX_SIZE_TEST (default %(default)s)")
     add_effector_options(p)
     a = p.parse_args(argv)
     if not 0 < a.iou <= 1:

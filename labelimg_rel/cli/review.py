@@ -20,8 +20,11 @@ from ..relations_lost import find_relations_lost
 from ..review import Issue, label_set_notes, review
 from ..spatial import suggestion_note
 from .common import (
+    CLASSES_HELP,
     EXIT_FOUND,
     EXIT_OK,
+    INVERSES_HELP,
+    PREDICATES_HELP,
     CliError,
     Parser,
     add_pose_source_options,
@@ -37,9 +40,9 @@ def dataset_parser(prog: str, description: str) -> Parser:
     p = Parser(prog=prog, description=description)
     p.add_argument("image_dir", help="folder of images (annotations beside them or --save-dir)")
     p.add_argument("--save-dir", help="annotation folder (default: beside the images)")
-    p.add_argument("--classes", help="predefined classes file")
-    p.add_argument("--predicates", help="predefined predicates file")
-    p.add_argument("--inverses", help="inverse predicate pairs file ('a | b' per line)")
+    p.add_argument("--classes", help=CLASSES_HELP)
+    p.add_argument("--predicates", help=PREDICATES_HELP)
+    p.add_argument("--inverses", help=INVERSES_HELP)
     return p
 
 

@@ -75,7 +75,7 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("--save-dir", help="annotation folder (default: beside the images)")
     v.add_argument("--format", choices=SAVE_FORMATS, default="voc", type=canonical_format,
                    help="the folder's save format: which file is read when an image has both "
-                        "an .xml and a .json (as the window reads it)")
+                        "an .xml and a .json (as the window reads it; default %(default)s)")
     v.add_argument("--only-verified", action="store_true",
                    help="export only images marked verified (Space in the window)")
     v.add_argument("--include-unlabelled", action="store_true",
@@ -95,7 +95,8 @@ def cmd_export(argv: Sequence[str]) -> int:
     v.add_argument("--camera", help="camera.json or camera_info + transform: writes each "
                                     "robot position's pixel as robot_pixel")
     v.add_argument("--classes", help="class order file (default: the predefined classes)")
-    v.add_argument("--predicates", help="predicate order file")
+    v.add_argument("--predicates",
+                   help="predicate order file (default: the packaged predefined_predicates.txt)")
     v.add_argument("--overwrite", action="store_true",
                    help="write the export files into a folder that holds other files (only "
                         "the export's own files are replaced; nothing is deleted)")
