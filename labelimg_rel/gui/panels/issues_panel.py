@@ -12,6 +12,13 @@ from PyQt5.QtWidgets import QLabel, QListWidget, QListWidgetItem, QPushButton, Q
 from ...review import Issue
 
 
+def kind_words(kind: str) -> str:
+    """An issue's kind as the dock says it: "Inverse conflict", not "inverse_conflict" (the
+    code ``check --json`` prints; a newcomer read it as an error of the program)."""
+    words = kind.replace("_", " ").strip()
+    return words[:1].upper() + words[1:]
+
+
 class IssuesPanel(QWidget):
     issue_selected = pyqtSignal(list, list)  # relation ids, box ids
     fix_requested = pyqtSignal(str)  # the kind of a file issue whose fix was asked for
@@ -58,8 +65,9 @@ class IssuesPanel(QWidget):
         self.list.blockSignals(True)
         self.list.clear()
         for issue in self.issues:
-            item = QListWidgetItem(f"⚠ {issue.kind}: {issue.message}")
+            item = QListWidgetItem(f"⚠ {kind_words(issue.kind)}: {issue.message}")
             item.setData(Qt.ItemDataRole.UserRole, issue.kind)
+            item.setToolTip(f"{issue.message}\n(kind '{issue.kind}', as check --json names it)")
             self.list.addItem(item)
         self.list.blockSignals(False)
         n = len(self.issues)
