@@ -15,6 +15,6 @@ def test_issues_dock_speaks_in_words(make_window, demo_data):
     texts = [row.text() for row in rows]
     assert any(t.startswith("⚠ Inverse conflict: ") for t in texts), texts
     assert not any("_" in t.split(":")[0] for t in texts), texts
-    for row, issue in zip(rows, panel.issues):
+    for row, issue in zip(rows, panel.issues, strict=True):
         assert row.data(Qt.UserRole) == issue.kind
         assert f"'{issue.kind}'" in row.toolTip()
