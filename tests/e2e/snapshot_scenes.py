@@ -180,3 +180,64 @@ def panned(s: Scenes):
     settle(window)
     pan(window, QPoint(SIZE[0] // 2, SIZE[1] // 2), QPoint(-30, -20))
     return window
+
+
+@scene("suggestions_pending")
+def suggestions_pending(s: Scenes):
+    """G on a frame with boxes and no relations: every suggested arrow dashed, pending."""
+    demo = s.demo()
+    window = s.window(demo["images"], demo["labels"])
+    bare = next(name for name in window.dataset.images
+                if window.dataset.annotation_path(name)
+                and not window.dataset.info(name).relations)
+    window.open_image(bare)
+    settle(window)
+    key(window, Qt.Key_G)
+    assert window.suggestions
+    return window
+
+
+@scene("relation_selected")
+def relation_selected(s: Scenes):
+    """A relation picked in the Predicates table: its arrow and plate stand out."""
+    demo = s.demo()
+    window = s.window(demo["images"], demo["labels"])
+    rid = sorted(window.doc.ann.relations)[0]
+    window.selection_views.relations_picked([rid])
+    assert window.scene.selected_relation_ids() == [rid]
+    return window
+
+
+@scene("box_being_drawn")
+def box_being_drawn(s: Scenes):
+    """W, then the drag under way: the rubber band follows the mouse, nothing made yet."""
+    from PyQt5.QtCore import QEvent
+    from PyQt5.QtGui import QMouseEvent
+
+    demo = s.demo()
+    window = s.window(demo["images"], demo["labels"])
+    key(window, Qt.Key_W)
+    viewport = window.view.viewport()
+    start, end = QPoint(330, 190), QPoint(520, 310)  # clear of the info box
+    QTest.mousePress(viewport, Qt.LeftButton, Qt.NoModifier, start)
+    for i in range(1, 7):
+        p = start + (end - start) * i / 6
+        QApplication.sendEvent(viewport, QMouseEvent(QEvent.MouseMove, QPointF(p), Qt.LeftButton,
+                                                     Qt.LeftButton, Qt.NoModifier))
+    boxes = len(window.doc.ann.boxes)
+    settle(window)
+    assert len(window.doc.ann.boxes) == boxes  # the box comes on release
+    return window
+
+
+@scene("calibration_click")
+def calibration_click(s: Scenes):
+    """Calibrating: the end-effector click's marker on the frame, beside the projection."""
+    demo = s.demo()
+    window = s.window(demo["images"], demo["labels"])
+    window.load_poses(demo["poses"])
+    window.acts.calibrate.trigger()
+    click(window, 300, 90)
+    assert list(window.calibration.clicks) == [window.current]
+    QTest.mouseMove(window.view.viewport(), QPoint(2, SIZE[1] - 2))  # off the marker
+    return window
