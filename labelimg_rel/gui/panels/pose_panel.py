@@ -27,7 +27,7 @@ from ...formats.rosbag_io import ReadCancelled
 from ...model import RobotPosition
 from ...pose_session import PoseSession
 from ...pose_track import PoseTrack
-from ...sync import DEFAULT_TOLERANCE_MS, SyncResult
+from ...sync import DEFAULT_TOLERANCE_MS, MAX_GAP_PERIODS, SyncResult
 from .bag_picker import ask_bag_pick
 
 
@@ -53,6 +53,14 @@ class PosePanel(QWidget):
         self.offset.setRange(-1e7, 1e7)
         self.offset.setSuffix(" ms")
         self.interpolate = QCheckBox("Interpolate between poses")
+        # What each sync option does, as the commands' --help says it (one rule for both).
+        self.tolerance.setToolTip("Largest image-to-pose time gap for the nearest pose; an "
+                                  "image with no pose that near is unmatched (--tolerance-ms)")
+        self.offset.setToolTip("Clock offset added to every image time before matching "
+                               "(--offset-ms)")
+        self.interpolate.setToolTip("Blend the two poses around the image time when they are "
+                                    f"at most {MAX_GAP_PERIODS:g} median pose periods apart, else "
+                                    "take the nearest pose within the tolerance (--interpolate)")
         # Seven rows: the dock shares its tab area with the file list at 1366x768, and its last
         # row (interpolation) must be on screen without scrolling.
         form = QFormLayout(self)

@@ -146,6 +146,8 @@ class RelationsPanel(QWidget):
         self.predicate_buttons: list[QPushButton] = []
         self.create_button = QPushButton("Create predicate (R)")
         self.create_button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.create_button.setToolTip("Relate the picked subject and object: asks for the "
+                                      "predicate (R)")
         self.create_button.clicked.connect(self.create_clicked)
         self.model = RelationTableModel(doc)
         self.table = TableView()
@@ -178,6 +180,8 @@ class RelationsPanel(QWidget):
         reverse.clicked.connect(self.reverse_clicked)
         delete = QPushButton("Delete")
         delete.clicked.connect(self.delete_clicked)
+        reverse.setToolTip("Swap subject and object of the selected relations (Ctrl+R)")
+        delete.setToolTip("Delete the selected relations (Del)")
         for b in (reverse, delete):
             b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.filter.setFocusPolicy(Qt.FocusPolicy.NoFocus)
