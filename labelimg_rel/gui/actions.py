@@ -234,6 +234,11 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
             lambda on: w.session.set_save_format("reference" if on else "voc"),
             checkable=True),
     )
+    history = history_dock.toggleViewAction()
+    assert history is not None
+    # "History" beside "File Versions…" read as the file's history: this one is the undo list.
+    history.setText("Undo &History")
+    history.setToolTip("The open image's undo steps; click one to go back to it")
     acts.autosave.setChecked(w.prefs.autosave)
     acts.inverse.setChecked(w.prefs.flag("inverse_completion", True))
     acts.geometry.setChecked(w.review_options.geometry)
@@ -246,7 +251,7 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
         ("edit", "&Edit"): [acts.undo, acts.redo, None, acts.draw, acts.relabel,
                             acts.duplicate, acts.delete, None, acts.relate, acts.reverse,
                             acts.suggest, acts.inverse, None, acts.next_issue, acts.geometry,
-                            None, acts.overwrite, history_dock.toggleViewAction(),
+                            None, acts.overwrite, history,
                             carry.action],
         ("view", "&View"): [acts.zoom_in, acts.zoom_out, acts.fit, acts.fit_width, None,
                             acts.focus, acts.matrix, acts.stats, None,
