@@ -277,6 +277,8 @@ class MainWindow(QMainWindow):
         self.doc.views_reset.connect(self._after_edit)  # and the docks', after its frame
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
         self.doc.verified_changed.connect(lambda _v: self._update_overlay())
+        self.doc.verified_changed.connect(  # the file list's row and its verified count
+            lambda _v: self.flow.update_file_counts(self.issues_panel.review_issues))
         self.doc.read_only_changed.connect(lambda _v: self._update_overlay())
         self.editor.message.connect(lambda text: self.status.message(text, 5000))
         self.editor.labels_changed.connect(

@@ -116,7 +116,8 @@ class CanvasFlow(QObject):
 
     # ---- file list counts follow edits ----------------------------------------------------
     def update_file_counts(self, issues: list[Issue]) -> None:
-        """The open image's row in the file list shows its current counts and issues."""
+        """The open image's row in the file list shows its current counts, issues and verified
+        mark (the row said "labelled" after Space until the save, "verified" after its undo)."""
         name, ann = self.doc.name or None, self.doc.ann
         if name is None or ann is None:
             return
@@ -130,6 +131,8 @@ class CanvasFlow(QObject):
                                   flagged=flagged, issues=len(issues))
         if old.status == Status.NONE and not ann.is_empty():
             new.status = Status.ANNOTATED
+        if new.status in (Status.ANNOTATED, Status.VERIFIED):  # Space, its undo: as on screen
+            new.status = Status.VERIFIED if ann.verified else Status.ANNOTATED
         if new != old or name not in model.infos:
             model.set_info(name, new)
 
