@@ -136,7 +136,8 @@ class DockColumn(QObject):
 
     def whole_titles(self) -> None:
         """Qt makes the dock tab bars as docks move: set them up again (direct children only)."""
-        for bar in self.host.findChildren(QTabBar, options=Qt.FindChildOption.FindDirectChildrenOnly):
+        direct = Qt.FindChildOption.FindDirectChildrenOnly
+        for bar in self.host.findChildren(QTabBar, options=direct):
             bar.setElideMode(Qt.TextElideMode.ElideNone)
             bar.setUsesScrollButtons(True)
 
