@@ -102,7 +102,7 @@ class ShortcutsHelp(QObject):
 
     def __init__(self, window: QWidget, menus: Iterable[QMenu]) -> None:
         super().__init__(window)
-        self.window, self.menus = window, list(menus)
+        self.host, self.menus = window, list(menus)
         self.dialog: ShortcutsDialog | None = None
         self.action = QAction("&Keyboard Shortcuts…", window)
         self.action.setShortcut(QKeySequence("F1"))
@@ -115,7 +115,7 @@ class ShortcutsHelp(QObject):
             self.dialog.raise_()
             self.dialog.activateWindow()
             return
-        self.dialog = ShortcutsDialog(self.window, self.menus)
+        self.dialog = ShortcutsDialog(self.host, self.menus)
         self.dialog.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
         self.dialog.destroyed.connect(lambda _obj=None: self._forget())
         self.dialog.show()
