@@ -4,9 +4,9 @@ Found by trying the window as a new user would: a click on a dock's button used 
 keyboard focus into a text field, so the next D or W was typed into the file filter. Here the
 docks' buttons never take focus, a panel that was used by mouse hands the focus back to the
 canvas (except the file list, where typing finds a file: Enter or Esc hand it back), text fields
-give it back on Enter or Esc (the filter's clear button too), and stale status messages are
-replaced as soon as what they describe is over. Also: the file list's counts follow edits
-before any save.
+and spin boxes give it back on Enter or Esc (the filter's clear button too), and stale status
+messages are replaced as soon as what they describe is over. Also: the file list's counts follow
+edits before any save.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from PyQt5.QtCore import QEvent, QObject, QRect, Qt, QTimer
 from PyQt5.QtGui import QKeyEvent
 from PyQt5.QtWidgets import (
     QAbstractButton,
+    QAbstractSpinBox,
     QAction,
     QComboBox,
     QLabel,
@@ -60,7 +61,9 @@ class CanvasFlow(QObject):
                 if isinstance(child, (QAbstractButton, QComboBox)) and \
                         not (isinstance(child, QComboBox) and child.isEditable()):
                     child.setFocusPolicy(Qt.FocusPolicy.NoFocus)  # a click must not steal keys
-                elif isinstance(child, QLineEdit):
+                elif isinstance(child, (QLineEdit, QAbstractSpinBox)):
+                    # A spin box (the pose dock's Tolerance) keeps Enter to itself: filtered on
+                    # the box, not its inner field, or D and A stayed in it after Enter.
                     child.setFocusPolicy(Qt.FocusPolicy.ClickFocus)  # never reached by hand-over
                     child.installEventFilter(self)
                     for act in child.findChildren(QAction, "_q_qlineeditclearaction"):
@@ -102,7 +105,7 @@ class CanvasFlow(QObject):
                 self.view.setFocus(Qt.FocusReason.OtherFocusReason)
                 return True
             return False
-        if isinstance(obj, QLineEdit):
+        if isinstance(obj, (QLineEdit, QAbstractSpinBox)):
             if event.key() in (Qt.Key.Key_Escape, Qt.Key.Key_Return, Qt.Key.Key_Enter):
                 self.view.setFocus(Qt.FocusReason.OtherFocusReason)
                 return event.key() == Qt.Key.Key_Escape
