@@ -293,6 +293,7 @@ class FilesPanel(QWidget):
         self.filter.setPlaceholderText("Filter file names")
         self.filter.setClearButtonEnabled(True)
         self.filter.textChanged.connect(self.proxy.setFilterFixedString)
+        self.filter.textChanged.connect(lambda _text: self._show_progress())
         self.view = QListView()
         self.view.setModel(self.proxy)
         self.view.setUniformItemSizes(True)
@@ -309,10 +310,17 @@ class FilesPanel(QWidget):
         layout.addLayout(top)
         layout.addWidget(self.view, 1)
         layout.addWidget(self.progress)
-        self.model.progress_changed.connect(
-            lambda: self.progress.setText(self.model.progress_text()))
+        self.model.progress_changed.connect(self._show_progress)
         if ranking is not None:
             ranking.observers.append(self._ranking_changed)
+
+    def _show_progress(self) -> None:
+        """The counts line; while the filter hides rows it says how many it shows (the line
+        counted the whole folder under a 4-row list, and D/A stop at the filter's ends)."""
+        text = self.model.progress_text()
+        if self.filter.text():
+            text += f" · filter shows {self.proxy.rowCount()}"
+        self.progress.setText(text)
 
     def _ranking_changed(self) -> None:
         """The ranking changed: counts in the rows, the Order box and the sort follow it."""
