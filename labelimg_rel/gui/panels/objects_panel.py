@@ -1,10 +1,11 @@
 """The objects dock: the image's boxes with ids and checkboxes that show or hide them (the
-choice lives in the window's BoxVisibility, which the canvas follows too)."""
+choice lives in the window's BoxVisibility, which the canvas follows too). A line above the list
+counts them and says what the checkboxes do: the dock had no count and no word on its ticks."""
 
 from __future__ import annotations
 
 from PyQt5.QtCore import Qt, pyqtSignal
-from PyQt5.QtWidgets import QListWidget, QListWidgetItem, QVBoxLayout, QWidget
+from PyQt5.QtWidgets import QLabel, QListWidget, QListWidgetItem, QVBoxLayout, QWidget
 
 from ...view_state import BoxVisibility
 from ..document import AnnotationDocument
@@ -19,7 +20,12 @@ class ObjectsPanel(QWidget):
         self.doc = doc
         self.visibility = visibility if visibility is not None else BoxVisibility()
         self.list = QListWidget()
+        self.summary = QLabel("No image open")
+        self.summary.setWordWrap(True)
+        self.summary.setToolTip("A click selects the box on the canvas; untick to hide it there "
+                                "(for this image, not saved)")
         layout = QVBoxLayout(self)
+        layout.addWidget(self.summary)
         layout.addWidget(self.list)
         self.list.itemChanged.connect(self._item_changed)
         self.list.itemClicked.connect(
@@ -39,10 +45,23 @@ class ObjectsPanel(QWidget):
                 item.setCheckState(Qt.CheckState.Checked if self.visibility.is_visible(bid)
                                    else Qt.CheckState.Unchecked)
         self.list.blockSignals(False)
+        self._summarise()
+
+    def _summarise(self) -> None:
+        ann = self.doc.ann
+        if ann is None:
+            self.summary.setText("No image open")
+            return
+        n = len(ann.boxes)
+        hidden = sum(1 for bid in ann.boxes if not self.visibility.is_visible(bid))
+        text = f"{n} box{'es' if n != 1 else ''}"
+        text += f", {hidden} hidden" if hidden else (" · untick to hide one" if n else "")
+        self.summary.setText(text)
 
     def refresh(self, *_args: object) -> None:
         if self.doc.ann is None:
             self.list.clear()
+            self._summarise()
             return
         self.list.blockSignals(True)
         self.list.clear()
@@ -55,6 +74,7 @@ class ObjectsPanel(QWidget):
                                else Qt.CheckState.Unchecked)
             self.list.addItem(item)
         self.list.blockSignals(False)
+        self._summarise()
 
     def _item_changed(self, item: QListWidgetItem) -> None:
         bid = item.data(Qt.ItemDataRole.UserRole)
