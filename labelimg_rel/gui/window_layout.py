@@ -16,6 +16,7 @@ from PyQt5 import sip
 from PyQt5.QtCore import QEvent, QObject, QRect, QSize, Qt
 from PyQt5.QtGui import QIcon, QResizeEvent
 from PyQt5.QtWidgets import (
+    QAbstractItemView,
     QAction,
     QApplication,
     QDockWidget,
@@ -23,6 +24,7 @@ from PyQt5.QtWidgets import (
     QLabel,
     QMainWindow,
     QScrollArea,
+    QSizePolicy,
     QStatusBar,
     QStyle,
     QTabBar,
@@ -60,8 +62,20 @@ def standard_icon(pixmap: QStyle.StandardPixmap) -> QIcon:
     return style.standardIcon(pixmap) if style is not None else QIcon()
 
 
+LIST_MIN_ROWS = 3  # a list in a scrolled panel keeps this many rows before the panel scrolls
+
+
 def scrolled(widget: QWidget) -> QScrollArea:
-    """A tall panel in a scroll area, so its tab does not squeeze the predicate panel."""
+    """A tall panel in a scroll area, so its tab does not squeeze the predicate panel. Its lists
+    give up their preferred height (down to LIST_MIN_ROWS rows) before the panel scrolls: a
+    scroll area lays a panel with wrapped text out at its preferred height, so the lists kept
+    theirs and pushed the buttons below them (Save camera.json, Restore) out of sight."""
+    for view in widget.findChildren(QAbstractItemView):  # the panel's own, built by now
+        policy = view.sizePolicy()
+        policy.setVerticalPolicy(QSizePolicy.Policy.Ignored)
+        view.setSizePolicy(policy)
+        rows = LIST_MIN_ROWS * view.fontMetrics().height() + 2 * view.frameWidth() + 6
+        view.setMinimumHeight(max(view.minimumHeight(), rows))
     area = QScrollArea()
     area.setWidget(widget)
     area.setWidgetResizable(True)

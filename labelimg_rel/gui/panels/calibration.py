@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 
+from PyQt5 import sip
 from PyQt5.QtCore import QEvent, QObject, Qt
 from PyQt5.QtGui import QMouseEvent
 from PyQt5.QtWidgets import (
@@ -98,8 +99,7 @@ class CalibrationPanel(QWidget):
         # for an end-effector click with nothing on screen saying so.
         shown_action = self.dock.toggleViewAction()
         assert shown_action is not None
-        shown_action.toggled.connect(
-            lambda shown: self.action.setChecked(False) if not shown and self.active else None)
+        shown_action.toggled.connect(self._dock_shown)
 
     # The clicks and the fit, as tests and scripts read them.
     @property
@@ -126,6 +126,13 @@ class CalibrationPanel(QWidget):
         else:
             viewport.removeEventFilter(self)
             viewport.unsetCursor()
+
+    def _dock_shown(self, shown: bool) -> None:
+        """The user closed the dock: calibrating ends (not as the window is torn down)."""
+        host = self.dock.window()
+        if not shown and self.active and not sip.isdeleted(self.click_marker) \
+                and host is not None and host.isVisible():
+            self.action.setChecked(False)
 
     # ---- clicking -------------------------------------------------------------------------
     def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
