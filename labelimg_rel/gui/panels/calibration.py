@@ -98,7 +98,7 @@ class CalibrationPanel(QWidget):
         # Closing the dock ends calibrating: left on, every canvas click went on being taken
         # for an end-effector click with nothing on screen saying so.
         shown_action = self.dock.toggleViewAction()
-        assert shown_action is not None
+        assert shown_action is not None  # Qt makes it with the dock
         shown_action.toggled.connect(self._dock_shown)
 
     # The clicks and the fit, as tests and scripts read them.
