@@ -13,6 +13,7 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 
+from .. import __version__
 from ..atomic import sweep_folders
 from ..dataset import load_annotation, natural_key
 from ..dataset_saving import write_annotation
@@ -54,6 +55,7 @@ def _gui_parser() -> argparse.ArgumentParser:
         epilog="subcommands (labelimg-rel COMMAND --help for each): "
                + ", ".join(sorted(COMMANDS)),
     )
+    p.add_argument("--version", action="version", version=f"labelimg-rel {__version__}")
     p.add_argument("image_dir", nargs="?", help="folder of images to open")
     p.add_argument("class_file", nargs="?", help="predefined classes, one a line (as --classes)")
     p.add_argument("save_dir_pos", nargs="?", metavar="save_dir",
@@ -306,6 +308,18 @@ def _refuse_unknown_command(args: Sequence[str]) -> None:
                    " (or an image folder to open in the window)")
 
 
+def _help(args: Sequence[str]) -> int:
+    """``labelimg-rel help [COMMAND ...]``: the same text as ``--help`` (it said "unknown
+    command 'help'")."""
+    if args and args[0] in COMMANDS:
+        return COMMANDS[args[0]]([*args[1:], "--help"])
+    if args:
+        _refuse_unknown_command(args[:1])
+        raise CliError(f"help: {args[0]} is no command (labelimg-rel --help lists them)")
+    _gui_parser().print_help()
+    return EXIT_OK
+
+
 def _silence_stdout() -> None:
     """Point stdout at /dev/null so the interpreter's final flush into the closed pipe does not
     print 'Exception ignored … BrokenPipeError' (the recipe of Python's signal docs)."""
@@ -322,6 +336,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args and args[0] in COMMANDS:
             return COMMANDS[args[0]](args[1:])
+        if args and args[0] == "help":  # what a newcomer types: `help`, `help export`
+            return _help(args[1:])
         _refuse_unknown_command(args)
         return _run_gui(args)
     except CliError as exc:
