@@ -86,6 +86,9 @@ class RelationTableModel(QAbstractTableModel):
             return f"{box.label} #{box.id}"
         if role == Qt.ItemDataRole.ToolTipRole and rel.flag:
             return rel.flag
+        if role == Qt.ItemDataRole.ToolTipRole and col in (1, 3):  # the name in full
+            box = ann.boxes[rel.subject_id if col == 1 else rel.object_id]
+            return f"{box.label} #{box.id}"
         if role == Qt.ItemDataRole.BackgroundRole and rel.flag:
             return QColor(255, 225, 170)
         if role == Qt.ItemDataRole.BackgroundRole and len(self.focus_boxes) == 1:
@@ -156,6 +159,10 @@ class RelationsPanel(QWidget):
         self.table.setEditTriggers(QAbstractItemView.DoubleClicked
                                    | QAbstractItemView.EditKeyPressed)
         self.table.setItemDelegateForColumn(2, PredicateDelegate(predicates, self.table))
+        # A narrow column keeps a box's id: "orange c…ner #2", not "orange …" (the text wrapped
+        # and its id went to a hidden second line; two orange containers looked the same).
+        self.table.setWordWrap(False)
+        self.table.setTextElideMode(Qt.TextElideMode.ElideMiddle)
         self.table.verticalHeader().hide()
         # Rows as tall as their text: more relations in sight in a 768 px screen's dock.
         self.table.verticalHeader().setDefaultSectionSize(self.table.fontMetrics().height() + 8)
