@@ -248,7 +248,7 @@ class _Writers:
 
     def __init__(self) -> None:
         self._pool = ThreadPoolExecutor(WRITERS, thread_name_prefix="extract")
-        self._pending: deque[Future[None]] = deque()
+        self._pending: deque[Future[int]] = deque()
 
     def write(self, path: str, data: bytes) -> None:
         while len(self._pending) >= 2 * WRITERS:
