@@ -27,6 +27,7 @@ from .canvas.view import CanvasView
 from .document import AnnotationDocument
 from .editing import EditController
 from .settings import Preferences
+from .shortcuts_help import ShortcutsHelp
 
 
 class _SaveFormats(Protocol):
@@ -169,7 +170,8 @@ class Actions:
     calibrate: QAction | None = None
     load_predictions: QAction | None = None
     carry: QAction | None = None
-    menus: dict[str, QMenu] = field(default_factory=dict)  # "file", "edit", "view"
+    help: ShortcutsHelp | None = None  # Help → Keyboard Shortcuts (F1)
+    menus: dict[str, QMenu] = field(default_factory=dict)  # "file", "edit", "view", "help"
     toolbar: QToolBar | None = None
 
     def menu(self, name: str) -> QMenu:
@@ -232,6 +234,11 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
             lambda on: w.session.set_save_format("reference" if on else "voc"),
             checkable=True),
     )
+    history = history_dock.toggleViewAction()
+    assert history is not None
+    # "History" beside "File Versions…" read as the file's history: this one is the undo list.
+    history.setText("Undo &History")
+    history.setToolTip("The open image's undo steps; click one to go back to it")
     acts.autosave.setChecked(w.prefs.autosave)
     acts.inverse.setChecked(w.prefs.flag("inverse_completion", True))
     acts.geometry.setChecked(w.review_options.geometry)
@@ -244,7 +251,7 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
         ("edit", "&Edit"): [acts.undo, acts.redo, None, acts.draw, acts.relabel,
                             acts.duplicate, acts.delete, None, acts.relate, acts.reverse,
                             acts.suggest, acts.inverse, None, acts.next_issue, acts.geometry,
-                            None, acts.overwrite, history_dock.toggleViewAction(),
+                            None, acts.overwrite, history,
                             carry.action],
         ("view", "&View"): [acts.zoom_in, acts.zoom_out, acts.fit, acts.fit_width, None,
                             acts.focus, acts.matrix, acts.stats, None,
@@ -260,6 +267,15 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
         for act in entries:
             menu.addSeparator() if act is None else menu.addAction(act)
     acts.carry = carry.action
+    # Help → Keyboard Shortcuts (F1): a newcomer had no list of the keys in the window.
+    bar = window.menuBar()
+    assert bar is not None
+    help_menu = bar.addMenu("&Help")
+    assert help_menu is not None
+    help_menu.setObjectName("help_menu")
+    acts.menus["help"] = help_menu
+    acts.help = ShortcutsHelp(window, acts.menus.values())
+    help_menu.addAction(acts.help.action)
     toolbar = acts.toolbar = window.addToolBar("Tools")
     assert toolbar is not None
     toolbar.setObjectName("tools_toolbar")

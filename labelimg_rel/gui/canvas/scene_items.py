@@ -79,11 +79,10 @@ class SceneItems:
 
     def rebuild(self) -> None:
         """Show the document's image anew: the items on the canvas become spares, re-pointed
-        at the new boxes and relations as they are made (_on_box_changed, _ensure_arrow)."""
+        at the new boxes and relations as they are made (_on_box_changed, _ensure_arrow).
+        Pending arrows were never added to the scene (pending_hits.py): dropped."""
         if self.selectedItems():
             self.clearSelection()  # one selectionChanged, as removing them gave
-        for pending in self.pending_items.values():
-            self.removeItem(pending)
         self.pending_items.clear()  # the controller clears the suggestions themselves
         self._retired.clear()
         self._selected_arrows = set()
@@ -195,11 +194,17 @@ class SceneItems:
         item = self.arrows.get(relation_id)
         rel = self._ann().relations[relation_id]
         if item is None:
-            # An accepted suggestion: its dashed arrow, already placed, becomes the relation's;
+            # An accepted suggestion: its dashed arrow, already placed, becomes the relation's
+            # (and joins the scene: pending arrows are the layer's alone, pending_hits.py);
             # a relation back from an undo (or a redo) gets its old arrow back.
             item = self.pending_items.pop((rel.subject_id, rel.object_id), None)
             if item is not None:
                 item.relation_id, item.pending = relation_id, False
+                if item.hovered:
+                    item.hovered = False
+                    item.setZValue(Z_ARROW)
+                item.set_text(rel.predicate, bool(rel.flag))  # resized before Qt indexes it
+                self.addItem(item)
             elif relation_id in self._retired:
                 item = self._retired.pop(relation_id)
                 self.addItem(item)
@@ -338,9 +343,7 @@ class SceneItems:
     # ---- pending suggestions --------------------------------------------------------------
     def _suggestions_changed(self, added: list[Pair], removed: list[Pair]) -> None:
         for pair in removed:
-            item = self.pending_items.pop(pair, None)
-            if item is not None:
-                self.removeItem(item)
+            self.pending_items.pop(pair, None)
         for s, o in added:
             predicate = self.suggestions.predicate(s, o)
             if predicate is None or s not in self.boxes or o not in self.boxes:
@@ -353,9 +356,7 @@ class SceneItems:
             item.set_text(predicate + " ?", False)
             item.tag.colour = QColor(0, 130, 50, 220)
             self._style_arrow(item)
-            item.setToolTip("Suggested: click to accept, Shift+click or double-click to change")
-            self.addItem(item)
-            self.pending_items[(s, o)] = item
+            self.pending_items[(s, o)] = item  # not added to the scene: the layer draws it
         for s, o in {frozenset(p) for p in added}:
             self._relayout_pair(s, o)
         self.schedule_layout()
