@@ -1,6 +1,7 @@
-"""On a dense frame the suggestions' plates are thinned out (none covers another: 870 of them
-were one unreadable pile, and most of G's frame); the pointer on a suggestion's dashed line
-writes its plate and its tooltip names the triple, though no canvas item is behind it."""
+"""On a dense frame the suggestions' plates are thinned out (none covers another or a box
+label: 870 of them were one unreadable pile, and most of G's frame); the pointer on a
+suggestion's dashed line writes its plate and its tooltip names the triple, though no canvas
+item is behind it."""
 
 from dense_helpers import point_on, write_grid
 from gui_helpers import key, to_view
@@ -24,7 +25,8 @@ def test_hovering_a_pending_suggestion_shows_its_plate(make_window, tmp_path):
     assert len(scene.pending_items) == 870 and layer.dense()
     written = layer.plates_written()
     assert 10 < len(written) < 870
-    assert any_overlap([_box(a.anchor_rect()) for a in written]) is None
+    labels = [_box(r) for r in scene.ensure_layout().label_rects.values()]
+    assert any_overlap([_box(a.anchor_rect()) for a in written] + labels) is None
 
     arrow, (x, y) = next((a, p) for a in scene.pending_items.values() if a not in written
                          and (p := point_on(window, a)) is not None)

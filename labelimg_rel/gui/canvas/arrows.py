@@ -294,10 +294,12 @@ class ArrowLayer(QGraphicsItem):
     """Paints every RelationItem of its scene from cached, style-grouped geometry."""
 
     def __init__(self, items: Callable[[], Iterable[RelationItem]],
-                 before_rebuild: Callable[[], object] | None = None) -> None:
+                 before_rebuild: Callable[[], object] | None = None,
+                 obstacles: Callable[[], Iterable[QRectF]] = tuple) -> None:
         super().__init__()
         self.items = items  # items() -> iterable of arrows
         self.before_rebuild = before_rebuild  # the scene's plate layout, if it is stale
+        self.obstacles = obstacles  # what a dense frame's plates keep clear of (box labels)
         self.setZValue(Z_ARROW + 0.5)
         self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
         self.setAcceptHoverEvents(False)
@@ -367,7 +369,7 @@ class ArrowLayer(QGraphicsItem):
         # Dimmed first, selected last, so emphasised arrows are drawn on top.
         self._groups = sorted(groups.values(), key=lambda g: (g.selected, g.colour.alpha()))
         if dense:
-            self._labels = _dense_labels(visible)
+            self._labels = _dense_labels(visible, self.obstacles())
         else:
             shown = [a for a in visible if a.plate_shown()]
             # Hidden plates shown for hover or selection go on top; dimmed ones underneath.
@@ -481,18 +483,19 @@ def _pen(colour: QColor, width: int, dashed: bool = False, halo: bool = False,
     return pen
 
 
-def _dense_labels(visible: list[RelationItem]) -> list[RelationItem]:
+def _dense_labels(visible: list[RelationItem], obstacles: Iterable[QRectF] = ()
+                  ) -> list[RelationItem]:
     """The plates a dense frame writes: every selected or hovered arrow's, and the pending
-    suggestions' where they do not cover one already written (in order: 870 plates of a
-    30-box G were a pile no one could read, and most of its paint)."""
+    suggestions' where they cover neither one already written nor an obstacle (a box label)
+    (in order: 870 plates of a 30-box G were a pile no one could read, and most of its
+    paint)."""
     shown = [a for a in visible if a.isSelected() or a.hovered]
     pending = [a for a in visible if a.pending and not (a.isSelected() or a.hovered)]
     if not pending:
         return shown
     boxes = [(x, y, x + w, y + h) for x, y, w, h in (a.anchor_box() for a in pending)]
     index = RectIndex(max(max(b[2] - b[0], b[3] - b[1]) for b in boxes) * 2)
-    for a in shown:
-        r = a.label_rect()
+    for r in [*obstacles, *(a.label_rect() for a in shown)]:
         index.add((r.left(), r.top(), r.right(), r.bottom()))
     for a, box in zip(pending, boxes, strict=True):
         if not index.hits(box):

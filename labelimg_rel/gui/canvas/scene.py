@@ -78,7 +78,8 @@ class AnnotationScene(CanvasFocus, SceneItems, PendingPointer, QGraphicsScene):
         self.pixmap_item.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         QPixmapCache.setCacheLimit(max(QPixmapCache.cacheLimit(), PIXMAP_CACHE_KB))
         self.addItem(self.pixmap_item)
-        self.arrow_layer = ArrowLayer(self._all_arrows, self.ensure_layout)
+        self.arrow_layer = ArrowLayer(self._all_arrows, self.ensure_layout,
+                                      lambda: self.layout_report.label_rects.values())
         self.addItem(self.arrow_layer)
         # Selection restyles arrows; visibility changes go through _visibility_changed.
         self.selectionChanged.connect(self._arrow_selection_changed)
