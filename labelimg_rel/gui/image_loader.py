@@ -14,9 +14,17 @@ stretches the preview over the image rect, so boxes and arrows never move when i
 Previews are never cached: they live for a few tens of milliseconds. Other formats have no
 cheap reduced decode, so they get the full decode only.
 
-With ``hold=True`` the caller promises ``frame_shown(name)`` once the preview is painted: until
-then (at most HOLD_S) the full decode and the prefetches wait, so on two cores the first frame
-is painted while nothing else competes with the GUI thread for the CPU.
+The full decode starts in the worker straight after the preview: the sharp frame used to wait
+for the preview's paint, and came 3x later than LabelImg's (which decodes the full image at
+once). With ``hold=True`` the caller promises ``frame_shown(name)`` once the preview is painted:
+until then (or until the full image is in) the prefetches wait, so on two cores the first
+frame is painted while only its own full decode competes with the GUI thread for the CPU.
+
+A held key (``request(..., held=True)``: the window's D or A is an auto-repeat) is different:
+the next key comes before a full decode could be looked at, so its frames get their previews
+only, and the full decode of the last one starts once no request came for QUIET_MS (the key
+was let go). A full decode per passed frame took a core from the GUI thread for images nobody
+saw.
 
 Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
 workers without releasing the GIL, so destroying a busy pool deadlocks. ``shutdown`` therefore
@@ -28,7 +36,6 @@ from __future__ import annotations
 
 import itertools
 import sys
-import threading
 from collections import OrderedDict
 from collections.abc import Iterable
 
@@ -41,6 +48,7 @@ from PyQt5.QtCore import (
     QRunnable,
     QSize,
     QThreadPool,
+    QTimer,
     pyqtSignal,
 )
 from PyQt5.QtGui import QImage, QImageIOHandler, QImageReader
@@ -57,12 +65,12 @@ PREVIEW_MIN_PIXELS = 1_000_000
 # apart from the sharp image in that time, and it lets a fit-to-window view take the 1/2 decode.
 PREVIEW_DENSITY = 0.75
 _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
-HOLD_S = 0.1  # the longest a held full decode waits for frame_shown()
 # A worker needs the GIL to start, and again after each file read and decode. While the GUI
 # thread runs Python (building the scene of the image being decoded) CPython hands the GIL
 # over only every switch interval, 5 ms by default: a preview would start late and wait again
 # twice. A shorter interval costs the threads a little throughput for that latency.
 SWITCH_INTERVAL_S = 0.0005
+QUIET_MS = 50  # no request for this long (auto-repeat: every 30-40 ms): the key was let go
 
 
 def preview_size(full: QSize, target: QSize | None) -> QSize | None:
@@ -155,30 +163,27 @@ def _turbo(path: str, reader: QImageReader, scaled: QSize | None) -> QImage | No
 
 
 class _Decode(QRunnable):
-    """One image: optionally a preview for ``target``, then the full decode. ``cancelled`` is
-    set from the GUI thread for work nobody waits for any more; a race only means one decode
-    too many, whose result is recognised by its token."""
+    """One image: optionally a preview for ``target``, then at once the full decode.
+    ``cancelled`` is set from the GUI thread for work nobody waits for any more; a race only
+    means one decode too many, whose result is recognised by its token."""
 
     def __init__(self, name: str, path: str, relay: _Relay, token: int, shown: bool,
                  target: QSize | None = None, hold: bool = False) -> None:
         super().__init__()
         self.name, self.path, self.relay, self.token, self.target = name, path, relay, token, target
         self.shown = shown  # asked for by the view, not a prefetch
-        self.hold = hold  # after a preview, the full decode waits for ``go``
-        self.go = threading.Event()
+        self.hold = hold  # after a preview, prefetches wait for frame_shown()
+        self.stepping = False  # a held key's: a preview only (the full decode comes later)
         self.cancelled = False
         self.started = False
-
-    def release(self) -> None:
-        self.go.set()
 
     def run(self) -> None:
         if self.cancelled:
             return
         self.started = True
         if self.target is not None:
-            if self._preview() and self.hold:
-                self.go.wait(HOLD_S)  # the GIL is released while waiting
+            if self._preview() and self.stepping:
+                return  # the loader decodes it in full if it is still shown at the key's end
             if self.cancelled:  # the user has moved on: no full image nobody looks at
                 return
         self._full()
@@ -234,6 +239,11 @@ class ImageLoader(QObject):
         # then has one to itself and the GUI thread the other.
         self._awaiting: set[str] = set()
         self._deferred: list[tuple[str, str]] = []
+        self._held = False  # a held key's requests are coming
+        self._sharp_later: tuple[str, str] | None = None  # its last frame, shown as a preview
+        self._quiet = QTimer(self)  # a held key let go: the last frame's full decode may run
+        self._quiet.setSingleShot(True)
+        self._quiet.timeout.connect(self._key_let_go)
         self.closed = False
         if sys.getswitchinterval() > SWITCH_INTERVAL_S:
             sys.setswitchinterval(SWITCH_INTERVAL_S)
@@ -250,16 +260,19 @@ class ImageLoader(QObject):
         return image
 
     def request(self, name: str, path: str, target: QSize | None = None,
-                hold: bool = False) -> None:
+                hold: bool = False, held: bool = False) -> None:
         """Decode ``name`` (the full image arrives as ``loaded``). With ``target``, the size
         the view shows it at, this is the image on screen: it goes before prefetches, a JPEG
         big enough sends a reduced ``preview_loaded`` first, prefetches wait for its first
         pixels, and earlier on-screen requests are dropped (the user has moved on; one being
-        decoded stops after its preview). ``hold``: after a preview, the full decode and the
-        prefetches also wait for ``frame_shown(name)`` (at most HOLD_S)."""
+        decoded stops after its preview). ``hold``: after a preview, the prefetches also wait
+        for ``frame_shown(name)`` or the full image. ``held``: a held key's, whose full decode
+        waits until no request came for QUIET_MS."""
         if self.closed or name in self.cache:
             return
         shown = target is not None
+        if shown:
+            self._sharp_later = None
         if not self.previews:
             target = None
         task = self._tasks.get(name)
@@ -273,12 +286,28 @@ class ImageLoader(QObject):
                 return  # already coming (a running decode is not restarted for a preview)
             self._cancel(name, release=False)  # a queued prefetch: replaced by this request
         self._start(name, path, shown, target, hold=shown and hold and target is not None)
+        if shown and held and target is not None:
+            self._tasks[name].stepping = self._held = True
+            self._quiet.start(QUIET_MS)
+
+    def _key_let_go(self) -> None:
+        """No held key's request for QUIET_MS: the last frame it showed gets its full decode."""
+        self._held = False
+        later, self._sharp_later = self._sharp_later, None
+        if later is not None and later[0] not in self.cache and later[0] not in self._tasks:
+            self._start(*later, True, None)
+    def showing(self, name: str) -> None:
+        """``name`` is on screen from the cache: the decodes of images shown before it are
+        for frames the user has passed (a held key's last one would go on to its full
+        decode once the key is let go)."""
+        for other, task in list(self._tasks.items()):
+            if other != name and task.shown:
+                self._cancel(other)
+        if self._sharp_later is not None and self._sharp_later[0] != name:
+            self._sharp_later = None
 
     def frame_shown(self, name: str) -> None:
-        """The preview of ``name`` is painted: its full decode and the prefetches may start."""
-        task = self._tasks.get(name)
-        if task is not None:
-            task.release()
+        """The preview of ``name`` is painted: the prefetches may start."""
         self._first_pixels(name)
 
     def prefetch(self, items: Iterable[tuple[str, str]]) -> None:
@@ -317,8 +346,7 @@ class ImageLoader(QObject):
     def _cancel(self, name: str, release: bool = True) -> None:
         task = self._tasks.pop(name, None)
         if task is not None:
-            task.cancelled = True
-            task.release()  # a worker waiting after its preview ends now
+            task.cancelled = True  # a worker between its preview and full decode stops there
         if release:
             self._first_pixels(name)
 
@@ -326,7 +354,9 @@ class ImageLoader(QObject):
         self.cache.clear()
 
     def wait(self, msecs: int = 10_000) -> bool:
-        """Wait for the workers (their results are still queued for the GUI thread)."""
+        """Wait for the workers (their results are still queued for the GUI thread); a held
+        key's full decode goes ahead (its timer cannot fire while this blocks)."""
+        self._key_let_go()
         return self.pool.waitForDone(msecs)
 
     def shutdown(self, msecs: int = 30_000) -> bool:
@@ -334,9 +364,10 @@ class ImageLoader(QObject):
         running workers awaited with the GIL released (so they can finish emitting). Later
         results are ignored. Idempotent; False if a worker was still running after ``msecs``."""
         self.closed = True
+        self._quiet.stop()
+        self._sharp_later = None
         for task in self._tasks.values():
             task.cancelled = True  # a worker between preview and full decode stops there
-            task.release()
         self._tasks.clear()
         self._awaiting.clear()
         self._deferred = []
@@ -348,7 +379,7 @@ class ImageLoader(QObject):
     def settle(self, msecs: int = 10_000) -> None:
         """Wait until nothing is queued, decoding or undelivered (tests, tools, benchmarks):
         delivering a result may start more work (held prefetches), so wait again after it."""
-        QCoreApplication.processEvents()  # a frame_shown() already queued releases its decode
+        QCoreApplication.processEvents()  # a frame_shown() already queued starts the prefetches
         for _ in range(100):
             self.wait(msecs)
             QCoreApplication.processEvents()
@@ -365,6 +396,11 @@ class ImageLoader(QObject):
             self.preview_loaded.emit(name, image)
             self.ready.emit(name, image, False)
             task = self._tasks.get(name)
+            if task is not None and task.token == token and task.stepping:
+                del self._tasks[name]  # a held key's preview: all the task does
+                self._sharp_later = (name, task.path)
+                if not self._held:  # the key was let go before it came
+                    self._key_let_go()
             if task is None or task.token != token or not task.hold:
                 self._first_pixels(name)  # else at frame_shown(), or with the full image
             return

@@ -41,6 +41,7 @@ from .canvas.view import CanvasView
 from .document import AnnotationDocument
 from .editing import EditController
 from .export_dialog import ExportFlow
+from .held_step import HeldStep, farthest
 from .image_loader import ImageLoader
 from .image_opening import ImageOpening
 from .model_bindings import bind_autosave, bind_scene_selection
@@ -165,13 +166,16 @@ class MainWindow(QMainWindow):
                                      labels, self.status, self.reload_current,
                                      lambda: self.scene.drawing)
         self.disk, self.repairs, self.versions = shared.disk, shared.repairs, shared.versions
+        self.disk.images_added.append(  # images copied in get their poses synced
+            lambda: self.pose_panel.set_images(self.dataset.images if self.dataset else []))
         self._place_versions()
         self.opening = ImageOpening(
             self, self.doc, self.session, self.loader, self.scene, self.view, labels,
             self.files_panel, self.relations_panel, self.pose_panel, self.repairs, self.status,
-            self.maybe_save, lambda ds: self.camera.open_folder(ds.save_dir, ds.image_dir),
+            self.maybe_save, self._folder_opened,
             self._followers)
         self.opening.image_shown.connect(self.image_shown)
+        self.held_step = HeldStep(self.view, lambda delta: self.step(delta, held=False), self)
         self.camera = CameraOverlay(self.camera_session, self.doc, self.scene, self.status, self)
         self.pose_panel.synced.connect(self.camera.update)
         # The status bar names the camera file.
@@ -253,6 +257,11 @@ class MainWindow(QMainWindow):
         self.acts.menu("edit").addAction(versions.action)
         self.acts.menu("view").addAction(versions.dock.toggleViewAction())
 
+    def _folder_opened(self, dataset: Dataset) -> None:
+        """A folder's camera file comes with it; another folder's clicks do not."""
+        self.calibration_clicks.open_folder(dataset.image_dir)
+        self.camera.open_folder(dataset.save_dir, dataset.image_dir)
+
     def _followers(self) -> tuple[QWidget, ...]:
         """What repaints with the next image: held back until its pixels show."""
         return (self.relations_panel, self.objects_panel, self.files_panel, self.issues_panel,
@@ -277,6 +286,8 @@ class MainWindow(QMainWindow):
         self.doc.views_reset.connect(self._after_edit)  # and the docks', after its frame
         self.doc.reset.connect(self.visibility.reset)  # a view choice per image, not saved
         self.doc.verified_changed.connect(lambda _v: self._update_overlay())
+        self.doc.verified_changed.connect(  # the file list's row and its verified count
+            lambda _v: self.flow.update_file_counts(self.issues_panel.review_issues))
         self.doc.read_only_changed.connect(lambda _v: self._update_overlay())
         self.editor.message.connect(lambda text: self.status.message(text, 5000))
         self.editor.labels_changed.connect(
@@ -318,15 +329,17 @@ class MainWindow(QMainWindow):
     def reload_current(self) -> None:
         self.opening.reload_current()
 
-    def step(self, delta: int) -> None:
+    def step(self, delta: int, held: bool = True) -> None:
         """D/A; at either end of the list (or of what the filter shows) the status bar says so
-        instead of nothing happening."""
-        if self.current is None:
+        instead of nothing happening. A held key's repeats queued behind a switch make one
+        switch (``held_step.py``)."""
+        if self.current is None or (held and self.held_step.defer(delta)):
             return
-        target = self.files_panel.neighbour(self.current, delta)
+        target, steps = farthest(self.files_panel.neighbour, self.current, delta)
         if target is None:
             self.status.message(self.files_panel.no_neighbour_text(delta), 5000)
             return
+        delta = steps
         previous = (self.doc.ann, self.current)
         # Stepping is what an annotator repeats thousands of times: the docks follow once
         # the new frame is painted (a held key skips the frames nobody reads).
