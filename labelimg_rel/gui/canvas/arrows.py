@@ -77,6 +77,7 @@ class RelationItem(QGraphicsObject):
         self._line = _NO_LINE
         self._head_polygon = _NO_HEAD
         self._chevron: list[QLineF] | None = None  # the head as two lines (dense frames)
+        self._barbs: tuple[float, float, float, float] | None = None  # the head's back corners
         self._shape: QPainterPath | None = None
         self._bounds = _NO_RECT
         self._geometry_from: tuple[Box, Box, int, float, float] | None = None
@@ -175,10 +176,11 @@ class RelationItem(QGraphicsObject):
         self._line = QLineF(p1x, p1y, p2x, p2y)
         angle = math.atan2(p2y - p1y, p2x - p1x)
         h = self.head
-        self._head_polygon = QPolygonF([
-            QPointF(p2x, p2y),
-            QPointF(p2x - h * math.cos(angle - 0.4), p2y - h * math.sin(angle - 0.4)),
-            QPointF(p2x - h * math.cos(angle + 0.4), p2y - h * math.sin(angle + 0.4))])
+        self._barbs = (p2x - h * math.cos(angle - 0.4), p2y - h * math.sin(angle - 0.4),
+                       p2x - h * math.cos(angle + 0.4), p2y - h * math.sin(angle + 0.4))
+        b1x, b1y, b2x, b2y = self._barbs
+        self._head_polygon = QPolygonF([QPointF(p2x, p2y), QPointF(b1x, b1y),
+                                        QPointF(b2x, b2y)])
         self._chevron = None
         # Home nearer the subject, so the labels of A->B and B->A start apart; the plate
         # layout moves it from here and the layer draws it where the layout put it.
@@ -242,8 +244,12 @@ class RelationItem(QGraphicsObject):
         """The head as an open chevron (tip to each barb), kept until the arrow moves: a
         dense frame draws these instead of filled heads, and made them anew per rebuild."""
         if self._chevron is None:
-            h = self._head_polygon
-            self._chevron = [QLineF(h[0], h[1]), QLineF(h[0], h[2])] if h.size() == 3 else []
+            if self._barbs is None:
+                self._chevron = []
+            else:  # from the floats: indexing the QPolygonF cost 70 us an arrow
+                x, y = self._xy[2], self._xy[3]
+                b1x, b1y, b2x, b2y = self._barbs
+                self._chevron = [QLineF(x, y, b1x, b1y), QLineF(x, y, b2x, b2y)]
         return self._chevron
 
     def boundingRect(self) -> QRectF:  # noqa: N802
