@@ -529,19 +529,24 @@ def _length(dx: float, dy: float) -> float:
 
 def _exit(rect: Box, x: float, y: float, tx: float, ty: float
           ) -> tuple[float, float]:
-    """Where the ray from (x, y) towards (tx, ty) leaves
-    ``rect`` (x, y, w, h), or (x, y) itself when it starts outside."""
+    """Where the ray from (x, y) towards (tx, ty) leaves ``rect`` (x, y, w, h), or (x, y)
+    itself when it starts outside."""
     left, top, w, h = rect
     right, bottom = left + w, top + h
     if not (left <= x <= right and top <= y <= bottom):
         return x, y
     dx, dy = tx - x, ty - y
-    ts = []
+    t = math.inf  # the nearest positive edge crossing, without lists (G asks 1,740 times)
     if dx:
-        ts += [(left - x) / dx, (right - x) / dx]
+        for v in ((left - x) / dx, (right - x) / dx):
+            if 0 < v < t:
+                t = v
     if dy:
-        ts += [(top - y) / dy, (bottom - y) / dy]
-    t = min((t for t in ts if t > 0), default=0.0)
+        for v in ((top - y) / dy, (bottom - y) / dy):
+            if 0 < v < t:
+                t = v
+    if t == math.inf:
+        t = 0.0
     return x + dx * t, y + dy * t
 
 
