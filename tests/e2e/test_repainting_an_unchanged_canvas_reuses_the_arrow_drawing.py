@@ -7,7 +7,7 @@ from gui_helpers import click_box
 from PyQt5.QtTest import QTest
 from PyQt5.QtWidgets import QApplication
 
-from labelimg_rel.gui.canvas.arrows import ArrowLayer
+from labelimg_rel.gui.canvas.arrow_layer import ArrowLayer
 
 
 def test_repainting_an_unchanged_canvas_reuses_the_arrow_drawing(make_window, tmp_path,

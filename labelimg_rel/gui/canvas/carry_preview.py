@@ -14,7 +14,8 @@ from PyQt5.QtCore import QRectF, Qt
 from PyQt5.QtGui import QBrush, QColor, QFont, QPen, QTransform
 from PyQt5.QtWidgets import QGraphicsItem, QGraphicsRectItem, QGraphicsSimpleTextItem
 
-from .arrows import PENDING, ArrowLayer, RelationItem
+from .arrow_layer import ArrowLayer
+from .arrows import PENDING, RelationItem
 from .canvas_layout import GAP_PX
 from .plate_layout import place_plates
 from .scene import AnnotationScene

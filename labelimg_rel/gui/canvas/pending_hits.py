@@ -16,7 +16,8 @@ from PyQt5.QtCore import QPointF, Qt
 from PyQt5.QtWidgets import QGraphicsSceneHelpEvent, QToolTip
 
 from ...view_state import Pair, Suggestions
-from .arrows import ArrowLayer, RelationItem
+from .arrow_layer import ArrowLayer
+from .arrows import RelationItem
 
 if TYPE_CHECKING:
     from ..document import AnnotationDocument

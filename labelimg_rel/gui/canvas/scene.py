@@ -29,7 +29,8 @@ from PyQt5.QtWidgets import (
 
 from ...view_state import BoxVisibility, Pair, Suggestions
 from ..document import AnnotationDocument
-from .arrows import ArrowLayer, RelationItem
+from .arrow_layer import ArrowLayer
+from .arrows import RelationItem
 from .canvas_layout import LayoutReport, layout_canvas
 from .items import BoxItem
 from .pending_hits import PendingPointer

@@ -12,7 +12,8 @@ from typing import TYPE_CHECKING, cast
 
 from PyQt5.QtCore import QCoreApplication, QEvent, QObject, Qt, pyqtBoundSignal
 
-from .arrows import ArrowLayer, RelationItem
+from .arrow_layer import ArrowLayer
+from .arrows import RelationItem
 from .canvas_layout import LayoutReport
 from .items import BoxItem
 

@@ -21,7 +21,8 @@ from PyQt5.QtWidgets import QGraphicsItem
 from ...model import ImageAnnotation
 from ...view_state import BoxVisibility, Pair, Suggestions
 from ..document import AnnotationDocument, Change
-from .arrows import ArrowLayer, RelationItem
+from .arrow_layer import ArrowLayer
+from .arrows import RelationItem
 from .items import Z_ARROW, BoxItem, label_colour
 
 RETIRED_MAX = 4000  # removed relations' arrows kept for an undo or redo (over G's 3,600)
