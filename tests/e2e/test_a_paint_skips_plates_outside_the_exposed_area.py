@@ -16,14 +16,19 @@ def test_a_paint_skips_plates_outside_the_exposed_area(make_window, tmp_path, mo
     scene, view = window.scene, window.view
     assert len(scene.arrows) == 90 and not scene.arrow_layer.dense()
     written: list[Plate] = []
-    paint = Plate.paint
+    paint, parts = Plate.paint, Plate.parts
 
-    def counted(plate, painter, fill=None):
+    def painted(plate, painter, fill=None):  # one plate drawn by itself
         if plate.direction:  # an arrow's plate (box labels have none)
             written.append(plate)
         paint(plate, painter, fill)
 
-    monkeypatch.setattr(Plate, "paint", counted)
+    def batched(plate, at, fill=None):  # one plate of a batch the layer draws
+        written.append(plate)
+        return parts(plate, at, fill)
+
+    monkeypatch.setattr(Plate, "paint", painted)
+    monkeypatch.setattr(Plate, "parts", batched)
     for _ in range(3):
         key(window, Qt.Key_Equal, Qt.ControlModifier)  # zoom in
     view.centerOn(scene.boxes[1].scene_rect_now().center())

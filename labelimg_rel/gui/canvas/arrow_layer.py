@@ -20,7 +20,7 @@ from PyQt5.QtGui import QColor, QPainter, QPen, QPolygonF
 from PyQt5.QtWidgets import QGraphicsItem, QStyleOptionGraphicsItem, QWidget
 
 from .arrows import DIM_ALPHA, LABEL_LIMIT, LEADER_MIN_PX, RelationItem
-from .items import Z_ARROW
+from .items import Z_ARROW, Plate
 from .plate_layout import RectIndex
 
 
@@ -156,7 +156,22 @@ class ArrowLayer(QGraphicsItem):
                 if QLineF(at, foot).length() > LEADER_MIN_PX:
                     painter.setPen(_pen(arrow.colour(), 1, cosmetic=False))
                     painter.drawLine(at, foot)
+        # Plates that cannot overlap (placed by the layout; a dense frame's thinned-out
+        # suggestions) are drawn in phases, all backgrounds, then all marks, then all texts,
+        # each with its pen set once; the rest (shown for hover or selection, on top) one by one.
+        if self._dense:
+            batch = [a for a in labels if a.pending and not (a.hovered or a.isSelected())]
+        else:
+            batch = [a for a in labels if a.laid_out and a.placed is not None]
+        single = set(labels).difference(batch)
+        for opacity in (0.3, 1.0):
+            alike = [a for a in batch if (a.role == "dim") == (opacity < 1)]
+            if alike:
+                painter.setOpacity(opacity)
+                _paint_plates(painter, [(a.tag, world.map(a.tag.pos), a) for a in alike])
         for arrow in labels:
+            if arrow not in single:
+                continue
             tag = arrow.tag
             at = world.map(tag.pos)
             painter.setOpacity(0.3 if arrow.role == "dim" else 1.0)
@@ -165,6 +180,37 @@ class ArrowLayer(QGraphicsItem):
             tag.paint(painter, arrow.plate_fill())
             painter.translate(-at)
         painter.restore()
+
+
+def _paint_plates(painter: QPainter, plates: list[tuple[Plate, QPointF, RelationItem]]) -> None:
+    """Plates that do not overlap, at device points: the pixels of Plate.paint one by one
+    (nothing overlaps, so the order of the phases cannot show), with a third of its calls."""
+    parts = []
+    for tag, at, arrow in plates:
+        tag.outline = _WHITE if arrow.role in ("out", "in") else None
+        parts.append(tag.parts(at, arrow.plate_fill()))
+    by_style: dict[tuple[int, int], tuple[QPen, QColor, list[QRectF]]] = {}
+    for pen, fill, rect, _mark_pen, _mark, _ink, _at, _text in parts:
+        by_style.setdefault((id(pen), fill.rgba()), (pen, fill, []))[2].append(rect)
+    for pen, fill, rects in by_style.values():
+        painter.setPen(pen)
+        painter.setBrush(fill)
+        painter.drawRects(rects)  # type: ignore[call-overload]  # PyQt5 takes a list
+    last: QPen | QColor | None = None
+    for part in parts:
+        mark_pen, mark = part[3], part[4]
+        if mark is not None:
+            if mark_pen is not last:
+                painter.setPen(mark_pen)
+                last = mark_pen
+            painter.drawPolyline(mark)
+    painter.setFont(Plate.font())
+    for part in parts:
+        ink = part[5]
+        if ink is not last:
+            painter.setPen(ink)
+            last = ink
+        painter.drawStaticText(part[6], part[7])
 
 
 def _painted_area(painter: QPainter, option: QStyleOptionGraphicsItem | None) -> QRectF:

@@ -153,6 +153,22 @@ class Plate:
             self._glyph = (a, QPolygonF([barbs[0], tip, barbs[1], tip, tail]))
         return self._glyph[1]
 
+    @staticmethod
+    def font() -> QFont:
+        assert Plate._font is not None  # made by the first Plate()
+        return Plate._font
+
+    def parts(self, at: QPointF, fill: QColor | None = None) -> tuple[
+            QPen, QColor, QRectF, QPen, QPolygonF | None, QColor, QPointF, QStaticText]:
+        """What paint() draws, placed at device point ``at``: border pen, fill, rect, mark pen,
+        mark (None without one), ink, text origin and text (the arrow layer draws many plates
+        phase by phase)."""
+        fill = fill or self.colour
+        pen, ink, mark_pen = self._style(fill)
+        mark = self._mark().translated(at) if self.direction else None
+        return (pen, fill, self.rect.translated(at), mark_pen, mark, ink, self._text_at + at,
+                self._static)
+
     def paint(self, painter: QPainter, fill: QColor | None = None) -> None:
         """Draw at the painter's origin, in device pixels (``fill`` overrides the colour)."""
         fill = fill or self.colour
