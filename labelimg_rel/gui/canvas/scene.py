@@ -29,7 +29,8 @@ from PyQt5.QtWidgets import (
 
 from ...view_state import BoxVisibility, Pair, Suggestions
 from ..document import AnnotationDocument
-from .arrows import ArrowLayer, RelationItem
+from .arrow_layer import ArrowLayer
+from .arrows import RelationItem
 from .canvas_layout import LayoutReport, layout_canvas
 from .items import BoxItem
 from .pending_hits import PendingPointer
@@ -78,7 +79,8 @@ class AnnotationScene(CanvasFocus, SceneItems, PendingPointer, QGraphicsScene):
         self.pixmap_item.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         QPixmapCache.setCacheLimit(max(QPixmapCache.cacheLimit(), PIXMAP_CACHE_KB))
         self.addItem(self.pixmap_item)
-        self.arrow_layer = ArrowLayer(self._all_arrows, self.ensure_layout)
+        self.arrow_layer = ArrowLayer(self._all_arrows, self.ensure_layout,
+                                      lambda: self.layout_report.label_rects.values())
         self.addItem(self.arrow_layer)
         # Selection restyles arrows; visibility changes go through _visibility_changed.
         self.selectionChanged.connect(self._arrow_selection_changed)
