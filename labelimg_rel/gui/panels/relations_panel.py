@@ -86,6 +86,9 @@ class RelationTableModel(QAbstractTableModel):
             return f"{box.label} #{box.id}"
         if role == Qt.ItemDataRole.ToolTipRole and rel.flag:
             return rel.flag
+        if role == Qt.ItemDataRole.ToolTipRole and col in (1, 3):  # the name in full
+            box = ann.boxes[rel.subject_id if col == 1 else rel.object_id]
+            return f"{box.label} #{box.id}"
         if role == Qt.ItemDataRole.BackgroundRole and rel.flag:
             return QColor(255, 225, 170)
         if role == Qt.ItemDataRole.BackgroundRole and len(self.focus_boxes) == 1:
@@ -146,6 +149,8 @@ class RelationsPanel(QWidget):
         self.predicate_buttons: list[QPushButton] = []
         self.create_button = QPushButton("Create predicate (R)")
         self.create_button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.create_button.setToolTip("Relate the picked subject and object: asks for the "
+                                      "predicate (R)")
         self.create_button.clicked.connect(self.create_clicked)
         self.model = RelationTableModel(doc)
         self.table = TableView()
@@ -154,6 +159,10 @@ class RelationsPanel(QWidget):
         self.table.setEditTriggers(QAbstractItemView.DoubleClicked
                                    | QAbstractItemView.EditKeyPressed)
         self.table.setItemDelegateForColumn(2, PredicateDelegate(predicates, self.table))
+        # A narrow column keeps a box's id: "orange c…ner #2", not "orange …" (the text wrapped
+        # and its id went to a hidden second line; two orange containers looked the same).
+        self.table.setWordWrap(False)
+        self.table.setTextElideMode(Qt.TextElideMode.ElideMiddle)
         self.table.verticalHeader().hide()
         # Rows as tall as their text: more relations in sight in a 768 px screen's dock.
         self.table.verticalHeader().setDefaultSectionSize(self.table.fontMetrics().height() + 8)
@@ -167,9 +176,9 @@ class RelationsPanel(QWidget):
         self.table.selectionModel().selectionChanged.connect(self._emit_selection)
         self.filter = QComboBox()
         self.filter.addItems([FILTER_ALL, FILTER_SELECTED, FILTER_NONE])
-        # Narrow enough for the dock column at 1366x768 (the canvas keeps the width).
-        self.filter.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
-        self.filter.setMinimumContentsLength(6)
+        # As wide as its longest choice: at 6 characters "Selected box only" showed as
+        # "Selected bo" (the row has the room beside Create predicate at 1366x768).
+        self.filter.setSizeAdjustPolicy(QComboBox.AdjustToContents)
         self.filter.currentTextChanged.connect(self._set_filter)
         self.filter.setToolTip("Which relations the table lists; a selected box switches it to "
                                "that box's relations until nothing is selected")
@@ -178,6 +187,8 @@ class RelationsPanel(QWidget):
         reverse.clicked.connect(self.reverse_clicked)
         delete = QPushButton("Delete")
         delete.clicked.connect(self.delete_clicked)
+        reverse.setToolTip("Swap subject and object of the selected relations (Ctrl+R)")
+        delete.setToolTip("Delete the selected relations (Del)")
         for b in (reverse, delete):
             b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.filter.setFocusPolicy(Qt.FocusPolicy.NoFocus)
