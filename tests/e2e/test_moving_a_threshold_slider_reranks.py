@@ -56,3 +56,33 @@ def test_moving_a_threshold_slider_reranks_the_files_list(make_window, tmp_path,
         qtbot.keyClick(slider, Qt.Key_Left)
     qtbot.waitUntil(lambda: files.visible_names() == ["b.jpg", "a.jpg", "c.jpg"], timeout=5000)
     assert ranking.counts["a.jpg"] == 1 and rankings == [1]
+
+
+def test_reranking_sorts_the_files_list_from_keys_read_once(make_window, tmp_path, qtbot,
+                                                             monkeypatch):
+    """Each re-rank sorts the Files list by keys read once per row, not by asking the model
+    for two rows' keys at every comparison (seconds on 10,000 frames, each time a slider
+    settles)."""
+    from labelimg_rel.gui.panels import files_panel
+
+    folder = tmp_path / "images"
+    for i in range(12):
+        labelled(folder, f"{i:02d}.jpg", missing=i % 2 == 0, wrong=i % 3 == 0)
+    window = make_window(folder)
+    files, panel = window.files_panel, window.predictions
+    assert panel.load(predictions(tmp_path, [f"{i:02d}.jpg" for i in range(12)]))
+    asked = []
+    real = files_panel.FileListModel.data
+    monkeypatch.setattr(files_panel.FileListModel, "data", lambda self, index, role=0:
+                        asked.append(role) or real(self, index, role))
+    key(window, Qt.Key_Down, widget=files.order)  # ranked
+    assert files_panel.RANK_ROLE not in asked
+    counts = window.frame_ranking.counts
+    assert [counts[n] for n in files.visible_names()] == sorted(counts.values(), reverse=True)
+    panel.rel_slider.setFocus()
+    for _ in range(55):
+        qtbot.keyClick(panel.rel_slider, Qt.Key_Right)
+    qtbot.waitUntil(lambda: panel.ranking.thresholds == (0.5, 0.75), timeout=5000)
+    counts = window.frame_ranking.counts
+    assert [counts[n] for n in files.visible_names()] == sorted(counts.values(), reverse=True)
+    assert files_panel.RANK_ROLE not in asked

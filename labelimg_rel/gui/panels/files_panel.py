@@ -21,7 +21,6 @@ from PyQt5.QtCore import (
     QCoreApplication,
     QModelIndex,
     QObject,
-    QSortFilterProxyModel,
     Qt,
     QThread,
     pyqtSignal,
@@ -42,6 +41,7 @@ from ...dataset_listing import natural_key
 from ...dataset_workers import worker_initargs
 from ...model import LabelSet
 from ...predictions_rank import FrameRanking
+from .rank_sort_proxy import RankSortProxy
 
 PROPAGATED_COLOUR = QColor(190, 120, 0)  # carried by `propagate`, not yet looked at
 STATUS_COLOURS = {Status.NONE: QColor(150, 150, 150), Status.ANNOTATED: QColor(40, 110, 220),
@@ -268,6 +268,13 @@ class FileListModel(QAbstractListModel):
         n = self.ranking.counts.get(name) if self.ranking is not None else None
         return "" if n is None else f"◆ {n}  "
 
+    def rank_keys(self) -> list[int]:
+        """RANK_ROLE of every row, in row order (the sort key, read once per ranking)."""
+        n, rank_of = len(self.names), (self.ranking.rank_of if self.ranking is not None
+                                        else lambda _name: None)
+        return [row if (rank := rank_of(name)) is None else rank - n
+                for row, name in enumerate(self.names)]
+
     def ranking_changed(self) -> None:
         if self.names:
             self.dataChanged.emit(self.index(0), self.index(len(self.names) - 1))
@@ -302,7 +309,7 @@ class FilesPanel(QWidget):
         super().__init__()
         self.ranking = ranking
         self.model = FileListModel(labels, ranking)
-        self.proxy = QSortFilterProxyModel(self)
+        self.proxy = RankSortProxy(self)
         self.proxy.setSourceModel(self.model)
         self.proxy.setSortRole(RANK_ROLE)
         self.order = QComboBox()
@@ -356,11 +363,12 @@ class FilesPanel(QWidget):
         self.order.setEnabled(ranking.available)
         if self.order.currentIndex() != int(ranking.active):
             self.order.setCurrentIndex(int(ranking.active))
-        self.model.ranking_changed()
-        if ranking.active:
-            self.proxy.sort(0, Qt.SortOrder.AscendingOrder)
-        else:
-            self.proxy.sort(-1)  # the folder's order
+        with self.proxy.sorting_by(self.model.rank_keys()):  # the re-sort the rows' change
+            self.model.ranking_changed()  # starts (and the one below) reads each key once
+            if ranking.active:
+                self.proxy.sort(0, Qt.SortOrder.AscendingOrder)
+            else:
+                self.proxy.sort(-1)  # the folder's order
 
     def _activated(self, index: QModelIndex) -> None:
         self.activated.emit(self.proxy.data(index, Qt.ItemDataRole.UserRole))
