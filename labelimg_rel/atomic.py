@@ -100,28 +100,62 @@ def sweep_folders(*folders: str | None) -> list[str]:
 
 
 def _apply_identity(fd: int, old: os.stat_result | None) -> None:
+    """The replaced file's mode and owner on the new one, changed only where the new file
+    differs (a change of mode or owner is one more journal entry the save waits for)."""
     if old is None:
-        os.fchmod(fd, new_file_mode())
-        return
-    os.fchmod(fd, stat.S_IMODE(old.st_mode))
+        return  # created 0o666 & ~umask, as ``open`` makes a new file
+    now = os.fstat(fd)
+    if stat.S_IMODE(now.st_mode) != stat.S_IMODE(old.st_mode):
+        os.fchmod(fd, stat.S_IMODE(old.st_mode))
+    if (now.st_uid, now.st_gid) != (old.st_uid, old.st_gid):
+        try:
+            os.fchown(fd, old.st_uid, old.st_gid)
+        except OSError:
+            pass  # not ours to give away (non-root): the mode is kept, the owner becomes us
+
+
+# Each process writes a target through one temp name (its pid in base 36): on ext4 a new
+# random name every save lands in another block of the folder's index, each one more block
+# for the fsync to commit; the same name reuses the slot the last rename freed.
+_ALPHABET = "0123456789abcdefghijklmnopqrstuvwxyz"
+
+
+def _own_suffix() -> str:
+    n, out = os.getpid(), ""
+    for _ in range(8):
+        n, r = divmod(n, 36)
+        out = _ALPHABET[r] + out
+    return out
+
+
+def _create_temp(folder: str, base: str, mode: int) -> tuple[int, str]:
+    """A new temp file beside the target, named as the sweep knows our temp files; another
+    writer of this process on the same target (or a leftover) gets a random name instead."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | \
+        getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
+    tmp = os.path.join(folder, f".{base}.{_own_suffix()}{TMP_SUFFIX}")
     try:
-        os.fchown(fd, old.st_uid, old.st_gid)
-    except OSError:
-        pass  # not ours to give away (non-root): the mode is kept, the owner becomes us
+        return os.open(tmp, flags, mode), tmp
+    except FileExistsError:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{base}.", suffix=TMP_SUFFIX)
+        os.fchmod(fd, mode & ~current_umask())
+        return fd, tmp
 
 
-def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> int:
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes,
+                       sync_folder: bool = True) -> int:
     """Replace ``path`` by ``data`` (see the module doc); returns the new file's mtime in ns
-    (taken from the written file: a rename keeps it), for the caller's stamp."""
+    (taken from the written file: a rename keeps it), for the caller's stamp. Without
+    ``sync_folder`` the caller makes the rename durable (``history_sync.folder_later``)."""
     path = os.fspath(path)
     if os.path.islink(path):  # write through the link, as editors do; the link stays a link
         path = os.path.realpath(path)
     folder = os.path.dirname(os.path.abspath(path))
     old = refuse_read_only(path)
     try:
-        os.makedirs(folder, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{os.path.basename(path)}.",
-                                   suffix=TMP_SUFFIX)
+        if old is None:  # a file replaced has its folder
+            os.makedirs(folder, exist_ok=True)
+        fd, tmp = _create_temp(folder, os.path.basename(path), 0o666)
     except OSError as exc:
         raise AnnotationFileError(path, f"cannot write: {exc.strerror or exc}") from exc
     if folder not in _swept:
@@ -143,7 +177,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> int:
         if isinstance(exc, OSError):
             raise AnnotationFileError(path, f"cannot write: {exc.strerror or exc}") from exc
         raise
-    fsync_dir(folder)
+    if sync_folder:
+        fsync_dir(folder)
     return mtime_ns
 
 

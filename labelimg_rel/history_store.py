@@ -206,7 +206,7 @@ def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Co
     """Keep ``data`` as the stem's next version unless it is the newest already. ``counts`` may
     be a function (parsing is paid only for bytes actually kept); ``sha``: the bytes' SHA-256
     when the caller has it. A version kept ``before_rename`` (the bytes about to be replaced)
-    is fsynced now; any other is fsynced by ``history_sync`` off the save's critical path."""
+    is fsynced now; any other by ``history_sync``'s worker, off the save's path."""
     folder, _, ext = _split(path)
     stem_dir = _stem_dir(path)
     existing = _kept(stem_dir)

@@ -1,12 +1,18 @@
-"""Kept versions made durable without an fsync on the save's critical path.
+"""What a save makes durable after it returns, on one worker thread, and what it must not.
 
-A version a writer records after its rename (``history_store.record_written``) is a second
-copy of bytes the annotation file already holds, so it may reach the disk a little later: one
-worker thread fsyncs it and its folder. It becomes the only copy when the next save replaces
-the file; before that rename ``make_durable`` waits for the worker (or fsyncs the version
-itself when another process wrote it recently and its fsync is not known here). So a power cut
-or a kill never loses the version a save replaced, and a save pays for one file fsync and one
-folder fsync, the same as any durable write.
+A save waits for its new file's fsync and the rename (atomic: the file is whole, old or new,
+whatever happens). Two fsyncs follow on the worker, not on the save's path:
+
+- the folder's, which makes the rename itself survive a power cut (``folder_later``; a kill
+  does not undo a rename, and the worker runs within milliseconds: a power cut in between
+  finds the previous version whole, as one just before the save would);
+- the new version's copy in the history (``sync_later``): a second copy of bytes the file
+  already holds. It becomes the only copy when the next save replaces the file, so before
+  that rename ``make_durable`` waits for the worker (or fsyncs the copy itself when another
+  process wrote it recently and its fsync is not known here). The version a save replaces is
+  never lost, to a kill or a power cut.
+
+A process exits only after the worker is done (the executor joins at exit).
 """
 
 from __future__ import annotations
@@ -23,10 +29,12 @@ from .atomic import fsync_dir
 YOUNG_S = 60.0  # a file older than this was written back by the kernel (dirty expiry: 30 s)
 _KNOWN = 4096  # synced paths remembered (the newest versions of the files a session saves)
 _log = logging.getLogger(__name__)
-_lock = threading.Lock()
+_lock = threading.RLock()  # re-entrant: a done callback may run in the submitting thread
 _pool: ThreadPoolExecutor | None = None
 _pending: dict[str, Future[None]] = {}
 _synced: OrderedDict[str, None] = OrderedDict()
+_folders: set[str] = set()  # folder fsyncs queued and not started
+_outstanding: set[Future[None]] = set()  # every fsync not finished yet
 
 
 def _sync(path: str, dirs: list[str]) -> None:
@@ -64,17 +72,15 @@ def sync_now(path: str, dirs: list[str]) -> None:
 
 def sync_later(path: str, dirs: list[str]) -> None:
     """fsync ``path`` and ``dirs`` on the worker thread."""
-    global _pool
     future: Future[None] | None
     with _lock:
-        if _pool is None:
-            _pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="history-sync")
         try:
-            future = _pool.submit(_sync, path, list(dirs))
+            future = _pool_now().submit(_sync, path, list(dirs))
         except RuntimeError:  # the interpreter is shutting down: no new threads
             future = None
         else:
             _pending[path] = future
+            _track(future)
     if future is None:
         sync_now(path, dirs)
         return
@@ -87,6 +93,47 @@ def sync_later(path: str, dirs: list[str]) -> None:
                 if _pending.get(path) is f:
                     del _pending[path]
     future.add_done_callback(finished)
+
+
+def _pool_now() -> ThreadPoolExecutor:
+    global _pool
+    if _pool is None:
+        _pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="history-sync")
+    return _pool
+
+
+def folder_later(folder: str) -> None:
+    """fsync ``folder`` (a save's rename in it) on the worker thread; a request for a folder
+    already waiting there is the same request."""
+    future: Future[None] | None
+    with _lock:
+        if folder in _folders:
+            return
+        try:
+            future = _pool_now().submit(_sync_folder, folder)
+        except RuntimeError:  # the interpreter is shutting down: no new threads
+            future = None
+        else:
+            _folders.add(folder)
+            _track(future)
+    if future is None:
+        fsync_dir(folder)
+
+
+def _sync_folder(folder: str) -> None:
+    with _lock:
+        _folders.discard(folder)
+    fsync_dir(folder)
+
+
+def _track(future: Future[None]) -> None:
+    """Count ``future`` as outstanding until it finishes (under ``_lock``)."""
+    _outstanding.add(future)
+
+    def gone(f: Future[None]) -> None:
+        with _lock:
+            _outstanding.discard(f)
+    future.add_done_callback(gone)
 
 
 def make_durable(path: str) -> None:
@@ -113,9 +160,9 @@ def make_durable(path: str) -> None:
 
 
 def wait_all() -> None:
-    """Wait for every pending fsync (tests; a process about to exit on purpose)."""
+    """Wait for every pending fsync (tests, benchmarks)."""
     with _lock:
-        futures = list(_pending.values())
+        futures = list(_outstanding)
     for future in futures:
         try:
             future.result()
@@ -127,9 +174,11 @@ def _after_fork() -> None:
     """A forked child has no worker thread: its futures would never finish."""
     global _pool, _lock
     _pool = None
-    _lock = threading.Lock()
+    _lock = threading.RLock()
     _pending.clear()
     _synced.clear()
+    _folders.clear()
+    _outstanding.clear()
 
 
 if hasattr(os, "register_at_fork"):

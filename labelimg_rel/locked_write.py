@@ -29,6 +29,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 
+from . import history_sync
 from .atomic import atomic_write_bytes, refuse_read_only
 from .errors import ConflictError
 from .folder_state import (
@@ -92,6 +93,9 @@ def replace_annotation(path: str | os.PathLike[str],
         limits = limits_for(folder)
         if old_bytes is not None and now is not None and old_bytes != new:
             keep_replaced(path, old_bytes, now.sha256, limits)
-        stamp = FileStamp.of_bytes(new, atomic_write_bytes(path, new))
+        stamp = FileStamp.of_bytes(new, atomic_write_bytes(path, new, sync_folder=False))
+        history_sync.folder_later(folder)  # the rename's durability, off the save's path
+        # kept under the same hold of the lock: the history lists versions in the order they
+        # were written, whoever wrote them (its fsync follows on the worker)
         record_written(path, new, writer, counts, stamp.sha256, limits)
         return stamp

@@ -18,8 +18,9 @@ from fuzz_runner import cli_env
 
 from labelimg_rel.history import versions
 
-# argv: folder, the call that kills ("replace" or "dirsync": the folder fsync after the
-# rename), the number of saves before the killed one, the label's word. Logs each fsync'd
+# argv: folder, where the save is killed ("replace": just before its rename, "renamed": just
+# after it, before the folder's fsync), the number of saves before the killed one, the
+# label's word. Logs each fsync'd
 # path and each rename to folder/log.txt, flushed, so the test sees their order.
 SAVER = textwrap.dedent("""
     import os, signal, sys
@@ -32,14 +33,14 @@ SAVER = textwrap.dedent("""
         real_fsync(fd)
         path = os.readlink(f"/proc/self/fd/{fd}")
         log.write(f"fsync {path}\\n")
-        if armed[0] and kill_at == "dirsync" and path == os.path.realpath(folder):
-            os.kill(os.getpid(), signal.SIGKILL)
     def replace(src, dst):
         if armed[0] and kill_at == "replace" and dst.endswith("a.xml"):
             log.write("killed before the rename\\n")
             os.kill(os.getpid(), signal.SIGKILL)
         real_replace(src, dst)
         log.write(f"rename {dst}\\n")
+        if armed[0] and kill_at == "renamed" and dst.endswith("a.xml"):
+            os.kill(os.getpid(), signal.SIGKILL)
     os.fsync, os.replace = fsync, replace
     ds = Dataset(folder)
     ann, _ = ds.load("a.png")
@@ -79,7 +80,7 @@ def _order(folder) -> list[str]:
     return (folder / "log.txt").read_text().splitlines()
 
 
-@pytest.mark.parametrize("kill_at", ["replace", "dirsync"])
+@pytest.mark.parametrize("kill_at", ["replace", "renamed"])
 def test_a_save_killed_at_its_rename_keeps_an_outside_version(folder, tmp_path, kill_at):
     """The file another tool wrote is kept (and fsynced) before it is replaced."""
     before = (folder / "a.xml").read_bytes()
@@ -93,7 +94,7 @@ def test_a_save_killed_at_its_rename_keeps_an_outside_version(folder, tmp_path, 
     assert not any(line.startswith("rename ") for line in log[:kept])
 
 
-@pytest.mark.parametrize("kill_at", ["replace", "dirsync"])
+@pytest.mark.parametrize("kill_at", ["replace", "renamed"])
 def test_a_killed_second_save_finds_the_first_saves_version_on_disk(folder, tmp_path, kill_at):
     """Saved once, then killed at the next save's rename: the first save's version, which the
     next save does not copy again, was fsynced before that rename."""
@@ -109,7 +110,7 @@ def test_a_killed_second_save_finds_the_first_saves_version_on_disk(folder, tmp_
     # second save's rename (or before its kill, which stood in for that rename)
     end = renames[1] if len(renames) > 1 else len(log)
     assert synced < end
-    if kill_at == "dirsync":
+    if kill_at == "renamed":
         assert b"<name>label 1</name>" in (folder / "a.xml").read_bytes()
 
 
@@ -124,3 +125,12 @@ def test_a_second_process_relies_on_the_first_ones_version_only_once_synced(fold
     assert f"fsync {os.path.realpath(newest.path)}" in log
     assert log.index(f"fsync {os.path.realpath(newest.path)}") < \
         log.index("killed before the rename")
+
+
+def test_the_rename_is_made_durable_before_the_process_ends(folder, tmp_path):
+    """The folder's fsync runs on the worker after the save returned, and a process that
+    ends normally ends after it."""
+    assert _run(folder, "none", 0, tmp_path) == 0
+    log = _order(folder)
+    renamed = log.index(f"rename {folder / 'a.xml'}")
+    assert f"fsync {os.path.realpath(folder)}" in log[renamed + 1:]
