@@ -124,11 +124,20 @@ def _history(versions: str) -> Iterator[None]:
 
 def pair(folder: str, files: int, boxes: int) -> tuple[Callable[[], None], Callable[[], None]]:
     """(the window's save with its history, a bare write of the same bytes), each over every
-    frame: the perf guard's."""
+    frame: the perf guard's. The saves' figure includes the worker's fsyncs (it waits for
+    them), so none of them lands in the bare write's time."""
     w = _writers(folder, files, boxes)
     save, bare = w["save_with_history"], w["bare_write_fsync_rename"]
-    return (lambda: [save(i) for i in range(files)] and None,
-            lambda: [bare(i) for i in range(files)] and None)
+
+    def saves() -> None:
+        for i in range(files):
+            save(i)
+        history_sync.wait_all()
+
+    def bares() -> None:
+        for i in range(files):
+            bare(i)
+    return saves, bares
 
 
 def measure(folder: str, files: int, boxes: int, repeat: int = 3) -> dict[str, float]:
