@@ -20,10 +20,11 @@ way alike):
 Each figure is also given as a ratio to the bare write of the same run (``*_to_bare``: issue 27
 asks a save for at most 1.2x), and the save with history against the bare write plus its folder
 fsync. A save's figure is the time until it returns (what the annotator waits for);
-``*_with_worker_ms_per_file`` adds the worker's fsyncs, which finish before the next way writes
-(so they slow no other figure). Then times ``quick_info`` over the folder (one stat per candidate name). Each way writes
-its own copy of the folder, loaded once before timing (the stamps a save checks, as the window
-holds them). Prints one JSON line with the load average before and after.
+``*_with_worker_ms_per_file`` adds the worker's fsyncs, which finish before the next way
+writes (so they slow no other figure). Then times ``quick_info`` over the folder (one stat per
+candidate name). Each way writes its own copy of the folder, loaded once before timing (the
+stamps a save checks, as the window holds them). Prints one JSON line with the load average
+before and after.
 """
 
 from __future__ import annotations
