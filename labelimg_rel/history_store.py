@@ -202,11 +202,13 @@ def _kept(stem_dir: str) -> list[_Kept]:
 
 
 def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Counts],
-           limits: HistoryLimits, sha: str | None = None, before_rename: bool = False) -> None:
+           limits: HistoryLimits, sha: str | None = None, before_rename: bool = False,
+           also_sync: tuple[str, ...] = ()) -> bool:
     """Keep ``data`` as the stem's next version unless it is the newest already. ``counts`` may
     be a function (parsing is paid only for bytes actually kept); ``sha``: the bytes' SHA-256
     when the caller has it. A version kept ``before_rename`` (the bytes about to be replaced)
-    is fsynced now; any other by ``history_sync``'s worker, off the save's path."""
+    is fsynced now; any other by ``history_sync``'s worker, off the save's path, with the
+    folders ``also_sync`` in the same turn of the worker. True when a version was kept."""
     folder, _, ext = _split(path)
     stem_dir = _stem_dir(path)
     existing = _kept(stem_dir)
@@ -215,7 +217,7 @@ def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Co
     if mine and mine[0].sha == sha:
         if before_rename:  # the only copy once the rename is done: on the disk first
             history_sync.make_durable(os.path.join(stem_dir, mine[0].name))
-        return  # already the newest kept version
+        return False  # already the newest kept version
     root = history_root(folder)
     total = _read_total(root) + len(data)
     created = [d for d in (state_dir(folder), root, stem_dir) if not os.path.isdir(d)]
@@ -238,7 +240,7 @@ def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Co
     if before_rename:
         history_sync.sync_now(target, dirs)
     else:
-        history_sync.sync_later(target, dirs)
+        history_sync.sync_later(target, dirs + list(also_sync))
     keep = max(1, limits.max_versions)
     if len(mine) + 1 > keep:
         total -= _drop(stem_dir, mine[keep - 1:])
@@ -246,6 +248,7 @@ def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Co
         _prune_size(root, limits.max_bytes * 9 // 10)
     else:
         _write_total(root, total)
+    return True
 
 
 def _drop(stem_dir: str, kept: list[_Kept]) -> int:
@@ -279,18 +282,22 @@ def keep_replaced(path: str, old: bytes, sha: str | None = None,
 
 def record_written(path: str, new: bytes, writer: str,
                    counts: tuple[int, int] | None = None, sha: str | None = None,
-                   limits: HistoryLimits | None = None) -> None:
+                   limits: HistoryLimits | None = None, also_sync: tuple[str, ...] = ()
+                   ) -> bool:
     """Keep what a writer of ours just wrote (a history that cannot take it is logged; its
     next write keeps these bytes as ``outside``). Runs after the rename: a crash before it
-    leaves the previous version kept, these bytes in the file."""
+    leaves the previous version kept, these bytes in the file. True when a version was kept
+    (its fsync, and the folders ``also_sync``, then follow on the worker)."""
     limits = limits or limits_for(os.path.dirname(os.path.abspath(path)))
     if limits.max_versions <= 0:
-        return
+        return False
     try:
-        _store(path, new, writer,
-               counts if counts is not None else lambda: content_counts(new, path), limits, sha)
+        return _store(path, new, writer,
+                      counts if counts is not None else lambda: content_counts(new, path),
+                      limits, sha, also_sync=also_sync)
     except (AnnotationFileError, OSError) as exc:
         _log.warning("history: %s is not kept: %s", path, exc)
+        return False
 
 
 def _prune_count(stem_dir: str, max_versions: int, ext: str | None = None) -> int:

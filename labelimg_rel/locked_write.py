@@ -94,8 +94,9 @@ def replace_annotation(path: str | os.PathLike[str],
         if old_bytes is not None and now is not None and old_bytes != new:
             keep_replaced(path, old_bytes, now.sha256, limits)
         stamp = FileStamp.of_bytes(new, atomic_write_bytes(path, new, sync_folder=False))
-        history_sync.folder_later(folder)  # the rename's durability, off the save's path
-        # kept under the same hold of the lock: the history lists versions in the order they
-        # were written, whoever wrote them (its fsync follows on the worker)
-        record_written(path, new, writer, counts, stamp.sha256, limits)
+        # Kept under the same hold of the lock: the history lists versions in the order they
+        # were written, whoever wrote them. Its fsync and the folder's (the rename's
+        # durability) follow in one turn of the worker, off the save's path.
+        if not record_written(path, new, writer, counts, stamp.sha256, limits, (folder,)):
+            history_sync.folder_later(folder)
         return stamp
