@@ -187,12 +187,13 @@ class _Kept:
     name: str
 
 
-def _kept(stem_dir: str) -> list[_Kept]:
-    """The stem's kept versions, newest first, read from their names alone."""
+def _kept(stem_dir: str) -> list[_Kept] | None:
+    """The stem's kept versions, newest first, read from their names alone; None when the
+    stem has no history folder yet."""
     try:
         names = os.listdir(stem_dir)
     except OSError:
-        return []
+        return None
     found = []
     for name in names:
         m = _NAME.match(name)
@@ -211,7 +212,8 @@ def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Co
     folders ``also_sync`` in the same turn of the worker. True when a version was kept."""
     folder, _, ext = _split(path)
     stem_dir = _stem_dir(path)
-    existing = _kept(stem_dir)
+    listed = _kept(stem_dir)
+    existing = listed or []
     mine = [k for k in existing if k.ext == "." + (ext or "txt")]
     sha = (sha or hashlib.sha256(data).hexdigest())[:12]
     if mine and mine[0].sha == sha:
@@ -220,9 +222,11 @@ def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Co
         return False  # already the newest kept version
     root = history_root(folder)
     total = _read_total(root) + len(data)
-    created = [d for d in (state_dir(folder), root, stem_dir) if not os.path.isdir(d)]
-    make_dir_like(root, state_dir(folder))
-    make_dir_like(stem_dir, root)
+    created = [] if listed is not None else \
+        [d for d in (state_dir(folder), root, stem_dir) if not os.path.isdir(d)]
+    if created:  # a stem folder listed just now needs none of them made
+        make_dir_like(root, state_dir(folder))
+        make_dir_like(stem_dir, root)
     index = existing[0].index + 1 if existing else 1
     when = datetime.now(timezone.utc).strftime(_TIME)
     n = counts() if callable(counts) else counts
@@ -369,7 +373,8 @@ def _read_total(root: str) -> int:
 
 def _write_total(root: str, total: int) -> None:
     try:
-        make_dir_like(root, os.path.dirname(root))
+        if not os.path.isdir(root):
+            make_dir_like(root, os.path.dirname(root))
         # rewritten in place, never truncated: a file truncated to nothing and written again
         # is flushed to the disk on close by ext4 (auto_da_alloc), a wait on every save
         fd = os.open(os.path.join(root, SIZE_NAME), os.O_WRONLY | os.O_CREAT, 0o666)

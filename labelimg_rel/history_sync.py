@@ -26,6 +26,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 
 from .atomic import fsync_dir
 
+WORKER_NICE = 10  # the worker thread's nice value (Linux: per thread)
 YOUNG_S = 60.0  # a file older than this was written back by the kernel (dirty expiry: 30 s)
 _KNOWN = 4096  # synced paths remembered (the newest versions of the files a session saves)
 _log = logging.getLogger(__name__)
@@ -98,8 +99,18 @@ def sync_later(path: str, dirs: list[str]) -> None:
 def _pool_now() -> ThreadPoolExecutor:
     global _pool
     if _pool is None:
-        _pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="history-sync")
+        _pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="history-sync",
+                                   initializer=_lower_priority)
     return _pool
+
+
+def _lower_priority() -> None:
+    """The worker runs niced: woken by a save, it does not take the CPU from the thread that
+    woke it (on a busy machine that cost the save a scheduler slice)."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), WORKER_NICE)
+    except (AttributeError, OSError):  # not Linux (the whole process would be niced)
+        pass
 
 
 def folder_later(folder: str) -> None:
