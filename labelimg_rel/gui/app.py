@@ -51,6 +51,10 @@ def ensure_demo() -> dict[str, str]:
     return paths
 
 
+START_HINT = ("Open a folder of images: File → Open Dir… (Ctrl+U); labelimg-rel --demo opens "
+              "a sample; F1 lists the keys")
+
+
 def create_window(image_dir: str | None = None, classes_file: str | None = None,
                   predicates_file: str | None = None, save_dir: str | None = None,
                   demo: bool = False, poses_file: str | None = None,
@@ -80,6 +84,8 @@ def create_window(image_dir: str | None = None, classes_file: str | None = None,
         window.predictions.load(predictions)
     if demo:
         window.status.message(demo_note(), 15000)
+    elif window.dataset is None and not window.status.current():
+        window.status.message(START_HINT)  # a blank canvas said nothing of where to begin
     return window
 
 

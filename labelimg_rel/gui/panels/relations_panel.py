@@ -211,7 +211,9 @@ class RelationsPanel(QWidget):
         layout.addLayout(top)
         layout.addWidget(self.table, 1)
         layout.addLayout(row)
+        self._ready = False  # a pair or relation is picked: the predicate buttons act
         self.set_predicates(predicates)
+        self.set_pair_text(self.pair_label.text(), False)  # no image yet: nothing to relate
 
     def set_predicates(self, predicates: list[str]) -> None:
         for b in self.predicate_buttons:
@@ -220,6 +222,7 @@ class RelationsPanel(QWidget):
         for i, pred in enumerate(predicates):
             b = QPushButton(f"{i + 1}  {pred}" if i < 9 else pred)
             b.setFocusPolicy(Qt.FocusPolicy.NoFocus)  # the canvas keeps the keys (W, D, 1-9...)
+            b.setEnabled(self._ready)  # a predicate added mid-pick follows the others
             b.setToolTip(f"Relate the picked subject and object with '{pred}', or change the "
                          "selected relation to it")
             b.clicked.connect(lambda _checked=False, p=pred: self.predicate_clicked.emit(p))
@@ -250,6 +253,7 @@ class RelationsPanel(QWidget):
 
     def set_pair_text(self, text: str, ready: bool) -> None:
         self.pair_label.setText(text)
+        self._ready = ready
         for b in [*self.predicate_buttons, self.create_button]:
             b.setEnabled(ready)
 
