@@ -192,6 +192,7 @@ def ask_yes_no(parent: QWidget | None, title: str, question: str,
     """A Yes/No question (Yes preselected) that leaves the boxes it is about in sight."""
     box = _BesideBox(parent, avoid)
     box.setWindowTitle(title)
+    box.setTextFormat(Qt.TextFormat.PlainText)  # labels and paths as written, never markup
     box.setText(question)
     box.setIcon(QMessageBox.Icon.Question)
     yes, no = QMessageBox.StandardButton.Yes, QMessageBox.StandardButton.No

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 
+from PyQt5.QtCore import Qt
 from PyQt5.QtWidgets import QFileDialog, QMessageBox, QWidget
 
 KEEP_MINE, LOAD_THEIRS, SAVE_AS, CANCEL = "keep_mine", "load_theirs", "save_as", "cancel"
@@ -18,6 +19,7 @@ def _ask(parent: QWidget | None, title: str, text: str, info: str,
          buttons: list[tuple[str, str, QMessageBox.ButtonRole]]) -> str:
     """A modal warning with the given (choice, label, role) buttons; Esc and closing = Cancel."""
     box = QMessageBox(QMessageBox.Warning, title, text, QMessageBox.NoButton, parent)
+    box.setTextFormat(Qt.TextFormat.PlainText)  # a reason's "<annotation>" shows as written
     box.setInformativeText(info)
     choices = {}
     for choice, label, role in buttons:

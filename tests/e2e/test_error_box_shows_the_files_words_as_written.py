@@ -27,3 +27,25 @@ def test_error_box_shows_the_files_words_as_written(make_window, tmp_path, qtbot
     # drawn as given: as markup (Qt's AutoText guess) "<html>" vanished and the lines ran on
     assert label.textFormat() == Qt.PlainText
     box.accept()
+
+
+def test_save_questions_show_the_reason_as_written(make_window, demo_data):
+    from PyQt5.QtCore import QTimer
+
+    from labelimg_rel.gui.save_dialogs import CANCEL, ask_save_failed
+
+    window = make_window(demo_data["images"], demo_data["labels"])
+    reason = "labels/a.xml: root element is <html>, expected <annotation>"
+    seen: list[tuple[int, str]] = []
+
+    def look() -> None:
+        box = QApplication.activeModalWidget()
+        if not isinstance(box, QMessageBox):
+            QTimer.singleShot(10, look)
+            return
+        seen.append((box.textFormat(), box.text()))
+        box.reject()  # Esc: Cancel
+
+    QTimer.singleShot(0, look)
+    assert ask_save_failed(window, "a.jpg", reason) == CANCEL
+    assert seen and seen[0][0] == Qt.PlainText and reason in seen[0][1]
