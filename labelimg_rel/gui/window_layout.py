@@ -317,7 +317,7 @@ def style_toolbar(acts: ToolbarActions) -> None:
                     standard_icon(fallback) if fallback is not None else QIcon())
         shortcut = act.shortcut().toString()
         if shortcut:
-            act.setToolTip(f"{act.text().replace('&', '')} ({shortcut})")
+            act.setToolTip(f"{act.text().replace('&', '').rstrip('…')} ({shortcut})")
     # Text beside the icons: the toolbar has the width, and the 28 px it saves in height go to
     # the docks (the relation table's rows) on a 768 px screen.
     if acts.toolbar is not None:
