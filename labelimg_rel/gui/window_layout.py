@@ -14,7 +14,7 @@ from typing import Protocol
 
 from PyQt5 import sip
 from PyQt5.QtCore import QEvent, QObject, QRect, QSize, Qt
-from PyQt5.QtGui import QIcon, QResizeEvent
+from PyQt5.QtGui import QIcon, QResizeEvent, QStatusTipEvent
 from PyQt5.QtWidgets import (
     QAbstractItemView,
     QAction,
@@ -227,7 +227,18 @@ class FittingStatusBar(QStatusBar):
         super().__init__(parent)
         self.elastic: QWidget | None = None
         self._full = ""  # the message as said; what is drawn may be shortened
+        self._shown = ""  # ... and as drawn
         self.messageChanged.connect(lambda _text: self.fit())
+        if parent is not None:  # the window: where menus and toolbars send their status tips
+            parent.installEventFilter(self)
+
+    def eventFilter(self, obj: QObject | None, event: QEvent | None) -> bool:  # noqa: N802
+        """Browsing a menu or the toolbar keeps the message: Qt sends an empty status tip for
+        each item hovered, and the window cleared the message with it ("Saved …; not kept:
+        …" was gone once the user opened File to look)."""
+        if isinstance(event, QStatusTipEvent) and not event.tip():
+            return True
+        return super().eventFilter(obj, event)
 
     def showMessage(self, text: str | None, timeout: int = 0) -> None:  # noqa: N802
         text = text or ""
@@ -236,7 +247,7 @@ class FittingStatusBar(QStatusBar):
         if self.fontMetrics().horizontalAdvance(text) > room:
             shown = self.fontMetrics().elidedText(text, Qt.TextElideMode.ElideMiddle, room)
         self.setToolTip(text if shown != text else "")
-        self._full = text
+        self._full, self._shown = text, shown
         super().showMessage(shown, timeout)
 
     def shown_message(self) -> str:
@@ -244,8 +255,10 @@ class FittingStatusBar(QStatusBar):
         return super().currentMessage()
 
     def currentMessage(self) -> str:  # noqa: N802
-        """The message whole, also while the bar draws it shortened."""
-        return self._full if super().currentMessage() else ""
+        """The message whole, also while the bar draws it shortened (a status tip Qt showed
+        itself, not through showMessage, as it is)."""
+        drawn = super().currentMessage()
+        return self._full if drawn and drawn == self._shown else drawn
 
     def _room_for_message(self) -> int:
         """The bar's width less the permanent labels that do not give way."""
