@@ -249,7 +249,9 @@ class FileListModel(QAbstractListModel):
         if role == Qt.ItemDataRole.ForegroundRole and info is not None:
             return PROPAGATED_COLOUR if info.propagated else STATUS_COLOURS[info.status]
         if role == Qt.ItemDataRole.ToolTipRole:
-            tips = [info.error] if info is not None and info.error else []
+            tips = [self._spelled(name, info)] if info is not None else []
+            if info is not None and info.error:
+                tips.append(info.error)
             n = self.ranking.counts.get(name) if self.ranking is not None else None
             if n is not None:
                 tips.append(f"{n} disagreement{'' if n == 1 else 's'} with the loaded "
@@ -261,6 +263,20 @@ class FileListModel(QAbstractListModel):
             rank = self.ranking.rank_of(name) if self.ranking is not None else None
             return index.row() if rank is None else rank - len(self.names)  # ranked first
         return None
+
+    def _spelled(self, name: str, info: FileInfo) -> str:
+        """The row in words, whole: a narrow dock cut "⚠ 1 issue" off, and "4b/12r" was
+        never explained."""
+        status = "propagated, check it" if info.propagated else info.status.value
+        parts = [f"{info.boxes} box{'es' if info.boxes != 1 else ''}",
+                 f"{info.relations} relation{'s' if info.relations != 1 else ''}"]
+        if info.issues:
+            parts.append(f"{info.issues} issue{'s' if info.issues != 1 else ''} (N goes there)")
+        elif info.flagged:
+            parts.append(f"{info.flagged} flagged")
+        if name in self.unmatched:
+            parts.append("no robot pose within the tolerance")
+        return f"{name}: {status}, " + ", ".join(parts)
 
     def _rank_tag(self, name: str) -> str:
         """'◆ 3  ' before a ranked frame's name: its disagreements, where a narrow list
