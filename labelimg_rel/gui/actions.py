@@ -115,6 +115,22 @@ def space(carried: CarriedBoxes, carry: CarryForward, doc: AnnotationDocument,
     editor.toggle_verified()
 
 
+def on_selected(w: ActionHost, run: Callable[[], object], nothing: str,
+                arrows: bool = False) -> Callable[[], None]:
+    """``run`` when a box (or, with ``arrows``, an arrow) is selected; else the status bar
+    says what to select (Del, Ctrl+D and Ctrl+E did nothing and said nothing)."""
+
+    def go() -> None:
+        scene = w.scene
+        if w.doc.ann is not None and not scene.selected_box_ids() \
+                and not (arrows and scene.selected_relation_ids()):
+            w.editor.message.emit(nothing)
+            return
+        run()
+
+    return go
+
+
 class _RankedFrames(Protocol):
     def next_ranked(self) -> None: ...
 
@@ -211,9 +227,13 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
         autosave=a("&Autosave on image change", w.set_autosave, checkable=True),
         quit=a("&Quit", window.close, "Ctrl+Q"),
         draw=a("Create &Box", w.start_drawing, "W"),
-        delete=a("&Delete", w.editor.delete_selected, "Delete"),
-        duplicate=a("D&uplicate Box", w.editor.duplicate_selected, "Ctrl+D"),
-        relabel=a("Edit &Label", w.relabel_selected, "Ctrl+E"),
+        delete=a("&Delete", on_selected(w, w.editor.delete_selected, "Nothing selected to "
+                                        "delete: click a box or an arrow first", arrows=True),
+                 "Delete"),
+        duplicate=a("D&uplicate Box", on_selected(w, w.editor.duplicate_selected,
+                                                  "Select a box to duplicate first"), "Ctrl+D"),
+        relabel=a("Edit &Label", on_selected(w, w.relabel_selected, "Select a box to relabel "
+                                             "first (or double-click it)"), "Ctrl+E"),
         relate=a("Create &Predicate", lambda: w.editor.relate_picked(), "R"),
         reverse=a("Re&verse Relation", w.reverse_selected, "Ctrl+R"),
         overwrite=a("Allow &Overwriting Unreadable File", w.allow_overwrite),
