@@ -475,7 +475,11 @@ class MainWindow(QMainWindow):
             self.editor.relabel(boxes[0])
 
     def reverse_selected(self) -> None:
-        self.editor.reverse(self.selection.relations or self.relations_panel.selected_ids())
+        ids = self.selection.relations or self.relations_panel.selected_ids()
+        if not ids and self.doc.ann is not None:  # it did nothing and said nothing
+            self.status.message("Select an arrow (or a table row) to reverse first", 5000)
+            return
+        self.editor.reverse(ids)
 
     def allow_overwrite(self) -> None:
         if self.doc.read_only:

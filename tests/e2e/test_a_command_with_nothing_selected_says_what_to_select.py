@@ -1,4 +1,4 @@
-"""Del, Ctrl+D and Ctrl+E with nothing selected say in the status bar what to select first;
+"""Del, Ctrl+D, Ctrl+E and Ctrl+R with nothing selected say in the status bar what to select first;
 they did nothing and said nothing. With a box selected they act as before."""
 
 import pytest
@@ -11,6 +11,7 @@ from snapshot_scenes import _clear_spot
     ((Qt.Key_Delete, Qt.NoModifier), "Nothing selected to delete: click a box or an arrow first"),
     ((Qt.Key_D, Qt.ControlModifier), "Select a box to duplicate first"),
     ((Qt.Key_E, Qt.ControlModifier), "Select a box to relabel first (or double-click it)"),
+    ((Qt.Key_R, Qt.ControlModifier), "Select an arrow (or a table row) to reverse first"),
 ])
 def test_a_command_with_nothing_selected_says_what_to_select(keys, said, make_window,
                                                              demo_data):
