@@ -131,6 +131,17 @@ def on_selected(w: ActionHost, run: Callable[[], object], nothing: str,
     return go
 
 
+FOCUS_ON = "Focus on: only the selected or hovered box's arrows show (F again: all)"
+FOCUS_OFF = "Focus off: every arrow shows"
+
+
+def focus_only(w: ActionHost, on: bool) -> None:
+    """F: the canvas shows only the focused box's arrows; the status bar says which mode is on
+    (with no box selected nothing changed on screen, and F looked dead)."""
+    w.scene.set_focus_only(on)
+    w.editor.message.emit(FOCUS_ON if on else FOCUS_OFF)
+
+
 class _RankedFrames(Protocol):
     def next_ranked(self) -> None: ...
 
@@ -245,7 +256,7 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
         zoom_out=a("Zoom &Out", lambda: w.view.zoom_by(0.8), "Ctrl+-"),
         fit=a("&Fit Window", w.view.fit_window, "Ctrl+F"),
         fit_width=a("Fit &Width", w.view.fit_width, "Ctrl+Shift+F"),
-        focus=a("Only the &Focused Box's Relations", w.scene.set_focus_only, "F",
+        focus=a("Only the &Focused Box's Relations", lambda on: focus_only(w, on), "F",
                 checkable=True),
         matrix=a("Relation &Matrix", focus_matrix, "Ctrl+M"),
         stats=a("Dataset &Statistics…", open_stats, "Ctrl+I"),
