@@ -108,6 +108,7 @@ class MainWindow(QMainWindow):
         self.frame_ranking = FrameRanking()  # by disagreement with loaded predictions
         self.files_panel = FilesPanel(labels, self.frame_ranking)
         self.undo_view = QUndoView(self.doc.undo_group)
+        self.undo_view.setEmptyLabel("As opened")  # Qt's "<empty>" read like a broken list
         self.pose_panel = PosePanel(self.poses)
         self.issues_panel = IssuesPanel()
         predicates_dock = self._dock("Predicates", self.relations_panel)
