@@ -30,6 +30,7 @@ from ...pose_track import PoseTrack
 from ...sync import DEFAULT_TOLERANCE_MS, MAX_GAP_PERIODS, SyncResult
 from .bag_picker import ask_bag_pick
 
+NO_POSES = "none: File → Load Robot Poses…"
 
 class PosePanel(QWidget):
     synced = pyqtSignal()  # the match of every image may have changed
@@ -44,6 +45,7 @@ class PosePanel(QWidget):
         self.values = {k: QLabel("–") for k in ("x", "y", "z", "stamp", "dt", "source",
                                                    "summary")}
         self.values["source"].setWordWrap(True)
+        self.values["source"].setText(NO_POSES)  # a column of dashes said nothing of how
         self.values["summary"].setWordWrap(True)
         self.tolerance = QDoubleSpinBox()
         self.tolerance.setRange(0.1, 10_000)
@@ -141,6 +143,7 @@ class PosePanel(QWidget):
         for label in self.values.values():
             label.setText("–")
             label.setToolTip("")
+        self.values["source"].setText(NO_POSES)
         self.synced.emit()
 
     def use_offset(self, offset_ms: float) -> float:
