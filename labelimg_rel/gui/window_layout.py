@@ -21,7 +21,6 @@ from PyQt5.QtWidgets import (
     QApplication,
     QDockWidget,
     QFrame,
-    QLabel,
     QMainWindow,
     QScrollArea,
     QSizePolicy,
@@ -228,6 +227,7 @@ class FittingStatusBar(QStatusBar):
         self.elastic: QWidget | None = None
         self._full = ""  # the message as said; what is drawn may be shortened
         self._shown = ""  # ... and as drawn
+        self._permanent: list[QWidget] = []  # kept as added: a child search per message cost ms
         self.messageChanged.connect(lambda _text: self.fit())
         if parent is not None:  # the window: where menus and toolbars send their status tips
             parent.installEventFilter(self)
@@ -260,11 +260,21 @@ class FittingStatusBar(QStatusBar):
         drawn = super().currentMessage()
         return self._full if drawn and drawn == self._shown else drawn
 
+    def addPermanentWidget(self, widget: QWidget | None, stretch: int = 0) -> None:  # noqa: N802
+        super().addPermanentWidget(widget, stretch)
+        if widget is not None:
+            self._permanent.append(widget)
+
+    def insertPermanentWidget(self, index: int, widget: QWidget | None,  # noqa: N802
+                              stretch: int = 0) -> int:
+        if widget is not None:
+            self._permanent.append(widget)
+        return super().insertPermanentWidget(index, widget, stretch)
+
     def _room_for_message(self) -> int:
         """The bar's width less the permanent labels that do not give way."""
-        labels = self.findChildren(QLabel, options=Qt.FindChildOption.FindDirectChildrenOnly)
-        others = sum(label.sizeHint().width() + 8 for label in labels
-                     if label.isVisible() and label is not self.elastic)
+        others = sum(w.sizeHint().width() + 8 for w in self._permanent
+                     if not sip.isdeleted(w) and w.isVisible() and w is not self.elastic)
         return max(40, self.width() - others - 36)  # margins and the size grip
 
     def resizeEvent(self, event: QResizeEvent | None) -> None:  # noqa: N802
