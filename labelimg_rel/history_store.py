@@ -187,12 +187,13 @@ class _Kept:
     name: str
 
 
-def _kept(stem_dir: str) -> list[_Kept]:
-    """The stem's kept versions, newest first, read from their names alone."""
+def _kept(stem_dir: str) -> list[_Kept] | None:
+    """The stem's kept versions, newest first, read from their names alone; None when the
+    stem has no history folder yet."""
     try:
         names = os.listdir(stem_dir)
     except OSError:
-        return []
+        return None
     found = []
     for name in names:
         m = _NAME.match(name)
@@ -202,25 +203,30 @@ def _kept(stem_dir: str) -> list[_Kept]:
 
 
 def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Counts],
-           limits: HistoryLimits, sha: str | None = None, before_rename: bool = False) -> None:
+           limits: HistoryLimits, sha: str | None = None, before_rename: bool = False,
+           also_sync: tuple[str, ...] = ()) -> bool:
     """Keep ``data`` as the stem's next version unless it is the newest already. ``counts`` may
     be a function (parsing is paid only for bytes actually kept); ``sha``: the bytes' SHA-256
     when the caller has it. A version kept ``before_rename`` (the bytes about to be replaced)
-    is fsynced now; any other is fsynced by ``history_sync`` off the save's critical path."""
+    is fsynced now; any other by ``history_sync``'s worker, off the save's path, with the
+    folders ``also_sync`` in the same turn of the worker. True when a version was kept."""
     folder, _, ext = _split(path)
     stem_dir = _stem_dir(path)
-    existing = _kept(stem_dir)
+    listed = _kept(stem_dir)
+    existing = listed or []
     mine = [k for k in existing if k.ext == "." + (ext or "txt")]
     sha = (sha or hashlib.sha256(data).hexdigest())[:12]
     if mine and mine[0].sha == sha:
         if before_rename:  # the only copy once the rename is done: on the disk first
             history_sync.make_durable(os.path.join(stem_dir, mine[0].name))
-        return  # already the newest kept version
+        return False  # already the newest kept version
     root = history_root(folder)
     total = _read_total(root) + len(data)
-    created = [d for d in (state_dir(folder), root, stem_dir) if not os.path.isdir(d)]
-    make_dir_like(root, state_dir(folder))
-    make_dir_like(stem_dir, root)
+    created = [] if listed is not None else \
+        [d for d in (state_dir(folder), root, stem_dir) if not os.path.isdir(d)]
+    if created:  # a stem folder listed just now needs none of them made
+        make_dir_like(root, state_dir(folder))
+        make_dir_like(stem_dir, root)
     index = existing[0].index + 1 if existing else 1
     when = datetime.now(timezone.utc).strftime(_TIME)
     n = counts() if callable(counts) else counts
@@ -238,7 +244,7 @@ def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Co
     if before_rename:
         history_sync.sync_now(target, dirs)
     else:
-        history_sync.sync_later(target, dirs)
+        history_sync.sync_later(target, dirs + list(also_sync))
     keep = max(1, limits.max_versions)
     if len(mine) + 1 > keep:
         total -= _drop(stem_dir, mine[keep - 1:])
@@ -246,6 +252,7 @@ def _store(path: str, data: bytes, writer: str, counts: Counts | Callable[[], Co
         _prune_size(root, limits.max_bytes * 9 // 10)
     else:
         _write_total(root, total)
+    return True
 
 
 def _drop(stem_dir: str, kept: list[_Kept]) -> int:
@@ -279,18 +286,22 @@ def keep_replaced(path: str, old: bytes, sha: str | None = None,
 
 def record_written(path: str, new: bytes, writer: str,
                    counts: tuple[int, int] | None = None, sha: str | None = None,
-                   limits: HistoryLimits | None = None) -> None:
+                   limits: HistoryLimits | None = None, also_sync: tuple[str, ...] = ()
+                   ) -> bool:
     """Keep what a writer of ours just wrote (a history that cannot take it is logged; its
     next write keeps these bytes as ``outside``). Runs after the rename: a crash before it
-    leaves the previous version kept, these bytes in the file."""
+    leaves the previous version kept, these bytes in the file. True when a version was kept
+    (its fsync, and the folders ``also_sync``, then follow on the worker)."""
     limits = limits or limits_for(os.path.dirname(os.path.abspath(path)))
     if limits.max_versions <= 0:
-        return
+        return False
     try:
-        _store(path, new, writer,
-               counts if counts is not None else lambda: content_counts(new, path), limits, sha)
+        return _store(path, new, writer,
+                      counts if counts is not None else lambda: content_counts(new, path),
+                      limits, sha, also_sync=also_sync)
     except (AnnotationFileError, OSError) as exc:
         _log.warning("history: %s is not kept: %s", path, exc)
+        return False
 
 
 def _prune_count(stem_dir: str, max_versions: int, ext: str | None = None) -> int:
@@ -362,7 +373,8 @@ def _read_total(root: str) -> int:
 
 def _write_total(root: str, total: int) -> None:
     try:
-        make_dir_like(root, os.path.dirname(root))
+        if not os.path.isdir(root):
+            make_dir_like(root, os.path.dirname(root))
         # rewritten in place, never truncated: a file truncated to nothing and written again
         # is flushed to the disk on close by ext4 (auto_da_alloc), a wait on every save
         fd = os.open(os.path.join(root, SIZE_NAME), os.O_WRONLY | os.O_CREAT, 0o666)

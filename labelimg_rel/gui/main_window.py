@@ -108,6 +108,7 @@ class MainWindow(QMainWindow):
         self.frame_ranking = FrameRanking()  # by disagreement with loaded predictions
         self.files_panel = FilesPanel(labels, self.frame_ranking)
         self.undo_view = QUndoView(self.doc.undo_group)
+        self.undo_view.setEmptyLabel("As opened")  # Qt's "<empty>" read like a broken list
         self.pose_panel = PosePanel(self.poses)
         self.issues_panel = IssuesPanel()
         predicates_dock = self._dock("Predicates", self.relations_panel)
@@ -475,7 +476,11 @@ class MainWindow(QMainWindow):
             self.editor.relabel(boxes[0])
 
     def reverse_selected(self) -> None:
-        self.editor.reverse(self.selection.relations or self.relations_panel.selected_ids())
+        ids = self.selection.relations or self.relations_panel.selected_ids()
+        if not ids and self.doc.ann is not None:  # it did nothing and said nothing
+            self.status.message("Select an arrow (or a table row) to reverse first", 5000)
+            return
+        self.editor.reverse(ids)
 
     def allow_overwrite(self) -> None:
         if self.doc.read_only:
