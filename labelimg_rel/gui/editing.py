@@ -201,7 +201,15 @@ class EditController(QObject):
         if rels:
             self.delete_relations(rels)
         if boxes:
-            self._push(cmd.DeleteBoxes(self.doc, boxes))
+            going = sum(1 for r in ann.relations.values()
+                        if r.subject_id in boxes or r.object_id in boxes)
+            if not self._push(cmd.DeleteBoxes(self.doc, boxes)):
+                return
+            # Said, as a big frame hides what went (and that relations went with the boxes).
+            what = _count(len(boxes), "box", "boxes")
+            if going:
+                what += f" and {_count(going, 'relation', 'relations')}"
+            self.message.emit(f"Deleted {what} (Ctrl+Z brings them back)")
 
     def duplicate_selected(self) -> None:
         ann = self.doc.ann
@@ -442,9 +450,17 @@ class EditController(QObject):
         if inverses and self.confirm(f"Also delete the inverse relation(s) "
                                      f"{', '.join('#' + str(i) for i in inverses)}?"):
             ids += inverses
-        self._push(cmd.DeleteRelations(self.doc, ids))
+        if self._push(cmd.DeleteRelations(self.doc, ids)):
+                self.message.emit(f"Deleted {_count(len(ids), 'relation', 'relations')} "
+                                  "(Ctrl+Z brings them back)")
 
     # ---- image ----------------------------------------------------------------------------
     def toggle_verified(self) -> None:
         if self.doc.ann is not None:
-            self._push(cmd.SetVerified(self.doc, not self.doc.ann.verified))
+            if self._push(cmd.SetVerified(self.doc, not self.doc.ann.verified)):
+                self.message.emit("Marked verified (Space again takes the mark off)"
+                                  if self.doc.ann.verified else "Verified mark taken off")
+
+
+def _count(n: int, one: str, many: str) -> str:
+    return f"{n} {one if n == 1 else many}"
