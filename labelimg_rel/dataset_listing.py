@@ -18,7 +18,7 @@ import re
 from dataclasses import dataclass
 
 from .annotation_bytes import content_counts, load_annotation, parse_annotation_bytes
-from .errors import AnnotationFileError, NoEntryError
+from .errors import AnnotationFileError, NoEntryError, not_a_folder
 from .folder_state import FileStamp, read_current
 from .formats.common import read_file_bytes
 from .formats.voc import parse_xml_bytes
@@ -48,7 +48,7 @@ def list_images(folder: str | os.PathLike[str]) -> list[str]:
     """Image file names (not paths) in ``folder``, naturally sorted; one scandir, no stat."""
     folder = os.fspath(folder)
     if not os.path.isdir(folder):
-        raise AnnotationFileError(folder, "is not a folder")
+        raise AnnotationFileError(folder, not_a_folder(folder))
     try:
         with os.scandir(folder) as it:
             names = [e.name for e in it

@@ -53,3 +53,13 @@ class ChoiceNeeded(AnnotationFileError):
         self.option = option
         self.choices = choices
         self.tree = tree or {}  # for tf frames: child -> parent, so a picker can show the tree
+
+
+def not_a_folder(path: str) -> str:
+    """Why ``path`` is no folder, in the words the CLI and the window both use (the window
+    said "is not a folder" of a typo the CLI called "no such folder")."""
+    if not os.path.lexists(path):
+        return "no such folder"
+    if os.path.exists(path) and not os.path.isdir(path):
+        return "is a file, expected a folder"
+    return "is not a folder"

@@ -12,6 +12,7 @@ from typing import NoReturn, overload
 
 from ..atomic import sweep_folders
 from ..dataset import Dataset
+from ..errors import not_a_folder
 from ..images import IMAGE_EXTENSIONS
 from ..pose_track import PoseTrack
 from ..sync import DEFAULT_TOLERANCE_MS, MAX_GAP_PERIODS
@@ -39,10 +40,8 @@ class Parser(argparse.ArgumentParser):
 
 def existing_dir(path: str, what: str) -> str:
     """``path`` when it is a folder; a typo must not give an empty "successful" run."""
-    if not os.path.exists(path):
-        raise CliError(f"{what} {path}: no such folder")
     if not os.path.isdir(path):
-        raise CliError(f"{what} {path}: is a file, expected a folder")
+        raise CliError(f"{what} {path}: {not_a_folder(path)}")
     return path
 
 

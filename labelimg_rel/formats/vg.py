@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from operator import itemgetter
 from typing import Any, NamedTuple
 
-from ..errors import AnnotationFileError, ModelError
+from ..errors import AnnotationFileError, ModelError, not_a_folder
 from ..limits import MAX_VG_FILE_BYTES
 from ..model import ImageAnnotation, RobotPosition
 from .common import MAX_SIDE, bad_text, coordinate, load_json_bytes, read_file_bytes, short
@@ -353,7 +353,7 @@ def read_vg(folder: str) -> tuple[list[ImageAnnotation], ImportReport]:
     is malformed (wrong types, bad names, numbers out of range) is skipped with a reason.
     """
     if not os.path.isdir(folder):
-        raise AnnotationFileError(folder, "is not a folder")
+        raise AnnotationFileError(folder, not_a_folder(os.fspath(folder)))
     meta = _load_meta(folder)
     report = ImportReport()
     anns: list[ImageAnnotation] = []
