@@ -62,6 +62,9 @@ class CalibrationPanel(QWidget):
         self.hint = QLabel("Click the end effector in frames with a pose (suggested below).")
         self.hint.setWordWrap(True)
         self.status = QLabel(clicks.summary)
+        self.status.setWordWrap(True)
+        camera.observe(self._show_status)
+        self._show_status()
         self.points = QListWidget()
         self.points.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.suggested = QListWidget()
@@ -183,9 +186,20 @@ class CalibrationPanel(QWidget):
                                    else Qt.CheckState.Unchecked)
 
     # ---- the fit --------------------------------------------------------------------------
+    def _show_status(self) -> None:
+        """The fit of this session's clicks; before any, the camera in use ("No fit yet" read
+        as if the overlay had no camera while camera.json drew it)."""
+        text = self.model.summary
+        camera = self.camera
+        if self.model.result is None and camera.path is not None:
+            rms = f", RMS {camera.rms_px:.1f} px" if camera.rms_px is not None else ""
+            text = (f"In use: {os.path.basename(camera.path)}{rms}. Click the end effector "
+                    "to fit it again.")
+        self.status.setText(text)
+
     def _show_fit(self) -> None:
         model = self.model
-        self.status.setText(model.summary)
+        self._show_status()
         self.points.clear()
         for i, name in enumerate(model.fitted):
             u, v = model.clicks[name]
