@@ -379,8 +379,12 @@ class EditController(QObject):
         return first.id
 
     def relate_picked_number(self, n: int) -> None:
-        if 1 <= n <= len(self.labels.predicates):
+        count = len(self.labels.predicates)
+        if 1 <= n <= count:
             self.relate_picked(self.labels.predicates[n - 1])
+        else:  # a digit past the list did nothing and said nothing
+            self.message.emit(f"No predicate {n}: there are {count} (keys 1-{count}); "
+                              "R picks any predicate by name")
 
     def set_predicate(self, relation_id: int, predicate: str, inverse: bool | None = None
                       ) -> list[int]:
