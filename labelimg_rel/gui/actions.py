@@ -90,12 +90,16 @@ class _PendingPredictions(Protocol):
     def accept_shown(self) -> bool: ...
 
 
+NOTHING_TO_ACCEPT = "Nothing pending to accept (G suggests relations for this frame)"
+
+
 def enter(predictions: _PendingPredictions, carry: CarryForward,
           editor: EditController) -> None:
     """Enter (on the canvas or in the matrix) accepts what is pending, first found first: the
     predictions on screen, else the carried boxes, else G's suggestions."""
-    if not predictions.accept_shown() and not carry.accept():
-        editor.accept_all_pending()
+    if not predictions.accept_shown() and not carry.accept() \
+            and not editor.accept_all_pending():
+        editor.message.emit(NOTHING_TO_ACCEPT)  # Enter did nothing and said nothing
 
 
 def space(carried: CarriedBoxes, carry: CarryForward, doc: AnnotationDocument,
