@@ -441,12 +441,14 @@ class MainWindow(QMainWindow):
             self.flow.clear_hint(DRAW_HINT)
             self.status.message("Cancelled", 2000)
             return
-        had_pending = bool(self.suggestions) or self.carried.pending
+        # Carried boxes were called suggestions when Esc dropped them.
+        dropped = "Carried boxes discarded" if self.carried.pending else \
+            "Suggestions discarded" if self.suggestions else None
         self.carried.drop()
         self.scene.clear_picks()
         self.suggestions.clear()
-        if had_pending:
-            self.status.message("Suggestions discarded", 3000)
+        if dropped:
+            self.status.message(dropped, 3000)
 
     def set_geometry(self, on: bool) -> None:
         self.review_options.geometry = on
