@@ -431,17 +431,31 @@ class EditController(QObject):
         return done
 
     def reverse(self, relation_ids: list[int]) -> None:
+        """Reverse each relation; with inverse completion on, its inverse B -> A with it in one
+        step (reversed alone, the pair said both 'A above B' and 'A below B'). The status bar
+        says what was reversed (it said nothing)."""
         ann = self.doc.ann
         if ann is None:
             return
+        done: set[int] = set()
         for rid in relation_ids:
+            if rid in done:
+                continue
             rel = ann.relation(rid)
             try:
                 ann.check_relation(rel.object_id, rel.predicate, rel.subject_id, ignore_id=rid)
             except ModelError as exc:
                 self.message.emit(f"Not reversed: {exc}")
                 continue
-            self._push(cmd.ReverseRelation(self.doc, rid))
+            inverse = self._inverse_of(rid) if self.inverse_completion else None
+            ids = [rid] if inverse is None or inverse == rid else [rid, inverse]
+            text = f"Reverse relation #{rid}" + (
+                f" and its inverse #{inverse}" if len(ids) == 2 else "")
+            s, o = ann.boxes[rel.subject_id], ann.boxes[rel.object_id]
+            if self.apply(text, [cmd.ReverseRelation(self.doc, i) for i in ids]):
+                done.update(ids)
+                self.message.emit(f"Reversed #{rid}: {o.label} {rel.predicate} {s.label}" + (
+                    f" (and its inverse #{inverse})" if len(ids) == 2 else ""))
 
     def delete_relations(self, relation_ids: list[int]) -> None:
         if not relation_ids or self.doc.ann is None:
