@@ -227,6 +227,10 @@ def build_actions(window: QMainWindow, w: ActionHost, carried: CarriedBoxes,
     assert undo is not None and redo is not None
     undo.setShortcut(QKeySequence("Ctrl+Z"))
     redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+    # Ctrl+Z among dozens of arrows changed something unnamed: the status bar names the step
+    # (the group's texts have moved on by the time these run, after its own slots).
+    undo.triggered.connect(lambda: w.editor.message.emit(f"Undone: {stack.redoText()}"))
+    redo.triggered.connect(lambda: w.editor.message.emit(f"Redone: {stack.undoText()}"))
     acts = Actions(
         undo=undo,
         redo=redo,
