@@ -78,6 +78,10 @@ class ExportDialog(QDialog):
         self.inputs = list(inputs or [])
         self.setWindowTitle("Export Visual Genome")
         self.out = QLineEdit(out_dir)
+        # The field was ~140 px wide and showed '/det2home/vg_export' of a longer path: wide
+        # enough for the whole path (up to what fits a 1366 px screen).
+        self.out.setMinimumWidth(min(max(360, self.out.fontMetrics().horizontalAdvance(
+            out_dir) + 24), 760))
         browse = QPushButton("Browse…")
         browse.clicked.connect(self._browse)
         row = QHBoxLayout()
