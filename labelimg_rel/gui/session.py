@@ -68,13 +68,15 @@ class SessionLabel(QLabel):
         self.setToolTip("\n".join(f"{title}: {value}" for title, value in parts)
                         + f"\nSave format: {FORMAT_NAMES.get(save_format, save_format)}")
 
-    def _text(self, part_width: int) -> str:
+    def _text(self, part_width: int, words: bool = False) -> str:
+        """With ``words``, what is no path ('beside the images', 'none') is kept whole."""
         metrics = self.fontMetrics()
         shown = []
         for title, value in self._parts:
             if title == "Camera":  # the file's name says which camera: keep it whole
                 value = os.path.basename(value)
-            elided = metrics.elidedText(value, Qt.TextElideMode.ElideLeft, part_width)
+            elided = value if words and not os.path.isabs(value) else \
+                metrics.elidedText(value, Qt.TextElideMode.ElideLeft, part_width)
             shown.append(f"{title}: {elided}")
         return "   ".join(shown) + self._suffix
 
@@ -92,9 +94,16 @@ class SessionLabel(QLabel):
         if not self._parts:
             return
         room = self.width() if self.isVisible() and self.width() > 0 else self.full_width()
-        fixed = self.fontMetrics().horizontalAdvance(self._text(0)) + 8
-        part = min(PART_WIDTH, (room - fixed) // len(self._parts))
-        text = self._text(part) if part >= 24 else ""  # squeezed by a message: make way
+        # Words are kept whole while the paths still get room ('beside the images' read
+        # '... the images'); squeezed further, they are elided as the paths are.
+        metrics, paths = self.fontMetrics(), sum(os.path.isabs(v) for _, v in self._parts)
+        whole = (room - metrics.horizontalAdvance(self._text(0, True)) - 8) // max(1, paths)
+        if whole >= 48:
+            text = self._text(min(PART_WIDTH, whole), True)
+        else:
+            fixed = metrics.horizontalAdvance(self._text(0)) + 8
+            part = min(PART_WIDTH, (room - fixed) // len(self._parts))
+            text = self._text(part) if part >= 24 else ""  # squeezed by a message: make way
         if text != self.text():
             self.setText(text)
 
