@@ -48,6 +48,10 @@ from .reporting import Reporter
 from .session import Session
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def confirm_output_dir(parent: QWidget | None, out_dir: str, inputs: list[str]) -> bool:
     """May the export write ``out_dir``? Refusals are shown with their reason, replacing a
     previous export is asked; False means: pick another folder."""
@@ -215,8 +219,9 @@ class ExportFlow:
             return
         self.session.prefs.remember_folder(dataset.image_dir,
                                            export_dir=os.path.abspath(out_dir))
-        text = (f"Exported {summary.images} images, {summary.boxes} objects, "
-                f"{summary.relations} relationships to {summary.out_dir}")
+        text = (f"Exported {_count(summary.images, 'image')}, "  # it said '1 images'
+                f"{_count(summary.boxes, 'object')}, "
+                f"{_count(summary.relations, 'relationship')} to {summary.out_dir}")
         if summary.skipped:
             self.status.error("Export finished with skipped images",
                               text + f"\n\nSkipped {len(summary.skipped)}:\n"
