@@ -1,5 +1,5 @@
-"""Exporting a folder with one labelled frame from the menu said 'Exported 1 images, 1
-objects, ...'. Counts of one are singular now; larger counts keep the plural."""
+"""Exporting a folder with one labelled frame from the menu said 'Exported 1 images, ...'.
+Counts of one are singular now; larger counts keep the plural."""
 
 from conftest import make_image
 from gui_helpers import click_box, draw_box, export_from_menu, key
