@@ -100,8 +100,10 @@ def _parse_entry(entry: Any, path: str, index: int, size_of: SizeLookup,
         rect = (cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
         # Centres stored as floats may round a pixel past the edge; more than that is an error.
         if rect[0] < -1 or rect[1] < -1 or rect[2] > width + 1 or rect[3] > height + 1:
+            # Its corners, as the VOC reader gives them, say what to fix in the file.
             raise AnnotationFileError(path, f"{what} ({label!r}) lies outside the "
-                                            f"{width}x{height} image")
+                                            f"{width}x{height} image: ({rect[0]:g},{rect[1]:g})"
+                                            f"-({rect[2]:g},{rect[3]:g})")
         box = ann.add_box(label, rect)
         raw = tuple(c.get(k) for k in ("x", "y", "width", "height"))
         if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw):
