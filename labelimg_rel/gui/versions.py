@@ -38,7 +38,7 @@ class FileVersions(QObject):
         self.dock = QDockWidget("Versions", parent)
         self.dock.setObjectName("versions_dock")
         self.dock.setWidget(scrolled(self.panel))  # it may share a short section of the column
-        self.action = QAction("File &Versions…", parent)
+        self.action = QAction("File V&ersions…", parent)
         self.action.setShortcut(QKeySequence(SHORTCUT))
         self.action.setToolTip("Every kept version of this image's file; restore one as an "
                                "undo step")

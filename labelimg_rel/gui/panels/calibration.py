@@ -95,7 +95,7 @@ class CalibrationPanel(QWidget):
         self.dock = QDockWidget("Calibration", parent)
         self.dock.setObjectName("calibration_dock")
         self.dock.setWidget(scrolled(self))  # its lists never grow the window past the screen
-        self.action = QAction("&Calibrate Camera (click the end effector)", self)
+        self.action = QAction("Ca&librate Camera (click the end effector)", self)
         self.action.setCheckable(True)
         self.action.toggled.connect(self.set_active)
         # Closing the dock ends calibrating: left on, every canvas click went on being taken

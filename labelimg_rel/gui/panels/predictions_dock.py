@@ -125,7 +125,7 @@ class PredictionsPanel(QWidget):
         self.dock.setObjectName("predictions_dock")
         self.dock.setWidget(scrolled(self))  # its two lists never grow the window past the screen
         self.dock.hide()  # until predictions are loaded
-        self.load_action = QAction("Load &Predictions…", parent)
+        self.load_action = QAction("Load Predic&tions…", parent)
         self.load_action.setToolTip("A scene-graph model's output (SGB custom_prediction.json, "
                                     "labelimg-rel-predictions JSON, COCO results) to review and "
                                     "score")
