@@ -14,6 +14,7 @@ from dataclasses import replace
 
 from PyQt5.QtCore import Qt
 from PyQt5.QtWidgets import (
+    QAction,
     QApplication,
     QCheckBox,
     QDialog,
@@ -24,6 +25,7 @@ from PyQt5.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QLineEdit,
+    QMenu,
     QMessageBox,
     QProgressDialog,
     QPushButton,
@@ -42,6 +44,7 @@ from ..export import (
     export_vg,
     pose_options,
 )
+from ..export_coco import CocoPoses, coco_target_is_input, coco_target_ok, export_coco
 from ..model import LabelSet
 from ..pose_session import PoseSession
 from .reporting import Reporter
@@ -229,3 +232,49 @@ class ExportFlow:
         else:
             self.status.message(text, 8000)
         self.last_export = summary
+
+    def add_coco_action(self, menu: QMenu, after: QAction) -> QAction:
+        """File → Export COCO JSON…, placed after ``after`` (the VG export)."""
+        act = QAction("Export COCO &JSON…", self.parent)
+        act.setToolTip("One COCO instances file of this folder, relationships included (as "
+                       "labelimg-rel export coco)")
+        act.triggered.connect(lambda _checked=False: self.ask_and_export_coco())
+        entries = menu.actions()
+        at = entries.index(after) + 1
+        menu.insertAction(entries[at] if at < len(entries) else None, act)
+        return act
+
+    def ask_and_export_coco(self) -> None:
+        """File → Export COCO JSON…: the window had no COCO export (only ``export coco``)."""
+        if self.session.dataset is None or not self.leave_image():
+            return
+        start = os.path.join(os.path.dirname(self.session.export_dir()), "coco.json")
+        path, _ = QFileDialog.getSaveFileName(self.parent, "Export COCO JSON", start,
+                                              "COCO JSON (*.json)")
+        if path:
+            self.export_coco_to(path)
+
+    def export_coco_to(self, path: str) -> bool:
+        """One COCO file of the folder (relationships included), the dock's pose sync applied
+        as the VG export does; a path that is a folder or an input is refused with why."""
+        dataset = self.session.dataset
+        assert dataset is not None
+        why = coco_target_ok(path) or coco_target_is_input(path, dataset, None)
+        if why:
+            self.status.error("Cannot export there", f"{path} {why}. Nothing was written.")
+            return False
+        session = self.poses()
+        poses = None if session is None or session.track is None else CocoPoses(
+            session.track, session.tolerance_ms, session.offset_ms, session.interpolate,
+            session.max_gap_ms)
+        summary = export_coco(dataset, path, self.labels, poses=poses)
+        text = (f"Exported {_count(summary.images, 'image')}, "
+                f"{_count(summary.boxes, 'object')}, "
+                f"{_count(summary.relations, 'relationship')} to {path} (COCO)")
+        if summary.skipped:
+            self.status.error("COCO export finished with skipped images",
+                              text + f"\n\nSkipped {len(summary.skipped)}:\n"
+                              + "\n".join(summary.skipped[:20]))
+        else:
+            self.status.message(text, 8000)
+        return True

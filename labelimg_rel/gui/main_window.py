@@ -200,6 +200,7 @@ class MainWindow(QMainWindow):
         self.predictions_dock.hide()  # until predictions are loaded
         self.acts.load_predictions = self.predictions.load_action
         self.acts.menu("file").insertAction(self.acts.save, self.predictions.load_action)
+        self.export_coco = self.exporter.add_coco_action(self.acts.menu("file"), self.acts.export)
         self.stats_inputs = StatsInputs(  # what View → Dataset Statistics reads
             lambda: self.dataset, labels, lambda: (self.poses.track, self.poses.tolerance_ms),
             self.doc, self.maybe_save, self.status, lambda: self.predictions.ranking.evaluation)
