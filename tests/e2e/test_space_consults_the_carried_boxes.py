@@ -56,4 +56,4 @@ def test_esc_drops_the_carried_offer_from_model_and_canvas(make_window, tmp_path
     key(window, Qt.Key_Escape)
     assert not window.carried.pending and window.carry.preview.box_rects() == []
     assert not window.doc.ann.boxes
-    assert window.statusBar().currentMessage() == "Suggestions discarded"
+    assert window.statusBar().currentMessage() == "Carried boxes discarded"
