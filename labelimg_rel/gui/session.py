@@ -261,7 +261,11 @@ class Session:
         if track is None:
             return False
         self.poses_loaded(path, self.poses.picked)
-        self.status.message(f"Loaded {len(track)} poses ({track.layout})", 5000)
+        # It said 'Loaded 251 poses (rostopic-pose)': not which file, nor whether it fits.
+        total = len(dataset.images) if dataset else 0
+        self.status.message(f"Loaded {len(track)} poses from {os.path.basename(path)}: "
+                            f"{self.poses.session.matched_count()} of {total} images matched "
+                            f"({track.layout} layout)", 8000)
         self.poses_tried(True)
         return True
 

@@ -44,7 +44,7 @@ def test_esc_in_the_matrix_discards_the_pending_suggestions(make_window, demo_da
     mkey(window, panel, Qt.Key_Escape)
     assert not window.suggestions and window.doc.ann.relations == {}
     assert window.statusBar().currentMessage() == "Suggestions discarded"
-    # Enter with nothing pending does nothing.
+    # Enter with nothing pending changes nothing (the status bar says so).
     mkey(window, panel, Qt.Key_Enter)
     assert window.doc.ann.relations == {} and window.doc.undo_stack.count() == 0
 
