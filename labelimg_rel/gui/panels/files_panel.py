@@ -338,8 +338,13 @@ class FilesPanel(QWidget):
         self.order.currentIndexChanged.connect(
             lambda i: ranking.set_active(i == 1) if ranking is not None else None)
         self.proxy.setFilterCaseSensitivity(Qt.CaseSensitivity.CaseInsensitive)
+        # The name alone: the row's text also holds "◆ 3", "4b/12r" and the status, so "3"
+        # or "an" matched counts and "annotated" in every row.
+        self.proxy.setFilterRole(Qt.ItemDataRole.UserRole)
         self.filter = QLineEdit()
         self.filter.setPlaceholderText("Filter file names")
+        self.filter.setToolTip("Show only files whose name contains this text (any case); "
+                               "the counts, status and disagreements in a row are not searched")
         self.filter.setClearButtonEnabled(True)
         self.filter.textChanged.connect(self.proxy.setFilterFixedString)
         self.filter.textChanged.connect(lambda _text: self._show_progress())
