@@ -98,6 +98,19 @@ def recall_sections(ev: Evaluation | None) -> list[ChartSection]:
     return out
 
 
+def dialog_title(dataset: Dataset, with_model: bool) -> str:
+    """What the dialog holds and of which folders: it named only the image folder's last
+    part ("images", as most datasets call it) and not the model recall it showed too."""
+    def tail(path: str) -> str:
+        return "/".join(os.path.normpath(os.path.abspath(path)).split(os.sep)[-2:])
+
+    where = tail(dataset.image_dir)
+    if os.path.abspath(dataset.save_dir) != os.path.abspath(dataset.image_dir):
+        where += f" (labels in {tail(dataset.save_dir)})"
+    held = "labels and the model's recall@50" if with_model else "labels"
+    return f"Dataset Statistics — {held} of {where}"
+
+
 def mark_tag(share: str) -> str:
     """The words on a dashed cover line ("50 % of relations ↑"): never "50 % above", which
     read as the predicate "above" printed beside it."""
@@ -396,7 +409,7 @@ class StatsDialog(QDialog):
         self.busy.show()
         self.refresh_button.setEnabled(False)
         self.png_button.setEnabled(False)
-        self.setWindowTitle(f"Dataset Statistics — {os.path.basename(dataset.image_dir)}")
+        self.setWindowTitle(dialog_title(dataset, False))  # the model's, once it is shown
         thread.start()
 
     def stop(self) -> None:
@@ -427,7 +440,11 @@ class StatsDialog(QDialog):
         self.summary.setText(summary_text(st))
         self.summary.setToolTip("\n".join(["Unreadable:"] + st.unreadable[:30])
                                 if st.unreadable else "")
-        self.sections = chart_model(st) + recall_sections(self.inputs.evaluation())
+        evaluation = self.inputs.evaluation()
+        self.sections = chart_model(st) + recall_sections(evaluation)
+        dataset = self.inputs.dataset()
+        if dataset is not None:
+            self.setWindowTitle(dialog_title(dataset, evaluation is not None))
         for chart in self.charts:
             chart.deleteLater()
         self.charts = [BarChart(s, COLOURS[s.key]) for s in self.sections]
