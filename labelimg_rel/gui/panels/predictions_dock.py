@@ -58,6 +58,21 @@ FILE_FILTER = "Predictions (*.json);;All files (*)"
 Pending = PredictedBoxItem | PredictedRelationItem
 
 
+def slider_tip(kind: str) -> str:
+    """What a threshold slider hides and shows, and that the ranking follows it (the sliders
+    had no tooltip at all)."""
+    if kind == "box":
+        what = ("Predicted boxes scored below this are hidden: not pending on an unlabelled "
+                "frame, not listed as a possible missing box on a labelled one.")
+    else:
+        what = ("Predicted relations scored below this are hidden: not pending on an "
+                "unlabelled frame, not suggested as a possible missing label on a labelled "
+                "one, where a labelled relation the model scores below it is listed as a "
+                "possible label error.")
+    return (f"{what} The frame ranking (the Files list's order and N) counts disagreements "
+            "at these thresholds and ranks the frames anew once the slider settles.")
+
+
 class PredictionsPanel(QWidget):
     """The dock's widget and the controller of pending predictions on the canvas."""
 
@@ -89,8 +104,8 @@ class PredictionsPanel(QWidget):
         self.ranking = Ranking(self, ranking, open_image)
         self.source = QLabel("No predictions loaded (File → Load Predictions…)")
         self.source.setWordWrap(True)
-        self.box_slider, self.box_value = self._slider(50)
-        self.rel_slider, self.rel_value = self._slider(20)
+        self.box_slider, self.box_value = self._slider(50, "box")
+        self.rel_slider, self.rel_value = self._slider(20, "relation")
         self.counts = QLabel("")
         self.counts.setWordWrap(True)
         self.list = QListWidget()
@@ -139,12 +154,14 @@ class PredictionsPanel(QWidget):
             self._viewport.installEventFilter(self)
         view.installEventFilter(self)
 
-    def _slider(self, value: int) -> tuple[QSlider, QLabel]:
+    def _slider(self, value: int, kind: str) -> tuple[QSlider, QLabel]:
         slider = QSlider(Qt.Orientation.Horizontal)
         slider.setRange(0, 100)
         slider.setValue(value)
+        slider.setToolTip(slider_tip(kind))
         label = QLabel(f"{value / 100:.2f}")
-        label.setMinimumWidth(32)
+        label.setToolTip(slider.toolTip())
+        label.setMinimumWidth(label.fontMetrics().horizontalAdvance("0.00") + 4)  # never cut
 
         def moved(v: int) -> None:
             label.setText(f"{v / 100:.2f}")
