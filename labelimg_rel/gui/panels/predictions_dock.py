@@ -115,7 +115,9 @@ class PredictionsPanel(QWidget):
         self.rank_button.setToolTip("Score the model on every labelled frame (SGB's recall) and "
                                     "list frames by disagreement")
         self.rank_button.clicked.connect(self.ranking.run)
-        self.n_follows = QCheckBox("Rank frames by disagreement (Files list and N)")
+        # Short: a checkbox does not wrap, and the longer text made the panel wider than a
+        # 364 px dock (at a 10 pt font), which cut the sliders' values off at the right.
+        self.n_follows = QCheckBox("Rank frames by disagreement")
         self.n_follows.setToolTip("Sort the Files list by how much model and labels disagree, "
                                   "most first, and let N step down that order (the same "
                                   "choice as the Files list's Order box)")
