@@ -6,8 +6,9 @@ while it is ``active``. ``available`` says predictions are loaded, so a ranking 
 
 ``rank_frames`` makes a ranking from the files: every labelled frame read (``eval_labels``, as
 ``eval`` reads them) and compared once, keeping the scores its disagreements are judged by
-(``predictions_rank_scores``), so that the counts follow the threshold sliders without reading
-anything again. A big folder is ranked in a worker process (``rank_in_worker``).
+(``predictions_rank_scores``; all frames at once, ``predictions_rank_batch``), so that the
+counts follow the threshold sliders without reading anything again. A big folder is ranked
+in a worker process (``rank_in_worker``).
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ from .errors import AnnotationFileError
 from .eval_labels import annotation_record, load_eval_batch
 from .model import ImageAnnotation, LabelSet
 from .predictions import PredictionSet, gc_paused, load_predictions
-from .predictions_rank_scores import FrameScores, RankScores, record_scores
+from .predictions_rank_batch import RankedFrame, record_frame, scores_batch
+from .predictions_rank_scores import RankScores
 from .sgg_eval import EvalRecord, Evaluation, evaluate
 
 
@@ -122,7 +124,7 @@ def rank_frames(job: RankJob, preds: PredictionSet | None = None,
             preds = load_predictions(job.predictions, dataset.images, job.labels,
                                      job.companion, lazy=True)
     frames: list[tuple[str, EvalRecord]] = []
-    scored: list[tuple[str, FrameScores]] = []
+    scored: list[RankedFrame] = []
     unreadable = 0
     edited_name, edited = job.edited if job.edited else (None, None)
     with gc_paused():
@@ -143,9 +145,9 @@ def rank_frames(job: RankJob, preds: PredictionSet | None = None,
                 continue
             frames.append((name, rec))
             if frame is not None:
-                scored.append((name, record_scores(rec, frame, preds.predicates)))
+                scored.append(record_frame(name, rec, frame))
         evaluation = evaluate(frames, preds, job.predicates, "sgdet", 0.5, DEFAULT_ROBOT_LABEL)
-    scores = RankScores.of(scored)
+        scores = scores_batch(scored, preds.predicates)  # all frames at once
     return RankResult(scores.counts(job.box_threshold, job.rel_threshold), evaluation,
                       unreadable, scores)
 
