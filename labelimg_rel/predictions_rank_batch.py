@@ -20,6 +20,8 @@ from .predictions import FramePrediction
 from .predictions_rank_scores import RankScores, Triples, frame_scores
 from .sgg_eval_core import EvalRecord
 
+BUDGET = 2_000_000  # box pairs and relations laid end to end at once
+
 
 @dataclass
 class RankedFrame:
@@ -73,7 +75,30 @@ def _cross(count_a: np.ndarray, count_b: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def scores_batch(frames: list[RankedFrame], order: list[str]) -> RankScores:
-    """Every frame's scores, concatenated as ``RankScores.of`` would hold them."""
+    """Every frame's scores, concatenated as ``RankScores.of`` would hold them; in runs of
+    frames whose box pairs and relations stay within BUDGET (memory stays small)."""
+    parts, start, used = [], 0, 0
+    for i, f in enumerate(frames):
+        size = len(f.frame.boxes) * len(f.labels) + len(f.frame.predicates) + len(f.rels)
+        if i > start and used + size > BUDGET:
+            parts.append(_scores(frames[start:i], order))
+            start, used = i, 0
+        used += size
+    if start < len(frames) or not parts:
+        parts.append(_scores(frames[start:], order))
+    if len(parts) == 1:
+        return parts[0]
+    offsets = np.cumsum([0, *(len(p.names) for p in parts[:-1])])
+
+    def joined(at: str, values: str) -> tuple[np.ndarray, np.ndarray]:
+        return (np.concatenate([getattr(p, at) + k for p, k in zip(parts, offsets, strict=True)]),
+                np.concatenate([getattr(p, values) for p in parts]))
+
+    return RankScores([n for p in parts for n in p.names], *joined("missing_at", "missing"),
+                      *joined("low_at", "low"), *joined("boxes_at", "boxes"))
+
+
+def _scores(frames: list[RankedFrame], order: list[str]) -> RankScores:
     widths = {f.frame.rel_all.shape[1] for f in frames if f.frame.rel_all is not None}
     if widths - {len(order)}:  # score vectors not in ``order``'s columns: as frame_scores does
         return RankScores.of([(f.name, frame_scores(f.labels, f.rects, f.rels, f.frame, order))

@@ -60,3 +60,15 @@ def test_batched_scores_of_no_frames_and_bare_frames():
     batch = scores_batch([ranked(ann, frame), bare], ORDER)
     assert batch.counts(0.0, 0.0) == one.counts(0.0, 0.0)
     assert batch.counts(0.5, 0.5) == one.counts(0.5, 0.5)
+
+
+def test_batched_scores_in_small_runs_count_the_same(monkeypatch):
+    import labelimg_rel.predictions_rank_batch as batch_module
+
+    rng = random.Random(3)
+    frames = [random_frame(rng, f"{i}.jpg", partial=True) for i in range(50)]
+    whole = scores_batch([ranked(ann, f) for ann, f in frames], ORDER)
+    monkeypatch.setattr(batch_module, "BUDGET", 40)  # a run of a frame or a few
+    runs = scores_batch([ranked(ann, f) for ann, f in frames], ORDER)
+    for tb, tr in ((0.0, 0.0), (0.25, 0.5), (0.5, 0.2), (1.0, 1.0)):
+        assert runs.counts(tb, tr) == whole.counts(tb, tr)
