@@ -51,6 +51,7 @@ class RelationMatrixModel(QAbstractTableModel):
         self._labels: dict[int, str] = {}  # box id -> label shown (a move changes no text)
         self.in_step = False  # inside one command step's updates (the panel fits once, after)
         self._relabelled = False
+        self._texts_changed = False  # suggestions came or went inside the step (cell texts)
         self._cells: dict[Pair, set[int]] = {}  # (subject, object) -> relation ids
         self._cell_of: dict[int, Pair] = {}  # relation id -> its cell, for removals
         self._issues: dict[int, list[str]] = {}  # relation id -> issue messages
@@ -58,6 +59,12 @@ class RelationMatrixModel(QAbstractTableModel):
         self.suggestions.observe(self._suggestions_changed)
         doc.views_reset.connect(self._new_image)  # after the canvas (document.defer_views)
         doc.changed.connect(self._changed)
+        # A step opens with its first per-id signal: the edit controller drops the accepted
+        # suggestions in its own ``changed`` handler, before ours, and the panel must fit once
+        # for both, after ours (Enter fitted twice, 43-55 ms CPU on 10 boxes).
+        for signal in (doc.relation_removed, doc.box_removed, doc.box_changed,
+                       doc.relation_changed):
+            signal.connect(self._step_opened)
         self.rebuild()
 
     # ---- document -> cells ----------------------------------------------------------------
@@ -112,6 +119,9 @@ class RelationMatrixModel(QAbstractTableModel):
             for first, last in runs:
                 self.dataChanged.emit(self.index(row, first), self.index(row, last))
 
+    def _step_opened(self, _id: int) -> None:
+        self.in_step = True
+
     def _changed(self, change: Change) -> None:
         """One command step: its relations' cells, its boxes' rows and columns, nothing else."""
         compact, rows = self.compact, len(self.ids)
@@ -142,9 +152,10 @@ class RelationMatrixModel(QAbstractTableModel):
                 self._cells_changed(dict.fromkeys(cells))
         finally:
             self.in_step = False
-        if cells or rows != len(self.ids) or change.boxes_removed or self._relabelled:
+        if cells or rows != len(self.ids) or change.boxes_removed or self._relabelled \
+                or self._texts_changed:
             self.step_done.emit()
-        self._relabelled = False
+        self._relabelled = self._texts_changed = False
 
     def _headers_changed(self, first: int, last: int) -> None:
         if first <= last:
@@ -213,7 +224,11 @@ class RelationMatrixModel(QAbstractTableModel):
             changed = {r for r in found.keys() | self._issues.keys()
                        if found.get(r) != self._issues.get(r)}
             self._issues = found
-            self._cells_changed(self._cell_of.get(r) for r in changed)
+            outer, self.in_step = self.in_step, True  # colours only: no cell changes size
+            try:
+                self._cells_changed(self._cell_of.get(r) for r in changed)
+            finally:
+                self.in_step = outer
 
     def set_issue_relations(self, relation_ids: Iterable[int]) -> None:
         self.set_issues([Issue("issue", "", list(relation_ids))])
@@ -222,11 +237,20 @@ class RelationMatrixModel(QAbstractTableModel):
         return set(self._issues)
 
     def _suggestions_changed(self, added: list[Pair], removed: list[Pair]) -> None:
-        if len(added) + len(removed) > 64:
-            self._repaint()
-            return
-        for pair in (*added, *removed):
-            self._cell_changed(pair)
+        """Their cells' texts: one fit for all of them, at the end of the step they are in
+        (accepted ones go inside the step), or now."""
+        outer, self.in_step = self.in_step, True
+        try:
+            if len(added) + len(removed) > 64:
+                self._repaint()
+            else:
+                self._cells_changed(added + removed)
+        finally:
+            self.in_step = outer
+        if outer:
+            self._texts_changed = True
+        else:
+            self.step_done.emit()
 
     # ---- lookups --------------------------------------------------------------------------
     def pair(self, index: QModelIndex) -> Pair | None:
