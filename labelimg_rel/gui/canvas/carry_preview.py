@@ -34,8 +34,15 @@ class CarryPreview:
         self.boxes: list[QGraphicsRectItem] = []
         self.arrows: list[RelationItem] = []
         self._rects: list[Rect] = []
+        # Items of earlier offers, kept (hidden, in the scene) and re-pointed at the next one:
+        # Space on frame after frame offers the same few boxes, and building them anew (with
+        # their labels, plates and arrows) cost a few ms per step.
+        self._spare_boxes: list[QGraphicsRectItem] = []
+        self._spare_arrows: list[RelationItem] = []
         self._font = QFont()
         self._font.setPixelSize(12)  # as the canvas's own labels and plates
+        self._pen = QPen(PENDING, 2, Qt.PenStyle.DashLine)
+        self._pen.setCosmetic(True)
         self.layer = ArrowLayer(lambda: self.arrows, self._lay_out_plates)
         self.layer.setZValue(Z_PREVIEW - 0.5)  # under the labels, as on the canvas
         view.zoom_changed.connect(self._zoomed)
@@ -43,51 +50,73 @@ class CarryPreview:
     def show(self, boxes: list[tuple[str, Rect]], relations: list[tuple[int, str, int]]) -> None:
         """Draw ``boxes`` and the ``relations`` between them (indices into ``boxes``)."""
         self.clear()
-        pen = QPen(PENDING, 2, Qt.PenStyle.DashLine)
-        pen.setCosmetic(True)
         for label, (x1, y1, x2, y2) in boxes:
-            item = QGraphicsRectItem(QRectF(x1, y1, x2 - x1, y2 - y1))
-            item.setPen(pen)
-            item.setBrush(QBrush(QColor(0, 150, 60, 30)))
-            item.setZValue(Z_PREVIEW)
-            text = QGraphicsSimpleTextItem(label + " ?", item)
-            text.setFont(self._font)
-            text.setBrush(QBrush(QColor(255, 255, 255)))
-            text.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
+            item = self._spare_boxes.pop() if self._spare_boxes else self._new_box()
+            item.setRect(QRectF(x1, y1, x2 - x1, y2 - y1))
+            text = item.childItems()[0]
+            assert isinstance(text, QGraphicsSimpleTextItem)  # made so by _new_box
+            if text.text() != label + " ?":
+                text.setText(label + " ?")
+                plate = text.childItems()[0]
+                assert isinstance(plate, QGraphicsRectItem)
+                plate.setRect(text.boundingRect().adjusted(-2, -1, 2, 1))
             text.setPos(x1, y1)
-            text.setTransform(QTransform.fromTranslate(2, -LABEL_RISE_PX))
-            plate = QGraphicsRectItem(text.boundingRect().adjusted(-2, -1, 2, 1), text)
-            plate.setBrush(QBrush(PENDING))
-            plate.setPen(QPen(Qt.PenStyle.NoPen))
-            plate.setFlag(QGraphicsItem.GraphicsItemFlag.ItemStacksBehindParent)
-            self.scene.addItem(item)
+            item.setVisible(True)
             self.boxes.append(item)
         self._rects = [rect for _label, rect in boxes]
         gap, head = self.scene.arrow_metrics()
         lanes: dict[tuple[int, int], int] = {}
         for k, (s, predicate, o) in enumerate(relations):
-            arrow = RelationItem(-(k + 1), self.layer)
+            arrow = self._spare_arrows.pop() if self._spare_arrows else \
+                RelationItem(-(k + 1), self.layer)
+            arrow.relation_id = -(k + 1)
             arrow.gap, arrow.head, arrow.pending = gap, head, True
             arrow.pair = (s, o)
             arrow.lane = lanes.get((s, o), 0)
             lanes[(s, o)] = arrow.lane + 1
+            arrow.clear_placement()  # laid out anew for this offer
             arrow.set_text(predicate + " ?", False)
             arrow.tag.colour = QColor(0, 130, 50, 220)
             arrow.update_geometry(self._qrect(s), self._qrect(o))
             self.arrows.append(arrow)
         self.layer.view_scale = self.scene.view_scale
         self.layer.set_bounds(self.scene.sceneRect())
-        self.scene.addItem(self.layer)
+        if self.layer.scene() is not self.scene:
+            self.scene.addItem(self.layer)
+        self.layer.setVisible(True)
+        self.layer.invalidate()
+
+    def _new_box(self) -> QGraphicsRectItem:
+        """A dashed box with its label (text on a plate), in the scene; placed by show()."""
+        item = QGraphicsRectItem()
+        item.setPen(self._pen)
+        item.setBrush(QBrush(QColor(0, 150, 60, 30)))
+        item.setZValue(Z_PREVIEW)
+        text = QGraphicsSimpleTextItem("", item)
+        text.setFont(self._font)
+        text.setBrush(QBrush(QColor(255, 255, 255)))
+        text.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
+        text.setTransform(QTransform.fromTranslate(2, -LABEL_RISE_PX))
+        plate = QGraphicsRectItem(text.boundingRect().adjusted(-2, -1, 2, 1), text)
+        plate.setBrush(QBrush(PENDING))
+        plate.setPen(QPen(Qt.PenStyle.NoPen))
+        plate.setFlag(QGraphicsItem.GraphicsItemFlag.ItemStacksBehindParent)
+        self.scene.addItem(item)
+        return item
 
     def _qrect(self, index: int) -> QRectF:
         x1, y1, x2, y2 = self._rects[index]
         return QRectF(x1, y1, x2 - x1, y2 - y1)
 
     def clear(self) -> None:
-        for item in [*self.boxes, self.layer]:
-            scene = item.scene()
-            if scene is not None:
-                scene.removeItem(item)
+        """Nothing offered: the items are hidden and kept for the next offer (in reverse, so
+        the next offer re-points them in the order they were made and stacked)."""
+        for item in self.boxes:
+            item.setVisible(False)
+        self._spare_boxes.extend(b for b in reversed(self.boxes) if b.scene() is self.scene)
+        self._spare_arrows.extend(reversed(self.arrows))
+        if self.layer.isVisible():
+            self.layer.setVisible(False)
         self.boxes, self.arrows, self._rects = [], [], []
 
     def shown_relations(self) -> list[tuple[int, str, int]]:
