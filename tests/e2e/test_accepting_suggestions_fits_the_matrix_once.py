@@ -5,7 +5,8 @@ on 10 boxes). Undo, redo and G are one fit each too, and the sizes are still the
 
 from dense_helpers import write_grid
 from gui_helpers import key
-from PyQt5.QtCore import Qt
+from PyQt5.QtCore import QEvent, QObject, Qt
+from PyQt5.QtTest import QTest
 
 N = 10
 
@@ -59,3 +60,30 @@ def test_accepting_suggestions_fits_the_matrix_once(make_window, tmp_path):
         fits.clear()
         key(window, *keys)
         assert len(fits) == 1
+
+
+class _Paints(QObject):
+    def __init__(self, widget) -> None:
+        super().__init__(widget)
+        self.count = 0
+        widget.installEventFilter(self)
+
+    def eventFilter(self, _obj, event) -> bool:  # noqa: N802 - Qt's name
+        self.count += event.type() == QEvent.Paint
+        return False
+
+
+def test_accepting_suggestions_repaints_the_matrix_once(make_window, tmp_path):
+    """The fit's resized rows and columns do not repaint every cell a second time (Qt's table
+    repaints resized sections from a zero timer, after the edit's own repaint)."""
+    write_grid(tmp_path / "img", N)
+    window = make_window(tmp_path / "img")
+    window.acts.matrix.trigger()
+    panel = window.matrix_panel
+    key(window, Qt.Key_G)
+    QTest.qWait(200)  # G's own paints are over
+    paints = _Paints(panel.view.viewport())
+    key(window, Qt.Key_Return)
+    QTest.qWait(200)  # every paint the edit causes, timers included
+    assert len(window.doc.ann.relations) == N * (N - 1)
+    assert paints.count == 1

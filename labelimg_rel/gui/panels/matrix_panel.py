@@ -178,19 +178,34 @@ class RelationMatrixPanel(QWidget):
         behind another stays "visible" to Qt, moved off screen, so its visible region tells."""
         on_screen = force or not self.visibleRegion().isEmpty()
         if self.isVisible() and on_screen and len(self.model.ids) <= RESIZE_LIMIT:
-            texts = self._fit_compact_columns() if self.model.compact else None
-            if texts is None:
-                self.view.resizeColumnsToContents()
-            n, room = len(self.model.ids), self.view.viewport().width()
-            if self.model.compact and self.view.horizontalHeader().length() > room:
-                width = max(self.view.horizontalHeader().minimumSectionSize(), room // n)
-                for column in range(n):  # equal columns: every one on screen
-                    self.view.setColumnWidth(column, width)
-            if texts is None:
-                self.view.resizeRowsToContents()
-            else:
-                self._fit_compact_rows(texts)
-            self.view.updateGeometry()
+            # Each resized section would have the table repaint once more, from a zero timer
+            # after the edit's own repaint (a second paint of every cell per edit): the
+            # headers stay quiet meanwhile and the table is laid out and repainted once.
+            view = self.view
+            headers = (view.horizontalHeader(), view.verticalHeader())
+            quiet = [header.blockSignals(True) for header in headers]
+            try:
+                self._fit_sections()
+            finally:
+                for header, was in zip(headers, quiet, strict=True):
+                    header.blockSignals(was)
+            view.updateGeometries()
+            view.viewport().update()
+            view.updateGeometry()
+
+    def _fit_sections(self) -> None:
+        texts = self._fit_compact_columns() if self.model.compact else None
+        if texts is None:
+            self.view.resizeColumnsToContents()
+        n, room = len(self.model.ids), self.view.viewport().width()
+        if self.model.compact and self.view.horizontalHeader().length() > room:
+            width = max(self.view.horizontalHeader().minimumSectionSize(), room // n)
+            for column in range(n):  # equal columns: every one on screen
+                self.view.setColumnWidth(column, width)
+        if texts is None:
+            self.view.resizeRowsToContents()
+        else:
+            self._fit_compact_rows(texts)
 
     # A compact cell's size follows from its text and its column's width alone (one font,
     # centred), so the compact matrix measures one cell per distinct text (and width), not
