@@ -26,6 +26,13 @@ RESIZE_LIMIT = 30  # above this many boxes, fixed column widths: measuring N*N c
 # From this many boxes the matrix is compact, so ten columns fit the dock column at 1366x768:
 # headers "#id", cells the predicate's number (its key, as in the legend), tooltips in full.
 COMPACT_FROM = 7
+_ROLES = frozenset((Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.BackgroundRole,
+                    Qt.ItemDataRole.ForegroundRole, Qt.ItemDataRole.ToolTipRole,
+                    Qt.ItemDataRole.TextAlignmentRole))  # the roles data() answers
+_DIAGONAL: dict[int, object] = {Qt.ItemDataRole.BackgroundRole: DIAGONAL_BG,
+                                Qt.ItemDataRole.ForegroundRole: DIAGONAL_FG,
+                                Qt.ItemDataRole.DisplayRole: "—"}
+_CENTRED = int(Qt.AlignmentFlag.AlignCenter)
 
 
 def short_label(label: str) -> str:
@@ -310,15 +317,16 @@ class RelationMatrixModel(QAbstractTableModel):
             else enabled
 
     def data(self, index: QModelIndex, role: int = Qt.ItemDataRole.DisplayRole) -> object:
+        if role not in _ROLES:  # a cell's paint asks about ten roles; half are never set
+            return None
         pair = self.pair(index)
         ann = self.doc.ann
         if pair is None or ann is None:
             return None
         if pair[0] == pair[1]:
-            diagonal: dict[int, object] = {Qt.ItemDataRole.BackgroundRole: DIAGONAL_BG,
-                                           Qt.ItemDataRole.ForegroundRole: DIAGONAL_FG,
-                                           Qt.ItemDataRole.DisplayRole: "—"}
-            return diagonal.get(role)
+            return _DIAGONAL.get(role)
+        if role == Qt.ItemDataRole.TextAlignmentRole:
+            return _CENTRED
         rels = [ann.relations[r] for r in sorted(self._cells.get(pair, ()))
                 if r in ann.relations]
         pending = None if rels else self.suggestions.predicate(*pair)
@@ -342,6 +350,4 @@ class RelationMatrixModel(QAbstractTableModel):
             lines += [f"⚠ {r.flag}" for r in rels if r.flag]
             lines += [f"⚠ {m}" for r in rels for m in self._issues.get(r.id, []) if m]
             return "\n".join(lines)
-        if role == Qt.ItemDataRole.TextAlignmentRole:
-            return int(Qt.AlignmentFlag.AlignCenter)
         return None
