@@ -88,14 +88,14 @@ def settle(app: QApplication) -> None:
         run_until(lambda: quiet[0])
 
 
-def measure(n: int, repeat: int, profile: str | None, app: QApplication,
-            matrix: bool = False) -> dict[str, object]:
+def dense_window(app: QApplication, n: int):  # noqa: ANN201 - a MainWindow
+    """A fresh window (fresh settings: the one before saved its dock layout, matrix in front)
+    on a new folder holding one frame of ``n`` boxes, fitted and settled."""
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
     folder = tempfile.mkdtemp(prefix=f"dense{n}-")
     write_frame(folder, n)
-    # Fresh settings per window: the one before saved its dock layout (matrix in front).
     QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
     window = MainWindow(load_label_set())
     window.acts.autosave.setChecked(False)
@@ -105,6 +105,12 @@ def measure(n: int, repeat: int, profile: str | None, app: QApplication,
     window.files_panel.model.finish_scan()
     window.view.fit_window()
     settle(app)
+    return window
+
+
+def measure(n: int, repeat: int, profile: str | None, app: QApplication,
+            matrix: bool = False) -> dict[str, object]:
+    window = dense_window(app, n)
     probe = PaintProbe(window.view.viewport())
     view = window.view
     if matrix:
@@ -194,22 +200,10 @@ def measure_paint(app: QApplication, profile: bool) -> dict[str, float]:
     """paint_ms of the three frames named in the module docstring."""
     from bench_gui import heavy_annotation  # the frame bench_gui's paint_ms draws
 
-    from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.model import ImageAnnotation
-    from labelimg_rel.paths import load_label_set
     from labelimg_rel.spatial import all_pair_relations
 
-    folder = tempfile.mkdtemp(prefix="paint-")
-    write_frame(folder, 30)
-    QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
-    window = MainWindow(load_label_set())
-    window.acts.autosave.setChecked(False)
-    window.resize(1350, 720)
-    window.show()
-    window.open_dir(folder, folder)
-    window.files_panel.model.finish_scan()
-    window.view.fit_window()
-    settle(app)
+    window = dense_window(app, 30)
     out: dict[str, float] = {}
     QTest.keyClick(window.view, Qt.Key_G)
     settle(app)

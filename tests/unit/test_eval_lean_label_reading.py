@@ -11,7 +11,7 @@ from fuzz_corpus import build, mutate, png_bytes
 from lxml import etree
 
 from labelimg_rel.dataset import Dataset, load_batch
-from labelimg_rel.eval_labels import eval_record, load_eval_batch
+from labelimg_rel.eval_labels import annotation_record, eval_record, load_eval_batch
 from labelimg_rel.formats.reference import write_reference
 from labelimg_rel.formats.vg import VGRecord
 from labelimg_rel.formats.voc import to_voc_bytes, write_voc
@@ -119,16 +119,6 @@ def test_the_lean_reading_is_the_exports_in_reference_and_yolo_folders(tmp_path)
     assert_same(Dataset(str(yolo)))
 
 
-def as_record(ann: ImageAnnotation) -> EvalRecord:
-    boxes = list(ann.boxes.values())
-    row = {b.id: i for i, b in enumerate(boxes)}
-    rels = list(ann.relations.values())
-    return EvalRecord(ann.width, ann.height, [b.label for b in boxes],
-                      [(b.xmin, b.ymin, b.xmax - b.xmin, b.ymax - b.ymin) for b in boxes],
-                      [r.predicate for r in rels], [(row[r.subject_id], row[r.object_id])
-                                                    for r in rels])
-
-
 def test_scoring_the_lean_records_gives_the_figures_of_the_annotations():
     """All frames' records are turned into arrays at once; the figures and every frame's
     ranks are those of the annotations one by one (unknown labels and predicates too)."""
@@ -146,7 +136,7 @@ def test_scoring_the_lean_records_gives_the_figures_of_the_annotations():
                 box.label = "a label no one declared"
             for rel in list(ann.relations.values())[:1]:
                 rel.predicate = "a predicate no one declared"
-        records = [(name, as_record(ann)) for name, ann in frames]
+        records = [(name, annotation_record(ann)) for name, ann in frames]
         want = evaluate(frames, preds, PREDS, mode)
         got = evaluate(records, preds, PREDS, mode)
         assert got.to_json() == want.to_json()
