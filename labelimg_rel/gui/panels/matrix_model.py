@@ -26,6 +26,13 @@ RESIZE_LIMIT = 30  # above this many boxes, fixed column widths: measuring N*N c
 # From this many boxes the matrix is compact, so ten columns fit the dock column at 1366x768:
 # headers "#id", cells the predicate's number (its key, as in the legend), tooltips in full.
 COMPACT_FROM = 7
+_ROLES = frozenset((Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.BackgroundRole,
+                    Qt.ItemDataRole.ForegroundRole, Qt.ItemDataRole.ToolTipRole,
+                    Qt.ItemDataRole.TextAlignmentRole))  # the roles data() answers
+_DIAGONAL: dict[int, object] = {Qt.ItemDataRole.BackgroundRole: DIAGONAL_BG,
+                                Qt.ItemDataRole.ForegroundRole: DIAGONAL_FG,
+                                Qt.ItemDataRole.DisplayRole: "—"}
+_CENTRED = int(Qt.AlignmentFlag.AlignCenter)
 
 
 def short_label(label: str) -> str:
@@ -51,6 +58,7 @@ class RelationMatrixModel(QAbstractTableModel):
         self._labels: dict[int, str] = {}  # box id -> label shown (a move changes no text)
         self.in_step = False  # inside one command step's updates (the panel fits once, after)
         self._relabelled = False
+        self._texts_changed = False  # suggestions came or went inside the step (cell texts)
         self._cells: dict[Pair, set[int]] = {}  # (subject, object) -> relation ids
         self._cell_of: dict[int, Pair] = {}  # relation id -> its cell, for removals
         self._issues: dict[int, list[str]] = {}  # relation id -> issue messages
@@ -58,6 +66,12 @@ class RelationMatrixModel(QAbstractTableModel):
         self.suggestions.observe(self._suggestions_changed)
         doc.views_reset.connect(self._new_image)  # after the canvas (document.defer_views)
         doc.changed.connect(self._changed)
+        # A step opens with its first per-id signal: the edit controller drops the accepted
+        # suggestions in its own ``changed`` handler, before ours, and the panel must fit once
+        # for both, after ours (Enter fitted twice, 43-55 ms CPU on 10 boxes).
+        for signal in (doc.relation_removed, doc.box_removed, doc.box_changed,
+                       doc.relation_changed):
+            signal.connect(self._step_opened)
         self.rebuild()
 
     # ---- document -> cells ----------------------------------------------------------------
@@ -112,6 +126,9 @@ class RelationMatrixModel(QAbstractTableModel):
             for first, last in runs:
                 self.dataChanged.emit(self.index(row, first), self.index(row, last))
 
+    def _step_opened(self, _id: int) -> None:
+        self.in_step = True
+
     def _changed(self, change: Change) -> None:
         """One command step: its relations' cells, its boxes' rows and columns, nothing else."""
         compact, rows = self.compact, len(self.ids)
@@ -142,9 +159,10 @@ class RelationMatrixModel(QAbstractTableModel):
                 self._cells_changed(dict.fromkeys(cells))
         finally:
             self.in_step = False
-        if cells or rows != len(self.ids) or change.boxes_removed or self._relabelled:
+        if cells or rows != len(self.ids) or change.boxes_removed or self._relabelled \
+                or self._texts_changed:
             self.step_done.emit()
-        self._relabelled = False
+        self._relabelled = self._texts_changed = False
 
     def _headers_changed(self, first: int, last: int) -> None:
         if first <= last:
@@ -213,7 +231,11 @@ class RelationMatrixModel(QAbstractTableModel):
             changed = {r for r in found.keys() | self._issues.keys()
                        if found.get(r) != self._issues.get(r)}
             self._issues = found
-            self._cells_changed(self._cell_of.get(r) for r in changed)
+            outer, self.in_step = self.in_step, True  # colours only: no cell changes size
+            try:
+                self._cells_changed(self._cell_of.get(r) for r in changed)
+            finally:
+                self.in_step = outer
 
     def set_issue_relations(self, relation_ids: Iterable[int]) -> None:
         self.set_issues([Issue("issue", "", list(relation_ids))])
@@ -222,11 +244,20 @@ class RelationMatrixModel(QAbstractTableModel):
         return set(self._issues)
 
     def _suggestions_changed(self, added: list[Pair], removed: list[Pair]) -> None:
-        if len(added) + len(removed) > 64:
-            self._repaint()
-            return
-        for pair in (*added, *removed):
-            self._cell_changed(pair)
+        """Their cells' texts: one fit for all of them, at the end of the step they are in
+        (accepted ones go inside the step), or now."""
+        outer, self.in_step = self.in_step, True
+        try:
+            if len(added) + len(removed) > 64:
+                self._repaint()
+            else:
+                self._cells_changed(added + removed)
+        finally:
+            self.in_step = outer
+        if outer:
+            self._texts_changed = True
+        else:
+            self.step_done.emit()
 
     # ---- lookups --------------------------------------------------------------------------
     def pair(self, index: QModelIndex) -> Pair | None:
@@ -286,15 +317,16 @@ class RelationMatrixModel(QAbstractTableModel):
             else enabled
 
     def data(self, index: QModelIndex, role: int = Qt.ItemDataRole.DisplayRole) -> object:
+        if role not in _ROLES:  # a cell's paint asks about ten roles; half are never set
+            return None
         pair = self.pair(index)
         ann = self.doc.ann
         if pair is None or ann is None:
             return None
         if pair[0] == pair[1]:
-            diagonal: dict[int, object] = {Qt.ItemDataRole.BackgroundRole: DIAGONAL_BG,
-                                           Qt.ItemDataRole.ForegroundRole: DIAGONAL_FG,
-                                           Qt.ItemDataRole.DisplayRole: "—"}
-            return diagonal.get(role)
+            return _DIAGONAL.get(role)
+        if role == Qt.ItemDataRole.TextAlignmentRole:
+            return _CENTRED
         rels = [ann.relations[r] for r in sorted(self._cells.get(pair, ()))
                 if r in ann.relations]
         pending = None if rels else self.suggestions.predicate(*pair)
@@ -318,6 +350,4 @@ class RelationMatrixModel(QAbstractTableModel):
             lines += [f"⚠ {r.flag}" for r in rels if r.flag]
             lines += [f"⚠ {m}" for r in rels for m in self._issues.get(r.id, []) if m]
             return "\n".join(lines)
-        if role == Qt.ItemDataRole.TextAlignmentRole:
-            return int(Qt.AlignmentFlag.AlignCenter)
         return None
