@@ -261,11 +261,12 @@ class Session:
         if track is None:
             return False
         self.poses_loaded(path, self.poses.picked)
-        # It said 'Loaded 251 poses (rostopic-pose)': not which file, nor whether it fits.
+        # It said 'Loaded 251 poses (rostopic-pose)', a code, not whether they fit the images
+        # (the file is named beside it; the layout is in the dock's tooltip). Kept short: the
+        # paths beside it make room for it.
         total = len(dataset.images) if dataset else 0
-        self.status.message(f"Loaded {len(track)} poses from {os.path.basename(path)}: "
-                            f"{self.poses.session.matched_count()} of {total} images matched "
-                            f"({track.layout} layout)", 8000)
+        self.status.message(f"Loaded {len(track)} poses: {self.poses.session.matched_count()}"
+                            f" of {total} images matched", 8000)
         self.poses_tried(True)
         return True
 

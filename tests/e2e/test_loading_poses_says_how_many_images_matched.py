@@ -1,6 +1,6 @@
-"""File → Load Robot Poses… said 'Loaded 31 poses (rostopic-pose)': not which file, nor
-whether the poses fit the folder's images. The status bar now names the file and how many of
-the images matched a pose."""
+"""File → Load Robot Poses… said 'Loaded 131 poses (rostopic-pose)': an internal layout code,
+not whether the poses fit the folder's images. The status bar now says how many of the images
+matched a pose (the session label beside it names the file)."""
 
 from pathlib import Path
 
@@ -14,5 +14,4 @@ def test_loading_poses_says_how_many_images_matched(make_window, demo_data):
     assert answers.done, answers.seen
     n = len(window.dataset.images)
     said = window.statusBar().currentMessage()
-    assert said.startswith(f"Loaded {len(window.poses.track)} poses from poses.csv: "
-                           f"{n} of {n} images matched ("), said
+    assert said == f"Loaded {len(window.poses.track)} poses: {n} of {n} images matched"
