@@ -47,6 +47,7 @@ from PyQt5.QtCore import (
     QObject,
     QRunnable,
     QSize,
+    Qt,
     QThreadPool,
     QTimer,
     pyqtSignal,
@@ -71,6 +72,20 @@ _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
 # twice. A shorter interval costs the threads a little throughput for that latency.
 SWITCH_INTERVAL_S = 0.0005
 QUIET_MS = 50  # no request for this long (auto-repeat: every 30-40 ms): the key was let go
+# Scale equality of a pre-scaled frame and the view's zoom (both come from the same float).
+SCALE_TOLERANCE = 1e-9
+
+
+def prescaled_size(full: QSize, scale: float | None) -> QSize | None:
+    """The size a prefetched frame of ``full`` is also scaled to for a view at ``scale`` device
+    pixels per image pixel, or None: drawing a 2-megapixel image smoothly into the canvas cost
+    the GUI thread ~6 ms on the first paint of each frame, a blit of a ready one ~0.3 ms. Only
+    big images shrunk on screen (a small one draws fast, a zoomed-in one needs every pixel)."""
+    if scale is None or not full.isValid() or scale >= 1.0 \
+            or full.width() * full.height() < PREVIEW_MIN_PIXELS:
+        return None
+    size = view_target(full, scale)
+    return size if size.width() > 0 and size.height() > 0 else None
 
 
 def preview_size(full: QSize, target: QSize | None) -> QSize | None:
@@ -135,8 +150,8 @@ def header_size(path: str) -> QSize:
 
 
 class _Relay(QObject):
-    # name, image (null on failure), error, is_full, task token
-    done = pyqtSignal(str, QImage, str, bool, int)
+    # name, image (null on failure), error, is_full, task token, pre-scaled image, its scale
+    done = pyqtSignal(str, QImage, str, bool, int, QImage, float)
 
 
 def _turbo(path: str, reader: QImageReader, scaled: QSize | None) -> QImage | None:
@@ -168,9 +183,11 @@ class _Decode(QRunnable):
     means one decode too many, whose result is recognised by its token."""
 
     def __init__(self, name: str, path: str, relay: _Relay, token: int, shown: bool,
-                 target: QSize | None = None, hold: bool = False) -> None:
+                 target: QSize | None = None, hold: bool = False,
+                 scale: float | None = None) -> None:
         super().__init__()
         self.name, self.path, self.relay, self.token, self.target = name, path, relay, token, target
+        self.scale = scale  # a prefetch's: also scale the full image to this zoom
         self.shown = shown  # asked for by the view, not a prefetch
         self.hold = hold  # after a preview, prefetches wait for frame_shown()
         self.stepping = False  # a held key's: a preview only (the full decode comes later)
@@ -195,7 +212,13 @@ class _Decode(QRunnable):
         if image is None:
             image = reader.read()
         error = "" if not image.isNull() else reader.errorString()
-        self.relay.done.emit(self.name, image, error, True, self.token)
+        small, scale = QImage(), 0.0
+        size = prescaled_size(image.size(), self.scale) if not image.isNull() else None
+        if size is not None and self.scale is not None and not self.cancelled:
+            small = image.scaled(size, Qt.AspectRatioMode.IgnoreAspectRatio,
+                                 Qt.TransformationMode.SmoothTransformation)
+            scale = self.scale
+        self.relay.done.emit(self.name, image, error, True, self.token, small, scale)
 
     def _preview(self) -> bool:
         """Send a reduced decode, if the format has a cheap one; True if sent."""
@@ -214,7 +237,7 @@ class _Decode(QRunnable):
             image = reader.read()
         if image.isNull():  # a broken file is reported by the full decode
             return False
-        self.relay.done.emit(self.name, image, "", False, self.token)
+        self.relay.done.emit(self.name, image, "", False, self.token, QImage(), 0.0)
         return True
 
 
@@ -228,6 +251,7 @@ class ImageLoader(QObject):
         super().__init__(parent)
         self.budget = budget_bytes
         self.cache: OrderedDict[str, QImage] = OrderedDict()
+        self.scaled: dict[str, tuple[float, QImage]] = {}  # prefetched frames at a zoom
         self.previews = True  # False: full decodes only (benchmarks, comparisons)
         self._tasks: dict[str, _Decode] = {}
         self._tokens = itertools.count(1)
@@ -240,6 +264,7 @@ class ImageLoader(QObject):
         self._awaiting: set[str] = set()
         self._deferred: list[tuple[str, str]] = []
         self._held = False  # a held key's requests are coming
+        self._prefetch_scale: float | None = None  # the view's zoom the prefetches scale to
         self._sharp_later: tuple[str, str] | None = None  # its last frame, shown as a preview
         self._quiet = QTimer(self)  # a held key let go: the last frame's full decode may run
         self._quiet.setSingleShot(True)
@@ -258,6 +283,15 @@ class ImageLoader(QObject):
         if image is not None:
             self.cache.move_to_end(name)
         return image
+
+    def scaled_for(self, name: str, scale: float) -> QImage | None:
+        """The cached frame of ``name`` scaled for a view at ``scale`` device pixels per image
+        pixel (made by the prefetch off the GUI thread), or None."""
+        entry = self.scaled.get(name)
+        if entry is None or name not in self.cache \
+                or abs(entry[0] - scale) > SCALE_TOLERANCE * max(1.0, scale):
+            return None
+        return entry[1]
 
     def request(self, name: str, path: str, target: QSize | None = None,
                 hold: bool = False, held: bool = False) -> None:
@@ -311,12 +345,15 @@ class ImageLoader(QObject):
         """The preview of ``name`` is painted: the prefetches may start."""
         self._first_pixels(name)
 
-    def prefetch(self, items: Iterable[tuple[str, str]]) -> None:
+    def prefetch(self, items: Iterable[tuple[str, str]], scale: float | None = None) -> None:
         """Decode these ``(name, path)`` pairs into the cache, most wanted first (the window
         puts the stepping direction first). Queued prefetches not in ``items`` are dropped,
-        so a held key never leaves a backlog of frames it has passed."""
+        so a held key never leaves a backlog of frames it has passed. ``scale``: the view's
+        device pixels per image pixel now; big frames are also kept scaled to it
+        (``scaled_for``), so their first paint is a blit."""
         if self.closed:
             return
+        self._prefetch_scale = scale
         items = list(items)
         wanted = {name for name, _ in items}
         for name, task in list(self._tasks.items()):
@@ -328,17 +365,17 @@ class ImageLoader(QObject):
         self._deferred = []
         for rank, (name, path) in enumerate(items):
             if name not in self.cache and name not in self._tasks:
-                self._start(name, path, False, None, rank)
+                self._start(name, path, False, None, rank, scale=scale)
 
     def _first_pixels(self, name: str) -> None:
         """``name`` is on screen (or gone): start the prefetches that waited for it."""
         self._awaiting.discard(name)
         if not self._awaiting and self._deferred:
-            self.prefetch(self._deferred)
+            self.prefetch(self._deferred, self._prefetch_scale)
 
     def _start(self, name: str, path: str, shown: bool, target: QSize | None,
-               rank: int = 0, hold: bool = False) -> None:
-        task = _Decode(name, path, self._relay, next(self._tokens), shown, target, hold)
+               rank: int = 0, hold: bool = False, scale: float | None = None) -> None:
+        task = _Decode(name, path, self._relay, next(self._tokens), shown, target, hold, scale)
         self._tasks[name] = task
         if shown:
             self._awaiting.add(name)
@@ -353,6 +390,7 @@ class ImageLoader(QObject):
 
     def clear(self) -> None:
         self.cache.clear()
+        self.scaled.clear()
 
     def wait(self, msecs: int = 10_000) -> bool:
         """Wait for the workers (their results are still queued for the GUI thread); a held
@@ -374,7 +412,7 @@ class ImageLoader(QObject):
         self._deferred = []
         self.pool.clear()
         done = self.pool.waitForDone(msecs)
-        self.cache.clear()
+        self.clear()
         return done
 
     def settle(self, msecs: int = 10_000) -> None:
@@ -388,9 +426,11 @@ class ImageLoader(QObject):
                 return
 
     def cache_bytes(self) -> int:
-        return sum(img.sizeInBytes() for img in self.cache.values())
+        return sum(img.sizeInBytes() for img in self.cache.values()) \
+            + sum(img.sizeInBytes() for _scale, img in self.scaled.values())
 
-    def _done(self, name: str, image: QImage, error: str, is_full: bool, token: int) -> None:
+    def _done(self, name: str, image: QImage, error: str, is_full: bool, token: int,
+              small: QImage, scale: float) -> None:
         if self.closed or name in self.cache:  # late, or a duplicate of a decode that won
             return
         if not is_full:
@@ -415,8 +455,10 @@ class ImageLoader(QObject):
             return
         self.cache[name] = image
         self.cache.move_to_end(name)
+        if not small.isNull():
+            self.scaled[name] = (scale, small)
         while len(self.cache) > 1 and self.cache_bytes() > self.budget:
-            self.cache.popitem(last=False)
+            self.scaled.pop(self.cache.popitem(last=False)[0], None)
         self.loaded.emit(name, image)
         self.ready.emit(name, image, True)
         self._first_pixels(name)

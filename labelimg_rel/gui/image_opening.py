@@ -151,7 +151,7 @@ class ImageOpening(QObject):
         restored = self.doc.load(ann, name, source, read_only,  # now the current image
                                  dataset.stamps.get(name, UNKNOWN))
         if image is not None:
-            self._image_loaded(name, image)
+            self._image_loaded(name, image, prescaled=self._prescaled(name))
         self.files.show_current(name)
         self.view.refit()
         self._prefetch(name, direction)
@@ -172,13 +172,25 @@ class ImageOpening(QObject):
         dataset = self.session.dataset
         assert dataset is not None
         order = self.files.prefetch_order(name, direction)
-        self.loader.prefetch([(n, dataset.image_path(n)) for n in order])
+        self.loader.prefetch([(n, dataset.image_path(n)) for n in order], self._zoom())
 
-    def _image_loaded(self, name: str, image: QImage, full: bool = True) -> None:
-        """A preview (full=False) or the full image; ``image_shown`` at the first pixels."""
+    def _zoom(self) -> float | None:
+        """The zoom prefetched frames are scaled to (None on a high-DPI screen, where a device
+        pixel is not a scene pixel times the zoom and the full image is drawn as before)."""
+        return self.view.zoom() if self.view.devicePixelRatioF() == 1.0 else None
+
+    def _prescaled(self, name: str) -> tuple[QPixmap, float] | None:
+        zoom = self._zoom()
+        small = self.loader.scaled_for(name, zoom) if zoom is not None else None
+        return (QPixmap.fromImage(small), zoom) if small is not None and zoom else None
+
+    def _image_loaded(self, name: str, image: QImage, full: bool = True,
+                      prescaled: tuple[QPixmap, float] | None = None) -> None:
+        """A preview (full=False) or the full image (``prescaled``: also at the view's zoom);
+        ``image_shown`` at the first pixels."""
         if name == self.current:
             first = self.scene.pixmap_item.pixmap().isNull()
-            self.scene.set_pixmap(QPixmap.fromImage(image), full)
+            self.scene.set_pixmap(QPixmap.fromImage(image), full, prescaled)
             if first:
                 self.view.release_frame()
                 self.view.after_paint(lambda: self.loader.frame_shown(name))

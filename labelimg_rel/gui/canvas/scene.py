@@ -95,6 +95,10 @@ class AnnotationScene(CanvasFocus, SceneItems, PendingPointer, QGraphicsScene):
         self._hover_box: int | None = None
         self.boxes: dict[int, BoxItem] = {}
         self.view_scale = 1.0
+        # A frame pre-scaled to the zoom is shown (set_pixmap(prescaled=)): the full image
+        # for another zoom, and the zoom it was made for.
+        self._full_pixmap: QPixmap | None = None
+        self._prescale = 0.0
         self.arrows: dict[int, RelationItem] = {}
         self._selected_arrows: set[RelationItem] = set()
         self._retired: dict[int, RelationItem] = {}  # arrows of removed relations, by id
@@ -127,6 +131,8 @@ class AnnotationScene(CanvasFocus, SceneItems, PendingPointer, QGraphicsScene):
 
     # ---- image and full rebuild -----------------------------------------------------------
     def set_view_scale(self, scale: float) -> None:
+        if self._full_pixmap is not None and scale != self._prescale:
+            self.set_pixmap(self._full_pixmap)  # a pre-scaled frame is sharp at its zoom only
         self.view_scale = self.arrow_layer.view_scale = scale
         for item in self.boxes.values():
             item.set_view_scale(scale)
@@ -161,14 +167,28 @@ class AnnotationScene(CanvasFocus, SceneItems, PendingPointer, QGraphicsScene):
 
     def set_image_size(self, width: int, height: int) -> None:
         """Size the canvas before the pixels arrive, so boxes and arrows show at once."""
+        self._full_pixmap = None
         self.pixmap_item.setPixmap(QPixmap())
         self.pixmap_item.setTransform(QTransform())
         self.setSceneRect(QRectF(0, 0, width, height))
         self.arrow_layer.set_bounds(self.sceneRect())
 
-    def set_pixmap(self, pixmap: QPixmap, full: bool = True) -> None:
+    def set_pixmap(self, pixmap: QPixmap, full: bool = True,
+                   prescaled: tuple[QPixmap, float] | None = None) -> None:
         """The full image sizes the canvas; a preview (a reduced first decode) is stretched
-        over the image rect from set_image_size, so nothing moves when the full one arrives."""
+        over the image rect from set_image_size, so nothing moves when the full one arrives.
+        ``prescaled``: the full image already scaled to the view's zoom (device pixels per
+        image pixel, at a device pixel ratio of 1), drawn at 1:1 instead (a blit); the full
+        one comes back when the zoom changes."""
+        self._full_pixmap = None
+        if full and prescaled is not None and not pixmap.isNull():
+            small, scale = prescaled
+            self._full_pixmap, self._prescale = pixmap, scale
+            self.pixmap_item.setPixmap(small)
+            self.pixmap_item.setTransform(QTransform.fromScale(1 / scale, 1 / scale))
+            self.setSceneRect(QRectF(pixmap.rect()))
+            self.arrow_layer.set_bounds(self.sceneRect())
+            return
         self.pixmap_item.setPixmap(pixmap)
         rect = self.sceneRect()
         if full or pixmap.isNull() or rect.isEmpty():
