@@ -15,6 +15,7 @@ from __future__ import annotations
 import enum
 import os
 import re
+import threading
 from dataclasses import dataclass
 
 from .annotation_bytes import content_counts, load_annotation, parse_annotation_bytes
@@ -101,6 +102,9 @@ def file_info(ann: ImageAnnotation | None, path: str | None,
                     propagated=propagated)
 
 
+AHEAD_KEPT = 8  # annotations parsed ahead and not yet opened (the neighbours of a few frames)
+
+
 class DatasetFiles:
     """Image folder + optional save dir, read side. Paths are resolved here so the GUI and CLI
     agree; ``Dataset`` (dataset_saving.py) adds the locked, history-keeping save."""
@@ -117,6 +121,9 @@ class DatasetFiles:
         self.notes: dict[str, str] = {}  # image -> what its last load noticed (no entry, ...)
         # image -> what its file holds that its last load did not read (labelme polygons...)
         self.not_read: dict[str, list[str]] = {}
+        # image -> (bytes, annotation, skipped) parsed ahead by a prefetch (parse_ahead)
+        self._ahead: dict[str, tuple[bytes, ImageAnnotation, list[str]]] = {}
+        self._ahead_lock = threading.Lock()  # the prefetch's thread adds, the reader takes
 
     def __len__(self) -> int:
         return len(self.images)
@@ -156,6 +163,25 @@ class DatasetFiles:
                 return path
         return None
 
+    def parse_ahead(self, name: str) -> None:
+        """Read and parse ``name``'s save target now (a window's prefetch, off its GUI thread,
+        ~1 ms a file): its next ``read_annotation`` takes this parse only if the file still
+        holds the same bytes, so an outside write in between is read as usual."""
+        target = self.save_path(name)
+        skipped: list[str] = []
+        try:
+            found = read_current(target)
+            if found is None:
+                return
+            ann = parse_annotation_bytes(found[0], target, [self.image_dir], name, None,
+                                         skipped)
+        except (AnnotationFileError, NoEntryError, OSError):
+            return  # read_annotation reads it again, and says what is wrong
+        with self._ahead_lock:
+            self._ahead[name] = (found[0], ann, skipped)
+            while len(self._ahead) > AHEAD_KEPT:
+                self._ahead.pop(next(iter(self._ahead)))
+
     def read_annotation(self, name: str, problems: list[tuple[str, str]] | None = None
                         ) -> tuple[ImageAnnotation | None, str | None, FileStamp | None]:
         """(annotation or None, the file it came from, the save target's stamp), the stamp
@@ -176,8 +202,15 @@ class DatasetFiles:
             path, data = other, read_file_bytes(other)
         stamp = None if found is None else found[1]
         skipped: list[str] = []
+        with self._ahead_lock:
+            ahead = self._ahead.pop(name, None)
         try:
-            ann = parse_annotation_bytes(data, path, [self.image_dir], name, problems, skipped)
+            if ahead is not None and problems is None and found is not None \
+                    and ahead[0] == data:
+                ann, skipped = ahead[1], ahead[2]  # the same bytes, parsed ahead
+            else:
+                ann = parse_annotation_bytes(data, path, [self.image_dir], name, problems,
+                                             skipped)
         except NoEntryError as exc:
             self.notes[name] = exc.reason
             if problems is not None:

@@ -37,7 +37,7 @@ from __future__ import annotations
 import itertools
 import sys
 from collections import OrderedDict
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 from PyQt5.QtCore import (
     QBuffer,
@@ -241,6 +241,17 @@ class _Decode(QRunnable):
         return True
 
 
+class _Call(QRunnable):
+    """A small job for the decoders' pool (reading a neighbour's annotation ahead)."""
+
+    def __init__(self, job: Callable[[], None]) -> None:
+        super().__init__()
+        self.job = job
+
+    def run(self) -> None:
+        self.job()
+
+
 class ImageLoader(QObject):
     loaded = pyqtSignal(str, QImage)  # the full image (also cached)
     preview_loaded = pyqtSignal(str, QImage)  # a reduced first image; the full one follows
@@ -366,6 +377,12 @@ class ImageLoader(QObject):
         for rank, (name, path) in enumerate(items):
             if name not in self.cache and name not in self._tasks:
                 self._start(name, path, False, None, rank, scale=scale)
+
+    def run_ahead(self, job: Callable[[], None]) -> None:
+        """Run ``job`` (thread-safe, Qt-free) on the pool, before the queued prefetches
+        (it takes a millisecond; a decode tens); ``settle`` waits for it too."""
+        if not self.closed:
+            self.pool.start(_Call(job), _PRIORITY_PREFETCH + 1)
 
     def _first_pixels(self, name: str) -> None:
         """``name`` is on screen (or gone): start the prefetches that waited for it."""

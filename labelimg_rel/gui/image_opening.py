@@ -173,6 +173,13 @@ class ImageOpening(QObject):
         assert dataset is not None
         order = self.files.prefetch_order(name, direction)
         self.loader.prefetch([(n, dataset.image_path(n)) for n in order], self._zoom())
+        # The next frames' annotations are parsed off the GUI thread once this frame is on
+        # screen (read_annotation takes a parse only if the file's bytes are unchanged).
+        def parse() -> None:
+            for n in order:
+                dataset.parse_ahead(n)
+
+        self.view.after_paint(lambda: self.loader.run_ahead(parse))
 
     def _zoom(self) -> float | None:
         """The zoom prefetched frames are scaled to (None on a high-DPI screen, where a device
