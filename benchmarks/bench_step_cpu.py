@@ -42,6 +42,10 @@ def measure(images: str, labels: str, keys: int, profile: int) -> dict[str, obje
     window.image_shown.connect(lambda _name: probe.arm())
     window.open_dir(images, labels)
     until_painted(probe)
+    scan = window.files_panel.model.scan_complete
+    while not scan():  # the folder's status scan is not a switch's cost (bench_gui waits too)
+        QCoreApplication.processEvents()
+        time.sleep(0.001)
     window.loader.settle()
     window.view.setFocus()
     prof = cProfile.Profile(time.thread_time) if profile else None  # CPU, not waits
