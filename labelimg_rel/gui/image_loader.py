@@ -474,6 +474,8 @@ class ImageLoader(QObject):
         self.cache.move_to_end(name)
         if not small.isNull():
             self.scaled[name] = (scale, small)
+        else:
+            self.scaled.pop(name, None)  # one made from an earlier decode is not this one's
         while len(self.cache) > 1 and self.cache_bytes() > self.budget:
             self.scaled.pop(self.cache.popitem(last=False)[0], None)
         self.loaded.emit(name, image)

@@ -201,3 +201,17 @@ def test_the_cache_budget_holds_with_previews(tmp_path, qtbot, loader):
         loader.settle()
     assert list(loader.cache) == ["2.jpg", "3.jpg"]
     assert loader.cache_bytes() <= 2 * one
+
+
+def test_a_prefetch_at_a_zoom_keeps_big_frames_scaled_to_it(tmp_path, qtbot, loader):
+    loader = loader()
+    big, small = photo(tmp_path / "big.jpg", (1920, 1080)), photo(tmp_path / "s.jpg", (640, 480))
+    loader.prefetch([("big.jpg", big), ("s.jpg", small)], 0.5)
+    loader.settle()
+    assert loader.scaled_for("big.jpg", 0.5).size() == QSize(960, 540)
+    assert loader.scaled_for("big.jpg", 0.6) is None  # another zoom: the full image is drawn
+    assert loader.scaled_for("s.jpg", 0.5) is None  # small frames draw fast as they are
+    assert loader.cache_bytes() == sum(i.sizeInBytes() for i in loader.cache.values()) \
+        + 960 * 540 * 4  # the scaled frame counts against the budget
+    loader.clear()
+    assert loader.scaled_for("big.jpg", 0.5) is None
