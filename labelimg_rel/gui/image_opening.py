@@ -179,7 +179,11 @@ class ImageOpening(QObject):
             for n in order:
                 dataset.parse_ahead(n)
 
-        self.view.after_paint(lambda: self.loader.run_ahead(parse))
+        def start() -> None:
+            if not self.view.key_repeating:  # a held key passes these frames: no GIL for them
+                self.loader.run_ahead(parse)
+
+        self.view.after_paint(start)
 
     def _zoom(self) -> float | None:
         """The zoom prefetched frames are scaled to (None on a high-DPI screen, where a device
