@@ -69,7 +69,10 @@ def measure(images: str, labels: str, keys: int, profile: int) -> dict[str, obje
         "cpu_min_ms": round(min(cpu), 2), "wall_median_ms": round(statistics.median(wall), 2)}
     if prof is not None:
         buf = io.StringIO()
-        pstats.Stats(prof, stream=buf).sort_stats("cumulative").print_stats(profile)
+        stats = pstats.Stats(prof, stream=buf).sort_stats("cumulative")
+        stats.print_stats(profile)
+        if os.environ.get("BENCH_CALLEES"):  # e.g. BENCH_CALLEES="show|rebuild"
+            stats.print_callees(os.environ["BENCH_CALLEES"])
         out["profile"] = buf.getvalue()
     window.doc.mark_saved()
     window.close()

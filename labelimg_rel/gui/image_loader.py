@@ -377,6 +377,24 @@ class ImageLoader(QObject):
         for rank, (name, path) in enumerate(items):
             if name not in self.cache and name not in self._tasks:
                 self._start(name, path, False, None, rank, scale=scale)
+            elif name in self.cache and scale is not None \
+                    and self.scaled_for(name, scale) is None:
+                self._rescale(name, self.cache[name], scale)
+
+    def _rescale(self, name: str, image: QImage, scale: float) -> None:
+        """Scale a cached frame to a new zoom (the window was resized, the fit changed), off
+        the GUI thread; kept only if that frame is still the cached one."""
+        size = prescaled_size(image.size(), scale)
+        if size is None:
+            return
+
+        def job() -> None:
+            small = image.scaled(size, Qt.AspectRatioMode.IgnoreAspectRatio,
+                                 Qt.TransformationMode.SmoothTransformation)
+            if self.cache.get(name) is image:
+                self.scaled[name] = (scale, small)
+
+        self.run_ahead(job)
 
     def run_ahead(self, job: Callable[[], None]) -> None:
         """Run ``job`` (thread-safe, Qt-free) on the pool, before the queued prefetches

@@ -61,3 +61,18 @@ def test_a_frame_prefetched_at_another_zoom_is_shown_in_full(make_window, tmp_pa
     window.view.zoom_by(1.3)  # after the prefetch: its scaled frames are for the old zoom
     key(window, Qt.Key_D)
     assert window.scene.pixmap_item.pixmap().size() == QSize(1920, 1080)
+
+
+def test_a_resized_window_rescales_the_prefetched_frames(make_window, tmp_path, qtbot):
+    window = make_window(*folder(tmp_path, n=4))
+    window.loader.settle()
+    key(window, Qt.Key_D)
+    window.loader.settle()  # 2.jpg is cached, scaled to this zoom
+    old = window.view.zoom()
+    window.resize(window.width() - 300, window.height() - 200)
+    qtbot.waitUntil(lambda: window.view.zoom() != old)  # the fit follows the window
+    key(window, Qt.Key_D)  # its frame was scaled for the old zoom: drawn from the full image
+    window.loader.settle()  # ... and the cached neighbours are scaled again, to the new one
+    key(window, Qt.Key_D)
+    assert window.scene.pixmap_item.pixmap().size() == \
+        view_target(QSize(1920, 1080), window.view.zoom())

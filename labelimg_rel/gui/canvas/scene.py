@@ -181,14 +181,20 @@ class AnnotationScene(CanvasFocus, SceneItems, PendingPointer, QGraphicsScene):
         image pixel, at a device pixel ratio of 1), drawn at 1:1 instead (a blit); the full
         one comes back when the zoom changes."""
         self._full_pixmap = None
+        cache = QGraphicsItem.CacheMode.DeviceCoordinateCache
         if full and prescaled is not None and not pixmap.isNull():
             small, scale = prescaled
             self._full_pixmap, self._prescale = pixmap, scale
+            # Drawn 1:1, it is a blit already: an item cache would only copy it once more.
+            if self.pixmap_item.cacheMode() == cache:
+                self.pixmap_item.setCacheMode(QGraphicsItem.CacheMode.NoCache)
             self.pixmap_item.setPixmap(small)
             self.pixmap_item.setTransform(QTransform.fromScale(1 / scale, 1 / scale))
             self.setSceneRect(QRectF(pixmap.rect()))
             self.arrow_layer.set_bounds(self.sceneRect())
             return
+        if self.pixmap_item.cacheMode() != cache:
+            self.pixmap_item.setCacheMode(cache)
         self.pixmap_item.setPixmap(pixmap)
         rect = self.sceneRect()
         if full or pixmap.isNull() or rect.isEmpty():
