@@ -25,12 +25,24 @@ import time
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
-from bench_gui import PaintProbe, generate, loadavg, queue_key, until_painted, warm_page_cache
+from bench_gui import (
+    HOLD_HZ,
+    PaintProbe,
+    ensure_active,
+    generate,
+    hold_key,
+    let_go,
+    loadavg,
+    queue_key,
+    until_painted,
+    warm_page_cache,
+)
 from PyQt5.QtCore import QCoreApplication, QSettings
 from PyQt5.QtWidgets import QApplication
 
 
-def measure(images: str, labels: str, keys: int, profile: int) -> dict[str, object]:
+def measure(images: str, labels: str, keys: int, profile: int, hold: int = 0
+            ) -> dict[str, object]:
     from labelimg_rel.gui.main_window import MainWindow
     from labelimg_rel.paths import load_label_set
 
@@ -74,10 +86,34 @@ def measure(images: str, labels: str, keys: int, profile: int) -> dict[str, obje
         if os.environ.get("BENCH_CALLEES"):  # e.g. BENCH_CALLEES="show|rebuild"
             stats.print_callees(os.environ["BENCH_CALLEES"])
         out["profile"] = buf.getvalue()
+    if hold:
+        out["held"] = _held(window, probe, hold)
     window.doc.mark_saved()
     window.close()
     QCoreApplication.processEvents()
     return out
+
+
+def _held(window, probe: PaintProbe, keys: int) -> dict[str, object]:  # noqa: ANN001
+    """D held at HOLD_HZ from the first image (as bench_gui's held_key): latency per key and
+    the GUI thread's and the whole process's CPU per key."""
+    names = window.dataset.images
+    window.open_image(names[0])
+    window.loader.settle()
+    QCoreApplication.processEvents()
+    ensure_active(window)
+    window.view.setFocus()
+    key_of = {name: k for k, name in enumerate(names[1:])}
+    window.image_shown.connect(lambda name: probe.arm(key_of.get(name)))
+    c0, p0 = time.thread_time(), time.process_time()
+    held = hold_key(lambda k, repeat: queue_key(window.view, repeat), probe,
+                    min(keys, len(names) - 1))
+    c1, p1 = time.thread_time(), time.process_time()
+    let_go(window.view)
+    window.loader.settle()
+    n = max(1, int(held["keys"]))
+    return {**held, "gui_cpu_per_key_ms": round((c1 - c0) / n * 1e3, 2),
+            "process_cpu_per_key_ms": round((p1 - p0) / n * 1e3, 2)}
 
 
 def main() -> None:
@@ -87,6 +123,8 @@ def main() -> None:
     p.add_argument("--keys", type=int, default=40)
     p.add_argument("--profile", type=int, nargs="?", const=45, default=0,
                    help="print the cProfile of the keys (top N, default 45)")
+    p.add_argument("--hold-seconds", type=float, default=0.0,
+                   help="then hold D at 30 Hz this long (latency and CPU per key)")
     p.add_argument("--dir", default=os.path.join(tempfile.gettempdir(), "labelimg_rel_bench"))
     a = p.parse_args()
     images, labels = generate(os.path.join(a.dir, f"gui_{a.images}"), a.images, "synthetic")
@@ -94,7 +132,7 @@ def main() -> None:
     QSettings.setPath(QSettings.IniFormat, QSettings.UserScope, tempfile.mkdtemp())
     app = QApplication(sys.argv[:1])
     result: dict[str, object] = {"images": a.images, "loadavg": loadavg()}
-    result.update(measure(images, labels, a.keys, a.profile))
+    result.update(measure(images, labels, a.keys, a.profile, round(a.hold_seconds * HOLD_HZ)))
     result["loadavg_end"] = loadavg()
     text = result.pop("profile", None)
     print(json.dumps(result))
