@@ -152,6 +152,8 @@ def header_size(path: str) -> QSize:
 class _Relay(QObject):
     # name, image (null on failure), error, is_full, task token, pre-scaled image, its scale
     done = pyqtSignal(str, QImage, str, bool, int, QImage, float)
+    # name, the cache key of the frame scaled, the scaled frame, its scale
+    rescaled = pyqtSignal(str, "qint64", QImage, float)
 
 
 def _turbo(path: str, reader: QImageReader, scaled: QSize | None) -> QImage | None:
@@ -270,6 +272,7 @@ class ImageLoader(QObject):
         self.pool.setMaxThreadCount(2)
         self._relay = _Relay(self)
         self._relay.done.connect(self._done)
+        self._relay.rescaled.connect(self._rescaled)
         # Prefetches wait while an on-screen image has no pixels yet: on two cores its decode
         # then has one to itself and the GUI thread the other.
         self._awaiting: set[str] = set()
@@ -388,13 +391,20 @@ class ImageLoader(QObject):
         if size is None:
             return
 
+        key, relay = image.cacheKey(), self._relay
+
         def job() -> None:
-            small = image.scaled(size, Qt.AspectRatioMode.IgnoreAspectRatio,
-                                 Qt.TransformationMode.SmoothTransformation)
-            if self.cache.get(name) is image:
-                self.scaled[name] = (scale, small)
+            relay.rescaled.emit(name, key, image.scaled(
+                size, Qt.AspectRatioMode.IgnoreAspectRatio,
+                Qt.TransformationMode.SmoothTransformation), scale)
 
         self.run_ahead(job)
+
+    def _rescaled(self, name: str, key: int, small: QImage, scale: float) -> None:
+        """A rescale's result, kept if its frame is still the one cached (GUI thread)."""
+        image = self.cache.get(name)
+        if image is not None and image.cacheKey() == key and not self.closed:
+            self.scaled[name] = (scale, small)
 
     def run_ahead(self, job: Callable[[], None]) -> None:
         """Run ``job`` (thread-safe, Qt-free) on the pool, before the queued prefetches
