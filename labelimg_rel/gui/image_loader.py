@@ -26,6 +26,12 @@ only, and the full decode of the last one starts once no request came for QUIET_
 was let go). A full decode per passed frame took a core from the GUI thread for images nobody
 saw.
 
+Stepping onto a prefetched frame: ``prefetch(..., scale=)`` (the view's zoom) also keeps big
+frames scaled to that zoom (``scaled_for``), so the canvas blits a ready frame instead of
+smooth-scaling two megapixels on the GUI thread (~6 ms of a D); cached frames are scaled again
+when the zoom changed. ``run_ahead`` runs other small prefetch work (the neighbours'
+annotation parse) on the same pool.
+
 Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
 workers without releasing the GIL, so destroying a busy pool deadlocks. ``shutdown`` therefore
 drops the queue and waits with the GIL released before anyone may destroy the loader; results
@@ -54,17 +60,19 @@ from PyQt5.QtCore import (
 )
 from PyQt5.QtGui import QImage, QImageIOHandler, QImageReader
 
+from .frame_sizes import (  # noqa: F401  (preview_size, view_target: the loader's API too)
+    SCALE_TOLERANCE,
+    prescaled_size,
+    preview_size,
+    view_target,
+)
+
 try:  # optional: libjpeg-turbo's decoder, about 25 % faster than Qt's on reduced decodes
     import simplejpeg
 except ImportError:  # pragma: no cover - depends on the environment
     simplejpeg = None
 
 DEFAULT_BUDGET = 128 * 2 ** 20  # about 15 decoded 1920x1080 frames
-# Below this a full decode takes a few milliseconds: a preview would only add work.
-PREVIEW_MIN_PIXELS = 1_000_000
-# A preview is on screen for a few tens of ms; 3/4 of the screen's pixel density is not told
-# apart from the sharp image in that time, and it lets a fit-to-window view take the 1/2 decode.
-PREVIEW_DENSITY = 0.75
 _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
 # A worker needs the GIL to start, and again after each file read and decode. While the GUI
 # thread runs Python (building the scene of the image being decoded) CPython hands the GIL
@@ -72,46 +80,6 @@ _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
 # twice. A shorter interval costs the threads a little throughput for that latency.
 SWITCH_INTERVAL_S = 0.0005
 QUIET_MS = 50  # no request for this long (auto-repeat: every 30-40 ms): the key was let go
-# Scale equality of a pre-scaled frame and the view's zoom (both come from the same float).
-SCALE_TOLERANCE = 1e-9
-
-
-def prescaled_size(full: QSize, scale: float | None) -> QSize | None:
-    """The size a prefetched frame of ``full`` is also scaled to for a view at ``scale`` device
-    pixels per image pixel, or None: drawing a 2-megapixel image smoothly into the canvas cost
-    the GUI thread ~6 ms on the first paint of each frame, a blit of a ready one ~0.3 ms. Only
-    big images shrunk on screen (a small one draws fast, a zoomed-in one needs every pixel)."""
-    if scale is None or not full.isValid() or scale >= 1.0 \
-            or full.width() * full.height() < PREVIEW_MIN_PIXELS:
-        return None
-    size = view_target(full, scale)
-    return size if size.width() > 0 and size.height() > 0 else None
-
-
-def preview_size(full: QSize, target: QSize | None) -> QSize | None:
-    """The smallest power-of-two reduction of ``full`` (1/2, 1/4, 1/8: what a JPEG decodes to
-    in its DCT) still showing ``target`` (the image's size on screen, device pixels) at
-    PREVIEW_DENSITY or better; None when only the full image will do."""
-    if target is None or not target.isValid() or not full.isValid() \
-            or full.width() * full.height() < PREVIEW_MIN_PIXELS:
-        return None
-    best = None
-    for k in (1, 2, 3):
-        # Floor, so Qt's integer scale_denom (width // scaled width) comes out as 2 ** k.
-        w, h = full.width() >> k, full.height() >> k
-        if w < target.width() * PREVIEW_DENSITY or h < target.height() * PREVIEW_DENSITY:
-            break
-        best = QSize(w, h)
-    return best
-
-
-def view_target(image_size: QSize, scale: float) -> QSize:
-    """The size an image of ``image_size`` covers on screen at ``scale`` device pixels per image
-    pixel (the view's zoom times the device pixel ratio), for ``request(target=)``."""
-    return QSize(max(1, round(image_size.width() * scale)),
-                 max(1, round(image_size.height() * scale)))
-
-
 def _oriented(reader: QImageReader, size: QSize) -> QSize:
     """Qt reports the stored size; an EXIF rotation by 90 degrees swaps the shown one."""
     if int(reader.transformation()) & int(QImageIOHandler.TransformationRotate90):
