@@ -182,13 +182,15 @@ class DatasetFiles:
             while len(self._ahead) > AHEAD_KEPT:
                 self._ahead.pop(next(iter(self._ahead)))
 
-    def read_annotation(self, name: str, problems: list[tuple[str, str]] | None = None
+    def read_annotation(self, name: str, problems: list[tuple[str, str]] | None = None,
+                        ahead: bool = False
                         ) -> tuple[ImageAnnotation | None, str | None, FileStamp | None]:
         """(annotation or None, the file it came from, the save target's stamp), the stamp
         taken from the bytes parsed when the save target is the file read. Raises
         AnnotationFileError when the file exists but cannot be read; a reference JSON with
         no entry for the image is (None, its path) with a note (``notes``, ``problems``); what
-        the file holds that is no box (labelme's polygons) is named in ``not_read``."""
+        the file holds that is no box (labelme's polygons) is named in ``not_read``.
+        ``ahead``: take the parse_ahead of these same bytes (the window opening the image)."""
         self.notes.pop(name, None)
         self.not_read.pop(name, None)
         target = self.save_path(name)
@@ -202,12 +204,13 @@ class DatasetFiles:
             path, data = other, read_file_bytes(other)
         stamp = None if found is None else found[1]
         skipped: list[str] = []
-        with self._ahead_lock:
-            ahead = self._ahead.pop(name, None)
+        parsed = None
+        if ahead and problems is None:  # the opening reader's: the file list's scan leaves it
+            with self._ahead_lock:
+                parsed = self._ahead.pop(name, None)
         try:
-            if ahead is not None and problems is None and found is not None \
-                    and ahead[0] == data:
-                ann, skipped = ahead[1], ahead[2]  # the same bytes, parsed ahead
+            if parsed is not None and found is not None and parsed[0] == data:
+                ann, skipped = parsed[1], parsed[2]  # the same bytes, parsed ahead
             else:
                 ann = parse_annotation_bytes(data, path, [self.image_dir], name, problems,
                                              skipped)

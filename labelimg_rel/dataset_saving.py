@@ -64,7 +64,7 @@ class Dataset(DatasetFiles):
         the unreadable file is a conflict unless forced).
         """
         try:
-            ann, path, stamp = self.read_annotation(name, problems)
+            ann, path, stamp = self.read_annotation(name, problems, ahead=remember)
         except AnnotationFileError:
             if remember:
                 try:

@@ -33,30 +33,38 @@ def folder(tmp_path) -> tuple[str, str]:
     return str(images), str(labels)
 
 
-def parses(monkeypatch) -> list[tuple[str, bool]]:
-    """(image name, on the GUI thread) of every parse of an annotation file."""
+def parses(monkeypatch) -> tuple[list[tuple[str, bool]], list[tuple[str, bool]]]:
+    """(image name, on the GUI thread) of every parse of an annotation file (the file list's
+    scan parses them too, in its own thread), and of every read ahead once it is done."""
     seen: list[tuple[str, bool]] = []
+    ahead: list[tuple[str, bool]] = []
     real = dataset_listing.parse_annotation_bytes
+    real_ahead = dataset_listing.DatasetFiles.parse_ahead
 
     def spy(data, path, image_dirs, name, *args, **kwargs):
         seen.append((name, threading.current_thread() is threading.main_thread()))
         return real(data, path, image_dirs, name, *args, **kwargs)
 
+    def spy_ahead(self, name):
+        real_ahead(self, name)
+        ahead.append((name, threading.current_thread() is threading.main_thread()))
+
     monkeypatch.setattr(dataset_listing, "parse_annotation_bytes", spy)
-    return seen
+    monkeypatch.setattr(dataset_listing.DatasetFiles, "parse_ahead", spy_ahead)
+    return seen, ahead
 
 
 def test_the_neighbours_annotation_is_read_off_the_gui_thread(
         make_window, tmp_path, qtbot, monkeypatch):
-    seen = parses(monkeypatch)
+    seen, ahead = parses(monkeypatch)
     window = make_window(*folder(tmp_path))
     nxt = window.files_panel.neighbour(window.current, 1)
-    qtbot.waitUntil(lambda: (nxt, False) in seen, timeout=10_000)
+    qtbot.waitUntil(lambda: (nxt, False) in ahead, timeout=10_000)
     window.loader.settle()
     seen.clear()
     key(window, Qt.Key_D)
     assert window.current == nxt
-    assert (nxt, True) not in seen  # the key did not parse it again
+    assert (nxt, True) not in seen, seen  # the key did not parse it again
     assert [b.label for b in window.doc.ann.boxes.values()] == \
         ["red container", "robot manipulator"]
     assert len(window.doc.ann.relations) == 1
@@ -64,11 +72,11 @@ def test_the_neighbours_annotation_is_read_off_the_gui_thread(
 
 def test_an_outside_write_to_a_prefetched_annotation_is_shown(
         make_window, tmp_path, qtbot, monkeypatch):
-    seen = parses(monkeypatch)
+    seen, ahead = parses(monkeypatch)
     images, labels = folder(tmp_path)
     window = make_window(images, labels)
     nxt = window.files_panel.neighbour(window.current, 1)
-    qtbot.waitUntil(lambda: (nxt, False) in seen, timeout=10_000)  # parsed ahead ...
+    qtbot.waitUntil(lambda: (nxt, False) in ahead, timeout=10_000)  # parsed ahead ...
     window.loader.settle()
     # ... and then another tool rewrites it.
     voc(os.path.join(labels, os.path.splitext(nxt)[0] + ".xml"), nxt, "blue bowl")
