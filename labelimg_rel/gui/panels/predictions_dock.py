@@ -58,6 +58,21 @@ FILE_FILTER = "Predictions (*.json);;All files (*)"
 Pending = PredictedBoxItem | PredictedRelationItem
 
 
+def slider_tip(kind: str) -> str:
+    """What a threshold slider hides and shows, and that the ranking follows it (the sliders
+    had no tooltip at all)."""
+    if kind == "box":
+        what = ("Predicted boxes scored below this are hidden: not pending on an unlabelled "
+                "frame, not listed as a possible missing box on a labelled one.")
+    else:
+        what = ("Predicted relations scored below this are hidden: not pending on an "
+                "unlabelled frame, not suggested as a possible missing label on a labelled "
+                "one, where a labelled relation the model scores below it is listed as a "
+                "possible label error.")
+    return (f"{what} The frame ranking (the Files list's order and N) counts disagreements "
+            "at these thresholds and ranks the frames anew once the slider settles.")
+
+
 class PredictionsPanel(QWidget):
     """The dock's widget and the controller of pending predictions on the canvas."""
 
@@ -89,8 +104,8 @@ class PredictionsPanel(QWidget):
         self.ranking = Ranking(self, ranking, open_image)
         self.source = QLabel("No predictions loaded (File → Load Predictions…)")
         self.source.setWordWrap(True)
-        self.box_slider, self.box_value = self._slider(50)
-        self.rel_slider, self.rel_value = self._slider(20)
+        self.box_slider, self.box_value = self._slider(50, "box")
+        self.rel_slider, self.rel_value = self._slider(20, "relation")
         self.counts = QLabel("")
         self.counts.setWordWrap(True)
         self.list = QListWidget()
@@ -100,7 +115,9 @@ class PredictionsPanel(QWidget):
         self.rank_button.setToolTip("Score the model on every labelled frame (SGB's recall) and "
                                     "list frames by disagreement")
         self.rank_button.clicked.connect(self.ranking.run)
-        self.n_follows = QCheckBox("Rank frames by disagreement (Files list and N)")
+        # Short: a checkbox does not wrap, and the longer text made the panel wider than a
+        # 364 px dock (at a 10 pt font), which cut the sliders' values off at the right.
+        self.n_follows = QCheckBox("Rank frames by disagreement")
         self.n_follows.setToolTip("Sort the Files list by how much model and labels disagree, "
                                   "most first, and let N step down that order (the same "
                                   "choice as the Files list's Order box)")
@@ -139,12 +156,14 @@ class PredictionsPanel(QWidget):
             self._viewport.installEventFilter(self)
         view.installEventFilter(self)
 
-    def _slider(self, value: int) -> tuple[QSlider, QLabel]:
+    def _slider(self, value: int, kind: str) -> tuple[QSlider, QLabel]:
         slider = QSlider(Qt.Orientation.Horizontal)
         slider.setRange(0, 100)
         slider.setValue(value)
+        slider.setToolTip(slider_tip(kind))
         label = QLabel(f"{value / 100:.2f}")
-        label.setMinimumWidth(32)
+        label.setToolTip(slider.toolTip())
+        label.setMinimumWidth(label.fontMetrics().horizontalAdvance("0.00") + 4)  # never cut
 
         def moved(v: int) -> None:
             label.setText(f"{v / 100:.2f}")
