@@ -26,6 +26,12 @@ only, and the full decode of the last one starts once no request came for QUIET_
 was let go). A full decode per passed frame took a core from the GUI thread for images nobody
 saw.
 
+Stepping onto a prefetched frame: ``prefetch(..., scale=)`` (the view's zoom) also keeps big
+frames scaled to that zoom (``scaled_for``), so the canvas blits a ready frame instead of
+smooth-scaling two megapixels on the GUI thread (~6 ms of a D); cached frames are scaled again
+when the zoom changed. ``run_ahead`` runs other small prefetch work (the neighbours'
+annotation parse) on the same pool.
+
 Lifetime: a worker needs the GIL to run and to emit, and the pool's destructor waits for its
 workers without releasing the GIL, so destroying a busy pool deadlocks. ``shutdown`` therefore
 drops the queue and waits with the GIL released before anyone may destroy the loader; results
@@ -37,7 +43,7 @@ from __future__ import annotations
 import itertools
 import sys
 from collections import OrderedDict
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 from PyQt5.QtCore import (
     QBuffer,
@@ -47,11 +53,19 @@ from PyQt5.QtCore import (
     QObject,
     QRunnable,
     QSize,
+    Qt,
     QThreadPool,
     QTimer,
     pyqtSignal,
 )
 from PyQt5.QtGui import QImage, QImageIOHandler, QImageReader
+
+from .frame_sizes import (  # noqa: F401  (preview_size, view_target: the loader's API too)
+    SCALE_TOLERANCE,
+    prescaled_size,
+    preview_size,
+    view_target,
+)
 
 try:  # optional: libjpeg-turbo's decoder, about 25 % faster than Qt's on reduced decodes
     import simplejpeg
@@ -59,11 +73,6 @@ except ImportError:  # pragma: no cover - depends on the environment
     simplejpeg = None
 
 DEFAULT_BUDGET = 128 * 2 ** 20  # about 15 decoded 1920x1080 frames
-# Below this a full decode takes a few milliseconds: a preview would only add work.
-PREVIEW_MIN_PIXELS = 1_000_000
-# A preview is on screen for a few tens of ms; 3/4 of the screen's pixel density is not told
-# apart from the sharp image in that time, and it lets a fit-to-window view take the 1/2 decode.
-PREVIEW_DENSITY = 0.75
 _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
 # A worker needs the GIL to start, and again after each file read and decode. While the GUI
 # thread runs Python (building the scene of the image being decoded) CPython hands the GIL
@@ -71,32 +80,6 @@ _PRIORITY_SHOW, _PRIORITY_PREFETCH = 100, 50
 # twice. A shorter interval costs the threads a little throughput for that latency.
 SWITCH_INTERVAL_S = 0.0005
 QUIET_MS = 50  # no request for this long (auto-repeat: every 30-40 ms): the key was let go
-
-
-def preview_size(full: QSize, target: QSize | None) -> QSize | None:
-    """The smallest power-of-two reduction of ``full`` (1/2, 1/4, 1/8: what a JPEG decodes to
-    in its DCT) still showing ``target`` (the image's size on screen, device pixels) at
-    PREVIEW_DENSITY or better; None when only the full image will do."""
-    if target is None or not target.isValid() or not full.isValid() \
-            or full.width() * full.height() < PREVIEW_MIN_PIXELS:
-        return None
-    best = None
-    for k in (1, 2, 3):
-        # Floor, so Qt's integer scale_denom (width // scaled width) comes out as 2 ** k.
-        w, h = full.width() >> k, full.height() >> k
-        if w < target.width() * PREVIEW_DENSITY or h < target.height() * PREVIEW_DENSITY:
-            break
-        best = QSize(w, h)
-    return best
-
-
-def view_target(image_size: QSize, scale: float) -> QSize:
-    """The size an image of ``image_size`` covers on screen at ``scale`` device pixels per image
-    pixel (the view's zoom times the device pixel ratio), for ``request(target=)``."""
-    return QSize(max(1, round(image_size.width() * scale)),
-                 max(1, round(image_size.height() * scale)))
-
-
 def _oriented(reader: QImageReader, size: QSize) -> QSize:
     """Qt reports the stored size; an EXIF rotation by 90 degrees swaps the shown one."""
     if int(reader.transformation()) & int(QImageIOHandler.TransformationRotate90):
@@ -135,8 +118,10 @@ def header_size(path: str) -> QSize:
 
 
 class _Relay(QObject):
-    # name, image (null on failure), error, is_full, task token
-    done = pyqtSignal(str, QImage, str, bool, int)
+    # name, image (null on failure), error, is_full, task token, pre-scaled image, its scale
+    done = pyqtSignal(str, QImage, str, bool, int, QImage, float)
+    # name, the cache key of the frame scaled, the scaled frame, its scale
+    rescaled = pyqtSignal(str, "qint64", QImage, float)
 
 
 def _turbo(path: str, reader: QImageReader, scaled: QSize | None) -> QImage | None:
@@ -168,9 +153,11 @@ class _Decode(QRunnable):
     means one decode too many, whose result is recognised by its token."""
 
     def __init__(self, name: str, path: str, relay: _Relay, token: int, shown: bool,
-                 target: QSize | None = None, hold: bool = False) -> None:
+                 target: QSize | None = None, hold: bool = False,
+                 scale: float | None = None) -> None:
         super().__init__()
         self.name, self.path, self.relay, self.token, self.target = name, path, relay, token, target
+        self.scale = scale  # a prefetch's: also scale the full image to this zoom
         self.shown = shown  # asked for by the view, not a prefetch
         self.hold = hold  # after a preview, prefetches wait for frame_shown()
         self.stepping = False  # a held key's: a preview only (the full decode comes later)
@@ -195,7 +182,13 @@ class _Decode(QRunnable):
         if image is None:
             image = reader.read()
         error = "" if not image.isNull() else reader.errorString()
-        self.relay.done.emit(self.name, image, error, True, self.token)
+        small, scale = QImage(), 0.0
+        size = prescaled_size(image.size(), self.scale) if not image.isNull() else None
+        if size is not None and self.scale is not None and not self.cancelled:
+            small = image.scaled(size, Qt.AspectRatioMode.IgnoreAspectRatio,
+                                 Qt.TransformationMode.SmoothTransformation)
+            scale = self.scale
+        self.relay.done.emit(self.name, image, error, True, self.token, small, scale)
 
     def _preview(self) -> bool:
         """Send a reduced decode, if the format has a cheap one; True if sent."""
@@ -214,8 +207,19 @@ class _Decode(QRunnable):
             image = reader.read()
         if image.isNull():  # a broken file is reported by the full decode
             return False
-        self.relay.done.emit(self.name, image, "", False, self.token)
+        self.relay.done.emit(self.name, image, "", False, self.token, QImage(), 0.0)
         return True
+
+
+class _Call(QRunnable):
+    """A small job for the decoders' pool (reading a neighbour's annotation ahead)."""
+
+    def __init__(self, job: Callable[[], None]) -> None:
+        super().__init__()
+        self.job = job
+
+    def run(self) -> None:
+        self.job()
 
 
 class ImageLoader(QObject):
@@ -228,6 +232,7 @@ class ImageLoader(QObject):
         super().__init__(parent)
         self.budget = budget_bytes
         self.cache: OrderedDict[str, QImage] = OrderedDict()
+        self.scaled: dict[str, tuple[float, QImage]] = {}  # prefetched frames at a zoom
         self.previews = True  # False: full decodes only (benchmarks, comparisons)
         self._tasks: dict[str, _Decode] = {}
         self._tokens = itertools.count(1)
@@ -235,11 +240,13 @@ class ImageLoader(QObject):
         self.pool.setMaxThreadCount(2)
         self._relay = _Relay(self)
         self._relay.done.connect(self._done)
+        self._relay.rescaled.connect(self._rescaled)
         # Prefetches wait while an on-screen image has no pixels yet: on two cores its decode
         # then has one to itself and the GUI thread the other.
         self._awaiting: set[str] = set()
         self._deferred: list[tuple[str, str]] = []
         self._held = False  # a held key's requests are coming
+        self._prefetch_scale: float | None = None  # the view's zoom the prefetches scale to
         self._sharp_later: tuple[str, str] | None = None  # its last frame, shown as a preview
         self._quiet = QTimer(self)  # a held key let go: the last frame's full decode may run
         self._quiet.setSingleShot(True)
@@ -258,6 +265,15 @@ class ImageLoader(QObject):
         if image is not None:
             self.cache.move_to_end(name)
         return image
+
+    def scaled_for(self, name: str, scale: float) -> QImage | None:
+        """The cached frame of ``name`` scaled for a view at ``scale`` device pixels per image
+        pixel (made by the prefetch off the GUI thread), or None."""
+        entry = self.scaled.get(name)
+        if entry is None or name not in self.cache \
+                or abs(entry[0] - scale) > SCALE_TOLERANCE * max(1.0, scale):
+            return None
+        return entry[1]
 
     def request(self, name: str, path: str, target: QSize | None = None,
                 hold: bool = False, held: bool = False) -> None:
@@ -311,12 +327,15 @@ class ImageLoader(QObject):
         """The preview of ``name`` is painted: the prefetches may start."""
         self._first_pixels(name)
 
-    def prefetch(self, items: Iterable[tuple[str, str]]) -> None:
+    def prefetch(self, items: Iterable[tuple[str, str]], scale: float | None = None) -> None:
         """Decode these ``(name, path)`` pairs into the cache, most wanted first (the window
         puts the stepping direction first). Queued prefetches not in ``items`` are dropped,
-        so a held key never leaves a backlog of frames it has passed."""
+        so a held key never leaves a backlog of frames it has passed. ``scale``: the view's
+        device pixels per image pixel now; big frames are also kept scaled to it
+        (``scaled_for``), so their first paint is a blit."""
         if self.closed:
             return
+        self._prefetch_scale = scale
         items = list(items)
         wanted = {name for name, _ in items}
         for name, task in list(self._tasks.items()):
@@ -328,17 +347,48 @@ class ImageLoader(QObject):
         self._deferred = []
         for rank, (name, path) in enumerate(items):
             if name not in self.cache and name not in self._tasks:
-                self._start(name, path, False, None, rank)
+                self._start(name, path, False, None, rank, scale=scale)
+            elif name in self.cache and scale is not None \
+                    and self.scaled_for(name, scale) is None:
+                self._rescale(name, self.cache[name], scale)
+
+    def _rescale(self, name: str, image: QImage, scale: float) -> None:
+        """Scale a cached frame to a new zoom (the window was resized, the fit changed), off
+        the GUI thread; kept only if that frame is still the cached one."""
+        size = prescaled_size(image.size(), scale)
+        if size is None:
+            return
+
+        key, relay = image.cacheKey(), self._relay
+
+        def job() -> None:
+            relay.rescaled.emit(name, key, image.scaled(
+                size, Qt.AspectRatioMode.IgnoreAspectRatio,
+                Qt.TransformationMode.SmoothTransformation), scale)
+
+        self.run_ahead(job)
+
+    def _rescaled(self, name: str, key: int, small: QImage, scale: float) -> None:
+        """A rescale's result, kept if its frame is still the one cached (GUI thread)."""
+        image = self.cache.get(name)
+        if image is not None and image.cacheKey() == key and not self.closed:
+            self.scaled[name] = (scale, small)
+
+    def run_ahead(self, job: Callable[[], None]) -> None:
+        """Run ``job`` (thread-safe, Qt-free) on the pool, before the queued prefetches
+        (it takes a millisecond; a decode tens); ``settle`` waits for it too."""
+        if not self.closed:
+            self.pool.start(_Call(job), _PRIORITY_PREFETCH + 1)
 
     def _first_pixels(self, name: str) -> None:
         """``name`` is on screen (or gone): start the prefetches that waited for it."""
         self._awaiting.discard(name)
         if not self._awaiting and self._deferred:
-            self.prefetch(self._deferred)
+            self.prefetch(self._deferred, self._prefetch_scale)
 
     def _start(self, name: str, path: str, shown: bool, target: QSize | None,
-               rank: int = 0, hold: bool = False) -> None:
-        task = _Decode(name, path, self._relay, next(self._tokens), shown, target, hold)
+               rank: int = 0, hold: bool = False, scale: float | None = None) -> None:
+        task = _Decode(name, path, self._relay, next(self._tokens), shown, target, hold, scale)
         self._tasks[name] = task
         if shown:
             self._awaiting.add(name)
@@ -353,6 +403,7 @@ class ImageLoader(QObject):
 
     def clear(self) -> None:
         self.cache.clear()
+        self.scaled.clear()
 
     def wait(self, msecs: int = 10_000) -> bool:
         """Wait for the workers (their results are still queued for the GUI thread); a held
@@ -374,7 +425,7 @@ class ImageLoader(QObject):
         self._deferred = []
         self.pool.clear()
         done = self.pool.waitForDone(msecs)
-        self.cache.clear()
+        self.clear()
         return done
 
     def settle(self, msecs: int = 10_000) -> None:
@@ -388,9 +439,11 @@ class ImageLoader(QObject):
                 return
 
     def cache_bytes(self) -> int:
-        return sum(img.sizeInBytes() for img in self.cache.values())
+        return sum(img.sizeInBytes() for img in self.cache.values()) \
+            + sum(img.sizeInBytes() for _scale, img in self.scaled.values())
 
-    def _done(self, name: str, image: QImage, error: str, is_full: bool, token: int) -> None:
+    def _done(self, name: str, image: QImage, error: str, is_full: bool, token: int,
+              small: QImage, scale: float) -> None:
         if self.closed or name in self.cache:  # late, or a duplicate of a decode that won
             return
         if not is_full:
@@ -415,8 +468,12 @@ class ImageLoader(QObject):
             return
         self.cache[name] = image
         self.cache.move_to_end(name)
+        if not small.isNull():
+            self.scaled[name] = (scale, small)
+        else:
+            self.scaled.pop(name, None)  # one made from an earlier decode is not this one's
         while len(self.cache) > 1 and self.cache_bytes() > self.budget:
-            self.cache.popitem(last=False)
+            self.scaled.pop(self.cache.popitem(last=False)[0], None)
         self.loaded.emit(name, image)
         self.ready.emit(name, image, True)
         self._first_pixels(name)
