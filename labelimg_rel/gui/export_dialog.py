@@ -78,6 +78,9 @@ def confirm_output_dir(parent: QWidget | None, out_dir: str, inputs: list[str]) 
     return answer == QMessageBox.StandardButton.Yes
 
 
+PATH_FIELD_MAX_PX = 760  # the widest output field that still fits a 1366 px screen
+
+
 class ExportDialog(QDialog):
     def __init__(self, parent: QWidget | None, out_dir: str,
                  inputs: list[str] | None = None) -> None:
@@ -88,7 +91,7 @@ class ExportDialog(QDialog):
         # The field was ~140 px wide and showed '/det2home/vg_export' of a longer path: wide
         # enough for the whole path (up to what fits a 1366 px screen).
         self.out.setMinimumWidth(min(max(360, self.out.fontMetrics().horizontalAdvance(
-            out_dir) + 24), 760))
+            out_dir) + 24), PATH_FIELD_MAX_PX))
         browse = QPushButton("Browse…")
         browse.clicked.connect(self._browse)
         row = QHBoxLayout()

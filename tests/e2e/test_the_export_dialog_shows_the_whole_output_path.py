@@ -5,7 +5,7 @@ the whole path, and the dialog still fits a 1366x768 screen."""
 from PyQt5.QtCore import QTimer
 from PyQt5.QtWidgets import QApplication
 
-from labelimg_rel.gui.export_dialog import ExportDialog
+from labelimg_rel.gui.export_dialog import PATH_FIELD_MAX_PX, ExportDialog
 
 
 def test_the_export_dialog_shows_the_whole_output_path(make_window, demo_data):
@@ -26,5 +26,6 @@ def test_the_export_dialog_shows_the_whole_output_path(make_window, demo_data):
     QTimer.singleShot(0, look)
     window.acts.export.trigger()
     assert len(window.session.export_dir()) > 40  # a real path, as a user's
-    assert seen["field"] >= seen["need"] + 8
+    # Whole up to what fits the screen (a CI's tmp path can be longer than that).
+    assert seen["field"] >= min(seen["need"] + 8, PATH_FIELD_MAX_PX)
     assert seen["dialog"] <= 1366
