@@ -140,6 +140,20 @@ def draw_box(window, label: str, start=(40, 40), end=(160, 140)) -> None:
     drag(window, start, end)
 
 
+def two_boxes_picked(make_window, folder: Path, labels=("red container", "orange container")):
+    """A window on one blank 400x300 frame in ``folder`` with two boxes drawn and picked as
+    subject (#1) and object (#2), as a user does before pressing a predicate key."""
+    from conftest import make_image
+
+    make_image(folder / "a.png", (400, 300))
+    window = make_window(folder)
+    draw_box(window, labels[0], (40, 40), (160, 140))
+    draw_box(window, labels[1], (220, 60), (360, 200))
+    click_box(window, 1)
+    click_box(window, 2)
+    return window
+
+
 def export_from_menu(window, out, sgg: bool = False) -> None:
     """File → Export Visual Genome… with the dialog filled in as a user would (folder, h5)."""
     from labelimg_rel.gui.export_dialog import ExportDialog

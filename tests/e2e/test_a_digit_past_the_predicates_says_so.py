@@ -2,18 +2,12 @@
 did nothing; the status bar now says how many predicates there are and that R picks by name.
 A digit within the list still relates the pair."""
 
-from conftest import make_image
-from gui_helpers import click_box, draw_box, key
+from gui_helpers import key, two_boxes_picked
 from PyQt5.QtCore import Qt
 
 
 def test_a_digit_past_the_predicates_says_so(make_window, tmp_path):
-    make_image(tmp_path / "img" / "a.png", (400, 300))
-    window = make_window(tmp_path / "img")
-    draw_box(window, "cup", (40, 40), (160, 140))
-    draw_box(window, "plate", (220, 60), (360, 200))
-    click_box(window, 1)
-    click_box(window, 2)
+    window = two_boxes_picked(make_window, tmp_path / "img", ("cup", "plate"))
     count = len(window.editor.labels.predicates)
     assert count < 7
     key(window, Qt.Key_7)

@@ -1,18 +1,12 @@
 """Ctrl+Z and Ctrl+Y changed the frame and said nothing: among many arrows the user could not
 tell what came back. The status bar now names the step undone or redone."""
 
-from conftest import make_image
-from gui_helpers import click_box, draw_box, key
+from gui_helpers import key, two_boxes_picked
 from PyQt5.QtCore import Qt
 
 
 def test_undo_and_redo_name_the_step(make_window, tmp_path):
-    make_image(tmp_path / "img" / "a.png", (400, 300))
-    window = make_window(tmp_path / "img")
-    draw_box(window, "red container", (40, 40), (160, 140))
-    draw_box(window, "orange container", (220, 60), (360, 200))
-    click_box(window, 1)
-    click_box(window, 2)
+    window = two_boxes_picked(make_window, tmp_path / "img")
     key(window, Qt.Key_1)
     made = window.doc.undo_stack.undoText()
     assert made and len(window.doc.ann.relations) == 2
