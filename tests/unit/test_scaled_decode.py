@@ -165,8 +165,15 @@ def test_a_new_jump_drops_the_previous_ones(tmp_path, qtbot, loader):
     loader.pool.setMaxThreadCount(1)
     got = collect(loader)
     paths = [photo(tmp_path / f"{i}.jpg") for i in range(4)]
-    for i, path in enumerate(paths):
+    loader.request("0.jpg", paths[0], target=QSize(700, 440))
+    # The one worker is held after 0.jpg (if it started it) so 1 and 2 are still queued when
+    # the next jumps come, whatever the machine's load: the loader's own race (a queued decode
+    # the worker took just before its cancel) is a decode too many, not what this checks.
+    busy, release = threading.Event(), threading.Event()
+    loader.pool.start(_Blocker(busy, release), image_loader._PRIORITY_SHOW + 1)  # next to run
+    for i, path in enumerate(paths[1:], start=1):
         loader.request(f"{i}.jpg", path, target=QSize(700, 440))
+    release.set()
     qtbot.waitUntil(lambda: ("3.jpg", QSize(1600, 1000), True) in got, timeout=10_000)
     loader.settle()
     assert not any(name in ("1.jpg", "2.jpg") for name, _size, _full in got)  # never started
