@@ -10,9 +10,10 @@ from PyQt5.QtWidgets import QApplication
 from labelimg_rel.gui.canvas.items import Plate
 
 
-def test_a_paint_skips_plates_outside_the_exposed_area(make_window, tmp_path, monkeypatch):
+def test_a_paint_skips_plates_outside_the_exposed_area(make_window, tmp_path, monkeypatch, qtbot):
     write_grid(tmp_path / "img", 10, all_pairs=True)
     window = make_window(tmp_path / "img")
+    window.loader.settle()  # the sharp frame in: no repaint of its own comes mid-test
     scene, view = window.scene, window.view
     assert len(scene.arrows) == 90 and not scene.arrow_layer.dense()
     written: list[Plate] = []
@@ -33,8 +34,10 @@ def test_a_paint_skips_plates_outside_the_exposed_area(make_window, tmp_path, mo
         key(window, Qt.Key_Equal, Qt.ControlModifier)  # zoom in
     view.centerOn(scene.boxes[1].scene_rect_now().center())
     QApplication.processEvents()
+    view.viewport().repaint()  # what was pending at the old zoom is painted now, not after
     written.clear()
     key(window, Qt.Key_Equal, Qt.ControlModifier)  # zoom in once more: the layer draws anew
+    qtbot.waitUntil(lambda: bool(written))  # on a loaded machine the paint may come late
     QApplication.processEvents()
     shown = [a for a in scene.arrows.values() if a.plate_shown()]
     visible = view.mapToScene(view.viewport().rect()).boundingRect()
