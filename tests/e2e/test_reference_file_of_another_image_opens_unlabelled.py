@@ -12,7 +12,7 @@ from labelimg_rel.formats.voc import read_voc
 
 
 def test_a_reference_file_with_only_another_images_entry_opens_unlabelled(make_window,
-                                                                          tmp_path):
+                                                                          tmp_path, qtbot):
     from conftest import make_image
 
     folder = tmp_path / "img"
@@ -26,6 +26,7 @@ def test_a_reference_file_with_only_another_images_entry_opens_unlabelled(make_w
     window = make_window(folder)
     assert window.current == "a.png" and window.doc.ann.boxes == {}
     panel = window.issues_panel
+    qtbot.waitUntil(lambda: bool(panel.issues))  # the docks follow the frame's first paint
     assert panel.issues[0].kind == "no_entry" and "b.png" in panel.issues[0].message
     assert not panel.fix_button.isVisible()
     draw_box(window, "yel", (150, 100), (250, 200))
