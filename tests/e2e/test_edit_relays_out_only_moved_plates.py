@@ -6,7 +6,7 @@ from gui_helpers import click_box, key
 from PyQt5.QtCore import Qt
 from test_one_paint_per_switch import labelled_frames
 
-from labelimg_rel.gui.canvas import plate_layout, plate_state
+from labelimg_rel.gui.canvas import plate_layout
 
 
 def _count_placements(monkeypatch) -> list[int]:
@@ -19,7 +19,6 @@ def _count_placements(monkeypatch) -> list[int]:
         return original(*args, **kwargs)
 
     monkeypatch.setattr(plate_layout, "_candidates", counting)
-    monkeypatch.setattr(plate_state, "_candidates", counting)
     return calls
 
 

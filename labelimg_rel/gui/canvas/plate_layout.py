@@ -142,18 +142,21 @@ def place_plates(segments: Sequence[Segment], sizes: Sequence[tuple[float, float
     index = RectIndex(cell)
     for r in obstacles:
         index.add(r)
-    placed: list[Rect | None] = []
-    for seg, (w, h) in zip(segments, sizes, strict=True):
-        chosen = None
-        for cx, cy in _candidates(seg, w, h):
-            cand = (cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
-            if inside(cand, bounds) and not index.hits(_grown(cand, pad)):
-                chosen = cand
-                break
-        if chosen is not None:
-            index.add(chosen)
-        placed.append(chosen)
-    return placed
+    return [place_plate(seg, w, h, bounds, index, pad)
+            for seg, (w, h) in zip(segments, sizes, strict=True)]
+
+
+def place_plate(seg: Segment, w: float, h: float, bounds: Rect | None, taken: RectIndex,
+                pad: float) -> Rect | None:
+    """The first candidate spot of a w x h plate along ``seg`` inside ``bounds`` that hits
+    nothing in ``taken`` (which then holds it), or None; the full layout and the edit's
+    incremental one place each plate by this one rule."""
+    for cx, cy in _candidates(seg, w, h):
+        cand = (cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
+        if inside(cand, bounds) and not taken.hits(_grown(cand, pad)):
+            taken.add(cand)
+            return cand
+    return None
 
 
 def any_overlap(rects: Sequence[Rect]) -> tuple[int, int] | None:

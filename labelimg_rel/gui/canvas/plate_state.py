@@ -26,12 +26,12 @@ from .plate_layout import (
     Rect,
     RectIndex,
     Segment,
-    _candidates,
     _grown,
     inside,
     label_candidates,
     overlaps,
     place_labels,
+    place_plate,
     place_plates,
 )
 
@@ -216,15 +216,7 @@ class PlateState:
             if key in kept_plates:
                 out.plates[key] = kept_plates[key]
                 continue
-            chosen = None
-            for cx, cy in _candidates(seg, w, h):
-                cand = (cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
-                if inside(cand, bounds) and not taken.hits(_grown(cand, pad)):
-                    chosen = cand
-                    break
-            if chosen is not None:
-                taken.add(chosen)
-            out.plates[key] = chosen
+            out.plates[key] = place_plate(seg, w, h, bounds, taken, pad)
             out.placed_plates += 1
         return out
 
